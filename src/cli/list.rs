@@ -1,0 +1,11 @@
+use std::process::ExitCode;
+
+use capsim::scene::{catalog, load};
+
+pub fn list() -> anyhow::Result<ExitCode> {
+    for (name, _) in catalog::BUILTIN {
+        let model = load(name, &[])?;
+        println!("{name:<22} {}", model.description);
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,54 @@
+//! Command-line interface: argument definitions and one module per
+//! subcommand. The work happens in the library.
+
+mod bench;
+mod list;
+mod run;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Exit status when the model stopped at lift-off (N ≤ 0).
+pub const EXIT_LIFTOFF: u8 = 3;
+/// Exit status for bad input (scene file, --set).
+pub const EXIT_BAD_INPUT: u8 = 2;
+
+#[derive(Parser)]
+#[command(
+    name = "capsim",
+    version,
+    about = "Simulate and cross-check a self-propelled capsule robot"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// List the built-in scenes.
+    List,
+    /// Run a scene and write DIR/<engine>/trace.csv and summary.json.
+    Run(run::RunArgs),
+    /// Measure solver speed (median wall time over repeats).
+    Bench(bench::BenchArgs),
+}
+
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::List => list::list(),
+        Command::Run(a) => run::run(a),
+        Command::Bench(a) => bench::bench(a),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            let bad_input =
+                e.chain().any(|c| c.downcast_ref::<capsim::error::SceneError>().is_some());
+            ExitCode::from(if bad_input { EXIT_BAD_INPUT } else { 1 })
+        }
+    }
+}

@@ -1,0 +1,52 @@
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Context;
+use clap::Args;
+
+use capsim::engine::Engine;
+use capsim::scene::load;
+use capsim::trace::{Status, Summary, csv::write_run};
+
+#[derive(Args)]
+pub struct RunArgs {
+    /// A built-in scene name (see `capsim list`) or a path to a scene file.
+    pub scene: String,
+    /// Output directory (default: out/<scene name>).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Override a scene key, e.g. --set params.rho=1.5 (repeatable).
+    #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
+    pub set: Vec<String>,
+    #[arg(long, value_enum, default_value = "ode")]
+    pub engine: Engine,
+    /// Print nothing but errors.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+pub fn run(a: RunArgs) -> anyhow::Result<ExitCode> {
+    let model = load(&a.scene, &a.set)?;
+    let out = a.out.unwrap_or_else(|| PathBuf::from("out").join(&model.name));
+    let mut code = ExitCode::SUCCESS;
+    let engines = vec![a.engine];
+    for engine in engines {
+        let trace = engine
+            .run(&model)
+            .with_context(|| format!("{} engine on scene `{}`", engine.name(), model.name))?;
+        let summary = Summary::of(&trace);
+        let dir = out.join(engine.name());
+        write_run(&dir, &trace, &summary)?;
+        if !a.quiet {
+            println!("{}\n  wrote {}", summary.human(), dir.display());
+        }
+        if trace.status == Status::Liftoff {
+            eprintln!(
+                "lift-off: the normal force reached zero at t = {:.9} s; the model does not hold beyond it, the trace stops there",
+                trace.liftoff_t_s.unwrap_or(f64::NAN)
+            );
+            code = ExitCode::from(super::EXIT_LIFTOFF);
+        }
+    }
+    Ok(code)
+}

@@ -1,0 +1,56 @@
+//! Typed errors of the library. The CLI adds context and picks exit codes.
+
+use std::path::PathBuf;
+
+/// A parameter outside its physical range.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("`{key}` = {value} {rule}")]
+pub struct ParamError {
+    pub key: &'static str,
+    pub value: f64,
+    pub rule: &'static str,
+}
+
+/// Problems with a scene: reading, parsing, overriding, validating.
+#[derive(Debug, thiserror::Error)]
+pub enum SceneError {
+    #[error(
+        "unknown scene `{0}` (not a file, not a built-in scene); `capsim list` shows the built-in scenes"
+    )]
+    Unknown(String),
+    #[error("{path}: cannot read: {source}")]
+    Io { path: PathBuf, source: std::io::Error },
+    /// TOML syntax, an unknown key or a wrong type, located in the file.
+    #[error("{origin}:{line}:{column}: {message}")]
+    Syntax { origin: String, line: usize, column: usize, message: String },
+    /// A value that parses but is not allowed; `at` is `file:line:column` or
+    /// `--set key=value`.
+    #[error("{at}: `{key}`: {message}")]
+    Invalid { at: String, key: String, message: String },
+    #[error("--set {arg}: {message}")]
+    Override { arg: String, message: String },
+}
+
+/// Failures of a simulation run (lift-off is an outcome, not an error).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SimError {
+    #[error("step size underflow at tau = {tau}: the tolerances cannot be met")]
+    StepTooSmall { tau: f64 },
+    #[error("the state became NaN or infinite at tau = {tau}")]
+    NonFinite { tau: f64 },
+    #[error("contact mode chatters at tau = {tau} (more than 50 zero-length modes in a row)")]
+    Chattering { tau: f64 },
+    #[error("rigid-body engine: {0}")]
+    Rigid(String),
+}
+
+/// Errors writing results.
+#[derive(Debug, thiserror::Error)]
+pub enum OutputError {
+    #[error("{path}: {source}")]
+    Io { path: PathBuf, source: std::io::Error },
+    #[error("{path}: {source}")]
+    Csv { path: PathBuf, source: csv::Error },
+    #[error("{path}: {source}")]
+    Json { path: PathBuf, source: serde_json::Error },
+}

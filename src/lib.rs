@@ -1,0 +1,17 @@
+//! capsim: a simulator and validation tool for a self-propelled capsule robot
+//! (an inverted pendulum on a visco-elastic joint inside a capsule that
+//! stick-slips on a floor).
+//!
+//! Data flows one way: scene file → [`scene`] → validated [`model::Model`] →
+//! engine ([`ode`] or [`rigid`]) → [`trace::Trace`] → analysis and reports.
+
+pub mod bench;
+pub mod control;
+pub mod engine;
+pub mod error;
+pub mod model;
+pub mod ode;
+pub mod reference;
+pub mod rigid;
+pub mod scene;
+pub mod trace;

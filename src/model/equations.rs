@@ -1,0 +1,149 @@
+//! The equations of motion in the paper's dimensionless form (derivation in
+//! `docs/model.md`).
+//!
+//! Pendulum (eq. 5):  θ'' − cos θ X'' − sin θ + ρθ + vθ' = T
+//! Cart:              (λ+1) X'' − cos θ θ'' + sin θ θ'² = f,   f the friction
+//! Normal force:      n = (λ+1) − sin θ θ'' − cos θ θ'² − e
+//! with e = 0 for the rigid body (Newton's law for the vertical motion of the
+//! whole robot) and e = (ρθ + vθ') sin θ for the paper's eq. (6).
+//! Primes are d/dτ; forces are in units of m g, torques in m g l.
+
+use serde::{Deserialize, Serialize};
+
+use super::mode::Mode;
+use super::params::Dimensionless;
+
+/// Which normal force the friction law sees.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum NormalForce {
+    /// N = (M+m) g − m l (sin θ θ̈ + cos θ θ̇²): the internal spring and damper
+    /// torques act between pendulum and cart and cancel in the vertical balance.
+    #[default]
+    Rigid,
+    /// Eq. (3)/(6) as printed: an extra −(kθ + cθ̇) sin θ / l.
+    Paper,
+}
+
+/// Accelerations and contact forces at one instant (dimensionless).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Dynamics {
+    pub theta_dd: f64,
+    pub x_dd: f64,
+    /// Normal force n = N/(m g).
+    pub normal: f64,
+    /// Friction force on the cart, f = F/(m g): −μ n sgn(X') in slip, the
+    /// force that holds the cart in stick.
+    pub friction: f64,
+    /// Horizontal force the pendulum puts on a held cart, cos θ θ'' − sin θ θ'²
+    /// (stick only; zero in slip). Stick holds while |drive| ≤ μ n.
+    pub drive: f64,
+}
+
+/// The robot's equations for one parameter set and normal-force variant.
+#[derive(Debug, Clone, Copy)]
+pub struct Equations {
+    pub p: Dimensionless,
+    pub normal_force: NormalForce,
+}
+
+impl Equations {
+    /// The term e that the paper adds to the normal force.
+    #[inline]
+    fn extra(&self, theta: f64, theta_d: f64, sin: f64) -> f64 {
+        match self.normal_force {
+            NormalForce::Rigid => 0.0,
+            NormalForce::Paper => (self.p.rho * theta + self.p.v * theta_d) * sin,
+        }
+    }
+
+    /// Accelerations in `mode` for pendulum state (θ, θ') under torque `t`.
+    #[inline]
+    pub fn dynamics(&self, mode: Mode, theta: f64, theta_d: f64, torque: f64) -> Dynamics {
+        let p = &self.p;
+        let (sin, cos) = theta.sin_cos();
+        let l1 = p.lambda + 1.0;
+        let w2 = theta_d * theta_d;
+        let e = self.extra(theta, theta_d, sin);
+        // Right-hand side of the pendulum equation with X'' moved left.
+        let f1 = torque + sin - p.rho * theta - p.v * theta_d;
+        match mode {
+            Mode::Stick => {
+                let normal = l1 - sin * f1 - cos * w2 - e;
+                let drive = cos * f1 - sin * w2;
+                Dynamics { theta_dd: f1, x_dd: 0.0, normal, friction: -drive, drive }
+            }
+            Mode::SlipPos | Mode::SlipNeg => {
+                let ms = p.mu * mode.sign();
+                // −(cos θ + μs sin θ) θ'' + (λ+1) X'' = f2
+                let a = cos + ms * sin;
+                let f2 = -sin * w2 + ms * cos * w2 - ms * (l1 - e);
+                let det = l1 - cos * a;
+                let theta_dd = (l1 * f1 + cos * f2) / det;
+                let x_dd = (a * f1 + f2) / det;
+                let normal = l1 - sin * theta_dd - cos * w2 - e;
+                Dynamics { theta_dd, x_dd, normal, friction: -ms * normal, drive: 0.0 }
+            }
+        }
+    }
+
+    /// Determinant of the slip system; it must stay positive (else the
+    /// Coulomb problem has no unique solution: Painlevé's paradox).
+    pub fn slip_determinant(&self, mode: Mode, theta: f64) -> f64 {
+        let (sin, cos) = theta.sin_cos();
+        self.p.lambda + 1.0 - cos * (cos + self.p.mu * mode.sign() * sin)
+    }
+
+    /// Mechanical energy split (kinetic, gravitational, spring), units m g l.
+    pub fn energies(&self, theta: f64, theta_d: f64, x_d: f64) -> (f64, f64, f64) {
+        let kinetic = 0.5 * (self.p.lambda + 1.0) * x_d * x_d - theta.cos() * x_d * theta_d
+            + 0.5 * theta_d * theta_d;
+        (kinetic, theta.cos(), 0.5 * self.p.rho * theta * theta)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn eqs(nf: NormalForce) -> Equations {
+        Equations { p: Dimensionless::default(), normal_force: nf }
+    }
+
+    /// The slip accelerations satisfy both equations of motion and Coulomb's law.
+    #[test]
+    fn slip_solution_satisfies_equations() {
+        for nf in [NormalForce::Rigid, NormalForce::Paper] {
+            let e = eqs(nf);
+            for mode in [Mode::SlipPos, Mode::SlipNeg] {
+                let (th, thd, t) = (0.7, -1.3, 0.4);
+                let d = e.dynamics(mode, th, thd, t);
+                let p = &e.p;
+                let r1 = d.theta_dd - th.cos() * d.x_dd - th.sin() + p.rho * th + p.v * thd - t;
+                let r2 = (p.lambda + 1.0) * d.x_dd - th.cos() * d.theta_dd + th.sin() * thd * thd
+                    - d.friction;
+                assert!(r1.abs() < 1e-13 && r2.abs() < 1e-13, "{r1} {r2}");
+                assert!((d.friction + p.mu * mode.sign() * d.normal).abs() < 1e-15);
+            }
+        }
+    }
+
+    /// The paper's state-space row for θ'' (A21, A22, B2 of eq. 7) is the
+    /// `paper` variant; check it numerically.
+    #[test]
+    fn paper_row_two_of_eq7_matches_paper_variant() {
+        let e = eqs(NormalForce::Paper);
+        let p = e.p;
+        let (y1, y2, tq) = (0.5_f64, 0.9_f64, -0.3_f64);
+        let s = 1.0;
+        let (sn, cs) = y1.sin_cos();
+        let l1 = p.lambda + 1.0;
+        let a21 = -p.rho * l1 + p.mu * p.rho * sn * s * cs;
+        let a22 = -p.v * l1 + (p.mu * cs * s - sn) * y2 * cs + p.mu * p.v * sn * s * cs;
+        let b2 = -p.mu * l1 * s * cs + l1 * sn + l1 * tq;
+        let det = l1 - cs * (cs + p.mu * sn * s);
+        let paper = (a21 * y1 + a22 * y2 + b2) / det;
+        let ours = e.dynamics(Mode::SlipPos, y1, y2, tq).theta_dd;
+        assert!((paper - ours).abs() < 1e-14, "{paper} vs {ours}");
+    }
+}

@@ -1,0 +1,12 @@
+//! The robot: parameters, equations of motion, contact modes, and the compiled
+//! simulation description.
+
+pub mod compiled;
+pub mod equations;
+pub mod mode;
+pub mod params;
+
+pub use compiled::{Initial, Model, OdeSettings};
+pub use equations::{Dynamics, Equations, NormalForce};
+pub use mode::Mode;
+pub use params::{Dimensionless, Physical, Scale};

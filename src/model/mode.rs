@@ -1,0 +1,46 @@
+//! Contact modes of the capsule on the floor.
+
+use serde::{Deserialize, Serialize};
+
+/// What the capsule does against the floor.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Mode {
+    /// Sliding forward, ẋ > 0.
+    #[serde(rename = "slip+")]
+    SlipPos,
+    /// Sliding backward, ẋ < 0.
+    #[serde(rename = "slip-")]
+    SlipNeg,
+    /// At rest, ẋ = 0, friction inside the cone.
+    #[serde(rename = "stick")]
+    Stick,
+}
+
+impl Mode {
+    /// sgn(ẋ) in this mode.
+    pub fn sign(self) -> f64 {
+        match self {
+            Mode::SlipPos => 1.0,
+            Mode::SlipNeg => -1.0,
+            Mode::Stick => 0.0,
+        }
+    }
+
+    pub fn slip(sign: f64) -> Mode {
+        if sign > 0.0 { Mode::SlipPos } else { Mode::SlipNeg }
+    }
+
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Mode::SlipPos => "slip+",
+            Mode::SlipNeg => "slip-",
+            Mode::Stick => "stick",
+        }
+    }
+}
+
+impl std::fmt::Display for Mode {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}

@@ -1,0 +1,10 @@
+//! The analytic model's engine: an adaptive Runge–Kutta integrator and the
+//! exact stick-slip driver on top of it.
+
+pub mod dop853;
+pub mod events;
+pub mod run;
+pub mod stick_slip;
+
+pub use run::run;
+pub use stick_slip::{Outcome, OutputGrid, Point, RunInfo, Switch, simulate};

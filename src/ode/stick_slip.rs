@@ -1,0 +1,385 @@
+//! The exact stick-slip driver: integrates the mode's smooth vector field,
+//! watches the mode's guards on the dense interpolant, locates the first
+//! guard crossing, switches mode there and restarts the integrator.
+//!
+//! Guards (all must stay > 0):
+//! * slip s:  s·X' (the cart stops) and n (lift-off);
+//! * stick:   μn − D and μn + D (the needed friction leaves the cone
+//!   forwards / backwards) and n.
+//!
+//! A guard can dip below zero and come back within one step (a short stick
+//! right after the cart stops, or a grazing contact); the endpoint signs miss
+//! that. Each step therefore samples the guards at interior points of the
+//! interpolant (more densely on the first step after a switch) and refines
+//! any interior local minimum that comes close to zero.
+
+use super::dop853::{Dop853, Stats, StepFailure, Tolerances};
+use super::events::{locate_crossing, minimize};
+use crate::control::{Input, InputState};
+use crate::error::SimError;
+use crate::model::{Dynamics, Equations, Mode, Model};
+
+/// State layout: θ, θ', X, X', then the running integrals of motor work
+/// ∫Tθ', damper loss ∫vθ'², friction loss ∫μn|X'| and ∫|Tθ'|.
+pub const N: usize = 8;
+pub const THETA: usize = 0;
+pub const THETA_D: usize = 1;
+pub const X: usize = 2;
+pub const X_D: usize = 3;
+pub const WORK: usize = 4;
+pub const DAMPER: usize = 5;
+pub const FRICTION: usize = 6;
+pub const ABS_WORK: usize = 7;
+/// |Tθ'| has kinks; keep it out of the error norm.
+const N_ERR: usize = 7;
+
+/// Guard samples per step, and on the first step after a switch.
+const SAMPLES: usize = 4;
+const SAMPLES_AFTER_SWITCH: usize = 16;
+/// Switching instants are located to this absolute precision in τ.
+pub const EVENT_XTOL: f64 = 1e-13;
+/// Consecutive zero-length modes before we call it chattering.
+const MAX_ZERO_LENGTH: usize = 50;
+
+/// One instant of the solution.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Point {
+    pub tau: f64,
+    pub y: [f64; N],
+    pub mode: Mode,
+    pub dynamics: Dynamics,
+    pub torque: f64,
+}
+
+/// A located mode switch.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Switch {
+    pub tau: f64,
+    pub from: Mode,
+    pub to: Mode,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Outcome {
+    Completed,
+    /// The normal force reached zero at this τ (constraint 9).
+    Liftoff {
+        tau: f64,
+    },
+}
+
+/// What a run produced besides its sampled points.
+#[derive(Debug, Clone)]
+pub struct RunInfo {
+    pub outcome: Outcome,
+    pub initial_mode: Mode,
+    pub switches: Vec<Switch>,
+    pub stats: Stats,
+    pub last: Point,
+}
+
+/// Where to sample: τ = start + k·step for k = 0, 1, … inside the run, plus
+/// the final instant when `include_final`.
+#[derive(Debug, Clone, Copy)]
+pub struct OutputGrid {
+    pub start: f64,
+    pub step: f64,
+    pub include_final: bool,
+}
+
+#[derive(Clone, Copy)]
+enum Guard {
+    Stopped,
+    BreakForward,
+    BreakBackward,
+    Liftoff,
+}
+
+struct System<'a> {
+    eq: Equations,
+    input: &'a Input,
+}
+
+impl System<'_> {
+    #[inline]
+    fn eval(&self, mode: Mode, tau: f64, y: &[f64; N]) -> (Dynamics, f64) {
+        let s = InputState { theta: y[THETA], theta_d: y[THETA_D], x: y[X], x_d: y[X_D], mode };
+        let torque = self.input.torque(tau, &s);
+        (self.eq.dynamics(mode, y[THETA], y[THETA_D], torque), torque)
+    }
+
+    #[inline]
+    fn rhs(&self, mode: Mode, tau: f64, y: &[f64; N]) -> [f64; N] {
+        let (d, t) = self.eval(mode, tau, y);
+        let w = y[THETA_D];
+        let p = t * w;
+        // s·X' rather than |X'|: smooth across the stop, which steps overshoot.
+        let fric = self.eq.p.mu * d.normal * mode.sign() * y[X_D];
+        [w, d.theta_dd, y[X_D], d.x_dd, p, self.eq.p.v * w * w, fric, p.abs()]
+    }
+
+    fn point(&self, mode: Mode, tau: f64, y: [f64; N]) -> Point {
+        let (dynamics, torque) = self.eval(mode, tau, &y);
+        Point { tau, y, mode, dynamics, torque }
+    }
+
+    /// Guard values in `mode` (all > 0 while the mode holds).
+    #[inline]
+    fn guards(&self, mode: Mode, tau: f64, y: &[f64; N]) -> ([f64; 3], &'static [Guard]) {
+        let (d, _) = self.eval(mode, tau, y);
+        match mode {
+            Mode::Stick => {
+                let cone = self.eq.p.mu * d.normal;
+                (
+                    [cone - d.drive, cone + d.drive, d.normal],
+                    &[Guard::BreakForward, Guard::BreakBackward, Guard::Liftoff],
+                )
+            }
+            _ => ([mode.sign() * y[X_D], d.normal, 0.0], &[Guard::Stopped, Guard::Liftoff]),
+        }
+    }
+
+    /// The mode the cart takes at rest (X' = 0) in state y, or None on lift-off.
+    fn mode_at_rest(&self, tau: f64, y: &[f64; N]) -> Option<Mode> {
+        let (d, _) = self.eval(Mode::Stick, tau, y);
+        if d.normal <= 0.0 {
+            None
+        } else if d.drive.abs() <= self.eq.p.mu * d.normal {
+            Some(Mode::Stick)
+        } else {
+            Some(Mode::slip(d.drive))
+        }
+    }
+}
+
+/// Run `model` from τ = 0 to `tau_end`, calling `sink` at every grid point.
+pub fn simulate(
+    model: &Model,
+    tau_end: f64,
+    grid: OutputGrid,
+    sink: &mut dyn FnMut(&Point),
+) -> Result<RunInfo, SimError> {
+    let sys = System { eq: model.equations(), input: &model.input };
+    let tol =
+        Tolerances { rtol: model.ode.rtol, atol: model.ode.atol, max_step: model.ode.max_step };
+    let ini = model.initial;
+    let mut y = [ini.theta, ini.theta_d, ini.x, ini.x_d, 0.0, 0.0, 0.0, 0.0];
+    let mut tau = 0.0;
+    let mut stats = Stats::default();
+    let mut switches = Vec::new();
+    let mut next_k: u64 = 0;
+    let grid_at = |k: u64| grid.start + k as f64 * grid.step;
+    while grid_at(next_k) < 0.0 {
+        next_k += 1;
+    }
+
+    let mode0 = if y[X_D] != 0.0 { Some(Mode::slip(y[X_D])) } else { sys.mode_at_rest(0.0, &y) };
+    let Some(mut mode) = mode0 else {
+        let p = sys.point(Mode::Stick, 0.0, y);
+        sink(&p);
+        return Ok(RunInfo {
+            outcome: Outcome::Liftoff { tau: 0.0 },
+            initial_mode: Mode::Stick,
+            switches,
+            stats,
+            last: p,
+        });
+    };
+    let initial_mode = mode;
+    let mut zero_length = 0usize;
+    let mut h_last = f64::INFINITY;
+
+    'modes: loop {
+        let mut rhs = |t: f64, s: &[f64; N]| sys.rhs(mode, t, s);
+        let mut stepper = Dop853::restart(&mut rhs, tau, y, tol, N_ERR, h_last);
+        let mode_start = tau;
+        let mut first = true;
+        // Guard values at the start of the current step.
+        let (mut g_prev, kinds) = sys.guards(mode, tau, &y);
+        while stepper.t < tau_end {
+            let t0 = stepper.t;
+            if let Err(e) = stepper.step(&mut rhs, tau_end) {
+                return Err(match e {
+                    StepFailure::StepTooSmall { t } => SimError::StepTooSmall { tau: t },
+                    StepFailure::NonFinite { t } => SimError::NonFinite { tau: t },
+                });
+            }
+            let n_samples = if first { SAMPLES_AFTER_SWITCH } else { SAMPLES };
+            let t1 = stepper.t;
+            let dense = stepper.dense(&mut rhs);
+            let (hit, _) = find_event(
+                &sys,
+                mode,
+                &|t| dense.eval(t),
+                t0,
+                t1,
+                mode_start,
+                g_prev,
+                kinds,
+                n_samples,
+            );
+            let seg_end = hit.map_or(t1, |(t, _)| t);
+            while grid_at(next_k) <= seg_end && grid_at(next_k) <= tau_end {
+                let t = grid_at(next_k);
+                sink(&sys.point(mode, t, dense.eval(t)));
+                next_k += 1;
+            }
+            if let Some((t_ev, guard)) = hit {
+                stats = add(stats, stepper.stats);
+                h_last = (stepper.t - t0).max(t_ev - t0);
+                let mut y_ev = dense.eval(t_ev);
+                zero_length = if t_ev - mode_start <= EVENT_XTOL { zero_length + 1 } else { 0 };
+                if zero_length > MAX_ZERO_LENGTH {
+                    return Err(SimError::Chattering { tau: t_ev });
+                }
+                let next = match guard {
+                    Guard::Liftoff => None,
+                    Guard::Stopped => {
+                        y_ev[X_D] = 0.0;
+                        sys.mode_at_rest(t_ev, &y_ev)
+                    }
+                    Guard::BreakForward => Some(Mode::SlipPos),
+                    Guard::BreakBackward => Some(Mode::SlipNeg),
+                };
+                let Some(next) = next else {
+                    let last = sys.point(mode, t_ev, y_ev);
+                    if grid.include_final {
+                        sink(&last);
+                    }
+                    return Ok(RunInfo {
+                        outcome: Outcome::Liftoff { tau: t_ev },
+                        initial_mode,
+                        switches,
+                        stats,
+                        last,
+                    });
+                };
+                if next != mode {
+                    switches.push(Switch { tau: t_ev, from: mode, to: next });
+                }
+                mode = next;
+                tau = t_ev;
+                y = y_ev;
+                continue 'modes;
+            }
+            g_prev = sys.guards(mode, stepper.t, &stepper.y).0;
+            first = false;
+        }
+        stats = add(stats, stepper.stats);
+        let last = sys.point(mode, stepper.t, stepper.y);
+        let last_grid = if next_k == 0 { f64::NEG_INFINITY } else { grid_at(next_k - 1) };
+        if grid.include_final && last_grid < tau_end {
+            sink(&last);
+        }
+        return Ok(RunInfo { outcome: Outcome::Completed, initial_mode, switches, stats, last });
+    }
+}
+
+fn add(a: Stats, b: Stats) -> Stats {
+    Stats {
+        rhs_evals: a.rhs_evals + b.rhs_evals,
+        accepted: a.accepted + b.accepted,
+        rejected: a.rejected + b.rejected,
+    }
+}
+
+/// The first guard crossing inside the step [t0, t1] on the interpolant
+/// `interp`, if any, and the smallest guard value sampled.
+#[allow(clippy::too_many_arguments)]
+fn find_event(
+    sys: &System,
+    mode: Mode,
+    interp: &dyn Fn(f64) -> [f64; N],
+    t0: f64,
+    t1: f64,
+    mode_start: f64,
+    g0: [f64; 3],
+    kinds: &[Guard],
+    n_samples: usize,
+) -> (Option<(f64, Guard)>, f64) {
+    let h = t1 - t0;
+    let g_at = |t: f64, i: usize| -> f64 {
+        let y = interp(t);
+        sys.guards(mode, t, &y).0[i]
+    };
+    let mut ts = [0.0; SAMPLES_AFTER_SWITCH + 1];
+    let mut gs = [[0.0; 3]; SAMPLES_AFTER_SWITCH + 1];
+    ts[0] = t0;
+    gs[0] = g0;
+    for j in 1..=n_samples {
+        ts[j] = if j == n_samples { t1 } else { t0 + h * j as f64 / n_samples as f64 };
+        gs[j] = sys.guards(mode, ts[j], &interp(ts[j])).0;
+    }
+    let at_mode_start = t0 == mode_start;
+    let margin = (0..kinds.len())
+        .map(|i| {
+            let start = if at_mode_start { f64::INFINITY } else { gs[0][i] };
+            gs[1..=n_samples].iter().map(|g| g[i]).fold(start, f64::min)
+        })
+        .fold(f64::INFINITY, f64::min);
+    let mut best: Option<(f64, Guard)> = None;
+    for (i, &kind) in kinds.iter().enumerate() {
+        let bracket = bracket_guard(&g_at, i, &ts[..=n_samples], &gs[..=n_samples], at_mode_start);
+        if let Some((a, b, ga, gb)) = bracket {
+            // Only search where this guard could beat the best so far.
+            if best.is_some_and(|(tb, _)| a >= tb) {
+                continue;
+            }
+            let t = if ga > 0.0 {
+                locate_crossing(|t| g_at(t, i), a, b, ga, gb, EVENT_XTOL)
+            } else {
+                a
+            };
+            if best.is_none_or(|(tb, _)| t < tb) {
+                best = Some((t, kind));
+            }
+        }
+    }
+    (best, margin)
+}
+
+/// A bracket [a, b] with g(a) > 0 ≥ g(b) for guard `i`, the earliest in the
+/// step; (a, a, g, g) with g ≤ 0 when the guard fails right at the start.
+fn bracket_guard(
+    g_at: &impl Fn(f64, usize) -> f64,
+    i: usize,
+    ts: &[f64],
+    gs: &[[f64; 3]],
+    at_mode_start: bool,
+) -> Option<(f64, f64, f64, f64)> {
+    let n = ts.len() - 1;
+    let first_bad = (1..=n).find(|&j| gs[j][i] <= 0.0);
+    if let Some(j) = first_bad {
+        if gs[j - 1][i] > 0.0 {
+            return Some((ts[j - 1], ts[j], gs[j - 1][i], gs[j][i]));
+        }
+        // j − 1 = 0 with g ≤ 0: the mode has just started on its boundary
+        // (g = 0 up to rounding). Look for the short excursion into g > 0
+        // between t0 and t_1, halving towards t0.
+        debug_assert!(j == 1 && at_mode_start);
+        let (t0, mut bad, mut g_bad) = (ts[0], ts[1], gs[1][i]);
+        for m in 1..=48 {
+            let t = t0 + (ts[1] - t0) * 0.5f64.powi(m);
+            let g = g_at(t, i);
+            if g > 0.0 {
+                return Some((t, bad, g, g_bad));
+            }
+            bad = t;
+            g_bad = g;
+        }
+        return Some((t0, t0, g_bad, g_bad));
+    }
+    // No sample is bad: refine interior local minima that come close to zero
+    // (a dip narrower than the sample spacing).
+    for j in 1..n {
+        let (gl, gm, gr) = (gs[j - 1][i], gs[j][i], gs[j + 1][i]);
+        if gm < gl && gm <= gr && gm < 4.0 * (gl.max(gr) - gm) {
+            let (tm, gmin) =
+                minimize(|t| g_at(t, i), ts[j - 1], ts[j + 1], 1e-10 * (ts[n] - ts[0]));
+            if gmin <= 0.0 {
+                return Some((ts[j - 1], tm, gl, gmin));
+            }
+        }
+    }
+    None
+}

@@ -1,0 +1,5 @@
+//! The rigid-body model in rapier.
+
+pub mod settings;
+
+pub use settings::{EngineSettings, EngineTable, JointKind, TorqueEval};

@@ -1,0 +1,129 @@
+//! Every numerical knob of the rigid-body engine, in one documented struct
+//! (after rapier's own `IntegrationParameters`). Set from a scene's `[engine]`
+//! table or `--set engine.KEY=VALUE`.
+
+use serde::{Deserialize, Serialize};
+
+/// How the pendulum is attached to the cart.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum JointKind {
+    /// A revolute impulse joint between two plain rigid bodies.
+    Impulse,
+    /// A reduced-coordinate multibody: fixed anchor → cart (prismatic x) → pendulum (revolute).
+    Multibody,
+}
+
+/// How the spring, damper and motor torques enter each step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TorqueEval {
+    /// Evaluated at the start of the step from the current joint state (first order).
+    Explicit,
+    /// Spring/damper and motor evaluated at mid-step from a predicted joint state.
+    Midpoint,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct EngineSettings {
+    /// Time step, s. Default 1e-4 (the convergence study's choice).
+    pub dt_s: f64,
+    /// Solver substeps per step (rapier's `num_solver_iterations`). Default 1.
+    pub substeps: usize,
+    pub joint: JointKind,
+    pub torque: TorqueEval,
+    /// Natural frequency of the floor contact constraint, Hz. Rapier's default is
+    /// 30–60 Hz; a stiffer contact keeps the shell from bobbing. Default 1000.
+    pub contact_hz: f64,
+    /// Damping ratio of the floor contact constraint. Default 1.
+    pub contact_damping_ratio: f64,
+    /// Also solve friction in rapier's biased pass. Default true.
+    pub friction_in_bias_pass: bool,
+    /// Share of M carried by the shell; the cart carries the rest. Default 0.5.
+    pub shell_mass_fraction: f64,
+    /// Rotational inertia of the pendulum bob about its centre, kg m²
+    /// (a massless rod with a point mass has 0; the solver needs > 0). Default 1e-9.
+    pub pendulum_inertia_kgm2: f64,
+    /// Half width of the flat contact patch, m. Default 0.05.
+    pub patch_half_width_m: f64,
+    /// The capsule counts as stuck while |ẋ| is below this, m/s. Default 1e-6.
+    pub stick_speed_m_s: f64,
+}
+
+impl Default for EngineSettings {
+    fn default() -> Self {
+        Self {
+            dt_s: 1e-4,
+            substeps: 1,
+            joint: JointKind::Impulse,
+            torque: TorqueEval::Midpoint,
+            contact_hz: 1000.0,
+            contact_damping_ratio: 1.0,
+            friction_in_bias_pass: true,
+            shell_mass_fraction: 0.5,
+            pendulum_inertia_kgm2: 1e-9,
+            patch_half_width_m: 0.05,
+            stick_speed_m_s: 1e-6,
+        }
+    }
+}
+
+/// The `[engine]` table as written in a scene; missing keys take the defaults.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EngineTable {
+    pub dt_s: Option<f64>,
+    pub substeps: Option<usize>,
+    pub joint: Option<JointKind>,
+    pub torque: Option<TorqueEval>,
+    pub contact_hz: Option<f64>,
+    pub contact_damping_ratio: Option<f64>,
+    pub friction_in_bias_pass: Option<bool>,
+    pub shell_mass_fraction: Option<f64>,
+    pub pendulum_inertia_kgm2: Option<f64>,
+    pub patch_half_width_m: Option<f64>,
+    pub stick_speed_m_s: Option<f64>,
+}
+
+impl EngineTable {
+    /// Merge onto the defaults and check ranges; errors name the key.
+    pub fn compile(&self) -> Result<EngineSettings, (&'static str, String)> {
+        let d = EngineSettings::default();
+        let s = EngineSettings {
+            dt_s: self.dt_s.unwrap_or(d.dt_s),
+            substeps: self.substeps.unwrap_or(d.substeps),
+            joint: self.joint.unwrap_or(d.joint),
+            torque: self.torque.unwrap_or(d.torque),
+            contact_hz: self.contact_hz.unwrap_or(d.contact_hz),
+            contact_damping_ratio: self.contact_damping_ratio.unwrap_or(d.contact_damping_ratio),
+            friction_in_bias_pass: self.friction_in_bias_pass.unwrap_or(d.friction_in_bias_pass),
+            shell_mass_fraction: self.shell_mass_fraction.unwrap_or(d.shell_mass_fraction),
+            pendulum_inertia_kgm2: self.pendulum_inertia_kgm2.unwrap_or(d.pendulum_inertia_kgm2),
+            patch_half_width_m: self.patch_half_width_m.unwrap_or(d.patch_half_width_m),
+            stick_speed_m_s: self.stick_speed_m_s.unwrap_or(d.stick_speed_m_s),
+        };
+        let positive = [
+            ("dt_s", s.dt_s),
+            ("contact_hz", s.contact_hz),
+            ("contact_damping_ratio", s.contact_damping_ratio),
+            ("pendulum_inertia_kgm2", s.pendulum_inertia_kgm2),
+            ("patch_half_width_m", s.patch_half_width_m),
+            ("stick_speed_m_s", s.stick_speed_m_s),
+        ];
+        for (k, v) in positive {
+            if !(v.is_finite() && v > 0.0) {
+                return Err((k, format!("{v} must be a finite number > 0")));
+            }
+        }
+        if s.substeps == 0 {
+            return Err(("substeps", "must be >= 1".into()));
+        }
+        if !(s.shell_mass_fraction > 0.0 && s.shell_mass_fraction < 1.0) {
+            return Err((
+                "shell_mass_fraction",
+                format!("{} must be strictly between 0 and 1", s.shell_mass_fraction),
+            ));
+        }
+        Ok(s)
+    }
+}

@@ -1,0 +1,29 @@
+//! The built-in scenes: the files in `scenes/`, compiled into the binary so
+//! that `capsim run NAME` works from any directory.
+
+macro_rules! scenes {
+    ($($name:literal),* $(,)?) => {
+        /// (name, TOML source) of every built-in scene.
+        pub const BUILTIN: &[(&str, &str)] = &[
+            $(($name, include_str!(concat!("../../scenes/", $name, ".toml")))),*
+        ];
+    };
+}
+
+scenes!(
+    "paper-fig6-rho0.9",
+    "paper-fig6-rho1.5",
+    "paper-fig6-rho5.0",
+    "paper-fig7-rho0.5",
+    "paper-fig7-rho0.7",
+    "paper-fig11-v0.6",
+    "paper-fig11-v3.5",
+    "paper-fig11-v5.0",
+    "table1-si",
+    "sticking-mu0.1",
+    "liftoff-demo",
+);
+
+pub fn find(name: &str) -> Option<&'static str> {
+    BUILTIN.iter().find(|(n, _)| *n == name).map(|(_, s)| *s)
+}

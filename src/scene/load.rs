@@ -1,0 +1,242 @@
+//! Scene file → validated [`Model`]: the one boundary where user input is
+//! checked. Errors name the file, line and column of the offending key (or
+//! the `--set` argument that introduced it).
+
+use std::path::Path;
+
+use serde::Deserialize;
+
+use super::catalog;
+use super::overrides::Override;
+use super::schema::SceneFile;
+use crate::control::Input;
+use crate::error::SceneError;
+use crate::model::{Dimensionless, Initial, Model, OdeSettings, Physical, Scale};
+
+/// Default run length when a scene gives neither duration.
+pub const DEFAULT_PERIODS: f64 = 100.0;
+pub const DEFAULT_OUTPUT_INTERVAL_S: f64 = 0.01;
+
+/// A scene's text and where it came from.
+#[derive(Debug, Clone)]
+pub struct Source {
+    /// A path for messages: the file given, or `scenes/NAME.toml`.
+    pub origin: String,
+    pub text: String,
+}
+
+/// A file path if it exists, else a built-in scene name.
+pub fn resolve(name_or_path: &str) -> Result<Source, SceneError> {
+    let path = Path::new(name_or_path);
+    if path.is_file() {
+        let text = std::fs::read_to_string(path)
+            .map_err(|source| SceneError::Io { path: path.to_path_buf(), source })?;
+        return Ok(Source { origin: name_or_path.to_string(), text });
+    }
+    if let Some(text) = catalog::find(name_or_path) {
+        return Ok(Source {
+            origin: format!("scenes/{name_or_path}.toml"),
+            text: text.to_string(),
+        });
+    }
+    if name_or_path.ends_with(".toml") || name_or_path.contains('/') {
+        return Err(SceneError::Io {
+            path: path.to_path_buf(),
+            source: std::io::Error::new(std::io::ErrorKind::NotFound, "no such file"),
+        });
+    }
+    Err(SceneError::Unknown(name_or_path.to_string()))
+}
+
+/// Resolve, apply `--set` overrides (`section.key=value`), validate.
+pub fn load(name_or_path: &str, overrides: &[String]) -> Result<Model, SceneError> {
+    let src = resolve(name_or_path)?;
+    let ov = overrides.iter().map(|s| Override::parse(s)).collect::<Result<Vec<_>, _>>()?;
+    compile_source(&src, &ov)
+}
+
+pub fn compile_source(src: &Source, overrides: &[Override]) -> Result<Model, SceneError> {
+    // The file alone first, so that its own errors carry its own positions.
+    toml::from_str::<SceneFile>(&src.text).map_err(|e| syntax(&src.origin, &src.text, &e))?;
+    let mut table: toml::Table =
+        toml::from_str(&src.text).map_err(|e| syntax(&src.origin, &src.text, &e))?;
+    let mut file = None;
+    for o in overrides {
+        o.apply(&mut table);
+        let parsed = SceneFile::deserialize(toml::Value::Table(table.clone())).map_err(|e| {
+            SceneError::Override { arg: o.arg.clone(), message: e.message().to_string() }
+        })?;
+        file = Some(parsed);
+    }
+    let file = match file {
+        Some(f) => f,
+        None => SceneFile::deserialize(toml::Value::Table(table))
+            .map_err(|e| syntax(&src.origin, &src.text, &e))?,
+    };
+    compile(&file).map_err(|(key, message)| {
+        let at = match overrides.iter().rev().find(|o| o.dotted() == key) {
+            Some(o) => format!("--set {}", o.arg),
+            None => match locate(&src.text, &key) {
+                Some((l, c)) => format!("{}:{l}:{c}", src.origin),
+                None => src.origin.clone(),
+            },
+        };
+        SceneError::Invalid { at, key, message }
+    })
+}
+
+fn syntax(origin: &str, text: &str, e: &toml::de::Error) -> SceneError {
+    let (line, column) = e.span().map_or((1, 1), |s| line_col(text, s.start));
+    SceneError::Syntax {
+        origin: origin.to_string(),
+        line,
+        column,
+        message: e.message().trim().to_string(),
+    }
+}
+
+/// 1-based line and column of a byte offset.
+fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, col)
+}
+
+/// Position of a dotted key (`params.rho`) in the source, if it is there.
+fn locate(text: &str, dotted: &str) -> Option<(usize, usize)> {
+    let doc = toml::de::DeTable::parse(text).ok()?;
+    let mut table = doc.get_ref();
+    let parts: Vec<&str> = dotted.split('.').collect();
+    for (i, part) in parts.iter().enumerate() {
+        let (k, v) = table.iter().find(|(k, _)| k.get_ref().as_ref() == *part)?;
+        if i + 1 == parts.len() {
+            return Some(line_col(text, k.span().start));
+        }
+        match v.get_ref() {
+            toml::de::DeValue::Table(t) => table = t,
+            _ => return Some(line_col(text, k.span().start)),
+        }
+    }
+    None
+}
+
+type Invalid = (String, String);
+
+fn check(key: &str, v: f64, ok: bool, rule: &str) -> Result<f64, Invalid> {
+    if v.is_finite() && ok { Ok(v) } else { Err((key.to_string(), format!("{v} {rule}"))) }
+}
+
+/// Semantic checks and unit conversion: the raw file becomes a `Model`.
+pub fn compile(f: &SceneFile) -> Result<Model, Invalid> {
+    let p = &f.params;
+    let (si, dl) = (p.si_keys(), p.dimensionless_keys());
+    if !si.is_empty() && !dl.is_empty() {
+        return Err((
+            "params".into(),
+            format!(
+                "mixes SI keys ({}) with dimensionless keys ({}); give one set",
+                si.join(", "),
+                dl.join(", ")
+            ),
+        ));
+    }
+    let param_err = |e: crate::error::ParamError| {
+        (format!("params.{}", e.key), format!("{} {}", e.value, e.rule))
+    };
+    let (params, scale) = if !si.is_empty() {
+        let d = Physical::default();
+        let phys = Physical {
+            big_m_kg: p.M_kg.unwrap_or(d.big_m_kg),
+            m_kg: p.m_kg.unwrap_or(d.m_kg),
+            l_m: p.l_m.unwrap_or(d.l_m),
+            g_m_s2: p.g_m_s2.unwrap_or(d.g_m_s2),
+            k_nm_per_rad: p.k_nm_per_rad.unwrap_or(d.k_nm_per_rad),
+            c_nms_per_rad: p.c_nms_per_rad.unwrap_or(d.c_nms_per_rad),
+            a_nm: p.A_nm.unwrap_or(d.a_nm),
+            omega_rad_s: p.Omega_rad_s.unwrap_or(d.omega_rad_s),
+            mu: p.mu.unwrap_or(d.mu),
+        };
+        phys.validate().map_err(param_err)?;
+        phys.to_dimensionless()
+    } else {
+        let (d, s) = (Dimensionless::default(), Scale::default());
+        let scale = Scale {
+            m_kg: p.m_kg.unwrap_or(s.m_kg),
+            l_m: p.l_m.unwrap_or(s.l_m),
+            g_m_s2: p.g_m_s2.unwrap_or(s.g_m_s2),
+        };
+        scale.validate().map_err(param_err)?;
+        let dims = Dimensionless {
+            lambda: p.lambda.unwrap_or(d.lambda),
+            rho: p.rho.unwrap_or(d.rho),
+            v: p.v.unwrap_or(d.v),
+            h: p.h.unwrap_or(d.h),
+            omega: p.omega.unwrap_or(d.omega),
+            mu: p.mu.unwrap_or(d.mu),
+        };
+        dims.validate().map_err(param_err)?;
+        (dims, scale)
+    };
+    let input = Input::Harmonic { h: params.h, omega: params.omega };
+
+    let i = &f.initial;
+    let fin = |k: &str, v: Option<f64>| check(k, v.unwrap_or(0.0), true, "must be a finite number");
+    let initial = Initial {
+        theta: fin("initial.theta_rad", i.theta_rad)?,
+        theta_d: fin("initial.theta_dot_rad_s", i.theta_dot_rad_s)? / scale.omega_n(),
+        x: scale.length_dimless(fin("initial.x_m", i.x_m)?),
+        x_d: fin("initial.x_dot_m_s", i.x_dot_m_s)? / (scale.l_m * scale.omega_n()),
+    };
+
+    let r = &f.run;
+    let duration_tau = match (r.duration_periods, r.duration_s) {
+        (Some(_), Some(_)) => {
+            return Err((
+                "run.duration_s".into(),
+                "give run.duration_s or run.duration_periods, not both".into(),
+            ));
+        }
+        (None, Some(t)) => scale.tau(check("run.duration_s", t, t > 0.0, "must be > 0")?),
+        (periods, None) => {
+            let n = periods.unwrap_or(DEFAULT_PERIODS);
+            check("run.duration_periods", n, n > 0.0, "must be > 0")?;
+            let period = input.period().ok_or_else(|| {
+                (
+                    "run.duration_periods".to_string(),
+                    "the input has no period (omega = 0): give run.duration_s".to_string(),
+                )
+            })?;
+            n * period
+        }
+    };
+    let dt_out = r.output_interval_s.unwrap_or(DEFAULT_OUTPUT_INTERVAL_S);
+    check("run.output_interval_s", dt_out, dt_out > 0.0, "must be > 0")?;
+
+    let d = OdeSettings::default();
+    let o = &f.ode;
+    let ode = OdeSettings {
+        rtol: o.rtol.unwrap_or(d.rtol),
+        atol: o.atol.unwrap_or(d.atol),
+        max_step: o.max_step.unwrap_or(d.max_step),
+    };
+    check("ode.rtol", ode.rtol, ode.rtol > 0.0 && ode.rtol < 1.0, "must be in (0, 1)")?;
+    check("ode.atol", ode.atol, ode.atol > 0.0, "must be > 0")?;
+    check("ode.max_step", ode.max_step, ode.max_step > 0.0, "must be > 0")?;
+
+    let engine = f.engine.compile().map_err(|(k, m)| (format!("engine.{k}"), m))?;
+
+    Ok(Model {
+        name: f.name.clone(),
+        description: f.description.clone(),
+        params,
+        scale,
+        normal_force: f.model.normal_force.unwrap_or_default(),
+        input,
+        initial,
+        duration_tau,
+        output_interval_tau: scale.tau(dt_out),
+        ode,
+        engine,
+    })
+}

@@ -1,0 +1,10 @@
+//! Scenes: the TOML files in `scenes/`, `--set` overrides, and their
+//! compilation into a validated [`crate::model::Model`].
+
+pub mod catalog;
+pub mod load;
+pub mod overrides;
+pub mod schema;
+
+pub use load::{Source, compile_source, load, resolve};
+pub use overrides::Override;

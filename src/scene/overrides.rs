@@ -1,0 +1,67 @@
+//! `--set section.key=value`: edits of the scene document before validation.
+
+use crate::error::SceneError;
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Override {
+    /// The argument as given, for messages.
+    pub arg: String,
+    pub path: Vec<String>,
+    pub value: toml::Value,
+}
+
+/// Keys of which a scene holds one: setting one removes the other.
+const EXCLUSIVE: [(&str, &str); 1] = [("run.duration_s", "run.duration_periods")];
+
+impl Override {
+    pub fn parse(arg: &str) -> Result<Override, SceneError> {
+        let err = |m: &str| SceneError::Override { arg: arg.to_string(), message: m.to_string() };
+        let (key, raw) = arg.split_once('=').ok_or_else(|| err("expected section.key=value"))?;
+        let path: Vec<String> = key.trim().split('.').map(|s| s.trim().to_string()).collect();
+        if path.iter().any(String::is_empty) || path.len() > 2 {
+            return Err(err("expected section.key=value (e.g. params.rho=1.5)"));
+        }
+        // A TOML value if it parses as one (1.5, true, "x"), else a bare string (paper).
+        let raw = raw.trim();
+        let value = toml::from_str::<toml::Table>(&format!("v = {raw}"))
+            .ok()
+            .and_then(|mut t| t.remove("v"))
+            .unwrap_or_else(|| toml::Value::String(raw.to_string()));
+        Ok(Override { arg: arg.to_string(), path, value })
+    }
+
+    pub fn dotted(&self) -> String {
+        self.path.join(".")
+    }
+
+    pub fn apply(&self, doc: &mut toml::Table) {
+        let dotted = self.dotted();
+        for (a, b) in EXCLUSIVE {
+            for (this, other) in [(a, b), (b, a)] {
+                if dotted == this {
+                    let (sec, key) = other.split_once('.').unwrap_or(("", other));
+                    if let Some(toml::Value::Table(t)) = doc.get_mut(sec) {
+                        t.remove(key);
+                    }
+                }
+            }
+        }
+        match self.path.as_slice() {
+            [key] => {
+                doc.insert(key.clone(), self.value.clone());
+            }
+            [sec, key] => {
+                let entry = doc
+                    .entry(sec.clone())
+                    .or_insert_with(|| toml::Value::Table(Default::default()));
+                if !entry.is_table() {
+                    *entry = toml::Value::Table(Default::default());
+                }
+                if let toml::Value::Table(t) = entry {
+                    t.insert(key.clone(), self.value.clone());
+                }
+            }
+            _ => unreachable!("checked in parse"),
+        }
+    }
+}

@@ -1,0 +1,117 @@
+//! The TOML schema of a scene file, as written (SI at the edges). Every table
+//! rejects unknown keys; values are checked when compiled into a `Model`.
+
+use serde::Deserialize;
+
+use crate::model::NormalForce;
+use crate::rigid::EngineTable;
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SceneFile {
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+    #[serde(default)]
+    pub params: ParamsTable,
+    #[serde(default)]
+    pub initial: InitialTable,
+    #[serde(default)]
+    pub run: RunTable,
+    #[serde(default)]
+    pub model: ModelTable,
+    #[serde(default)]
+    pub ode: OdeTable,
+    #[serde(default)]
+    pub engine: EngineTable,
+}
+
+/// Either the SI set or the dimensionless set (with an optional scale).
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(non_snake_case)]
+pub struct ParamsTable {
+    // SI only
+    pub M_kg: Option<f64>,
+    pub k_nm_per_rad: Option<f64>,
+    pub c_nms_per_rad: Option<f64>,
+    pub A_nm: Option<f64>,
+    pub Omega_rad_s: Option<f64>,
+    // dimensionless only
+    pub lambda: Option<f64>,
+    pub rho: Option<f64>,
+    pub v: Option<f64>,
+    pub h: Option<f64>,
+    pub omega: Option<f64>,
+    // both: the SI set's masses and lengths, or the dimensionless set's scale
+    pub m_kg: Option<f64>,
+    pub l_m: Option<f64>,
+    pub g_m_s2: Option<f64>,
+    pub mu: Option<f64>,
+}
+
+impl ParamsTable {
+    pub fn si_keys(&self) -> Vec<&'static str> {
+        let mut k = vec![];
+        for (name, v) in [
+            ("M_kg", self.M_kg),
+            ("k_nm_per_rad", self.k_nm_per_rad),
+            ("c_nms_per_rad", self.c_nms_per_rad),
+            ("A_nm", self.A_nm),
+            ("Omega_rad_s", self.Omega_rad_s),
+        ] {
+            if v.is_some() {
+                k.push(name);
+            }
+        }
+        k
+    }
+
+    pub fn dimensionless_keys(&self) -> Vec<&'static str> {
+        let mut k = vec![];
+        for (name, v) in [
+            ("lambda", self.lambda),
+            ("rho", self.rho),
+            ("v", self.v),
+            ("h", self.h),
+            ("omega", self.omega),
+        ] {
+            if v.is_some() {
+                k.push(name);
+            }
+        }
+        k
+    }
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InitialTable {
+    pub theta_rad: Option<f64>,
+    pub theta_dot_rad_s: Option<f64>,
+    pub x_m: Option<f64>,
+    pub x_dot_m_s: Option<f64>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunTable {
+    pub duration_periods: Option<f64>,
+    pub duration_s: Option<f64>,
+    pub output_interval_s: Option<f64>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelTable {
+    pub normal_force: Option<NormalForce>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OdeTable {
+    pub rtol: Option<f64>,
+    pub atol: Option<f64>,
+    /// Largest step in τ.
+    pub max_step: Option<f64>,
+}

@@ -1,0 +1,95 @@
+//! The command line as users call it: exit codes, messages, files written.
+
+use std::path::Path;
+use std::process::Command;
+
+fn capsim(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_capsim")).args(args).output().expect("capsim runs")
+}
+
+fn tmp(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("capsim-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+#[test]
+fn run_writes_trace_and_summary_with_the_contract_columns() {
+    let out = tmp("run");
+    let o = capsim(&[
+        "run",
+        "paper-fig6-rho0.9",
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        "run.duration_periods=2",
+        "-q",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let csv = std::fs::read_to_string(out.join("ode/trace.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    assert!(header.starts_with(
+        "t_s,tau,theta_rad,theta_dot_rad_s,x_m,x_dot_m_s,X,mode,normal_force_n,friction_force_n,torque_nm,power_w"
+    ));
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("ode/summary.json")).unwrap())
+            .unwrap();
+    for k in [
+        "status",
+        "final_x_m",
+        "final_X",
+        "final_theta_rad",
+        "avg_velocity_m_s",
+        "stick_time_s",
+        "n_stick_phases",
+        "n_reversals",
+        "min_normal_force_n",
+        "liftoff_t_s",
+        "energy_input_j",
+        "energy_residual_rel",
+    ] {
+        assert!(json.get(k).is_some(), "summary.json lacks {k}");
+    }
+    assert_eq!(json["status"], "ok");
+    assert!(json["liftoff_t_s"].is_null());
+}
+
+#[test]
+fn liftoff_exits_with_status_3_and_keeps_the_trace() {
+    let out = tmp("liftoff");
+    let o = capsim(&["run", "liftoff-demo", "--out", out.to_str().unwrap(), "-q"]);
+    assert_eq!(o.status.code(), Some(3));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("lift-off: the normal force reached zero at t ="), "{err}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("ode/summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(json["status"], "liftoff");
+    assert!(json["liftoff_t_s"].as_f64().unwrap() > 0.0);
+}
+
+#[test]
+fn bad_input_exits_2_names_the_key_and_writes_nothing() {
+    let out = tmp("bad");
+    let o = capsim(&[
+        "run",
+        "paper-fig6-rho0.9",
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        "params.mu=-1",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("--set params.mu=-1: `params.mu`: -1 must be >= 0"), "{err}");
+    assert!(!Path::new(&out).exists(), "nothing is written for bad input");
+}
+
+#[test]
+fn list_shows_the_paper_scenes() {
+    let o = capsim(&["list"]);
+    let s = String::from_utf8_lossy(&o.stdout);
+    for n in ["paper-fig6-rho0.9", "paper-fig7-rho0.5", "paper-fig11-v5.0", "table1-si"] {
+        assert!(s.contains(n), "{s}");
+    }
+}

@@ -1,0 +1,137 @@
+//! Bad input gets a clear message naming the file, line and key.
+
+use std::path::PathBuf;
+
+use capsim::scene::load;
+
+fn write_scene(name: &str, body: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("capsim-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, body).unwrap();
+    p
+}
+
+fn err_of(body: &str, sets: &[&str]) -> String {
+    let p = write_scene(&format!("s{}.toml", body.len() + sets.len() * 1000), body);
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    match load(p.to_str().unwrap(), &sets) {
+        Ok(_) => panic!("expected an error for:\n{body}\n{sets:?}"),
+        Err(e) => e.to_string().replace(p.to_str().unwrap(), "FILE"),
+    }
+}
+
+const OK: &str = "name = \"t\"\n[params]\nrho = 0.9\n";
+
+#[test]
+fn every_builtin_scene_loads_and_is_in_scenes_dir() {
+    for (name, _) in capsim::scene::catalog::BUILTIN {
+        load(name, &[]).unwrap();
+        assert!(PathBuf::from(format!("scenes/{name}.toml")).is_file());
+    }
+    let files = std::fs::read_dir("scenes").unwrap().count();
+    assert_eq!(files, capsim::scene::catalog::BUILTIN.len(), "every file in scenes/ is built in");
+}
+
+#[test]
+fn unknown_key_names_file_line_column_and_key() {
+    let e = err_of("name = \"t\"\n[params]\nrho = 0.9\nrhoo = 1.0\n", &[]);
+    assert!(e.starts_with("FILE:4:1:"), "{e}");
+    assert!(e.contains("unknown field `rhoo`"), "{e}");
+}
+
+#[test]
+fn wrong_type_is_located() {
+    let e = err_of("name = \"t\"\n[params]\nrho = \"stiff\"\n", &[]);
+    assert!(e.starts_with("FILE:3:7:"), "{e}");
+    assert!(e.contains("invalid type"), "{e}");
+}
+
+#[test]
+fn negative_mass_is_rejected_with_its_line() {
+    let e = err_of("name = \"t\"\n[params]\nM_kg = -0.5\nm_kg = 0.138\n", &[]);
+    assert!(e.starts_with("FILE:3:1:"), "{e}");
+    assert!(e.contains("`params.M_kg`") && e.contains("-0.5 must be >= 0"), "{e}");
+    let e = err_of("name = \"t\"\n[params]\nM_kg = 0.5\nm_kg = 0\n", &[]);
+    assert!(e.contains("`params.m_kg`") && e.contains("must be > 0"), "{e}");
+}
+
+#[test]
+fn nan_and_infinity_are_rejected() {
+    let e = err_of("name = \"t\"\n[params]\nrho = nan\n", &[]);
+    assert!(e.contains("`params.rho`") && e.contains("NaN must be a finite number"), "{e}");
+    let e = err_of("name = \"t\"\n[initial]\ntheta_rad = inf\n", &[]);
+    assert!(e.contains("`initial.theta_rad`") && e.contains("finite"), "{e}");
+}
+
+#[test]
+fn non_positive_time_steps_are_rejected() {
+    let e = err_of("name = \"t\"\n[run]\noutput_interval_s = 0\n", &[]);
+    assert!(
+        e.starts_with("FILE:3:1:")
+            && e.contains("`run.output_interval_s`")
+            && e.contains("must be > 0"),
+        "{e}"
+    );
+    let e = err_of("name = \"t\"\n[engine]\ndt_s = -1e-4\n", &[]);
+    assert!(e.contains("`engine.dt_s`") && e.contains("must be a finite number > 0"), "{e}");
+}
+
+#[test]
+fn negative_stiffness_damping_and_friction_are_rejected() {
+    for (k, v) in [("rho", "-1"), ("v", "-0.1"), ("mu", "-0.01"), ("lambda", "-2")] {
+        let e = err_of(&format!("name = \"t\"\n[params]\n{k} = {v}\n"), &[]);
+        assert!(e.contains(&format!("`params.{k}`")) && e.contains("must be >= 0"), "{e}");
+    }
+    for (k, v) in
+        [("k_nm_per_rad", "-1"), ("c_nms_per_rad", "-0.1"), ("l_m", "0"), ("g_m_s2", "-9.81")]
+    {
+        let e = err_of(&format!("name = \"t\"\n[params]\nM_kg = 0.5\n{k} = {v}\n"), &[]);
+        assert!(e.contains(&format!("`params.{k}`")), "{e}");
+    }
+}
+
+#[test]
+fn mixing_si_and_dimensionless_is_an_error() {
+    let e = err_of("name = \"t\"\n[params]\nrho = 0.9\nk_nm_per_rad = 0.3\n", &[]);
+    assert!(e.contains("mixes SI keys (k_nm_per_rad) with dimensionless keys (rho)"), "{e}");
+}
+
+#[test]
+fn overrides_are_validated_like_the_file() {
+    let e = err_of(OK, &["params.rho=-3"]);
+    assert_eq!(e, "--set params.rho=-3: `params.rho`: -3 must be >= 0");
+    let e = err_of(OK, &["params.rhoo=1"]);
+    assert!(e.starts_with("--set params.rhoo=1: unknown field `rhoo`"), "{e}");
+    let e = err_of(OK, &["model.normal_force=wrong"]);
+    assert!(
+        e.contains("--set model.normal_force=wrong") && e.contains("unknown variant `wrong`"),
+        "{e}"
+    );
+    let e = err_of(OK, &["rho"]);
+    assert!(e.contains("expected section.key=value"), "{e}");
+}
+
+#[test]
+fn duration_on_the_command_line_replaces_the_other_kind() {
+    let p = write_scene("dur.toml", "name = \"t\"\n[run]\nduration_periods = 3\n");
+    let m = load(p.to_str().unwrap(), &["run.duration_s=2.0".into()]).unwrap();
+    assert!((m.scale.t_s(m.duration_tau) - 2.0).abs() < 1e-12);
+    let p = write_scene("dur2.toml", "name = \"t\"\n[run]\nduration_s = 3\n");
+    let m = load(p.to_str().unwrap(), &["run.duration_periods=2".into()]).unwrap();
+    assert!((m.duration_tau - 2.0 * 2.0 * std::f64::consts::PI / m.params.omega).abs() < 1e-12);
+    let e = err_of("name = \"t\"\n[run]\nduration_s = 3\nduration_periods = 2\n", &[]);
+    assert!(e.contains("not both"), "{e}");
+}
+
+#[test]
+fn unknown_scene_says_how_to_list() {
+    let e = load("no-such-scene", &[]).unwrap_err().to_string();
+    assert!(e.contains("unknown scene `no-such-scene`") && e.contains("capsim list"), "{e}");
+}
+
+#[test]
+fn syntax_error_is_located() {
+    let e = err_of("name = \"t\"\n[params\nrho = 1\n", &[]);
+    assert!(e.starts_with("FILE:2:"), "{e}");
+}
