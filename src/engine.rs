@@ -12,18 +12,22 @@ use crate::trace::Trace;
 pub enum Engine {
     /// The analytic ODE model with exact stick-slip switching.
     Ode,
+    /// The rigid-body model in rapier.
+    Rapier,
 }
 
 impl Engine {
     pub fn name(self) -> &'static str {
         match self {
             Engine::Ode => "ode",
+            Engine::Rapier => "rapier",
         }
     }
 
     pub fn run(self, model: &Model) -> Result<Trace, SimError> {
         match self {
             Engine::Ode => crate::ode::run(model),
+            Engine::Rapier => crate::rigid::run(model),
         }
     }
 }

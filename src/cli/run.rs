@@ -8,6 +8,24 @@ use capsim::engine::Engine;
 use capsim::scene::load;
 use capsim::trace::{Status, Summary, csv::write_run};
 
+/// `--engine`: one engine, or both on the same scene.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum EngineChoice {
+    Ode,
+    Rapier,
+    Both,
+}
+
+impl EngineChoice {
+    pub fn expand(self) -> Vec<Engine> {
+        match self {
+            EngineChoice::Ode => vec![Engine::Ode],
+            EngineChoice::Rapier => vec![Engine::Rapier],
+            EngineChoice::Both => vec![Engine::Ode, Engine::Rapier],
+        }
+    }
+}
+
 #[derive(Args)]
 pub struct RunArgs {
     /// A built-in scene name (see `capsim list`) or a path to a scene file.
@@ -19,7 +37,7 @@ pub struct RunArgs {
     #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
     pub set: Vec<String>,
     #[arg(long, value_enum, default_value = "ode")]
-    pub engine: Engine,
+    pub engine: EngineChoice,
     /// Print nothing but errors.
     #[arg(long, short)]
     pub quiet: bool,
@@ -29,7 +47,7 @@ pub fn run(a: RunArgs) -> anyhow::Result<ExitCode> {
     let model = load(&a.scene, &a.set)?;
     let out = a.out.unwrap_or_else(|| PathBuf::from("out").join(&model.name));
     let mut code = ExitCode::SUCCESS;
-    let engines = vec![a.engine];
+    let engines = a.engine.expand();
     for engine in engines {
         let trace = engine
             .run(&model)

@@ -1,5 +1,8 @@
-//! The rigid-body model in rapier.
+//! The rigid-body model in rapier (`rapier2d-f64`, renamed `rapier2d`).
 
+pub mod engine;
 pub mod settings;
+pub mod world;
 
+pub use engine::run;
 pub use settings::{EngineSettings, EngineTable, JointKind, TorqueEval};

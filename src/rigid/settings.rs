@@ -18,10 +18,13 @@ pub enum JointKind {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum TorqueEval {
-    /// Evaluated at the start of the step from the current joint state (first order).
+    /// At t_n with θ_n and the last step's rate θ̇_{n−½}.
     Explicit,
-    /// Spring/damper and motor evaluated at mid-step from a predicted joint state.
-    Midpoint,
+    /// At t_n with θ_n and the rate extrapolated to t_n (the force time of
+    /// rapier's symplectic Euler, whose velocities live at half steps).
+    Leapfrog,
+    /// At t_n + dt/2 with θ predicted there and the last step's rate.
+    Midstep,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -56,7 +59,7 @@ impl Default for EngineSettings {
             dt_s: 1e-4,
             substeps: 1,
             joint: JointKind::Impulse,
-            torque: TorqueEval::Midpoint,
+            torque: TorqueEval::Leapfrog,
             contact_hz: 1000.0,
             contact_damping_ratio: 1.0,
             friction_in_bias_pass: true,

@@ -1,0 +1,282 @@
+//! Stepping the rapier robot and reading its state back into a [`Trace`].
+//!
+//! Rapier integrates with symplectic Euler: velocities live at half steps,
+//! positions at whole steps. The joint angle θ is read as the relative
+//! rotation of pendulum and cart (unwrapped); rates are differenced positions
+//! (the bodies' `angvel` after the position-correction pass is not the rate
+//! of the joint angle), extrapolated to whole steps where a value at t_n is
+//! needed.
+
+use rapier2d::prelude::*;
+
+use super::settings::{EngineSettings, TorqueEval};
+use super::world::{self, Robot};
+use crate::control::InputState;
+use crate::error::SimError;
+use crate::model::{Mode, Model};
+use crate::trace::{ModeSwitch, Sample, Status, Trace};
+
+/// Contact force on the shell from the floor (normal, friction along +x), N,
+/// from the contact manifold's impulses of the last step.
+fn contact_force(r: &Robot, dt: f64) -> (f64, f64) {
+    let Some(pair) = r.world.narrow_phase.contact_pair(r.floor_collider, r.shell_collider) else {
+        return (0.0, 0.0);
+    };
+    // Impulses are reported as applied to collider 1's body; flip for the shell.
+    let sign = if pair.collider1 == r.shell_collider { 1.0 } else { -1.0 };
+    let mut j = Vector::ZERO;
+    for m in pair.solver_manifolds() {
+        let n = m.data.normal;
+        let t = Vector::new(-n.y, n.x);
+        for pt in &m.points {
+            j += n * pt.data.impulse + t * pt.data.tangent_impulse.x;
+        }
+    }
+    let f = j * sign / dt;
+    // The floor pushes the shell up: orient so that the normal part is positive.
+    if f.y < 0.0 { (-f.y, -f.x) } else { (f.y, f.x) }
+}
+
+/// Velocities at t = 0: the cart at ẋ0, the ball moving with the rod.
+fn set_initial_velocities(r: &mut Robot, theta: f64, theta_dot: f64, x_dot: f64, l: f64) {
+    for h in [r.shell, r.cart] {
+        r.world.bodies[h].set_linvel(Vector::new(x_dot, 0.0), true);
+    }
+    let pend = &mut r.world.bodies[r.pendulum];
+    pend.set_angvel(theta_dot, true);
+    pend.set_linvel(Vector::new(x_dot - l * theta.cos() * theta_dot, -l * theta.sin() * theta_dot), true);
+}
+
+/// Let the shell settle into its contact under gravity with the pendulum held
+/// at θ0 and nothing moving horizontally, so that the run starts without the
+/// contact's own vertical transient.
+fn settle(r: &mut Robot, s: &EngineSettings, theta0: f64, x0: f64) {
+    let steps = (SETTLE_S / s.dt_s).ceil().max(1.0) as usize;
+    let pivot_y = |r: &Robot| r.world.bodies[r.cart].translation().y;
+    for _ in 0..steps {
+        r.world.step();
+        let y = pivot_y(r);
+        for h in [r.shell, r.cart] {
+            let b = &mut r.world.bodies[h];
+            let v = b.linvel();
+            b.set_linvel(Vector::new(0.0, v.y), true);
+            let t = b.translation();
+            b.set_translation(Vector::new(x0, t.y), true);
+        }
+        let v_cart = r.world.bodies[r.cart].linvel();
+        let b = &mut r.world.bodies[r.pendulum];
+        b.set_position(Pose::new(Vector::new(x0, y), theta0), true);
+        b.set_angvel(0.0, true);
+        b.set_linvel(v_cart, true);
+    }
+    for h in [r.shell, r.cart, r.pendulum] {
+        r.world.bodies[h].set_linvel(Vector::ZERO, true);
+    }
+}
+
+/// The first step as leapfrog starts: a half kick (a rapier step of dt/2
+/// from the state at t = 0 gives the velocities at t = dt/2, with the
+/// friction direction taken from the real initial velocities), then a full
+/// drift x1 = x0 + dt v(dt/2). Rapier's own first step would land on
+/// v0 + a0 dt, an O(dt) phase error that never goes away.
+fn leapfrog_start(r: &mut Robot, dt: f64) {
+    let poses: Vec<Pose> = [r.shell, r.cart, r.pendulum].iter().map(|&h| *r.world.bodies[h].position()).collect();
+    r.world.integration_parameters.dt = 0.5 * dt;
+    r.world.step();
+    r.world.integration_parameters.dt = dt;
+    for (i, h) in [r.shell, r.cart].into_iter().enumerate() {
+        let b = &mut r.world.bodies[h];
+        let v = b.linvel();
+        b.set_translation(poses[i].translation + v * dt, true);
+    }
+    let pivot = r.world.bodies[r.cart].translation();
+    let b = &mut r.world.bodies[r.pendulum];
+    let angle = poses[2].rotation.angle() + b.angvel() * dt;
+    b.set_position(Pose::new(pivot, angle), true);
+}
+
+/// How long the contact settles before t = 0, s.
+const SETTLE_S: f64 = 0.05;
+
+fn wrap_pi(a: f64) -> f64 {
+    let t = std::f64::consts::TAU;
+    a - t * ((a + std::f64::consts::PI) / t).floor()
+}
+
+/// Run `model` on the rigid-body engine.
+pub fn run(model: &Model) -> Result<Trace, SimError> {
+    let s: EngineSettings = model.engine;
+    let p = model.physical();
+    let sc = model.scale;
+    let mgl = p.m_kg * p.g_m_s2 * p.l_m;
+    let dt = s.dt_s;
+    let duration_s = sc.t_s(model.duration_tau);
+    let n_steps = (duration_s / dt).round().max(1.0) as u64;
+    let every = (sc.t_s(model.output_interval_tau) / dt).round().max(1.0) as u64;
+
+    let mut r = world::build(model, &s);
+    let (theta0, x0) = (model.initial.theta, sc.length_m(model.initial.x));
+    settle(&mut r, &s, theta0, x0);
+    let (w0, v0) = (sc.rate(model.initial.theta_d), sc.velocity_m_s(model.initial.x_d));
+    set_initial_velocities(&mut r, theta0, w0, v0, p.l_m);
+
+    // Joint state at t_n, and the rates of the last two steps.
+    let (mut theta, mut x) = (theta0, x0);
+    let (mut raw_prev, mut x_body_prev) = (r.world.bodies[r.pendulum].rotation().angle(), x0);
+    let (mut w_half, mut w_half_prev, mut v_half, mut v_half_prev) = (w0, w0, v0, v0);
+    let (mut work, mut abs_work, mut damper, mut friction_loss) = (0.0, 0.0, 0.0, 0.0);
+    let eq = model.equations();
+    let mut samples: Vec<Sample> = Vec::with_capacity((n_steps / every) as usize + 2);
+    let mut switches = Vec::new();
+    let mut mode = if v0 > 0.0 { Mode::SlipPos } else if v0 < 0.0 { Mode::SlipNeg } else { Mode::Stick };
+    let mut initial_mode = mode;
+    let mut status = Status::Ok;
+    let mut liftoff = None;
+    let mut forces = (f64::NAN, f64::NAN);
+
+    let torque_at = |t_s: f64, th: f64, w: f64, xx: f64, xd: f64, m: Mode| {
+        let st = InputState {
+            theta: th,
+            theta_d: w / sc.omega_n(),
+            x: sc.length_dimless(xx),
+            x_d: xd / (sc.l_m * sc.omega_n()),
+            mode: m,
+        };
+        model.input.torque(sc.tau(t_s), &st) * mgl
+    };
+    let sample = |t_s: f64, th: f64, w: f64, xx: f64, xd: f64, m: Mode, f: (f64, f64), e: [f64; 4]| {
+        let torque = torque_at(t_s, th, w, xx, xd, m);
+        let (kin, pot, spring) = eq.energies(th, w / sc.omega_n(), xd / (sc.l_m * sc.omega_n()));
+        Sample {
+            t_s,
+            tau: sc.tau(t_s),
+            theta_rad: th,
+            theta_dot_rad_s: w,
+            x_m: xx,
+            x_dot_m_s: xd,
+            x_dimless: sc.length_dimless(xx),
+            mode: m,
+            normal_force_n: f.0,
+            friction_force_n: f.1,
+            torque_nm: torque,
+            power_w: torque * w,
+            kinetic_energy_j: sc.energy_j(kin),
+            potential_energy_j: sc.energy_j(pot),
+            spring_energy_j: sc.energy_j(spring),
+            motor_work_j: e[0],
+            damper_loss_j: e[1],
+            friction_loss_j: e[2],
+            abs_motor_work_j: e[3],
+        }
+    };
+
+    for n in 0..n_steps {
+        let t = n as f64 * dt;
+        // Rates at t_n: the last step's, or extrapolated half a step on.
+        let (w_n, v_n) = if n >= 1 {
+            (1.5 * w_half - 0.5 * w_half_prev, 1.5 * v_half - 0.5 * v_half_prev)
+        } else {
+            (w_half, v_half)
+        };
+        let (t_eval, th_eval, w_eval) = match s.torque {
+            TorqueEval::Explicit => (t, theta, w_half),
+            TorqueEval::Leapfrog => (t, theta, w_n),
+            TorqueEval::Midstep => (t + 0.5 * dt, theta + 0.5 * dt * w_half, w_half),
+        };
+        let motor = torque_at(t_eval, th_eval, w_eval, x, v_n, mode);
+        let joint = motor - p.k_nm_per_rad * th_eval - p.c_nms_per_rad * w_eval;
+        for (h, tq) in [(r.pendulum, joint), (r.cart, -joint)] {
+            let b = &mut r.world.bodies[h];
+            b.reset_torques(false);
+            b.add_torque(tq, true);
+        }
+
+        let dt_step = if n == 0 { 0.5 * dt } else { dt };
+        if n == 0 {
+            leapfrog_start(&mut r, dt);
+        } else {
+            r.world.step();
+        }
+
+        let raw = r.world.bodies[r.pendulum].rotation().angle();
+        let d_theta = wrap_pi(raw - raw_prev);
+        raw_prev = raw;
+        let x_body = r.world.bodies[r.shell].translation().x;
+        let dx = x_body - x_body_prev;
+        x_body_prev = x_body;
+        if !(d_theta.is_finite() && dx.is_finite()) {
+            return Err(SimError::NonFinite { tau: sc.tau(t) });
+        }
+        theta += d_theta;
+        x += dx;
+        w_half_prev = w_half;
+        v_half_prev = v_half;
+        w_half = d_theta / dt;
+        v_half = dx / dt;
+        if n == 0 {
+            // Rates at −dt/2, for the extrapolation to t = dt.
+            w_half_prev = 2.0 * w0 - w_half;
+            v_half_prev = 2.0 * v0 - v_half;
+        }
+        let f = contact_force(&r, dt_step);
+        work += motor * d_theta;
+        abs_work += (motor * d_theta).abs();
+        damper += p.c_nms_per_rad * w_eval * d_theta;
+        friction_loss -= f.1 * dx;
+        if n == 0 {
+            forces = f;
+        }
+
+        let t1 = (n + 1) as f64 * dt;
+        let stuck = v_half.abs() < s.stick_speed_m_s && f.1.abs() < p.mu * f.0 * (1.0 - 1e-6);
+        let new_mode = if stuck {
+            Mode::Stick
+        } else if v_half > 0.0 {
+            Mode::SlipPos
+        } else {
+            Mode::SlipNeg
+        };
+        if n == 0 {
+            // The mode at t = 0 is what the first step shows.
+            initial_mode = new_mode;
+            mode = new_mode;
+        }
+        if new_mode != mode {
+            switches.push(ModeSwitch { t_s: t + 0.5 * dt, from: mode, to: new_mode });
+            mode = new_mode;
+        }
+        if n == 0 {
+            // The forces at t = 0 are those of the first step.
+            samples.push(sample(0.0, theta0, w0, x0, v0, initial_mode, forces, [0.0; 4]));
+        }
+        let (w1, v1) = (1.5 * w_half - 0.5 * w_half_prev, 1.5 * v_half - 0.5 * v_half_prev);
+        let e = [work, damper, friction_loss, abs_work];
+        if f.0 <= 0.0 {
+            status = Status::Liftoff;
+            liftoff = Some(t1);
+            samples.push(sample(t1, theta, w1, x, v1, mode, f, e));
+            break;
+        }
+        if (n + 1) % every == 0 || n + 1 == n_steps {
+            samples.push(sample(t1, theta, w1, x, v1, mode, f, e));
+        }
+    }
+
+    Ok(Trace {
+        engine: "rapier".into(),
+        scene: model.name.clone(),
+        status,
+        liftoff_t_s: liftoff,
+        initial_mode,
+        samples,
+        switches,
+        engine_stats: serde_json::json!({
+            "dt_s": dt,
+            "steps": n_steps,
+            "substeps": s.substeps,
+            "joint": s.joint,
+            "torque": s.torque,
+            "contact_hz": s.contact_hz,
+        }),
+    })
+}

@@ -1,0 +1,105 @@
+//! Building the robot as rapier bodies, in SI units.
+//!
+//! * floor: a fixed body with a wide flat cuboid, top face at y = 0;
+//! * shell: dynamic, rotation locked, free in x and y, resting on the floor;
+//!   its cuboid collider is the contact patch (friction μ, restitution 0);
+//! * cart: dynamic, rotation locked, no collider, fixed-jointed to the shell;
+//!   shell + cart mass = M;
+//! * pendulum: dynamic, origin at the pivot, mass m at local (0, l) (explicit
+//!   mass properties, tiny rotational inertia), on a revolute joint at the pivot.
+//!
+//! The spring, damper and motor act as an equal and opposite torque pair
+//! between pendulum and cart, so the normal force and the momentum exchange
+//! come out of the engine.
+
+use rapier2d::prelude::*;
+
+use crate::model::Model;
+use crate::rigid::EngineSettings;
+
+/// Half height of the shell's contact patch, m.
+pub const PATCH_HALF_HEIGHT_M: f64 = 0.02;
+/// Pivot height above the floor, m (the cart's centre coincides with it).
+pub const PIVOT_HEIGHT_M: f64 = 2.0 * PATCH_HALF_HEIGHT_M;
+
+pub struct Robot {
+    pub world: PhysicsWorld,
+    pub floor_collider: ColliderHandle,
+    pub shell_collider: ColliderHandle,
+    pub shell: RigidBodyHandle,
+    pub cart: RigidBodyHandle,
+    pub pendulum: RigidBodyHandle,
+}
+
+/// The world for `model` at its initial state (positions; velocities are set
+/// by the engine).
+pub fn build(model: &Model, s: &EngineSettings) -> Robot {
+    let p = model.physical();
+    let mut world = PhysicsWorld::default();
+    world.gravity = Vector::new(0.0, -p.g_m_s2);
+    let ip = &mut world.integration_parameters;
+    ip.dt = s.dt_s;
+    ip.num_solver_iterations = s.substeps;
+    let contact = SpringCoefficients::new(s.contact_hz, s.contact_damping_ratio);
+    ip.contact_softness = contact;
+    ip.static_contact_softness = contact;
+    ip.friction_in_bias_pass = s.friction_in_bias_pass;
+    // Our shell does not rotate; contact data must never be stale.
+    ip.contact_recycling = false;
+    ip.max_ccd_substeps = 0;
+
+    let x0 = model.scale.length_m(model.initial.x);
+    let theta0 = model.initial.theta;
+
+    let floor_collider = {
+        let floor = world.insert_body(RigidBodyBuilder::fixed().translation(Vector::new(0.0, -0.5)));
+        let c = ColliderBuilder::cuboid(1.0e4, 0.5)
+            .friction(p.mu)
+            .friction_combine_rule(CoefficientCombineRule::Min)
+            .restitution(0.0)
+            .restitution_combine_rule(CoefficientCombineRule::Min);
+        world.insert_collider(c, Some(floor))
+    };
+
+    let shell_mass = p.big_m_kg * s.shell_mass_fraction;
+    let cart_mass = p.big_m_kg - shell_mass;
+    let (shell, shell_collider) = world.insert(
+        RigidBodyBuilder::dynamic()
+            .translation(Vector::new(x0, PATCH_HALF_HEIGHT_M))
+            .lock_rotations()
+            .can_sleep(false)
+            .additional_mass_properties(MassProperties::new(Vector::ZERO, shell_mass.max(1e-9), 1.0)),
+        ColliderBuilder::cuboid(s.patch_half_width_m, PATCH_HALF_HEIGHT_M)
+            .density(0.0)
+            .friction(p.mu)
+            .friction_combine_rule(CoefficientCombineRule::Min)
+            .restitution(0.0)
+            .restitution_combine_rule(CoefficientCombineRule::Min),
+    );
+    let cart = world.insert_body(
+        RigidBodyBuilder::dynamic()
+            .translation(Vector::new(x0, PIVOT_HEIGHT_M))
+            .lock_rotations()
+            .can_sleep(false)
+            .additional_mass_properties(MassProperties::new(Vector::ZERO, cart_mass.max(1e-9), 1.0)),
+    );
+    let pendulum = world.insert_body(
+        RigidBodyBuilder::dynamic()
+            .translation(Vector::new(x0, PIVOT_HEIGHT_M))
+            .rotation(theta0)
+            .can_sleep(false)
+            .additional_mass_properties(MassProperties::new(
+                Vector::new(0.0, p.l_m),
+                p.m_kg,
+                s.pendulum_inertia_kgm2,
+            )),
+    );
+    let fixed = FixedJointBuilder::new()
+        .local_anchor1(Vector::new(0.0, PIVOT_HEIGHT_M - PATCH_HALF_HEIGHT_M))
+        .local_anchor2(Vector::ZERO);
+    world.insert_impulse_joint(shell, cart, fixed);
+    let hinge = RevoluteJointBuilder::new().local_anchor1(Vector::ZERO).local_anchor2(Vector::ZERO);
+    world.insert_impulse_joint(cart, pendulum, hinge);
+
+    Robot { world, floor_collider, shell_collider, shell, cart, pendulum }
+}
