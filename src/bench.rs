@@ -57,3 +57,25 @@ pub fn ode_solver(repeats: usize) -> Result<String, SceneError> {
     );
     Ok(out)
 }
+
+/// The rapier engine on 10 s of `paper-fig6-rho0.9` at its default settings:
+/// steps per second and the real-time factor.
+pub fn rapier_steps(repeats: usize, sets: &[String]) -> Result<String, SceneError> {
+    let mut all = vec!["run.duration_s=10".to_string()];
+    all.extend_from_slice(sets);
+    let model = load("paper-fig6-rho0.9", &all)?;
+    let steps = (model.scale.t_s(model.duration_tau) / model.engine.dt_s).round();
+    let (med, lo, hi) = time_median(repeats, || {
+        crate::rigid::run(&model).expect("bench scene runs");
+    });
+    Ok(format!(
+        "rapier, paper-fig6-rho0.9, 10 s at dt = {:e} s, {} substep(s) (median of {repeats}):\n  {:.3} s (min {:.3}, max {:.3}); {:.0} steps/s; real-time factor {:.1}\n",
+        model.engine.dt_s,
+        model.engine.substeps,
+        med,
+        lo,
+        hi,
+        steps / med,
+        10.0 / med
+    ))
+}

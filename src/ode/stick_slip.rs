@@ -168,7 +168,13 @@ pub fn simulate(
     let mut stats = Stats::default();
     let mut switches = Vec::new();
     let mut next_k: u64 = 0;
-    let grid_at = |k: u64| grid.start + k as f64 * grid.step;
+    // A grid point within rounding of the end is the end itself (no
+    // near-duplicate final sample).
+    let snap = 1e-9 * tau_end.abs().max(1.0);
+    let grid_at = |k: u64| {
+        let t = grid.start + k as f64 * grid.step;
+        if (t - tau_end).abs() <= snap { tau_end } else { t }
+    };
     while grid_at(next_k) < 0.0 {
         next_k += 1;
     }

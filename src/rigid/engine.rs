@@ -10,7 +10,7 @@
 use rapier2d::prelude::*;
 
 use super::settings::{EngineSettings, TorqueEval};
-use super::world::{self, Robot};
+use super::world::{self, Robot, Variant};
 use crate::control::InputState;
 use crate::error::SimError;
 use crate::model::{Mode, Model};
@@ -105,6 +105,12 @@ fn wrap_pi(a: f64) -> f64 {
 
 /// Run `model` on the rigid-body engine.
 pub fn run(model: &Model) -> Result<Trace, SimError> {
+    run_variant(model, Variant::default(), 0.0)
+}
+
+/// Run a variation of the robot (see [`Variant`]) with a constant horizontal
+/// force `push_n` on the shell; used by the engine's tests.
+pub fn run_variant(model: &Model, variant: Variant, push_n: f64) -> Result<Trace, SimError> {
     let s: EngineSettings = model.engine;
     let p = model.physical();
     let sc = model.scale;
@@ -114,7 +120,7 @@ pub fn run(model: &Model) -> Result<Trace, SimError> {
     let n_steps = (duration_s / dt).round().max(1.0) as u64;
     let every = (sc.t_s(model.output_interval_tau) / dt).round().max(1.0) as u64;
 
-    let mut r = world::build(model, &s);
+    let mut r = world::build(model, &s, variant);
     let (theta0, x0) = (model.initial.theta, sc.length_m(model.initial.x));
     settle(&mut r, &s, theta0, x0);
     let (w0, v0) = (sc.rate(model.initial.theta_d), sc.velocity_m_s(model.initial.x_d));
@@ -190,6 +196,11 @@ pub fn run(model: &Model) -> Result<Trace, SimError> {
             b.reset_torques(false);
             b.add_torque(tq, true);
         }
+        if push_n != 0.0 {
+            let b = &mut r.world.bodies[r.shell];
+            b.reset_forces(false);
+            b.add_force(Vector::new(push_n, 0.0), true);
+        }
 
         let dt_step = if n == 0 { 0.5 * dt } else { dt };
         if n == 0 {
@@ -251,7 +262,7 @@ pub fn run(model: &Model) -> Result<Trace, SimError> {
         }
         let (w1, v1) = (1.5 * w_half - 0.5 * w_half_prev, 1.5 * v_half - 0.5 * v_half_prev);
         let e = [work, damper, friction_loss, abs_work];
-        if f.0 <= 0.0 {
+        if f.0 <= 0.0 && !variant.fixed_shell {
             status = Status::Liftoff;
             liftoff = Some(t1);
             samples.push(sample(t1, theta, w1, x, v1, mode, f, e));

@@ -31,12 +31,29 @@ pub struct Robot {
     pub pendulum: RigidBodyHandle,
 }
 
+/// Variations of the robot used by the engine's own tests (a sliding block,
+/// a free spring-damper). The defaults build the robot of the paper.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Variant {
+    pub gravity: bool,
+    /// The shell is a fixed body (the cart cannot move).
+    pub fixed_shell: bool,
+    /// The pendulum is welded upright to the cart (a rigid block of mass M + m).
+    pub weld_pendulum: bool,
+}
+
+impl Default for Variant {
+    fn default() -> Self {
+        Self { gravity: true, fixed_shell: false, weld_pendulum: false }
+    }
+}
+
 /// The world for `model` at its initial state (positions; velocities are set
 /// by the engine).
-pub fn build(model: &Model, s: &EngineSettings) -> Robot {
+pub fn build(model: &Model, s: &EngineSettings, variant: Variant) -> Robot {
     let p = model.physical();
     let mut world = PhysicsWorld::default();
-    world.gravity = Vector::new(0.0, -p.g_m_s2);
+    world.gravity = Vector::new(0.0, if variant.gravity { -p.g_m_s2 } else { 0.0 });
     let ip = &mut world.integration_parameters;
     ip.dt = s.dt_s;
     ip.num_solver_iterations = s.substeps;
@@ -63,8 +80,10 @@ pub fn build(model: &Model, s: &EngineSettings) -> Robot {
 
     let shell_mass = p.big_m_kg * s.shell_mass_fraction;
     let cart_mass = p.big_m_kg - shell_mass;
+    let shell_body =
+        if variant.fixed_shell { RigidBodyBuilder::fixed() } else { RigidBodyBuilder::dynamic() };
     let (shell, shell_collider) = world.insert(
-        RigidBodyBuilder::dynamic()
+        shell_body
             .translation(Vector::new(x0, PATCH_HALF_HEIGHT_M))
             .lock_rotations()
             .can_sleep(false)
@@ -98,8 +117,14 @@ pub fn build(model: &Model, s: &EngineSettings) -> Robot {
         .local_anchor1(Vector::new(0.0, PIVOT_HEIGHT_M - PATCH_HALF_HEIGHT_M))
         .local_anchor2(Vector::ZERO);
     world.insert_impulse_joint(shell, cart, fixed);
-    let hinge = RevoluteJointBuilder::new().local_anchor1(Vector::ZERO).local_anchor2(Vector::ZERO);
-    world.insert_impulse_joint(cart, pendulum, hinge);
+    if variant.weld_pendulum {
+        let weld = FixedJointBuilder::new().local_anchor1(Vector::ZERO).local_anchor2(Vector::ZERO);
+        world.insert_impulse_joint(cart, pendulum, weld);
+    } else {
+        let hinge =
+            RevoluteJointBuilder::new().local_anchor1(Vector::ZERO).local_anchor2(Vector::ZERO);
+        world.insert_impulse_joint(cart, pendulum, hinge);
+    }
 
     Robot { world, floor_collider, shell_collider, shell, cart, pendulum }
 }

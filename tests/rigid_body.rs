@@ -1,0 +1,93 @@
+//! The rapier model on problems with known answers, and against the ODE.
+
+mod common;
+
+use capsim::model::Mode;
+use capsim::reference::centre_of_mass;
+use capsim::rigid::{Variant, run_variant};
+use common::model;
+
+fn block() -> Variant {
+    Variant { weld_pendulum: true, ..Variant::default() }
+}
+
+#[test]
+fn sub_threshold_push_does_not_creep() {
+    let m = model("paper-fig6-rho0.9", &["params.h=0", "initial.theta_rad=0", "run.duration_s=100", "run.output_interval_s=1"]);
+    let p = m.physical();
+    let push = 0.5 * p.mu * (p.big_m_kg + p.m_kg) * p.g_m_s2;
+    let t = run_variant(&m, block(), push).unwrap();
+    let worst = t.samples.iter().map(|s| s.x_m.abs()).fold(0.0, f64::max);
+    assert!(worst < 1e-8, "the block crept {worst:.3e} m under half the breakaway force");
+    assert!(t.samples.iter().skip(1).all(|s| s.mode == Mode::Stick));
+}
+
+#[test]
+fn super_threshold_push_slides_with_the_coulomb_acceleration() {
+    let m = model("paper-fig6-rho0.9", &["params.h=0", "initial.theta_rad=0", "run.duration_s=10", "run.output_interval_s=0.5"]);
+    let p = m.physical();
+    let total = p.big_m_kg + p.m_kg;
+    let push = 1.1 * p.mu * total * p.g_m_s2;
+    let a = (push - p.mu * total * p.g_m_s2) / total;
+    let t = run_variant(&m, block(), push).unwrap();
+    let last = t.last().unwrap();
+    let expected = 0.5 * a * last.t_s * last.t_s;
+    let rel = (last.x_m - expected).abs() / expected;
+    assert!(rel < 0.01, "x(10 s) = {:.6e} m, analytic {expected:.6e} m ({rel:.2e})", last.x_m);
+}
+
+#[test]
+fn frictionless_floor_keeps_the_centre_of_mass() {
+    let m = model("paper-fig6-rho0.9", &["params.mu=0", "run.duration_s=10"]);
+    let t = capsim::rigid::run(&m).unwrap();
+    let lam = m.params.lambda;
+    let l = m.scale.l_m;
+    let c0 = centre_of_mass(lam, t.samples[0].theta_rad, t.samples[0].x_dimless);
+    let worst = t
+        .samples
+        .iter()
+        .map(|s| (centre_of_mass(lam, s.theta_rad, s.x_dimless) - c0).abs() * l)
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-6, "centre of mass drifted {worst:.3e} m");
+}
+
+/// No gravity, cart held, no motor: θ̈ = −(kθ + cθ̇)/(m l² + I).
+#[test]
+fn spring_damper_free_decay_matches_the_damped_oscillator() {
+    let m = model("table1-si", &["params.A_nm=0", "initial.theta_rad=0.3", "run.duration_s=5"]);
+    let p = m.physical();
+    let variant = Variant { gravity: false, fixed_shell: true, weld_pendulum: false };
+    let t = run_variant(&m, variant, 0.0).unwrap();
+    let inertia = p.m_kg * p.l_m * p.l_m + m.engine.pendulum_inertia_kgm2;
+    let w0 = (p.k_nm_per_rad / inertia).sqrt();
+    let zeta = p.c_nms_per_rad / (2.0 * (p.k_nm_per_rad * inertia).sqrt());
+    let wd = w0 * (1.0 - zeta * zeta).sqrt();
+    let exact = |t: f64| 0.3 * (-zeta * w0 * t).exp() * ((wd * t).cos() + zeta * w0 / wd * (wd * t).sin());
+    let worst = t.samples.iter().map(|s| (s.theta_rad - exact(s.t_s)).abs()).fold(0.0, f64::max);
+    // First order in dt (see validation/REPORT.md): ~1e-5 rad at dt = 1e-4 s.
+    assert!(worst < 5e-5, "free decay differs by {worst:.3e} rad");
+}
+
+#[test]
+fn paper_scene_agrees_with_the_ode_over_10_s() {
+    let m = model("paper-fig6-rho0.9", &["run.duration_s=10"]);
+    let a = capsim::ode::run(&m).unwrap();
+    let b = capsim::rigid::run(&m).unwrap();
+    assert_eq!(a.samples.len(), b.samples.len());
+    let mut worst = 0.0f64;
+    for (p, q) in a.samples.iter().zip(&b.samples) {
+        assert!((p.t_s - q.t_s).abs() < 1e-9);
+        worst = worst.max((p.theta_rad - q.theta_rad).abs());
+    }
+    let dx = (a.last().unwrap().x_m - b.last().unwrap().x_m).abs();
+    assert!(worst < 1e-3, "max |dtheta| = {worst:.3e} rad");
+    assert!(dx < 1e-4, "|dx(10 s)| = {dx:.3e} m");
+}
+
+#[test]
+fn rapier_trace_is_bit_identical_between_runs() {
+    let m = model("sticking-mu0.1", &["run.duration_s=1"]);
+    let a = capsim::trace::csv::trace_csv(&capsim::rigid::run(&m).unwrap()).unwrap();
+    let b = capsim::trace::csv::trace_csv(&capsim::rigid::run(&m).unwrap()).unwrap();
+    assert_eq!(a, b);
+}
