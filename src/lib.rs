@@ -12,6 +12,8 @@ pub mod error;
 pub mod model;
 pub mod ode;
 pub mod reference;
+pub mod report;
 pub mod rigid;
 pub mod scene;
 pub mod trace;
+pub mod validate;

@@ -13,7 +13,10 @@ fn block() -> Variant {
 
 #[test]
 fn sub_threshold_push_does_not_creep() {
-    let m = model("paper-fig6-rho0.9", &["params.h=0", "initial.theta_rad=0", "run.duration_s=100", "run.output_interval_s=1"]);
+    let m = model(
+        "paper-fig6-rho0.9",
+        &["params.h=0", "initial.theta_rad=0", "run.duration_s=100", "run.output_interval_s=1"],
+    );
     let p = m.physical();
     let push = 0.5 * p.mu * (p.big_m_kg + p.m_kg) * p.g_m_s2;
     let t = run_variant(&m, block(), push).unwrap();
@@ -24,7 +27,10 @@ fn sub_threshold_push_does_not_creep() {
 
 #[test]
 fn super_threshold_push_slides_with_the_coulomb_acceleration() {
-    let m = model("paper-fig6-rho0.9", &["params.h=0", "initial.theta_rad=0", "run.duration_s=10", "run.output_interval_s=0.5"]);
+    let m = model(
+        "paper-fig6-rho0.9",
+        &["params.h=0", "initial.theta_rad=0", "run.duration_s=10", "run.output_interval_s=0.5"],
+    );
     let p = m.physical();
     let total = p.big_m_kg + p.m_kg;
     let push = 1.1 * p.mu * total * p.g_m_s2;
@@ -62,7 +68,8 @@ fn spring_damper_free_decay_matches_the_damped_oscillator() {
     let w0 = (p.k_nm_per_rad / inertia).sqrt();
     let zeta = p.c_nms_per_rad / (2.0 * (p.k_nm_per_rad * inertia).sqrt());
     let wd = w0 * (1.0 - zeta * zeta).sqrt();
-    let exact = |t: f64| 0.3 * (-zeta * w0 * t).exp() * ((wd * t).cos() + zeta * w0 / wd * (wd * t).sin());
+    let exact =
+        |t: f64| 0.3 * (-zeta * w0 * t).exp() * ((wd * t).cos() + zeta * w0 / wd * (wd * t).sin());
     let worst = t.samples.iter().map(|s| (s.theta_rad - exact(s.t_s)).abs()).fold(0.0, f64::max);
     // First order in dt (see validation/REPORT.md): ~1e-5 rad at dt = 1e-4 s.
     assert!(worst < 5e-5, "free decay differs by {worst:.3e} rad");

@@ -4,6 +4,7 @@
 mod bench;
 mod list;
 mod run;
+mod validate;
 
 use std::process::ExitCode;
 
@@ -33,6 +34,8 @@ enum Command {
     Run(run::RunArgs),
     /// Measure solver speed (median wall time over repeats).
     Bench(bench::BenchArgs),
+    /// Cross-check rapier against the ODE model; convergence study; reports.
+    Validate(validate::ValidateArgs),
 }
 
 pub fn main() -> ExitCode {
@@ -41,6 +44,7 @@ pub fn main() -> ExitCode {
         Command::List => list::list(),
         Command::Run(a) => run::run(a),
         Command::Bench(a) => bench::bench(a),
+        Command::Validate(a) => validate::validate(a),
     };
     match result {
         Ok(code) => code,

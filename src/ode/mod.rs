@@ -6,5 +6,5 @@ pub mod events;
 pub mod run;
 pub mod stick_slip;
 
-pub use run::run;
+pub use run::{run, run_on_grid};
 pub use stick_slip::{Outcome, OutputGrid, Point, RunInfo, Switch, simulate};

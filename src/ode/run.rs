@@ -35,10 +35,14 @@ pub fn to_sample(s: &Scale, eq: &Equations, p: &Point) -> Sample {
 
 /// Run the scene's ODE model over its duration, sampled at its output interval.
 pub fn run(model: &Model) -> Result<Trace, SimError> {
+    run_on_grid(model, model.output_interval_tau)
+}
+
+/// Run sampled every `step_tau` (e.g. at another engine's sample instants).
+pub fn run_on_grid(model: &Model, step_tau: f64) -> Result<Trace, SimError> {
     let (scale, eq) = (model.scale, model.equations());
-    let mut samples =
-        Vec::with_capacity((model.duration_tau / model.output_interval_tau) as usize + 2);
-    let grid = OutputGrid { start: 0.0, step: model.output_interval_tau, include_final: true };
+    let mut samples = Vec::with_capacity((model.duration_tau / step_tau) as usize + 2);
+    let grid = OutputGrid { start: 0.0, step: step_tau, include_final: true };
     let info = stick_slip::simulate(model, model.duration_tau, grid, &mut |p| {
         samples.push(to_sample(&scale, &eq, p))
     })?;

@@ -44,7 +44,10 @@ fn set_initial_velocities(r: &mut Robot, theta: f64, theta_dot: f64, x_dot: f64,
     }
     let pend = &mut r.world.bodies[r.pendulum];
     pend.set_angvel(theta_dot, true);
-    pend.set_linvel(Vector::new(x_dot - l * theta.cos() * theta_dot, -l * theta.sin() * theta_dot), true);
+    pend.set_linvel(
+        Vector::new(x_dot - l * theta.cos() * theta_dot, -l * theta.sin() * theta_dot),
+        true,
+    );
 }
 
 /// Let the shell settle into its contact under gravity with the pendulum held
@@ -80,7 +83,8 @@ fn settle(r: &mut Robot, s: &EngineSettings, theta0: f64, x0: f64) {
 /// drift x1 = x0 + dt v(dt/2). Rapier's own first step would land on
 /// v0 + a0 dt, an O(dt) phase error that never goes away.
 fn leapfrog_start(r: &mut Robot, dt: f64) {
-    let poses: Vec<Pose> = [r.shell, r.cart, r.pendulum].iter().map(|&h| *r.world.bodies[h].position()).collect();
+    let poses: Vec<Pose> =
+        [r.shell, r.cart, r.pendulum].iter().map(|&h| *r.world.bodies[h].position()).collect();
     r.world.integration_parameters.dt = 0.5 * dt;
     r.world.step();
     r.world.integration_parameters.dt = dt;
@@ -103,6 +107,14 @@ fn wrap_pi(a: f64) -> f64 {
     a - t * ((a + std::f64::consts::PI) / t).floor()
 }
 
+/// The instants the rapier engine samples: every `k` steps over `n` steps.
+pub fn sampling(model: &Model) -> (f64, u64, u64) {
+    let dt = model.engine.dt_s;
+    let n_steps = (model.scale.t_s(model.duration_tau) / dt).round().max(1.0) as u64;
+    let every = (model.scale.t_s(model.output_interval_tau) / dt).round().max(1.0) as u64;
+    (dt, every, n_steps)
+}
+
 /// Run `model` on the rigid-body engine.
 pub fn run(model: &Model) -> Result<Trace, SimError> {
     run_variant(model, Variant::default(), 0.0)
@@ -115,10 +127,7 @@ pub fn run_variant(model: &Model, variant: Variant, push_n: f64) -> Result<Trace
     let p = model.physical();
     let sc = model.scale;
     let mgl = p.m_kg * p.g_m_s2 * p.l_m;
-    let dt = s.dt_s;
-    let duration_s = sc.t_s(model.duration_tau);
-    let n_steps = (duration_s / dt).round().max(1.0) as u64;
-    let every = (sc.t_s(model.output_interval_tau) / dt).round().max(1.0) as u64;
+    let (dt, every, n_steps) = sampling(model);
 
     let mut r = world::build(model, &s, variant);
     let (theta0, x0) = (model.initial.theta, sc.length_m(model.initial.x));
@@ -134,11 +143,18 @@ pub fn run_variant(model: &Model, variant: Variant, push_n: f64) -> Result<Trace
     let eq = model.equations();
     let mut samples: Vec<Sample> = Vec::with_capacity((n_steps / every) as usize + 2);
     let mut switches = Vec::new();
-    let mut mode = if v0 > 0.0 { Mode::SlipPos } else if v0 < 0.0 { Mode::SlipNeg } else { Mode::Stick };
+    let mut mode = if v0 > 0.0 {
+        Mode::SlipPos
+    } else if v0 < 0.0 {
+        Mode::SlipNeg
+    } else {
+        Mode::Stick
+    };
     let mut initial_mode = mode;
     let mut status = Status::Ok;
     let mut liftoff = None;
     let mut forces = (f64::NAN, f64::NAN);
+    let mut was_at_rest = false;
 
     let torque_at = |t_s: f64, th: f64, w: f64, xx: f64, xd: f64, m: Mode| {
         let st = InputState {
@@ -150,31 +166,33 @@ pub fn run_variant(model: &Model, variant: Variant, push_n: f64) -> Result<Trace
         };
         model.input.torque(sc.tau(t_s), &st) * mgl
     };
-    let sample = |t_s: f64, th: f64, w: f64, xx: f64, xd: f64, m: Mode, f: (f64, f64), e: [f64; 4]| {
-        let torque = torque_at(t_s, th, w, xx, xd, m);
-        let (kin, pot, spring) = eq.energies(th, w / sc.omega_n(), xd / (sc.l_m * sc.omega_n()));
-        Sample {
-            t_s,
-            tau: sc.tau(t_s),
-            theta_rad: th,
-            theta_dot_rad_s: w,
-            x_m: xx,
-            x_dot_m_s: xd,
-            x_dimless: sc.length_dimless(xx),
-            mode: m,
-            normal_force_n: f.0,
-            friction_force_n: f.1,
-            torque_nm: torque,
-            power_w: torque * w,
-            kinetic_energy_j: sc.energy_j(kin),
-            potential_energy_j: sc.energy_j(pot),
-            spring_energy_j: sc.energy_j(spring),
-            motor_work_j: e[0],
-            damper_loss_j: e[1],
-            friction_loss_j: e[2],
-            abs_motor_work_j: e[3],
-        }
-    };
+    let sample =
+        |t_s: f64, th: f64, w: f64, xx: f64, xd: f64, m: Mode, f: (f64, f64), e: [f64; 4]| {
+            let torque = torque_at(t_s, th, w, xx, xd, m);
+            let (kin, pot, spring) =
+                eq.energies(th, w / sc.omega_n(), xd / (sc.l_m * sc.omega_n()));
+            Sample {
+                t_s,
+                tau: sc.tau(t_s),
+                theta_rad: th,
+                theta_dot_rad_s: w,
+                x_m: xx,
+                x_dot_m_s: xd,
+                x_dimless: sc.length_dimless(xx),
+                mode: m,
+                normal_force_n: f.0,
+                friction_force_n: f.1,
+                torque_nm: torque,
+                power_w: torque * w,
+                kinetic_energy_j: sc.energy_j(kin),
+                potential_energy_j: sc.energy_j(pot),
+                spring_energy_j: sc.energy_j(spring),
+                motor_work_j: e[0],
+                damper_loss_j: e[1],
+                friction_loss_j: e[2],
+                abs_motor_work_j: e[3],
+            }
+        };
 
     for n in 0..n_steps {
         let t = n as f64 * dt;
@@ -239,13 +257,23 @@ pub fn run_variant(model: &Model, variant: Variant, push_n: f64) -> Result<Trace
         }
 
         let t1 = (n + 1) as f64 * dt;
-        let stuck = v_half.abs() < s.stick_speed_m_s && f.1.abs() < p.mu * f.0 * (1.0 - 1e-6);
+        // Stuck: at rest and the friction inside the cone, for two steps in a
+        // row (a slip reversal passes through rest for one step). Sliding: the
+        // direction that the saturated friction opposes (the velocity's sign
+        // flickers for a step when the solver stops the shell).
+        let cone = p.mu * f.0;
+        let saturated = f.1.abs() >= cone * (1.0 - 1e-6);
+        let at_rest = v_half.abs() < s.stick_speed_m_s && !saturated;
+        let stuck = at_rest && (was_at_rest || n == 0);
+        was_at_rest = at_rest;
         let new_mode = if stuck {
             Mode::Stick
-        } else if v_half > 0.0 {
-            Mode::SlipPos
+        } else if saturated && f.1 != 0.0 {
+            Mode::slip(-f.1)
+        } else if v_half != 0.0 {
+            Mode::slip(v_half)
         } else {
-            Mode::SlipNeg
+            mode
         };
         if n == 0 {
             // The mode at t = 0 is what the first step shows.

@@ -4,6 +4,6 @@ pub mod engine;
 pub mod settings;
 pub mod world;
 
-pub use engine::{run, run_variant};
-pub use world::Variant;
+pub use engine::{run, run_variant, sampling};
 pub use settings::{EngineSettings, EngineTable, JointKind, TorqueEval};
+pub use world::Variant;

@@ -49,7 +49,8 @@ pub struct EngineSettings {
     pub pendulum_inertia_kgm2: f64,
     /// Half width of the flat contact patch, m. Default 0.05.
     pub patch_half_width_m: f64,
-    /// The capsule counts as stuck while |ẋ| is below this, m/s. Default 1e-6.
+    /// The capsule counts as stuck while |ẋ| is below this and the friction is
+    /// inside the cone, for two steps in a row, m/s. Default 1e-6.
     pub stick_speed_m_s: f64,
 }
 

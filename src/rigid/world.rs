@@ -52,8 +52,8 @@ impl Default for Variant {
 /// by the engine).
 pub fn build(model: &Model, s: &EngineSettings, variant: Variant) -> Robot {
     let p = model.physical();
-    let mut world = PhysicsWorld::default();
-    world.gravity = Vector::new(0.0, if variant.gravity { -p.g_m_s2 } else { 0.0 });
+    let gravity = Vector::new(0.0, if variant.gravity { -p.g_m_s2 } else { 0.0 });
+    let mut world = PhysicsWorld { gravity, ..Default::default() };
     let ip = &mut world.integration_parameters;
     ip.dt = s.dt_s;
     ip.num_solver_iterations = s.substeps;
@@ -69,7 +69,8 @@ pub fn build(model: &Model, s: &EngineSettings, variant: Variant) -> Robot {
     let theta0 = model.initial.theta;
 
     let floor_collider = {
-        let floor = world.insert_body(RigidBodyBuilder::fixed().translation(Vector::new(0.0, -0.5)));
+        let floor =
+            world.insert_body(RigidBodyBuilder::fixed().translation(Vector::new(0.0, -0.5)));
         let c = ColliderBuilder::cuboid(1.0e4, 0.5)
             .friction(p.mu)
             .friction_combine_rule(CoefficientCombineRule::Min)
@@ -87,7 +88,11 @@ pub fn build(model: &Model, s: &EngineSettings, variant: Variant) -> Robot {
             .translation(Vector::new(x0, PATCH_HALF_HEIGHT_M))
             .lock_rotations()
             .can_sleep(false)
-            .additional_mass_properties(MassProperties::new(Vector::ZERO, shell_mass.max(1e-9), 1.0)),
+            .additional_mass_properties(MassProperties::new(
+                Vector::ZERO,
+                shell_mass.max(1e-9),
+                1.0,
+            )),
         ColliderBuilder::cuboid(s.patch_half_width_m, PATCH_HALF_HEIGHT_M)
             .density(0.0)
             .friction(p.mu)
@@ -100,7 +105,11 @@ pub fn build(model: &Model, s: &EngineSettings, variant: Variant) -> Robot {
             .translation(Vector::new(x0, PIVOT_HEIGHT_M))
             .lock_rotations()
             .can_sleep(false)
-            .additional_mass_properties(MassProperties::new(Vector::ZERO, cart_mass.max(1e-9), 1.0)),
+            .additional_mass_properties(MassProperties::new(
+                Vector::ZERO,
+                cart_mass.max(1e-9),
+                1.0,
+            )),
     );
     let pendulum = world.insert_body(
         RigidBodyBuilder::dynamic()

@@ -1,0 +1,217 @@
+use std::fmt::Write as _;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Context;
+use clap::Args;
+use rayon::prelude::*;
+
+use capsim::report::{markdown, validation as out};
+use capsim::trace::csv::write_atomic;
+use capsim::validate::{self, Case, CaseResult, cases, convergence};
+
+#[derive(Args)]
+pub struct ValidateArgs {
+    /// A suite case, a built-in scene or a scene file (report only when it is
+    /// not a suite case).
+    pub scene: Option<String>,
+    /// Every case of validation/cases.toml.
+    #[arg(long)]
+    pub all: bool,
+    /// With --all: only the cases marked for CI.
+    #[arg(long)]
+    pub ci: bool,
+    /// Output directory (default: out/validation).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Scene overrides for a single scene.
+    #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
+    pub set: Vec<String>,
+    /// Run the convergence study on this scene (rapier dt 1e-2 … 1e-5, substeps 1–8).
+    #[arg(long, value_name = "NAME")]
+    pub convergence: Option<String>,
+    /// Length of the convergence runs, s.
+    #[arg(long, default_value_t = 10.0)]
+    pub convergence_duration_s: f64,
+    /// Also write the whole suite's report here (e.g. validation/REPORT.md).
+    #[arg(long)]
+    pub report: Option<PathBuf>,
+}
+
+pub fn validate(a: ValidateArgs) -> anyhow::Result<ExitCode> {
+    let out = a.out.clone().unwrap_or_else(|| PathBuf::from("out/validation"));
+    let suite = cases::suite()?;
+    let selected: Vec<Case> = if a.all {
+        suite.iter().filter(|c| !a.ci || c.ci).cloned().collect()
+    } else if let Some(name) = &a.scene {
+        match suite.iter().find(|c| &c.name == name) {
+            Some(c) if a.set.is_empty() => vec![c.clone()],
+            _ => {
+                eprintln!(
+                    "note: `{name}` is not a suite case with these overrides: report only, no tolerances"
+                );
+                vec![Case {
+                    name: name
+                        .rsplit('/')
+                        .next()
+                        .unwrap_or(name)
+                        .trim_end_matches(".toml")
+                        .to_string(),
+                    scene: name.clone(),
+                    set: a.set.clone(),
+                    why: "ad-hoc run: no tolerances".into(),
+                    max: Default::default(),
+                    at_least: Default::default(),
+                    ci: false,
+                }]
+            }
+        }
+    } else {
+        vec![]
+    };
+    if selected.is_empty() && a.convergence.is_none() {
+        anyhow::bail!("nothing to do: give a scene, --all or --convergence NAME");
+    }
+
+    let results: Vec<CaseResult> = selected
+        .par_iter()
+        .map(|c| -> anyhow::Result<CaseResult> {
+            let (r, cc) = validate::run_case(c)?;
+            out::write_case(&out.join(&c.name), &r, &cc)?;
+            Ok(r)
+        })
+        .collect::<anyhow::Result<_>>()?;
+    let mut failed = 0;
+    for r in &results {
+        let m = &r.vs_rigid;
+        println!(
+            "{:<24} {}  max|dtheta| {:.3e} rad  |dx(T)| {:.3e} m  modes {:.4}",
+            r.case,
+            if r.passed() { "pass" } else { "FAIL" },
+            m.max_theta_rad,
+            m.final_x_abs_m,
+            m.mode_agreement
+        );
+        for f in &r.failures {
+            eprintln!("FAIL case `{}`: {f}", r.case);
+            failed += 1;
+        }
+    }
+    if !results.is_empty() {
+        write_atomic(&out.join("index.md"), markdown::index(&results, "").as_bytes())?;
+        println!("wrote {}", out.join("index.md").display());
+    }
+
+    let study = match &a.convergence {
+        Some(name) => {
+            let st = convergence::study(name, &[], a.convergence_duration_s)?;
+            let dir = out.join("convergence");
+            out::write_convergence(&dir, &st)?;
+            println!(
+                "convergence: order theta {:.2}, x {:.2}; wrote {}",
+                st.order_theta,
+                st.order_x,
+                dir.display()
+            );
+            Some(st)
+        }
+        None => None,
+    };
+
+    if let Some(path) = &a.report {
+        let text = suite_report(&results, study.as_ref(), &out, &suite, a.ci);
+        write_atomic(path, text.as_bytes())
+            .with_context(|| format!("writing {}", path.display()))?;
+        println!("wrote {}", path.display());
+    }
+    Ok(if failed > 0 { ExitCode::from(1) } else { ExitCode::SUCCESS })
+}
+
+/// The whole suite's report (validation/REPORT.md).
+fn suite_report(
+    results: &[CaseResult],
+    study: Option<&convergence::Study>,
+    out: &std::path::Path,
+    suite: &[Case],
+    ci_only: bool,
+) -> String {
+    let rel = out.strip_prefix("validation").map_or(out.to_path_buf(), |p| p.to_path_buf());
+    let prefix = format!("{}/", rel.display());
+    let mut s = String::new();
+    let _ = writeln!(s, "# capsim validation report\n");
+    let _ = writeln!(
+        s,
+        "Regenerate with:\n\n```sh\ncargo run --release -- validate --all --convergence paper-fig6-rho0.9 --out validation/report --report validation/REPORT.md\n```\n"
+    );
+    let _ = writeln!(
+        s,
+        "Every case runs its scene on the rigid-body engine (rapier) and on the analytic ODE model in both normal-force variants, sampled at the same instants. The `rigid` variant is the reference; tolerances apply to it. Cases and tolerances: `validation/cases.toml`.\n"
+    );
+    let _ = writeln!(s, "## Cases\n");
+    s.push_str(&markdown::index(results, &prefix));
+    let _ = writeln!(s, "\nWhy each tolerance is what it is:\n");
+    for c in suite {
+        let ran = results.iter().any(|r| r.case == c.name);
+        let _ = writeln!(
+            s,
+            "- `{}`{}: {}",
+            c.name,
+            if !c.ci {
+                " (not in CI)"
+            } else if !ran && ci_only {
+                " (skipped)"
+            } else {
+                ""
+            },
+            c.why
+        );
+    }
+    let _ = writeln!(s, "\n## Which reference does a rigid body agree with?\n");
+    let _ = writeln!(
+        s,
+        "rapier knows nothing of our equations: its normal force is whatever the contact solver needs to hold the shell on the floor. Here is its distance to the two ODE variants on every case.\n"
+    );
+    let _ = writeln!(
+        s,
+        "| case | max abs Δθ vs rigid | vs paper | abs Δx(T) vs rigid | vs paper | closer to |\n| --- | --- | --- | --- | --- | --- |"
+    );
+    let mut rigid_wins = 0;
+    let mut differ = 0;
+    for r in results {
+        let (a, b) = (&r.vs_rigid, &r.vs_paper);
+        let distinguishable = (a.final_x_abs_m - b.final_x_abs_m).abs() > 1e-9
+            || (a.max_theta_rad - b.max_theta_rad).abs() > 1e-9;
+        let closer = if !distinguishable {
+            "(variants coincide)"
+        } else if a.final_x_abs_m + a.max_theta_rad * 1e-3
+            <= b.final_x_abs_m + b.max_theta_rad * 1e-3
+        {
+            rigid_wins += 1;
+            differ += 1;
+            "rigid"
+        } else {
+            differ += 1;
+            "paper"
+        };
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} |",
+            r.case,
+            markdown::e(a.max_theta_rad),
+            markdown::e(b.max_theta_rad),
+            markdown::e(a.final_x_abs_m),
+            markdown::e(b.final_x_abs_m),
+            closer
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\n**Finding.** On {rigid_wins} of the {differ} cases where the variants differ, the rigid-body engine is closer to the `rigid` normal force N = (M+m)g − ml(sin θ θ̈ + cos θ θ̇²) than to the paper's eq. (6), which adds −(kθ + cθ̇) sin θ / l. The joint's spring and damper act between pendulum and cart and cancel in the vertical balance of the robot; a physical robot does not feel the paper's extra term. See `docs/model.md`.\n"
+    );
+    if let Some(st) = study {
+        let _ = writeln!(s, "## Convergence study\n");
+        s.push_str(&markdown::convergence(st));
+        let _ = writeln!(s, "\n![convergence]({prefix}convergence/convergence.svg)\n");
+    }
+    s
+}

@@ -1,0 +1,153 @@
+//! SVG plots with plotters (SVG backend: no system fonts needed).
+
+use std::path::Path;
+
+use plotters::prelude::*;
+pub use plotters::style::RGBColor;
+
+use crate::model::Mode;
+
+/// One line of a panel.
+pub struct Series<'a> {
+    pub name: &'a str,
+    pub points: Vec<(f64, f64)>,
+    pub color: RGBColor,
+}
+
+/// One chart of a figure; `log_y` plots log10 of the values.
+pub struct Panel<'a> {
+    pub title: String,
+    pub x_label: &'a str,
+    pub y_label: String,
+    pub series: Vec<Series<'a>>,
+    pub log_y: bool,
+    /// Draw points instead of lines (Poincaré sections, bifurcation diagrams).
+    pub dots: bool,
+}
+
+pub const BLUE_: RGBColor = RGBColor(31, 119, 180);
+pub const ORANGE_: RGBColor = RGBColor(255, 127, 14);
+pub const GREEN_: RGBColor = RGBColor(44, 160, 44);
+pub const RED_: RGBColor = RGBColor(214, 39, 40);
+pub const PURPLE_: RGBColor = RGBColor(148, 103, 189);
+pub const PALETTE: [RGBColor; 5] = [BLUE_, ORANGE_, GREEN_, RED_, PURPLE_];
+
+const MAX_POINTS: usize = 1500;
+
+fn thin(points: &[(f64, f64)], log_y: bool) -> Vec<(f64, f64)> {
+    let step = points.len().div_ceil(MAX_POINTS).max(1);
+    points
+        .iter()
+        .step_by(step)
+        .filter_map(|&(x, y)| {
+            let y = if log_y { if y > 0.0 { y.log10() } else { return None } } else { y };
+            (x.is_finite() && y.is_finite()).then_some((x, y))
+        })
+        .collect()
+}
+
+fn range(vals: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) = vals.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+    if !lo.is_finite() {
+        return (0.0, 1.0);
+    }
+    let pad = ((hi - lo) * 0.05).max(1e-12 * hi.abs().max(1.0));
+    (lo - pad, hi + pad)
+}
+
+type DrawResult = Result<(), Box<dyn std::error::Error>>;
+
+/// Panels stacked vertically in one SVG.
+pub fn panels(path: &Path, panels: &[Panel], width: u32) -> DrawResult {
+    let h = 300 * panels.len() as u32;
+    let root = SVGBackend::new(path, (width, h)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let areas = root.split_evenly((panels.len(), 1));
+    for (area, p) in areas.iter().zip(panels) {
+        let data: Vec<Vec<(f64, f64)>> =
+            p.series.iter().map(|s| thin(&s.points, p.log_y)).collect();
+        let (x0, x1) = range(data.iter().flatten().map(|q| q.0));
+        let (y0, y1) = range(data.iter().flatten().map(|q| q.1));
+        let mut chart = ChartBuilder::on(area)
+            .caption(&p.title, ("sans-serif", 16))
+            .margin(8)
+            .x_label_area_size(32)
+            .y_label_area_size(70)
+            .build_cartesian_2d(x0..x1, y0..y1)?;
+        let y_desc = if p.log_y { format!("log10 {}", p.y_label) } else { p.y_label.clone() };
+        chart.configure_mesh().x_desc(p.x_label).y_desc(y_desc).light_line_style(WHITE).draw()?;
+        for (s, pts) in p.series.iter().zip(data) {
+            let color = s.color;
+            if p.dots {
+                chart
+                    .draw_series(pts.iter().map(|&q| Circle::new(q, 1, color.filled())))?
+                    .label(s.name)
+                    .legend(move |(x, y)| Circle::new((x + 10, y), 3, color.filled()));
+            } else {
+                chart
+                    .draw_series(LineSeries::new(pts, color.stroke_width(1)))?
+                    .label(s.name)
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+            }
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .position(SeriesLabelPosition::UpperLeft)
+            .draw()?;
+    }
+    root.present()?;
+    Ok(())
+}
+
+fn mode_color(m: Mode) -> RGBColor {
+    match m {
+        Mode::SlipPos => BLUE_,
+        Mode::SlipNeg => ORANGE_,
+        Mode::Stick => RED_,
+    }
+}
+
+/// One row per engine: its contact phases as coloured bars
+/// (blue slip+, orange slip−, red stick).
+/// (start s, end s, mode) of each contact phase.
+pub type Phases = Vec<(f64, f64, Mode)>;
+
+pub fn mode_strip(path: &Path, rows: &[(&str, Phases)], t_end: f64) -> DrawResult {
+    let h = 60 + 40 * rows.len() as u32;
+    let root = SVGBackend::new(path, (900, h)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption("contact mode (blue slip+, orange slip-, red stick)", ("sans-serif", 14))
+        .margin(8)
+        .x_label_area_size(28)
+        .y_label_area_size(90)
+        .build_cartesian_2d(0.0..t_end, 0.0..rows.len() as f64)?;
+    let names: Vec<String> = rows.iter().map(|r| r.0.to_string()).collect();
+    chart
+        .configure_mesh()
+        .x_desc("t [s]")
+        .y_labels(rows.len() * 2 + 1)
+        .y_label_formatter(&|y| {
+            let i = y.floor() as usize;
+            if (y - i as f64 - 0.5).abs() < 0.26 {
+                names.get(i).cloned().unwrap_or_default()
+            } else {
+                String::new()
+            }
+        })
+        .disable_y_mesh()
+        .draw()?;
+    for (i, (_, phases)) in rows.iter().enumerate() {
+        let (y0, y1) = (i as f64 + 0.15, i as f64 + 0.85);
+        chart.draw_series(
+            phases
+                .iter()
+                .filter(|p| p.1 > p.0)
+                .map(|&(a, b, m)| Rectangle::new([(a, y0), (b, y1)], mode_color(m).filled())),
+        )?;
+    }
+    root.present()?;
+    Ok(())
+}

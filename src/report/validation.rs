@@ -1,0 +1,155 @@
+//! Writing a case's outputs: report.md, metrics.json and its SVG plots.
+
+use std::path::Path;
+
+use super::markdown;
+use super::plot::{self, Panel, Series};
+use crate::error::OutputError;
+use crate::trace::Trace;
+use crate::trace::csv::write_atomic;
+use crate::validate::convergence::Study;
+use crate::validate::{CaseResult, CrossCheck};
+
+fn plot_err(path: &Path, e: Box<dyn std::error::Error>) -> OutputError {
+    OutputError::Io { path: path.to_path_buf(), source: std::io::Error::other(e.to_string()) }
+}
+
+fn series<'a>(
+    name: &'a str,
+    t: &Trace,
+    f: impl Fn(&crate::trace::Sample) -> f64,
+    c: plot::RGBColor,
+) -> Series<'a> {
+    Series { name, points: t.samples.iter().map(|s| (s.t_s, f(s))).collect(), color: c }
+}
+
+pub fn write_case(dir: &Path, r: &CaseResult, cc: &CrossCheck) -> Result<(), OutputError> {
+    std::fs::create_dir_all(dir)
+        .map_err(|source| OutputError::Io { path: dir.to_path_buf(), source })?;
+    let json = serde_json::to_vec_pretty(r)
+        .map_err(|source| OutputError::Json { path: dir.join("metrics.json"), source })?;
+    write_atomic(&dir.join("metrics.json"), &json)?;
+    write_atomic(&dir.join("report.md"), markdown::case_report(r).as_bytes())?;
+
+    let p = dir.join("overlay.svg");
+    let engines = [
+        ("ODE rigid", &cc.rigid, plot::BLUE_),
+        ("ODE paper", &cc.paper, plot::GREEN_),
+        ("rapier", &cc.rapier, plot::ORANGE_),
+    ];
+    let theta = Panel {
+        title: format!("{}: pendulum angle", r.case),
+        x_label: "t [s]",
+        y_label: "theta [rad]".into(),
+        series: engines.iter().map(|(n, t, c)| series(n, t, |s| s.theta_rad, *c)).collect(),
+        log_y: false,
+        dots: false,
+    };
+    let x = Panel {
+        title: format!("{}: capsule displacement", r.case),
+        x_label: "t [s]",
+        y_label: "x [m]".into(),
+        series: engines.iter().map(|(n, t, c)| series(n, t, |s| s.x_m, *c)).collect(),
+        log_y: false,
+        dots: false,
+    };
+    plot::panels(&p, &[theta, x], 900).map_err(|e| plot_err(&p, e))?;
+
+    let p = dir.join("error.svg");
+    let diff = |f: fn(&crate::trace::Sample) -> f64, other: &Trace| -> Vec<(f64, f64)> {
+        cc.rigid
+            .samples
+            .iter()
+            .zip(&other.samples)
+            .map(|(a, b)| (a.t_s, (f(a) - f(b)).abs()))
+            .collect()
+    };
+    let err = |title: &str, unit: &str, f: fn(&crate::trace::Sample) -> f64| Panel {
+        title: title.to_string(),
+        x_label: "t [s]",
+        y_label: unit.to_string(),
+        series: vec![
+            Series {
+                name: "rapier - ODE rigid",
+                points: diff(f, &cc.rapier),
+                color: plot::ORANGE_,
+            },
+            Series {
+                name: "ODE paper - ODE rigid",
+                points: diff(f, &cc.paper),
+                color: plot::GREEN_,
+            },
+        ],
+        log_y: true,
+        dots: false,
+    };
+    plot::panels(
+        &p,
+        &[
+            err("error in theta", "|dtheta| [rad]", |s| s.theta_rad),
+            err("error in x", "|dx| [m]", |s| s.x_m),
+        ],
+        900,
+    )
+    .map_err(|e| plot_err(&p, e))?;
+
+    let p = dir.join("modes.svg");
+    let t_end = cc.rigid.last().map_or(1.0, |s| s.t_s);
+    let rows = vec![
+        ("ODE rigid", cc.rigid.phases()),
+        ("ODE paper", cc.paper.phases()),
+        ("rapier", cc.rapier.phases()),
+    ];
+    plot::mode_strip(&p, &rows, t_end).map_err(|e| plot_err(&p, e))?;
+    Ok(())
+}
+
+pub fn write_convergence(dir: &Path, st: &Study) -> Result<(), OutputError> {
+    std::fs::create_dir_all(dir)
+        .map_err(|source| OutputError::Io { path: dir.to_path_buf(), source })?;
+    let json = serde_json::to_vec_pretty(st)
+        .map_err(|source| OutputError::Json { path: dir.join("convergence.json"), source })?;
+    write_atomic(&dir.join("convergence.json"), &json)?;
+    write_atomic(&dir.join("convergence.md"), markdown::convergence(st).as_bytes())?;
+    let p = dir.join("convergence.svg");
+    let mut th = vec![];
+    let mut xs = vec![];
+    for (i, ss) in crate::validate::convergence::SUBSTEPS.iter().enumerate() {
+        let rows: Vec<_> = st
+            .rapier
+            .iter()
+            .filter(|r| r.substeps == *ss && r.torque == st.rapier[0].torque)
+            .collect();
+        let name: &'static str = ["1 substep", "2 substeps", "4 substeps", "8 substeps"][i];
+        th.push(Series {
+            name,
+            points: rows.iter().map(|r| (r.dt_s.log10(), r.max_theta_rad)).collect(),
+            color: plot::PALETTE[i],
+        });
+        xs.push(Series {
+            name,
+            points: rows.iter().map(|r| (r.dt_s.log10(), r.final_x_abs_m)).collect(),
+            color: plot::PALETTE[i],
+        });
+    }
+    let panels = [
+        Panel {
+            title: "rapier vs ODE: max |dtheta|".into(),
+            x_label: "log10 dt [s]",
+            y_label: "max |dtheta| [rad]".into(),
+            series: th,
+            log_y: true,
+            dots: false,
+        },
+        Panel {
+            title: "rapier vs ODE: |dx(T)|".into(),
+            x_label: "log10 dt [s]",
+            y_label: "|dx(T)| [m]".into(),
+            series: xs,
+            log_y: true,
+            dots: false,
+        },
+    ];
+    plot::panels(&p, &panels, 800).map_err(|e| plot_err(&p, e))?;
+    Ok(())
+}

@@ -1,0 +1,158 @@
+//! Convergence study: rapier's error against the ODE (`rigid`, rtol 1e-12) as
+//! dt, substeps and the torque evaluation change; the ODE's own error against
+//! rtol; observed orders of convergence.
+
+use std::time::Instant;
+
+use serde::Serialize;
+
+use super::metrics::compare;
+use super::{MATCH_WINDOW_S, ValidateError};
+use crate::model::{Model, NormalForce};
+use crate::rigid::TorqueEval;
+use crate::scene::load;
+
+#[derive(Debug, Clone, Serialize)]
+pub struct RapierRow {
+    pub dt_s: f64,
+    pub substeps: usize,
+    pub torque: TorqueEval,
+    pub max_theta_rad: f64,
+    pub max_x_m: f64,
+    pub final_x_abs_m: f64,
+    pub mode_agreement: f64,
+    pub wall_s: f64,
+    pub steps_per_s: f64,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct OdeRow {
+    pub rtol: f64,
+    pub max_theta_rad: f64,
+    pub final_x_abs_m: f64,
+    pub rhs_evals: u64,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct Study {
+    pub scene: String,
+    pub duration_s: f64,
+    pub rapier: Vec<RapierRow>,
+    /// Least-squares slope of log error against log dt (substeps 1, default torque).
+    pub order_theta: f64,
+    pub order_x: f64,
+    pub ode: Vec<OdeRow>,
+    /// The ODE reference's own rtol.
+    pub reference_rtol: f64,
+}
+
+pub const DTS: [f64; 10] = [1e-2, 5e-3, 2e-3, 1e-3, 5e-4, 2e-4, 1e-4, 5e-5, 2e-5, 1e-5];
+pub const SUBSTEPS: [usize; 4] = [1, 2, 4, 8];
+const REFERENCE_RTOL: f64 = 1e-12;
+
+fn slope(points: &[(f64, f64)]) -> f64 {
+    let pts: Vec<(f64, f64)> =
+        points.iter().filter(|p| p.1 > 0.0).map(|p| (p.0.ln(), p.1.ln())).collect();
+    let n = pts.len() as f64;
+    let (mx, my) =
+        (pts.iter().map(|p| p.0).sum::<f64>() / n, pts.iter().map(|p| p.1).sum::<f64>() / n);
+    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    let sxx: f64 = pts.iter().map(|p| (p.0 - mx) * (p.0 - mx)).sum();
+    sxy / sxx
+}
+
+fn with(base: &Model, f: impl FnOnce(&mut Model)) -> Model {
+    let mut m = base.clone();
+    f(&mut m);
+    m
+}
+
+/// Run the study on `scene` (with `sets`), over `duration_s`.
+pub fn study(scene: &str, sets: &[String], duration_s: f64) -> Result<Study, ValidateError> {
+    let err = |source| ValidateError::Scene { case: scene.to_string(), source };
+    let mut all = sets.to_vec();
+    all.push(format!("run.duration_s={duration_s}"));
+    let base = load(scene, &all).map_err(err)?;
+    let sim = |source| ValidateError::Sim { case: scene.to_string(), source };
+    let default_torque = base.engine.torque;
+    let mut rows = Vec::new();
+    let mut configs: Vec<(f64, usize, TorqueEval)> = Vec::new();
+    for &dt in &DTS {
+        for &ss in &SUBSTEPS {
+            configs.push((dt, ss, default_torque));
+        }
+        for t in [TorqueEval::Explicit, TorqueEval::Leapfrog, TorqueEval::Midstep] {
+            if t != default_torque {
+                configs.push((dt, 1, t));
+            }
+        }
+    }
+    for (dt, ss, torque) in configs {
+        let m = with(&base, |m| {
+            m.engine.dt_s = dt;
+            m.engine.substeps = ss;
+            m.engine.torque = torque;
+        });
+        let start = Instant::now();
+        let rapier = crate::rigid::run(&m).map_err(sim)?;
+        let wall = start.elapsed().as_secs_f64();
+        let (dt, every, n_steps) = crate::rigid::sampling(&m);
+        let reference = crate::ode::run_on_grid(
+            &with(&m, |m| {
+                m.normal_force = NormalForce::Rigid;
+                m.ode.rtol = REFERENCE_RTOL;
+                m.ode.atol = REFERENCE_RTOL * 1e-2;
+                m.duration_tau = m.scale.tau(n_steps as f64 * dt);
+            }),
+            m.scale.tau(every as f64 * dt),
+        )
+        .map_err(sim)?;
+        let c = compare(&reference, &rapier, MATCH_WINDOW_S);
+        rows.push(RapierRow {
+            dt_s: dt,
+            substeps: ss,
+            torque,
+            max_theta_rad: c.max_theta_rad,
+            max_x_m: c.max_x_m,
+            final_x_abs_m: c.final_x_abs_m,
+            mode_agreement: c.mode_agreement,
+            wall_s: wall,
+            steps_per_s: n_steps as f64 / wall,
+        });
+    }
+    let base_rows: Vec<&RapierRow> =
+        rows.iter().filter(|r| r.substeps == 1 && r.torque == default_torque).collect();
+    let order_theta =
+        slope(&base_rows.iter().map(|r| (r.dt_s, r.max_theta_rad)).collect::<Vec<_>>());
+    let order_x = slope(&base_rows.iter().map(|r| (r.dt_s, r.max_x_m)).collect::<Vec<_>>());
+
+    let ode_ref = crate::ode::run(&with(&base, |m| {
+        m.ode.rtol = 1e-13;
+        m.ode.atol = 1e-15;
+    }))
+    .map_err(sim)?;
+    let mut ode = Vec::new();
+    for rtol in [1e-6, 1e-8, 1e-10, 1e-12] {
+        let t = crate::ode::run(&with(&base, |m| {
+            m.ode.rtol = rtol;
+            m.ode.atol = rtol * 1e-2;
+        }))
+        .map_err(sim)?;
+        let c = compare(&ode_ref, &t, MATCH_WINDOW_S);
+        ode.push(OdeRow {
+            rtol,
+            max_theta_rad: c.max_theta_rad,
+            final_x_abs_m: c.final_x_abs_m,
+            rhs_evals: t.engine_stats["rhs_evals"].as_u64().unwrap_or(0),
+        });
+    }
+    Ok(Study {
+        scene: scene.to_string(),
+        duration_s,
+        rapier: rows,
+        order_theta,
+        order_x,
+        ode,
+        reference_rtol: REFERENCE_RTOL,
+    })
+}

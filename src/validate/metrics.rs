@@ -1,0 +1,183 @@
+//! How far one trace is from a reference trace sampled at the same instants.
+
+use serde::Serialize;
+
+use crate::model::Mode;
+use crate::trace::{ModeSwitch, Summary, Trace};
+
+/// A switch of one trace with no partner of the same kind in the other.
+#[derive(Debug, Clone, Serialize)]
+pub struct Unmatched {
+    pub t_s: f64,
+    pub from: Mode,
+    pub to: Mode,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct Metrics {
+    pub n_samples: usize,
+    pub t_end_s: f64,
+    pub max_theta_rad: f64,
+    pub rms_theta_rad: f64,
+    pub max_theta_dot_rad_s: f64,
+    pub rms_theta_dot_rad_s: f64,
+    pub max_x_m: f64,
+    pub rms_x_m: f64,
+    pub max_x_dot_m_s: f64,
+    pub rms_x_dot_m_s: f64,
+    pub final_x_ref_m: f64,
+    pub final_x_m: f64,
+    pub final_x_abs_m: f64,
+    /// |Δx(T)| / max(|x_ref(T)|, 1e-12 m).
+    pub final_x_rel: f64,
+    pub avg_velocity_ref_m_s: f64,
+    pub avg_velocity_abs_m_s: f64,
+    /// Fraction of samples in the same contact mode.
+    pub mode_agreement: f64,
+    pub switches_ref: usize,
+    pub switches_other: usize,
+    pub switches_matched: usize,
+    pub switch_offset_max_s: f64,
+    pub switch_offset_median_s: f64,
+    pub n_unmatched_ref: usize,
+    pub n_unmatched_other: usize,
+    /// At most 20 of each, earliest first.
+    pub unmatched_ref: Vec<Unmatched>,
+    pub unmatched_other: Vec<Unmatched>,
+    pub energy_input_ref_j: f64,
+    pub energy_input_abs_j: f64,
+    pub energy_input_rel: f64,
+    pub min_normal_ref_n: f64,
+    pub min_normal_other_n: f64,
+    pub energy_residual_other_rel: f64,
+    /// Error growth: per window of the run, (window end s, max |Δθ| rad in it, |Δx| m at its end).
+    pub error_growth: Vec<(f64, f64, f64)>,
+}
+
+impl Metrics {
+    /// A metric by its JSON name, for tolerance checks.
+    pub fn get(&self, name: &str) -> Option<f64> {
+        let v = serde_json::to_value(self).ok()?;
+        v.get(name)?.as_f64()
+    }
+}
+
+/// Compare `other` with `reference` on their common samples (same instants).
+pub fn compare(reference: &Trace, other: &Trace, match_window_s: f64) -> Metrics {
+    let n = reference.samples.len().min(other.samples.len());
+    let (a, b) = (&reference.samples[..n], &other.samples[..n]);
+    let mut acc = [(0.0f64, 0.0f64); 4];
+    let mut same_mode = 0usize;
+    for (p, q) in a.iter().zip(b) {
+        debug_assert!((p.t_s - q.t_s).abs() < 1e-9, "samples at different instants");
+        let d = [
+            p.theta_rad - q.theta_rad,
+            p.theta_dot_rad_s - q.theta_dot_rad_s,
+            p.x_m - q.x_m,
+            p.x_dot_m_s - q.x_dot_m_s,
+        ];
+        for (k, e) in d.iter().enumerate() {
+            acc[k].0 = acc[k].0.max(e.abs());
+            acc[k].1 += e * e;
+        }
+        same_mode += usize::from(p.mode == q.mode);
+    }
+    let rms = |s: f64| (s / n.max(1) as f64).sqrt();
+    let (ra, rb) = (Summary::of(reference), Summary::of(other));
+    let (la, lb) = (a[n - 1], b[n - 1]);
+    let (matched, offsets, un_a, un_b) =
+        match_switches(&reference.switches, &other.switches, match_window_s);
+    let mut sorted = offsets.clone();
+    sorted.sort_by(f64::total_cmp);
+    Metrics {
+        n_samples: n,
+        t_end_s: la.t_s,
+        max_theta_rad: acc[0].0,
+        rms_theta_rad: rms(acc[0].1),
+        max_theta_dot_rad_s: acc[1].0,
+        rms_theta_dot_rad_s: rms(acc[1].1),
+        max_x_m: acc[2].0,
+        rms_x_m: rms(acc[2].1),
+        max_x_dot_m_s: acc[3].0,
+        rms_x_dot_m_s: rms(acc[3].1),
+        final_x_ref_m: la.x_m,
+        final_x_m: lb.x_m,
+        final_x_abs_m: (la.x_m - lb.x_m).abs(),
+        final_x_rel: (la.x_m - lb.x_m).abs() / la.x_m.abs().max(1e-12),
+        avg_velocity_ref_m_s: ra.avg_velocity_m_s,
+        avg_velocity_abs_m_s: (ra.avg_velocity_m_s - rb.avg_velocity_m_s).abs(),
+        mode_agreement: same_mode as f64 / n.max(1) as f64,
+        switches_ref: reference.switches.len(),
+        switches_other: other.switches.len(),
+        switches_matched: matched,
+        switch_offset_max_s: sorted.last().copied().unwrap_or(0.0),
+        switch_offset_median_s: sorted.get(sorted.len() / 2).copied().unwrap_or(0.0),
+        n_unmatched_ref: un_a.len(),
+        n_unmatched_other: un_b.len(),
+        unmatched_ref: un_a.into_iter().take(20).collect(),
+        unmatched_other: un_b.into_iter().take(20).collect(),
+        energy_input_ref_j: la.motor_work_j,
+        energy_input_abs_j: (la.motor_work_j - lb.motor_work_j).abs(),
+        energy_input_rel: (la.motor_work_j - lb.motor_work_j).abs()
+            / la.abs_motor_work_j.max(f64::MIN_POSITIVE),
+        min_normal_ref_n: ra.min_normal_force_n,
+        min_normal_other_n: rb.min_normal_force_n,
+        energy_residual_other_rel: rb.energy_residual_rel,
+        error_growth: growth(a, b, 10),
+    }
+}
+
+/// Split the run into `windows` equal parts: max |Δθ| in each, |Δx| at its end.
+fn growth(
+    a: &[crate::trace::Sample],
+    b: &[crate::trace::Sample],
+    windows: usize,
+) -> Vec<(f64, f64, f64)> {
+    let n = a.len();
+    (0..windows)
+        .filter_map(|w| {
+            let (lo, hi) = (w * n / windows, ((w + 1) * n / windows).min(n));
+            (hi > lo).then(|| {
+                let th =
+                    (lo..hi).map(|i| (a[i].theta_rad - b[i].theta_rad).abs()).fold(0.0, f64::max);
+                (a[hi - 1].t_s, th, (a[hi - 1].x_m - b[hi - 1].x_m).abs())
+            })
+        })
+        .collect()
+}
+
+/// Pair switches of the same kind (from → to) in time order, each within
+/// `window` of its partner. Returns (matched, |offsets|, unmatched a, unmatched b).
+fn match_switches(
+    a: &[ModeSwitch],
+    b: &[ModeSwitch],
+    window: f64,
+) -> (usize, Vec<f64>, Vec<Unmatched>, Vec<Unmatched>) {
+    let mut used = vec![false; b.len()];
+    let mut offsets = Vec::new();
+    let mut un_a = Vec::new();
+    let mut start = 0usize;
+    for s in a {
+        while start < b.len() && b[start].t_s < s.t_s - window {
+            start += 1;
+        }
+        let best = (start..b.len())
+            .take_while(|&j| b[j].t_s <= s.t_s + window)
+            .filter(|&j| !used[j] && b[j].from == s.from && b[j].to == s.to)
+            .min_by(|&i, &j| (b[i].t_s - s.t_s).abs().total_cmp(&(b[j].t_s - s.t_s).abs()));
+        match best {
+            Some(j) => {
+                used[j] = true;
+                offsets.push((b[j].t_s - s.t_s).abs());
+            }
+            None => un_a.push(Unmatched { t_s: s.t_s, from: s.from, to: s.to }),
+        }
+    }
+    let un_b: Vec<Unmatched> = b
+        .iter()
+        .zip(&used)
+        .filter(|(_, u)| !**u)
+        .map(|(s, _)| Unmatched { t_s: s.t_s, from: s.from, to: s.to })
+        .collect();
+    (offsets.len(), offsets, un_a, un_b)
+}

@@ -1,0 +1,125 @@
+//! The validation harness: run a scene on both engines, measure how far the
+//! rigid-body engine is from the analytic model, check tolerances, and study
+//! convergence in dt.
+
+pub mod cases;
+pub mod convergence;
+pub mod metrics;
+
+use serde::Serialize;
+
+use crate::error::{SceneError, SimError};
+use crate::model::{Model, NormalForce};
+use crate::scene::load;
+use crate::trace::{Summary, Trace};
+pub use cases::Case;
+pub use metrics::{Metrics, compare};
+
+/// Switches of the two engines within this time of each other are partners.
+pub const MATCH_WINDOW_S: f64 = 0.05;
+
+#[derive(Debug, thiserror::Error)]
+pub enum ValidateError {
+    #[error("case `{case}`: {source}")]
+    Scene { case: String, source: SceneError },
+    #[error("case `{case}`: {source}")]
+    Sim { case: String, source: SimError },
+    #[error("case `{case}`: unknown metric `{metric}` in its tolerances")]
+    UnknownMetric { case: String, metric: String },
+}
+
+/// A metric outside its limit.
+#[derive(Debug, Clone, Serialize)]
+pub struct Failure {
+    pub metric: String,
+    pub value: f64,
+    pub limit: f64,
+    /// "max" (value must be ≤ limit) or "at_least".
+    pub kind: &'static str,
+}
+
+impl std::fmt::Display for Failure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let rel = if self.kind == "max" { "<=" } else { ">=" };
+        write!(f, "{} = {:.4e}, limit {rel} {:.4e}", self.metric, self.value, self.limit)
+    }
+}
+
+/// The traces of one cross-check: rapier and the ODE in both variants, at the
+/// same instants.
+pub struct CrossCheck {
+    pub model: Model,
+    pub rapier: Trace,
+    pub rigid: Trace,
+    pub paper: Trace,
+}
+
+/// Run `model` on rapier and on the ODE (both variants) at rapier's sample instants.
+pub fn cross_check(model: &Model) -> Result<CrossCheck, SimError> {
+    let rapier = crate::rigid::run(model)?;
+    let (dt, every, n_steps) = crate::rigid::sampling(model);
+    let mut m = model.clone();
+    m.duration_tau = model.scale.tau(n_steps as f64 * dt);
+    let step = model.scale.tau(every as f64 * dt);
+    m.normal_force = NormalForce::Rigid;
+    let rigid = crate::ode::run_on_grid(&m, step)?;
+    m.normal_force = NormalForce::Paper;
+    let paper = crate::ode::run_on_grid(&m, step)?;
+    Ok(CrossCheck { model: model.clone(), rapier, rigid, paper })
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct CaseResult {
+    pub case: String,
+    pub scene: String,
+    pub set: Vec<String>,
+    pub why: String,
+    pub vs_rigid: Metrics,
+    pub vs_paper: Metrics,
+    pub rapier: Summary,
+    pub ode_rigid: Summary,
+    pub ode_paper: Summary,
+    pub failures: Vec<Failure>,
+}
+
+impl CaseResult {
+    pub fn passed(&self) -> bool {
+        self.failures.is_empty()
+    }
+}
+
+/// Run one case; the traces are returned for plotting.
+pub fn run_case(case: &Case) -> Result<(CaseResult, CrossCheck), ValidateError> {
+    let model = load(&case.scene, &case.set)
+        .map_err(|source| ValidateError::Scene { case: case.name.clone(), source })?;
+    let cc = cross_check(&model)
+        .map_err(|source| ValidateError::Sim { case: case.name.clone(), source })?;
+    let vs_rigid = compare(&cc.rigid, &cc.rapier, MATCH_WINDOW_S);
+    let vs_paper = compare(&cc.paper, &cc.rapier, MATCH_WINDOW_S);
+    let mut failures = Vec::new();
+    for (kind, limits) in [("max", &case.max), ("at_least", &case.at_least)] {
+        for (metric, &limit) in limits {
+            let value = vs_rigid.get(metric).ok_or_else(|| ValidateError::UnknownMetric {
+                case: case.name.clone(),
+                metric: metric.clone(),
+            })?;
+            let ok = if kind == "max" { value <= limit } else { value >= limit };
+            if !ok {
+                failures.push(Failure { metric: metric.clone(), value, limit, kind });
+            }
+        }
+    }
+    let result = CaseResult {
+        case: case.name.clone(),
+        scene: case.scene.clone(),
+        set: case.set.clone(),
+        why: case.why.clone(),
+        vs_rigid,
+        vs_paper,
+        rapier: Summary::of(&cc.rapier),
+        ode_rigid: Summary::of(&cc.rigid),
+        ode_paper: Summary::of(&cc.paper),
+        failures,
+    };
+    Ok((result, cc))
+}
