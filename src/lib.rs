@@ -5,6 +5,7 @@
 //! Data flows one way: scene file → [`scene`] → validated [`model::Model`] →
 //! engine ([`ode`] or [`rigid`]) → [`trace::Trace`] → analysis and reports.
 
+pub mod analysis;
 pub mod bench;
 pub mod control;
 pub mod engine;

@@ -210,8 +210,59 @@ fn suite_report(
     );
     if let Some(st) = study {
         let _ = writeln!(s, "## Convergence study\n");
+        s.push_str(&accuracy_summary(st));
         s.push_str(&markdown::convergence(st));
         let _ = writeln!(s, "\n![convergence]({prefix}convergence/convergence.svg)\n");
     }
+    s
+}
+
+/// The accuracy target of the validation issue against the study's rows.
+fn accuracy_summary(st: &convergence::Study) -> String {
+    const THETA: f64 = 1e-4;
+    const X: f64 = 2e-5;
+    let d = capsim::rigid::EngineSettings::default();
+    let mut s = String::new();
+    let row = st
+        .rapier
+        .iter()
+        .find(|r| r.dt_s == d.dt_s && r.substeps == d.substeps && r.torque == d.torque);
+    if let Some(r) = row {
+        let _ = writeln!(
+            s,
+            "**Accuracy target** (10 s of `{}` at dt = 1e-4 s: max abs Δθ ≤ 1e-4 rad, abs Δx(10 s) ≤ 2e-5 m). At the defaults (dt = {:e} s, {} substep, torque `{:?}`): max abs Δθ = {} rad ({}), abs Δx(T) = {} m ({}), {:.0} steps/s.",
+            st.scene,
+            r.dt_s,
+            r.substeps,
+            r.torque,
+            markdown::e(r.max_theta_rad),
+            if r.max_theta_rad <= THETA { "met" } else { "not met" },
+            markdown::e(r.final_x_abs_m),
+            if r.final_x_abs_m <= X { "met" } else { "not met" },
+            r.steps_per_s
+        );
+    }
+    let best = st
+        .rapier
+        .iter()
+        .filter(|r| r.max_theta_rad <= THETA && r.final_x_abs_m <= X)
+        .max_by(|a, b| a.dt_s.total_cmp(&b.dt_s).then(b.wall_s.total_cmp(&a.wall_s)));
+    if let Some(b) = best {
+        let _ = writeln!(
+            s,
+            " The largest dt meeting both: {:e} s with {} substep(s), torque `{:?}` (max abs Δθ {} rad, abs Δx(T) {} m, {:.0} steps/s).",
+            b.dt_s,
+            b.substeps,
+            b.torque,
+            markdown::e(b.max_theta_rad),
+            markdown::e(b.final_x_abs_m),
+            b.steps_per_s
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\n**What limits the error.** θ converges at first order (observed order {:.2}) and, at dt = 1e-4 s, the `leapfrog` torque evaluation (spring, damper and motor at t_n with θ_n and the rate extrapolated to t_n, the force time of rapier's symplectic Euler) is about half the error of `explicit` (rate of the last step) and an eighth of `midstep` (everything at t_n + dt/2): a time shift of the torque by dt/2 is the largest error we tried. Substeps make θ worse, not better (the user torque is held over the step while the revolute joint is re-solved per substep). The x error does not converge smoothly (observed order {:.2}): each of the 200 slip reversals and stops is resolved inside one step by the contact solver's friction impulse, an O(dt) error at random sign per event. The floor near 2e-5 rad at dt ≤ 2e-5 s comes from the joint and contact regularisation. Defaults: dt = 1e-4 s, 1 substep, `leapfrog`, contact 1000 Hz — the fastest settings that pass the suite's tolerances and the θ target.\n",
+        st.order_theta, st.order_x
+    );
     s
 }

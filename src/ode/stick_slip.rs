@@ -76,6 +76,9 @@ pub struct RunInfo {
     pub switches: Vec<Switch>,
     pub stats: Stats,
     pub last: Point,
+    /// Smallest normal force n seen at step ends and events at or after
+    /// `OutputGrid::start` (dimensionless).
+    pub min_normal: f64,
 }
 
 /// Where to sample: τ = start + k·step for k = 0, 1, … inside the run, plus
@@ -189,11 +192,13 @@ pub fn simulate(
             switches,
             stats,
             last: p,
+            min_normal: p.dynamics.normal,
         });
     };
     let initial_mode = mode;
     let mut zero_length = 0usize;
     let mut h_last = f64::INFINITY;
+    let mut min_normal = f64::INFINITY;
 
     'modes: loop {
         let mut rhs = |t: f64, s: &[f64; N]| sys.rhs(mode, t, s);
@@ -258,6 +263,7 @@ pub fn simulate(
                         switches,
                         stats,
                         last,
+                        min_normal: min_normal.min(0.0),
                     });
                 };
                 if next != mode {
@@ -269,6 +275,10 @@ pub fn simulate(
                 continue 'modes;
             }
             g_prev = sys.guards(mode, stepper.t, &stepper.y).0;
+            if stepper.t >= grid.start {
+                let n_idx = if mode == Mode::Stick { 2 } else { 1 };
+                min_normal = min_normal.min(g_prev[n_idx]);
+            }
             first = false;
         }
         stats = add(stats, stepper.stats);
@@ -277,7 +287,14 @@ pub fn simulate(
         if grid.include_final && last_grid < tau_end {
             sink(&last);
         }
-        return Ok(RunInfo { outcome: Outcome::Completed, initial_mode, switches, stats, last });
+        return Ok(RunInfo {
+            outcome: Outcome::Completed,
+            initial_mode,
+            switches,
+            stats,
+            last,
+            min_normal,
+        });
     }
 }
 

@@ -1,0 +1,77 @@
+//! Locate, between neighbouring sweep values, where the steady state gains or
+//! loses stick phases (grazing) or changes period, by bisection.
+
+use serde::Serialize;
+
+use super::poincare::{Section, SectionOutcome};
+use super::sweep::{SweepPoint, SweepSpec};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Feature {
+    /// Stick phases appear or vanish.
+    StickOnset,
+    /// The period on the section changes.
+    PeriodChange,
+}
+
+/// The state a feature looks at, as a label.
+fn state(f: Feature, s: &Section) -> Option<String> {
+    if s.outcome != SectionOutcome::Ok {
+        return None;
+    }
+    Some(match f {
+        Feature::StickOnset => {
+            (if s.stick_fraction > 0.0 { "sticks" } else { "no-stick" }).to_string()
+        }
+        Feature::PeriodChange => s.period.map_or("none".into(), |p| format!("period-{p}")),
+    })
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct Located {
+    pub feature: Feature,
+    pub lo: f64,
+    pub hi: f64,
+    pub value: f64,
+    pub from: String,
+    pub to: String,
+    pub evaluations: usize,
+}
+
+/// Bisect every change of `feature` between neighbours to `tol` in the parameter.
+pub fn locate(spec: &SweepSpec, points: &[SweepPoint], feature: Feature, tol: f64) -> Vec<Located> {
+    let mut out = vec![];
+    for w in points.windows(2) {
+        if w[1].index != w[0].index + 1 {
+            continue;
+        }
+        let (Some(sa), Some(sb)) = (state(feature, &w[0].section), state(feature, &w[1].section))
+        else {
+            continue;
+        };
+        if sa == sb {
+            continue;
+        }
+        let (mut lo, mut hi) = (w[0].value, w[1].value);
+        let mut n = 0;
+        while (hi - lo).abs() > tol && n < 60 {
+            let mid = 0.5 * (lo + hi);
+            n += 1;
+            match state(feature, &spec.eval(mid)) {
+                Some(s) if s == sa => lo = mid,
+                _ => hi = mid,
+            }
+        }
+        out.push(Located {
+            feature,
+            lo,
+            hi,
+            value: 0.5 * (lo + hi),
+            from: sa,
+            to: sb,
+            evaluations: n,
+        });
+    }
+    out
+}

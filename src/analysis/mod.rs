@@ -1,0 +1,6 @@
+//! Analyses of runs: Poincaré sections, period detection, parameter sweeps
+//! and locating where the steady state changes.
+
+pub mod locate;
+pub mod poincare;
+pub mod sweep;
