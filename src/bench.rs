@@ -79,3 +79,40 @@ pub fn rapier_steps(repeats: usize, sets: &[String]) -> Result<String, SceneErro
         10.0 / med
     ))
 }
+
+/// A 1000-point rho sweep of `paper-fig3` (rho 0.1..5.1, 100 transient and 50
+/// recorded periods) on the ODE engine, on all cores; and rapier's points/s.
+pub fn sweep(repeats: usize, rapier_points: usize) -> Result<String, SceneError> {
+    use crate::analysis::poincare::SectionSettings;
+    use crate::analysis::sweep::{SweepSpec, linspace, run};
+    use crate::engine::Engine;
+    let never = std::sync::atomic::AtomicBool::new(false);
+    let settings = SectionSettings::default();
+    let spec = SweepSpec::new("paper-fig3", &[], "params.rho", linspace(0.1, 5.1, 1000), Engine::Ode, settings)?;
+    let threads = rayon::current_num_threads();
+    let (med, lo, hi) = time_median(repeats, || {
+        run(&spec, 0..1000, 0, &never, &|| {});
+    });
+    let mut out = format!(
+        "sweep, paper-fig3, 1000 rho values, 100 + 50 periods, ODE, {threads} threads (median of {repeats}):\n  {med:.3} s (min {lo:.3}, max {hi:.3}); {:.0} points/s\n",
+        1000.0 / med
+    );
+    if rapier_points > 0 {
+        let spec = SweepSpec::new(
+            "paper-fig3",
+            &[],
+            "params.rho",
+            linspace(0.5, 1.5, rapier_points),
+            Engine::Rapier,
+            SectionSettings { period_tol: 1e-4, ..settings },
+        )?;
+        let (med, _, _) = time_median(1, || {
+            run(&spec, 0..rapier_points, 0, &never, &|| {});
+        });
+        out.push_str(&format!(
+            "  rapier engine (dt = 1e-4 s): {rapier_points} points in {med:.2} s on {threads} threads; {:.2} points/s\n",
+            rapier_points as f64 / med
+        ));
+    }
+    Ok(out)
+}

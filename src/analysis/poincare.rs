@@ -86,8 +86,7 @@ fn summarise(
     model: &Model,
     points: Vec<SectionPoint>,
     phases: &[(f64, f64, Mode)],
-    t0: f64,
-    t1: f64,
+    (t0, t1): (f64, f64),
     min_normal_force_n: f64,
     s: &SectionSettings,
     outcome: SectionOutcome,
@@ -194,7 +193,7 @@ fn ode_section(m: &Model, period_tau: f64, s: &SectionSettings) -> Section {
     }
     phases.push((sc.t_s(a), sc.t_s(info.last.tau), mode));
     let (t0, t1) = (sc.t_s(start), sc.t_s(info.last.tau));
-    summarise(m, points, &phases, t0, t1, sc.force_n(info.min_normal), s, outcome)
+    summarise(m, points, &phases, (t0, t1), sc.force_n(info.min_normal), s, outcome)
 }
 
 /// Rapier samples every `RAPIER_SAMPLE_S`; section points are interpolated
@@ -254,7 +253,7 @@ pub fn section_of_trace(m: &Model, trace: &Trace, period_tau: f64, s: &SectionSe
     let t1 = trace.last().map_or(t0, |p| p.t_s);
     let min_n =
         smp.iter().filter(|p| p.t_s >= t0).map(|p| p.normal_force_n).fold(f64::INFINITY, f64::min);
-    summarise(m, points, &trace.phases(), t0, t1, min_n, s, outcome)
+    summarise(m, points, &trace.phases(), (t0, t1), min_n, s, outcome)
 }
 
 #[cfg(test)]

@@ -36,9 +36,14 @@ impl SweepSpec {
         let source = resolve(scene)?;
         let sets = sets.iter().map(|s| Override::parse(s)).collect::<Result<Vec<_>, _>>()?;
         let spec = SweepSpec { source, sets, param: param.to_string(), values, engine, settings };
-        // Validate the key and the base scene once, up front.
+        // The base scene and the key are checked up front; a value out of
+        // range only makes its own row an error.
+        compile_source(&spec.source, &spec.sets)?;
         if let Some(&v) = spec.values.first() {
-            spec.model_at(v)?;
+            match spec.model_at(v) {
+                Ok(_) | Err(SceneError::Invalid { .. }) => {}
+                Err(e) => return Err(e),
+            }
         }
         Ok(spec)
     }

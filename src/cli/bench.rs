@@ -8,6 +8,8 @@ pub enum What {
     Ode,
     /// Rapier steps per second at the default engine settings.
     Rapier,
+    /// A 1000-point ODE sweep (and rapier points/s).
+    Sweep,
     All,
 }
 
@@ -29,6 +31,9 @@ pub fn bench(a: BenchArgs) -> anyhow::Result<ExitCode> {
     }
     if matches!(a.what, What::Rapier | What::All) {
         print!("{}", capsim::bench::rapier_steps(a.repeats.min(5), &a.set)?);
+    }
+    if matches!(a.what, What::Sweep | What::All) {
+        print!("{}", capsim::bench::sweep(a.repeats.min(3), 4)?);
     }
     Ok(ExitCode::SUCCESS)
 }

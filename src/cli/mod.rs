@@ -3,7 +3,9 @@
 
 mod bench;
 mod list;
+mod plot;
 mod run;
+mod sweep;
 mod validate;
 
 use std::process::ExitCode;
@@ -36,6 +38,10 @@ enum Command {
     Bench(bench::BenchArgs),
     /// Cross-check rapier against the ODE model; convergence study; reports.
     Validate(validate::ValidateArgs),
+    /// Poincaré sections over a parameter range; bifurcation diagrams.
+    Sweep(sweep::SweepArgs),
+    /// Time histories, phase portraits and Poincaré points of one scene (SVG).
+    Plot(plot::PlotArgs),
 }
 
 pub fn main() -> ExitCode {
@@ -45,6 +51,8 @@ pub fn main() -> ExitCode {
         Command::Run(a) => run::run(a),
         Command::Bench(a) => bench::bench(a),
         Command::Validate(a) => validate::validate(a),
+        Command::Sweep(a) => sweep::sweep_cmd(a),
+        Command::Plot(a) => plot::plot_cmd(a),
     };
     match result {
         Ok(code) => code,

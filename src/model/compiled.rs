@@ -48,6 +48,8 @@ pub struct Model {
     pub output_interval_tau: f64,
     pub ode: OdeSettings,
     pub engine: EngineSettings,
+    /// The scene's `[sweep]` defaults, if any: (param, from, to, steps).
+    pub sweep: Option<(String, f64, f64, usize)>,
 }
 
 impl Model {

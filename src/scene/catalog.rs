@@ -22,6 +22,8 @@ scenes!(
     "table1-si",
     "sticking-mu0.1",
     "liftoff-demo",
+    "paper-fig3",
+    "paper-fig8",
 );
 
 pub fn find(name: &str) -> Option<&'static str> {

@@ -238,5 +238,6 @@ pub fn compile(f: &SceneFile) -> Result<Model, Invalid> {
         output_interval_tau: scale.tau(dt_out),
         ode,
         engine,
+        sweep: f.sweep.as_ref().map(|w| (w.param.clone(), w.from, w.to, w.steps)),
     })
 }

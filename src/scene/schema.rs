@@ -24,6 +24,19 @@ pub struct SceneFile {
     pub ode: OdeTable,
     #[serde(default)]
     pub engine: EngineTable,
+    /// Defaults for `capsim sweep` on this scene.
+    pub sweep: Option<SweepTable>,
+}
+
+/// `[sweep]`: the parameter range a scene is meant to be swept over.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepTable {
+    /// Dotted scene key, e.g. "params.rho".
+    pub param: String,
+    pub from: f64,
+    pub to: f64,
+    pub steps: usize,
 }
 
 /// Either the SI set or the dimensionless set (with an optional scale).

@@ -1,0 +1,245 @@
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use anyhow::{Context, bail};
+use clap::{Args, Subcommand};
+
+use capsim::analysis::locate::{Feature, locate};
+use capsim::analysis::poincare::SectionSettings;
+use capsim::analysis::sweep::{self, SweepSpec, linspace};
+use capsim::engine::Engine;
+use capsim::report::plot::{self, Panel, Series};
+use capsim::trace::csv::write_atomic;
+
+#[derive(Subcommand)]
+pub enum SweepCommand {
+    /// Join the sweep.csv/poincare.csv of shards into one sweep.
+    Merge {
+        /// Shard output directories.
+        dirs: Vec<PathBuf>,
+        #[arg(long)]
+        out: PathBuf,
+    },
+}
+
+#[derive(Args)]
+#[command(args_conflicts_with_subcommands = true)]
+pub struct SweepArgs {
+    #[command(subcommand)]
+    pub command: Option<SweepCommand>,
+    /// A built-in scene or scene file (its [sweep] table gives the defaults).
+    pub scene: Option<String>,
+    /// The swept scene key, e.g. params.rho.
+    #[arg(long)]
+    pub param: Option<String>,
+    /// FROM:TO, inclusive.
+    #[arg(long)]
+    pub range: Option<String>,
+    /// Number of values.
+    #[arg(long)]
+    pub steps: Option<usize>,
+    #[arg(long, value_enum, default_value = "ode")]
+    pub engine: Engine,
+    /// Forcing periods dropped before recording.
+    #[arg(long, default_value_t = 100)]
+    pub transient: usize,
+    /// Forcing periods recorded on the section.
+    #[arg(long, default_value_t = 50)]
+    pub record: usize,
+    /// Section points closer than this (dimensionless) are the same point
+    /// (default 1e-6 for the ODE, 1e-4 for rapier).
+    #[arg(long)]
+    pub period_tol: Option<f64>,
+    /// Worker threads (0 = all cores).
+    #[arg(long, default_value_t = 0)]
+    pub threads: usize,
+    #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
+    pub set: Vec<String>,
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Run only slice I of N (0-based), e.g. 3/10, for job arrays.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
+    /// Bisect between neighbours where this changes, to 1e-4 in the parameter.
+    #[arg(long, value_enum)]
+    pub locate: Vec<Feature>,
+}
+
+fn parse_range(s: &str) -> anyhow::Result<(f64, f64)> {
+    let (a, b) = s.split_once(':').context("--range takes FROM:TO, e.g. 0.1:5.1")?;
+    let a: f64 = a.trim().parse().with_context(|| format!("--range: `{a}` is not a number"))?;
+    let b: f64 = b.trim().parse().with_context(|| format!("--range: `{b}` is not a number"))?;
+    if !(a.is_finite() && b.is_finite()) {
+        bail!("--range: FROM and TO must be finite");
+    }
+    Ok((a, b))
+}
+
+fn parse_shard(s: &str, n_values: usize) -> anyhow::Result<std::ops::Range<usize>> {
+    let (i, n) = s.split_once('/').context("--shard takes I/N, e.g. 0/10")?;
+    let (i, n): (usize, usize) = (i.parse().context("--shard I")?, n.parse().context("--shard N")?);
+    if n == 0 || i >= n {
+        bail!("--shard {s}: need 0 <= I < N");
+    }
+    Ok(i * n_values / n..(i + 1) * n_values / n)
+}
+
+pub fn sweep_cmd(a: SweepArgs) -> anyhow::Result<ExitCode> {
+    if let Some(SweepCommand::Merge { dirs, out }) = a.command {
+        return merge(&dirs, &out);
+    }
+    let scene = a.scene.clone().context("give a scene (or `sweep merge`)")?;
+    let base = capsim::scene::load(&scene, &a.set)?;
+    let defaults = base.sweep.clone();
+    let param = a.param.clone().or(defaults.as_ref().map(|d| d.0.clone())).context("give --param (the scene has no [sweep] table)")?;
+    let (from, to) = match &a.range {
+        Some(r) => parse_range(r)?,
+        None => defaults.as_ref().map(|d| (d.1, d.2)).context("give --range FROM:TO")?,
+    };
+    let steps = a.steps.or(defaults.as_ref().map(|d| d.3)).context("give --steps")?;
+    let settings = SectionSettings {
+        transient_periods: a.transient,
+        record_periods: a.record,
+        period_tol: a.period_tol.unwrap_or(if a.engine == Engine::Ode { 1e-6 } else { 1e-4 }),
+        ..SectionSettings::default()
+    };
+    let spec = SweepSpec::new(&scene, &a.set, &param, linspace(from, to, steps), a.engine, settings)?;
+    let indices = match &a.shard {
+        Some(s) => parse_shard(s, steps)?,
+        None => 0..steps,
+    };
+    let out = a.out.clone().unwrap_or_else(|| PathBuf::from("out").join(format!("sweep-{}", base.name)));
+
+    let cancel = Arc::new(AtomicBool::new(false));
+    {
+        let c = cancel.clone();
+        let _ = ctrlc::set_handler(move || c.store(true, Ordering::Relaxed));
+    }
+    let bar = indicatif::ProgressBar::new(indices.len() as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} points  {elapsed} < {eta}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let n_wanted = indices.len();
+    let points = sweep::run(&spec, indices, a.threads, &cancel, &|| bar.inc(1));
+    bar.finish_and_clear();
+    let interrupted = cancel.load(Ordering::Relaxed);
+
+    std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
+    write_atomic(&out.join("sweep.csv"), &sweep::sweep_csv(&points, &param)?)?;
+    write_atomic(&out.join("poincare.csv"), &sweep::poincare_csv(&points)?)?;
+    if interrupted {
+        eprintln!("interrupted: {} of {n_wanted} points written to {}", points.len(), out.display());
+        return Ok(ExitCode::from(130));
+    }
+    plots(&out, &points, &param)?;
+    let ok = points.iter().filter(|p| p.section.outcome.label() == "ok").count();
+    println!("{} points ({ok} ok) -> {}", points.len(), out.display());
+
+    if !a.locate.is_empty() {
+        let mut w = csv::Writer::from_writer(vec![]);
+        w.write_record(["feature", "value", "lo", "hi", "from", "to", "evaluations"])?;
+        for f in &a.locate {
+            for l in locate(&spec, &points, *f, 1e-4) {
+                println!("{:?}: {param} = {:.5} ({} -> {}), bracket [{:.6}, {:.6}]", l.feature, l.value, l.from, l.to, l.lo, l.hi);
+                w.write_record([
+                    format!("{:?}", l.feature),
+                    l.value.to_string(),
+                    l.lo.to_string(),
+                    l.hi.to_string(),
+                    l.from,
+                    l.to,
+                    l.evaluations.to_string(),
+                ])?;
+            }
+        }
+        write_atomic(&out.join("located.csv"), &w.into_inner().map_err(|e| e.into_error())?)?;
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn plots(out: &Path, points: &[sweep::SweepPoint], param: &str) -> anyhow::Result<()> {
+    let name = param.rsplit('.').next().unwrap_or(param);
+    let dots = |f: fn(&capsim::analysis::poincare::SectionPoint) -> f64| -> Vec<(f64, f64)> {
+        points.iter().flat_map(|p| p.section.points.iter().map(move |q| (p.value, f(q)))).collect()
+    };
+    let bif = [
+        Panel {
+            title: format!("Poincaré section: theta against {name}"),
+            x_label: name,
+            y_label: "theta [rad]".into(),
+            series: vec![Series { name: "theta", points: dots(|q| q.theta_rad), color: plot::BLUE_ }],
+            log_y: false,
+            dots: true,
+        },
+        Panel {
+            title: format!("Poincaré section: capsule velocity against {name}"),
+            x_label: name,
+            y_label: "x_dot [m/s]".into(),
+            series: vec![Series { name: "x_dot", points: dots(|q| q.x_dot_m_s), color: plot::ORANGE_ }],
+            log_y: false,
+            dots: true,
+        },
+    ];
+    let p = out.join("bifurcation.svg");
+    plot::panels(&p, &bif, 900).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
+    let vel = [Panel {
+        title: format!("average velocity against {name}"),
+        x_label: name,
+        y_label: "avg velocity [m/s]".into(),
+        series: vec![Series {
+            name: "avg velocity",
+            points: points.iter().map(|p| (p.value, p.section.avg_velocity_m_s)).collect(),
+            color: plot::GREEN_,
+        }],
+        log_y: false,
+        dots: false,
+    }];
+    let p = out.join("avg_velocity.svg");
+    plot::panels(&p, &vel, 900).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
+    Ok(())
+}
+
+/// Concatenate shards, ordered by index; refuse duplicates.
+fn merge(dirs: &[PathBuf], out: &Path) -> anyhow::Result<ExitCode> {
+    if dirs.is_empty() {
+        bail!("sweep merge: give the shard directories");
+    }
+    for file in ["sweep.csv", "poincare.csv"] {
+        let mut header: Option<csv::StringRecord> = None;
+        let mut rows: Vec<(usize, usize, csv::StringRecord)> = vec![];
+        for (d, dir) in dirs.iter().enumerate() {
+            let path = dir.join(file);
+            let mut r = csv::Reader::from_path(&path).with_context(|| format!("reading {}", path.display()))?;
+            let h = r.headers()?.clone();
+            if header.as_ref().is_some_and(|x| *x != h) {
+                bail!("{}: columns differ from the other shards", path.display());
+            }
+            header = Some(h);
+            for (line, rec) in r.records().enumerate() {
+                let rec = rec?;
+                let idx: usize = rec.get(0).unwrap_or("").parse().with_context(|| format!("{}: bad index", path.display()))?;
+                rows.push((idx, d * 1_000_000_000 + line, rec));
+            }
+        }
+        rows.sort_by_key(|r| (r.0, r.1));
+        if file == "sweep.csv" {
+            if let Some(w) = rows.windows(2).find(|w| w[0].0 == w[1].0) {
+                bail!("sweep merge: index {} appears in two shards", w[0].0);
+            }
+        }
+        let mut w = csv::Writer::from_writer(vec![]);
+        if let Some(h) = &header {
+            w.write_record(h)?;
+        }
+        for (_, _, rec) in &rows {
+            w.write_record(rec)?;
+        }
+        std::fs::create_dir_all(out)?;
+        write_atomic(&out.join(file), &w.into_inner().map_err(|e| e.into_error())?)?;
+    }
+    println!("merged {} shards -> {}", dirs.len(), out.display());
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,80 @@
+//! Sweeps: determinism across thread counts, shards, cancellation, locating.
+
+use std::process::Command;
+use std::sync::atomic::AtomicBool;
+
+use capsim::analysis::locate::{Feature, locate};
+use capsim::analysis::poincare::SectionSettings;
+use capsim::analysis::sweep::{SweepSpec, linspace, poincare_csv, run, sweep_csv};
+use capsim::engine::Engine;
+
+fn small(param: &str, a: f64, b: f64, n: usize) -> SweepSpec {
+    let s = SectionSettings { transient_periods: 30, record_periods: 10, ..Default::default() };
+    SweepSpec::new("paper-fig3", &[], param, linspace(a, b, n), Engine::Ode, s).unwrap()
+}
+
+#[test]
+fn results_are_bit_identical_for_any_thread_count() {
+    let spec = small("params.rho", 0.5, 2.0, 8);
+    let never = AtomicBool::new(false);
+    let one = run(&spec, 0..8, 1, &never, &|| {});
+    let two = run(&spec, 0..8, 2, &never, &|| {});
+    assert_eq!(sweep_csv(&one, "params.rho").unwrap(), sweep_csv(&two, "params.rho").unwrap());
+    assert_eq!(poincare_csv(&one).unwrap(), poincare_csv(&two).unwrap());
+    assert!(one.iter().all(|p| p.section.points.len() == 11));
+}
+
+#[test]
+fn a_cancelled_sweep_returns_what_it_finished() {
+    let spec = small("params.rho", 0.5, 2.0, 4);
+    let cancelled = AtomicBool::new(true);
+    assert!(run(&spec, 0..4, 1, &cancelled, &|| {}).is_empty());
+}
+
+#[test]
+fn invalid_values_become_error_rows_not_a_crash() {
+    let spec = small("params.rho", -1.0, 1.0, 3);
+    let never = AtomicBool::new(false);
+    let pts = run(&spec, 0..3, 1, &never, &|| {});
+    assert_eq!(pts[0].section.outcome.label(), "error");
+    assert_eq!(pts[2].section.outcome.label(), "ok");
+}
+
+/// Near mu = 0.0731 (paper-fig6-rho0.9) the steady state starts to stick
+/// once a period; the onset is bracketed to 1e-4.
+#[test]
+fn stick_onset_is_located_to_1e_4() {
+    let s = SectionSettings { transient_periods: 50, record_periods: 20, ..Default::default() };
+    let spec = SweepSpec::new("paper-fig6-rho0.9", &[], "params.mu", linspace(0.070, 0.076, 3), Engine::Ode, s).unwrap();
+    let never = AtomicBool::new(false);
+    let pts = run(&spec, 0..3, 0, &never, &|| {});
+    let found = locate(&spec, &pts, Feature::StickOnset, 1e-4);
+    assert_eq!(found.len(), 1, "{found:?}");
+    let l = &found[0];
+    assert!(l.hi - l.lo <= 1e-4 && l.from == "no-stick" && l.to == "sticks");
+    assert!(l.value > 0.0725 && l.value < 0.0735, "onset at {}", l.value);
+}
+
+#[test]
+fn shards_merge_into_the_full_sweep() {
+    let bin = env!("CARGO_BIN_EXE_capsim");
+    let tmp = std::env::temp_dir().join(format!("capsim-sweep-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&tmp);
+    let base = ["sweep", "paper-fig3", "--range", "0.5:2.0", "--steps", "6", "--transient", "20", "--record", "5"];
+    let go = |extra: &[&str]| {
+        let o = Command::new(bin).args(base).args(extra).output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    };
+    let d = |n: &str| tmp.join(n).to_str().unwrap().to_string();
+    go(&["--out", &d("full")]);
+    go(&["--out", &d("s0"), "--shard", "0/2"]);
+    go(&["--out", &d("s1"), "--shard", "1/2"]);
+    let o = Command::new(bin).args(["sweep", "merge", &d("s1"), &d("s0"), "--out", &d("merged")]).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for f in ["sweep.csv", "poincare.csv"] {
+        let a = std::fs::read(tmp.join("full").join(f)).unwrap();
+        let b = std::fs::read(tmp.join("merged").join(f)).unwrap();
+        assert_eq!(a, b, "{f} differs after merge");
+    }
+    assert!(tmp.join("full/bifurcation.svg").is_file() && tmp.join("full/avg_velocity.svg").is_file());
+}
