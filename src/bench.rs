@@ -88,7 +88,14 @@ pub fn sweep(repeats: usize, rapier_points: usize) -> Result<String, SceneError>
     use crate::engine::Engine;
     let never = std::sync::atomic::AtomicBool::new(false);
     let settings = SectionSettings::default();
-    let spec = SweepSpec::new("paper-fig3", &[], "params.rho", linspace(0.1, 5.1, 1000), Engine::Ode, settings)?;
+    let spec = SweepSpec::new(
+        "paper-fig3",
+        &[],
+        "params.rho",
+        linspace(0.1, 5.1, 1000),
+        Engine::Ode,
+        settings,
+    )?;
     let threads = rayon::current_num_threads();
     let (med, lo, hi) = time_median(repeats, || {
         run(&spec, 0..1000, 0, &never, &|| {});

@@ -45,7 +45,15 @@ fn invalid_values_become_error_rows_not_a_crash() {
 #[test]
 fn stick_onset_is_located_to_1e_4() {
     let s = SectionSettings { transient_periods: 50, record_periods: 20, ..Default::default() };
-    let spec = SweepSpec::new("paper-fig6-rho0.9", &[], "params.mu", linspace(0.070, 0.076, 3), Engine::Ode, s).unwrap();
+    let spec = SweepSpec::new(
+        "paper-fig6-rho0.9",
+        &[],
+        "params.mu",
+        linspace(0.070, 0.076, 3),
+        Engine::Ode,
+        s,
+    )
+    .unwrap();
     let never = AtomicBool::new(false);
     let pts = run(&spec, 0..3, 0, &never, &|| {});
     let found = locate(&spec, &pts, Feature::StickOnset, 1e-4);
@@ -60,7 +68,18 @@ fn shards_merge_into_the_full_sweep() {
     let bin = env!("CARGO_BIN_EXE_capsim");
     let tmp = std::env::temp_dir().join(format!("capsim-sweep-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&tmp);
-    let base = ["sweep", "paper-fig3", "--range", "0.5:2.0", "--steps", "6", "--transient", "20", "--record", "5"];
+    let base = [
+        "sweep",
+        "paper-fig3",
+        "--range",
+        "0.5:2.0",
+        "--steps",
+        "6",
+        "--transient",
+        "20",
+        "--record",
+        "5",
+    ];
     let go = |extra: &[&str]| {
         let o = Command::new(bin).args(base).args(extra).output().unwrap();
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -69,12 +88,17 @@ fn shards_merge_into_the_full_sweep() {
     go(&["--out", &d("full")]);
     go(&["--out", &d("s0"), "--shard", "0/2"]);
     go(&["--out", &d("s1"), "--shard", "1/2"]);
-    let o = Command::new(bin).args(["sweep", "merge", &d("s1"), &d("s0"), "--out", &d("merged")]).output().unwrap();
+    let o = Command::new(bin)
+        .args(["sweep", "merge", &d("s1"), &d("s0"), "--out", &d("merged")])
+        .output()
+        .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     for f in ["sweep.csv", "poincare.csv"] {
         let a = std::fs::read(tmp.join("full").join(f)).unwrap();
         let b = std::fs::read(tmp.join("merged").join(f)).unwrap();
         assert_eq!(a, b, "{f} differs after merge");
     }
-    assert!(tmp.join("full/bifurcation.svg").is_file() && tmp.join("full/avg_velocity.svg").is_file());
+    assert!(
+        tmp.join("full/bifurcation.svg").is_file() && tmp.join("full/avg_velocity.svg").is_file()
+    );
 }

@@ -2,6 +2,7 @@
 //! subcommand. The work happens in the library.
 
 mod bench;
+mod claims;
 mod list;
 mod plot;
 mod run;
@@ -42,6 +43,8 @@ enum Command {
     Sweep(sweep::SweepArgs),
     /// Time histories, phase portraits and Poincaré points of one scene (SVG).
     Plot(plot::PlotArgs),
+    /// The paper's Sec. 3 claims next to what capsim finds (both variants).
+    Claims(claims::ClaimsArgs),
 }
 
 pub fn main() -> ExitCode {
@@ -53,6 +56,7 @@ pub fn main() -> ExitCode {
         Command::Validate(a) => validate::validate(a),
         Command::Sweep(a) => sweep::sweep_cmd(a),
         Command::Plot(a) => plot::plot_cmd(a),
+        Command::Claims(a) => claims::claims_cmd(a),
     };
     match result {
         Ok(code) => code,

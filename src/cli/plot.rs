@@ -32,31 +32,61 @@ pub fn plot_cmd(a: PlotArgs) -> anyhow::Result<ExitCode> {
         let trace = engine.run(&model)?;
         let dir = out.join(engine.name());
         std::fs::create_dir_all(&dir)?;
-        let pts = |f: fn(&capsim::trace::Sample) -> (f64, f64)| trace.samples.iter().map(f).collect::<Vec<_>>();
-        let err = |p: &std::path::Path, e: Box<dyn std::error::Error>| anyhow::anyhow!("{}: {e}", p.display());
+        let pts = |f: fn(&capsim::trace::Sample) -> (f64, f64)| {
+            trace.samples.iter().map(f).collect::<Vec<_>>()
+        };
+        let err = |p: &std::path::Path, e: Box<dyn std::error::Error>| {
+            anyhow::anyhow!("{}: {e}", p.display())
+        };
         let line = |name, points, color| Series { name, points, color };
         let p = dir.join("time_history.svg");
         let panels = [
-            Panel { title: format!("{}: capsule displacement", model.name), x_label: "t [s]", y_label: "x [m]".into(), series: vec![line("x", pts(|s| (s.t_s, s.x_m)), plot::BLUE_)], log_y: false, dots: false },
-            Panel { title: format!("{}: pendulum angle", model.name), x_label: "t [s]", y_label: "theta [rad]".into(), series: vec![line("theta", pts(|s| (s.t_s, s.theta_rad)), plot::ORANGE_)], log_y: false, dots: false },
+            Panel {
+                title: format!("{}: capsule displacement", model.name),
+                x_label: "t [s]",
+                y_label: "x [m]".into(),
+                series: vec![line("x", pts(|s| (s.t_s, s.x_m)), plot::BLUE_)],
+                log_y: false,
+                dots: false,
+            },
+            Panel {
+                title: format!("{}: pendulum angle", model.name),
+                x_label: "t [s]",
+                y_label: "theta [rad]".into(),
+                series: vec![line("theta", pts(|s| (s.t_s, s.theta_rad)), plot::ORANGE_)],
+                log_y: false,
+                dots: false,
+            },
         ];
         plot::panels(&p, &panels, 900).map_err(|e| err(&p, e))?;
 
         let periods = model.input.period().map_or(0, |t| (model.duration_tau / t).floor() as usize);
         let transient = a.transient.unwrap_or(periods / 2).min(periods);
-        let settings = SectionSettings { transient_periods: transient, record_periods: periods - transient, ..Default::default() };
+        let settings = SectionSettings {
+            transient_periods: transient,
+            record_periods: periods - transient,
+            ..Default::default()
+        };
         // The ODE's section comes exactly from its dense output; other
         // engines' from their trace, interpolated (and a looser tolerance).
         let sec = model.input.period().map(|t| match engine {
             capsim::engine::Engine::Ode => section(&model, engine, &settings),
-            _ => section_of_trace(&model, &trace, t, &SectionSettings { period_tol: 1e-4, ..settings }),
+            _ => section_of_trace(
+                &model,
+                &trace,
+                t,
+                &SectionSettings { period_tol: 1e-4, ..settings },
+            ),
         });
         let marks = |f: fn(&capsim::analysis::poincare::SectionPoint) -> (f64, f64)| {
             sec.as_ref().map_or(vec![], |s| s.points.iter().map(f).collect())
         };
         let p = dir.join("phase_pendulum.svg");
         let panels = [Panel {
-            title: format!("{}: pendulum phase portrait, Poincaré points after {transient} periods", model.name),
+            title: format!(
+                "{}: pendulum phase portrait, Poincaré points after {transient} periods",
+                model.name
+            ),
             x_label: "theta [rad]",
             y_label: "theta_dot [rad/s]".into(),
             series: vec![

@@ -93,7 +93,11 @@ pub fn sweep_cmd(a: SweepArgs) -> anyhow::Result<ExitCode> {
     let scene = a.scene.clone().context("give a scene (or `sweep merge`)")?;
     let base = capsim::scene::load(&scene, &a.set)?;
     let defaults = base.sweep.clone();
-    let param = a.param.clone().or(defaults.as_ref().map(|d| d.0.clone())).context("give --param (the scene has no [sweep] table)")?;
+    let param = a
+        .param
+        .clone()
+        .or(defaults.as_ref().map(|d| d.0.clone()))
+        .context("give --param (the scene has no [sweep] table)")?;
     let (from, to) = match &a.range {
         Some(r) => parse_range(r)?,
         None => defaults.as_ref().map(|d| (d.1, d.2)).context("give --range FROM:TO")?,
@@ -105,12 +109,14 @@ pub fn sweep_cmd(a: SweepArgs) -> anyhow::Result<ExitCode> {
         period_tol: a.period_tol.unwrap_or(if a.engine == Engine::Ode { 1e-6 } else { 1e-4 }),
         ..SectionSettings::default()
     };
-    let spec = SweepSpec::new(&scene, &a.set, &param, linspace(from, to, steps), a.engine, settings)?;
+    let spec =
+        SweepSpec::new(&scene, &a.set, &param, linspace(from, to, steps), a.engine, settings)?;
     let indices = match &a.shard {
         Some(s) => parse_shard(s, steps)?,
         None => 0..steps,
     };
-    let out = a.out.clone().unwrap_or_else(|| PathBuf::from("out").join(format!("sweep-{}", base.name)));
+    let out =
+        a.out.clone().unwrap_or_else(|| PathBuf::from("out").join(format!("sweep-{}", base.name)));
 
     let cancel = Arc::new(AtomicBool::new(false));
     {
@@ -131,7 +137,11 @@ pub fn sweep_cmd(a: SweepArgs) -> anyhow::Result<ExitCode> {
     write_atomic(&out.join("sweep.csv"), &sweep::sweep_csv(&points, &param)?)?;
     write_atomic(&out.join("poincare.csv"), &sweep::poincare_csv(&points)?)?;
     if interrupted {
-        eprintln!("interrupted: {} of {n_wanted} points written to {}", points.len(), out.display());
+        eprintln!(
+            "interrupted: {} of {n_wanted} points written to {}",
+            points.len(),
+            out.display()
+        );
         return Ok(ExitCode::from(130));
     }
     plots(&out, &points, &param)?;
@@ -143,7 +153,10 @@ pub fn sweep_cmd(a: SweepArgs) -> anyhow::Result<ExitCode> {
         w.write_record(["feature", "value", "lo", "hi", "from", "to", "evaluations"])?;
         for f in &a.locate {
             for l in locate(&spec, &points, *f, 1e-4) {
-                println!("{:?}: {param} = {:.5} ({} -> {}), bracket [{:.6}, {:.6}]", l.feature, l.value, l.from, l.to, l.lo, l.hi);
+                println!(
+                    "{:?}: {param} = {:.5} ({} -> {}), bracket [{:.6}, {:.6}]",
+                    l.feature, l.value, l.from, l.to, l.lo, l.hi
+                );
                 w.write_record([
                     format!("{:?}", l.feature),
                     l.value.to_string(),
@@ -170,7 +183,11 @@ fn plots(out: &Path, points: &[sweep::SweepPoint], param: &str) -> anyhow::Resul
             title: format!("Poincaré section: theta against {name}"),
             x_label: name,
             y_label: "theta [rad]".into(),
-            series: vec![Series { name: "theta", points: dots(|q| q.theta_rad), color: plot::BLUE_ }],
+            series: vec![Series {
+                name: "theta",
+                points: dots(|q| q.theta_rad),
+                color: plot::BLUE_,
+            }],
             log_y: false,
             dots: true,
         },
@@ -178,7 +195,11 @@ fn plots(out: &Path, points: &[sweep::SweepPoint], param: &str) -> anyhow::Resul
             title: format!("Poincaré section: capsule velocity against {name}"),
             x_label: name,
             y_label: "x_dot [m/s]".into(),
-            series: vec![Series { name: "x_dot", points: dots(|q| q.x_dot_m_s), color: plot::ORANGE_ }],
+            series: vec![Series {
+                name: "x_dot",
+                points: dots(|q| q.x_dot_m_s),
+                color: plot::ORANGE_,
+            }],
             log_y: false,
             dots: true,
         },
@@ -212,7 +233,8 @@ fn merge(dirs: &[PathBuf], out: &Path) -> anyhow::Result<ExitCode> {
         let mut rows: Vec<(usize, usize, csv::StringRecord)> = vec![];
         for (d, dir) in dirs.iter().enumerate() {
             let path = dir.join(file);
-            let mut r = csv::Reader::from_path(&path).with_context(|| format!("reading {}", path.display()))?;
+            let mut r = csv::Reader::from_path(&path)
+                .with_context(|| format!("reading {}", path.display()))?;
             let h = r.headers()?.clone();
             if header.as_ref().is_some_and(|x| *x != h) {
                 bail!("{}: columns differ from the other shards", path.display());
@@ -220,15 +242,19 @@ fn merge(dirs: &[PathBuf], out: &Path) -> anyhow::Result<ExitCode> {
             header = Some(h);
             for (line, rec) in r.records().enumerate() {
                 let rec = rec?;
-                let idx: usize = rec.get(0).unwrap_or("").parse().with_context(|| format!("{}: bad index", path.display()))?;
+                let idx: usize = rec
+                    .get(0)
+                    .unwrap_or("")
+                    .parse()
+                    .with_context(|| format!("{}: bad index", path.display()))?;
                 rows.push((idx, d * 1_000_000_000 + line, rec));
             }
         }
         rows.sort_by_key(|r| (r.0, r.1));
-        if file == "sweep.csv" {
-            if let Some(w) = rows.windows(2).find(|w| w[0].0 == w[1].0) {
-                bail!("sweep merge: index {} appears in two shards", w[0].0);
-            }
+        if file == "sweep.csv"
+            && let Some(w) = rows.windows(2).find(|w| w[0].0 == w[1].0)
+        {
+            bail!("sweep merge: index {} appears in two shards", w[0].0);
         }
         let mut w = csv::Writer::from_writer(vec![]);
         if let Some(h) = &header {

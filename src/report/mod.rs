@@ -1,5 +1,6 @@
 //! Reports: SVG plots and Markdown tables.
 
+pub mod claims;
 pub mod markdown;
 pub mod plot;
 pub mod validation;
