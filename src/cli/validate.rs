@@ -8,7 +8,7 @@ use rayon::prelude::*;
 
 use capsim::report::{markdown, validation as out};
 use capsim::trace::csv::write_atomic;
-use capsim::validate::{self, Case, CaseResult, cases, convergence};
+use capsim::validate::{self, Case, CaseResult, cases, convergence, friction};
 
 #[derive(Args)]
 pub struct ValidateArgs {
@@ -36,9 +36,29 @@ pub struct ValidateArgs {
     /// Also write the whole suite's report here (e.g. validation/REPORT.md).
     #[arg(long)]
     pub report: Option<PathBuf>,
+    /// Recompute the friction regression grid and rewrite its golden values
+    /// (validation/golden/friction_grid.csv); prints what moved.
+    #[arg(long)]
+    pub update_golden: bool,
 }
 
 pub fn validate(a: ValidateArgs) -> anyhow::Result<ExitCode> {
+    if a.update_golden {
+        let rows = friction::grid()?;
+        let old = friction::golden().unwrap_or_default();
+        let moved = friction::moved(&old, &rows);
+        if moved.is_empty() {
+            println!("friction grid: nothing moved ({} rows)", rows.len());
+        } else {
+            println!("| point | metric | golden | now | change |\n| --- | --- | --- | --- | --- |");
+            for m in &moved {
+                println!("{m}");
+            }
+        }
+        write_atomic(std::path::Path::new(friction::GOLDEN_PATH), &friction::to_csv(&rows))?;
+        println!("wrote {} (read `git diff` before committing it)", friction::GOLDEN_PATH);
+        return Ok(ExitCode::SUCCESS);
+    }
     let out = a.out.clone().unwrap_or_else(|| PathBuf::from("out/validation"));
     let suite = cases::suite()?;
     let selected: Vec<Case> = if a.all {
@@ -69,7 +89,7 @@ pub fn validate(a: ValidateArgs) -> anyhow::Result<ExitCode> {
     } else {
         vec![]
     };
-    if selected.is_empty() && a.convergence.is_none() {
+    if selected.is_empty() && a.convergence.is_none() && a.report.is_none() {
         anyhow::bail!("nothing to do: give a scene, --all or --convergence NAME");
     }
 
@@ -119,7 +139,8 @@ pub fn validate(a: ValidateArgs) -> anyhow::Result<ExitCode> {
     };
 
     if let Some(path) = &a.report {
-        let text = suite_report(&results, study.as_ref(), &out, &suite, a.ci);
+        let mut text = suite_report(&results, study.as_ref(), &out, &suite, a.ci);
+        text.push_str(&friction_section(&out)?);
         write_atomic(path, text.as_bytes())
             .with_context(|| format!("writing {}", path.display()))?;
         println!("wrote {}", path.display());
@@ -265,4 +286,60 @@ fn accuracy_summary(st: &convergence::Study) -> String {
         st.order_theta, st.order_x
     );
     s
+}
+
+/// The friction grid, threshold and anisotropy sweep for the suite report.
+fn friction_section(out: &std::path::Path) -> anyhow::Result<String> {
+    use capsim::report::plot::{self, Panel, Series};
+    let rows = friction::grid()?;
+    let threshold = friction::no_slip_threshold("paper-fig6-rho0.9", &[])?;
+    let aniso = friction::anisotropy_sweep("paper-fig6-rho0.9", 0.01, &friction::ratios())?;
+    let dir = out.join("friction");
+    std::fs::create_dir_all(&dir)?;
+    let p = dir.join("anisotropy.svg");
+    let panel = Panel {
+        title: "anisotropic floor: average velocity against mu- / mu+ (mu+ = 0.01)".into(),
+        x_label: "mu- / mu+",
+        y_label: "avg velocity [m/s]".into(),
+        series: vec![Series { name: "ODE", points: aniso.clone(), color: plot::BLUE_ }],
+        log_y: false,
+        dots: false,
+    };
+    plot::panels(&p, &[panel], 800).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
+    let p = dir.join("grid.svg");
+    let mut panels = vec![];
+    for sc in friction::GRID_SCENES {
+        for h in friction::GRID_H {
+            let pick = |e: &str| -> Vec<(f64, f64)> {
+                rows.iter()
+                    .filter(|r| r.scene == sc && r.h == h && r.engine == e)
+                    .map(|r| (r.mu, r.net_displacement_m))
+                    .collect()
+            };
+            panels.push(Panel {
+                title: format!(
+                    "{sc}, h = {h}: net displacement against mu ({} periods)",
+                    friction::GRID_PERIODS
+                ),
+                x_label: "mu",
+                y_label: "net x [m]".into(),
+                series: vec![
+                    Series { name: "ODE", points: pick("ode"), color: plot::BLUE_ },
+                    Series { name: "rapier", points: pick("rapier"), color: plot::ORANGE_ },
+                ],
+                log_y: false,
+                dots: false,
+            });
+        }
+    }
+    plot::panels(&p, &panels, 800).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
+    let rel = out.strip_prefix("validation").map_or(out.to_path_buf(), |p| p.to_path_buf());
+    let mut s = friction::report(
+        &rows,
+        threshold,
+        &aniso,
+        &format!("{}/friction/anisotropy.svg", rel.display()),
+    );
+    s.push_str(&format!("![friction grid]({}/friction/grid.svg)\n", rel.display()));
+    Ok(s)
 }

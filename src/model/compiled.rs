@@ -5,6 +5,7 @@
 use serde::Serialize;
 
 use super::equations::{Equations, NormalForce};
+use super::friction::Friction;
 use super::params::{Dimensionless, Physical, Scale};
 use crate::control::Input;
 use crate::rigid::EngineSettings;
@@ -40,6 +41,7 @@ pub struct Model {
     pub params: Dimensionless,
     pub scale: Scale,
     pub normal_force: NormalForce,
+    pub friction: Friction,
     pub input: Input,
     pub initial: Initial,
     /// Run length in τ.
@@ -54,7 +56,7 @@ pub struct Model {
 
 impl Model {
     pub fn equations(&self) -> Equations {
-        Equations { p: self.params, normal_force: self.normal_force }
+        Equations { p: self.params, normal_force: self.normal_force, friction: self.friction }
     }
 
     pub fn physical(&self) -> Physical {

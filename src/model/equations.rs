@@ -10,6 +10,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::friction::Friction;
 use super::mode::Mode;
 use super::params::Dimensionless;
 
@@ -45,6 +46,7 @@ pub struct Dynamics {
 pub struct Equations {
     pub p: Dimensionless,
     pub normal_force: NormalForce,
+    pub friction: Friction,
 }
 
 impl Equations {
@@ -74,7 +76,7 @@ impl Equations {
                 Dynamics { theta_dd: f1, x_dd: 0.0, normal, friction: -drive, drive }
             }
             Mode::SlipPos | Mode::SlipNeg => {
-                let ms = p.mu * mode.sign();
+                let ms = self.friction.kinetic(mode) * mode.sign();
                 // −(cos θ + μs sin θ) θ'' + (λ+1) X'' = f2
                 let a = cos + ms * sin;
                 let f2 = -sin * w2 + ms * cos * w2 - ms * (l1 - e);
@@ -91,7 +93,7 @@ impl Equations {
     /// Coulomb problem has no unique solution: Painlevé's paradox).
     pub fn slip_determinant(&self, mode: Mode, theta: f64) -> f64 {
         let (sin, cos) = theta.sin_cos();
-        self.p.lambda + 1.0 - cos * (cos + self.p.mu * mode.sign() * sin)
+        self.p.lambda + 1.0 - cos * (cos + self.friction.kinetic(mode) * mode.sign() * sin)
     }
 
     /// Mechanical energy split (kinetic, gravitational, spring), units m g l.
@@ -107,7 +109,8 @@ mod tests {
     use super::*;
 
     fn eqs(nf: NormalForce) -> Equations {
-        Equations { p: Dimensionless::default(), normal_force: nf }
+        let p = Dimensionless::default();
+        Equations { p, normal_force: nf, friction: Friction::isotropic(p.mu) }
     }
 
     /// The slip accelerations satisfy both equations of motion and Coulomb's law.

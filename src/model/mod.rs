@@ -3,10 +3,12 @@
 
 pub mod compiled;
 pub mod equations;
+pub mod friction;
 pub mod mode;
 pub mod params;
 
 pub use compiled::{Initial, Model, OdeSettings};
 pub use equations::{Dynamics, Equations, NormalForce};
+pub use friction::Friction;
 pub use mode::Mode;
 pub use params::{Dimensionless, Physical, Scale};

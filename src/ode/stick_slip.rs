@@ -117,7 +117,7 @@ impl System<'_> {
         let w = y[THETA_D];
         let p = t * w;
         // s·X' rather than |X'|: smooth across the stop, which steps overshoot.
-        let fric = self.eq.p.mu * d.normal * mode.sign() * y[X_D];
+        let fric = self.eq.friction.kinetic(mode) * d.normal * mode.sign() * y[X_D];
         [w, d.theta_dd, y[X_D], d.x_dd, p, self.eq.p.v * w * w, fric, p.abs()]
     }
 
@@ -132,9 +132,13 @@ impl System<'_> {
         let (d, _) = self.eval(mode, tau, y);
         match mode {
             Mode::Stick => {
-                let cone = self.eq.p.mu * d.normal;
+                let f = &self.eq.friction;
                 (
-                    [cone - d.drive, cone + d.drive, d.normal],
+                    [
+                        f.static_fwd * d.normal - d.drive,
+                        f.static_bwd * d.normal + d.drive,
+                        d.normal,
+                    ],
                     &[Guard::BreakForward, Guard::BreakBackward, Guard::Liftoff],
                 )
             }
@@ -147,7 +151,7 @@ impl System<'_> {
         let (d, _) = self.eval(Mode::Stick, tau, y);
         if d.normal <= 0.0 {
             None
-        } else if d.drive.abs() <= self.eq.p.mu * d.normal {
+        } else if self.eq.friction.holds(d.drive, d.normal) {
             Some(Mode::Stick)
         } else {
             Some(Mode::slip(d.drive))

@@ -153,7 +153,9 @@ pub fn run_variant(model: &Model, variant: Variant, push_n: f64) -> Result<Trace
     let mut initial_mode = mode;
     let mut status = Status::Ok;
     let mut liftoff = None;
-    let mut forces = (f64::NAN, f64::NAN);
+    let mut forces = (0.0, 0.0);
+    let fr = model.friction;
+    let mut mu_prev = fr.static_fwd.max(fr.static_bwd);
     let mut was_at_rest = false;
 
     let torque_at = |t_s: f64, th: f64, w: f64, xx: f64, xd: f64, m: Mode| {
@@ -207,6 +209,26 @@ pub fn run_variant(model: &Model, variant: Variant, push_n: f64) -> Result<Trace
             TorqueEval::Leapfrog => (t, theta, w_n),
             TorqueEval::Midstep => (t + 0.5 * dt, theta + 0.5 * dt * w_half, w_half),
         };
+        // Rapier has one friction coefficient per contact: set the shell's to
+        // the law's value for the current state. Sliding: kinetic, by the
+        // direction. At rest: static, for the direction the last friction
+        // force resisted; but if that force was already at the static limit
+        // the capsule is breaking away, and kinetic friction acts.
+        let mu_now = if v_half.abs() >= s.stick_speed_m_s {
+            fr.kinetic(Mode::slip(v_half))
+        } else if forces.1 != 0.0 {
+            let dir = Mode::slip(-forces.1);
+            let mu_s = if dir == Mode::SlipPos { fr.static_fwd } else { fr.static_bwd };
+            if forces.1.abs() >= mu_prev * forces.0 * (1.0 - 1e-6) && mu_prev >= mu_s {
+                fr.kinetic(dir)
+            } else {
+                mu_s
+            }
+        } else {
+            fr.static_fwd.max(fr.static_bwd)
+        };
+        mu_prev = mu_now;
+        r.world.colliders[r.shell_collider].set_friction(mu_now);
         let motor = torque_at(t_eval, th_eval, w_eval, x, v_n, mode);
         let joint = motor - p.k_nm_per_rad * th_eval - p.c_nms_per_rad * w_eval;
         for (h, tq) in [(r.pendulum, joint), (r.cart, -joint)] {
@@ -252,16 +274,15 @@ pub fn run_variant(model: &Model, variant: Variant, push_n: f64) -> Result<Trace
         abs_work += (motor * d_theta).abs();
         damper += p.c_nms_per_rad * w_eval * d_theta;
         friction_loss -= f.1 * dx;
-        if n == 0 {
-            forces = f;
-        }
+        let first_forces = n == 0;
+        forces = f;
 
         let t1 = (n + 1) as f64 * dt;
         // Stuck: at rest and the friction inside the cone, for two steps in a
         // row (a slip reversal passes through rest for one step). Sliding: the
         // direction that the saturated friction opposes (the velocity's sign
         // flickers for a step when the solver stops the shell).
-        let cone = p.mu * f.0;
+        let cone = mu_now * f.0;
         let saturated = f.1.abs() >= cone * (1.0 - 1e-6);
         let at_rest = v_half.abs() < s.stick_speed_m_s && !saturated;
         let stuck = at_rest && (was_at_rest || n == 0);
@@ -284,9 +305,9 @@ pub fn run_variant(model: &Model, variant: Variant, push_n: f64) -> Result<Trace
             switches.push(ModeSwitch { t_s: t + 0.5 * dt, from: mode, to: new_mode });
             mode = new_mode;
         }
-        if n == 0 {
+        if first_forces {
             // The forces at t = 0 are those of the first step.
-            samples.push(sample(0.0, theta0, w0, x0, v0, initial_mode, forces, [0.0; 4]));
+            samples.push(sample(0.0, theta0, w0, x0, v0, initial_mode, f, [0.0; 4]));
         }
         let (w1, v1) = (1.5 * w_half - 0.5 * w_half_prev, 1.5 * v_half - 0.5 * v_half_prev);
         let e = [work, damper, friction_loss, abs_work];

@@ -19,6 +19,8 @@ use crate::rigid::EngineSettings;
 
 /// Half height of the shell's contact patch, m.
 pub const PATCH_HALF_HEIGHT_M: f64 = 0.02;
+/// The floor collider's own friction coefficient (see `build`).
+pub const FLOOR_FRICTION: f64 = 1.0e9;
 /// Pivot height above the floor, m (the cart's centre coincides with it).
 pub const PIVOT_HEIGHT_M: f64 = 2.0 * PATCH_HALF_HEIGHT_M;
 
@@ -71,8 +73,10 @@ pub fn build(model: &Model, s: &EngineSettings, variant: Variant) -> Robot {
     let floor_collider = {
         let floor =
             world.insert_body(RigidBodyBuilder::fixed().translation(Vector::new(0.0, -0.5)));
+        // The pair's friction is min(floor, shell): the floor's is huge, so the
+        // shell's coefficient (set by the engine each step) is the pair's.
         let c = ColliderBuilder::cuboid(1.0e4, 0.5)
-            .friction(p.mu)
+            .friction(FLOOR_FRICTION)
             .friction_combine_rule(CoefficientCombineRule::Min)
             .restitution(0.0)
             .restitution_combine_rule(CoefficientCombineRule::Min);
@@ -95,7 +99,7 @@ pub fn build(model: &Model, s: &EngineSettings, variant: Variant) -> Robot {
             )),
         ColliderBuilder::cuboid(s.patch_half_width_m, PATCH_HALF_HEIGHT_M)
             .density(0.0)
-            .friction(p.mu)
+            .friction(model.friction.static_fwd)
             .friction_combine_rule(CoefficientCombineRule::Min)
             .restitution(0.0)
             .restitution_combine_rule(CoefficientCombineRule::Min),

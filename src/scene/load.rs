@@ -11,7 +11,7 @@ use super::overrides::Override;
 use super::schema::SceneFile;
 use crate::control::Input;
 use crate::error::SceneError;
-use crate::model::{Dimensionless, Initial, Model, OdeSettings, Physical, Scale};
+use crate::model::{Dimensionless, Friction, Initial, Model, OdeSettings, Physical, Scale};
 
 /// Default run length when a scene gives neither duration.
 pub const DEFAULT_PERIODS: f64 = 100.0;
@@ -179,6 +179,9 @@ pub fn compile(f: &SceneFile) -> Result<Model, Invalid> {
         (dims, scale)
     };
     let input = Input::Harmonic { h: params.h, omega: params.omega };
+    let friction =
+        Friction::from_keys(params.mu, p.mu_static, p.mu_kinetic, p.mu_forward, p.mu_backward)
+            .map_err(|(k, m)| (format!("params.{k}"), m))?;
 
     let i = &f.initial;
     let fin = |k: &str, v: Option<f64>| check(k, v.unwrap_or(0.0), true, "must be a finite number");
@@ -232,6 +235,7 @@ pub fn compile(f: &SceneFile) -> Result<Model, Invalid> {
         params,
         scale,
         normal_force: f.model.normal_force.unwrap_or_default(),
+        friction,
         input,
         initial,
         duration_tau,

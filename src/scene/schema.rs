@@ -61,6 +61,11 @@ pub struct ParamsTable {
     pub l_m: Option<f64>,
     pub g_m_s2: Option<f64>,
     pub mu: Option<f64>,
+    // friction laws (either set): static above kinetic, or by direction
+    pub mu_static: Option<f64>,
+    pub mu_kinetic: Option<f64>,
+    pub mu_forward: Option<f64>,
+    pub mu_backward: Option<f64>,
 }
 
 impl ParamsTable {

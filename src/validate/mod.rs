@@ -4,6 +4,7 @@
 
 pub mod cases;
 pub mod convergence;
+pub mod friction;
 pub mod metrics;
 
 use serde::Serialize;

@@ -1,0 +1,226 @@
+//! Regression on friction parameters: a grid of μ and torque amplitudes on
+//! two scenes and both engines, its golden values, the no-slip threshold from
+//! the static force balance, and the anisotropy sweep.
+
+use std::fmt::Write;
+use std::sync::atomic::AtomicBool;
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::analysis::poincare::SectionSettings;
+use crate::analysis::sweep::{SweepSpec, linspace, run};
+use crate::engine::Engine;
+use crate::error::{SceneError, SimError};
+use crate::scene::load;
+use crate::trace::Summary;
+
+pub const GRID_MU: [f64; 8] = [0.0, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5];
+pub const GRID_H: [f64; 2] = [1.0, 1.5];
+pub const GRID_SCENES: [&str; 2] = ["paper-fig6-rho0.9", "paper-fig11-v0.6"];
+/// Forcing periods per grid run (long enough to reach the steady state's
+/// stick-slip pattern, short enough for CI on both engines).
+pub const GRID_PERIODS: f64 = 20.0;
+pub const GOLDEN_PATH: &str = "validation/golden/friction_grid.csv";
+pub const GOLDEN: &str = include_str!("../../validation/golden/friction_grid.csv");
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GridRow {
+    pub scene: String,
+    pub h: f64,
+    pub mu: f64,
+    pub engine: String,
+    pub net_displacement_m: f64,
+    pub avg_velocity_m_s: f64,
+    pub stick_fraction: f64,
+    pub n_stick_phases: usize,
+    pub n_reversals: usize,
+    pub min_normal_force_n: f64,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum GridError {
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    #[error("{0}: {1}")]
+    Sim(String, SimError),
+    #[error("{GOLDEN_PATH}: {0}")]
+    Golden(String),
+}
+
+fn row(scene: &str, h: f64, mu: f64, engine: Engine) -> Result<GridRow, GridError> {
+    let sets = [
+        format!("params.h={h}"),
+        format!("params.mu={mu}"),
+        format!("run.duration_periods={GRID_PERIODS}"),
+    ];
+    let m = load(scene, &sets)?;
+    let t = engine
+        .run(&m)
+        .map_err(|e| GridError::Sim(format!("{scene} h={h} mu={mu} {}", engine.name()), e))?;
+    let s = Summary::of(&t);
+    Ok(GridRow {
+        scene: scene.into(),
+        h,
+        mu,
+        engine: engine.name().into(),
+        net_displacement_m: s.final_x_m - t.samples[0].x_m,
+        avg_velocity_m_s: s.avg_velocity_m_s,
+        stick_fraction: s.stick_time_s / s.duration_s,
+        n_stick_phases: s.n_stick_phases,
+        n_reversals: s.n_reversals,
+        min_normal_force_n: s.min_normal_force_n,
+    })
+}
+
+/// Every grid point on both engines, in a fixed order.
+pub fn grid() -> Result<Vec<GridRow>, GridError> {
+    let mut jobs = vec![];
+    for sc in GRID_SCENES {
+        for h in GRID_H {
+            for mu in GRID_MU {
+                for e in [Engine::Ode, Engine::Rapier] {
+                    jobs.push((sc, h, mu, e));
+                }
+            }
+        }
+    }
+    jobs.par_iter().map(|&(sc, h, mu, e)| row(sc, h, mu, e)).collect()
+}
+
+pub fn to_csv(rows: &[GridRow]) -> Vec<u8> {
+    let mut w = csv::Writer::from_writer(vec![]);
+    for r in rows {
+        w.serialize(r).expect("grid rows serialise");
+    }
+    w.into_inner().expect("in-memory writer")
+}
+
+pub fn golden() -> Result<Vec<GridRow>, GridError> {
+    let mut r = csv::Reader::from_reader(GOLDEN.as_bytes());
+    r.deserialize().collect::<Result<_, _>>().map_err(|e| GridError::Golden(e.to_string()))
+}
+
+/// Rows and metrics that moved against the golden values: floats beyond
+/// 1e-9 relative (+1e-12 absolute), counts at all.
+pub fn moved(golden: &[GridRow], now: &[GridRow]) -> Vec<String> {
+    let mut out = vec![];
+    if golden.len() != now.len() {
+        out.push(format!("| (grid) | rows | {} | {} | |", golden.len(), now.len()));
+    }
+    for (g, n) in golden.iter().zip(now) {
+        let key = format!("{} h={} mu={} {}", n.scene, n.h, n.mu, n.engine);
+        if (g.scene.as_str(), g.h, g.mu, g.engine.as_str())
+            != (n.scene.as_str(), n.h, n.mu, n.engine.as_str())
+        {
+            out.push(format!(
+                "| {key} | (row key) | {} h={} mu={} {} | | |",
+                g.scene, g.h, g.mu, g.engine
+            ));
+            continue;
+        }
+        let floats = [
+            ("net_displacement_m", g.net_displacement_m, n.net_displacement_m),
+            ("avg_velocity_m_s", g.avg_velocity_m_s, n.avg_velocity_m_s),
+            ("stick_fraction", g.stick_fraction, n.stick_fraction),
+            ("min_normal_force_n", g.min_normal_force_n, n.min_normal_force_n),
+        ];
+        for (name, a, b) in floats {
+            if (a - b).abs() > 1e-9 * a.abs().max(b.abs()) + 1e-12 {
+                out.push(format!("| {key} | {name} | {a:e} | {b:e} | {:+.3e} |", b - a));
+            }
+        }
+        for (name, a, b) in [
+            ("n_stick_phases", g.n_stick_phases, n.n_stick_phases),
+            ("n_reversals", g.n_reversals, n.n_reversals),
+        ] {
+            if a != b {
+                out.push(format!("| {key} | {name} | {a} | {b} | {:+} |", b as i64 - a as i64));
+            }
+        }
+    }
+    out
+}
+
+/// The smallest μ that holds the capsule for the whole run, from the static
+/// force balance along the held (forced-pendulum) trajectory: max |D| / n.
+pub fn no_slip_threshold(scene: &str, sets: &[String]) -> Result<f64, GridError> {
+    let mut all = sets.to_vec();
+    all.push("params.mu=1e3".into());
+    all.push("run.output_interval_s=0.0005".into());
+    let m = load(scene, &all)?;
+    let t = crate::ode::run(&m).map_err(|e| GridError::Sim(scene.into(), e))?;
+    Ok(t.samples.iter().map(|s| s.friction_force_n.abs() / s.normal_force_n).fold(0.0, f64::max))
+}
+
+/// Average velocity against μ−/μ+ (μ+ = `mu_forward` fixed) on the ODE engine.
+pub fn anisotropy_sweep(
+    scene: &str,
+    mu_forward: f64,
+    ratios: &[f64],
+) -> Result<Vec<(f64, f64)>, GridError> {
+    let s = SectionSettings { transient_periods: 50, record_periods: 50, ..Default::default() };
+    let spec = SweepSpec::new(
+        scene,
+        &[format!("params.mu_forward={mu_forward}")],
+        "params.mu_backward",
+        ratios.iter().map(|r| r * mu_forward).collect(),
+        Engine::Ode,
+        s,
+    )?;
+    let never = AtomicBool::new(false);
+    Ok(run(&spec, 0..ratios.len(), 0, &never, &|| {})
+        .iter()
+        .map(|p| (p.value / mu_forward, p.section.avg_velocity_m_s))
+        .collect())
+}
+
+pub fn ratios() -> Vec<f64> {
+    linspace(0.25, 4.0, 61)
+}
+
+/// The friction section of validation/REPORT.md.
+pub fn report(rows: &[GridRow], threshold: f64, aniso: &[(f64, f64)], plot: &str) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "## Friction\n");
+    let _ = writeln!(
+        s,
+        "Regression grid ({GRID_PERIODS} forcing periods, golden values in `{GOLDEN_PATH}`; `cargo run --release -- validate --update-golden` rewrites them, read the diff before committing):\n"
+    );
+    let _ = writeln!(
+        s,
+        "| scene | h | μ | net x ODE [m] | net x rapier [m] | abs Δ [m] | stick fraction ODE / rapier | reversals ODE / rapier |\n| --- | --- | --- | --- | --- | --- | --- | --- |"
+    );
+    for pair in rows.chunks(2) {
+        if let [a, b] = pair {
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {:.6e} | {:.6e} | {:.2e} | {:.4} / {:.4} | {} / {} |",
+                a.scene,
+                a.h,
+                a.mu,
+                a.net_displacement_m,
+                b.net_displacement_m,
+                (a.net_displacement_m - b.net_displacement_m).abs(),
+                a.stick_fraction,
+                b.stick_fraction,
+                a.n_reversals,
+                b.n_reversals
+            );
+        }
+    }
+    let _ = writeln!(
+        s,
+        "\n**No-slip threshold** of `paper-fig6-rho0.9` from the static force balance along the held trajectory (max |D|/n): μ* = {threshold:.6}. Above it neither engine moves the capsule (tests/friction.rs checks 1.02 μ* and 0.98 μ* on both).\n"
+    );
+    let _ = writeln!(
+        s,
+        "**Anisotropy** (`paper-fig6-rho0.9`, μ+ = 0.01 forward, μ− backward, ODE, 50 + 50 periods): average velocity against μ−/μ+.\n"
+    );
+    let _ = writeln!(s, "| μ−/μ+ | avg velocity [m/s] |\n| --- | --- |");
+    for (r, v) in aniso.iter().step_by(10) {
+        let _ = writeln!(s, "| {r:.3} | {v:.4e} |");
+    }
+    let _ = writeln!(s, "\n![anisotropy]({plot})\n");
+    s
+}
