@@ -4,3 +4,4 @@
 pub mod locate;
 pub mod poincare;
 pub mod sweep;
+pub mod tracking;

@@ -7,6 +7,7 @@ mod list;
 mod plot;
 mod run;
 mod sweep;
+mod track;
 mod validate;
 
 use std::process::ExitCode;
@@ -45,6 +46,8 @@ enum Command {
     Plot(plot::PlotArgs),
     /// The paper's Sec. 3 claims next to what capsim finds (both variants).
     Claims(claims::ClaimsArgs),
+    /// Tracking scenes: per-cycle metrics, constraint margins, Fig. 14, the paper's claims.
+    Track(track::TrackArgs),
 }
 
 pub fn main() -> ExitCode {
@@ -57,6 +60,7 @@ pub fn main() -> ExitCode {
         Command::Sweep(a) => sweep::sweep_cmd(a),
         Command::Plot(a) => plot::plot_cmd(a),
         Command::Claims(a) => claims::claims_cmd(a),
+        Command::Track(a) => track::track_cmd(a),
     };
     match result {
         Ok(code) => code,

@@ -42,7 +42,7 @@ pub struct Dynamics {
 }
 
 /// The robot's equations for one parameter set and normal-force variant.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Equations {
     pub p: Dimensionless,
     pub normal_force: NormalForce,
@@ -89,6 +89,28 @@ impl Equations {
         }
     }
 
+    /// The motor torque that gives the pendulum the acceleration `theta_dd`
+    /// in `mode` (inverse dynamics of [`Equations::dynamics`]).
+    #[inline]
+    pub fn inverse_torque(&self, mode: Mode, theta: f64, theta_d: f64, theta_dd: f64) -> f64 {
+        let p = &self.p;
+        let (sin, cos) = theta.sin_cos();
+        // f1 = T + sin θ − ρθ − vθ' is what the accelerations depend on.
+        let f1 = match mode {
+            Mode::Stick => theta_dd,
+            Mode::SlipPos | Mode::SlipNeg => {
+                let l1 = p.lambda + 1.0;
+                let w2 = theta_d * theta_d;
+                let e = self.extra(theta, theta_d, sin);
+                let ms = self.friction.kinetic(mode) * mode.sign();
+                let f2 = -sin * w2 + ms * cos * w2 - ms * (l1 - e);
+                let det = l1 - cos * (cos + ms * sin);
+                (theta_dd * det - cos * f2) / l1
+            }
+        };
+        f1 - sin + p.rho * theta + p.v * theta_d
+    }
+
     /// Determinant of the slip system; it must stay positive (else the
     /// Coulomb problem has no unique solution: Painlevé's paradox).
     pub fn slip_determinant(&self, mode: Mode, theta: f64) -> f64 {
@@ -127,6 +149,18 @@ mod tests {
                     - d.friction;
                 assert!(r1.abs() < 1e-13 && r2.abs() < 1e-13, "{r1} {r2}");
                 assert!((d.friction + p.mu * mode.sign() * d.normal).abs() < 1e-15);
+            }
+        }
+    }
+
+    #[test]
+    fn inverse_dynamics_inverts_dynamics() {
+        for nf in [NormalForce::Rigid, NormalForce::Paper] {
+            let e = eqs(nf);
+            for mode in [Mode::SlipPos, Mode::SlipNeg, Mode::Stick] {
+                let t = e.inverse_torque(mode, 0.8, -0.4, 1.7);
+                let d = e.dynamics(mode, 0.8, -0.4, t);
+                assert!((d.theta_dd - 1.7).abs() < 1e-13, "{mode}: {}", d.theta_dd);
             }
         }
     }

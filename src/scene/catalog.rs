@@ -24,6 +24,8 @@ scenes!(
     "liftoff-demo",
     "paper-fig3",
     "paper-fig8",
+    "table1-tracking",
+    "pdc-tracking",
 );
 
 pub fn find(name: &str) -> Option<&'static str> {

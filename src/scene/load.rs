@@ -123,6 +123,52 @@ fn locate(text: &str, dotted: &str) -> Option<(usize, usize)> {
 
 type Invalid = (String, String);
 
+/// `[control]` → the tracking input, in τ units.
+fn tracking(
+    c: &super::schema::ControlTable,
+    p: &super::schema::ParamsTable,
+    scale: &Scale,
+    eq: crate::model::Equations,
+) -> Result<Input, Invalid> {
+    for (k, v) in [("h", p.h), ("omega", p.omega), ("A_nm", p.A_nm), ("Omega_rad_s", p.Omega_rad_s)]
+    {
+        if v.is_some() {
+            return Err((
+                format!("params.{k}"),
+                "a scene with [control] is driven by the tracking controller; the harmonic torque keys do not apply".into(),
+            ));
+        }
+    }
+    let t: [f64; 7] = c.t_s.as_slice().try_into().map_err(|_| {
+        (
+            "control.t_s".to_string(),
+            format!("needs the 7 phase end times t1 … t7, got {}", c.t_s.len()),
+        )
+    })?;
+    let wn = scale.omega_n();
+    let t_tau = t.map(|x| x * wn);
+    let profile = crate::control::Profile::new(t_tau, c.theta0_rad, c.p2_over_p1.unwrap_or(0.3))
+        .map_err(|m| ("control.t_s".to_string(), m))?;
+    let kp = c.kp_per_s2.unwrap_or(400.0);
+    let kd = c.kd_per_s.unwrap_or(40.0);
+    check("control.kp_per_s2", kp, kp >= 0.0, "must be >= 0")?;
+    check("control.kd_per_s", kd, kd >= 0.0, "must be >= 0")?;
+    let limit = match c.torque_limit_nm {
+        Some(l) => Some(
+            check("control.torque_limit_nm", l, l > 0.0, "must be > 0")?
+                / (scale.m_kg * scale.g_m_s2 * scale.l_m),
+        ),
+        None => None,
+    };
+    Ok(Input::Tracking(Box::new(crate::control::Tracking {
+        profile,
+        kp: kp / (wn * wn),
+        kd: kd / wn,
+        limit,
+        eq,
+    })))
+}
+
 fn check(key: &str, v: f64, ok: bool, rule: &str) -> Result<f64, Invalid> {
     if v.is_finite() && ok { Ok(v) } else { Err((key.to_string(), format!("{v} {rule}"))) }
 }
@@ -178,15 +224,28 @@ pub fn compile(f: &SceneFile) -> Result<Model, Invalid> {
         dims.validate().map_err(param_err)?;
         (dims, scale)
     };
-    let input = Input::Harmonic { h: params.h, omega: params.omega };
     let friction =
         Friction::from_keys(params.mu, p.mu_static, p.mu_kinetic, p.mu_forward, p.mu_backward)
             .map_err(|(k, m)| (format!("params.{k}"), m))?;
+    let eq = crate::model::Equations {
+        p: params,
+        normal_force: f.model.normal_force.unwrap_or_default(),
+        friction,
+    };
+    let input = match &f.control {
+        None => Input::Harmonic { h: params.h, omega: params.omega },
+        Some(c) => tracking(c, p, &scale, eq)?,
+    };
 
     let i = &f.initial;
     let fin = |k: &str, v: Option<f64>| check(k, v.unwrap_or(0.0), true, "must be a finite number");
+    // A tracking scene starts on its profile unless told otherwise.
+    let theta_default = match &input {
+        Input::Tracking(c) => Some(c.profile.eval(0.0).0),
+        _ => None,
+    };
     let initial = Initial {
-        theta: fin("initial.theta_rad", i.theta_rad)?,
+        theta: fin("initial.theta_rad", i.theta_rad.or(theta_default))?,
         theta_d: fin("initial.theta_dot_rad_s", i.theta_dot_rad_s)? / scale.omega_n(),
         x: scale.length_dimless(fin("initial.x_m", i.x_m)?),
         x_d: fin("initial.x_dot_m_s", i.x_dot_m_s)? / (scale.l_m * scale.omega_n()),

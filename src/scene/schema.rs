@@ -26,6 +26,24 @@ pub struct SceneFile {
     pub engine: EngineTable,
     /// Defaults for `capsim sweep` on this scene.
     pub sweep: Option<SweepTable>,
+    /// A tracking controller instead of the harmonic torque.
+    pub control: Option<ControlTable>,
+}
+
+/// `[control]`: the two-stage profile (SI times) and the tracking law.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ControlTable {
+    /// Phase end times t1 … t7, s.
+    pub t_s: Vec<f64>,
+    /// The profile starts and ends at −θ0 and passes θ0 at t3, rad.
+    pub theta0_rad: f64,
+    /// P2/P1: the rate left at the end of the progressive stage. Default 0.3.
+    pub p2_over_p1: Option<f64>,
+    /// PD gains on (θ_d − θ, θ̇_d − θ̇). Defaults 400 1/s², 40 1/s.
+    pub kp_per_s2: Option<f64>,
+    pub kd_per_s: Option<f64>,
+    pub torque_limit_nm: Option<f64>,
 }
 
 /// `[sweep]`: the parameter range a scene is meant to be swept over.

@@ -1,0 +1,36 @@
+//! The tracking controller: computed torque from the model's inverse
+//! dynamics for the current contact mode, plus PD feedback. The same law
+//! drives the ODE engine and the rapier engine (it reads each engine's state).
+
+use serde::Serialize;
+
+use super::InputState;
+use super::profile::Profile;
+use crate::model::Equations;
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Tracking {
+    /// The desired trajectory, in τ.
+    pub profile: Profile,
+    /// Proportional gain, 1/τ².
+    pub kp: f64,
+    /// Derivative gain, 1/τ.
+    pub kd: f64,
+    /// |T| limit (units of m g l), if any.
+    pub limit: Option<f64>,
+    #[serde(skip)]
+    pub eq: Equations,
+}
+
+impl Tracking {
+    #[inline]
+    pub fn torque(&self, tau: f64, s: &InputState) -> f64 {
+        let (th, w, a) = self.profile.eval(tau);
+        let cmd = a + self.kd * (w - s.theta_d) + self.kp * (th - s.theta);
+        let t = self.eq.inverse_torque(s.mode, s.theta, s.theta_d, cmd);
+        match self.limit {
+            Some(l) => t.clamp(-l, l),
+            None => t,
+        }
+    }
+}
