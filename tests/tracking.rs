@@ -67,3 +67,19 @@ fn a_tracking_scene_rejects_harmonic_keys_and_bad_timings() {
         .to_string();
     assert!(e.contains("`control.t_s`") && e.contains("7 phase end times"), "{e}");
 }
+
+#[test]
+fn the_optimiser_finds_a_feasible_profile_that_travels_further_at_bounded_energy() {
+    use capsim::analysis::optimize::{Goal, optimize};
+    let base = model("table1-tracking", &[]);
+    let r = optimize(&base, 0.5037, Goal::Travel, 0.1105, 150).unwrap();
+    assert!(r.best.feasible, "{:?}", r.best.constraints);
+    assert!(r.best.cycle.abs_energy_j <= 0.1105 * 1.01);
+    assert!(r.best.cycle.max_abs_torque_nm <= 0.5037 * 1.01);
+    assert!(
+        r.best.cycle.displacement_m > 0.01,
+        "travel {:.4} m per cycle",
+        r.best.cycle.displacement_m
+    );
+    assert!(r.evaluations > 100);
+}

@@ -2,6 +2,7 @@
 //! and locating where the steady state changes.
 
 pub mod locate;
+pub mod optimize;
 pub mod poincare;
 pub mod sweep;
 pub mod tracking;

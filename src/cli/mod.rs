@@ -4,6 +4,7 @@
 mod bench;
 mod claims;
 mod list;
+mod optimize;
 mod plot;
 mod run;
 mod sweep;
@@ -48,6 +49,8 @@ enum Command {
     Claims(claims::ClaimsArgs),
     /// Tracking scenes: per-cycle metrics, constraint margins, Fig. 14, the paper's claims.
     Track(track::TrackArgs),
+    /// Optimise a tracking scene's profile: travel per unit energy under the contact constraints.
+    Optimize(optimize::OptimizeArgs),
 }
 
 pub fn main() -> ExitCode {
@@ -61,6 +64,7 @@ pub fn main() -> ExitCode {
         Command::Plot(a) => plot::plot_cmd(a),
         Command::Claims(a) => claims::claims_cmd(a),
         Command::Track(a) => track::track_cmd(a),
+        Command::Optimize(a) => optimize::optimize_cmd(a),
     };
     match result {
         Ok(code) => code,

@@ -149,3 +149,56 @@ mod tests {
         assert!(Profile::new([0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7], -1.0, 0.3).is_err());
     }
 }
+
+/// The rate of eq. (8) exactly as printed, for comparison: τ in the paper's
+/// dimensionless time, `t` = [τ1 … τ7], levels P1, P2, P3 and ω.
+pub fn paper_eq8_rate(tau: f64, t: &[f64; 7], p1: f64, p2: f64, p3: f64, omega: f64) -> f64 {
+    let [t1, t2, t3, t4, t5, t6, _t7] = *t;
+    if tau < t1 {
+        p1 * omega * (omega * tau).sin()
+    } else if tau < t2 {
+        p1 * omega
+    } else if tau < t3 {
+        p1 * omega * (omega * tau - t2).sin()
+    } else if tau < t4 {
+        (t3 - tau) / (t3 - t2) * p2
+    } else if tau < t5 {
+        (t3 - tau) / (t4 - t3) * p3
+    } else if tau < t6 {
+        -p3
+    } else {
+        (t6 - tau) / (t5 - t6) * p3
+    }
+}
+
+/// Jumps of eq. (8)'s rate at the phase boundaries τ1 … τ6 (right minus left).
+pub fn paper_eq8_jumps(t: &[f64; 7], p1: f64, p2: f64, p3: f64, omega: f64) -> [f64; 6] {
+    let mut j = [0.0; 6];
+    for (i, &b) in t[..6].iter().enumerate() {
+        let e = 1e-9 * b.max(1.0);
+        j[i] = paper_eq8_rate(b + e, t, p1, p2, p3, omega)
+            - paper_eq8_rate(b - e, t, p1, p2, p3, omega);
+    }
+    j
+}
+
+#[cfg(test)]
+mod paper_tests {
+    use super::*;
+
+    /// Eq. (8) as printed, on Table 1's timings (τ = ω_n t) with the levels of
+    /// capsim's Table 1 profile: the rate jumps at every boundary but τ5 and
+    /// phase IV starts at 0 where the rate is P2 (docs/profile.md).
+    #[test]
+    fn paper_eq8_is_discontinuous_on_table1_timings() {
+        let wn = (9.81f64 / 0.3).sqrt();
+        let t = [0.133, 0.195, 0.275, 0.9, 1.7, 5.8, 6.6].map(|x| x * wn);
+        let ours = Profile::new(t, 0.59, 0.3).unwrap();
+        let omega = 1.7;
+        let j = paper_eq8_jumps(&t, ours.p1 / omega, ours.p2, ours.p3, omega);
+        assert!(j[2].abs() > 0.1 * ours.p2, "phase IV starts at 0, not P2: jump {}", j[2]);
+        assert!(j.iter().filter(|x| x.abs() > 1e-6).count() >= 4, "{j:?}");
+        // At τ3 eq. (8) gives 0 for phase IV where the boundary condition wants P2.
+        assert_eq!(paper_eq8_rate(t[2], &t, ours.p1 / omega, ours.p2, ours.p3, omega), 0.0);
+    }
+}
