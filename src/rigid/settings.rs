@@ -4,14 +4,14 @@
 
 use serde::{Deserialize, Serialize};
 
-/// How the pendulum is attached to the cart.
+/// How the pendulum is attached to the cart. Only the impulse joint is built
+/// so far; a reduced-coordinate multibody realisation is not implemented (the
+/// key exists so that adding it does not change the scene schema).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum JointKind {
     /// A revolute impulse joint between two plain rigid bodies.
     Impulse,
-    /// A reduced-coordinate multibody: fixed anchor → cart (prismatic x) → pendulum (revolute).
-    Multibody,
 }
 
 /// How the spring, damper and motor torques enter each step.
