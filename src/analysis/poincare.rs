@@ -146,6 +146,13 @@ pub fn section(model: &Model, engine: Engine, s: &SectionSettings) -> Section {
     }
 }
 
+impl Section {
+    /// A run that could not be made (bad value, solver failure).
+    pub fn failed(msg: &str) -> Section {
+        fail(msg)
+    }
+}
+
 fn fail(msg: &str) -> Section {
     Section {
         outcome: SectionOutcome::Error(msg.to_string()),

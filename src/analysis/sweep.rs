@@ -58,15 +58,7 @@ impl SweepSpec {
     pub fn eval(&self, value: f64) -> Section {
         match self.model_at(value) {
             Ok(m) => section(&m, self.engine, &self.settings),
-            Err(e) => Section {
-                outcome: SectionOutcome::Error(e.to_string()),
-                points: vec![],
-                period: None,
-                avg_velocity_m_s: f64::NAN,
-                stick_fraction: f64::NAN,
-                stick_phases_per_period: f64::NAN,
-                min_normal_force_n: f64::NAN,
-            },
+            Err(e) => Section::failed(&e.to_string()),
         }
     }
 }

@@ -6,18 +6,12 @@ use clap::Args;
 use capsim::analysis::poincare::{SectionSettings, section, section_of_trace};
 use capsim::report::plot::{self, Panel, Series};
 
-use super::run::EngineChoice;
+use super::run::SceneArgs;
 
 #[derive(Args)]
 pub struct PlotArgs {
-    /// A built-in scene or scene file.
-    pub scene: String,
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-    #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
-    pub set: Vec<String>,
-    #[arg(long, value_enum, default_value = "ode")]
-    pub engine: EngineChoice,
+    #[command(flatten)]
+    pub scene: SceneArgs,
     /// Forcing periods before the Poincaré points are marked (default: half the run).
     #[arg(long)]
     pub transient: Option<usize>,
@@ -25,7 +19,8 @@ pub struct PlotArgs {
 
 /// The paper's Figs. 2, 4–7, 9–11: time histories, the pendulum's phase
 /// portrait with its Poincaré points, and the capsule's (x, ẋ) portrait.
-pub fn plot_cmd(a: PlotArgs) -> anyhow::Result<ExitCode> {
+pub fn plot_cmd(p: PlotArgs) -> anyhow::Result<ExitCode> {
+    let (transient_arg, a) = (p.transient, p.scene);
     let model = capsim::scene::load(&a.scene, &a.set)?;
     let out = a.out.unwrap_or_else(|| PathBuf::from("out").join(&model.name));
     for engine in a.engine.expand() {
@@ -61,7 +56,7 @@ pub fn plot_cmd(a: PlotArgs) -> anyhow::Result<ExitCode> {
         plot::panels(&p, &panels, 900).map_err(|e| err(&p, e))?;
 
         let periods = model.input.period().map_or(0, |t| (model.duration_tau / t).floor() as usize);
-        let transient = a.transient.unwrap_or(periods / 2).min(periods);
+        let transient = transient_arg.unwrap_or(periods / 2).min(periods);
         let settings = SectionSettings {
             transient_periods: transient,
             record_periods: periods - transient,

@@ -26,8 +26,10 @@ impl EngineChoice {
     }
 }
 
+/// Which scene, with what overrides, on which engines, written where: shared
+/// by `run` and `plot`.
 #[derive(Args)]
-pub struct RunArgs {
+pub struct SceneArgs {
     /// A built-in scene name (see `capsim list`) or a path to a scene file.
     pub scene: String,
     /// Output directory (default: out/<scene name>).
@@ -38,12 +40,19 @@ pub struct RunArgs {
     pub set: Vec<String>,
     #[arg(long, value_enum, default_value = "ode")]
     pub engine: EngineChoice,
+}
+
+#[derive(Args)]
+pub struct RunArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
     /// Print nothing but errors.
     #[arg(long, short)]
     pub quiet: bool,
 }
 
 pub fn run(a: RunArgs) -> anyhow::Result<ExitCode> {
+    let (quiet, a) = (a.quiet, a.scene);
     let model = load(&a.scene, &a.set)?;
     let out = a.out.unwrap_or_else(|| PathBuf::from("out").join(&model.name));
     let mut code = ExitCode::SUCCESS;
@@ -55,7 +64,7 @@ pub fn run(a: RunArgs) -> anyhow::Result<ExitCode> {
         let summary = Summary::of(&trace);
         let dir = out.join(engine.name());
         write_run(&dir, &trace, &summary)?;
-        if !a.quiet {
+        if !quiet {
             println!("{}\n  wrote {}", summary.human(), dir.display());
         }
         if trace.status == Status::Liftoff {
