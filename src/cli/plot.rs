@@ -3,7 +3,7 @@ use std::process::ExitCode;
 
 use clap::Args;
 
-use capsim::analysis::poincare::{SectionSettings, section, section_of_trace};
+use capsim::analysis::poincare::{SectionSettings, section};
 use capsim::report::plot::{self, Panel, Series};
 
 use super::run::SceneArgs;
@@ -62,16 +62,12 @@ pub fn plot_cmd(p: PlotArgs) -> anyhow::Result<ExitCode> {
             record_periods: periods - transient,
             ..Default::default()
         };
-        // The ODE's section comes exactly from its dense output; other
-        // engines' from their trace, interpolated (and a looser tolerance).
-        let sec = model.input.period().map(|t| match engine {
+        // The ODE's section comes from its dense output; rapier's from a
+        // run sampled every 1 ms (the scene's output interval beats with the
+        // forcing period and makes the interpolated points scatter).
+        let sec = model.input.period().map(|_| match engine {
             capsim::engine::Engine::Ode => section(&model, engine, &settings),
-            _ => section_of_trace(
-                &model,
-                &trace,
-                t,
-                &SectionSettings { period_tol: 1e-4, ..settings },
-            ),
+            _ => section(&model, engine, &SectionSettings { period_tol: 1e-4, ..settings }),
         });
         let marks = |f: fn(&capsim::analysis::poincare::SectionPoint) -> (f64, f64)| {
             sec.as_ref().map_or(vec![], |s| s.points.iter().map(f).collect())
