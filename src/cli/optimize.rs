@@ -59,34 +59,68 @@ fn rapier_cycle_cm(base: &capsim::model::Model, c: &Candidate) -> anyhow::Result
 }
 
 pub fn optimize_cmd(a: OptimizeArgs) -> anyhow::Result<ExitCode> {
-    let scenes = if a.scenes.is_empty() { vec!["table1-tracking".to_string(), "pdc-tracking".to_string()] } else { a.scenes.clone() };
+    let scenes = if a.scenes.is_empty() {
+        vec!["table1-tracking".to_string(), "pdc-tracking".to_string()]
+    } else {
+        a.scenes.clone()
+    };
     let goal = match a.goal {
-        capsim::analysis::optimize::Goal::TravelPerEnergy => ("travel-per-energy", "travel per cycle per unit ∫abs(Tθ̇) dt".to_string()),
-        capsim::analysis::optimize::Goal::Travel => ("travel", format!("travel per cycle with ∫abs(Tθ̇) dt ≤ {:.4} J per cycle", a.energy_limit_j)),
+        capsim::analysis::optimize::Goal::TravelPerEnergy => {
+            ("travel-per-energy", "travel per cycle per unit ∫abs(Tθ̇) dt".to_string())
+        }
+        capsim::analysis::optimize::Goal::Travel => (
+            "travel",
+            format!("travel per cycle with ∫abs(Tθ̇) dt ≤ {:.4} J per cycle", a.energy_limit_j),
+        ),
     };
     let mut s = String::new();
     let _ = writeln!(s, "# Optimising the motion profile\n");
     let _ = writeln!(
         s,
         "Regenerate with `cargo run --release -- optimize {} --goal {} --report FILE`. Objective: {} (cycle 2 of a two-cycle ODE run), with penalties for the normal force (eq. 9) and the friction cone in the restoring stage (eq. 11) along the profile, and |T| ≤ {} N m. argmin Nelder–Mead over (θ0, P2/P1, ln of the seven phase durations), starting from each scene's own profile (Table 1's timings). Each system gets the profile best suited to it.\n",
-        scenes.join(" "), goal.0, goal.1, a.torque_limit_nm
+        scenes.join(" "),
+        goal.0,
+        goal.1,
+        a.torque_limit_nm
     );
-    let _ = writeln!(s, "| scene | profile | θ0 [rad] | P2/P1 | t1 … t7 [s] | travel/cycle ODE [cm] | rapier [cm] | energy/cycle [J] | travel/energy [m/J] | max abs T [N m] | min N [N] | min cone margin [N] | feasible |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
+    let _ = writeln!(
+        s,
+        "| scene | profile | θ0 [rad] | P2/P1 | t1 … t7 [s] | travel/cycle ODE [cm] | rapier [cm] | energy/cycle [J] | travel/energy [m/J] | max abs T [N m] | min N [N] | min cone margin [N] | feasible |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
+    );
     let mut best = vec![];
     for scene in &scenes {
         let base = capsim::scene::load(scene, &a.set)?;
-        let r = optimize(&base, a.torque_limit_nm, a.goal, a.energy_limit_j, a.iters).map_err(|e| anyhow::anyhow!("{scene}: {e}"))?;
-        row(&mut s, &format!("{scene} | Table 1 timings"), &r.start, rapier_cycle_cm(&base, &r.start)?);
-        row(&mut s, &format!("{scene} | optimum ({} evaluations)", r.evaluations), &r.best, rapier_cycle_cm(&base, &r.best)?);
+        let r = optimize(&base, a.torque_limit_nm, a.goal, a.energy_limit_j, a.iters)
+            .map_err(|e| anyhow::anyhow!("{scene}: {e}"))?;
+        row(
+            &mut s,
+            &format!("{scene} | Table 1 timings"),
+            &r.start,
+            rapier_cycle_cm(&base, &r.start)?,
+        );
+        row(
+            &mut s,
+            &format!("{scene} | optimum ({} evaluations)", r.evaluations),
+            &r.best,
+            rapier_cycle_cm(&base, &r.best)?,
+        );
         best.push((scene.clone(), r));
     }
     for (scene, r) in &best {
         let _ = writeln!(
             s,
             "\n`{scene}`: against Table 1's timings the optimum {} travel per unit energy by a factor {:.2}{}.",
-            if r.best.travel_per_energy_m_j >= r.start.travel_per_energy_m_j { "raises" } else { "lowers" },
+            if r.best.travel_per_energy_m_j >= r.start.travel_per_energy_m_j {
+                "raises"
+            } else {
+                "lowers"
+            },
             r.best.travel_per_energy_m_j / r.start.travel_per_energy_m_j,
-            if r.best.feasible { "" } else { "; **the optimum is not feasible** (the penalty did not remove every violation)" }
+            if r.best.feasible {
+                ""
+            } else {
+                "; **the optimum is not feasible** (the penalty did not remove every violation)"
+            }
         );
     }
     if best.len() == 2 {

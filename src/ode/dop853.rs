@@ -387,8 +387,8 @@ impl<const N: usize> Dop853<N> {
         s
     }
 
-    /// Like [`Dop853::new`] but never starting with a step above `h_max`
-    /// (a restart after an event: the last step size is a good bound).
+    /// A restart after an event with the step size `h_max` of the last step
+    /// (or [`Dop853::new`]'s estimate when there is none).
     pub fn restart<F>(
         rhs: &mut F,
         t0: f64,
@@ -400,9 +400,27 @@ impl<const N: usize> Dop853<N> {
     where
         F: FnMut(f64, &[f64; N]) -> [f64; N],
     {
-        let mut s = Self::new(rhs, t0, y0, tol, n_err);
-        s.h = s.h.min(h_max);
-        s
+        if !h_max.is_finite() {
+            return Self::new(rhs, t0, y0, tol, n_err);
+        }
+        // The solution is smooth across the switch, only its second
+        // derivative jumps: the last step size is a better start than
+        // Hairer's estimate, which starts far too small and ramps up.
+        let f0 = rhs(t0, &y0);
+        Dop853 {
+            t: t0,
+            y: y0,
+            f: f0,
+            h: h_max.min(tol.max_step),
+            tol,
+            n_err: n_err.min(N),
+            t_old: t0,
+            y_old: y0,
+            h_old: 0.0,
+            k: [[0.0; N]; 16],
+            extra_done: false,
+            stats: Stats { rhs_evals: 1, ..Default::default() },
+        }
     }
 
     /// The step size the next step will try.

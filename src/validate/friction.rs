@@ -102,7 +102,10 @@ pub fn golden() -> Result<Vec<GridRow>, GridError> {
 }
 
 /// Rows and metrics that moved against the golden values: floats beyond
-/// 1e-9 relative (+1e-12 absolute), counts at all.
+/// 1e-6 relative (+1e-9 absolute), counts at all. The ODE's own error at
+/// rtol 1e-10 is ~1e-10 m on these runs (convergence study), so a change of
+/// the integrator's step-size heuristics moves values by ~1e-8 relative: the
+/// limit is 100× that, and any change of the physics moves them by far more.
 pub fn moved(golden: &[GridRow], now: &[GridRow]) -> Vec<String> {
     let mut out = vec![];
     if golden.len() != now.len() {
@@ -126,7 +129,7 @@ pub fn moved(golden: &[GridRow], now: &[GridRow]) -> Vec<String> {
             ("min_normal_force_n", g.min_normal_force_n, n.min_normal_force_n),
         ];
         for (name, a, b) in floats {
-            if (a - b).abs() > 1e-9 * a.abs().max(b.abs()) + 1e-12 {
+            if (a - b).abs() > 1e-6 * a.abs().max(b.abs()) + 1e-9 {
                 out.push(format!("| {key} | {name} | {a:e} | {b:e} | {:+.3e} |", b - a));
             }
         }
@@ -223,4 +226,23 @@ pub fn report(rows: &[GridRow], threshold: f64, aniso: &[(f64, f64)], plot: &str
     }
     let _ = writeln!(s, "\n![anisotropy]({plot})\n");
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn moved_reports_a_changed_value_and_count_but_not_noise() {
+        let g = golden().unwrap();
+        let mut now = g.clone();
+        assert!(moved(&g, &now).is_empty());
+        now[3].net_displacement_m *= 1.0 + 1e-9;
+        assert!(moved(&g, &now).is_empty(), "integration noise is not a regression");
+        now[3].net_displacement_m *= 1.01;
+        now[5].n_reversals += 1;
+        let m = moved(&g, &now);
+        assert_eq!(m.len(), 2, "{m:?}");
+        assert!(m[0].contains("net_displacement_m") && m[1].contains("n_reversals"));
+    }
 }
