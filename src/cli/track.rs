@@ -176,7 +176,7 @@ pub fn track_cmd(a: TrackArgs) -> anyhow::Result<ExitCode> {
         );
         let _ = writeln!(
             md,
-            "- **Which energy is the paper's?** Its 0.5525 J is called the energy \"on average\" needed to perform the trajectory; the positive work is what a motor without regeneration draws, ∫abs(Tθ̇) counts braking as cost too. With a different profile we cannot tell them apart from the numbers; we report both."
+            "- **Which energy is the paper's?** Most likely the positive work: it calls 0.5525 J the energy \"necessary to perform the desired trajectory\", which is what a motor that cannot recover braking energy draws, ∫max(Tθ̇, 0) dt; ∫abs(Tθ̇) would also charge the braking phases. The numbers cannot settle it (its profile is not ours), so both are reported."
         );
         let _ = writeln!(
             md,
