@@ -173,3 +173,27 @@ fn trace_includes_the_final_instant() {
     assert!((t.last().unwrap().t_s - 1.234).abs() < 1e-12);
     assert_eq!(t.samples.len(), 14); // 0, 0.1, ..., 1.2, then 1.234
 }
+
+/// Steps with no output point skip the 7th-order interpolant when a cheap
+/// screen shows no guard near zero; that must not change a single switch.
+#[test]
+fn the_quiet_step_screen_changes_no_switch() {
+    use capsim::ode::{OutputGrid, simulate};
+    for (scene, sets) in [
+        ("sticking-mu0.1", vec![]),
+        ("paper-fig6-rho0.9", vec!["params.mu=0.0733", "ode.rtol=1e-6", "ode.atol=1e-8", "ode.max_step=1.0"]),
+        ("paper-fig7-rho0.5", vec![]),
+    ] {
+        let m = model(scene, &sets);
+        let every_step = OutputGrid { start: 0.0, step: 1e-3, include_final: true };
+        let none = OutputGrid { start: 0.0, step: f64::INFINITY, include_final: true };
+        let a = simulate(&m, m.duration_tau, every_step, &mut |_| {}).unwrap();
+        let b = simulate(&m, m.duration_tau, none, &mut |_| {}).unwrap();
+        assert_eq!(a.switches.len(), b.switches.len(), "{scene}");
+        for (x, y) in a.switches.iter().zip(&b.switches) {
+            assert_eq!((x.from, x.to), (y.from, y.to), "{scene}");
+            assert!((x.tau - y.tau).abs() < 1e-9, "{scene}: {} vs {}", x.tau, y.tau);
+        }
+        assert!(b.stats.rhs_evals < a.stats.rhs_evals, "{scene}: the screen saved nothing");
+    }
+}

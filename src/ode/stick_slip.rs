@@ -179,7 +179,8 @@ pub fn simulate(
     // near-duplicate final sample).
     let snap = 1e-9 * tau_end.abs().max(1.0);
     let grid_at = |k: u64| {
-        let t = grid.start + k as f64 * grid.step;
+        // (k = 0 alone so that an infinite step means "the start only".)
+        let t = if k == 0 { grid.start } else { grid.start + k as f64 * grid.step };
         if (t - tau_end).abs() <= snap { tau_end } else { t }
     };
     while grid_at(next_k) < 0.0 {
@@ -221,6 +222,14 @@ pub fn simulate(
             }
             let n_samples = if first { SAMPLES_AFTER_SWITCH } else { SAMPLES };
             let t1 = stepper.t;
+            let g_end = sys.guards(mode, t1, &stepper.y).0;
+            if !first && grid_at(next_k) > t1 && quiet_slip_step(&sys, mode, &stepper, t0, g_prev, g_end) {
+                g_prev = g_end;
+                if stepper.t >= grid.start {
+                    min_normal = min_normal.min(g_end[1]);
+                }
+                continue;
+            }
             let dense = stepper.dense(&mut rhs);
             let (hit, _) = find_event(
                 &sys,
@@ -278,7 +287,7 @@ pub fn simulate(
                 y = y_ev;
                 continue 'modes;
             }
-            g_prev = sys.guards(mode, stepper.t, &stepper.y).0;
+            g_prev = g_end;
             if stepper.t >= grid.start {
                 let n_idx = if mode == Mode::Stick { 2 } else { 1 };
                 min_normal = min_normal.min(g_prev[n_idx]);
@@ -301,6 +310,41 @@ pub fn simulate(
         });
     }
 }
+
+/// Screens for a slip step that cannot hold an event, so that it needs
+/// neither the 7th-order interpolant nor guard evaluations inside: the cubic
+/// Hermite of s·X' (error ~h⁴/384·|X⁽⁵⁾|, about 1e-6 here) stays above
+/// `VELOCITY_SCREEN` at every sample with no interior minimum, and the normal
+/// force is above `NORMAL_SCREEN`·(λ+1) at both ends. Anything closer goes
+/// through the full check.
+fn quiet_slip_step(
+    sys: &System,
+    mode: Mode,
+    stepper: &Dop853<N>,
+    t0: f64,
+    g0: [f64; 3],
+    g1: [f64; 3],
+) -> bool {
+    if mode == Mode::Stick {
+        return false;
+    }
+    let normal_floor = NORMAL_SCREEN * (sys.eq.p.lambda + 1.0);
+    if g0[1].min(g1[1]) <= normal_floor {
+        return false;
+    }
+    let herm = stepper.hermite();
+    let (s, h) = (mode.sign(), stepper.t - t0);
+    let mut v = [g0[0], 0.0, 0.0, 0.0, g1[0]];
+    for (j, vj) in v.iter_mut().enumerate().take(SAMPLES).skip(1) {
+        *vj = s * herm.eval(t0 + h * j as f64 / SAMPLES as f64)[X_D];
+    }
+    let interior_min = (1..SAMPLES).any(|j| v[j] < v[j - 1] && v[j] <= v[j + 1]);
+    !interior_min && v.iter().all(|&x| x > VELOCITY_SCREEN)
+}
+
+/// See [`quiet_slip_step`]: margins far above the cubic's error.
+const VELOCITY_SCREEN: f64 = 1e-4;
+const NORMAL_SCREEN: f64 = 0.1;
 
 fn add(a: Stats, b: Stats) -> Stats {
     Stats {
