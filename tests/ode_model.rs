@@ -181,7 +181,10 @@ fn the_quiet_step_screen_changes_no_switch() {
     use capsim::ode::{OutputGrid, simulate};
     for (scene, sets) in [
         ("sticking-mu0.1", vec![]),
-        ("paper-fig6-rho0.9", vec!["params.mu=0.0733", "ode.rtol=1e-6", "ode.atol=1e-8", "ode.max_step=1.0"]),
+        (
+            "paper-fig6-rho0.9",
+            vec!["params.mu=0.0733", "ode.rtol=1e-6", "ode.atol=1e-8", "ode.max_step=1.0"],
+        ),
         ("paper-fig7-rho0.5", vec![]),
     ] {
         let m = model(scene, &sets);

@@ -248,6 +248,9 @@ const D: [[f64; 16]; 4] = [
     ],
 ];
 
+/// The stages with nonzero dense-output weights (columns 1–4 of D are zero).
+const D_NONZERO: [usize; 12] = [0, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15];
+
 const SAFETY: f64 = 0.9;
 const MIN_FACTOR: f64 = 0.2;
 const MAX_FACTOR: f64 = 6.0;
@@ -601,10 +604,8 @@ impl<const N: usize> Dop853<N> {
             f[2][i] = 2.0 * dy - h * (self.f[i] + f_old[i]);
             for r in 0..4 {
                 let mut acc = 0.0;
-                for (s, d) in D[r].iter().enumerate() {
-                    if *d != 0.0 {
-                        acc += d * self.k[s][i];
-                    }
+                for &s in &D_NONZERO {
+                    acc += D[r][s] * self.k[s][i];
                 }
                 f[3 + r][i] = h * acc;
             }

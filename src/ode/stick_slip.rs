@@ -223,7 +223,10 @@ pub fn simulate(
             let n_samples = if first { SAMPLES_AFTER_SWITCH } else { SAMPLES };
             let t1 = stepper.t;
             let g_end = sys.guards(mode, t1, &stepper.y).0;
-            if !first && grid_at(next_k) > t1 && quiet_slip_step(&sys, mode, &stepper, t0, g_prev, g_end) {
+            if !first
+                && grid_at(next_k) > t1
+                && quiet_slip_step(&sys, mode, &stepper, t0, g_prev, g_end)
+            {
                 g_prev = g_end;
                 if stepper.t >= grid.start {
                     min_normal = min_normal.min(g_end[1]);
