@@ -7,7 +7,8 @@
 //! of the joint angle), extrapolated to whole steps where a value at t_n is
 //! needed.
 
-use rapier2d::prelude::*;
+use super::rapier::prelude::*;
+use super::real::{fe, re, vec2};
 
 use super::settings::{EngineSettings, TorqueEval};
 use super::world::{self, Robot, Variant};
@@ -32,22 +33,19 @@ fn contact_force(r: &Robot, dt: f64) -> (f64, f64) {
             j += n * pt.data.impulse + t * pt.data.tangent_impulse.x;
         }
     }
-    let f = j * sign / dt;
+    let (fx, fy) = (fe(j.x) * sign / dt, fe(j.y) * sign / dt);
     // The floor pushes the shell up: orient so that the normal part is positive.
-    if f.y < 0.0 { (-f.y, -f.x) } else { (f.y, f.x) }
+    if fy < 0.0 { (-fy, -fx) } else { (fy, fx) }
 }
 
 /// Velocities at t = 0: the cart at ẋ0, the ball moving with the rod.
 fn set_initial_velocities(r: &mut Robot, theta: f64, theta_dot: f64, x_dot: f64, l: f64) {
     for h in [r.shell, r.cart] {
-        r.world.bodies[h].set_linvel(Vector::new(x_dot, 0.0), true);
+        r.world.bodies[h].set_linvel(vec2(x_dot, 0.0), true);
     }
     let pend = &mut r.world.bodies[r.pendulum];
-    pend.set_angvel(theta_dot, true);
-    pend.set_linvel(
-        Vector::new(x_dot - l * theta.cos() * theta_dot, -l * theta.sin() * theta_dot),
-        true,
-    );
+    pend.set_angvel(re(theta_dot), true);
+    pend.set_linvel(vec2(x_dot - l * theta.cos() * theta_dot, -l * theta.sin() * theta_dot), true);
 }
 
 /// Let the shell settle into its contact under gravity with the pendulum held
@@ -55,21 +53,21 @@ fn set_initial_velocities(r: &mut Robot, theta: f64, theta_dot: f64, x_dot: f64,
 /// contact's own vertical transient.
 fn settle(r: &mut Robot, s: &EngineSettings, theta0: f64, x0: f64) {
     let steps = (SETTLE_S / s.dt_s).ceil().max(1.0) as usize;
-    let pivot_y = |r: &Robot| r.world.bodies[r.cart].translation().y;
+    let pivot_y = |r: &Robot| fe(r.world.bodies[r.cart].translation().y);
     for _ in 0..steps {
         r.world.step();
         let y = pivot_y(r);
         for h in [r.shell, r.cart] {
             let b = &mut r.world.bodies[h];
             let v = b.linvel();
-            b.set_linvel(Vector::new(0.0, v.y), true);
+            b.set_linvel(Vector::new(re(0.0), v.y), true);
             let t = b.translation();
-            b.set_translation(Vector::new(x0, t.y), true);
+            b.set_translation(Vector::new(re(x0), t.y), true);
         }
         let v_cart = r.world.bodies[r.cart].linvel();
         let b = &mut r.world.bodies[r.pendulum];
-        b.set_position(Pose::new(Vector::new(x0, y), theta0), true);
-        b.set_angvel(0.0, true);
+        b.set_position(Pose::new(vec2(x0, y), re(theta0)), true);
+        b.set_angvel(re(0.0), true);
         b.set_linvel(v_cart, true);
     }
     for h in [r.shell, r.cart, r.pendulum] {
@@ -85,18 +83,18 @@ fn settle(r: &mut Robot, s: &EngineSettings, theta0: f64, x0: f64) {
 fn leapfrog_start(r: &mut Robot, dt: f64) {
     let poses: Vec<Pose> =
         [r.shell, r.cart, r.pendulum].iter().map(|&h| *r.world.bodies[h].position()).collect();
-    r.world.integration_parameters.dt = 0.5 * dt;
+    r.world.integration_parameters.dt = re(0.5 * dt);
     r.world.step();
-    r.world.integration_parameters.dt = dt;
+    r.world.integration_parameters.dt = re(dt);
     for (i, h) in [r.shell, r.cart].into_iter().enumerate() {
         let b = &mut r.world.bodies[h];
         let v = b.linvel();
-        b.set_translation(poses[i].translation + v * dt, true);
+        b.set_translation(poses[i].translation + v * re(dt), true);
     }
     let pivot = r.world.bodies[r.cart].translation();
     let b = &mut r.world.bodies[r.pendulum];
-    let angle = poses[2].rotation.angle() + b.angvel() * dt;
-    b.set_position(Pose::new(pivot, angle), true);
+    let angle = fe(poses[2].rotation.angle()) + fe(b.angvel()) * dt;
+    b.set_position(Pose::new(pivot, re(angle)), true);
 }
 
 /// How long the contact settles before t = 0, s.
@@ -137,7 +135,7 @@ pub fn run_variant(model: &Model, variant: Variant, push_n: f64) -> Result<Trace
 
     // Joint state at t_n, and the rates of the last two steps.
     let (mut theta, mut x) = (theta0, x0);
-    let (mut raw_prev, mut x_body_prev) = (r.world.bodies[r.pendulum].rotation().angle(), x0);
+    let (mut raw_prev, mut x_body_prev) = (fe(r.world.bodies[r.pendulum].rotation().angle()), x0);
     let (mut w_half, mut w_half_prev, mut v_half, mut v_half_prev) = (w0, w0, v0, v0);
     let (mut work, mut abs_work, mut damper, mut friction_loss) = (0.0, 0.0, 0.0, 0.0);
     let eq = model.equations();
@@ -228,18 +226,18 @@ pub fn run_variant(model: &Model, variant: Variant, push_n: f64) -> Result<Trace
             fr.static_fwd.max(fr.static_bwd)
         };
         mu_prev = mu_now;
-        r.world.colliders[r.shell_collider].set_friction(mu_now);
+        r.world.colliders[r.shell_collider].set_friction(re(mu_now));
         let motor = torque_at(t_eval, th_eval, w_eval, x, v_n, mode);
         let joint = motor - p.k_nm_per_rad * th_eval - p.c_nms_per_rad * w_eval;
         for (h, tq) in [(r.pendulum, joint), (r.cart, -joint)] {
             let b = &mut r.world.bodies[h];
             b.reset_torques(false);
-            b.add_torque(tq, true);
+            b.add_torque(re(tq), true);
         }
         if push_n != 0.0 {
             let b = &mut r.world.bodies[r.shell];
             b.reset_forces(false);
-            b.add_force(Vector::new(push_n, 0.0), true);
+            b.add_force(vec2(push_n, 0.0), true);
         }
 
         let dt_step = if n == 0 { 0.5 * dt } else { dt };
@@ -249,10 +247,10 @@ pub fn run_variant(model: &Model, variant: Variant, push_n: f64) -> Result<Trace
             r.world.step();
         }
 
-        let raw = r.world.bodies[r.pendulum].rotation().angle();
+        let raw = fe(r.world.bodies[r.pendulum].rotation().angle());
         let d_theta = wrap_pi(raw - raw_prev);
         raw_prev = raw;
-        let x_body = r.world.bodies[r.shell].translation().x;
+        let x_body = fe(r.world.bodies[r.shell].translation().x);
         let dx = x_body - x_body_prev;
         x_body_prev = x_body;
         if !(d_theta.is_finite() && dx.is_finite()) {

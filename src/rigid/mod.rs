@@ -1,6 +1,12 @@
 //! The rigid-body model in rapier (`rapier2d-f64`, renamed `rapier2d`).
 
+#[cfg(not(feature = "f32"))]
+pub(crate) use rapier2d as rapier;
+#[cfg(feature = "f32")]
+pub(crate) use rapier2d_f32 as rapier;
+
 pub mod engine;
+pub mod real;
 pub mod settings;
 pub mod world;
 

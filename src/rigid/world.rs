@@ -12,7 +12,8 @@
 //! between pendulum and cart, so the normal force and the momentum exchange
 //! come out of the engine.
 
-use rapier2d::prelude::*;
+use super::rapier::prelude::*;
+use super::real::{re, vec2};
 
 use crate::model::Model;
 use crate::rigid::EngineSettings;
@@ -54,12 +55,12 @@ impl Default for Variant {
 /// by the engine).
 pub fn build(model: &Model, s: &EngineSettings, variant: Variant) -> Robot {
     let p = model.physical();
-    let gravity = Vector::new(0.0, if variant.gravity { -p.g_m_s2 } else { 0.0 });
+    let gravity = vec2(0.0, if variant.gravity { -p.g_m_s2 } else { 0.0 });
     let mut world = PhysicsWorld { gravity, ..Default::default() };
     let ip = &mut world.integration_parameters;
-    ip.dt = s.dt_s;
+    ip.dt = re(s.dt_s);
     ip.num_solver_iterations = s.substeps;
-    let contact = SpringCoefficients::new(s.contact_hz, s.contact_damping_ratio);
+    let contact = SpringCoefficients::new(re(s.contact_hz), re(s.contact_damping_ratio));
     ip.contact_softness = contact;
     ip.static_contact_softness = contact;
     ip.friction_in_bias_pass = s.friction_in_bias_pass;
@@ -71,12 +72,11 @@ pub fn build(model: &Model, s: &EngineSettings, variant: Variant) -> Robot {
     let theta0 = model.initial.theta;
 
     let floor_collider = {
-        let floor =
-            world.insert_body(RigidBodyBuilder::fixed().translation(Vector::new(0.0, -0.5)));
+        let floor = world.insert_body(RigidBodyBuilder::fixed().translation(vec2(0.0, -0.5)));
         // The pair's friction is min(floor, shell): the floor's is huge, so the
         // shell's coefficient (set by the engine each step) is the pair's.
-        let c = ColliderBuilder::cuboid(1.0e4, 0.5)
-            .friction(FLOOR_FRICTION)
+        let c = ColliderBuilder::cuboid(re(1.0e4), re(0.5))
+            .friction(re(FLOOR_FRICTION))
             .friction_combine_rule(CoefficientCombineRule::Min)
             .restitution(0.0)
             .restitution_combine_rule(CoefficientCombineRule::Min);
@@ -89,45 +89,45 @@ pub fn build(model: &Model, s: &EngineSettings, variant: Variant) -> Robot {
         if variant.fixed_shell { RigidBodyBuilder::fixed() } else { RigidBodyBuilder::dynamic() };
     let (shell, shell_collider) = world.insert(
         shell_body
-            .translation(Vector::new(x0, PATCH_HALF_HEIGHT_M))
+            .translation(vec2(x0, PATCH_HALF_HEIGHT_M))
             .lock_rotations()
             .can_sleep(false)
             .additional_mass_properties(MassProperties::new(
                 Vector::ZERO,
-                shell_mass.max(1e-9),
+                re(shell_mass.max(1e-9)),
                 1.0,
             )),
-        ColliderBuilder::cuboid(s.patch_half_width_m, PATCH_HALF_HEIGHT_M)
+        ColliderBuilder::cuboid(re(s.patch_half_width_m), re(PATCH_HALF_HEIGHT_M))
             .density(0.0)
-            .friction(model.friction.static_fwd)
+            .friction(re(model.friction.static_fwd))
             .friction_combine_rule(CoefficientCombineRule::Min)
             .restitution(0.0)
             .restitution_combine_rule(CoefficientCombineRule::Min),
     );
     let cart = world.insert_body(
         RigidBodyBuilder::dynamic()
-            .translation(Vector::new(x0, PIVOT_HEIGHT_M))
+            .translation(vec2(x0, PIVOT_HEIGHT_M))
             .lock_rotations()
             .can_sleep(false)
             .additional_mass_properties(MassProperties::new(
                 Vector::ZERO,
-                cart_mass.max(1e-9),
+                re(cart_mass.max(1e-9)),
                 1.0,
             )),
     );
     let pendulum = world.insert_body(
         RigidBodyBuilder::dynamic()
-            .translation(Vector::new(x0, PIVOT_HEIGHT_M))
-            .rotation(theta0)
+            .translation(vec2(x0, PIVOT_HEIGHT_M))
+            .rotation(re(theta0))
             .can_sleep(false)
             .additional_mass_properties(MassProperties::new(
-                Vector::new(0.0, p.l_m),
-                p.m_kg,
-                s.pendulum_inertia_kgm2,
+                vec2(0.0, p.l_m),
+                re(p.m_kg),
+                re(s.pendulum_inertia_kgm2),
             )),
     );
     let fixed = FixedJointBuilder::new()
-        .local_anchor1(Vector::new(0.0, PIVOT_HEIGHT_M - PATCH_HALF_HEIGHT_M))
+        .local_anchor1(vec2(0.0, PIVOT_HEIGHT_M - PATCH_HALF_HEIGHT_M))
         .local_anchor2(Vector::ZERO);
     world.insert_impulse_joint(shell, cart, fixed);
     if variant.weld_pendulum {
