@@ -4,7 +4,8 @@
 use std::fmt::Write;
 use std::time::Instant;
 
-use crate::error::SceneError;
+/// Bench failures: a bad scene override or a failed run.
+pub type BenchError = Box<dyn std::error::Error + Send + Sync>;
 use crate::ode::{OutputGrid, simulate};
 use crate::scene::load;
 
@@ -25,14 +26,14 @@ pub fn time_median(repeats: usize, mut f: impl FnMut()) -> (f64, f64, f64) {
 /// The ODE solver alone on 100 forcing periods of `paper-fig6-rho0.9` at
 /// rtol 1e-10: once with no output but the final state, once sampling the
 /// trace at the scene's output interval (still no I/O).
-pub fn ode_solver(repeats: usize) -> Result<String, SceneError> {
+pub fn ode_solver(repeats: usize) -> Result<String, BenchError> {
     let model =
         load("paper-fig6-rho0.9", &["ode.rtol=1e-10".into(), "run.duration_periods=100".into()])?;
     let mut out = String::new();
     let none = OutputGrid { start: 0.0, step: f64::INFINITY, include_final: true };
-    let info = simulate(&model, model.duration_tau, none, &mut |_| {}).expect("bench scene runs");
+    let info = simulate(&model, model.duration_tau, none, &mut |_| {})?;
     let (med, lo, hi) = time_median(repeats, || {
-        simulate(&model, model.duration_tau, none, &mut |_| {}).expect("bench scene runs");
+        let _ = simulate(&model, model.duration_tau, none, &mut |_| {});
     });
     let evals = info.stats.rhs_evals as f64;
     let _ = writeln!(
@@ -47,7 +48,7 @@ pub fn ode_solver(repeats: usize) -> Result<String, SceneError> {
         evals / med / 1e6
     );
     let (med_t, _, _) = time_median(repeats, || {
-        crate::ode::run(&model).expect("bench scene runs");
+        let _ = crate::ode::run(&model);
     });
     let _ = writeln!(
         out,
@@ -60,13 +61,14 @@ pub fn ode_solver(repeats: usize) -> Result<String, SceneError> {
 
 /// The rapier engine on 10 s of `paper-fig6-rho0.9` at its default settings:
 /// steps per second and the real-time factor.
-pub fn rapier_steps(repeats: usize, sets: &[String]) -> Result<String, SceneError> {
+pub fn rapier_steps(repeats: usize, sets: &[String]) -> Result<String, BenchError> {
     let mut all = vec!["run.duration_s=10".to_string()];
     all.extend_from_slice(sets);
     let model = load("paper-fig6-rho0.9", &all)?;
     let steps = (model.scale.t_s(model.duration_tau) / model.engine.dt_s).round();
+    crate::rigid::run(&model)?;
     let (med, lo, hi) = time_median(repeats, || {
-        crate::rigid::run(&model).expect("bench scene runs");
+        let _ = crate::rigid::run(&model);
     });
     Ok(format!(
         "rapier, paper-fig6-rho0.9, 10 s at dt = {:e} s, {} substep(s) (median of {repeats}):\n  {:.3} s (min {:.3}, max {:.3}); {:.0} steps/s; real-time factor {:.1}\n",
@@ -82,7 +84,7 @@ pub fn rapier_steps(repeats: usize, sets: &[String]) -> Result<String, SceneErro
 
 /// A 1000-point rho sweep of `paper-fig3` (rho 0.1..5.1, 100 transient and 50
 /// recorded periods) on the ODE engine, on all cores; and rapier's points/s.
-pub fn sweep(repeats: usize, rapier_points: usize) -> Result<String, SceneError> {
+pub fn sweep(repeats: usize, rapier_points: usize) -> Result<String, BenchError> {
     use crate::analysis::poincare::SectionSettings;
     use crate::analysis::sweep::{SweepSpec, linspace, run};
     use crate::engine::Engine;

@@ -27,13 +27,20 @@ pub struct BenchArgs {
 
 pub fn bench(a: BenchArgs) -> anyhow::Result<ExitCode> {
     if matches!(a.what, What::Ode | What::All) {
-        print!("{}", capsim::bench::ode_solver(a.repeats)?);
+        print!("{}", capsim::bench::ode_solver(a.repeats).map_err(|e| anyhow::anyhow!("{e}"))?);
     }
     if matches!(a.what, What::Rapier | What::All) {
-        print!("{}", capsim::bench::rapier_steps(a.repeats.min(5), &a.set)?);
+        print!(
+            "{}",
+            capsim::bench::rapier_steps(a.repeats.min(5), &a.set)
+                .map_err(|e| anyhow::anyhow!("{e}"))?
+        );
     }
     if matches!(a.what, What::Sweep | What::All) {
-        print!("{}", capsim::bench::sweep(a.repeats.min(3), 4)?);
+        print!(
+            "{}",
+            capsim::bench::sweep(a.repeats.min(3), 4).map_err(|e| anyhow::anyhow!("{e}"))?
+        );
     }
     Ok(ExitCode::SUCCESS)
 }
