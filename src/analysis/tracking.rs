@@ -96,6 +96,10 @@ pub struct ConstraintCheck {
     pub normal_violations: Vec<(f64, f64)>,
     pub cone_violations: Vec<(f64, f64)>,
     pub ok: bool,
+    /// Over one cycle: (t s, normal force N, cone margin N or NaN outside the
+    /// restoring stage).
+    #[serde(skip)]
+    pub margins: Vec<(f64, f64, f64)>,
 }
 
 pub fn check_constraints(model: &Model, samples_per_cycle: usize) -> Option<ConstraintCheck> {
@@ -112,6 +116,7 @@ pub fn check_constraints(model: &Model, samples_per_cycle: usize) -> Option<Cons
         _ => v.push((t, t)),
     };
     let dt_s = sc.t_s(profile.period()) / n as f64;
+    let mut margins = Vec::with_capacity(n + 1);
     for i in 0..=n {
         let tau = profile.period() * i as f64 / n as f64;
         let (th, w, a) = profile.eval(tau.min(profile.period() * (1.0 - 1e-12)));
@@ -125,11 +130,13 @@ pub fn check_constraints(model: &Model, samples_per_cycle: usize) -> Option<Cons
         if normal <= 0.0 {
             push(&mut nv, t_s, dt_s);
         }
+        let mut cone = f64::NAN;
         if profile.phase_at(tau) >= 4 {
             let f = &eq.friction;
             let margin = sc.force_n(
                 (f.static_fwd * d.normal - d.drive).min(f.static_bwd * d.normal + d.drive),
             );
+            cone = margin;
             if margin < min_c.0 {
                 min_c = (margin, t_s);
             }
@@ -137,6 +144,7 @@ pub fn check_constraints(model: &Model, samples_per_cycle: usize) -> Option<Cons
                 push(&mut cv, t_s, dt_s);
             }
         }
+        margins.push((t_s, normal, cone));
     }
     Some(ConstraintCheck {
         normal_force: model.normal_force,
@@ -147,5 +155,6 @@ pub fn check_constraints(model: &Model, samples_per_cycle: usize) -> Option<Cons
         ok: nv.is_empty() && cv.is_empty(),
         normal_violations: nv,
         cone_violations: cv,
+        margins,
     })
 }

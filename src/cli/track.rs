@@ -83,6 +83,13 @@ pub fn track_cmd(a: TrackArgs) -> anyhow::Result<ExitCode> {
                     },
                     if c.ok { "" } else { "reported, run anyway" }
                 );
+                let mut w = csv::Writer::from_writer(vec![]);
+                w.write_record(["t_s", "normal_force_n", "cone_margin_n"])?;
+                for (t, n, m) in &c.margins {
+                    w.write_record([t.to_string(), n.to_string(), m.to_string()])?;
+                }
+                let bytes = w.into_inner().map_err(|e| e.into_error())?;
+                write_atomic(&out.join(format!("{scene}-{nf}-margins.csv")), &bytes)?;
                 json.push(
                     serde_json::json!({"scene": scene, "normal_force": nf, "constraints": c}),
                 );
@@ -141,6 +148,10 @@ pub fn track_cmd(a: TrackArgs) -> anyhow::Result<ExitCode> {
     let _ = writeln!(
         md,
         "\n## Constraints along the profile (cart held; eq. 9 normal force, eq. 11 friction cone in the restoring stage)\n"
+    );
+    let _ = writeln!(
+        md,
+        "Margins over one cycle: `report/tracking/SCENE-VARIANT-margins.csv` (t_s, normal_force_n, cone_margin_n).\n"
     );
     let _ = writeln!(
         md,

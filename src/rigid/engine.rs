@@ -228,7 +228,13 @@ pub fn run_variant(model: &Model, variant: Variant, push_n: f64) -> Result<Trace
         mu_prev = mu_now;
         r.world.colliders[r.shell_collider].set_friction(re(mu_now));
         let motor = torque_at(t_eval, th_eval, w_eval, x, v_n, mode);
-        let joint = motor - p.k_nm_per_rad * th_eval - p.c_nms_per_rad * w_eval;
+        let joint = match s.spring {
+            super::SpringModel::Torque => {
+                motor - p.k_nm_per_rad * th_eval - p.c_nms_per_rad * w_eval
+            }
+            // The joint's own motor is the spring and damper.
+            super::SpringModel::JointMotor => motor,
+        };
         for (h, tq) in [(r.pendulum, joint), (r.cart, -joint)] {
             let b = &mut r.world.bodies[h];
             b.reset_torques(false);

@@ -27,6 +27,19 @@ pub enum TorqueEval {
     Midstep,
 }
 
+/// How the torsional spring and damper are realised.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SpringModel {
+    /// Part of the torque pair applied each step (see `torque`).
+    Torque,
+    /// Rapier's implicit joint motor (ForceBased, target angle 0, stiffness
+    /// k, damping c). Kept for comparison: it acts through the pendulum's
+    /// rotational inertia about its centre only, so with a point mass it
+    /// applies far too little torque (validation/REPORT.md, issue notes).
+    JointMotor,
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct EngineSettings {
     /// Time step, s. Default 1e-4 (the convergence study's choice).
@@ -35,6 +48,8 @@ pub struct EngineSettings {
     pub substeps: usize,
     pub joint: JointKind,
     pub torque: TorqueEval,
+    /// Default `torque`.
+    pub spring: SpringModel,
     /// Natural frequency of the floor contact constraint, Hz. Rapier's default is
     /// 30–60 Hz; a stiffer contact keeps the shell from bobbing. Default 1000.
     pub contact_hz: f64,
@@ -61,6 +76,7 @@ impl Default for EngineSettings {
             substeps: 1,
             joint: JointKind::Impulse,
             torque: TorqueEval::Leapfrog,
+            spring: SpringModel::Torque,
             contact_hz: 1000.0,
             contact_damping_ratio: 1.0,
             friction_in_bias_pass: true,
@@ -80,6 +96,7 @@ pub struct EngineTable {
     pub substeps: Option<usize>,
     pub joint: Option<JointKind>,
     pub torque: Option<TorqueEval>,
+    pub spring: Option<SpringModel>,
     pub contact_hz: Option<f64>,
     pub contact_damping_ratio: Option<f64>,
     pub friction_in_bias_pass: Option<bool>,
@@ -98,6 +115,7 @@ impl EngineTable {
             substeps: self.substeps.unwrap_or(d.substeps),
             joint: self.joint.unwrap_or(d.joint),
             torque: self.torque.unwrap_or(d.torque),
+            spring: self.spring.unwrap_or(d.spring),
             contact_hz: self.contact_hz.unwrap_or(d.contact_hz),
             contact_damping_ratio: self.contact_damping_ratio.unwrap_or(d.contact_damping_ratio),
             friction_in_bias_pass: self.friction_in_bias_pass.unwrap_or(d.friction_in_bias_pass),

@@ -134,8 +134,15 @@ pub fn build(model: &Model, s: &EngineSettings, variant: Variant) -> Robot {
         let weld = FixedJointBuilder::new().local_anchor1(Vector::ZERO).local_anchor2(Vector::ZERO);
         world.insert_impulse_joint(cart, pendulum, weld);
     } else {
-        let hinge =
+        let mut hinge =
             RevoluteJointBuilder::new().local_anchor1(Vector::ZERO).local_anchor2(Vector::ZERO);
+        if s.spring == crate::rigid::SpringModel::JointMotor {
+            hinge = hinge.motor_model(MotorModel::ForceBased).motor_position(
+                re(0.0),
+                re(p.k_nm_per_rad),
+                re(p.c_nms_per_rad),
+            );
+        }
         world.insert_impulse_joint(cart, pendulum, hinge);
     }
 
