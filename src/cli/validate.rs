@@ -244,10 +244,12 @@ fn accuracy_summary(st: &convergence::Study) -> String {
     const X: f64 = 2e-5;
     let d = capsim::rigid::EngineSettings::default();
     let mut s = String::new();
-    let row = st
-        .rapier
-        .iter()
-        .find(|r| r.dt_s == d.dt_s && r.substeps == d.substeps && r.torque == d.torque);
+    let row = st.rapier.iter().find(|r| {
+        r.dt_s == d.dt_s
+            && r.substeps == d.substeps
+            && r.torque == d.torque
+            && r.solver_iterations == d.solver_iterations
+    });
     if let Some(r) = row {
         let _ = writeln!(
             s,
@@ -267,13 +269,14 @@ fn accuracy_summary(st: &convergence::Study) -> String {
         .rapier
         .iter()
         .filter(|r| r.max_theta_rad <= THETA && r.final_x_abs_m <= X)
-        .max_by(|a, b| a.dt_s.total_cmp(&b.dt_s).then(b.wall_s.total_cmp(&a.wall_s)));
+        .min_by(|a, b| a.wall_s.total_cmp(&b.wall_s));
     if let Some(b) = best {
         let _ = writeln!(
             s,
-            " The largest dt meeting both: {:e} s with {} substep(s), torque `{:?}` (max abs Δθ {} rad, abs Δx(T) {} m, {:.0} steps/s).",
+            " The cheapest configuration meeting both: dt = {:e} s, {} substep(s), {} PGS iteration(s), torque `{:?}` (max abs Δθ {} rad, abs Δx(T) {} m, {:.0} steps/s).",
             b.dt_s,
             b.substeps,
+            b.solver_iterations,
             b.torque,
             markdown::e(b.max_theta_rad),
             markdown::e(b.final_x_abs_m),
@@ -282,7 +285,7 @@ fn accuracy_summary(st: &convergence::Study) -> String {
     }
     let _ = writeln!(
         s,
-        "\n**What limits the error.** θ converges at first order (observed order {:.2}) and, at dt = 1e-4 s, the `leapfrog` torque evaluation (spring, damper and motor at t_n with θ_n and the rate extrapolated to t_n, the force time of rapier's symplectic Euler) is about half the error of `explicit` (rate of the last step) and an eighth of `midstep` (everything at t_n + dt/2): a time shift of the torque by dt/2 is the largest error we tried. Substeps make θ worse, not better (the user torque is held over the step while the revolute joint is re-solved per substep). The x error does not converge smoothly (observed order {:.2}): each slip reversal and stop is resolved inside one step by the contact solver's friction impulse, an O(dt) error of random sign per event. The θ error levels off near 2e-5 rad for dt ≤ 2e-5 s; we have not identified why (candidates: the joint and contact regularisation, the 1e-9 kg m² rotational inertia the pendulum needs, the start-up transient). Defaults: dt = 1e-4 s, 1 substep, `leapfrog`, contact 1000 Hz — the fastest settings that pass the suite's tolerances and the θ target.\n",
+        "\n**What limits the error.** θ converges at first order (observed order {:.2}) and, at dt = 1e-4 s, the `leapfrog` torque evaluation (spring, damper and motor at t_n with θ_n and the rate extrapolated to t_n, the force time of rapier's symplectic Euler) is about half the error of `explicit` (rate of the last step) and an eighth of `midstep` (everything at t_n + dt/2): a time shift of the torque by dt/2 is the largest error we tried. Substeps make θ worse, not better (the user torque is held over the step while the revolute joint is re-solved per substep). The x error does not converge smoothly in dt (observed order {:.2}): it comes from the contact solver's friction at each slip reversal and stop, solved by projected Gauss–Seidel with one iteration by default; more PGS iterations (`engine.solver_iterations`, rows above) shrink it at fixed dt and remove the short backward slips rapier shows after each stop, at a cost in steps/s. The θ error levels off near 2e-5 rad for dt ≤ 2e-5 s; we have not identified why (candidates: the joint and contact regularisation, the 1e-9 kg m² rotational inertia the pendulum needs, the start-up transient). Defaults: dt = 1e-4 s, 1 substep, 1 PGS iteration, `leapfrog`, contact 1000 Hz — the fastest settings that pass the suite's tolerances and the θ target; raise `engine.solver_iterations` where x and stick counts matter more than speed.\n",
         st.order_theta, st.order_x
     );
     s

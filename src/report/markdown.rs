@@ -145,14 +145,15 @@ pub fn convergence(st: &Study) -> String {
     );
     let _ = writeln!(
         s,
-        "| dt [s] | substeps | torque | max abs Δθ [rad] | max abs Δx [m] | abs Δx(T) [m] | mode agreement | wall [s] | steps/s |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |"
+        "| dt [s] | substeps | PGS iterations | torque | max abs Δθ [rad] | max abs Δx [m] | abs Δx(T) [m] | mode agreement | wall [s] | steps/s |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
     );
     for r in &st.rapier {
         let _ = writeln!(
             s,
-            "| {:e} | {} | {:?} | {} | {} | {} | {:.4} | {:.3} | {:.0} |",
+            "| {:e} | {} | {} | {:?} | {} | {} | {} | {:.4} | {:.3} | {:.0} |",
             r.dt_s,
             r.substeps,
+            r.solver_iterations,
             r.torque,
             e(r.max_theta_rad),
             e(r.max_x_m),

@@ -118,7 +118,11 @@ pub fn write_convergence(dir: &Path, st: &Study) -> Result<(), OutputError> {
         let rows: Vec<_> = st
             .rapier
             .iter()
-            .filter(|r| r.substeps == *ss && r.torque == st.rapier[0].torque)
+            .filter(|r| {
+                r.substeps == *ss
+                    && r.torque == st.rapier[0].torque
+                    && r.solver_iterations == st.rapier[0].solver_iterations
+            })
             .collect();
         let name: &'static str = ["1 substep", "2 substeps", "4 substeps", "8 substeps"][i];
         th.push(Series {

@@ -46,6 +46,9 @@ pub struct EngineSettings {
     pub dt_s: f64,
     /// Solver substeps per step (rapier's `num_solver_iterations`). Default 1.
     pub substeps: usize,
+    /// Projected Gauss–Seidel iterations per substep (rapier's
+    /// `num_internal_pgs_iterations`). Default 1.
+    pub solver_iterations: usize,
     pub joint: JointKind,
     pub torque: TorqueEval,
     /// Default `torque`.
@@ -74,6 +77,7 @@ impl Default for EngineSettings {
         Self {
             dt_s: 1e-4,
             substeps: 1,
+            solver_iterations: 1,
             joint: JointKind::Impulse,
             torque: TorqueEval::Leapfrog,
             spring: SpringModel::Torque,
@@ -94,6 +98,7 @@ impl Default for EngineSettings {
 pub struct EngineTable {
     pub dt_s: Option<f64>,
     pub substeps: Option<usize>,
+    pub solver_iterations: Option<usize>,
     pub joint: Option<JointKind>,
     pub torque: Option<TorqueEval>,
     pub spring: Option<SpringModel>,
@@ -113,6 +118,7 @@ impl EngineTable {
         let s = EngineSettings {
             dt_s: self.dt_s.unwrap_or(d.dt_s),
             substeps: self.substeps.unwrap_or(d.substeps),
+            solver_iterations: self.solver_iterations.unwrap_or(d.solver_iterations),
             joint: self.joint.unwrap_or(d.joint),
             torque: self.torque.unwrap_or(d.torque),
             spring: self.spring.unwrap_or(d.spring),
@@ -139,6 +145,9 @@ impl EngineTable {
         }
         if s.substeps == 0 {
             return Err(("substeps", "must be >= 1".into()));
+        }
+        if s.solver_iterations == 0 {
+            return Err(("solver_iterations", "must be >= 1".into()));
         }
         if !(s.shell_mass_fraction > 0.0 && s.shell_mass_fraction < 1.0) {
             return Err((

@@ -60,6 +60,7 @@ pub fn build(model: &Model, s: &EngineSettings, variant: Variant) -> Robot {
     let ip = &mut world.integration_parameters;
     ip.dt = re(s.dt_s);
     ip.num_solver_iterations = s.substeps;
+    ip.num_internal_pgs_iterations = s.solver_iterations;
     let contact = SpringCoefficients::new(re(s.contact_hz), re(s.contact_damping_ratio));
     ip.contact_softness = contact;
     ip.static_contact_softness = contact;

@@ -16,6 +16,7 @@ use crate::scene::load;
 pub struct RapierRow {
     pub dt_s: f64,
     pub substeps: usize,
+    pub solver_iterations: usize,
     pub torque: TorqueEval,
     pub max_theta_rad: f64,
     pub max_x_m: f64,
@@ -48,6 +49,8 @@ pub struct Study {
 
 pub const DTS: [f64; 10] = [1e-2, 5e-3, 2e-3, 1e-3, 5e-4, 2e-4, 1e-4, 5e-5, 2e-5, 1e-5];
 pub const SUBSTEPS: [usize; 4] = [1, 2, 4, 8];
+/// PGS iterations tried at dt = 1e-3 and 1e-4.
+pub const SOLVER_ITERATIONS: [usize; 5] = [1, 2, 4, 8, 12];
 const REFERENCE_RTOL: f64 = 1e-12;
 
 fn slope(points: &[(f64, f64)]) -> f64 {
@@ -76,22 +79,31 @@ pub fn study(scene: &str, sets: &[String], duration_s: f64) -> Result<Study, Val
     let sim = |source| ValidateError::Sim { case: scene.to_string(), source };
     let default_torque = base.engine.torque;
     let mut rows = Vec::new();
-    let mut configs: Vec<(f64, usize, TorqueEval)> = Vec::new();
+    let pgs = base.engine.solver_iterations;
+    let mut configs: Vec<(f64, usize, TorqueEval, usize)> = Vec::new();
     for &dt in &DTS {
         for &ss in &SUBSTEPS {
-            configs.push((dt, ss, default_torque));
+            configs.push((dt, ss, default_torque, pgs));
         }
         for t in [TorqueEval::Explicit, TorqueEval::Leapfrog, TorqueEval::Midstep] {
             if t != default_torque {
-                configs.push((dt, 1, t));
+                configs.push((dt, 1, t, pgs));
+            }
+        }
+        if dt == 1e-3 || dt == 1e-4 {
+            for it in SOLVER_ITERATIONS {
+                if it != pgs {
+                    configs.push((dt, 1, default_torque, it));
+                }
             }
         }
     }
-    for (dt, ss, torque) in configs {
+    for (dt, ss, torque, it) in configs {
         let m = with(&base, |m| {
             m.engine.dt_s = dt;
             m.engine.substeps = ss;
             m.engine.torque = torque;
+            m.engine.solver_iterations = it;
         });
         let start = Instant::now();
         let rapier = crate::rigid::run(&m).map_err(sim)?;
@@ -111,6 +123,7 @@ pub fn study(scene: &str, sets: &[String], duration_s: f64) -> Result<Study, Val
         rows.push(RapierRow {
             dt_s: dt,
             substeps: ss,
+            solver_iterations: it,
             torque,
             max_theta_rad: c.max_theta_rad,
             max_x_m: c.max_x_m,
@@ -120,8 +133,10 @@ pub fn study(scene: &str, sets: &[String], duration_s: f64) -> Result<Study, Val
             steps_per_s: n_steps as f64 / wall,
         });
     }
-    let base_rows: Vec<&RapierRow> =
-        rows.iter().filter(|r| r.substeps == 1 && r.torque == default_torque).collect();
+    let base_rows: Vec<&RapierRow> = rows
+        .iter()
+        .filter(|r| r.substeps == 1 && r.torque == default_torque && r.solver_iterations == pgs)
+        .collect();
     let order_theta =
         slope(&base_rows.iter().map(|r| (r.dt_s, r.max_theta_rad)).collect::<Vec<_>>());
     let order_x = slope(&base_rows.iter().map(|r| (r.dt_s, r.max_x_m)).collect::<Vec<_>>());
