@@ -3,4 +3,5 @@
 pub mod claims;
 pub mod markdown;
 pub mod plot;
+pub mod suite;
 pub mod validation;

@@ -1,0 +1,210 @@
+//! The whole validation suite's report, `validation/REPORT.md`: cases, the
+//! rigid-versus-paper finding, the convergence study and the friction section.
+
+use std::fmt::Write as _;
+
+use super::markdown;
+use crate::validate::convergence;
+use crate::validate::friction;
+use crate::validate::{Case, CaseResult};
+
+/// The whole suite's report (validation/REPORT.md).
+pub fn suite_report(
+    results: &[CaseResult],
+    study: Option<&convergence::Study>,
+    out: &std::path::Path,
+    suite: &[Case],
+    ci_only: bool,
+) -> String {
+    let rel = out.strip_prefix("validation").map_or(out.to_path_buf(), |p| p.to_path_buf());
+    let prefix = format!("{}/", rel.display());
+    let mut s = String::new();
+    let _ = writeln!(s, "# capsim validation report\n");
+    let _ = writeln!(
+        s,
+        "Regenerate with:\n\n```sh\ncargo run --release -- validate --all --convergence paper-fig6-rho0.9 --out validation/report --report validation/REPORT.md\n```\n"
+    );
+    let _ = writeln!(
+        s,
+        "Every case runs its scene on the rigid-body engine (rapier) and on the analytic ODE model in both normal-force variants, sampled at the same instants. The `rigid` variant is the reference; tolerances apply to it. Cases and tolerances: `validation/cases.toml`.\n"
+    );
+    let _ = writeln!(s, "## Cases\n");
+    s.push_str(&markdown::index(results, &prefix));
+    let _ = writeln!(s, "\nWhy each tolerance is what it is:\n");
+    for c in suite {
+        let ran = results.iter().any(|r| r.case == c.name);
+        let _ = writeln!(
+            s,
+            "- `{}`{}: {}",
+            c.name,
+            if !c.ci {
+                " (not in CI)"
+            } else if !ran && ci_only {
+                " (skipped)"
+            } else {
+                ""
+            },
+            c.why
+        );
+    }
+    let _ = writeln!(s, "\n## Which reference does a rigid body agree with?\n");
+    let _ = writeln!(
+        s,
+        "rapier knows nothing of our equations: its normal force is whatever the contact solver needs to hold the shell on the floor. Here is its distance to the two ODE variants on every case.\n"
+    );
+    let _ = writeln!(
+        s,
+        "| case | max abs Δθ vs rigid | vs paper | abs Δx(T) vs rigid | vs paper | closer to |\n| --- | --- | --- | --- | --- | --- |"
+    );
+    let mut rigid_wins = 0;
+    let mut differ = 0;
+    for r in results {
+        let (a, b) = (&r.vs_rigid, &r.vs_paper);
+        let distinguishable = (a.final_x_abs_m - b.final_x_abs_m).abs() > 1e-9
+            || (a.max_theta_rad - b.max_theta_rad).abs() > 1e-9;
+        let closer = if !distinguishable {
+            "(variants coincide)"
+        } else if a.final_x_abs_m + a.max_theta_rad * 1e-3
+            <= b.final_x_abs_m + b.max_theta_rad * 1e-3
+        {
+            rigid_wins += 1;
+            differ += 1;
+            "rigid"
+        } else {
+            differ += 1;
+            "paper"
+        };
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} |",
+            r.case,
+            markdown::e(a.max_theta_rad),
+            markdown::e(b.max_theta_rad),
+            markdown::e(a.final_x_abs_m),
+            markdown::e(b.final_x_abs_m),
+            closer
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\n**Finding.** On {rigid_wins} of the {differ} cases where the variants differ, the rigid-body engine is closer to the `rigid` normal force N = (M+m)g − ml(sin θ θ̈ + cos θ θ̇²) than to the paper's eq. (6), which adds −(kθ + cθ̇) sin θ / l. The joint's spring and damper act between pendulum and cart and cancel in the vertical balance of the robot; a physical robot does not feel the paper's extra term. See `docs/model.md`.\n"
+    );
+    if let Some(st) = study {
+        let _ = writeln!(s, "## Convergence study\n");
+        s.push_str(&accuracy_summary(st));
+        s.push_str(&markdown::convergence(st));
+        let _ = writeln!(s, "\n![convergence]({prefix}convergence/convergence.svg)\n");
+    }
+    s
+}
+
+/// The accuracy target of the validation issue against the study's rows.
+fn accuracy_summary(st: &convergence::Study) -> String {
+    const THETA: f64 = 1e-4;
+    const X: f64 = 2e-5;
+    let d = crate::rigid::EngineSettings::default();
+    let mut s = String::new();
+    let row = st.rapier.iter().find(|r| {
+        r.dt_s == d.dt_s
+            && r.substeps == d.substeps
+            && r.torque == d.torque
+            && r.solver_iterations == d.solver_iterations
+    });
+    if let Some(r) = row {
+        let _ = writeln!(
+            s,
+            "**Accuracy target** (10 s of `{}` at dt = 1e-4 s: max abs Δθ ≤ 1e-4 rad, abs Δx(10 s) ≤ 2e-5 m). At the defaults (dt = {:e} s, {} substep, torque `{:?}`): max abs Δθ = {} rad ({}), abs Δx(T) = {} m ({}), {:.0} steps/s.",
+            st.scene,
+            r.dt_s,
+            r.substeps,
+            r.torque,
+            markdown::e(r.max_theta_rad),
+            if r.max_theta_rad <= THETA { "met" } else { "not met" },
+            markdown::e(r.final_x_abs_m),
+            if r.final_x_abs_m <= X { "met" } else { "not met" },
+            r.steps_per_s
+        );
+    }
+    let best = st
+        .rapier
+        .iter()
+        .filter(|r| r.max_theta_rad <= THETA && r.final_x_abs_m <= X)
+        .min_by(|a, b| a.wall_s.total_cmp(&b.wall_s));
+    if let Some(b) = best {
+        let _ = writeln!(
+            s,
+            " The cheapest configuration meeting both: dt = {:e} s, {} substep(s), {} PGS iteration(s), torque `{:?}` (max abs Δθ {} rad, abs Δx(T) {} m, {:.0} steps/s).",
+            b.dt_s,
+            b.substeps,
+            b.solver_iterations,
+            b.torque,
+            markdown::e(b.max_theta_rad),
+            markdown::e(b.final_x_abs_m),
+            b.steps_per_s
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\n**What limits the error.** θ converges at first order (observed order {:.2}) and, at dt = 1e-4 s, the `leapfrog` torque evaluation (spring, damper and motor at t_n with θ_n and the rate extrapolated to t_n, the force time of rapier's symplectic Euler) is about half the error of `explicit` (rate of the last step) and an eighth of `midstep` (everything at t_n + dt/2): a time shift of the torque by dt/2 is the largest error we tried. Substeps make θ worse, not better (the user torque is held over the step while the revolute joint is re-solved per substep). The x error does not converge smoothly in dt (observed order {:.2}): it comes from the contact solver's friction at each slip reversal and stop, solved by projected Gauss–Seidel with one iteration by default; more PGS iterations (`engine.solver_iterations`, rows above) shrink it at fixed dt and remove the short backward slips rapier shows after each stop, at a cost in steps/s. The θ error levels off near 2e-5 rad for dt ≤ 2e-5 s; we have not identified why (candidates: the joint and contact regularisation, the 1e-9 kg m² rotational inertia the pendulum needs, the start-up transient). Defaults: dt = 1e-4 s, 1 substep, 1 PGS iteration, `leapfrog`, contact 1000 Hz — the fastest settings that pass the suite's tolerances and the θ target; raise `engine.solver_iterations` where x and stick counts matter more than speed.\n",
+        st.order_theta, st.order_x
+    );
+    s
+}
+
+/// The friction grid, threshold and anisotropy sweep for the suite report.
+pub fn friction_section(
+    out: &std::path::Path,
+) -> Result<String, Box<dyn std::error::Error + Send + Sync>> {
+    use crate::report::plot::{self, Panel, Series};
+    let rows = friction::grid()?;
+    let threshold = friction::no_slip_threshold("paper-fig6-rho0.9", &[])?;
+    let aniso = friction::anisotropy_sweep("paper-fig6-rho0.9", 0.01, &friction::ratios())?;
+    let dir = out.join("friction");
+    std::fs::create_dir_all(&dir)?;
+    let p = dir.join("anisotropy.svg");
+    let panel = Panel {
+        title: "anisotropic floor: average velocity against mu- / mu+ (mu+ = 0.01)".into(),
+        x_label: "mu- / mu+",
+        y_label: "avg velocity [m/s]".into(),
+        series: vec![Series { name: "ODE", points: aniso.clone(), color: plot::BLUE_ }],
+        log_y: false,
+        dots: false,
+    };
+    plot::panels(&p, &[panel], 800).map_err(|e| format!("{}: {e}", p.display()))?;
+    let p = dir.join("grid.svg");
+    let mut panels = vec![];
+    for sc in friction::GRID_SCENES {
+        for h in friction::GRID_H {
+            let pick = |e: &str| -> Vec<(f64, f64)> {
+                rows.iter()
+                    .filter(|r| r.scene == sc && r.h == h && r.engine == e)
+                    .map(|r| (r.mu, r.net_displacement_m))
+                    .collect()
+            };
+            panels.push(Panel {
+                title: format!(
+                    "{sc}, h = {h}: net displacement against mu ({} periods)",
+                    friction::GRID_PERIODS
+                ),
+                x_label: "mu",
+                y_label: "net x [m]".into(),
+                series: vec![
+                    Series { name: "ODE", points: pick("ode"), color: plot::BLUE_ },
+                    Series { name: "rapier", points: pick("rapier"), color: plot::ORANGE_ },
+                ],
+                log_y: false,
+                dots: false,
+            });
+        }
+    }
+    plot::panels(&p, &panels, 800).map_err(|e| format!("{}: {e}", p.display()))?;
+    let rel = out.strip_prefix("validation").map_or(out.to_path_buf(), |p| p.to_path_buf());
+    let mut s = friction::report(
+        &rows,
+        threshold,
+        &aniso,
+        &format!("{}/friction/anisotropy.svg", rel.display()),
+    );
+    s.push_str(&format!("![friction grid]({}/friction/grid.svg)\n", rel.display()));
+    Ok(s)
+}
