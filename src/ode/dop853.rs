@@ -371,21 +371,7 @@ impl<const N: usize> Dop853<N> {
     where
         F: FnMut(f64, &[f64; N]) -> [f64; N],
     {
-        let f0 = rhs(t0, &y0);
-        let mut s = Dop853 {
-            t: t0,
-            y: y0,
-            f: f0,
-            h: 0.0,
-            tol,
-            n_err: n_err.min(N),
-            t_old: t0,
-            y_old: y0,
-            h_old: 0.0,
-            k: [[0.0; N]; 16],
-            extra_done: false,
-            stats: Stats { rhs_evals: 1, ..Default::default() },
-        };
+        let mut s = Self::at(rhs, t0, y0, tol, n_err);
         s.h = s.initial_step(rhs);
         s
     }
@@ -409,12 +395,21 @@ impl<const N: usize> Dop853<N> {
         // The solution is smooth across the switch, only its second
         // derivative jumps: the last step size is a better start than
         // Hairer's estimate, which starts far too small and ramps up.
-        let f0 = rhs(t0, &y0);
+        let mut s = Self::at(rhs, t0, y0, tol, n_err);
+        s.h = h_max.min(tol.max_step);
+        s
+    }
+
+    /// The integrator at (t0, y0) with no step size chosen yet.
+    fn at<F>(rhs: &mut F, t0: f64, y0: [f64; N], tol: Tolerances, n_err: usize) -> Self
+    where
+        F: FnMut(f64, &[f64; N]) -> [f64; N],
+    {
         Dop853 {
             t: t0,
             y: y0,
-            f: f0,
-            h: h_max.min(tol.max_step),
+            f: rhs(t0, &y0),
+            h: 0.0,
             tol,
             n_err: n_err.min(N),
             t_old: t0,
