@@ -4,4 +4,5 @@ pub mod claims;
 pub mod markdown;
 pub mod plot;
 pub mod suite;
+pub mod tracking;
 pub mod validation;
