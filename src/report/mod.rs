@@ -2,6 +2,7 @@
 
 pub mod claims;
 pub mod markdown;
+pub mod optimize;
 pub mod plot;
 pub mod suite;
 pub mod tracking;
