@@ -1,4 +1,4 @@
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -10,7 +10,6 @@ use capsim::analysis::locate::{Feature, locate};
 use capsim::analysis::poincare::SectionSettings;
 use capsim::analysis::sweep::{self, SweepSpec, linspace};
 use capsim::engine::Engine;
-use capsim::report::plot::{self, Panel, Series};
 use capsim::trace::csv::write_atomic;
 
 #[derive(Subcommand)]
@@ -88,7 +87,9 @@ fn parse_shard(s: &str, n_values: usize) -> anyhow::Result<std::ops::Range<usize
 
 pub fn sweep_cmd(a: SweepArgs) -> anyhow::Result<ExitCode> {
     if let Some(SweepCommand::Merge { dirs, out }) = a.command {
-        return merge(&dirs, &out);
+        capsim::report::sweep::merge_shards(&dirs, &out).map_err(|e| anyhow::anyhow!("{e}"))?;
+        println!("merged {} shards -> {}", dirs.len(), out.display());
+        return Ok(ExitCode::SUCCESS);
     }
     let scene = a.scene.clone().context("give a scene (or `sweep merge`)")?;
     let base = capsim::scene::load(&scene, &a.set)?;
@@ -144,7 +145,8 @@ pub fn sweep_cmd(a: SweepArgs) -> anyhow::Result<ExitCode> {
         );
         return Ok(ExitCode::from(130));
     }
-    plots(&out, &points, &param)?;
+    capsim::report::sweep::sweep_plots(&out, &points, &param)
+        .map_err(|e| anyhow::anyhow!("{e}"))?;
     let ok = points.iter().filter(|p| p.section.outcome.label() == "ok").count();
     println!("{} points ({ok} ok) -> {}", points.len(), out.display());
 
@@ -170,102 +172,5 @@ pub fn sweep_cmd(a: SweepArgs) -> anyhow::Result<ExitCode> {
         }
         write_atomic(&out.join("located.csv"), &w.into_inner().map_err(|e| e.into_error())?)?;
     }
-    Ok(ExitCode::SUCCESS)
-}
-
-fn plots(out: &Path, points: &[sweep::SweepPoint], param: &str) -> anyhow::Result<()> {
-    let name = param.rsplit('.').next().unwrap_or(param);
-    let dots = |f: fn(&capsim::analysis::poincare::SectionPoint) -> f64| -> Vec<(f64, f64)> {
-        points.iter().flat_map(|p| p.section.points.iter().map(move |q| (p.value, f(q)))).collect()
-    };
-    let bif = [
-        Panel {
-            title: format!("Poincaré section: theta against {name}"),
-            x_label: name,
-            y_label: "theta [rad]".into(),
-            series: vec![Series {
-                name: "theta",
-                points: dots(|q| q.theta_rad),
-                color: plot::BLUE_,
-            }],
-            log_y: false,
-            dots: true,
-        },
-        Panel {
-            title: format!("Poincaré section: capsule velocity against {name}"),
-            x_label: name,
-            y_label: "x_dot [m/s]".into(),
-            series: vec![Series {
-                name: "x_dot",
-                points: dots(|q| q.x_dot_m_s),
-                color: plot::ORANGE_,
-            }],
-            log_y: false,
-            dots: true,
-        },
-    ];
-    let p = out.join("bifurcation.svg");
-    plot::panels(&p, &bif, 900).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
-    let vel = [Panel {
-        title: format!("average velocity against {name}"),
-        x_label: name,
-        y_label: "avg velocity [m/s]".into(),
-        series: vec![Series {
-            name: "avg velocity",
-            points: points.iter().map(|p| (p.value, p.section.avg_velocity_m_s)).collect(),
-            color: plot::GREEN_,
-        }],
-        log_y: false,
-        dots: false,
-    }];
-    let p = out.join("avg_velocity.svg");
-    plot::panels(&p, &vel, 900).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
-    Ok(())
-}
-
-/// Concatenate shards, ordered by index; refuse duplicates.
-fn merge(dirs: &[PathBuf], out: &Path) -> anyhow::Result<ExitCode> {
-    if dirs.is_empty() {
-        bail!("sweep merge: give the shard directories");
-    }
-    for file in ["sweep.csv", "poincare.csv"] {
-        let mut header: Option<csv::StringRecord> = None;
-        let mut rows: Vec<(usize, usize, csv::StringRecord)> = vec![];
-        for (d, dir) in dirs.iter().enumerate() {
-            let path = dir.join(file);
-            let mut r = csv::Reader::from_path(&path)
-                .with_context(|| format!("reading {}", path.display()))?;
-            let h = r.headers()?.clone();
-            if header.as_ref().is_some_and(|x| *x != h) {
-                bail!("{}: columns differ from the other shards", path.display());
-            }
-            header = Some(h);
-            for (line, rec) in r.records().enumerate() {
-                let rec = rec?;
-                let idx: usize = rec
-                    .get(0)
-                    .unwrap_or("")
-                    .parse()
-                    .with_context(|| format!("{}: bad index", path.display()))?;
-                rows.push((idx, d * 1_000_000_000 + line, rec));
-            }
-        }
-        rows.sort_by_key(|r| (r.0, r.1));
-        if file == "sweep.csv"
-            && let Some(w) = rows.windows(2).find(|w| w[0].0 == w[1].0)
-        {
-            bail!("sweep merge: index {} appears in two shards", w[0].0);
-        }
-        let mut w = csv::Writer::from_writer(vec![]);
-        if let Some(h) = &header {
-            w.write_record(h)?;
-        }
-        for (_, _, rec) in &rows {
-            w.write_record(rec)?;
-        }
-        std::fs::create_dir_all(out)?;
-        write_atomic(&out.join(file), &w.into_inner().map_err(|e| e.into_error())?)?;
-    }
-    println!("merged {} shards -> {}", dirs.len(), out.display());
     Ok(ExitCode::SUCCESS)
 }

@@ -5,5 +5,6 @@ pub mod markdown;
 pub mod optimize;
 pub mod plot;
 pub mod suite;
+pub mod sweep;
 pub mod tracking;
 pub mod validation;
