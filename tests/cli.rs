@@ -93,3 +93,41 @@ fn list_shows_the_paper_scenes() {
         assert!(s.contains(n), "{s}");
     }
 }
+
+#[test]
+fn both_engines_write_the_same_schema_and_plot_writes_its_figures() {
+    let out = tmp("both");
+    let o = capsim(&[
+        "run",
+        "paper-fig6-rho0.9",
+        "--engine",
+        "both",
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        "run.duration_periods=2",
+        "-q",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let h = |e: &str| {
+        std::fs::read_to_string(out.join(e).join("trace.csv"))
+            .unwrap()
+            .lines()
+            .next()
+            .unwrap()
+            .to_string()
+    };
+    assert_eq!(h("ode"), h("rapier"));
+    let o = capsim(&[
+        "plot",
+        "paper-fig6-rho0.9",
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        "run.duration_periods=4",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for f in ["time_history.svg", "phase_pendulum.svg", "poincare.svg", "phase_capsule.svg"] {
+        assert!(out.join("ode").join(f).is_file(), "{f}");
+    }
+}
