@@ -102,3 +102,35 @@ fn shards_merge_into_the_full_sweep() {
         tmp.join("full/bifurcation.svg").is_file() && tmp.join("full/avg_velocity.svg").is_file()
     );
 }
+
+/// Ctrl-C (SIGINT) stops a sweep with a valid partial sweep.csv and exit 130.
+#[test]
+fn an_interrupted_sweep_leaves_a_valid_partial_csv() {
+    let bin = env!("CARGO_BIN_EXE_capsim");
+    let dir = std::env::temp_dir().join(format!("capsim-sigint-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let mut child = Command::new(bin)
+        .args([
+            "sweep",
+            "paper-fig3",
+            "--steps",
+            "4000",
+            "--threads",
+            "1",
+            "--out",
+            dir.to_str().unwrap(),
+        ])
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let killed = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    assert!(killed.success());
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(130));
+    let mut r = csv::Reader::from_path(dir.join("sweep.csv")).unwrap();
+    let rows: Vec<csv::StringRecord> = r.records().collect::<Result<_, _>>().unwrap();
+    assert!(!rows.is_empty() && rows.len() < 4000, "{} rows", rows.len());
+    // Finished points only, each a complete row.
+    assert!(rows.iter().all(|row| row.len() == 11 && row.get(3) == Some("ok")));
+}
