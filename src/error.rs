@@ -40,6 +40,10 @@ pub enum SimError {
     NonFinite { tau: f64 },
     #[error("contact mode chatters at tau = {tau} (more than 50 zero-length modes in a row)")]
     Chattering { tau: f64 },
+    #[error(
+        "Painlevé's paradox at tau = {tau}: the slip equations' determinant is {det} (no unique sliding solution; lambda is too small for this mu)"
+    )]
+    Painleve { tau: f64, det: f64 },
     #[error("rigid-body engine: {0}")]
     Rigid(String),
 }

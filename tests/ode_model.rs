@@ -200,3 +200,14 @@ fn the_quiet_step_screen_changes_no_switch() {
         assert!(b.stats.rhs_evals < a.stats.rhs_evals, "{scene}: the screen saved nothing");
     }
 }
+
+/// A very light cart on a very rough floor: the slip equations lose their
+/// determinant (Painlevé's paradox); the run stops with that error.
+#[test]
+fn painleve_is_reported_not_integrated_through() {
+    let m = model("paper-fig6-rho0.9", &["params.lambda=0.01", "params.mu=2"]);
+    let e = capsim::ode::run(&m).unwrap_err();
+    assert!(matches!(e, capsim::error::SimError::Painleve { det, .. } if det <= 0.0), "{e}");
+    // A huge mu that never lets the cart slip is fine.
+    assert!(capsim::ode::run(&model("paper-fig6-rho0.9", &["params.mu=50"])).is_ok());
+}

@@ -111,8 +111,8 @@ impl Equations {
         f1 - sin + p.rho * theta + p.v * theta_d
     }
 
-    /// Determinant of the slip system; it must stay positive (else the
-    /// Coulomb problem has no unique solution: Painlevé's paradox).
+    /// Determinant of the slip system in `mode`; it must stay positive (else
+    /// the Coulomb problem has no unique solution: Painlevé's paradox).
     pub fn slip_determinant(&self, mode: Mode, theta: f64) -> f64 {
         let (sin, cos) = theta.sin_cos();
         self.p.lambda + 1.0 - cos * (cos + self.friction.kinetic(mode) * mode.sign() * sin)

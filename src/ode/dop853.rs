@@ -421,11 +421,6 @@ impl<const N: usize> Dop853<N> {
         }
     }
 
-    /// The step size the next step will try.
-    pub fn next_step(&self) -> f64 {
-        self.h
-    }
-
     #[inline]
     fn scale(&self, a: f64, b: f64) -> f64 {
         self.tol.atol + self.tol.rtol * a.abs().max(b.abs())

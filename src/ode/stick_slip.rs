@@ -222,6 +222,12 @@ pub fn simulate(
             }
             let n_samples = if first { SAMPLES_AFTER_SWITCH } else { SAMPLES };
             let t1 = stepper.t;
+            if mode != Mode::Stick {
+                let det = sys.eq.slip_determinant(mode, stepper.y[THETA]);
+                if det <= 0.0 {
+                    return Err(SimError::Painleve { tau: t1, det });
+                }
+            }
             let g_end = sys.guards(mode, t1, &stepper.y).0;
             if !first
                 && grid_at(next_k) > t1
