@@ -136,7 +136,7 @@ fn summarise(
 /// The section of `model` on `engine`.
 pub fn section(model: &Model, engine: Engine, s: &SectionSettings) -> Section {
     let Some(period_tau) = model.input.period() else {
-        return fail("the input has no period (omega = 0)");
+        return Section::failed("the input has no period (omega = 0)");
     };
     let mut m = model.clone();
     m.duration_tau = period_tau * (s.transient_periods + s.record_periods) as f64;
@@ -149,19 +149,15 @@ pub fn section(model: &Model, engine: Engine, s: &SectionSettings) -> Section {
 impl Section {
     /// A run that could not be made (bad value, solver failure).
     pub fn failed(msg: &str) -> Section {
-        fail(msg)
-    }
-}
-
-fn fail(msg: &str) -> Section {
-    Section {
-        outcome: SectionOutcome::Error(msg.to_string()),
-        points: vec![],
-        period: None,
-        avg_velocity_m_s: f64::NAN,
-        stick_fraction: f64::NAN,
-        stick_phases_per_period: f64::NAN,
-        min_normal_force_n: f64::NAN,
+        Section {
+            outcome: SectionOutcome::Error(msg.to_string()),
+            points: vec![],
+            period: None,
+            avg_velocity_m_s: f64::NAN,
+            stick_fraction: f64::NAN,
+            stick_phases_per_period: f64::NAN,
+            min_normal_force_n: f64::NAN,
+        }
     }
 }
 
@@ -185,7 +181,7 @@ fn ode_section(m: &Model, period_tau: f64, s: &SectionSettings) -> Section {
     });
     let info = match info {
         Ok(i) => i,
-        Err(e) => return fail(&e.to_string()),
+        Err(e) => return Section::failed(&e.to_string()),
     };
     let outcome = match info.outcome {
         OdeOutcome::Completed => SectionOutcome::Ok,
@@ -212,7 +208,7 @@ fn rapier_section(m: &Model, period_tau: f64, s: &SectionSettings) -> Section {
     m.output_interval_tau = m.scale.tau(RAPIER_SAMPLE_S.max(m.engine.dt_s));
     let trace = match crate::rigid::run(&m) {
         Ok(t) => t,
-        Err(e) => return fail(&e.to_string()),
+        Err(e) => return Section::failed(&e.to_string()),
     };
     section_of_trace(&m, &trace, period_tau, s)
 }

@@ -39,6 +39,9 @@ pub struct Dynamics {
     /// Horizontal force the pendulum puts on a held cart, cos θ θ'' − sin θ θ'²
     /// (stick only; zero in slip). Stick holds while |drive| ≤ μ n.
     pub drive: f64,
+    /// Determinant of the slip system (slip only; +∞ in stick). It must stay
+    /// positive, else the Coulomb problem has no unique solution (Painlevé).
+    pub det: f64,
 }
 
 /// The robot's equations for one parameter set and normal-force variant.
@@ -73,7 +76,14 @@ impl Equations {
             Mode::Stick => {
                 let normal = l1 - sin * f1 - cos * w2 - e;
                 let drive = cos * f1 - sin * w2;
-                Dynamics { theta_dd: f1, x_dd: 0.0, normal, friction: -drive, drive }
+                Dynamics {
+                    theta_dd: f1,
+                    x_dd: 0.0,
+                    normal,
+                    friction: -drive,
+                    drive,
+                    det: f64::INFINITY,
+                }
             }
             Mode::SlipPos | Mode::SlipNeg => {
                 let ms = self.friction.kinetic(mode) * mode.sign();
@@ -84,7 +94,7 @@ impl Equations {
                 let theta_dd = (l1 * f1 + cos * f2) / det;
                 let x_dd = (a * f1 + f2) / det;
                 let normal = l1 - sin * theta_dd - cos * w2 - e;
-                Dynamics { theta_dd, x_dd, normal, friction: -ms * normal, drive: 0.0 }
+                Dynamics { theta_dd, x_dd, normal, friction: -ms * normal, drive: 0.0, det }
             }
         }
     }
@@ -109,13 +119,6 @@ impl Equations {
             }
         };
         f1 - sin + p.rho * theta + p.v * theta_d
-    }
-
-    /// Determinant of the slip system in `mode`; it must stay positive (else
-    /// the Coulomb problem has no unique solution: Painlevé's paradox).
-    pub fn slip_determinant(&self, mode: Mode, theta: f64) -> f64 {
-        let (sin, cos) = theta.sin_cos();
-        self.p.lambda + 1.0 - cos * (cos + self.friction.kinetic(mode) * mode.sign() * sin)
     }
 
     /// Mechanical energy split (kinetic, gravitational, spring), units m g l.

@@ -3,7 +3,8 @@
 //! guard crossing, switches mode there and restarts the integrator.
 //!
 //! Guards (all must stay > 0):
-//! * slip s:  s·X' (the cart stops) and n (lift-off);
+//! * slip s:  s·X' (the cart stops), n (lift-off) and the slip
+//!   determinant (Painlevé's paradox: an error);
 //! * stick:   μn − D and μn + D (the needed friction leaves the cone
 //!   forwards / backwards) and n.
 //!
@@ -96,6 +97,8 @@ enum Guard {
     BreakForward,
     BreakBackward,
     Liftoff,
+    /// The slip determinant reached zero (an error, not a mode).
+    Painleve,
 }
 
 struct System<'a> {
@@ -142,7 +145,10 @@ impl System<'_> {
                     &[Guard::BreakForward, Guard::BreakBackward, Guard::Liftoff],
                 )
             }
-            _ => ([mode.sign() * y[X_D], d.normal, 0.0], &[Guard::Stopped, Guard::Liftoff]),
+            _ => (
+                [mode.sign() * y[X_D], d.normal, d.det],
+                &[Guard::Stopped, Guard::Liftoff, Guard::Painleve],
+            ),
         }
     }
 
@@ -212,6 +218,10 @@ pub fn simulate(
         let mut first = true;
         // Guard values at the start of the current step.
         let (mut g_prev, kinds) = sys.guards(mode, tau, &y);
+        if mode != Mode::Stick && g_prev[2] <= 0.0 {
+            // Entering a slip whose equations have no unique solution.
+            return Err(SimError::Painleve { tau, det: g_prev[2] });
+        }
         while stepper.t < tau_end {
             let t0 = stepper.t;
             if let Err(e) = stepper.step(&mut rhs, tau_end) {
@@ -222,12 +232,6 @@ pub fn simulate(
             }
             let n_samples = if first { SAMPLES_AFTER_SWITCH } else { SAMPLES };
             let t1 = stepper.t;
-            if mode != Mode::Stick {
-                let det = sys.eq.slip_determinant(mode, stepper.y[THETA]);
-                if det <= 0.0 {
-                    return Err(SimError::Painleve { tau: t1, det });
-                }
-            }
             let g_end = sys.guards(mode, t1, &stepper.y).0;
             if !first
                 && grid_at(next_k) > t1
@@ -266,6 +270,10 @@ pub fn simulate(
                     return Err(SimError::Chattering { tau: t_ev });
                 }
                 let next = match guard {
+                    Guard::Painleve => {
+                        let det = sys.eval(mode, t_ev, &y_ev).0.det;
+                        return Err(SimError::Painleve { tau: t_ev, det });
+                    }
                     Guard::Liftoff => None,
                     Guard::Stopped => {
                         y_ev[X_D] = 0.0;
@@ -337,8 +345,9 @@ fn quiet_slip_step(
     if mode == Mode::Stick {
         return false;
     }
-    let normal_floor = NORMAL_SCREEN * (sys.eq.p.lambda + 1.0);
-    if g0[1].min(g1[1]) <= normal_floor {
+    // The normal force and the slip determinant both far from zero at the ends.
+    let floor = NORMAL_SCREEN * (sys.eq.p.lambda + 1.0);
+    if g0[1].min(g1[1]) <= floor || g0[2].min(g1[2]) <= floor {
         return false;
     }
     let herm = stepper.hermite();

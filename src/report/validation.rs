@@ -23,13 +23,24 @@ fn series<'a>(
     Series { name, points: t.samples.iter().map(|s| (s.t_s, f(s))).collect(), color: c }
 }
 
-pub fn write_case(dir: &Path, r: &CaseResult, cc: &CrossCheck) -> Result<(), OutputError> {
+/// `DIR/JSON_NAME` (every number) and the Markdown `DIR/MD_NAME` beside it.
+fn write_json_md(
+    dir: &Path,
+    (json_name, md_name): (&str, &str),
+    value: &impl serde::Serialize,
+    md: &str,
+) -> Result<(), OutputError> {
     std::fs::create_dir_all(dir)
         .map_err(|source| OutputError::Io { path: dir.to_path_buf(), source })?;
-    let json = serde_json::to_vec_pretty(r)
-        .map_err(|source| OutputError::Json { path: dir.join("metrics.json"), source })?;
-    write_atomic(&dir.join("metrics.json"), &json)?;
-    write_atomic(&dir.join("report.md"), markdown::case_report(r).as_bytes())?;
+    let json_path = dir.join(json_name);
+    let json = serde_json::to_vec_pretty(value)
+        .map_err(|source| OutputError::Json { path: json_path.clone(), source })?;
+    write_atomic(&json_path, &json)?;
+    write_atomic(&dir.join(md_name), md.as_bytes())
+}
+
+pub fn write_case(dir: &Path, r: &CaseResult, cc: &CrossCheck) -> Result<(), OutputError> {
+    write_json_md(dir, ("metrics.json", "report.md"), r, &markdown::case_report(r))?;
 
     let p = dir.join("overlay.svg");
     let engines = [
@@ -105,12 +116,7 @@ pub fn write_case(dir: &Path, r: &CaseResult, cc: &CrossCheck) -> Result<(), Out
 }
 
 pub fn write_convergence(dir: &Path, st: &Study) -> Result<(), OutputError> {
-    std::fs::create_dir_all(dir)
-        .map_err(|source| OutputError::Io { path: dir.to_path_buf(), source })?;
-    let json = serde_json::to_vec_pretty(st)
-        .map_err(|source| OutputError::Json { path: dir.join("convergence.json"), source })?;
-    write_atomic(&dir.join("convergence.json"), &json)?;
-    write_atomic(&dir.join("convergence.md"), markdown::convergence(st).as_bytes())?;
+    write_json_md(dir, ("convergence.json", "convergence.md"), st, &markdown::convergence(st))?;
     let p = dir.join("convergence.svg");
     let mut th = vec![];
     let mut xs = vec![];
