@@ -31,9 +31,9 @@ pub fn ode_solver(repeats: usize) -> Result<String, BenchError> {
         load("paper-fig6-rho0.9", &["ode.rtol=1e-10".into(), "run.duration_periods=100".into()])?;
     let mut out = String::new();
     let none = OutputGrid { start: 0.0, step: f64::INFINITY, include_final: true };
-    let info = simulate(&model, model.duration_tau, none, &mut |_| {})?;
+    let info = simulate(&model, model.duration_tau(), none, &mut |_| {})?;
     let (med, lo, hi) = time_median(repeats, || {
-        let _ = simulate(&model, model.duration_tau, none, &mut |_| {});
+        let _ = simulate(&model, model.duration_tau(), none, &mut |_| {});
     });
     let evals = info.stats.rhs_evals as f64;
     let _ = writeln!(
@@ -53,7 +53,7 @@ pub fn ode_solver(repeats: usize) -> Result<String, BenchError> {
     let _ = writeln!(
         out,
         "  with the trace sampled every {:.3} s (no I/O): {:.3} ms",
-        model.scale.t_s(model.output_interval_tau),
+        model.scale().t_s(model.output_interval_tau()),
         med_t * 1e3
     );
     Ok(out)
@@ -65,15 +65,15 @@ pub fn rapier_steps(repeats: usize, sets: &[String]) -> Result<String, BenchErro
     let mut all = vec!["run.duration_s=10".to_string()];
     all.extend_from_slice(sets);
     let model = load("paper-fig6-rho0.9", &all)?;
-    let steps = (model.scale.t_s(model.duration_tau) / model.engine.dt_s).round();
+    let steps = (model.scale().t_s(model.duration_tau()) / model.engine().dt_s).round();
     crate::rigid::run(&model)?;
     let (med, lo, hi) = time_median(repeats, || {
         let _ = crate::rigid::run(&model);
     });
     Ok(format!(
         "rapier, paper-fig6-rho0.9, 10 s at dt = {:e} s, {} substep(s) (median of {repeats}):\n  {:.3} s (min {:.3}, max {:.3}); {:.0} steps/s; real-time factor {:.1}\n",
-        model.engine.dt_s,
-        model.engine.substeps,
+        model.engine().dt_s,
+        model.engine().substeps,
         med,
         lo,
         hi,

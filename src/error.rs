@@ -57,4 +57,14 @@ pub enum OutputError {
     Csv { path: PathBuf, source: csv::Error },
     #[error("{path}: {source}")]
     Json { path: PathBuf, source: serde_json::Error },
+    /// Encoding a table or document in memory failed (named by what it is).
+    #[error("{what}: {message}")]
+    Encode { what: String, message: String },
+}
+
+impl OutputError {
+    /// An encoding error of `what` (e.g. `sweep.csv`), for `map_err`.
+    pub fn encode<E: std::fmt::Display>(what: &str) -> impl FnOnce(E) -> OutputError + '_ {
+        move |e| OutputError::Encode { what: what.to_string(), message: e.to_string() }
+    }
 }

@@ -16,5 +16,6 @@ pub mod reference;
 pub mod report;
 pub mod rigid;
 pub mod scene;
+pub mod study;
 pub mod trace;
 pub mod validate;

@@ -7,8 +7,9 @@ use crate::ode::dop853::{Dop853, Tolerances};
 /// The pendulum on a cart that never moves: θ'' = T(τ) + sin θ − ρθ − vθ'.
 /// Returns θ at the given instants τ (ascending), integrated on its own.
 pub fn forced_pendulum(model: &Model, taus: &[f64], rtol: f64) -> Vec<f64> {
-    let p = model.params;
-    let input = model.input.clone();
+    let p = *model.params();
+    let eq = model.equations();
+    let input = model.input().clone();
     let mut rhs = move |tau: f64, y: &[f64; 2]| {
         let s = crate::control::InputState {
             theta: y[0],
@@ -17,10 +18,10 @@ pub fn forced_pendulum(model: &Model, taus: &[f64], rtol: f64) -> Vec<f64> {
             x_d: 0.0,
             mode: crate::model::Mode::Stick,
         };
-        [y[1], input.torque(tau, &s) + y[0].sin() - p.rho * y[0] - p.v * y[1]]
+        [y[1], input.torque(&eq, tau, &s) + y[0].sin() - p.rho * y[0] - p.v * y[1]]
     };
     let tol = Tolerances { rtol, atol: rtol * 1e-2, max_step: 0.25 };
-    let y0 = [model.initial.theta, model.initial.theta_d];
+    let y0 = [model.initial().theta, model.initial().theta_d];
     let mut st = Dop853::new(&mut rhs, 0.0, y0, tol, 2);
     let mut out = Vec::with_capacity(taus.len());
     let mut i = 0;

@@ -31,7 +31,7 @@ fn frictionless_floor_conserves_momentum_and_centre_of_mass() {
     let (t, s) = ode("paper-fig6-rho0.9", &["params.mu=0", "ode.rtol=1e-12", "ode.atol=1e-14"]);
     assert_eq!(s.n_stick_phases, 0, "nothing holds the cart at mu = 0");
     let m = model("paper-fig6-rho0.9", &[]);
-    let (lam, sc) = (m.params.lambda, m.scale);
+    let (lam, sc) = (m.params().lambda, *m.scale());
     let p0 = &t.samples[0];
     let mom = |s: &capsim::trace::Sample| {
         horizontal_momentum(
@@ -133,7 +133,7 @@ fn liftoff_is_located_and_stops_the_run() {
 #[test]
 fn si_and_dimensionless_scenes_give_the_same_trajectory() {
     let si = model("table1-si", &[]);
-    let (d, sc) = (si.params, si.scale);
+    let (d, sc) = (*si.params(), *si.scale());
     let sets = [
         format!("params.lambda={:e}", d.lambda),
         format!("params.rho={:e}", d.rho),
@@ -190,8 +190,8 @@ fn the_quiet_step_screen_changes_no_switch() {
         let m = model(scene, &sets);
         let every_step = OutputGrid { start: 0.0, step: 1e-3, include_final: true };
         let none = OutputGrid { start: 0.0, step: f64::INFINITY, include_final: true };
-        let a = simulate(&m, m.duration_tau, every_step, &mut |_| {}).unwrap();
-        let b = simulate(&m, m.duration_tau, none, &mut |_| {}).unwrap();
+        let a = simulate(&m, m.duration_tau(), every_step, &mut |_| {}).unwrap();
+        let b = simulate(&m, m.duration_tau(), none, &mut |_| {}).unwrap();
         assert_eq!(a.switches.len(), b.switches.len(), "{scene}");
         for (x, y) in a.switches.iter().zip(&b.switches) {
             assert_eq!((x.from, x.to), (y.from, y.to), "{scene}");

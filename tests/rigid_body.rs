@@ -17,8 +17,8 @@ fn sub_threshold_push_does_not_creep() {
         "paper-fig6-rho0.9",
         &["params.h=0", "initial.theta_rad=0", "run.duration_s=100", "run.output_interval_s=1"],
     );
-    let p = m.physical();
-    let push = 0.5 * p.mu * (p.big_m_kg + p.m_kg) * p.g_m_s2;
+    let (p, mu) = (m.physical(), m.friction().static_fwd);
+    let push = 0.5 * mu * (p.big_m_kg + p.m_kg) * p.g_m_s2;
     let t = run_variant(&m, block(), push).unwrap();
     let worst = t.samples.iter().map(|s| s.x_m.abs()).fold(0.0, f64::max);
     assert!(worst < 1e-8, "the block crept {worst:.3e} m under half the breakaway force");
@@ -31,10 +31,10 @@ fn super_threshold_push_slides_with_the_coulomb_acceleration() {
         "paper-fig6-rho0.9",
         &["params.h=0", "initial.theta_rad=0", "run.duration_s=10", "run.output_interval_s=0.5"],
     );
-    let p = m.physical();
+    let (p, mu) = (m.physical(), m.friction().kinetic_fwd);
     let total = p.big_m_kg + p.m_kg;
-    let push = 1.1 * p.mu * total * p.g_m_s2;
-    let a = (push - p.mu * total * p.g_m_s2) / total;
+    let push = 1.1 * mu * total * p.g_m_s2;
+    let a = (push - mu * total * p.g_m_s2) / total;
     let t = run_variant(&m, block(), push).unwrap();
     let last = t.last().unwrap();
     let expected = 0.5 * a * last.t_s * last.t_s;
@@ -46,8 +46,8 @@ fn super_threshold_push_slides_with_the_coulomb_acceleration() {
 fn frictionless_floor_keeps_the_centre_of_mass() {
     let m = model("paper-fig6-rho0.9", &["params.mu=0", "run.duration_s=10"]);
     let t = capsim::rigid::run(&m).unwrap();
-    let lam = m.params.lambda;
-    let l = m.scale.l_m;
+    let lam = m.params().lambda;
+    let l = m.scale().l_m;
     let c0 = centre_of_mass(lam, t.samples[0].theta_rad, t.samples[0].x_dimless);
     let worst = t
         .samples
@@ -64,7 +64,7 @@ fn spring_damper_free_decay_matches_the_damped_oscillator() {
     let p = m.physical();
     let variant = Variant { gravity: false, fixed_shell: true, weld_pendulum: false };
     let t = run_variant(&m, variant, 0.0).unwrap();
-    let inertia = p.m_kg * p.l_m * p.l_m + m.engine.pendulum_inertia_kgm2;
+    let inertia = p.m_kg * p.l_m * p.l_m + m.engine().pendulum_inertia_kgm2;
     let w0 = (p.k_nm_per_rad / inertia).sqrt();
     let zeta = p.c_nms_per_rad / (2.0 * (p.k_nm_per_rad * inertia).sqrt());
     let wd = w0 * (1.0 - zeta * zeta).sqrt();

@@ -116,10 +116,10 @@ fn overrides_are_validated_like_the_file() {
 fn duration_on_the_command_line_replaces_the_other_kind() {
     let p = write_scene("dur.toml", "name = \"t\"\n[run]\nduration_periods = 3\n");
     let m = load(p.to_str().unwrap(), &["run.duration_s=2.0".into()]).unwrap();
-    assert!((m.scale.t_s(m.duration_tau) - 2.0).abs() < 1e-12);
+    assert!((m.scale().t_s(m.duration_tau()) - 2.0).abs() < 1e-12);
     let p = write_scene("dur2.toml", "name = \"t\"\n[run]\nduration_s = 3\n");
     let m = load(p.to_str().unwrap(), &["run.duration_periods=2".into()]).unwrap();
-    assert!((m.duration_tau - 2.0 * 2.0 * std::f64::consts::PI / m.params.omega).abs() < 1e-12);
+    assert!((m.duration_tau() - 2.0 * 2.0 * std::f64::consts::PI / m.params().omega).abs() < 1e-12);
     let e = err_of("name = \"t\"\n[run]\nduration_s = 3\nduration_periods = 2\n", &[]);
     assert!(e.contains("not both"), "{e}");
 }

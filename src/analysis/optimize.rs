@@ -11,7 +11,7 @@ use super::tracking::{
     ConstraintCheck, CycleMetrics, check_constraints, cycle_metrics, profile_of,
 };
 use crate::control::{Input, Profile};
-use crate::model::Model;
+use crate::model::{Initial, Model};
 
 /// Penalty per newton of constraint violation (and per unit of relative
 /// torque excess), in the objective's units (m/J).
@@ -51,17 +51,19 @@ struct Objective<'a> {
 
 /// The model with profile (θ0, r, t in s), run for two cycles.
 pub fn with_profile(base: &Model, theta0: f64, r: f64, t_s: [f64; 7]) -> Option<Model> {
-    let Input::Tracking(c) = &base.input else { return None };
-    let wn = base.scale.omega_n();
+    let Input::Tracking(c) = &base.input() else { return None };
+    let wn = base.scale().omega_n();
     let profile = Profile::new(t_s.map(|t| t * wn), theta0, r).ok()?;
-    let mut m = base.clone();
     let mut c2 = c.as_ref().clone();
     c2.profile = profile;
-    m.initial.theta = c2.profile.eval(0.0).0;
-    m.duration_tau = 2.0 * c2.profile.period();
-    m.output_interval_tau = base.scale.tau(2e-3);
-    m.input = Input::Tracking(Box::new(c2));
-    Some(m)
+    let initial = Initial { theta: c2.profile.eval(0.0).0, ..*base.initial() };
+    let period = c2.profile.period();
+    Some(
+        base.with_initial(initial)
+            .with_duration_tau(2.0 * period)
+            .with_output_interval_tau(base.scale().tau(2e-3))
+            .with_input(Input::Tracking(Box::new(c2))),
+    )
 }
 
 pub fn evaluate(
@@ -149,7 +151,7 @@ pub fn optimize(
     max_iters: u64,
 ) -> Result<OptimizeResult, String> {
     let p = profile_of(base).ok_or("not a tracking scene (no [control] table)")?;
-    let wn = base.scale.omega_n();
+    let wn = base.scale().omega_n();
     let t0: [f64; 7] = p.t.map(|t| t / wn);
     let r0 = p.p2 / p.p1;
     let start = evaluate(base, p.theta0, r0, t0, torque_limit_nm)

@@ -91,7 +91,7 @@ fn summarise(
     s: &SectionSettings,
     outcome: SectionOutcome,
 ) -> Section {
-    let sc = model.scale;
+    let sc = model.scale();
     let dimless: Vec<[f64; 3]> = points
         .iter()
         .map(|p| {
@@ -135,11 +135,10 @@ fn summarise(
 
 /// The section of `model` on `engine`.
 pub fn section(model: &Model, engine: Engine, s: &SectionSettings) -> Section {
-    let Some(period_tau) = model.input.period() else {
+    let Some(period_tau) = model.period_tau() else {
         return Section::failed("the input has no period (omega = 0)");
     };
-    let mut m = model.clone();
-    m.duration_tau = period_tau * (s.transient_periods + s.record_periods) as f64;
+    let m = model.with_duration_tau(period_tau * (s.transient_periods + s.record_periods) as f64);
     match engine {
         Engine::Ode => ode_section(&m, period_tau, s),
         Engine::Rapier => rapier_section(&m, period_tau, s),
@@ -162,12 +161,12 @@ impl Section {
 }
 
 fn ode_section(m: &Model, period_tau: f64, s: &SectionSettings) -> Section {
-    let sc = m.scale;
+    let sc = m.scale();
     let start = period_tau * s.transient_periods as f64;
     let grid = OutputGrid { start, step: period_tau, include_final: false };
     let mut points = Vec::with_capacity(s.record_periods + 1);
     let mut k = s.transient_periods;
-    let info = simulate(m, m.duration_tau, grid, &mut |p| {
+    let info = simulate(m, m.duration_tau(), grid, &mut |p| {
         let ts = crate::ode::run::to_sample(&sc, &m.equations(), p);
         points.push(SectionPoint {
             k,
@@ -204,8 +203,7 @@ fn ode_section(m: &Model, period_tau: f64, s: &SectionSettings) -> Section {
 pub const RAPIER_SAMPLE_S: f64 = 1e-3;
 
 fn rapier_section(m: &Model, period_tau: f64, s: &SectionSettings) -> Section {
-    let mut m = m.clone();
-    m.output_interval_tau = m.scale.tau(RAPIER_SAMPLE_S.max(m.engine.dt_s));
+    let m = m.with_output_interval_tau(m.scale().tau(RAPIER_SAMPLE_S.max(m.engine().dt_s)));
     let trace = match crate::rigid::run(&m) {
         Ok(t) => t,
         Err(e) => return Section::failed(&e.to_string()),
@@ -215,7 +213,7 @@ fn rapier_section(m: &Model, period_tau: f64, s: &SectionSettings) -> Section {
 
 /// A section from any engine's trace, interpolating at the section instants.
 pub fn section_of_trace(m: &Model, trace: &Trace, period_tau: f64, s: &SectionSettings) -> Section {
-    let sc = m.scale;
+    let sc = m.scale();
     let period_s = sc.t_s(period_tau);
     let smp = &trace.samples;
     let mut points = vec![];

@@ -26,7 +26,7 @@ pub struct CycleMetrics {
 }
 
 pub fn profile_of(model: &Model) -> Option<&Profile> {
-    match &model.input {
+    match &model.input() {
         Input::Tracking(c) => Some(&c.profile),
         _ => None,
     }
@@ -35,7 +35,7 @@ pub fn profile_of(model: &Model) -> Option<&Profile> {
 /// Per cycle and over the run, from the trace samples (trapezoidal sums).
 pub fn cycle_metrics(model: &Model, trace: &Trace) -> Vec<CycleMetrics> {
     let Some(profile) = profile_of(model) else { return vec![] };
-    let period_s = model.scale.t_s(profile.period());
+    let period_s = model.scale().t_s(profile.period());
     let smp = &trace.samples;
     let n_cycles = ((smp.last().map_or(0.0, |s| s.t_s) / period_s) + 1e-9).floor() as usize;
     let mut out = vec![];
@@ -105,7 +105,7 @@ pub struct ConstraintCheck {
 pub fn check_constraints(model: &Model, samples_per_cycle: usize) -> Option<ConstraintCheck> {
     let profile = profile_of(model)?;
     let eq = model.equations();
-    let sc = model.scale;
+    let sc = model.scale();
     let n = samples_per_cycle.max(10);
     let mut min_n = (f64::INFINITY, 0.0);
     let mut min_c = (f64::INFINITY, 0.0);
@@ -147,7 +147,7 @@ pub fn check_constraints(model: &Model, samples_per_cycle: usize) -> Option<Cons
         margins.push((t_s, normal, cone));
     }
     Some(ConstraintCheck {
-        normal_force: model.normal_force,
+        normal_force: model.normal_force(),
         min_normal_n: min_n.0,
         min_normal_t_s: min_n.1,
         min_cone_margin_n: min_c.0,

@@ -1,3 +1,4 @@
+use super::CliError;
 use std::process::ExitCode;
 
 use clap::{Args, ValueEnum};
@@ -25,21 +26,25 @@ pub struct BenchArgs {
     pub set: Vec<String>,
 }
 
-pub fn bench(a: BenchArgs) -> anyhow::Result<ExitCode> {
+pub fn bench(a: BenchArgs) -> Result<ExitCode, CliError> {
     if matches!(a.what, What::Ode | What::All) {
-        print!("{}", capsim::bench::ode_solver(a.repeats).map_err(|e| anyhow::anyhow!("{e}"))?);
+        print!(
+            "{}",
+            capsim::bench::ode_solver(a.repeats).map_err(|e| CliError::Failed(e.to_string()))?
+        );
     }
     if matches!(a.what, What::Rapier | What::All) {
         print!(
             "{}",
             capsim::bench::rapier_steps(a.repeats.min(5), &a.set)
-                .map_err(|e| anyhow::anyhow!("{e}"))?
+                .map_err(|e| CliError::Failed(e.to_string()))?
         );
     }
     if matches!(a.what, What::Sweep | What::All) {
         print!(
             "{}",
-            capsim::bench::sweep(a.repeats.min(3), 4).map_err(|e| anyhow::anyhow!("{e}"))?
+            capsim::bench::sweep(a.repeats.min(3), 4)
+                .map_err(|e| CliError::Failed(e.to_string()))?
         );
     }
     Ok(ExitCode::SUCCESS)

@@ -3,6 +3,8 @@ use std::process::ExitCode;
 
 use clap::Args;
 
+use super::CliError;
+
 use capsim::trace::csv::write_atomic;
 
 #[derive(Args)]
@@ -12,7 +14,7 @@ pub struct ClaimsArgs {
     pub out: Option<PathBuf>,
 }
 
-pub fn claims_cmd(a: ClaimsArgs) -> anyhow::Result<ExitCode> {
+pub fn claims_cmd(a: ClaimsArgs) -> Result<ExitCode, CliError> {
     let text = capsim::report::claims::claims()?;
     match a.out {
         Some(p) => {

@@ -1,11 +1,12 @@
+use super::CliError;
 use std::process::ExitCode;
 
 use capsim::scene::{catalog, load};
 
-pub fn list() -> anyhow::Result<ExitCode> {
+pub fn list() -> Result<ExitCode, CliError> {
     for (name, _) in catalog::BUILTIN {
         let model = load(name, &[])?;
-        println!("{name:<22} {}", model.description);
+        println!("{name:<22} {}", model.description());
     }
     Ok(ExitCode::SUCCESS)
 }

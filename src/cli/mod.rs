@@ -3,6 +3,7 @@
 
 mod bench;
 mod claims;
+pub mod error;
 mod list;
 mod optimize;
 mod plot;
@@ -15,10 +16,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-/// Exit status when the model stopped at lift-off (N ≤ 0).
-pub const EXIT_LIFTOFF: u8 = 3;
-/// Exit status for bad input (scene file, --set).
-pub const EXIT_BAD_INPUT: u8 = 2;
+pub use error::{CliError, EXIT_LIFTOFF};
 
 #[derive(Parser)]
 #[command(
@@ -66,13 +64,5 @@ pub fn main() -> ExitCode {
         Command::Track(a) => track::track_cmd(a),
         Command::Optimize(a) => optimize::optimize_cmd(a),
     };
-    match result {
-        Ok(code) => code,
-        Err(e) => {
-            eprintln!("error: {e:#}");
-            let bad_input =
-                e.chain().any(|c| c.downcast_ref::<capsim::error::SceneError>().is_some());
-            ExitCode::from(if bad_input { EXIT_BAD_INPUT } else { 1 })
-        }
-    }
+    error::report(result)
 }

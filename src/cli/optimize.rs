@@ -3,6 +3,8 @@ use std::process::ExitCode;
 
 use clap::Args;
 
+use super::CliError;
+
 use capsim::trace::csv::write_atomic;
 
 #[derive(Args)]
@@ -29,7 +31,7 @@ pub struct OptimizeArgs {
     pub report: Option<PathBuf>,
 }
 
-pub fn optimize_cmd(a: OptimizeArgs) -> anyhow::Result<ExitCode> {
+pub fn optimize_cmd(a: OptimizeArgs) -> Result<ExitCode, CliError> {
     let scenes = if a.scenes.is_empty() {
         vec!["table1-tracking".to_string(), "pdc-tracking".to_string()]
     } else {
@@ -43,7 +45,7 @@ pub fn optimize_cmd(a: OptimizeArgs) -> anyhow::Result<ExitCode> {
         a.energy_limit_j,
         a.iters,
     )
-    .map_err(|e| anyhow::anyhow!("{e}"))?;
+    .map_err(|e| CliError::Failed(e.to_string()))?;
     match &a.report {
         Some(p) => {
             write_atomic(p, s.as_bytes())?;

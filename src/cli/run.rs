@@ -1,10 +1,12 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use anyhow::Context;
 use clap::Args;
 
+use super::CliError;
+
 use capsim::engine::Engine;
+
 use capsim::scene::load;
 use capsim::trace::{Status, Summary, csv::write_run};
 
@@ -51,16 +53,17 @@ pub struct RunArgs {
     pub quiet: bool,
 }
 
-pub fn run(a: RunArgs) -> anyhow::Result<ExitCode> {
+pub fn run(a: RunArgs) -> Result<ExitCode, CliError> {
     let (quiet, a) = (a.quiet, a.scene);
     let model = load(&a.scene, &a.set)?;
-    let out = a.out.unwrap_or_else(|| PathBuf::from("out").join(&model.name));
+    let out = a.out.unwrap_or_else(|| PathBuf::from("out").join(&model.name()));
     let mut code = ExitCode::SUCCESS;
     let engines = a.engine.expand();
     for engine in engines {
-        let trace = engine
-            .run(&model)
-            .with_context(|| format!("{} engine on scene `{}`", engine.name(), model.name))?;
+        let trace = engine.run(&model).map_err(|source| CliError::Sim {
+            context: format!("{} engine on scene `{}`", engine.name(), model.name()),
+            source,
+        })?;
         let summary = Summary::of(&trace);
         let dir = out.join(engine.name());
         write_run(&dir, &trace, &summary)?;

@@ -3,13 +3,15 @@ use std::process::ExitCode;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use anyhow::{Context, bail};
 use clap::{Args, Subcommand};
 
 use capsim::analysis::locate::{Feature, locate};
 use capsim::analysis::poincare::SectionSettings;
 use capsim::analysis::sweep::{self, SweepSpec, linspace};
 use capsim::engine::Engine;
+use capsim::error::OutputError;
+
+use super::CliError;
 use capsim::trace::csv::write_atomic;
 
 #[derive(Subcommand)]
@@ -66,44 +68,59 @@ pub struct SweepArgs {
     pub locate: Vec<Feature>,
 }
 
-fn parse_range(s: &str) -> anyhow::Result<(f64, f64)> {
-    let (a, b) = s.split_once(':').context("--range takes FROM:TO, e.g. 0.1:5.1")?;
-    let a: f64 = a.trim().parse().with_context(|| format!("--range: `{a}` is not a number"))?;
-    let b: f64 = b.trim().parse().with_context(|| format!("--range: `{b}` is not a number"))?;
+fn parse_range(s: &str) -> Result<(f64, f64), CliError> {
+    let usage = |m: String| CliError::usage(format!("--range {s}: {m}"));
+    let (a, b) = s.split_once(':').ok_or_else(|| usage("takes FROM:TO, e.g. 0.1:5.1".into()))?;
+    let num = |v: &str| -> Result<f64, CliError> {
+        v.trim().parse::<f64>().map_err(|_| usage(format!("`{v}` is not a number")))
+    };
+    let (a, b) = (num(a)?, num(b)?);
     if !(a.is_finite() && b.is_finite()) {
-        bail!("--range: FROM and TO must be finite");
+        return Err(usage("FROM and TO must be finite".into()));
     }
     Ok((a, b))
 }
 
-fn parse_shard(s: &str, n_values: usize) -> anyhow::Result<std::ops::Range<usize>> {
-    let (i, n) = s.split_once('/').context("--shard takes I/N, e.g. 0/10")?;
-    let (i, n): (usize, usize) = (i.parse().context("--shard I")?, n.parse().context("--shard N")?);
+fn parse_shard(s: &str, n_values: usize) -> Result<std::ops::Range<usize>, CliError> {
+    let usage = |m: &str| CliError::usage(format!("--shard {s}: {m}"));
+    let (i, n) = s.split_once('/').ok_or_else(|| usage("takes I/N, e.g. 0/10"))?;
+    let (i, n): (usize, usize) = (
+        i.trim().parse().map_err(|_| usage("I must be a whole number >= 0"))?,
+        n.trim().parse().map_err(|_| usage("N must be a whole number >= 1"))?,
+    );
     if n == 0 || i >= n {
-        bail!("--shard {s}: need 0 <= I < N");
+        return Err(usage("need 0 <= I < N"));
     }
     Ok(i * n_values / n..(i + 1) * n_values / n)
 }
 
-pub fn sweep_cmd(a: SweepArgs) -> anyhow::Result<ExitCode> {
+pub fn sweep_cmd(a: SweepArgs) -> Result<ExitCode, CliError> {
     if let Some(SweepCommand::Merge { dirs, out }) = a.command {
-        capsim::report::sweep::merge_shards(&dirs, &out).map_err(|e| anyhow::anyhow!("{e}"))?;
+        capsim::report::sweep::merge_shards(&dirs, &out)
+            .map_err(|e| CliError::Failed(e.to_string()))?;
         println!("merged {} shards -> {}", dirs.len(), out.display());
         return Ok(ExitCode::SUCCESS);
     }
-    let scene = a.scene.clone().context("give a scene (or `sweep merge`)")?;
+    let scene =
+        a.scene.clone().ok_or_else(|| CliError::usage("give a scene (or `sweep merge`)"))?;
     let base = capsim::scene::load(&scene, &a.set)?;
-    let defaults = base.sweep.clone();
+    let defaults = base.sweep().clone();
     let param = a
         .param
         .clone()
-        .or(defaults.as_ref().map(|d| d.0.clone()))
-        .context("give --param (the scene has no [sweep] table)")?;
+        .or(defaults.as_ref().map(|d| d.param.clone()))
+        .ok_or_else(|| CliError::usage("give --param (the scene has no [sweep] table)"))?;
     let (from, to) = match &a.range {
         Some(r) => parse_range(r)?,
-        None => defaults.as_ref().map(|d| (d.1, d.2)).context("give --range FROM:TO")?,
+        None => defaults
+            .as_ref()
+            .map(|d| (d.from, d.to))
+            .ok_or_else(|| CliError::usage("give --range FROM:TO"))?,
     };
-    let steps = a.steps.or(defaults.as_ref().map(|d| d.3)).context("give --steps")?;
+    let steps = a
+        .steps
+        .or(defaults.as_ref().map(|d| d.steps))
+        .ok_or_else(|| CliError::usage("give --steps"))?;
     let settings = SectionSettings {
         transient_periods: a.transient,
         record_periods: a.record,
@@ -116,8 +133,10 @@ pub fn sweep_cmd(a: SweepArgs) -> anyhow::Result<ExitCode> {
         Some(s) => parse_shard(s, steps)?,
         None => 0..steps,
     };
-    let out =
-        a.out.clone().unwrap_or_else(|| PathBuf::from("out").join(format!("sweep-{}", base.name)));
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out").join(format!("sweep-{}", base.name())));
 
     let cancel = Arc::new(AtomicBool::new(false));
     {
@@ -134,9 +153,16 @@ pub fn sweep_cmd(a: SweepArgs) -> anyhow::Result<ExitCode> {
     bar.finish_and_clear();
     let interrupted = cancel.load(Ordering::Relaxed);
 
-    std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
-    write_atomic(&out.join("sweep.csv"), &sweep::sweep_csv(&points, &param)?)?;
-    write_atomic(&out.join("poincare.csv"), &sweep::poincare_csv(&points)?)?;
+    std::fs::create_dir_all(&out)
+        .map_err(|source| OutputError::Io { path: out.clone(), source })?;
+    write_atomic(
+        &out.join("sweep.csv"),
+        &sweep::sweep_csv(&points, &param).map_err(OutputError::encode("sweep.csv"))?,
+    )?;
+    write_atomic(
+        &out.join("poincare.csv"),
+        &sweep::poincare_csv(&points).map_err(OutputError::encode("poincare.csv"))?,
+    )?;
     if interrupted {
         eprintln!(
             "interrupted: {} of {n_wanted} points written to {}",
@@ -146,13 +172,15 @@ pub fn sweep_cmd(a: SweepArgs) -> anyhow::Result<ExitCode> {
         return Ok(ExitCode::from(130));
     }
     capsim::report::sweep::sweep_plots(&out, &points, &param)
-        .map_err(|e| anyhow::anyhow!("{e}"))?;
+        .map_err(|e| CliError::Failed(e.to_string()))?;
     let ok = points.iter().filter(|p| p.section.outcome.label() == "ok").count();
     println!("{} points ({ok} ok) -> {}", points.len(), out.display());
 
     if !a.locate.is_empty() {
         let mut w = csv::Writer::from_writer(vec![]);
-        w.write_record(["feature", "value", "lo", "hi", "from", "to", "evaluations"])?;
+        let enc = |e: csv::Error| OutputError::encode("located.csv")(e);
+        w.write_record(["feature", "value", "lo", "hi", "from", "to", "evaluations"])
+            .map_err(enc)?;
         for f in &a.locate {
             for l in locate(&spec, &points, *f, 1e-4) {
                 println!(
@@ -167,10 +195,14 @@ pub fn sweep_cmd(a: SweepArgs) -> anyhow::Result<ExitCode> {
                     l.from,
                     l.to,
                     l.evaluations.to_string(),
-                ])?;
+                ])
+                .map_err(enc)?;
             }
         }
-        write_atomic(&out.join("located.csv"), &w.into_inner().map_err(|e| e.into_error())?)?;
+        write_atomic(
+            &out.join("located.csv"),
+            &w.into_inner().map_err(OutputError::encode("located.csv"))?,
+        )?;
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -3,6 +3,8 @@ use std::process::ExitCode;
 
 use clap::Args;
 
+use super::CliError;
+
 use capsim::trace::csv::write_atomic;
 
 #[derive(Args)]
@@ -19,7 +21,7 @@ pub struct TrackArgs {
     pub report: Option<PathBuf>,
 }
 
-pub fn track_cmd(a: TrackArgs) -> anyhow::Result<ExitCode> {
+pub fn track_cmd(a: TrackArgs) -> Result<ExitCode, CliError> {
     let scenes = if a.scenes.is_empty() {
         vec!["table1-tracking".to_string(), "pdc-tracking".to_string()]
     } else {
@@ -27,7 +29,7 @@ pub fn track_cmd(a: TrackArgs) -> anyhow::Result<ExitCode> {
     };
     let out = a.out.clone().unwrap_or_else(|| PathBuf::from("out/tracking"));
     let md = capsim::report::tracking::tracking_report(&scenes, &a.set, &out)
-        .map_err(|e| anyhow::anyhow!("{e}"))?;
+        .map_err(|e| CliError::Failed(e.to_string()))?;
     match &a.report {
         Some(p) => {
             write_atomic(p, md.as_bytes())?;

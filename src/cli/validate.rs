@@ -1,8 +1,9 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use anyhow::Context;
 use clap::Args;
+
+use super::CliError;
 use rayon::prelude::*;
 
 use capsim::report::{markdown, suite, validation as out};
@@ -41,7 +42,7 @@ pub struct ValidateArgs {
     pub update_golden: bool,
 }
 
-pub fn validate(a: ValidateArgs) -> anyhow::Result<ExitCode> {
+pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
     if a.update_golden {
         let rows = friction::grid()?;
         let old = friction::golden().unwrap_or_default();
@@ -89,17 +90,17 @@ pub fn validate(a: ValidateArgs) -> anyhow::Result<ExitCode> {
         vec![]
     };
     if selected.is_empty() && a.convergence.is_none() && a.report.is_none() {
-        anyhow::bail!("nothing to do: give a scene, --all or --convergence NAME");
+        return Err(CliError::usage("nothing to do: give a scene, --all or --convergence NAME"));
     }
 
     let results: Vec<CaseResult> = selected
         .par_iter()
-        .map(|c| -> anyhow::Result<CaseResult> {
+        .map(|c| -> Result<CaseResult, CliError> {
             let (r, cc) = validate::run_case(c)?;
             out::write_case(&out.join(&c.name), &r, &cc)?;
             Ok(r)
         })
-        .collect::<anyhow::Result<_>>()?;
+        .collect::<Result<_, _>>()?;
     let mut failed = 0;
     for r in &results {
         let m = &r.vs_rigid;
@@ -139,9 +140,8 @@ pub fn validate(a: ValidateArgs) -> anyhow::Result<ExitCode> {
 
     if let Some(path) = &a.report {
         let mut text = suite::suite_report(&results, study.as_ref(), &out, &suite, a.ci);
-        text.push_str(&suite::friction_section(&out).map_err(|e| anyhow::anyhow!("{e}"))?);
-        write_atomic(path, text.as_bytes())
-            .with_context(|| format!("writing {}", path.display()))?;
+        text.push_str(&suite::friction_section(&out).map_err(|e| CliError::Failed(e.to_string()))?);
+        write_atomic(path, text.as_bytes())?;
         println!("wrote {}", path.display());
     }
     Ok(if failed > 0 { ExitCode::from(1) } else { ExitCode::SUCCESS })

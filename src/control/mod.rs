@@ -4,15 +4,16 @@
 pub mod profile;
 pub mod tracking;
 
-use crate::model::Mode;
+use crate::model::{Dimensionless, Equations, Mode};
 pub use profile::Profile;
 pub use tracking::Tracking;
 
 /// The motor torque law, dimensionless (units of m g l, time τ).
 #[derive(Debug, Clone, PartialEq)]
 pub enum Input {
-    /// T = h cos(ωτ), the paper's eq. (4).
-    Harmonic { h: f64, omega: f64 },
+    /// T = h cos(ωτ), the paper's eq. (4), with h and ω of the model's
+    /// parameters (read at every call: there is no second copy).
+    Harmonic,
     /// Computed torque + PD tracking of a motion profile (paper Secs. 4–5).
     Tracking(Box<Tracking>),
 }
@@ -20,31 +21,36 @@ pub enum Input {
 /// The engine's state as an input law sees it (dimensionless).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct InputState {
+    /// θ, rad.
     pub theta: f64,
+    /// θ' = dθ/dτ.
     pub theta_d: f64,
+    /// X = x/l.
     pub x: f64,
+    /// X' = dX/dτ.
     pub x_d: f64,
+    /// The contact mode.
     pub mode: Mode,
 }
 
 impl Input {
-    /// Torque at time `tau` for the engine state `s`.
+    /// Torque at time `tau` for the engine state `s`, under the model's
+    /// equations `eq` (its parameters give h and ω; the tracking law's
+    /// inverse dynamics use them).
     #[inline]
-    pub fn torque(&self, tau: f64, s: &InputState) -> f64 {
+    pub fn torque(&self, eq: &Equations, tau: f64, s: &InputState) -> f64 {
         match self {
-            Input::Harmonic { h, omega } => h * (omega * tau).cos(),
-            Input::Tracking(c) => c.torque(tau, s),
+            Input::Harmonic => eq.p.h * (eq.p.omega * tau).cos(),
+            Input::Tracking(c) => c.torque(eq, tau, s),
         }
     }
 
     /// The input's period in τ, if it has one (used for `duration_periods`
     /// and Poincaré sections).
-    pub fn period(&self) -> Option<f64> {
+    pub fn period(&self, p: &Dimensionless) -> Option<f64> {
         match self {
-            Input::Harmonic { omega, .. } if *omega > 0.0 => {
-                Some(2.0 * std::f64::consts::PI / omega)
-            }
-            Input::Harmonic { .. } => None,
+            Input::Harmonic if p.omega > 0.0 => Some(2.0 * std::f64::consts::PI / p.omega),
+            Input::Harmonic => None,
             Input::Tracking(c) => Some(c.profile.period()),
         }
     }

@@ -18,16 +18,17 @@ pub struct Tracking {
     pub kd: f64,
     /// |T| limit (units of m g l), if any.
     pub limit: Option<f64>,
-    #[serde(skip)]
-    pub eq: Equations,
 }
 
 impl Tracking {
+    /// Computed torque for the model's equations `eq` (passed in, so that a
+    /// model with another normal force or friction law is tracked with its
+    /// own inverse dynamics).
     #[inline]
-    pub fn torque(&self, tau: f64, s: &InputState) -> f64 {
+    pub fn torque(&self, eq: &Equations, tau: f64, s: &InputState) -> f64 {
         let (th, w, a) = self.profile.eval(tau);
         let cmd = a + self.kd * (w - s.theta_d) + self.kp * (th - s.theta);
-        let t = self.eq.inverse_torque(s.mode, s.theta, s.theta_d, cmd);
+        let t = eq.inverse_torque(s.mode, s.theta, s.theta_d, cmd);
         match self.limit {
             Some(l) => t.clamp(-l, l),
             None => t,

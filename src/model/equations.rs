@@ -133,9 +133,11 @@ impl Equations {
 mod tests {
     use super::*;
 
+    const MU: f64 = 0.01;
+
     fn eqs(nf: NormalForce) -> Equations {
         let p = Dimensionless::default();
-        Equations { p, normal_force: nf, friction: Friction::isotropic(p.mu) }
+        Equations { p, normal_force: nf, friction: Friction::isotropic(MU) }
     }
 
     /// The slip accelerations satisfy both equations of motion and Coulomb's law.
@@ -151,7 +153,7 @@ mod tests {
                 let r2 = (p.lambda + 1.0) * d.x_dd - th.cos() * d.theta_dd + th.sin() * thd * thd
                     - d.friction;
                 assert!(r1.abs() < 1e-13 && r2.abs() < 1e-13, "{r1} {r2}");
-                assert!((d.friction + p.mu * mode.sign() * d.normal).abs() < 1e-15);
+                assert!((d.friction + MU * mode.sign() * d.normal).abs() < 1e-15);
             }
         }
     }
@@ -178,10 +180,10 @@ mod tests {
         let s = 1.0;
         let (sn, cs) = y1.sin_cos();
         let l1 = p.lambda + 1.0;
-        let a21 = -p.rho * l1 + p.mu * p.rho * sn * s * cs;
-        let a22 = -p.v * l1 + (p.mu * cs * s - sn) * y2 * cs + p.mu * p.v * sn * s * cs;
-        let b2 = -p.mu * l1 * s * cs + l1 * sn + l1 * tq;
-        let det = l1 - cs * (cs + p.mu * sn * s);
+        let a21 = -p.rho * l1 + MU * p.rho * sn * s * cs;
+        let a22 = -p.v * l1 + (MU * cs * s - sn) * y2 * cs + MU * p.v * sn * s * cs;
+        let b2 = -MU * l1 * s * cs + l1 * sn + l1 * tq;
+        let det = l1 - cs * (cs + MU * sn * s);
         let paper = (a21 * y1 + a22 * y2 + b2) / det;
         let ours = e.dynamics(Mode::SlipPos, y1, y2, tq).theta_dd;
         assert!((paper - ours).abs() < 1e-14, "{paper} vs {ours}");

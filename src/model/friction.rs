@@ -56,10 +56,13 @@ impl Friction {
             ("mu_forward", mu_forward),
             ("mu_backward", mu_backward),
         ] {
-            if let Some(v) = v
-                && !(v.is_finite() && v >= 0.0)
-            {
-                return Err((k, format!("{v} must be a finite number >= 0")));
+            if let Some(v) = v {
+                if !v.is_finite() {
+                    return Err((k, format!("{v} must be a finite number")));
+                }
+                if v < 0.0 {
+                    return Err((k, format!("{v} must be >= 0")));
+                }
             }
         }
         let anisotropic = mu_forward.is_some() || mu_backward.is_some();

@@ -7,7 +7,7 @@ pub mod friction;
 pub mod mode;
 pub mod params;
 
-pub use compiled::{Initial, Model, OdeSettings};
+pub use compiled::{Initial, Model, ModelParts, OdeSettings, SweepDefaults};
 pub use equations::{Dynamics, Equations, NormalForce};
 pub use friction::Friction;
 pub use mode::Mode;

@@ -92,14 +92,12 @@ pub struct Dimensionless {
     pub h: f64,
     /// ω = Ω/ω_n.
     pub omega: f64,
-    /// Coulomb friction coefficient μ.
-    pub mu: f64,
 }
 
 impl Default for Dimensionless {
     /// Table 1.
     fn default() -> Self {
-        Self { lambda: 3.6, rho: 0.9, v: 0.6, h: 1.0, omega: 1.7, mu: 0.01 }
+        Self { lambda: 3.6, rho: 0.9, v: 0.6, h: 1.0, omega: 1.7 }
     }
 }
 
@@ -109,8 +107,7 @@ impl Dimensionless {
         non_negative("rho", self.rho)?;
         non_negative("v", self.v)?;
         finite("h", self.h)?;
-        non_negative("omega", self.omega)?;
-        non_negative("mu", self.mu)
+        non_negative("omega", self.omega)
     }
 
     pub fn to_physical(&self, s: &Scale) -> Physical {
@@ -124,7 +121,6 @@ impl Dimensionless {
             c_nms_per_rad: self.v * mgl / s.omega_n(),
             a_nm: self.h * mgl,
             omega_rad_s: self.omega * s.omega_n(),
-            mu: self.mu,
         }
     }
 }
@@ -146,7 +142,6 @@ pub struct Physical {
     pub a_nm: f64,
     /// Torque frequency Ω, rad/s.
     pub omega_rad_s: f64,
-    pub mu: f64,
 }
 
 impl Default for Physical {
@@ -164,8 +159,7 @@ impl Physical {
         non_negative("k_nm_per_rad", self.k_nm_per_rad)?;
         non_negative("c_nms_per_rad", self.c_nms_per_rad)?;
         finite("A_nm", self.a_nm)?;
-        non_negative("Omega_rad_s", self.omega_rad_s)?;
-        non_negative("mu", self.mu)
+        non_negative("Omega_rad_s", self.omega_rad_s)
     }
 
     pub fn scale(&self) -> Scale {
@@ -181,7 +175,6 @@ impl Physical {
             v: self.c_nms_per_rad * s.omega_n() / mgl,
             h: self.a_nm / mgl,
             omega: self.omega_rad_s / s.omega_n(),
-            mu: self.mu,
         };
         (d, s)
     }
@@ -223,7 +216,7 @@ mod tests {
         let scales = [Scale::default(), Scale { m_kg: 2.0, l_m: 0.05, g_m_s2: 1.62 }];
         let sets = [
             Dimensionless::default(),
-            Dimensionless { lambda: 0.0, rho: 5.1, v: 0.01, h: -2.0, omega: 0.3, mu: 0.5 },
+            Dimensionless { lambda: 0.0, rho: 5.1, v: 0.01, h: -2.0, omega: 0.3 },
         ];
         for s in &scales {
             for d in &sets {
@@ -236,7 +229,6 @@ mod tests {
                     (d.v, d2.v),
                     (d.h, d2.h),
                     (d.omega, d2.omega),
-                    (d.mu, d2.mu),
                 ] {
                     assert!(close(a, b), "{a} vs {b}");
                 }
@@ -265,7 +257,7 @@ mod tests {
         assert_eq!(p.validate().unwrap_err().key, "m_kg");
         let p = Physical { k_nm_per_rad: f64::NAN, ..Default::default() };
         assert_eq!(p.validate().unwrap_err().key, "k_nm_per_rad");
-        let d = Dimensionless { mu: -0.1, ..Default::default() };
-        assert_eq!(d.validate().unwrap_err().key, "mu");
+        let d = Dimensionless { v: -0.1, ..Default::default() };
+        assert_eq!(d.validate().unwrap_err().key, "v");
     }
 }

@@ -35,15 +35,15 @@ pub fn to_sample(s: &Scale, eq: &Equations, p: &Point) -> Sample {
 
 /// Run the scene's ODE model over its duration, sampled at its output interval.
 pub fn run(model: &Model) -> Result<Trace, SimError> {
-    run_on_grid(model, model.output_interval_tau)
+    run_on_grid(model, model.output_interval_tau())
 }
 
 /// Run sampled every `step_tau` (e.g. at another engine's sample instants).
 pub fn run_on_grid(model: &Model, step_tau: f64) -> Result<Trace, SimError> {
-    let (scale, eq) = (model.scale, model.equations());
-    let mut samples = Vec::with_capacity((model.duration_tau / step_tau) as usize + 2);
+    let (scale, eq) = (model.scale(), model.equations());
+    let mut samples = Vec::with_capacity((model.duration_tau() / step_tau) as usize + 2);
     let grid = OutputGrid { start: 0.0, step: step_tau, include_final: true };
-    let info = stick_slip::simulate(model, model.duration_tau, grid, &mut |p| {
+    let info = stick_slip::simulate(model, model.duration_tau(), grid, &mut |p| {
         samples.push(to_sample(&scale, &eq, p))
     })?;
     let (status, liftoff) = match info.outcome {
@@ -52,7 +52,7 @@ pub fn run_on_grid(model: &Model, step_tau: f64) -> Result<Trace, SimError> {
     };
     Ok(Trace {
         engine: "ode".into(),
-        scene: model.name.clone(),
+        scene: model.name().to_string(),
         status,
         liftoff_t_s: liftoff,
         initial_mode: info.initial_mode,
@@ -63,9 +63,9 @@ pub fn run_on_grid(model: &Model, step_tau: f64) -> Result<Trace, SimError> {
             .map(|s| ModeSwitch { t_s: scale.t_s(s.tau), from: s.from, to: s.to })
             .collect(),
         engine_stats: serde_json::json!({
-            "normal_force": model.normal_force,
-            "rtol": model.ode.rtol,
-            "atol": model.ode.atol,
+            "normal_force": model.normal_force(),
+            "rtol": model.ode().rtol,
+            "atol": model.ode().atol,
             "rhs_evals": info.stats.rhs_evals,
             "steps_accepted": info.stats.accepted,
             "steps_rejected": info.stats.rejected,

@@ -110,7 +110,7 @@ impl System<'_> {
     #[inline]
     fn eval(&self, mode: Mode, tau: f64, y: &[f64; N]) -> (Dynamics, f64) {
         let s = InputState { theta: y[THETA], theta_d: y[THETA_D], x: y[X], x_d: y[X_D], mode };
-        let torque = self.input.torque(tau, &s);
+        let torque = self.input.torque(&self.eq, tau, &s);
         (self.eq.dynamics(mode, y[THETA], y[THETA_D], torque), torque)
     }
 
@@ -172,10 +172,13 @@ pub fn simulate(
     grid: OutputGrid,
     sink: &mut dyn FnMut(&Point),
 ) -> Result<RunInfo, SimError> {
-    let sys = System { eq: model.equations(), input: &model.input };
-    let tol =
-        Tolerances { rtol: model.ode.rtol, atol: model.ode.atol, max_step: model.ode.max_step };
-    let ini = model.initial;
+    let sys = System { eq: model.equations(), input: &model.input() };
+    let tol = Tolerances {
+        rtol: model.ode().rtol,
+        atol: model.ode().atol,
+        max_step: model.ode().max_step,
+    };
+    let ini = model.initial();
     let mut y = [ini.theta, ini.theta_d, ini.x, ini.x_d, 0.0, 0.0, 0.0, 0.0];
     let mut tau = 0.0;
     let mut stats = Stats::default();

@@ -33,7 +33,7 @@ pub fn scene_figures(
     let p = dir.join("time_history.svg");
     let panels = [
         Panel {
-            title: format!("{}: capsule displacement", model.name),
+            title: format!("{}: capsule displacement", model.name()),
             x_label: "t [s]",
             y_label: "x [m]".into(),
             series: vec![line("x", pts(|s| (s.t_s, s.x_m)), plot::BLUE_)],
@@ -41,7 +41,7 @@ pub fn scene_figures(
             dots: false,
         },
         Panel {
-            title: format!("{}: pendulum angle", model.name),
+            title: format!("{}: pendulum angle", model.name()),
             x_label: "t [s]",
             y_label: "theta [rad]".into(),
             series: vec![line("theta", pts(|s| (s.t_s, s.theta_rad)), plot::ORANGE_)],
@@ -51,7 +51,7 @@ pub fn scene_figures(
     ];
     plot::panels(&p, &panels, 900).map_err(|e| err(&p, e))?;
 
-    let periods = model.input.period().map_or(0, |t| (model.duration_tau / t).floor() as usize);
+    let periods = model.period_tau().map_or(0, |t| (model.duration_tau() / t).floor() as usize);
     let transient = transient.unwrap_or(periods / 2).min(periods);
     let settings = SectionSettings {
         transient_periods: transient,
@@ -61,7 +61,7 @@ pub fn scene_figures(
     // The ODE's section comes from its dense output; rapier's from a
     // run sampled every 1 ms (the scene's output interval beats with the
     // forcing period and makes the interpolated points scatter).
-    let sec = model.input.period().map(|_| match engine {
+    let sec = model.period_tau().map(|_| match engine {
         crate::engine::Engine::Ode => section(model, engine, &settings),
         _ => section(model, engine, &SectionSettings { period_tol: 1e-4, ..settings }),
     });
@@ -72,7 +72,7 @@ pub fn scene_figures(
     let panels = [Panel {
         title: format!(
             "{}: pendulum phase portrait, Poincaré points after {transient} periods",
-            model.name
+            model.name()
         ),
         x_label: "theta [rad]",
         y_label: "theta_dot [rad/s]".into(),
@@ -87,7 +87,7 @@ pub fn scene_figures(
     // The section marks are drawn as a second, dotted chart.
     let p = dir.join("poincare.svg");
     let panels = [Panel {
-        title: format!("{}: Poincaré section (theta, theta_dot)", model.name),
+        title: format!("{}: Poincaré section (theta, theta_dot)", model.name()),
         x_label: "theta [rad]",
         y_label: "theta_dot [rad/s]".into(),
         series: vec![line("section", marks(|q| (q.theta_rad, q.theta_dot_rad_s)), plot::RED_)],
@@ -97,7 +97,7 @@ pub fn scene_figures(
     plot::panels(&p, &panels, 700).map_err(|e| err(&p, e))?;
     let p = dir.join("phase_capsule.svg");
     let panels = [Panel {
-        title: format!("{}: capsule (x, x_dot)", model.name),
+        title: format!("{}: capsule (x, x_dot)", model.name()),
         x_label: "x [m]",
         y_label: "x_dot [m/s]".into(),
         series: vec![line("capsule", pts(|s| (s.x_m, s.x_dot_m_s)), plot::GREEN_)],

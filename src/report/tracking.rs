@@ -204,7 +204,7 @@ fn figure14(
     trace: &crate::trace::Trace,
 ) -> Result<(), ReportError> {
     let profile = profile_of(model).expect("tracking scene");
-    let period = model.scale.t_s(profile.period());
+    let period = model.scale().t_s(profile.period());
     let one: Vec<_> = trace.samples.iter().filter(|s| s.t_s <= period).collect();
     let line = |name, points, color| Series { name, points, color };
     let panels = [

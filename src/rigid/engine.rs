@@ -107,9 +107,9 @@ fn wrap_pi(a: f64) -> f64 {
 
 /// The instants the rapier engine samples: every `k` steps over `n` steps.
 pub fn sampling(model: &Model) -> (f64, u64, u64) {
-    let dt = model.engine.dt_s;
-    let n_steps = (model.scale.t_s(model.duration_tau) / dt).round().max(1.0) as u64;
-    let every = (model.scale.t_s(model.output_interval_tau) / dt).round().max(1.0) as u64;
+    let dt = model.engine().dt_s;
+    let n_steps = (model.scale().t_s(model.duration_tau()) / dt).round().max(1.0) as u64;
+    let every = (model.scale().t_s(model.output_interval_tau()) / dt).round().max(1.0) as u64;
     (dt, every, n_steps)
 }
 
@@ -121,16 +121,16 @@ pub fn run(model: &Model) -> Result<Trace, SimError> {
 /// Run a variation of the robot (see [`Variant`]) with a constant horizontal
 /// force `push_n` on the shell; used by the engine's tests.
 pub fn run_variant(model: &Model, variant: Variant, push_n: f64) -> Result<Trace, SimError> {
-    let s: EngineSettings = model.engine;
+    let s: EngineSettings = *model.engine();
     let p = model.physical();
-    let sc = model.scale;
+    let sc = model.scale();
     let mgl = p.m_kg * p.g_m_s2 * p.l_m;
     let (dt, every, n_steps) = sampling(model);
 
     let mut r = world::build(model, &s, variant);
-    let (theta0, x0) = (model.initial.theta, sc.length_m(model.initial.x));
+    let (theta0, x0) = (model.initial().theta, sc.length_m(model.initial().x));
     settle(&mut r, &s, theta0, x0);
-    let (w0, v0) = (sc.rate(model.initial.theta_d), sc.velocity_m_s(model.initial.x_d));
+    let (w0, v0) = (sc.rate(model.initial().theta_d), sc.velocity_m_s(model.initial().x_d));
     set_initial_velocities(&mut r, theta0, w0, v0, p.l_m);
 
     // Joint state at t_n, and the rates of the last two steps.
@@ -152,7 +152,7 @@ pub fn run_variant(model: &Model, variant: Variant, push_n: f64) -> Result<Trace
     let mut status = Status::Ok;
     let mut liftoff = None;
     let mut forces = (0.0, 0.0);
-    let fr = model.friction;
+    let fr = model.friction();
     let mut mu_prev = fr.static_fwd.max(fr.static_bwd);
     let mut was_at_rest = false;
 
@@ -164,7 +164,7 @@ pub fn run_variant(model: &Model, variant: Variant, push_n: f64) -> Result<Trace
             x_d: xd / (sc.l_m * sc.omega_n()),
             mode: m,
         };
-        model.input.torque(sc.tau(t_s), &st) * mgl
+        model.torque(sc.tau(t_s), &st) * mgl
     };
     let sample =
         |t_s: f64, th: f64, w: f64, xx: f64, xd: f64, m: Mode, f: (f64, f64), e: [f64; 4]| {
@@ -328,7 +328,7 @@ pub fn run_variant(model: &Model, variant: Variant, push_n: f64) -> Result<Trace
 
     Ok(Trace {
         engine: "rapier".into(),
-        scene: model.name.clone(),
+        scene: model.name().to_string(),
         status,
         liftoff_t_s: liftoff,
         initial_mode,

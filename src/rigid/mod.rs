@@ -11,5 +11,5 @@ pub mod settings;
 pub mod world;
 
 pub use engine::{run, run_variant, sampling};
-pub use settings::{EngineSettings, EngineTable, JointKind, SpringModel, TorqueEval};
+pub use settings::{EngineSettings, JointKind, SpringModel, TorqueEval};
 pub use world::Variant;

@@ -40,7 +40,10 @@ pub enum SpringModel {
     JointMotor,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+/// The `[engine]` table of a scene: missing keys take the defaults,
+/// unknown keys are errors, [`EngineSettings::validate`] checks ranges.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct EngineSettings {
     /// Time step, s. Default 1e-4 (the convergence study's choice).
     pub dt_s: f64,
@@ -49,9 +52,11 @@ pub struct EngineSettings {
     /// Projected Gauss–Seidel iterations per substep (rapier's
     /// `num_internal_pgs_iterations`). Default 1.
     pub solver_iterations: usize,
+    /// How the pendulum is attached. Default `impulse`.
     pub joint: JointKind,
+    /// When the spring, damper and motor torques are evaluated. Default `leapfrog`.
     pub torque: TorqueEval,
-    /// Default `torque`.
+    /// How the spring and damper are realised. Default `torque`.
     pub spring: SpringModel,
     /// Natural frequency of the floor contact constraint, Hz. Rapier's default is
     /// 30–60 Hz; a stiffer contact keeps the shell from bobbing. Default 1000.
@@ -92,69 +97,42 @@ impl Default for EngineSettings {
     }
 }
 
-/// The `[engine]` table as written in a scene; missing keys take the defaults.
-#[derive(Debug, Clone, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct EngineTable {
-    pub dt_s: Option<f64>,
-    pub substeps: Option<usize>,
-    pub solver_iterations: Option<usize>,
-    pub joint: Option<JointKind>,
-    pub torque: Option<TorqueEval>,
-    pub spring: Option<SpringModel>,
-    pub contact_hz: Option<f64>,
-    pub contact_damping_ratio: Option<f64>,
-    pub friction_in_bias_pass: Option<bool>,
-    pub shell_mass_fraction: Option<f64>,
-    pub pendulum_inertia_kgm2: Option<f64>,
-    pub patch_half_width_m: Option<f64>,
-    pub stick_speed_m_s: Option<f64>,
-}
-
-impl EngineTable {
-    /// Merge onto the defaults and check ranges; errors name the key.
-    pub fn compile(&self) -> Result<EngineSettings, (&'static str, String)> {
-        let d = EngineSettings::default();
-        let s = EngineSettings {
-            dt_s: self.dt_s.unwrap_or(d.dt_s),
-            substeps: self.substeps.unwrap_or(d.substeps),
-            solver_iterations: self.solver_iterations.unwrap_or(d.solver_iterations),
-            joint: self.joint.unwrap_or(d.joint),
-            torque: self.torque.unwrap_or(d.torque),
-            spring: self.spring.unwrap_or(d.spring),
-            contact_hz: self.contact_hz.unwrap_or(d.contact_hz),
-            contact_damping_ratio: self.contact_damping_ratio.unwrap_or(d.contact_damping_ratio),
-            friction_in_bias_pass: self.friction_in_bias_pass.unwrap_or(d.friction_in_bias_pass),
-            shell_mass_fraction: self.shell_mass_fraction.unwrap_or(d.shell_mass_fraction),
-            pendulum_inertia_kgm2: self.pendulum_inertia_kgm2.unwrap_or(d.pendulum_inertia_kgm2),
-            patch_half_width_m: self.patch_half_width_m.unwrap_or(d.patch_half_width_m),
-            stick_speed_m_s: self.stick_speed_m_s.unwrap_or(d.stick_speed_m_s),
-        };
+impl EngineSettings {
+    /// Range checks after deserialising; the error names the key (without
+    /// the `engine.` prefix) and what would be valid.
+    pub fn validate(&self) -> Result<(), (&'static str, String)> {
         let positive = [
-            ("dt_s", s.dt_s),
-            ("contact_hz", s.contact_hz),
-            ("contact_damping_ratio", s.contact_damping_ratio),
-            ("pendulum_inertia_kgm2", s.pendulum_inertia_kgm2),
-            ("patch_half_width_m", s.patch_half_width_m),
-            ("stick_speed_m_s", s.stick_speed_m_s),
+            ("dt_s", self.dt_s),
+            ("contact_hz", self.contact_hz),
+            ("contact_damping_ratio", self.contact_damping_ratio),
+            ("pendulum_inertia_kgm2", self.pendulum_inertia_kgm2),
+            ("patch_half_width_m", self.patch_half_width_m),
+            ("stick_speed_m_s", self.stick_speed_m_s),
         ];
         for (k, v) in positive {
             if !(v.is_finite() && v > 0.0) {
                 return Err((k, format!("{v} must be a finite number > 0")));
             }
         }
-        if s.substeps == 0 {
-            return Err(("substeps", "must be >= 1".into()));
+        if self.substeps == 0 || self.substeps > MAX_ITERATIONS {
+            return Err(("substeps", format!("{} must be in 1..={MAX_ITERATIONS}", self.substeps)));
         }
-        if s.solver_iterations == 0 {
-            return Err(("solver_iterations", "must be >= 1".into()));
-        }
-        if !(s.shell_mass_fraction > 0.0 && s.shell_mass_fraction < 1.0) {
+        if self.solver_iterations == 0 || self.solver_iterations > MAX_ITERATIONS {
             return Err((
-                "shell_mass_fraction",
-                format!("{} must be strictly between 0 and 1", s.shell_mass_fraction),
+                "solver_iterations",
+                format!("{} must be in 1..={MAX_ITERATIONS}", self.solver_iterations),
             ));
         }
-        Ok(s)
+        if !(self.shell_mass_fraction > 0.0 && self.shell_mass_fraction < 1.0) {
+            return Err((
+                "shell_mass_fraction",
+                format!("{} must be strictly between 0 and 1", self.shell_mass_fraction),
+            ));
+        }
+        Ok(())
     }
 }
+
+/// Upper bound on substeps and PGS iterations (more is never useful here and
+/// a typo like 1000000 would run for hours).
+pub const MAX_ITERATIONS: usize = 1000;

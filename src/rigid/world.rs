@@ -69,8 +69,8 @@ pub fn build(model: &Model, s: &EngineSettings, variant: Variant) -> Robot {
     ip.contact_recycling = false;
     ip.max_ccd_substeps = 0;
 
-    let x0 = model.scale.length_m(model.initial.x);
-    let theta0 = model.initial.theta;
+    let x0 = model.scale().length_m(model.initial().x);
+    let theta0 = model.initial().theta;
 
     let floor_collider = {
         let floor = world.insert_body(RigidBodyBuilder::fixed().translation(vec2(0.0, -0.5)));
@@ -100,7 +100,7 @@ pub fn build(model: &Model, s: &EngineSettings, variant: Variant) -> Robot {
             )),
         ColliderBuilder::cuboid(re(s.patch_half_width_m), re(PATCH_HALF_HEIGHT_M))
             .density(0.0)
-            .friction(re(model.friction.static_fwd))
+            .friction(re(model.friction().static_fwd))
             .friction_combine_rule(CoefficientCombineRule::Min)
             .restitution(0.0)
             .restitution_combine_rule(CoefficientCombineRule::Min),

@@ -11,11 +11,15 @@ use super::overrides::Override;
 use super::schema::SceneFile;
 use crate::control::Input;
 use crate::error::SceneError;
-use crate::model::{Dimensionless, Friction, Initial, Model, OdeSettings, Physical, Scale};
+use crate::model::{
+    Dimensionless, Friction, Initial, Model, ModelParts, Physical, Scale, SweepDefaults,
+};
 
 /// Default run length when a scene gives neither duration.
 pub const DEFAULT_PERIODS: f64 = 100.0;
 pub const DEFAULT_OUTPUT_INTERVAL_S: f64 = 0.01;
+/// μ when a scene gives none (Table 1).
+pub const DEFAULT_MU: f64 = 0.01;
 
 /// A scene's text and where it came from.
 #[derive(Debug, Clone)]
@@ -128,7 +132,6 @@ fn tracking(
     c: &super::schema::ControlTable,
     p: &super::schema::ParamsTable,
     scale: &Scale,
-    eq: crate::model::Equations,
 ) -> Result<Input, Invalid> {
     for (k, v) in [("h", p.h), ("omega", p.omega), ("A_nm", p.A_nm), ("Omega_rad_s", p.Omega_rad_s)]
     {
@@ -165,7 +168,6 @@ fn tracking(
         kp: kp / (wn * wn),
         kd: kd / wn,
         limit,
-        eq,
     })))
 }
 
@@ -201,7 +203,6 @@ pub fn compile(f: &SceneFile) -> Result<Model, Invalid> {
             c_nms_per_rad: p.c_nms_per_rad.unwrap_or(d.c_nms_per_rad),
             a_nm: p.A_nm.unwrap_or(d.a_nm),
             omega_rad_s: p.Omega_rad_s.unwrap_or(d.omega_rad_s),
-            mu: p.mu.unwrap_or(d.mu),
         };
         phys.validate().map_err(param_err)?;
         phys.to_dimensionless()
@@ -219,22 +220,16 @@ pub fn compile(f: &SceneFile) -> Result<Model, Invalid> {
             v: p.v.unwrap_or(d.v),
             h: p.h.unwrap_or(d.h),
             omega: p.omega.unwrap_or(d.omega),
-            mu: p.mu.unwrap_or(d.mu),
         };
         dims.validate().map_err(param_err)?;
         (dims, scale)
     };
-    let friction =
-        Friction::from_keys(params.mu, p.mu_static, p.mu_kinetic, p.mu_forward, p.mu_backward)
-            .map_err(|(k, m)| (format!("params.{k}"), m))?;
-    let eq = crate::model::Equations {
-        p: params,
-        normal_force: f.model.normal_force.unwrap_or_default(),
-        friction,
-    };
+    let mu = p.mu.unwrap_or(DEFAULT_MU);
+    let friction = Friction::from_keys(mu, p.mu_static, p.mu_kinetic, p.mu_forward, p.mu_backward)
+        .map_err(|(k, m)| (format!("params.{k}"), m))?;
     let input = match &f.control {
-        None => Input::Harmonic { h: params.h, omega: params.omega },
-        Some(c) => tracking(c, p, &scale, eq)?,
+        None => Input::Harmonic,
+        Some(c) => tracking(c, p, &scale)?,
     };
 
     let i = &f.initial;
@@ -263,7 +258,7 @@ pub fn compile(f: &SceneFile) -> Result<Model, Invalid> {
         (periods, None) => {
             let n = periods.unwrap_or(DEFAULT_PERIODS);
             check("run.duration_periods", n, n > 0.0, "must be > 0")?;
-            let period = input.period().ok_or_else(|| {
+            let period = input.period(&params).ok_or_else(|| {
                 (
                     "run.duration_periods".to_string(),
                     "the input has no period (omega = 0): give run.duration_s".to_string(),
@@ -275,20 +270,12 @@ pub fn compile(f: &SceneFile) -> Result<Model, Invalid> {
     let dt_out = r.output_interval_s.unwrap_or(DEFAULT_OUTPUT_INTERVAL_S);
     check("run.output_interval_s", dt_out, dt_out > 0.0, "must be > 0")?;
 
-    let d = OdeSettings::default();
-    let o = &f.ode;
-    let ode = OdeSettings {
-        rtol: o.rtol.unwrap_or(d.rtol),
-        atol: o.atol.unwrap_or(d.atol),
-        max_step: o.max_step.unwrap_or(d.max_step),
-    };
-    check("ode.rtol", ode.rtol, ode.rtol > 0.0 && ode.rtol < 1.0, "must be in (0, 1)")?;
-    check("ode.atol", ode.atol, ode.atol > 0.0, "must be > 0")?;
-    check("ode.max_step", ode.max_step, ode.max_step > 0.0, "must be > 0")?;
+    let ode = f.ode;
+    ode.validate().map_err(|(k, m)| (format!("ode.{k}"), m))?;
+    let engine = f.engine;
+    engine.validate().map_err(|(k, m)| (format!("engine.{k}"), m))?;
 
-    let engine = f.engine.compile().map_err(|(k, m)| (format!("engine.{k}"), m))?;
-
-    Ok(Model {
+    Ok(Model::compile(ModelParts {
         name: f.name.clone(),
         description: f.description.clone(),
         params,
@@ -301,6 +288,11 @@ pub fn compile(f: &SceneFile) -> Result<Model, Invalid> {
         output_interval_tau: scale.tau(dt_out),
         ode,
         engine,
-        sweep: f.sweep.as_ref().map(|w| (w.param.clone(), w.from, w.to, w.steps)),
-    })
+        sweep: f.sweep.as_ref().map(|w| SweepDefaults {
+            param: w.param.clone(),
+            from: w.from,
+            to: w.to,
+            steps: w.steps,
+        }),
+    }))
 }

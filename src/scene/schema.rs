@@ -4,7 +4,8 @@
 use serde::Deserialize;
 
 use crate::model::NormalForce;
-use crate::rigid::EngineTable;
+use crate::model::OdeSettings;
+use crate::rigid::EngineSettings;
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -21,9 +22,9 @@ pub struct SceneFile {
     #[serde(default)]
     pub model: ModelTable,
     #[serde(default)]
-    pub ode: OdeTable,
+    pub ode: OdeSettings,
     #[serde(default)]
-    pub engine: EngineTable,
+    pub engine: EngineSettings,
     /// Defaults for `capsim sweep` on this scene.
     pub sweep: Option<SweepTable>,
     /// A tracking controller instead of the harmonic torque.
@@ -141,13 +142,4 @@ pub struct RunTable {
 #[serde(deny_unknown_fields)]
 pub struct ModelTable {
     pub normal_force: Option<NormalForce>,
-}
-
-#[derive(Debug, Clone, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct OdeTable {
-    pub rtol: Option<f64>,
-    pub atol: Option<f64>,
-    /// Largest step in τ.
-    pub max_step: Option<f64>,
 }

@@ -6,11 +6,12 @@ use std::time::Instant;
 
 use serde::Serialize;
 
+use super::MATCH_WINDOW_S;
 use super::metrics::compare;
-use super::{MATCH_WINDOW_S, ValidateError};
-use crate::model::{Model, NormalForce};
-use crate::rigid::TorqueEval;
+use crate::model::NormalForce;
+use crate::rigid::{EngineSettings, TorqueEval};
 use crate::scene::load;
+use crate::study::StudyError;
 
 #[derive(Debug, Clone, Serialize)]
 pub struct RapierRow {
@@ -64,22 +65,15 @@ fn slope(points: &[(f64, f64)]) -> f64 {
     sxy / sxx
 }
 
-fn with(base: &Model, f: impl FnOnce(&mut Model)) -> Model {
-    let mut m = base.clone();
-    f(&mut m);
-    m
-}
-
 /// Run the study on `scene` (with `sets`), over `duration_s`.
-pub fn study(scene: &str, sets: &[String], duration_s: f64) -> Result<Study, ValidateError> {
-    let err = |source| ValidateError::Scene { case: scene.to_string(), source };
+pub fn study(scene: &str, sets: &[String], duration_s: f64) -> Result<Study, StudyError> {
     let mut all = sets.to_vec();
     all.push(format!("run.duration_s={duration_s}"));
-    let base = load(scene, &all).map_err(err)?;
-    let sim = |source| ValidateError::Sim { case: scene.to_string(), source };
-    let default_torque = base.engine.torque;
+    let base = load(scene, &all)?;
+    let sim = |source| StudyError::sim(format!("convergence study on `{scene}`"), source);
+    let default_torque = base.engine().torque;
     let mut rows = Vec::new();
-    let pgs = base.engine.solver_iterations;
+    let pgs = base.engine().solver_iterations;
     let mut configs: Vec<(f64, usize, TorqueEval, usize)> = Vec::new();
     for &dt in &DTS {
         for &ss in &SUBSTEPS {
@@ -99,24 +93,22 @@ pub fn study(scene: &str, sets: &[String], duration_s: f64) -> Result<Study, Val
         }
     }
     for (dt, ss, torque, it) in configs {
-        let m = with(&base, |m| {
-            m.engine.dt_s = dt;
-            m.engine.substeps = ss;
-            m.engine.torque = torque;
-            m.engine.solver_iterations = it;
+        let m = base.with_engine(EngineSettings {
+            dt_s: dt,
+            substeps: ss,
+            torque,
+            solver_iterations: it,
+            ..*base.engine()
         });
         let start = Instant::now();
         let rapier = crate::rigid::run(&m).map_err(sim)?;
         let wall = start.elapsed().as_secs_f64();
         let (dt, every, n_steps) = crate::rigid::sampling(&m);
         let reference = crate::ode::run_on_grid(
-            &with(&m, |m| {
-                m.normal_force = NormalForce::Rigid;
-                m.ode.rtol = REFERENCE_RTOL;
-                m.ode.atol = REFERENCE_RTOL * 1e-2;
-                m.duration_tau = m.scale.tau(n_steps as f64 * dt);
-            }),
-            m.scale.tau(every as f64 * dt),
+            &m.with_normal_force(NormalForce::Rigid)
+                .with_ode(m.ode().at_rtol(REFERENCE_RTOL))
+                .with_duration_tau(m.scale().tau(n_steps as f64 * dt)),
+            m.scale().tau(every as f64 * dt),
         )
         .map_err(sim)?;
         let c = compare(&reference, &rapier, MATCH_WINDOW_S);
@@ -141,18 +133,10 @@ pub fn study(scene: &str, sets: &[String], duration_s: f64) -> Result<Study, Val
         slope(&base_rows.iter().map(|r| (r.dt_s, r.max_theta_rad)).collect::<Vec<_>>());
     let order_x = slope(&base_rows.iter().map(|r| (r.dt_s, r.max_x_m)).collect::<Vec<_>>());
 
-    let ode_ref = crate::ode::run(&with(&base, |m| {
-        m.ode.rtol = 1e-13;
-        m.ode.atol = 1e-15;
-    }))
-    .map_err(sim)?;
+    let ode_ref = crate::ode::run(&base.with_ode(base.ode().at_rtol(1e-13))).map_err(sim)?;
     let mut ode = Vec::new();
     for rtol in [1e-6, 1e-8, 1e-10, 1e-12] {
-        let t = crate::ode::run(&with(&base, |m| {
-            m.ode.rtol = rtol;
-            m.ode.atol = rtol * 1e-2;
-        }))
-        .map_err(sim)?;
+        let t = crate::ode::run(&base.with_ode(base.ode().at_rtol(rtol))).map_err(sim)?;
         let c = compare(&ode_ref, &t, MATCH_WINDOW_S);
         ode.push(OdeRow {
             rtol,

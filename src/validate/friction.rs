@@ -11,8 +11,8 @@ use serde::{Deserialize, Serialize};
 use crate::analysis::poincare::SectionSettings;
 use crate::analysis::sweep::{SweepSpec, linspace, run};
 use crate::engine::Engine;
-use crate::error::{SceneError, SimError};
 use crate::scene::load;
+use crate::study::StudyError;
 use crate::trace::Summary;
 
 pub const GRID_MU: [f64; 8] = [0.0, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5];
@@ -38,15 +38,8 @@ pub struct GridRow {
     pub min_normal_force_n: f64,
 }
 
-#[derive(Debug, thiserror::Error)]
-pub enum GridError {
-    #[error(transparent)]
-    Scene(#[from] SceneError),
-    #[error("{0}: {1}")]
-    Sim(String, SimError),
-    #[error("{GOLDEN_PATH}: {0}")]
-    Golden(String),
-}
+/// Errors of the friction studies.
+pub type GridError = StudyError;
 
 fn row(scene: &str, h: f64, mu: f64, engine: Engine) -> Result<GridRow, GridError> {
     let sets = [
@@ -57,7 +50,7 @@ fn row(scene: &str, h: f64, mu: f64, engine: Engine) -> Result<GridRow, GridErro
     let m = load(scene, &sets)?;
     let t = engine
         .run(&m)
-        .map_err(|e| GridError::Sim(format!("{scene} h={h} mu={mu} {}", engine.name()), e))?;
+        .map_err(|e| StudyError::sim(format!("{scene} h={h} mu={mu} {}", engine.name()), e))?;
     let s = Summary::of(&t);
     Ok(GridRow {
         scene: scene.into(),
@@ -98,7 +91,9 @@ pub fn to_csv(rows: &[GridRow]) -> Vec<u8> {
 
 pub fn golden() -> Result<Vec<GridRow>, GridError> {
     let mut r = csv::Reader::from_reader(GOLDEN.as_bytes());
-    r.deserialize().collect::<Result<_, _>>().map_err(|e| GridError::Golden(e.to_string()))
+    r.deserialize()
+        .collect::<Result<_, _>>()
+        .map_err(|e| StudyError::Input(format!("{GOLDEN_PATH}: {e}")))
 }
 
 /// Rows and metrics that moved against the golden values: floats beyond
@@ -152,7 +147,7 @@ pub fn no_slip_threshold(scene: &str, sets: &[String]) -> Result<f64, GridError>
     all.push("params.mu=1e3".into());
     all.push("run.output_interval_s=0.0005".into());
     let m = load(scene, &all)?;
-    let t = crate::ode::run(&m).map_err(|e| GridError::Sim(scene.into(), e))?;
+    let t = crate::ode::run(&m).map_err(|e| StudyError::sim(scene, e))?;
     Ok(t.samples.iter().map(|s| s.friction_force_n.abs() / s.normal_force_n).fold(0.0, f64::max))
 }
 

@@ -9,25 +9,16 @@ pub mod metrics;
 
 use serde::Serialize;
 
-use crate::error::{SceneError, SimError};
+use crate::error::SimError;
 use crate::model::{Model, NormalForce};
 use crate::scene::load;
+use crate::study::StudyError;
 use crate::trace::{Summary, Trace};
 pub use cases::Case;
 pub use metrics::{Metrics, compare};
 
 /// Switches of the two engines within this time of each other are partners.
 pub const MATCH_WINDOW_S: f64 = 0.05;
-
-#[derive(Debug, thiserror::Error)]
-pub enum ValidateError {
-    #[error("case `{case}`: {source}")]
-    Scene { case: String, source: SceneError },
-    #[error("case `{case}`: {source}")]
-    Sim { case: String, source: SimError },
-    #[error("case `{case}`: unknown metric `{metric}` in its tolerances")]
-    UnknownMetric { case: String, metric: String },
-}
 
 /// A metric outside its limit.
 #[derive(Debug, Clone, Serialize)]
@@ -59,13 +50,10 @@ pub struct CrossCheck {
 pub fn cross_check(model: &Model) -> Result<CrossCheck, SimError> {
     let rapier = crate::rigid::run(model)?;
     let (dt, every, n_steps) = crate::rigid::sampling(model);
-    let mut m = model.clone();
-    m.duration_tau = model.scale.tau(n_steps as f64 * dt);
-    let step = model.scale.tau(every as f64 * dt);
-    m.normal_force = NormalForce::Rigid;
-    let rigid = crate::ode::run_on_grid(&m, step)?;
-    m.normal_force = NormalForce::Paper;
-    let paper = crate::ode::run_on_grid(&m, step)?;
+    let m = model.with_duration_tau(model.scale().tau(n_steps as f64 * dt));
+    let step = model.scale().tau(every as f64 * dt);
+    let rigid = crate::ode::run_on_grid(&m.with_normal_force(NormalForce::Rigid), step)?;
+    let paper = crate::ode::run_on_grid(&m.with_normal_force(NormalForce::Paper), step)?;
     Ok(CrossCheck { model: model.clone(), rapier, rigid, paper })
 }
 
@@ -90,19 +78,20 @@ impl CaseResult {
 }
 
 /// Run one case; the traces are returned for plotting.
-pub fn run_case(case: &Case) -> Result<(CaseResult, CrossCheck), ValidateError> {
-    let model = load(&case.scene, &case.set)
-        .map_err(|source| ValidateError::Scene { case: case.name.clone(), source })?;
+pub fn run_case(case: &Case) -> Result<(CaseResult, CrossCheck), StudyError> {
+    let model = load(&case.scene, &case.set)?;
     let cc = cross_check(&model)
-        .map_err(|source| ValidateError::Sim { case: case.name.clone(), source })?;
+        .map_err(|source| StudyError::sim(format!("case `{}`", case.name), source))?;
     let vs_rigid = compare(&cc.rigid, &cc.rapier, MATCH_WINDOW_S);
     let vs_paper = compare(&cc.paper, &cc.rapier, MATCH_WINDOW_S);
     let mut failures = Vec::new();
     for (kind, limits) in [("max", &case.max), ("at_least", &case.at_least)] {
         for (metric, &limit) in limits {
-            let value = vs_rigid.get(metric).ok_or_else(|| ValidateError::UnknownMetric {
-                case: case.name.clone(),
-                metric: metric.clone(),
+            let value = vs_rigid.get(metric).ok_or_else(|| {
+                StudyError::Input(format!(
+                    "case `{}`: unknown metric `{metric}` in its tolerances (valid: the number keys of metrics.json)",
+                    case.name
+                ))
             })?;
             let ok = if kind == "max" { value <= limit } else { value >= limit };
             if !ok {

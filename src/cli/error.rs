@@ -1,0 +1,71 @@
+//! The CLI's one error type and the one place where errors become exit
+//! codes: 0 ok, 1 the computation failed, 2 bad input or usage, 3 lift-off,
+//! 130 / 143 interrupted (SIGINT / SIGTERM).
+
+use std::process::ExitCode;
+
+use capsim::error::{OutputError, SceneError, SimError};
+use capsim::study::StudyError;
+
+/// Exit status when the model stopped at lift-off (N ≤ 0).
+pub const EXIT_LIFTOFF: u8 = 3;
+/// Exit status for bad input (scene file, --set, a flag's value).
+pub const EXIT_BAD_INPUT: u8 = 2;
+/// Exit status when the computation failed.
+pub const EXIT_FAILED: u8 = 1;
+
+/// Everything a subcommand can fail with.
+#[derive(Debug, thiserror::Error)]
+pub enum CliError {
+    /// A scene, `--set` or case file that does not load.
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    /// A flag's value or a combination of flags that cannot be used.
+    #[error("{0}")]
+    Usage(String),
+    /// An engine failed (solver, non-finite state, Painlevé).
+    #[error("{context}: {source}")]
+    Sim {
+        /// Which run failed.
+        context: String,
+        /// Why.
+        source: SimError,
+    },
+    /// A study failed (its own error says whether the input was bad).
+    #[error(transparent)]
+    Study(#[from] StudyError),
+    /// Results could not be written.
+    #[error(transparent)]
+    Output(#[from] OutputError),
+    /// Validation tolerances were exceeded (already reported line by line).
+    #[error("{0}")]
+    Failed(String),
+}
+
+impl CliError {
+    /// A bad flag value or usage.
+    pub fn usage(msg: impl Into<String>) -> CliError {
+        CliError::Usage(msg.into())
+    }
+
+    /// The exit code of this error: the project's one policy.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            CliError::Scene(_) | CliError::Usage(_) => EXIT_BAD_INPUT,
+            CliError::Study(e) if e.is_bad_input() => EXIT_BAD_INPUT,
+            CliError::Sim { .. } | CliError::Study(_) | CliError::Output(_) => EXIT_FAILED,
+            CliError::Failed(_) => EXIT_FAILED,
+        }
+    }
+}
+
+/// Print the error once and turn it into the process's exit code.
+pub fn report(result: Result<ExitCode, CliError>) -> ExitCode {
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(e.exit_code())
+        }
+    }
+}
