@@ -167,7 +167,7 @@ fn ode_section(m: &Model, period_tau: f64, s: &SectionSettings) -> Section {
     let mut points = Vec::with_capacity(s.record_periods + 1);
     let mut k = s.transient_periods;
     let info = simulate(m, m.duration_tau(), grid, &mut |p| {
-        let ts = crate::ode::run::to_sample(&sc, &m.equations(), p);
+        let ts = crate::ode::run::to_sample(sc, &m.equations(), p);
         points.push(SectionPoint {
             k,
             t_s: ts.t_s,

@@ -21,7 +21,7 @@ pub struct PlotArgs {
 pub fn plot_cmd(p: PlotArgs) -> Result<ExitCode, CliError> {
     let (transient_arg, a) = (p.transient, p.scene);
     let model = capsim::scene::load(&a.scene, &a.set)?;
-    let out = a.out.unwrap_or_else(|| PathBuf::from("out").join(&model.name()));
+    let out = a.out.unwrap_or_else(|| PathBuf::from("out").join(model.name()));
     for engine in a.engine.expand() {
         let trace = engine.run(&model).map_err(|source| CliError::Sim {
             context: format!("{} engine on scene `{}`", engine.name(), model.name()),

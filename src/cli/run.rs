@@ -56,7 +56,7 @@ pub struct RunArgs {
 pub fn run(a: RunArgs) -> Result<ExitCode, CliError> {
     let (quiet, a) = (a.quiet, a.scene);
     let model = load(&a.scene, &a.set)?;
-    let out = a.out.unwrap_or_else(|| PathBuf::from("out").join(&model.name()));
+    let out = a.out.unwrap_or_else(|| PathBuf::from("out").join(model.name()));
     let mut code = ExitCode::SUCCESS;
     let engines = a.engine.expand();
     for engine in engines {

@@ -104,7 +104,7 @@ pub fn sweep_cmd(a: SweepArgs) -> Result<ExitCode, CliError> {
     let scene =
         a.scene.clone().ok_or_else(|| CliError::usage("give a scene (or `sweep merge`)"))?;
     let base = capsim::scene::load(&scene, &a.set)?;
-    let defaults = base.sweep().clone();
+    let defaults = base.sweep();
     let param = a
         .param
         .clone()

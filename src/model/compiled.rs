@@ -57,7 +57,7 @@ impl OdeSettings {
         if !(self.rtol.is_finite() && self.rtol > 0.0 && self.rtol < 1.0) {
             return bad("rtol", self.rtol, "must be in (0, 1)");
         }
-        if !(self.rtol >= 1e-15) {
+        if self.rtol < 1e-15 {
             return bad("rtol", self.rtol, "must be >= 1e-15 (below f64 resolution)");
         }
         if !(self.atol.is_finite() && self.atol > 0.0) {

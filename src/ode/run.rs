@@ -44,7 +44,7 @@ pub fn run_on_grid(model: &Model, step_tau: f64) -> Result<Trace, SimError> {
     let mut samples = Vec::with_capacity((model.duration_tau() / step_tau) as usize + 2);
     let grid = OutputGrid { start: 0.0, step: step_tau, include_final: true };
     let info = stick_slip::simulate(model, model.duration_tau(), grid, &mut |p| {
-        samples.push(to_sample(&scale, &eq, p))
+        samples.push(to_sample(scale, &eq, p))
     })?;
     let (status, liftoff) = match info.outcome {
         Outcome::Completed => (Status::Ok, None),

@@ -172,7 +172,7 @@ pub fn simulate(
     grid: OutputGrid,
     sink: &mut dyn FnMut(&Point),
 ) -> Result<RunInfo, SimError> {
-    let sys = System { eq: model.equations(), input: &model.input() };
+    let sys = System { eq: model.equations(), input: model.input() };
     let tol = Tolerances {
         rtol: model.ode().rtol,
         atol: model.ode().atol,
