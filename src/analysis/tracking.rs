@@ -37,7 +37,14 @@ pub fn cycle_metrics(model: &Model, trace: &Trace) -> Vec<CycleMetrics> {
     let Some(profile) = profile_of(model) else { return vec![] };
     let period_s = model.scale().t_s(profile.period());
     let smp = &trace.samples;
-    let n_cycles = ((smp.last().map_or(0.0, |s| s.t_s) / period_s) + 1e-9).floor() as usize;
+    // A run's last sample can fall short of the cycle end by up to half a
+    // step (rapier rounds the run to whole steps): count it and allow the
+    // same slack at every cycle boundary.
+    let slack = match smp.len() {
+        0 | 1 => 1e-12,
+        n => 0.5 * (smp[n - 1].t_s - smp[n - 2].t_s) + 1e-12,
+    };
+    let n_cycles = ((smp.last().map_or(0.0, |s| s.t_s) + slack) / period_s).floor() as usize;
     let mut out = vec![];
     for c in 0..=n_cycles {
         let (t0, t1) = if c == 0 {
@@ -46,7 +53,7 @@ pub fn cycle_metrics(model: &Model, trace: &Trace) -> Vec<CycleMetrics> {
             ((c - 1) as f64 * period_s, c as f64 * period_s)
         };
         let pts: Vec<_> =
-            smp.iter().filter(|s| s.t_s >= t0 - 1e-12 && s.t_s <= t1 + 1e-12).collect();
+            smp.iter().filter(|s| s.t_s >= t0 - slack && s.t_s < t1 + slack).collect();
         if pts.len() < 2 {
             continue;
         }

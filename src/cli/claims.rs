@@ -4,7 +4,7 @@ use std::process::ExitCode;
 use clap::Args;
 
 use super::CliError;
-
+use capsim::study::claims::{ClaimsInputs, claims};
 use capsim::trace::csv::write_atomic;
 
 #[derive(Args)]
@@ -15,7 +15,9 @@ pub struct ClaimsArgs {
 }
 
 pub fn claims_cmd(a: ClaimsArgs) -> Result<ExitCode, CliError> {
-    let text = capsim::report::claims::claims()?;
+    let inputs = ClaimsInputs::load()?;
+    let study = claims(&inputs)?;
+    let text = capsim::report::claims::markdown(&study);
     match a.out {
         Some(p) => {
             write_atomic(&p, text.as_bytes())?;

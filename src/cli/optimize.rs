@@ -4,7 +4,7 @@ use std::process::ExitCode;
 use clap::Args;
 
 use super::CliError;
-
+use capsim::study::optimize::{OptimizeSettings, optimize_study};
 use capsim::trace::csv::write_atomic;
 
 #[derive(Args)]
@@ -32,20 +32,21 @@ pub struct OptimizeArgs {
 }
 
 pub fn optimize_cmd(a: OptimizeArgs) -> Result<ExitCode, CliError> {
-    let scenes = if a.scenes.is_empty() {
-        vec!["table1-tracking".to_string(), "pdc-tracking".to_string()]
-    } else {
-        a.scenes.clone()
+    let settings = OptimizeSettings {
+        torque_limit_nm: a.torque_limit_nm,
+        goal: a.goal,
+        energy_limit_j: a.energy_limit_j,
+        iters: a.iters,
     };
-    let s = capsim::report::optimize::optimize_report(
-        &scenes,
-        &a.set,
-        a.torque_limit_nm,
-        a.goal,
-        a.energy_limit_j,
-        a.iters,
-    )
-    .map_err(|e| CliError::Failed(e.to_string()))?;
+    settings.validate()?;
+    let mut models = vec![];
+    for scene in super::track::default_tracking_scenes(&a.scenes) {
+        let m = capsim::scene::load(&scene, &a.set)?;
+        capsim::study::tracking::check_tracking_model(&m)?;
+        models.push(m);
+    }
+    let study = optimize_study(&models, settings)?;
+    let s = capsim::report::optimize::markdown(&study);
     match &a.report {
         Some(p) => {
             write_atomic(p, s.as_bytes())?;

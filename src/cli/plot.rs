@@ -1,11 +1,10 @@
-use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::Args;
 
 use super::CliError;
-
 use super::run::SceneArgs;
+use capsim::trace::Status;
 
 #[derive(Args)]
 pub struct PlotArgs {
@@ -21,26 +20,33 @@ pub struct PlotArgs {
 pub fn plot_cmd(p: PlotArgs) -> Result<ExitCode, CliError> {
     let (transient_arg, a) = (p.transient, p.scene);
     let model = capsim::scene::load(&a.scene, &a.set)?;
-    let out = a.out.unwrap_or_else(|| PathBuf::from("out").join(model.name()));
+    let out = super::run::out_dir(a.out.as_deref(), model.name());
+    let mut code = ExitCode::SUCCESS;
     for engine in a.engine.expand() {
-        let trace = engine.run(&model).map_err(|source| CliError::Sim {
-            context: format!("{} engine on scene `{}`", engine.name(), model.name()),
-            source,
-        })?;
+        let figs = capsim::study::figures::scene_figures(&model, engine, transient_arg)?;
         let dir = out.join(engine.name());
-        let (sec, transient) =
-            capsim::report::figures::scene_figures(&model, engine, &trace, transient_arg, &dir)
-                .map_err(|e| CliError::Failed(e.to_string()))?;
-        if let Some(s) = &sec {
+        capsim::report::figures::scene_figures(
+            model.name(),
+            &figs.trace,
+            figs.section.as_ref(),
+            figs.transient,
+            &dir,
+        )?;
+        if let Some(s) = &figs.section {
             println!(
-                "{} [{}]: period {} on the section, avg velocity {:.6e} m/s after {transient} periods; plots in {}",
+                "{} [{}]: period {} on the section, avg velocity {:.6e} m/s after {} periods; plots in {}",
                 model.name(),
                 engine.name(),
                 s.period.map_or("none".into(), |p| p.to_string()),
                 s.avg_velocity_m_s,
+                figs.transient,
                 dir.display()
             );
         }
+        if figs.trace.status == Status::Liftoff {
+            super::run::warn_liftoff(figs.trace.liftoff_t_s);
+            code = ExitCode::from(super::EXIT_LIFTOFF);
+        }
     }
-    Ok(ExitCode::SUCCESS)
+    Ok(code)
 }

@@ -56,7 +56,7 @@ pub struct RunArgs {
 pub fn run(a: RunArgs) -> Result<ExitCode, CliError> {
     let (quiet, a) = (a.quiet, a.scene);
     let model = load(&a.scene, &a.set)?;
-    let out = a.out.unwrap_or_else(|| PathBuf::from("out").join(model.name()));
+    let out = out_dir(a.out.as_deref(), model.name());
     let mut code = ExitCode::SUCCESS;
     let engines = a.engine.expand();
     for engine in engines {
@@ -71,12 +71,23 @@ pub fn run(a: RunArgs) -> Result<ExitCode, CliError> {
             println!("{}\n  wrote {}", summary.human(), dir.display());
         }
         if trace.status == Status::Liftoff {
-            eprintln!(
-                "lift-off: the normal force reached zero at t = {:.9} s; the model does not hold beyond it, the trace stops there",
-                trace.liftoff_t_s.unwrap_or(f64::NAN)
-            );
+            warn_liftoff(trace.liftoff_t_s);
             code = ExitCode::from(super::EXIT_LIFTOFF);
         }
     }
     Ok(code)
+}
+
+/// `--out`, or `out/<scene name>` (the name is checked to be a safe single
+/// path component when the scene is compiled).
+pub fn out_dir(out: Option<&std::path::Path>, scene_name: &str) -> PathBuf {
+    out.map_or_else(|| PathBuf::from("out").join(scene_name), |p| p.to_path_buf())
+}
+
+/// The lift-off message on stderr (exit status 3 follows).
+pub fn warn_liftoff(t_s: Option<f64>) {
+    eprintln!(
+        "lift-off: the normal force reached zero at t = {:.9} s; the model does not hold beyond it, the trace stops there",
+        t_s.unwrap_or(f64::NAN)
+    );
 }

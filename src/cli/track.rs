@@ -4,7 +4,7 @@ use std::process::ExitCode;
 use clap::Args;
 
 use super::CliError;
-
+use capsim::study::tracking::{check_tracking_model, tracking};
 use capsim::trace::csv::write_atomic;
 
 #[derive(Args)]
@@ -21,15 +21,30 @@ pub struct TrackArgs {
     pub report: Option<PathBuf>,
 }
 
-pub fn track_cmd(a: TrackArgs) -> Result<ExitCode, CliError> {
-    let scenes = if a.scenes.is_empty() {
+/// The default tracking scenes: the paper's system and the PDC system.
+pub fn default_tracking_scenes(scenes: &[String]) -> Vec<String> {
+    if scenes.is_empty() {
         vec!["table1-tracking".to_string(), "pdc-tracking".to_string()]
     } else {
-        a.scenes.clone()
-    };
+        scenes.to_vec()
+    }
+}
+
+pub fn track_cmd(a: TrackArgs) -> Result<ExitCode, CliError> {
+    let mut models = vec![];
+    for scene in default_tracking_scenes(&a.scenes) {
+        for nf in ["rigid", "paper"] {
+            let mut sets = a.set.clone();
+            sets.push(format!("model.normal_force={nf}"));
+            let m = capsim::scene::load(&scene, &sets)?;
+            check_tracking_model(&m)?;
+            models.push(m);
+        }
+    }
     let out = a.out.clone().unwrap_or_else(|| PathBuf::from("out/tracking"));
-    let md = capsim::report::tracking::tracking_report(&scenes, &a.set, &out)
-        .map_err(|e| CliError::Failed(e.to_string()))?;
+    let study = tracking(&models)?;
+    capsim::report::tracking::write_files(&study, &out)?;
+    let md = capsim::report::tracking::markdown(&study);
     match &a.report {
         Some(p) => {
             write_atomic(p, md.as_bytes())?;

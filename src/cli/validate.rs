@@ -140,7 +140,8 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
 
     if let Some(path) = &a.report {
         let mut text = suite::suite_report(&results, study.as_ref(), &out, &suite, a.ci);
-        text.push_str(&suite::friction_section(&out).map_err(|e| CliError::Failed(e.to_string()))?);
+        let fr = friction::friction_study()?;
+        text.push_str(&suite::friction_section(&out, &fr)?);
         write_atomic(path, text.as_bytes())?;
         println!("wrote {}", path.display());
     }

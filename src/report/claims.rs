@@ -2,43 +2,10 @@
 //! normal-force variants (`capsim claims`).
 
 use std::fmt::Write;
-use std::sync::atomic::AtomicBool;
 
-use crate::analysis::locate::{Feature, Located, locate};
-use crate::analysis::poincare::SectionSettings;
-use crate::analysis::sweep::{SweepPoint, SweepSpec, linspace, run};
-use crate::engine::Engine;
-use crate::error::SceneError;
-use crate::model::NormalForce;
-use crate::trace::Summary;
-
-struct Sweep {
-    points: Vec<SweepPoint>,
-    located: Vec<Located>,
-}
-
-fn sweep(
-    scene: &str,
-    sets: &[String],
-    param: &str,
-    a: f64,
-    b: f64,
-    n: usize,
-) -> Result<Sweep, SceneError> {
-    let spec = SweepSpec::new(
-        scene,
-        sets,
-        param,
-        linspace(a, b, n),
-        Engine::Ode,
-        SectionSettings::default(),
-    )?;
-    let never = AtomicBool::new(false);
-    let points = run(&spec, 0..n, 0, &never, &|| {});
-    let mut located = locate(&spec, &points, Feature::StickOnset, 1e-4);
-    located.extend(locate(&spec, &points, Feature::PeriodChange, 1e-4));
-    Ok(Sweep { points, located })
-}
+use super::markdown::table;
+use crate::analysis::locate::Feature;
+use crate::study::claims::{ClaimSweep as Sweep, ClaimsStudy};
 
 fn argmax(s: &Sweep) -> (f64, f64) {
     s.points
@@ -82,157 +49,178 @@ fn period_one_from(s: &Sweep, from: f64) -> bool {
     s.points.iter().filter(|p| p.value >= from).all(|p| p.section.period == Some(1))
 }
 
-fn run_summary(scene: &str, nf: &str) -> Result<Summary, SceneError> {
-    let m = crate::scene::load(scene, &[format!("model.normal_force={nf}")])?;
-    let t = crate::ode::run(&m).map_err(|e| SceneError::Invalid {
-        at: scene.to_string(),
-        key: "run".into(),
-        message: e.to_string(),
-    })?;
-    Ok(Summary::of(&t))
-}
-
-/// The claims report, in Markdown.
-pub fn claims() -> Result<String, SceneError> {
-    let variants = [NormalForce::Rigid, NormalForce::Paper];
-    let nf = |v: NormalForce| if v == NormalForce::Rigid { "rigid" } else { "paper" };
+/// The claims report, in Markdown: a pure rendering of the study.
+pub fn markdown(st: &ClaimsStudy) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "# The paper's claims (Sec. 3) against capsim\n");
     let _ = writeln!(
         s,
         "Regenerate with `cargo run --release -- claims --out validation/PAPER_CLAIMS.md`. ODE engine, 100 transient + 50 recorded forcing periods per value, period tolerance 1e-6 on the section (θ, θ', X'). `rigid` is capsim's default normal force, `paper` the paper's eq. (6).\n"
     );
-    let mut fig3 = vec![];
-    let mut fig3h1 = vec![];
-    let mut fig8 = vec![];
-    for v in variants {
-        let set = vec![format!("model.normal_force={}", nf(v))];
-        fig3.push(sweep("paper-fig3", &set, "params.rho", 0.0, 5.1, 511)?);
-        let mut set_h1 = set.clone();
-        set_h1.push("params.h=1.0".into());
-        fig3h1.push(sweep("paper-fig3", &set_h1, "params.rho", 0.0, 5.1, 511)?);
-        fig8.push(sweep("paper-fig8", &set, "params.v", 0.01, 5.1, 510)?);
-    }
-    let _ =
-        writeln!(s, "| paper's claim | capsim, `rigid` | capsim, `paper` |\n| --- | --- | --- |");
-    let row = |s: &mut String, claim: &str, a: String, b: String| {
-        let _ = writeln!(s, "| {claim} | {a} | {b} |");
+    let mut rows = sweep_rows(st);
+    rows.extend(run_rows(st));
+    s.push_str(&table(&["paper's claim", "capsim, `rigid`", "capsim, `paper`"], &rows));
+    let _ = writeln!(
+        s,
+        "\nv̄ is the average velocity over the last 20 % of 100 forcing periods (`capsim run SCENE`).\n"
+    );
+    s.push_str(&reading(st));
+    let _ = writeln!(
+        s,
+        "\nThe sweeps themselves: `cargo run --release -- sweep paper-fig3 --locate stick-onset --locate period-change [--set model.normal_force=paper]`, `... sweep paper-fig3 --set params.h=1.0`, `... sweep paper-fig8`."
+    );
+    s
+}
+
+fn best(sw: &Sweep, target: f64, tol: f64, name: &str) -> String {
+    let (r, v) = argmax(sw);
+    verdict((r - target).abs() <= tol, format!("max avg velocity {v:.4e} m/s at {name} = {r:.2}"))
+}
+
+/// The claims checked on the sweeps (Figs. 3 and 8).
+fn sweep_rows(st: &ClaimsStudy) -> Vec<Vec<String>> {
+    let (fig3, fig3h1, fig8) = (&st.fig3, &st.fig3_h1, &st.fig8);
+    let both = |f: &dyn Fn(usize) -> String| [f(0), f(1)];
+    let row = |claim: &str, [a, b]: [String; 2]| vec![claim.to_string(), a, b];
+    vec![
+        row(
+            "Fig. 3 (h = 1.5): period-1 motion for ρ ∈ [0.7915, 5.1]",
+            both(&|i| verdict(period_one_from(&fig3[i], 0.7915), not_period_one(&fig3[i]))),
+        ),
+        row(
+            "Fig. 3: a bifurcation at ρ = 0.7915",
+            both(&|i| {
+                format!("stick onset/loss at ρ = {}", located(&fig3[i], Feature::StickOnset))
+            }),
+        ),
+        row(
+            "(period changes on the section, 100 transient periods)",
+            both(&|i| located(&fig3[i], Feature::PeriodChange)),
+        ),
+        row(
+            "Fig. 3b (h = 1.5): fastest travel near ρ = 0.9",
+            both(&|i| best(&fig3[i], 0.9, 0.05, "ρ")),
+        ),
+        row(
+            "Sec. 3.1/Fig. 6 (h = 1): the best ρ is 0.9",
+            both(&|i| best(&fig3h1[i], 0.9, 0.05, "ρ")),
+        ),
+        row(
+            "Fig. 8 (v ∈ [0.01, 5.1]; we use ρ = 0.9, h = 1): period 1 for every v",
+            both(&|i| {
+                verdict(period_one_from(&fig8[i], f64::NEG_INFINITY), not_period_one(&fig8[i]))
+            }),
+        ),
+        row("Fig. 11: the best damping is v = 0.6", both(&|i| best(&fig8[i], 0.6, 0.1, "v"))),
+    ]
+}
+
+/// The claims checked on single runs (Figs. 6 and 7).
+fn run_rows(st: &ClaimsStudy) -> Vec<Vec<String>> {
+    let pick = |i: usize, paper: bool| {
+        let r = &st.runs[i];
+        if paper { &r.paper } else { &r.rigid }
     };
-    let p1 = |i: usize| verdict(period_one_from(&fig3[i], 0.7915), not_period_one(&fig3[i]));
-    row(&mut s, "Fig. 3 (h = 1.5): period-1 motion for ρ ∈ [0.7915, 5.1]", p1(0), p1(1));
-    row(
-        &mut s,
-        "Fig. 3: a bifurcation at ρ = 0.7915",
-        format!("stick onset/loss at ρ = {}", located(&fig3[0], Feature::StickOnset)),
-        format!("stick onset/loss at ρ = {}", located(&fig3[1], Feature::StickOnset)),
-    );
-    row(
-        &mut s,
-        "(period changes on the section, 100 transient periods)",
-        located(&fig3[0], Feature::PeriodChange),
-        located(&fig3[1], Feature::PeriodChange),
-    );
-    let best = |sw: &Sweep, target: f64, tol: f64, name: &str| {
-        let (r, v) = argmax(sw);
-        verdict(
-            (r - target).abs() <= tol,
-            format!("max avg velocity {v:.4e} m/s at {name} = {r:.2}"),
-        )
-    };
-    row(
-        &mut s,
-        "Fig. 3b (h = 1.5): fastest travel near ρ = 0.9",
-        best(&fig3[0], 0.9, 0.05, "ρ"),
-        best(&fig3[1], 0.9, 0.05, "ρ"),
-    );
-    row(
-        &mut s,
-        "Sec. 3.1/Fig. 6 (h = 1): the best ρ is 0.9",
-        best(&fig3h1[0], 0.9, 0.05, "ρ"),
-        best(&fig3h1[1], 0.9, 0.05, "ρ"),
-    );
-    let p1v =
-        |i: usize| verdict(period_one_from(&fig8[i], f64::NEG_INFINITY), not_period_one(&fig8[i]));
-    row(
-        &mut s,
-        "Fig. 8 (v ∈ [0.01, 5.1]; we use ρ = 0.9, h = 1): period 1 for every v",
-        p1v(0),
-        p1v(1),
-    );
-    row(
-        &mut s,
-        "Fig. 11: the best damping is v = 0.6",
-        best(&fig8[0], 0.6, 0.1, "v"),
-        best(&fig8[1], 0.6, 0.1, "v"),
-    );
-    let mut runs = vec![];
-    for sc in [
-        "paper-fig6-rho0.9",
-        "paper-fig6-rho1.5",
-        "paper-fig6-rho5.0",
-        "paper-fig7-rho0.5",
-        "paper-fig7-rho0.7",
-    ] {
-        runs.push((sc, run_summary(sc, "rigid")?, run_summary(sc, "paper")?));
-    }
     let show = |i: usize, paper: bool| {
-        let r = if paper { &runs[i].2 } else { &runs[i].1 };
-        let best = if paper { &runs[0].2 } else { &runs[0].1 };
+        let (r, best) = (pick(i, paper), pick(0, paper));
         let detail =
             format!("x(100 T) = {:.4e} m, v̄ = {:.3e} m/s", r.final_x_m, r.avg_velocity_m_s);
         match i {
-            0 => verdict(
-                runs.iter().all(|q| (if paper { &q.2 } else { &q.1 }).final_x_m <= r.final_x_m),
-                detail,
-            ),
+            0 => {
+                verdict((0..st.runs.len()).all(|q| pick(q, paper).final_x_m <= r.final_x_m), detail)
+            }
             1 | 2 => verdict(r.final_x_m < best.final_x_m, detail),
             // "Only vibrates": drifts at under 10 % of the rho = 0.9 speed.
             _ => verdict(r.avg_velocity_m_s.abs() < 0.1 * best.avg_velocity_m_s.abs(), detail),
         }
     };
-    for (i, claim) in [
-        (0, "Fig. 6: ρ = 0.9 travels furthest of the five"),
-        (1, "Fig. 6: ρ = 1.5 travels less than 0.9"),
-        (2, "Fig. 6: ρ = 5.0 travels less than 0.9"),
-        (3, "Fig. 7: ρ = 0.5 only vibrates (drift under 10 % of ρ = 0.9's)"),
-        (4, "Fig. 7: ρ = 0.7 only vibrates (drift under 10 % of ρ = 0.9's)"),
-    ] {
-        row(&mut s, claim, show(i, false), show(i, true));
-    }
-    let _ = writeln!(
-        s,
-        "\nv̄ is the average velocity over the last 20 % of 100 forcing periods (`capsim run SCENE`).\n"
-    );
-    let _ = writeln!(s, "## Reading\n");
-    let onset: Vec<f64> = fig3[0]
+    let claims = [
+        "Fig. 6: ρ = 0.9 travels furthest of the five",
+        "Fig. 6: ρ = 1.5 travels less than 0.9",
+        "Fig. 6: ρ = 5.0 travels less than 0.9",
+        "Fig. 7: ρ = 0.5 only vibrates (drift under 10 % of ρ = 0.9's)",
+        "Fig. 7: ρ = 0.7 only vibrates (drift under 10 % of ρ = 0.9's)",
+    ];
+    claims
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| *i < st.runs.len())
+        .map(|(i, c)| vec![c.to_string(), show(i, false), show(i, true)])
+        .collect()
+}
+
+/// Where the steady state stops travelling: the largest value with
+/// |v̄| > `still`, and the largest |v̄| above `from`.
+fn travel_window(sw: &Sweep, still: f64, from: f64) -> (f64, f64) {
+    let moving = sw
+        .points
+        .iter()
+        .filter(|p| p.section.avg_velocity_m_s.abs() > still)
+        .map(|p| p.value)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let above = sw
+        .points
+        .iter()
+        .filter(|p| p.value >= from)
+        .map(|p| p.section.avg_velocity_m_s.abs())
+        .fold(0.0, f64::max);
+    (moving, above)
+}
+
+fn reading(st: &ClaimsStudy) -> String {
+    let mut s = String::from("## Reading\n\n");
+    let fig3 = &st.fig3;
+    let near = fig3[0]
         .located
         .iter()
         .filter(|l| l.feature == Feature::StickOnset)
         .map(|l| l.value)
-        .collect();
-    let near = onset
-        .iter()
-        .copied()
         .min_by(|a, b| (a - 0.7915).abs().total_cmp(&(b - 0.7915).abs()))
         .unwrap_or(f64::NAN);
+    let pd_near = fig3
+        .iter()
+        .flat_map(|f| &f.located)
+        .any(|l| l.feature == Feature::PeriodChange && (l.value - 0.7915).abs() < 0.05);
     let _ = writeln!(
         s,
-        "- **The 0.7915 bifurcation.** On the section the motion is period 1 almost everywhere in both variants: we find no period doubling at 0.7915. What does change there is the contact: at ρ = {near:.4} (`rigid`) the steady state gains a stick phase per period (a grazing bifurcation: the capsule's velocity touches zero and the friction first holds it). The paper's 0.7915 is most likely this grazing point, seen as a kink in the bifurcation diagram."
+        "- **The 0.7915 bifurcation.** On the section the motion is period 1 almost everywhere in both variants: we find {} at 0.7915. What does change there is the contact: at ρ = {near:.4} (`rigid`) the steady state gains a stick phase per period (a grazing bifurcation: the capsule's velocity touches zero and the friction first holds it). The paper's 0.7915 is most likely this grazing point, seen as a kink in the bifurcation diagram.",
+        if pd_near { "a change of period within 0.05 of it" } else { "no period doubling" }
     );
+    s.push_str(&travel_reading(st));
+    let r0 = &st.runs[0];
     let _ = writeln!(
         s,
-        "- **Where travel happens.** The steady state travels only in a window of ρ below about 1.0; above it the period-1 orbit carries the capsule nowhere: the average velocity is below 1e-6 m/s in both variants (values in `sweep.csv` of the commands below). Near ρ ≈ 1.0 the section is not period 1 after 100 transient periods because the transient is slow (with 1000 transient periods it is period 1 again): not chaos."
+        "- **The variants differ most in how far the robot goes**, not in the period structure: on `{}` the paper's normal force makes the robot travel {:.2}× as far as the rigid-body one ({:.3} m against {:.3} m in 100 periods); the rigid-body engine follows `rigid` (validation/REPORT.md). Compare the optimum rows above between the two columns: where the paper's optimum is reproduced at all, it is with its own normal force.",
+        r0.scene,
+        r0.paper.final_x_m / r0.rigid.final_x_m,
+        r0.paper.final_x_m,
+        r0.rigid.final_x_m
     );
-    let _ = writeln!(
-        s,
-        "- **The variants differ most in how far the robot goes**, not in the period structure: on `paper-fig6-rho0.9` the paper's normal force makes the robot travel {:.2}× as far as the rigid-body one ({:.3} m against {:.3} m in 100 periods); the rigid-body engine follows `rigid` (validation/REPORT.md). Compare the optimum rows above between the two columns: where the paper's optimum is reproduced at all, it is with its own normal force.",
-        runs[0].2.final_x_m / runs[0].1.final_x_m,
-        runs[0].2.final_x_m,
-        runs[0].1.final_x_m
+    s
+}
+
+/// Where travel happens, and what the non-period-1 points near its end are.
+fn travel_reading(st: &ClaimsStudy) -> String {
+    const STILL: f64 = 1e-6;
+    let w: Vec<(f64, f64)> = st.fig3.iter().map(|f| travel_window(f, STILL, 1.05)).collect();
+    let end = w.iter().map(|x| x.0).fold(f64::NEG_INFINITY, f64::max);
+    let above = w.iter().map(|x| x.1).fold(0.0, f64::max);
+    let recheck = &st.long_transient;
+    let settled = recheck.iter().filter(|p| p.period == Some(1)).count();
+    let mut s = format!(
+        "- **Where travel happens.** The steady state travels only in a window of ρ up to {end:.2} (|v̄| > {STILL:e} m/s); from ρ = 1.05 on the period-1 orbit carries the capsule nowhere: the largest |v̄| there is {above:.1e} m/s in either variant (values in `sweep.csv` of the commands below)."
     );
-    let _ = writeln!(
-        s,
-        "\nThe sweeps themselves: `cargo run --release -- sweep paper-fig3 --locate stick-onset --locate period-change [--set model.normal_force=paper]`, `... sweep paper-fig3 --set params.h=1.0`, `... sweep paper-fig8`."
-    );
-    Ok(s)
+    if !recheck.is_empty() {
+        let (lo, hi) = recheck
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p.value), b.max(p.value)));
+        s.push_str(&format!(
+            " The {} values of ρ ∈ [{lo:.2}, {hi:.2}] that are not period 1 after 100 transient periods were run again with {} transient periods: {settled} of them are then period 1{}.",
+            recheck.len(),
+            crate::study::claims::LONG_TRANSIENT,
+            if settled == recheck.len() { " (a slow transient, not chaos)" } else { "" }
+        ));
+    }
+    s.push('\n');
+    s
 }

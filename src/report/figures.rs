@@ -4,36 +4,32 @@
 
 use std::path::Path;
 
-use crate::analysis::poincare::{Section, SectionSettings, section};
-use crate::engine::Engine;
-use crate::model::Model;
+use crate::analysis::poincare::Section;
+use crate::error::OutputError;
 use crate::report::plot::{self, Panel, Series};
 use crate::trace::Trace;
 
-pub type ReportError = Box<dyn std::error::Error + Send + Sync>;
-
-/// Write the figures of `trace` (from `engine`) into `dir`; Poincaré points
-/// after `transient` forcing periods (default half the run). Returns the
-/// section, if the input is periodic.
+/// Write the figures of `trace` into `dir`: time histories, the pendulum's
+/// phase portrait with the section's points, the section alone, the
+/// capsule's (x, ẋ) portrait. `transient` is the number of forcing periods
+/// before the marked points (for the title).
 pub fn scene_figures(
-    model: &Model,
-    engine: Engine,
+    name: &str,
     trace: &Trace,
-    transient: Option<usize>,
+    section: Option<&Section>,
+    transient: usize,
     dir: &Path,
-) -> Result<(Option<Section>, usize), ReportError> {
-    std::fs::create_dir_all(dir)?;
+) -> Result<(), OutputError> {
+    std::fs::create_dir_all(dir)
+        .map_err(|source| OutputError::Io { path: dir.to_path_buf(), source })?;
     let pts = |f: fn(&crate::trace::Sample) -> (f64, f64)| {
         trace.samples.iter().map(f).collect::<Vec<_>>()
-    };
-    let err = |p: &std::path::Path, e: Box<dyn std::error::Error>| -> ReportError {
-        format!("{}: {e}", p.display()).into()
     };
     let line = |name, points, color| Series { name, points, color };
     let p = dir.join("time_history.svg");
     let panels = [
         Panel {
-            title: format!("{}: capsule displacement", model.name()),
+            title: format!("{name}: capsule displacement"),
             x_label: "t [s]",
             y_label: "x [m]".into(),
             series: vec![line("x", pts(|s| (s.t_s, s.x_m)), plot::BLUE_)],
@@ -41,7 +37,7 @@ pub fn scene_figures(
             dots: false,
         },
         Panel {
-            title: format!("{}: pendulum angle", model.name()),
+            title: format!("{name}: pendulum angle"),
             x_label: "t [s]",
             y_label: "theta [rad]".into(),
             series: vec![line("theta", pts(|s| (s.t_s, s.theta_rad)), plot::ORANGE_)],
@@ -49,30 +45,14 @@ pub fn scene_figures(
             dots: false,
         },
     ];
-    plot::panels(&p, &panels, 900).map_err(|e| err(&p, e))?;
-
-    let periods = model.period_tau().map_or(0, |t| (model.duration_tau() / t).floor() as usize);
-    let transient = transient.unwrap_or(periods / 2).min(periods);
-    let settings = SectionSettings {
-        transient_periods: transient,
-        record_periods: periods - transient,
-        ..Default::default()
-    };
-    // The ODE's section comes from its dense output; rapier's from a
-    // run sampled every 1 ms (the scene's output interval beats with the
-    // forcing period and makes the interpolated points scatter).
-    let sec = model.period_tau().map(|_| match engine {
-        crate::engine::Engine::Ode => section(model, engine, &settings),
-        _ => section(model, engine, &SectionSettings { period_tol: 1e-4, ..settings }),
-    });
+    plot::panels(&p, &panels, 900)?;
     let marks = |f: fn(&crate::analysis::poincare::SectionPoint) -> (f64, f64)| {
-        sec.as_ref().map_or(vec![], |s| s.points.iter().map(f).collect())
+        section.map_or(vec![], |s| s.points.iter().map(f).collect())
     };
     let p = dir.join("phase_pendulum.svg");
     let panels = [Panel {
         title: format!(
-            "{}: pendulum phase portrait, Poincaré points after {transient} periods",
-            model.name()
+            "{name}: pendulum phase portrait, Poincaré points after {transient} periods"
         ),
         x_label: "theta [rad]",
         y_label: "theta_dot [rad/s]".into(),
@@ -83,27 +63,27 @@ pub fn scene_figures(
         log_y: false,
         dots: false,
     }];
-    plot::panels(&p, &panels, 700).map_err(|e| err(&p, e))?;
+    plot::panels(&p, &panels, 700)?;
     // The section marks are drawn as a second, dotted chart.
     let p = dir.join("poincare.svg");
     let panels = [Panel {
-        title: format!("{}: Poincaré section (theta, theta_dot)", model.name()),
+        title: format!("{name}: Poincaré section (theta, theta_dot)"),
         x_label: "theta [rad]",
         y_label: "theta_dot [rad/s]".into(),
         series: vec![line("section", marks(|q| (q.theta_rad, q.theta_dot_rad_s)), plot::RED_)],
         log_y: false,
         dots: true,
     }];
-    plot::panels(&p, &panels, 700).map_err(|e| err(&p, e))?;
+    plot::panels(&p, &panels, 700)?;
     let p = dir.join("phase_capsule.svg");
     let panels = [Panel {
-        title: format!("{}: capsule (x, x_dot)", model.name()),
+        title: format!("{name}: capsule (x, x_dot)"),
         x_label: "x [m]",
         y_label: "x_dot [m/s]".into(),
         series: vec![line("capsule", pts(|s| (s.x_m, s.x_dot_m_s)), plot::GREEN_)],
         log_y: false,
         dots: false,
     }];
-    plot::panels(&p, &panels, 700).map_err(|e| err(&p, e))?;
-    Ok((sec, transient))
+    plot::panels(&p, &panels, 700)?;
+    Ok(())
 }

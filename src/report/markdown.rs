@@ -5,6 +5,30 @@ use std::fmt::Write;
 use crate::validate::convergence::Study;
 use crate::validate::{CaseResult, Metrics};
 
+/// A Markdown table: the header row, the `| --- |` rule, then the rows.
+pub fn table<R: AsRef<[String]>>(headers: &[&str], rows: &[R]) -> String {
+    let mut s = String::new();
+    // An empty header cell is written `| |`, an empty body cell `|  |`.
+    let line = |s: &mut String, cells: &mut dyn Iterator<Item = &str>, header: bool| {
+        s.push('|');
+        for c in cells {
+            if !(header && c.is_empty()) {
+                s.push(' ');
+            }
+            s.push_str(c);
+            s.push_str(" |");
+        }
+        s.push('\n');
+    };
+    line(&mut s, &mut headers.iter().copied(), true);
+    line(&mut s, &mut headers.iter().map(|_| "---"), true);
+    for r in rows {
+        line(&mut s, &mut r.as_ref().iter().map(String::as_str), false);
+    }
+    s
+}
+
+/// A number in short scientific notation (`0` for zero).
 pub fn e(v: f64) -> String {
     if v == 0.0 { "0".into() } else { format!("{v:.3e}") }
 }

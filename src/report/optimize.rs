@@ -2,9 +2,8 @@
 
 use std::fmt::Write as _;
 
-use crate::analysis::optimize::{Candidate, Goal, optimize, with_profile};
-
-pub type ReportError = Box<dyn std::error::Error + Send + Sync>;
+use crate::analysis::optimize::Candidate;
+use crate::study::optimize::OptimizeStudy;
 
 fn row(s: &mut String, name: &str, c: &Candidate, rapier_cm: f64) {
     let _ = writeln!(
@@ -24,24 +23,9 @@ fn row(s: &mut String, name: &str, c: &Candidate, rapier_cm: f64) {
     );
 }
 
-/// Travel of cycle 2 on the rapier engine, cm.
-fn rapier_cycle_cm(base: &crate::model::Model, c: &Candidate) -> Result<f64, ReportError> {
-    let m = with_profile(base, c.theta0_rad, c.p2_over_p1, c.t_s)
-        .ok_or("the profile does not build")?;
-    let t = crate::rigid::run(&m)?;
-    let cm = crate::analysis::tracking::cycle_metrics(&m, &t);
-    Ok(cm.get(2).map_or(f64::NAN, |c| c.displacement_m * 100.0))
-}
-
-/// Optimise each scene's profile and report it against the scene's own.
-pub fn optimize_report(
-    scenes: &[String],
-    sets: &[String],
-    torque_limit_nm: f64,
-    goal: Goal,
-    energy_limit_j: f64,
-    iters: u64,
-) -> Result<String, ReportError> {
+/// The report of an optimisation study (validation/OPTIMIZE.md).
+pub fn markdown(st: &OptimizeStudy) -> String {
+    let (goal, energy_limit_j) = (st.settings.goal, st.settings.energy_limit_j);
     let goal_text = match goal {
         crate::analysis::optimize::Goal::TravelPerEnergy => {
             ("travel-per-energy", "travel per cycle per unit ∫abs(Tθ̇) dt".to_string())
@@ -56,34 +40,27 @@ pub fn optimize_report(
     let _ = writeln!(
         s,
         "Regenerate with `cargo run --release -- optimize {} --goal {} --report FILE`. Objective: {} (cycle 2 of a two-cycle ODE run), with penalties for the normal force (eq. 9) and the friction cone in the restoring stage (eq. 11) along the profile, and |T| ≤ {} N m. argmin Nelder–Mead over (θ0, P2/P1, ln of the seven phase durations), starting from each scene's own profile (Table 1's timings). Each system gets the profile best suited to it.\n",
-        scenes.join(" "),
+        st.scenes.join(" "),
         goal_text.0,
         goal_text.1,
-        torque_limit_nm
+        st.settings.torque_limit_nm
     );
     let _ = writeln!(
         s,
         "| scene | profile | θ0 [rad] | P2/P1 | t1 … t7 [s] | travel/cycle ODE [cm] | rapier [cm] | energy/cycle [J] | travel/energy [m/J] | max abs T [N m] | min N [N] | min cone margin [N] | feasible |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
     );
-    let mut best = vec![];
-    for scene in scenes {
-        let base = crate::scene::load(scene, sets)?;
-        let r = optimize(&base, torque_limit_nm, goal, energy_limit_j, iters)
-            .map_err(|e| format!("{scene}: {e}"))?;
+    for o in &st.results {
+        let r = &o.result;
+        row(&mut s, &format!("{} | Table 1 timings", o.scene), &r.start, o.rapier_start_cm);
         row(
             &mut s,
-            &format!("{scene} | Table 1 timings"),
-            &r.start,
-            rapier_cycle_cm(&base, &r.start)?,
-        );
-        row(
-            &mut s,
-            &format!("{scene} | optimum ({} evaluations)", r.evaluations),
+            &format!("{} | optimum ({} evaluations)", o.scene, r.evaluations),
             &r.best,
-            rapier_cycle_cm(&base, &r.best)?,
+            o.rapier_best_cm,
         );
-        best.push((scene.clone(), r));
     }
+    let best: Vec<(&String, &crate::analysis::optimize::OptimizeResult)> =
+        st.results.iter().map(|o| (&o.scene, &o.result)).collect();
     for (scene, r) in &best {
         let _ = writeln!(
             s,
@@ -114,5 +91,5 @@ pub fn optimize_report(
             5.0 * b0.cycle.abs_energy_j
         );
     }
-    Ok(s)
+    s
 }

@@ -5,6 +5,7 @@ use std::path::Path;
 use plotters::prelude::*;
 pub use plotters::style::RGBColor;
 
+use crate::error::OutputError;
 use crate::model::Mode;
 
 /// One line of a panel.
@@ -55,10 +56,20 @@ fn range(vals: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-type DrawResult = Result<(), Box<dyn std::error::Error>>;
+/// Drawing failures, named by the file being drawn.
+fn draw_err<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> OutputError + '_ {
+    move |e| OutputError::Encode { what: path.display().to_string(), message: e.to_string() }
+}
 
-/// Panels stacked vertically in one SVG.
-pub fn panels(path: &Path, panels: &[Panel], width: u32) -> DrawResult {
+/// Panels stacked vertically in one SVG at `path`.
+pub fn panels(path: &Path, panels: &[Panel], width: u32) -> Result<(), OutputError> {
+    draw_panels(path, panels, width).map_err(draw_err(path))
+}
+
+/// What plotters' SVG backend fails with.
+type DrawResult = Result<(), DrawingAreaErrorKind<std::io::Error>>;
+
+fn draw_panels(path: &Path, panels: &[Panel], width: u32) -> DrawResult {
     let h = 300 * panels.len() as u32;
     let root = SVGBackend::new(path, (width, h)).into_drawing_area();
     root.fill(&WHITE)?;
@@ -114,7 +125,11 @@ fn mode_color(m: Mode) -> RGBColor {
 /// (start s, end s, mode) of each contact phase.
 pub type Phases = Vec<(f64, f64, Mode)>;
 
-pub fn mode_strip(path: &Path, rows: &[(&str, Phases)], t_end: f64) -> DrawResult {
+pub fn mode_strip(path: &Path, rows: &[(&str, Phases)], t_end: f64) -> Result<(), OutputError> {
+    draw_mode_strip(path, rows, t_end).map_err(draw_err(path))
+}
+
+fn draw_mode_strip(path: &Path, rows: &[(&str, Phases)], t_end: f64) -> DrawResult {
     let h = 60 + 40 * rows.len() as u32;
     let root = SVGBackend::new(path, (900, h)).into_drawing_area();
     root.fill(&WHITE)?;

@@ -151,26 +151,27 @@ fn accuracy_summary(st: &convergence::Study) -> String {
     s
 }
 
-/// The friction grid, threshold and anisotropy sweep for the suite report.
+/// The friction grid, threshold and anisotropy sweep for the suite report;
+/// writes its two plots into `out/friction`.
 pub fn friction_section(
     out: &std::path::Path,
-) -> Result<String, Box<dyn std::error::Error + Send + Sync>> {
+    st: &friction::FrictionStudy,
+) -> Result<String, crate::error::OutputError> {
     use crate::report::plot::{self, Panel, Series};
-    let rows = friction::grid()?;
-    let threshold = friction::no_slip_threshold("paper-fig6-rho0.9", &[])?;
-    let aniso = friction::anisotropy_sweep("paper-fig6-rho0.9", 0.01, &friction::ratios())?;
+    let (rows, threshold, aniso) = (&st.grid, st.threshold, &st.anisotropy);
     let dir = out.join("friction");
-    std::fs::create_dir_all(&dir)?;
+    std::fs::create_dir_all(&dir)
+        .map_err(|source| crate::error::OutputError::Io { path: dir.clone(), source })?;
     let p = dir.join("anisotropy.svg");
     let panel = Panel {
         title: "anisotropic floor: average velocity against mu- / mu+ (mu+ = 0.01)".into(),
         x_label: "mu- / mu+",
         y_label: "avg velocity [m/s]".into(),
-        series: vec![Series { name: "ODE", points: aniso.clone(), color: plot::BLUE_ }],
+        series: vec![Series { name: "ODE", points: aniso.to_vec(), color: plot::BLUE_ }],
         log_y: false,
         dots: false,
     };
-    plot::panels(&p, &[panel], 800).map_err(|e| format!("{}: {e}", p.display()))?;
+    plot::panels(&p, &[panel], 800)?;
     let p = dir.join("grid.svg");
     let mut panels = vec![];
     for sc in friction::GRID_SCENES {
@@ -197,12 +198,12 @@ pub fn friction_section(
             });
         }
     }
-    plot::panels(&p, &panels, 800).map_err(|e| format!("{}: {e}", p.display()))?;
+    plot::panels(&p, &panels, 800)?;
     let rel = out.strip_prefix("validation").map_or(out.to_path_buf(), |p| p.to_path_buf());
     let mut s = friction::report(
-        &rows,
+        rows,
         threshold,
-        &aniso,
+        aniso,
         &format!("{}/friction/anisotropy.svg", rel.display()),
     );
     s.push_str(&format!("![friction grid]({}/friction/grid.svg)\n", rel.display()));

@@ -1,29 +1,36 @@
-//! The tracking report (`capsim track`, validation/TRACKING.md): both systems,
-//! both normal-force variants, both engines; per-cycle metrics, constraint
-//! margins, Fig. 14 plots, the paper's claims.
+//! The tracking report (`capsim track`, validation/TRACKING.md): a pure
+//! rendering of [`TrackingStudy`] into Markdown, the margins CSVs, the
+//! Fig. 14 SVGs and track.json.
 
 use std::fmt::Write as _;
 use std::path::Path;
 
-use crate::analysis::tracking::{CycleMetrics, check_constraints, cycle_metrics, profile_of};
+use super::markdown::table;
 use crate::engine::Engine;
+use crate::error::OutputError;
+use crate::model::NormalForce;
 use crate::report::plot::{self, Panel, Series};
-use crate::trace::csv::write_atomic;
-
-pub type ReportError = Box<dyn std::error::Error + Send + Sync>;
+use crate::study::tracking::{Fig14, TrackingCase, TrackingStudy};
+use crate::trace::csv::{csv_bytes, write_atomic};
 
 /// The paper's Fig. 14 numbers over five cycles: (travel cm, max |T| N m, max θ rad, energy J).
 const PAPER: [(&str, [f64; 4]); 2] =
     [("proposed", [20.7588, 0.4582, 1.2059, 0.5525]), ("PDC", [17.4865, 0.5037, 1.2775, 0.6435])];
 
-/// Run every scene × variant × engine; write track.json, margins CSVs and
-/// Fig. 14 SVGs into `out`; return the Markdown report.
-pub fn tracking_report(
-    scenes: &[String],
-    sets: &[String],
-    out: &Path,
-) -> Result<String, ReportError> {
-    std::fs::create_dir_all(out)?;
+fn nf_name(nf: NormalForce) -> &'static str {
+    match nf {
+        NormalForce::Rigid => "rigid",
+        NormalForce::Paper => "paper",
+    }
+}
+
+/// The cases in the `rigid` variant (the reference for Fig. 14).
+fn rigid_cases(st: &TrackingStudy) -> Vec<&TrackingCase> {
+    st.cases.iter().filter(|c| c.normal_force == NormalForce::Rigid).collect()
+}
+
+/// The Markdown report.
+pub fn markdown(st: &TrackingStudy) -> String {
     let mut md = String::new();
     let _ = writeln!(md, "# Tracking the two-stage profile (paper Secs. 4–5)\n");
     let _ = writeln!(
@@ -34,241 +41,266 @@ pub fn tracking_report(
         md,
         "Profile: capsim's seven-phase rate profile (`src/control/profile.rs`: cosine blends, θ ∈ C², the paper's boundary conditions). Controller: computed torque from the model's inverse dynamics for the current contact mode plus PD (kp, kd in the scene). Metrics over the five cycles; energy both as ∫|Tθ̇| dt and as the positive work ∫max(Tθ̇, 0) dt.\n"
     );
-    let _ = writeln!(
-        md,
-        "| scene | normal force | engine | travel [cm] | max abs T [N m] | max abs θ [rad] | ∫abs(Tθ̇) [J] | positive work [J] | RMS tracking error [rad] | restoring-stage stick fraction | energy residual |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
-    );
-    let mut json = vec![];
-    let mut totals: Vec<(String, String, String, CycleMetrics)> = vec![];
-    let mut constraints = String::new();
-    for scene in scenes {
-        for nf in ["rigid", "paper"] {
-            let mut sets = sets.to_vec();
-            sets.push(format!("model.normal_force={nf}"));
-            let model = crate::scene::load(scene, &sets)?;
-            if profile_of(&model).is_none() {
-                return Err(
-                    format!("`{scene}` has no [control] table: not a tracking scene").into()
-                );
-            }
-            if let Some(c) = check_constraints(&model, 4000) {
-                let _ = writeln!(
-                    constraints,
-                    "| {scene} | {nf} | {:.4} N at t = {:.3} s | {:.4} N at t = {:.3} s | {} | {} |",
-                    c.min_normal_n,
-                    c.min_normal_t_s,
-                    c.min_cone_margin_n,
-                    c.min_cone_margin_t_s,
-                    if c.ok {
-                        "ok".to_string()
-                    } else {
-                        format!(
-                            "**violated** at {:?} s",
-                            c.cone_violations
-                                .iter()
-                                .chain(&c.normal_violations)
-                                .map(|v| (round3(v.0), round3(v.1)))
-                                .collect::<Vec<_>>()
-                        )
-                    },
-                    if c.ok { "" } else { "reported, run anyway" }
-                );
-                let mut w = csv::Writer::from_writer(vec![]);
-                w.write_record(["t_s", "normal_force_n", "cone_margin_n"])?;
-                for (t, n, m) in &c.margins {
-                    w.write_record([t.to_string(), n.to_string(), m.to_string()])?;
-                }
-                let bytes = w.into_inner().map_err(|e| e.into_error())?;
-                write_atomic(&out.join(format!("{scene}-{nf}-margins.csv")), &bytes)?;
-                json.push(
-                    serde_json::json!({"scene": scene, "normal_force": nf, "constraints": c}),
-                );
-            }
-            for engine in [Engine::Ode, Engine::Rapier] {
-                let trace = engine.run(&model)?;
-                let s = crate::trace::Summary::of(&trace);
-                let cm = cycle_metrics(&model, &trace);
-                let t = &cm[0];
-                let _ = writeln!(
-                    md,
-                    "| {scene} | {nf} | {} | {:.4} | {:.4} | {:.4} | {:.4} | {:.4} | {:.2e} | {:.3} | {:.1e} |",
-                    engine.name(),
-                    t.displacement_m * 100.0,
-                    t.max_abs_torque_nm,
-                    t.max_abs_theta_rad,
-                    t.abs_energy_j,
-                    t.positive_work_j,
-                    t.rms_tracking_error_rad,
-                    t.restoring_stick_fraction,
-                    s.energy_residual_rel
-                );
-                if nf == "rigid" && engine == Engine::Ode {
-                    figure14(out, scene, &model, &trace)?;
-                }
-                json.push(serde_json::json!({"scene": scene, "normal_force": nf, "engine": engine.name(), "cycles": cm, "energy_residual_rel": s.energy_residual_rel}));
-                totals.push((
-                    scene.clone(),
-                    nf.to_string(),
-                    engine.name().to_string(),
-                    cm[0].clone(),
-                ));
-            }
-        }
-    }
-    let _ = writeln!(md, "\n## The paper's Fig. 14 against capsim (5 cycles, ODE, `rigid`)\n");
-    let _ = writeln!(
-        md,
-        "| system | | travel [cm] | max abs T [N m] | max abs θ [rad] | energy [J] |\n| --- | --- | --- | --- | --- | --- |"
-    );
-    for (i, (name, p)) in PAPER.iter().enumerate() {
-        let _ = writeln!(md, "| {name} | paper | {} | {} | {} | {} |", p[0], p[1], p[2], p[3]);
-        if let Some((sc, _, _, t)) = totals.iter().filter(|r| r.1 == "rigid" && r.2 == "ode").nth(i)
-        {
-            let _ = writeln!(
-                md,
-                "| {name} | capsim `{sc}` | {:.4} | {:.4} | {:.4} | {:.4} (∫abs) / {:.4} (positive) |",
-                t.displacement_m * 100.0,
-                t.max_abs_torque_nm,
-                t.max_abs_theta_rad,
-                t.abs_energy_j,
-                t.positive_work_j
-            );
-        }
-    }
-    let _ = writeln!(
-        md,
-        "\n## Constraints along the profile (cart held; eq. 9 normal force, eq. 11 friction cone in the restoring stage)\n"
-    );
-    let _ = writeln!(
-        md,
-        "Margins over one cycle: `report/tracking/SCENE-VARIANT-margins.csv` (t_s, normal_force_n, cone_margin_n).\n"
-    );
-    let _ = writeln!(
-        md,
-        "| scene | normal force | min N | min cone margin μN − abs(F) | verdict | |\n| --- | --- | --- | --- | --- | --- |"
-    );
-    md.push_str(&constraints);
-    let ode_rigid: Vec<_> = totals.iter().filter(|r| r.1 == "rigid" && r.2 == "ode").collect();
-    if ode_rigid.len() == 2 {
-        let (a0, b0) = (&ode_rigid[0].3, &ode_rigid[1].3);
-        let _ = writeln!(md, "\n## Reading\n");
-        let _ = writeln!(
-            md,
-            "- **Travel is the same for both systems** ({:.4} cm and {:.4} cm): under exact tracking the cart's motion depends only on θ(t) (eqs. 5–6 with θ prescribed), not on k or c. The paper's 20.76 against 17.49 cm can only come from *different* profiles for the two systems; its PDC profile is not given.",
-            a0.displacement_m * 100.0,
-            b0.displacement_m * 100.0
-        );
-        let save = |a: f64, b: f64| {
-            if a <= b {
-                format!("saves {:.1} %", 100.0 * (1.0 - a / b))
-            } else {
-                format!("costs {:.1} % more", 100.0 * (a / b - 1.0))
-            }
-        };
-        let _ = writeln!(
-            md,
-            "- **Energy** on the same profile: the visco-elastic joint {} of ∫abs(Tθ̇) ({:.4} J against {:.4} J) and {} of positive work ({:.4} against {:.4} J) — the paper claims 16.46 %. Our absolute numbers are not the paper's: its θ0 and levels P1, P2, P3 are not given (we chose θ0 for its 1.2059 rad maximum), so ours is not its profile, and our restoring stage breaks the friction cone (below).",
-            save(a0.abs_energy_j, b0.abs_energy_j),
-            a0.abs_energy_j,
-            b0.abs_energy_j,
-            save(a0.positive_work_j, b0.positive_work_j),
-            a0.positive_work_j,
-            b0.positive_work_j
-        );
-        let _ = writeln!(
-            md,
-            "- **Which energy is the paper's?** Most likely the positive work: it calls 0.5525 J the energy \"necessary to perform the desired trajectory\", which is what a motor that cannot recover braking energy draws, ∫max(Tθ̇, 0) dt; ∫abs(Tθ̇) would also charge the braking phases. The numbers cannot settle it (its profile is not ours), so both are reported."
-        );
-        let _ = writeln!(
-            md,
-            "- **rapier** reproduces the ODE's travel on both scenes (table above; tests/tracking.rs holds it within 5 %)."
-        );
-    }
+    md.push_str(&runs_table(st));
+    md.push_str(&paper_table(st));
+    md.push_str(&constraints_table(st));
+    md.push_str(&reading(st));
     let _ = writeln!(
         md,
         "\n![Fig. 14](report/tracking/table1-tracking-fig14.svg)\n\n![Fig. 14 PDC](report/tracking/pdc-tracking-fig14.svg)"
     );
-    write_atomic(&out.join("track.json"), &serde_json::to_vec_pretty(&json)?)?;
-    Ok(md)
+    md
+}
+
+fn runs_table(st: &TrackingStudy) -> String {
+    let mut rows = vec![];
+    for c in &st.cases {
+        for r in &c.runs {
+            let Some(t) = r.total() else { continue };
+            rows.push(vec![
+                c.scene.clone(),
+                nf_name(c.normal_force).into(),
+                r.engine.name().into(),
+                format!("{:.4}", t.displacement_m * 100.0),
+                format!("{:.4}", t.max_abs_torque_nm),
+                format!("{:.4}", t.max_abs_theta_rad),
+                format!("{:.4}", t.abs_energy_j),
+                format!("{:.4}", t.positive_work_j),
+                format!("{:.2e}", t.rms_tracking_error_rad),
+                format!("{:.3}", t.restoring_stick_fraction),
+                format!("{:.1e}", r.energy_residual_rel),
+            ]);
+        }
+    }
+    table(
+        &[
+            "scene",
+            "normal force",
+            "engine",
+            "travel [cm]",
+            "max abs T [N m]",
+            "max abs θ [rad]",
+            "∫abs(Tθ̇) [J]",
+            "positive work [J]",
+            "RMS tracking error [rad]",
+            "restoring-stage stick fraction",
+            "energy residual",
+        ],
+        &rows,
+    )
+}
+
+fn paper_table(st: &TrackingStudy) -> String {
+    let mut s =
+        String::from("\n## The paper's Fig. 14 against capsim (5 cycles, ODE, `rigid`)\n\n");
+    let ode: Vec<_> = rigid_cases(st)
+        .into_iter()
+        .filter_map(|c| c.run(Engine::Ode).and_then(|r| r.total()).map(|t| (c, t)))
+        .collect();
+    let mut rows = vec![];
+    for (i, (name, p)) in PAPER.iter().enumerate() {
+        rows.push(vec![
+            name.to_string(),
+            "paper".into(),
+            p[0].to_string(),
+            p[1].to_string(),
+            p[2].to_string(),
+            p[3].to_string(),
+        ]);
+        if let Some((c, t)) = ode.get(i) {
+            rows.push(vec![
+                name.to_string(),
+                format!("capsim `{}`", c.scene),
+                format!("{:.4}", t.displacement_m * 100.0),
+                format!("{:.4}", t.max_abs_torque_nm),
+                format!("{:.4}", t.max_abs_theta_rad),
+                format!("{:.4} (∫abs) / {:.4} (positive)", t.abs_energy_j, t.positive_work_j),
+            ]);
+        }
+    }
+    let headers = ["system", "", "travel [cm]", "max abs T [N m]", "max abs θ [rad]", "energy [J]"];
+    s.push_str(&table(&headers, &rows));
+    s
 }
 
 fn round3(v: f64) -> f64 {
     (v * 1000.0).round() / 1000.0
 }
 
+fn constraints_table(st: &TrackingStudy) -> String {
+    let mut s = String::from(
+        "\n## Constraints along the profile (cart held; eq. 9 normal force, eq. 11 friction cone in the restoring stage)\n\n",
+    );
+    s.push_str(
+        "Margins over one cycle: `report/tracking/SCENE-VARIANT-margins.csv` (t_s, normal_force_n, cone_margin_n).\n\n",
+    );
+    let rows: Vec<Vec<String>> = st
+        .cases
+        .iter()
+        .map(|case| {
+            let c = &case.constraints;
+            let verdict = if c.ok {
+                "ok".to_string()
+            } else {
+                let spans: Vec<(f64, f64)> = c
+                    .cone_violations
+                    .iter()
+                    .chain(&c.normal_violations)
+                    .map(|v| (round3(v.0), round3(v.1)))
+                    .collect();
+                format!("**violated** at {spans:?} s")
+            };
+            vec![
+                case.scene.clone(),
+                nf_name(case.normal_force).into(),
+                format!("{:.4} N at t = {:.3} s", c.min_normal_n, c.min_normal_t_s),
+                format!("{:.4} N at t = {:.3} s", c.min_cone_margin_n, c.min_cone_margin_t_s),
+                verdict,
+                if c.ok { String::new() } else { "reported, run anyway".into() },
+            ]
+        })
+        .collect();
+    let headers = ["scene", "normal force", "min N", "min cone margin μN − abs(F)", "verdict", ""];
+    s.push_str(&table(&headers, &rows));
+    s
+}
+
+/// Percentage change from `b` to `a`, as "saves x %" or "costs x % more".
+fn saving(a: f64, b: f64) -> String {
+    if a <= b {
+        format!("saves {:.1} %", 100.0 * (1.0 - a / b))
+    } else {
+        format!("costs {:.1} % more", 100.0 * (a / b - 1.0))
+    }
+}
+
+/// The largest relative difference of rapier's travel from the ODE's
+/// (`rigid` cases: rapier is a rigid body) and where it occurs.
+fn rapier_travel_gap(st: &TrackingStudy) -> Option<(f64, String)> {
+    rigid_cases(st)
+        .into_iter()
+        .filter_map(|c| {
+            let a = c.run(Engine::Ode)?.total()?.displacement_m;
+            let b = c.run(Engine::Rapier)?.total()?.displacement_m;
+            Some(((b - a).abs() / a.abs().max(1e-12), c.scene.clone()))
+        })
+        .max_by(|x, y| x.0.total_cmp(&y.0))
+}
+
+fn reading(st: &TrackingStudy) -> String {
+    let ode: Vec<_> = rigid_cases(st)
+        .into_iter()
+        .filter_map(|c| c.run(Engine::Ode).and_then(|r| r.total()))
+        .collect();
+    let [a0, b0] = ode.as_slice() else { return String::new() };
+    let mut md = String::from("\n## Reading\n\n");
+    let (ta, tb) = (a0.displacement_m * 100.0, b0.displacement_m * 100.0);
+    let same = (ta - tb).abs() <= 1e-6 * ta.abs().max(tb.abs());
+    let _ = writeln!(
+        md,
+        "- **Travel is {} for both systems** ({ta:.4} cm and {tb:.4} cm): under exact tracking the cart's motion depends only on θ(t) (eqs. 5–6 with θ prescribed), not on k or c. The paper's 20.76 against 17.49 cm can only come from *different* profiles for the two systems; its PDC profile is not given.",
+        if same { "the same" } else { "not the same" }
+    );
+    let broken = st.cases.iter().any(|c| !c.constraints.cone_violations.is_empty());
+    let _ = writeln!(
+        md,
+        "- **Energy** on the same profile: the visco-elastic joint {} of ∫abs(Tθ̇) ({:.4} J against {:.4} J) and {} of positive work ({:.4} against {:.4} J) — the paper claims 16.46 %. Our absolute numbers are not the paper's: its θ0 and levels P1, P2, P3 are not given (we chose θ0 for its 1.2059 rad maximum), so ours is not its profile{}.",
+        saving(a0.abs_energy_j, b0.abs_energy_j),
+        a0.abs_energy_j,
+        b0.abs_energy_j,
+        saving(a0.positive_work_j, b0.positive_work_j),
+        a0.positive_work_j,
+        b0.positive_work_j,
+        if broken { ", and our restoring stage breaks the friction cone (below)" } else { "" }
+    );
+    let _ = writeln!(
+        md,
+        "- **Which energy is the paper's?** Most likely the positive work: it calls 0.5525 J the energy \"necessary to perform the desired trajectory\", which is what a motor that cannot recover braking energy draws, ∫max(Tθ̇, 0) dt; ∫abs(Tθ̇) would also charge the braking phases. The numbers cannot settle it (its profile is not ours), so both are reported."
+    );
+    if let Some((gap, scene)) = rapier_travel_gap(st) {
+        let verdict = if gap <= 0.05 { "reproduces" } else { "does not reproduce" };
+        let _ = writeln!(
+            md,
+            "- **rapier** {verdict} the ODE's travel (`rigid`): the largest difference is {:.3} % (`{scene}`; tests/tracking.rs holds it within 5 %).",
+            100.0 * gap
+        );
+    }
+    md
+}
+
+/// Margins CSVs, Fig. 14 SVGs (the `rigid` cases) and track.json in `out`.
+pub fn write_files(st: &TrackingStudy, out: &Path) -> Result<(), OutputError> {
+    std::fs::create_dir_all(out)
+        .map_err(|source| OutputError::Io { path: out.to_path_buf(), source })?;
+    let mut json = vec![];
+    for c in &st.cases {
+        let nf = nf_name(c.normal_force);
+        let name = format!("{}-{nf}-margins.csv", c.scene);
+        let mut rows =
+            vec![vec!["t_s".to_string(), "normal_force_n".into(), "cone_margin_n".into()]];
+        for (t, n, m) in &c.constraints.margins {
+            rows.push(vec![t.to_string(), n.to_string(), m.to_string()]);
+        }
+        write_atomic(&out.join(&name), &csv_bytes(&rows).map_err(OutputError::encode(&name))?)?;
+        json.push(
+            serde_json::json!({"scene": c.scene, "normal_force": nf, "constraints": c.constraints}),
+        );
+        for r in &c.runs {
+            json.push(serde_json::json!({"scene": c.scene, "normal_force": nf, "engine": r.engine.name(), "cycles": r.cycles, "energy_residual_rel": r.energy_residual_rel}));
+        }
+        if c.normal_force == NormalForce::Rigid {
+            figure14(out, &c.scene, &c.fig14)?;
+        }
+    }
+    let bytes = serde_json::to_vec_pretty(&json).map_err(OutputError::encode("track.json"))?;
+    write_atomic(&out.join("track.json"), &bytes)
+}
+
 /// Fig. 14 (a–d): displacement and torque over one and five cycles; θ_d against θ.
-fn figure14(
-    out: &std::path::Path,
-    scene: &str,
-    model: &crate::model::Model,
-    trace: &crate::trace::Trace,
-) -> Result<(), ReportError> {
-    let profile = profile_of(model).expect("tracking scene");
-    let period = model.scale().t_s(profile.period());
-    let one: Vec<_> = trace.samples.iter().filter(|s| s.t_s <= period).collect();
+fn figure14(out: &Path, scene: &str, f: &Fig14) -> Result<(), OutputError> {
+    let n_one = f.t_s.iter().take_while(|&&t| t <= f.period_s).count();
+    let pts = |ys: &[f64], k: f64, n: usize| -> Vec<(f64, f64)> {
+        f.t_s.iter().zip(ys).take(n).map(|(&t, &y)| (t, y * k)).collect()
+    };
+    let all = f.t_s.len();
     let line = |name, points, color| Series { name, points, color };
+    let panel = |title: String, y_label: &str, series| Panel {
+        title,
+        x_label: "t [s]",
+        y_label: y_label.into(),
+        series,
+        log_y: false,
+        dots: false,
+    };
     let panels = [
-        Panel {
-            title: format!("{scene}: displacement, one cycle"),
-            x_label: "t [s]",
-            y_label: "x [cm]".into(),
-            series: vec![line(
-                "x",
-                one.iter().map(|s| (s.t_s, s.x_m * 100.0)).collect(),
-                plot::BLUE_,
-            )],
-            log_y: false,
-            dots: false,
-        },
-        Panel {
-            title: format!("{scene}: torque, one cycle"),
-            x_label: "t [s]",
-            y_label: "T [N m]".into(),
-            series: vec![line("T", one.iter().map(|s| (s.t_s, s.torque_nm)).collect(), plot::RED_)],
-            log_y: false,
-            dots: false,
-        },
-        Panel {
-            title: format!("{scene}: displacement, five cycles"),
-            x_label: "t [s]",
-            y_label: "x [cm]".into(),
-            series: vec![line(
-                "x",
-                trace.samples.iter().map(|s| (s.t_s, s.x_m * 100.0)).collect(),
-                plot::BLUE_,
-            )],
-            log_y: false,
-            dots: false,
-        },
-        Panel {
-            title: format!("{scene}: torque, five cycles"),
-            x_label: "t [s]",
-            y_label: "T [N m]".into(),
-            series: vec![line(
-                "T",
-                trace.samples.iter().map(|s| (s.t_s, s.torque_nm)).collect(),
-                plot::RED_,
-            )],
-            log_y: false,
-            dots: false,
-        },
-        Panel {
-            title: format!("{scene}: desired and actual angle"),
-            x_label: "t [s]",
-            y_label: "theta [rad]".into(),
-            series: vec![
-                line(
-                    "theta_d",
-                    one.iter().map(|s| (s.t_s, profile.eval(s.tau).0)).collect(),
-                    plot::GREEN_,
-                ),
-                line("theta", one.iter().map(|s| (s.t_s, s.theta_rad)).collect(), plot::ORANGE_),
+        panel(
+            format!("{scene}: displacement, one cycle"),
+            "x [cm]",
+            vec![line("x", pts(&f.x_m, 100.0, n_one), plot::BLUE_)],
+        ),
+        panel(
+            format!("{scene}: torque, one cycle"),
+            "T [N m]",
+            vec![line("T", pts(&f.torque_nm, 1.0, n_one), plot::RED_)],
+        ),
+        panel(
+            format!("{scene}: displacement, five cycles"),
+            "x [cm]",
+            vec![line("x", pts(&f.x_m, 100.0, all), plot::BLUE_)],
+        ),
+        panel(
+            format!("{scene}: torque, five cycles"),
+            "T [N m]",
+            vec![line("T", pts(&f.torque_nm, 1.0, all), plot::RED_)],
+        ),
+        panel(
+            format!("{scene}: desired and actual angle"),
+            "theta [rad]",
+            vec![
+                line("theta_d", pts(&f.theta_profile_rad, 1.0, n_one), plot::GREEN_),
+                line("theta", pts(&f.theta_rad, 1.0, n_one), plot::ORANGE_),
             ],
-            log_y: false,
-            dots: false,
-        },
+        ),
     ];
-    let p = out.join(format!("{scene}-fig14.svg"));
-    plot::panels(&p, &panels, 900).map_err(|e| format!("{}: {e}", p.display()))?;
-    Ok(())
+    plot::panels(&out.join(format!("{scene}-fig14.svg")), &panels, 900)
 }

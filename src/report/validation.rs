@@ -10,10 +10,6 @@ use crate::trace::csv::write_atomic;
 use crate::validate::convergence::Study;
 use crate::validate::{CaseResult, CrossCheck};
 
-fn plot_err(path: &Path, e: Box<dyn std::error::Error>) -> OutputError {
-    OutputError::Io { path: path.to_path_buf(), source: std::io::Error::other(e.to_string()) }
-}
-
 fn series<'a>(
     name: &'a str,
     t: &Trace,
@@ -64,7 +60,7 @@ pub fn write_case(dir: &Path, r: &CaseResult, cc: &CrossCheck) -> Result<(), Out
         log_y: false,
         dots: false,
     };
-    plot::panels(&p, &[theta, x], 900).map_err(|e| plot_err(&p, e))?;
+    plot::panels(&p, &[theta, x], 900)?;
 
     let p = dir.join("error.svg");
     let diff = |f: fn(&crate::trace::Sample) -> f64, other: &Trace| -> Vec<(f64, f64)> {
@@ -101,8 +97,7 @@ pub fn write_case(dir: &Path, r: &CaseResult, cc: &CrossCheck) -> Result<(), Out
             err("error in x", "|dx| [m]", |s| s.x_m),
         ],
         900,
-    )
-    .map_err(|e| plot_err(&p, e))?;
+    )?;
 
     let p = dir.join("modes.svg");
     let t_end = cc.rigid.last().map_or(1.0, |s| s.t_s);
@@ -111,7 +106,7 @@ pub fn write_case(dir: &Path, r: &CaseResult, cc: &CrossCheck) -> Result<(), Out
         ("ODE paper", cc.paper.phases()),
         ("rapier", cc.rapier.phases()),
     ];
-    plot::mode_strip(&p, &rows, t_end).map_err(|e| plot_err(&p, e))?;
+    plot::mode_strip(&p, &rows, t_end)?;
     Ok(())
 }
 
@@ -160,6 +155,6 @@ pub fn write_convergence(dir: &Path, st: &Study) -> Result<(), OutputError> {
             dots: false,
         },
     ];
-    plot::panels(&p, &panels, 800).map_err(|e| plot_err(&p, e))?;
+    plot::panels(&p, &panels, 800)?;
     Ok(())
 }

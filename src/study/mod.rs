@@ -41,3 +41,8 @@ impl StudyError {
         StudyError::Sim { context: context.into(), source }
     }
 }
+
+pub mod claims;
+pub mod figures;
+pub mod optimize;
+pub mod tracking;

@@ -53,6 +53,15 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
     result.map_err(io(path))
 }
 
+/// Rows of strings as CSV bytes (the first row is the header).
+pub fn csv_bytes<R: AsRef<[String]>>(rows: &[R]) -> Result<Vec<u8>, csv::Error> {
+    let mut w = csv::Writer::from_writer(vec![]);
+    for r in rows {
+        w.write_record(r.as_ref())?;
+    }
+    w.into_inner().map_err(|e| e.into_error().into())
+}
+
 pub fn trace_csv(trace: &Trace) -> Result<Vec<u8>, csv::Error> {
     let mut w = csv::Writer::from_writer(Vec::with_capacity(trace.samples.len() * 200));
     w.write_record(COLUMNS)?;

@@ -173,6 +173,28 @@ pub fn anisotropy_sweep(
         .collect())
 }
 
+/// The friction section's numbers: the regression grid, the no-slip
+/// threshold and the anisotropy sweep.
+#[derive(Debug, Clone, Serialize)]
+pub struct FrictionStudy {
+    /// Every grid point on both engines.
+    pub grid: Vec<GridRow>,
+    /// μ* of `paper-fig6-rho0.9`.
+    pub threshold: f64,
+    /// (μ−/μ+, average velocity m/s).
+    pub anisotropy: Vec<(f64, f64)>,
+}
+
+/// Compute the friction section.
+pub fn friction_study() -> Result<FrictionStudy, StudyError> {
+    Ok(FrictionStudy {
+        grid: grid()?,
+        threshold: no_slip_threshold("paper-fig6-rho0.9", &[])?,
+        anisotropy: anisotropy_sweep("paper-fig6-rho0.9", 0.01, &ratios())?,
+    })
+}
+
+/// The μ−/μ+ ratios of the anisotropy sweep.
 pub fn ratios() -> Vec<f64> {
     linspace(0.25, 4.0, 61)
 }
