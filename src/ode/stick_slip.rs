@@ -165,170 +165,343 @@ impl System<'_> {
     }
 }
 
-/// Run `model` from τ = 0 to `tau_end`, calling `sink` at every grid point.
+/// What the driver reports while it runs (engine state as data: the
+/// driver owns an [`OdeState`] and tells the observer what happens to it).
+pub trait Observer {
+    /// A point of the output grid.
+    fn point(&mut self, p: &Point);
+    /// One of the extra instants asked for with `marks` (not a grid sample).
+    fn mark(&mut self, _p: &Point) {}
+    /// A point of the monitor grid (see [`Monitor`]), for figures that must
+    /// not depend on the output grid.
+    fn monitor(&mut self, _p: &Point) {}
+    /// A located mode switch.
+    fn switch(&mut self, _s: &Switch) {}
+}
+
+/// How a run ended, without the switch list (see [`RunInfo`] for that).
+#[derive(Debug, Clone)]
+pub struct RunEnd {
+    /// Completed, or lift-off at a located instant.
+    pub outcome: Outcome,
+    /// The mode at τ = 0.
+    pub initial_mode: Mode,
+    /// Mode switches.
+    pub n_switches: usize,
+    /// Work done by the integrator.
+    pub stats: Stats,
+    /// The last instant of the solution.
+    pub last: Point,
+    /// Smallest normal force n at step ends and events at or after the grid
+    /// start (dimensionless).
+    pub min_normal: f64,
+}
+
+/// The driver's state between modes: where the solution is, in which mode,
+/// and the counters. It can be copied and inspected.
+#[derive(Debug, Clone, Copy)]
+pub struct OdeState {
+    /// Dimensionless time.
+    pub tau: f64,
+    /// θ, θ', X, X' and the energy integrals.
+    pub y: [f64; N],
+    /// The current contact mode.
+    pub mode: Mode,
+    /// Work done so far.
+    pub stats: Stats,
+    /// Smallest normal force seen (see [`RunEnd::min_normal`]).
+    pub min_normal: f64,
+    /// Switches so far.
+    pub n_switches: usize,
+    /// The last step size (the next mode starts with it).
+    h_last: f64,
+    /// Zero-length modes in a row (chattering check).
+    zero_length: usize,
+}
+
+/// A fixed grid of instants, independent of the output grid, at which the
+/// observer sees the solution (τ = k·step).
+#[derive(Debug, Clone, Copy)]
+pub struct Monitor {
+    /// Spacing in τ.
+    pub step: f64,
+}
+
+/// The grid points and marks still to emit.
+struct Schedule<'a> {
+    grid: OutputGrid,
+    next_k: u64,
+    marks: &'a [f64],
+    next_mark: usize,
+    monitor: Option<Monitor>,
+    next_m: u64,
+    tau_end: f64,
+    /// A grid point within rounding of the end is the end itself.
+    snap: f64,
+}
+
+impl Schedule<'_> {
+    fn grid_at(&self, k: u64) -> f64 {
+        // (k = 0 alone so that an infinite step means "the start only".)
+        let g = &self.grid;
+        let t = if k == 0 { g.start } else { g.start + k as f64 * g.step };
+        if (t - self.tau_end).abs() <= self.snap { self.tau_end } else { t }
+    }
+
+    /// The next instant anything is due.
+    fn next_due(&self) -> f64 {
+        let m = self.marks.get(self.next_mark).copied().unwrap_or(f64::INFINITY);
+        let mon = self.monitor.map_or(f64::INFINITY, |mo| self.next_m as f64 * mo.step);
+        self.grid_at(self.next_k).min(m).min(mon)
+    }
+
+    /// Emit every grid point and mark up to `seg_end` from the interpolant.
+    fn emit_until(&mut self, seg_end: f64, at: &dyn Fn(f64) -> Point, obs: &mut dyn Observer) {
+        if let Some(mo) = self.monitor {
+            while (self.next_m as f64 * mo.step) <= seg_end.min(self.tau_end) {
+                obs.monitor(&at(self.next_m as f64 * mo.step));
+                self.next_m += 1;
+            }
+        }
+        while self.marks.get(self.next_mark).is_some_and(|&m| m <= seg_end) {
+            obs.mark(&at(self.marks[self.next_mark]));
+            self.next_mark += 1;
+        }
+        while self.grid_at(self.next_k) <= seg_end && self.grid_at(self.next_k) <= self.tau_end {
+            obs.point(&at(self.grid_at(self.next_k)));
+            self.next_k += 1;
+        }
+    }
+
+    /// The last grid instant emitted (−∞ if none).
+    fn last_emitted(&self) -> f64 {
+        if self.next_k == 0 { f64::NEG_INFINITY } else { self.grid_at(self.next_k - 1) }
+    }
+}
+
+/// How one mode's integration ended.
+enum ModeEnd {
+    /// The run's end was reached in this mode.
+    Finished { tau: f64, y: [f64; N] },
+    /// A guard fired at `tau` with state `y`.
+    Event { tau: f64, y: [f64; N], guard: Guard },
+}
+
+impl OdeState {
+    /// The state at τ = 0 in the mode the initial state takes, or None on
+    /// lift-off at the start.
+    fn start(sys: &System, y: [f64; N]) -> Option<OdeState> {
+        let mode = if y[X_D] != 0.0 { Some(Mode::slip(y[X_D])) } else { sys.mode_at_rest(0.0, &y) };
+        mode.map(|mode| OdeState {
+            tau: 0.0,
+            y,
+            mode,
+            stats: Stats::default(),
+            min_normal: f64::INFINITY,
+            n_switches: 0,
+            h_last: f64::INFINITY,
+            zero_length: 0,
+        })
+    }
+
+    /// Integrate the current mode until a guard fires or `tau_end`,
+    /// emitting what falls due on the way.
+    fn integrate_mode(
+        &mut self,
+        sys: &System,
+        tol: Tolerances,
+        sched: &mut Schedule,
+        obs: &mut dyn Observer,
+    ) -> Result<ModeEnd, SimError> {
+        let mode = self.mode;
+        let tau_end = sched.tau_end;
+        let mut rhs = |t: f64, s: &[f64; N]| sys.rhs(mode, t, s);
+        let mut stepper = Dop853::restart(&mut rhs, self.tau, self.y, tol, N_ERR, self.h_last);
+        let mode_start = self.tau;
+        let mut first = true;
+        // Guard values at the start of the current step.
+        let (mut g_prev, kinds) = sys.guards(mode, self.tau, &self.y);
+        if mode != Mode::Stick && g_prev[2] <= 0.0 {
+            // Entering a slip whose equations have no unique solution.
+            return Err(SimError::Painleve { tau: self.tau, det: g_prev[2] });
+        }
+        let n_idx = if mode == Mode::Stick { 2 } else { 1 };
+        let grid_start = sched.grid.start;
+        while stepper.t < tau_end {
+            let t0 = stepper.t;
+            stepper.step(&mut rhs, tau_end).map_err(|e| match e {
+                StepFailure::StepTooSmall { t } => SimError::StepTooSmall { tau: t },
+                StepFailure::NonFinite { t } => SimError::NonFinite { tau: t },
+            })?;
+            let t1 = stepper.t;
+            let g_end = sys.guards(mode, t1, &stepper.y).0;
+            let track_normal = |st: &mut OdeState, g: &[f64; 3]| {
+                if t1 >= grid_start {
+                    st.min_normal = st.min_normal.min(g[n_idx]);
+                }
+            };
+            if !first
+                && sched.next_due() > t1
+                && quiet_slip_step(sys, mode, &stepper, t0, g_prev, g_end)
+            {
+                g_prev = g_end;
+                track_normal(self, &g_prev);
+                continue;
+            }
+            let dense = stepper.dense(&mut rhs);
+            let n_samples = if first { SAMPLES_AFTER_SWITCH } else { SAMPLES };
+            let interp = |t| dense.eval(t);
+            let (hit, _) =
+                find_event(sys, mode, &interp, t0, t1, mode_start, g_prev, kinds, n_samples);
+            let seg_end = hit.map_or(t1, |(t, _)| t);
+            sched.emit_until(seg_end, &|t| sys.point(mode, t, dense.eval(t)), obs);
+            if let Some((t_ev, guard)) = hit {
+                self.stats = add(self.stats, stepper.stats);
+                self.h_last = (stepper.t - t0).max(t_ev - t0);
+                self.zero_length =
+                    if t_ev - mode_start <= EVENT_XTOL { self.zero_length + 1 } else { 0 };
+                if self.zero_length > MAX_ZERO_LENGTH {
+                    return Err(SimError::Chattering { tau: t_ev });
+                }
+                return Ok(ModeEnd::Event { tau: t_ev, y: dense.eval(t_ev), guard });
+            }
+            g_prev = g_end;
+            track_normal(self, &g_prev);
+            first = false;
+        }
+        self.stats = add(self.stats, stepper.stats);
+        Ok(ModeEnd::Finished { tau: stepper.t, y: stepper.y })
+    }
+
+    /// The mode after a guard fired at `tau` (None: lift-off), reporting the
+    /// switch; the state moves to the event.
+    fn switch_mode(
+        &mut self,
+        sys: &System,
+        tau: f64,
+        mut y: [f64; N],
+        guard: Guard,
+        obs: &mut dyn Observer,
+    ) -> Result<Option<Mode>, SimError> {
+        let next = match guard {
+            Guard::Painleve => {
+                let det = sys.eval(self.mode, tau, &y).0.det;
+                return Err(SimError::Painleve { tau, det });
+            }
+            Guard::Liftoff => None,
+            Guard::Stopped => {
+                y[X_D] = 0.0;
+                sys.mode_at_rest(tau, &y)
+            }
+            Guard::BreakForward => Some(Mode::SlipPos),
+            Guard::BreakBackward => Some(Mode::SlipNeg),
+        };
+        self.tau = tau;
+        self.y = y;
+        if let Some(next) = next
+            && next != self.mode
+        {
+            obs.switch(&Switch { tau, from: self.mode, to: next });
+            self.n_switches += 1;
+            self.mode = next;
+        }
+        Ok(next)
+    }
+}
+
+/// Run `model` from τ = 0 to `tau_end`, telling `obs` about every grid
+/// point, every mark (extra instants, ascending), every monitor point and
+/// every switch.
+pub fn drive(
+    model: &Model,
+    tau_end: f64,
+    grid: OutputGrid,
+    marks: &[f64],
+    monitor: Option<Monitor>,
+    obs: &mut dyn Observer,
+) -> Result<RunEnd, SimError> {
+    let sys = System { eq: model.equations(), input: model.input() };
+    let tol = Tolerances { rtol: model.ode().rtol, atol: model.ode().atol, max_step: model.ode().max_step };
+    let ini = model.initial();
+    let y0 = [ini.theta, ini.theta_d, ini.x, ini.x_d, 0.0, 0.0, 0.0, 0.0];
+    let snap = 1e-9 * tau_end.abs().max(1.0);
+    let mut sched =
+        Schedule { grid, next_k: 0, marks, next_mark: 0, monitor, next_m: 0, tau_end, snap };
+    while sched.grid_at(sched.next_k) < 0.0 {
+        sched.next_k += 1;
+    }
+    let Some(mut st) = OdeState::start(&sys, y0) else {
+        let p = sys.point(Mode::Stick, 0.0, y0);
+        obs.point(&p);
+        let (outcome, min_normal) = (Outcome::Liftoff { tau: 0.0 }, p.dynamics.normal);
+        let stats = Stats::default();
+        return Ok(RunEnd { outcome, initial_mode: Mode::Stick, n_switches: 0, stats, last: p, min_normal });
+    };
+    let initial_mode = st.mode;
+    let end = |st: &OdeState, outcome, last: Point, min_normal| RunEnd {
+        outcome,
+        initial_mode,
+        n_switches: st.n_switches,
+        stats: st.stats,
+        last,
+        min_normal,
+    };
+    loop {
+        match st.integrate_mode(&sys, tol, &mut sched, obs)? {
+            ModeEnd::Finished { tau, y } => {
+                let last = sys.point(st.mode, tau, y);
+                if grid.include_final && sched.last_emitted() < tau_end {
+                    obs.point(&last);
+                }
+                return Ok(end(&st, Outcome::Completed, last, st.min_normal));
+            }
+            ModeEnd::Event { tau, y, guard } => {
+                let mode = st.mode;
+                if st.switch_mode(&sys, tau, y, guard, obs)?.is_none() {
+                    let last = sys.point(mode, tau, st.y);
+                    if grid.include_final {
+                        obs.point(&last);
+                    }
+                    return Ok(end(&st, Outcome::Liftoff { tau }, last, st.min_normal.min(0.0)));
+                }
+            }
+        }
+    }
+}
+
+/// Collects switches for [`simulate`].
+struct Collect<'a> {
+    sink: &'a mut dyn FnMut(&Point),
+    switches: Vec<Switch>,
+}
+
+impl Observer for Collect<'_> {
+    fn point(&mut self, p: &Point) {
+        (self.sink)(p)
+    }
+    fn switch(&mut self, s: &Switch) {
+        self.switches.push(*s);
+    }
+}
+
+/// Run `model` from τ = 0 to `tau_end`, calling `sink` at every grid point;
+/// the switches come back in the [`RunInfo`].
 pub fn simulate(
     model: &Model,
     tau_end: f64,
     grid: OutputGrid,
     sink: &mut dyn FnMut(&Point),
 ) -> Result<RunInfo, SimError> {
-    let sys = System { eq: model.equations(), input: model.input() };
-    let tol = Tolerances {
-        rtol: model.ode().rtol,
-        atol: model.ode().atol,
-        max_step: model.ode().max_step,
-    };
-    let ini = model.initial();
-    let mut y = [ini.theta, ini.theta_d, ini.x, ini.x_d, 0.0, 0.0, 0.0, 0.0];
-    let mut tau = 0.0;
-    let mut stats = Stats::default();
-    let mut switches = Vec::new();
-    let mut next_k: u64 = 0;
-    // A grid point within rounding of the end is the end itself (no
-    // near-duplicate final sample).
-    let snap = 1e-9 * tau_end.abs().max(1.0);
-    let grid_at = |k: u64| {
-        // (k = 0 alone so that an infinite step means "the start only".)
-        let t = if k == 0 { grid.start } else { grid.start + k as f64 * grid.step };
-        if (t - tau_end).abs() <= snap { tau_end } else { t }
-    };
-    while grid_at(next_k) < 0.0 {
-        next_k += 1;
-    }
-
-    let mode0 = if y[X_D] != 0.0 { Some(Mode::slip(y[X_D])) } else { sys.mode_at_rest(0.0, &y) };
-    let Some(mut mode) = mode0 else {
-        let p = sys.point(Mode::Stick, 0.0, y);
-        sink(&p);
-        return Ok(RunInfo {
-            outcome: Outcome::Liftoff { tau: 0.0 },
-            initial_mode: Mode::Stick,
-            switches,
-            stats,
-            last: p,
-            min_normal: p.dynamics.normal,
-        });
-    };
-    let initial_mode = mode;
-    let mut zero_length = 0usize;
-    let mut h_last = f64::INFINITY;
-    let mut min_normal = f64::INFINITY;
-
-    'modes: loop {
-        let mut rhs = |t: f64, s: &[f64; N]| sys.rhs(mode, t, s);
-        let mut stepper = Dop853::restart(&mut rhs, tau, y, tol, N_ERR, h_last);
-        let mode_start = tau;
-        let mut first = true;
-        // Guard values at the start of the current step.
-        let (mut g_prev, kinds) = sys.guards(mode, tau, &y);
-        if mode != Mode::Stick && g_prev[2] <= 0.0 {
-            // Entering a slip whose equations have no unique solution.
-            return Err(SimError::Painleve { tau, det: g_prev[2] });
-        }
-        while stepper.t < tau_end {
-            let t0 = stepper.t;
-            if let Err(e) = stepper.step(&mut rhs, tau_end) {
-                return Err(match e {
-                    StepFailure::StepTooSmall { t } => SimError::StepTooSmall { tau: t },
-                    StepFailure::NonFinite { t } => SimError::NonFinite { tau: t },
-                });
-            }
-            let n_samples = if first { SAMPLES_AFTER_SWITCH } else { SAMPLES };
-            let t1 = stepper.t;
-            let g_end = sys.guards(mode, t1, &stepper.y).0;
-            if !first
-                && grid_at(next_k) > t1
-                && quiet_slip_step(&sys, mode, &stepper, t0, g_prev, g_end)
-            {
-                g_prev = g_end;
-                if stepper.t >= grid.start {
-                    min_normal = min_normal.min(g_end[1]);
-                }
-                continue;
-            }
-            let dense = stepper.dense(&mut rhs);
-            let (hit, _) = find_event(
-                &sys,
-                mode,
-                &|t| dense.eval(t),
-                t0,
-                t1,
-                mode_start,
-                g_prev,
-                kinds,
-                n_samples,
-            );
-            let seg_end = hit.map_or(t1, |(t, _)| t);
-            while grid_at(next_k) <= seg_end && grid_at(next_k) <= tau_end {
-                let t = grid_at(next_k);
-                sink(&sys.point(mode, t, dense.eval(t)));
-                next_k += 1;
-            }
-            if let Some((t_ev, guard)) = hit {
-                stats = add(stats, stepper.stats);
-                h_last = (stepper.t - t0).max(t_ev - t0);
-                let mut y_ev = dense.eval(t_ev);
-                zero_length = if t_ev - mode_start <= EVENT_XTOL { zero_length + 1 } else { 0 };
-                if zero_length > MAX_ZERO_LENGTH {
-                    return Err(SimError::Chattering { tau: t_ev });
-                }
-                let next = match guard {
-                    Guard::Painleve => {
-                        let det = sys.eval(mode, t_ev, &y_ev).0.det;
-                        return Err(SimError::Painleve { tau: t_ev, det });
-                    }
-                    Guard::Liftoff => None,
-                    Guard::Stopped => {
-                        y_ev[X_D] = 0.0;
-                        sys.mode_at_rest(t_ev, &y_ev)
-                    }
-                    Guard::BreakForward => Some(Mode::SlipPos),
-                    Guard::BreakBackward => Some(Mode::SlipNeg),
-                };
-                let Some(next) = next else {
-                    let last = sys.point(mode, t_ev, y_ev);
-                    if grid.include_final {
-                        sink(&last);
-                    }
-                    return Ok(RunInfo {
-                        outcome: Outcome::Liftoff { tau: t_ev },
-                        initial_mode,
-                        switches,
-                        stats,
-                        last,
-                        min_normal: min_normal.min(0.0),
-                    });
-                };
-                if next != mode {
-                    switches.push(Switch { tau: t_ev, from: mode, to: next });
-                }
-                mode = next;
-                tau = t_ev;
-                y = y_ev;
-                continue 'modes;
-            }
-            g_prev = g_end;
-            if stepper.t >= grid.start {
-                let n_idx = if mode == Mode::Stick { 2 } else { 1 };
-                min_normal = min_normal.min(g_prev[n_idx]);
-            }
-            first = false;
-        }
-        stats = add(stats, stepper.stats);
-        let last = sys.point(mode, stepper.t, stepper.y);
-        let last_grid = if next_k == 0 { f64::NEG_INFINITY } else { grid_at(next_k - 1) };
-        if grid.include_final && last_grid < tau_end {
-            sink(&last);
-        }
-        return Ok(RunInfo {
-            outcome: Outcome::Completed,
-            initial_mode,
-            switches,
-            stats,
-            last,
-            min_normal,
-        });
-    }
+    let mut c = Collect { sink, switches: vec![] };
+    let e = drive(model, tau_end, grid, &[], None, &mut c)?;
+    Ok(RunInfo {
+        outcome: e.outcome,
+        initial_mode: e.initial_mode,
+        switches: c.switches,
+        stats: e.stats,
+        last: e.last,
+        min_normal: e.min_normal,
+    })
 }
 
 /// Screens for a slip step that cannot hold an event, so that it needs

@@ -342,5 +342,6 @@ pub fn run_variant(model: &Model, variant: Variant, push_n: f64) -> Result<Trace
             "torque": s.torque,
             "contact_hz": s.contact_hz,
         }),
+        exact: Default::default(),
     })
 }

@@ -9,7 +9,7 @@ use serde::Serialize;
 
 use crate::model::Mode;
 
-pub use summary::Summary;
+pub use summary::{Summary, SummaryBuilder};
 
 /// One sampled instant, SI units (energies in J, relative to θ = 0, x = 0).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -45,6 +45,32 @@ pub struct Sample {
 }
 
 impl Sample {
+    /// All zeros, in stick (a placeholder for an empty run).
+    pub fn zero() -> Sample {
+        Sample {
+            t_s: 0.0,
+            tau: 0.0,
+            theta_rad: 0.0,
+            theta_dot_rad_s: 0.0,
+            x_m: 0.0,
+            x_dot_m_s: 0.0,
+            x_dimless: 0.0,
+            mode: Mode::Stick,
+            normal_force_n: 0.0,
+            friction_force_n: 0.0,
+            torque_nm: 0.0,
+            power_w: 0.0,
+            kinetic_energy_j: 0.0,
+            potential_energy_j: 0.0,
+            spring_energy_j: 0.0,
+            motor_work_j: 0.0,
+            damper_loss_j: 0.0,
+            friction_loss_j: 0.0,
+            abs_motor_work_j: 0.0,
+        }
+    }
+
+    /// Kinetic + gravitational + spring energy, J.
     pub fn mechanical_energy_j(&self) -> f64 {
         self.kinetic_energy_j + self.potential_energy_j + self.spring_energy_j
     }
@@ -78,6 +104,18 @@ pub struct Trace {
     pub switches: Vec<ModeSwitch>,
     /// Engine-specific counters (RHS evaluations, steps, ...).
     pub engine_stats: serde_json::Value,
+    /// What the engine knows exactly beyond the samples (for the summary).
+    pub exact: ExactFigures,
+}
+
+/// Summary inputs an engine takes from its solution rather than from the
+/// printed samples.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct ExactFigures {
+    /// x at 0.8 of the run, m (the start of the average-velocity window).
+    pub x_at_80_m: Option<f64>,
+    /// The smallest normal force over the run, N.
+    pub min_normal_force_n: Option<f64>,
 }
 
 impl Trace {
@@ -98,5 +136,68 @@ impl Trace {
         }
         out.push((start, end, mode));
         out
+    }
+}
+
+/// Where an engine sends its trace as it runs: every sample of the output
+/// grid and every mode switch (streamed to disk, or collected in memory).
+pub trait TraceObserver {
+    /// A sample of the output grid.
+    fn sample(&mut self, s: &Sample);
+    /// A mode switch.
+    fn switch(&mut self, s: &ModeSwitch);
+}
+
+/// What an engine says about a run besides its samples and switches.
+#[derive(Debug, Clone)]
+pub struct RunMeta {
+    /// `ode` or `rapier`.
+    pub engine: String,
+    /// How the run ended.
+    pub status: Status,
+    /// Lift-off time, s.
+    pub liftoff_t_s: Option<f64>,
+    /// The contact mode at t = 0.
+    pub initial_mode: Mode,
+    /// Engine-specific counters.
+    pub engine_stats: serde_json::Value,
+    /// Summary inputs from the solution itself.
+    pub exact: ExactFigures,
+}
+
+impl Trace {
+    /// An empty trace to collect a run of `scene` on `engine` into.
+    pub fn collect(scene: &str, engine: &str) -> Trace {
+        Trace {
+            engine: engine.to_string(),
+            scene: scene.to_string(),
+            status: Status::Ok,
+            liftoff_t_s: None,
+            initial_mode: Mode::Stick,
+            samples: vec![],
+            switches: vec![],
+            engine_stats: serde_json::Value::Null,
+            exact: ExactFigures::default(),
+        }
+    }
+
+    /// The collected trace with the engine's account of the run.
+    pub fn finish(mut self, meta: RunMeta) -> Trace {
+        self.engine = meta.engine;
+        self.status = meta.status;
+        self.liftoff_t_s = meta.liftoff_t_s;
+        self.initial_mode = meta.initial_mode;
+        self.engine_stats = meta.engine_stats;
+        self.exact = meta.exact;
+        self
+    }
+}
+
+impl TraceObserver for Trace {
+    fn sample(&mut self, s: &Sample) {
+        self.samples.push(*s);
+    }
+    fn switch(&mut self, s: &ModeSwitch) {
+        self.switches.push(*s);
     }
 }

@@ -1,90 +1,249 @@
-//! The per-run numbers of `summary.json`, computed from a [`Trace`] alone so
-//! that they mean the same for every engine.
+//! The per-run numbers of `summary.json`, accumulated while an engine runs
+//! ([`SummaryBuilder`]) so that a streamed run needs no trace in memory, and
+//! computed from the solution itself (exact switches, the exact state at
+//! 0.8 T, the engine's own minimum of the normal force), not from the printed
+//! samples: they do not depend on `run.output_interval_s`.
 
 use serde::Serialize;
 
-use super::{Status, Trace};
+use super::{ModeSwitch, Sample, Status, Trace};
 use crate::model::Mode;
 
+/// `summary.json`.
 #[derive(Debug, Clone, Serialize)]
 #[allow(non_snake_case)]
 pub struct Summary {
+    /// Scene name.
     pub scene: String,
+    /// `ode` or `rapier`.
     pub engine: String,
+    /// `ok` or `liftoff`.
     pub status: Status,
+    /// Simulated time, s.
     pub duration_s: f64,
+    /// x at the end, m.
     pub final_x_m: f64,
+    /// X = x/l at the end.
     pub final_X: f64,
+    /// θ at the end, rad.
     pub final_theta_rad: f64,
-    /// (x(T) − x(0.8 T)) / (0.2 T), from the samples.
+    /// (x(T) − x(0.8 T)) / (0.2 T), with x(0.8 T) from the solution at that
+    /// instant.
     pub avg_velocity_m_s: f64,
+    /// Total time in stick, s.
     pub stick_time_s: f64,
+    /// Number of stick phases.
     pub n_stick_phases: usize,
     /// Changes of sliding direction between successive slip phases.
     pub n_reversals: usize,
+    /// Mode switches.
     pub n_switches: usize,
-    /// Over the samples.
+    /// Smallest normal force the engine saw (ODE: at every step end and
+    /// event; rapier: at every step), N.
     pub min_normal_force_n: f64,
+    /// Lift-off time, s.
     pub liftoff_t_s: Option<f64>,
     /// ∫ T θ̇ dt.
     pub energy_input_j: f64,
     /// ∫ |T θ̇| dt.
     pub abs_energy_input_j: f64,
+    /// ∫ c θ̇² dt.
     pub damper_loss_j: f64,
+    /// ∫ −F ẋ dt.
     pub friction_loss_j: f64,
     /// |W − ΔE − D − F| / max(∫|Tθ̇|, D + F, |ΔE|).
     pub energy_residual_rel: f64,
+    /// Engine-specific counters.
     pub engine_stats: serde_json::Value,
+    /// What produced this run (scene, resolved parameters, settings, version,
+    /// command line), when the run was made by the CLI or a script.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub provenance: Option<serde_json::Value>,
 }
 
-impl Summary {
-    pub fn of(trace: &Trace) -> Summary {
-        let first = trace.samples.first().copied().unwrap_or_else(|| panic!("empty trace"));
-        let last = *trace.last().unwrap_or(&first);
+/// Running accumulators of a [`Summary`].
+#[derive(Debug, Clone)]
+pub struct SummaryBuilder {
+    first: Option<Sample>,
+    last: Option<Sample>,
+    /// The instant 0.8 T (s) where the velocity window starts, when known in
+    /// advance; x there, once seen.
+    t80: f64,
+    x80: Option<f64>,
+    /// The previous observation (t, x) for interpolating across 0.8 T.
+    prev: Option<(f64, f64)>,
+    min_normal: f64,
+    mode: Mode,
+    phase_start: f64,
+    stick_time: f64,
+    n_stick: usize,
+    last_slip: Option<f64>,
+    n_reversals: usize,
+    n_switches: usize,
+}
+
+impl SummaryBuilder {
+    /// Accumulators for a run that starts in `initial_mode` at `t0_s` and is
+    /// planned to end at `t_end_s`.
+    pub fn new(initial_mode: Mode, t0_s: f64, t_end_s: f64) -> SummaryBuilder {
+        SummaryBuilder {
+            first: None,
+            last: None,
+            t80: t0_s + 0.8 * (t_end_s - t0_s),
+            x80: None,
+            prev: None,
+            min_normal: f64::INFINITY,
+            mode: initial_mode,
+            phase_start: t0_s,
+            stick_time: 0.0,
+            n_stick: 0,
+            last_slip: None,
+            n_reversals: 0,
+            n_switches: 0,
+        }
+    }
+
+    /// The instant where the average-velocity window starts, s.
+    pub fn t80(&self) -> f64 {
+        self.t80
+    }
+
+    /// The exact x at [`SummaryBuilder::t80`] (from the engine's solution).
+    pub fn mark_t80(&mut self, x_m: f64) {
+        self.x80 = Some(x_m);
+    }
+
+    /// Re-plan the window for a run that ended early at `t_end_s` (lift-off);
+    /// the caller then gives x at the new 0.8 T with [`Self::mark_t80`].
+    pub fn replan_end(&mut self, t_end_s: f64) {
+        let t0 = self.first.map_or(0.0, |s| s.t_s);
+        self.t80 = t0 + 0.8 * (t_end_s - t0);
+        self.x80 = None;
+    }
+
+    /// An observation of the solution between samples (every step of the
+    /// engine): the normal force and, if no exact x(0.8 T) was given, x
+    /// interpolated across 0.8 T.
+    pub fn observe(&mut self, t_s: f64, x_m: f64, normal_n: f64) {
+        self.min_normal = self.min_normal.min(normal_n);
+        if let Some((t0, x0)) = self.prev
+            && self.x80.is_none()
+            && t0 < self.t80
+            && t_s >= self.t80
+        {
+            let w = if t_s > t0 { (self.t80 - t0) / (t_s - t0) } else { 1.0 };
+            self.x80 = Some(x0 + w * (x_m - x0));
+        }
+        self.prev = Some((t_s, x_m));
+    }
+
+    /// A written sample.
+    pub fn sample(&mut self, s: &Sample) {
+        if self.first.is_none() {
+            self.first = Some(*s);
+            self.phase_start = s.t_s;
+        }
+        self.last = Some(*s);
+    }
+
+    /// A mode switch.
+    pub fn switch(&mut self, sw: &ModeSwitch) {
+        self.close_phase(sw.t_s);
+        self.mode = sw.to;
+        self.phase_start = sw.t_s;
+        self.n_switches += 1;
+    }
+
+    fn close_phase(&mut self, end: f64) {
+        match self.mode {
+            Mode::Stick => {
+                if end >= self.phase_start {
+                    self.stick_time += end - self.phase_start;
+                    self.n_stick += 1;
+                }
+            }
+            m => {
+                let s = m.sign();
+                if self.last_slip.is_some_and(|p| p != s) {
+                    self.n_reversals += 1;
+                }
+                self.last_slip = Some(s);
+            }
+        }
+    }
+
+    /// The summary; `min_normal_n` overrides the observed minimum when the
+    /// engine tracked it itself.
+    pub fn finish(
+        mut self,
+        scene: &str,
+        engine: &str,
+        status: Status,
+        liftoff_t_s: Option<f64>,
+        engine_stats: serde_json::Value,
+    ) -> Summary {
+        let first = self.first.unwrap_or_else(Sample::zero);
+        let last = self.last.unwrap_or(first);
+        self.close_phase(last.t_s);
         let duration = last.t_s - first.t_s;
-        let t80 = first.t_s + 0.8 * duration;
-        let k = trace.samples.partition_point(|s| s.t_s < t80).min(trace.samples.len() - 1);
-        let s80 = trace.samples[k];
-        let avg_velocity =
-            if last.t_s > s80.t_s { (last.x_m - s80.x_m) / (last.t_s - s80.t_s) } else { 0.0 };
-
-        let phases = trace.phases();
-        let stick: Vec<_> = phases.iter().filter(|p| p.2 == Mode::Stick && p.1 >= p.0).collect();
-        let stick_time = stick.iter().fold(0.0, |acc, p| acc + (p.1 - p.0));
-        let slip_signs: Vec<f64> =
-            phases.iter().filter(|p| p.2 != Mode::Stick).map(|p| p.2.sign()).collect();
-        let n_reversals = slip_signs.windows(2).filter(|w| w[0] != w[1]).count();
-
+        let x80 = self.x80.unwrap_or(last.x_m);
+        let window = last.t_s - self.t80;
+        let avg_velocity = if window > 0.0 { (last.x_m - x80) / window } else { 0.0 };
         let d_energy = last.mechanical_energy_j() - first.mechanical_energy_j();
         let losses = last.damper_loss_j + last.friction_loss_j;
         let imbalance = last.motor_work_j - d_energy - losses;
         let denom = last.abs_motor_work_j.max(losses).max(d_energy.abs()).max(f64::MIN_POSITIVE);
         Summary {
-            scene: trace.scene.clone(),
-            engine: trace.engine.clone(),
-            status: trace.status,
+            scene: scene.to_string(),
+            engine: engine.to_string(),
+            status,
             duration_s: duration,
             final_x_m: last.x_m,
             final_X: last.x_dimless,
             final_theta_rad: last.theta_rad,
             avg_velocity_m_s: avg_velocity,
-            stick_time_s: stick_time,
-            n_stick_phases: stick.len(),
-            n_reversals,
-            n_switches: trace.switches.len(),
-            min_normal_force_n: trace
-                .samples
-                .iter()
-                .map(|s| s.normal_force_n)
-                .fold(f64::INFINITY, f64::min),
-            liftoff_t_s: trace.liftoff_t_s,
+            stick_time_s: self.stick_time,
+            n_stick_phases: self.n_stick,
+            n_reversals: self.n_reversals,
+            n_switches: self.n_switches,
+            min_normal_force_n: self.min_normal,
+            liftoff_t_s,
             energy_input_j: last.motor_work_j,
             abs_energy_input_j: last.abs_motor_work_j,
             damper_loss_j: last.damper_loss_j,
             friction_loss_j: last.friction_loss_j,
             energy_residual_rel: imbalance.abs() / denom,
-            engine_stats: trace.engine_stats.clone(),
+            engine_stats,
+            provenance: None,
         }
+    }
+}
+
+impl Summary {
+    /// The summary of an in-memory trace. Traces carry the engine's own
+    /// minimum normal force and x at 0.8 T when the engine recorded them
+    /// ([`Trace::exact`]); otherwise the samples stand in.
+    pub fn of(trace: &Trace) -> Summary {
+        let t0 = trace.samples.first().map_or(0.0, |s| s.t_s);
+        let t1 = trace.last().map_or(t0, |s| s.t_s);
+        let mut b = SummaryBuilder::new(trace.initial_mode, t0, t1);
+        if let Some(x80) = trace.exact.x_at_80_m {
+            b.mark_t80(x80);
+        }
+        for s in &trace.samples {
+            b.observe(s.t_s, s.x_m, trace.exact.min_normal_force_n.unwrap_or(s.normal_force_n));
+            b.sample(s);
+        }
+        for sw in &trace.switches {
+            b.switch(sw);
+        }
+        b.finish(
+            &trace.scene,
+            &trace.engine,
+            trace.status,
+            trace.liftoff_t_s,
+            trace.engine_stats.clone(),
+        )
     }
 
     /// A few lines for the terminal.
