@@ -5,8 +5,9 @@ use serde::Serialize;
 
 use crate::error::SimError;
 use crate::model::Model;
-use crate::trace::Trace;
+use crate::trace::{RunMeta, Trace, TraceObserver};
 
+/// The two engines.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Engine {
@@ -17,6 +18,7 @@ pub enum Engine {
 }
 
 impl Engine {
+    /// `ode` or `rapier` (directory and column names).
     pub fn name(self) -> &'static str {
         match self {
             Engine::Ode => "ode",
@@ -24,10 +26,33 @@ impl Engine {
         }
     }
 
+    /// Run `model`, collecting the trace in memory.
     pub fn run(self, model: &Model) -> Result<Trace, SimError> {
         match self {
             Engine::Ode => crate::ode::run(model),
             Engine::Rapier => crate::rigid::run(model),
+        }
+    }
+
+    /// Run `model`, streaming samples and switches to `out` as they are made
+    /// (the ODE streams; the rigid-body engine's trace is replayed).
+    pub fn run_streaming(
+        self,
+        model: &Model,
+        out: &mut dyn TraceObserver,
+    ) -> Result<RunMeta, SimError> {
+        match self {
+            Engine::Ode => crate::ode::run::run_streaming(model, model.output_interval_tau(), out),
+            Engine::Rapier => {
+                let t = crate::rigid::run(model)?;
+                for s in &t.samples {
+                    out.sample(s);
+                }
+                for sw in &t.switches {
+                    out.switch(sw);
+                }
+                Ok(t.meta())
+            }
         }
     }
 }

@@ -15,10 +15,16 @@ pub struct ParamError {
 #[derive(Debug, thiserror::Error)]
 pub enum SceneError {
     #[error(
-        "unknown scene `{0}` (not a file, not a built-in scene); `capsim list` shows the built-in scenes"
+        "unknown scene `{name}` (not a file, not a built-in scene){}; `capsim list` shows the built-in scenes",
+        if nearest.is_empty() { String::new() } else { format!("; did you mean {}?", nearest.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(" or ")) }
     )]
-    Unknown(String),
-    #[error("{path}: cannot read: {source}")]
+    Unknown {
+        /// What the user typed.
+        name: String,
+        /// The closest built-in names.
+        nearest: Vec<String>,
+    },
+    #[error("{path}: {source}")]
     Io { path: PathBuf, source: std::io::Error },
     /// TOML syntax, an unknown key or a wrong type, located in the file.
     #[error("{origin}:{line}:{column}: {message}")]
@@ -57,12 +63,31 @@ pub enum OutputError {
     Csv { path: PathBuf, source: csv::Error },
     #[error("{path}: {source}")]
     Json { path: PathBuf, source: serde_json::Error },
+    /// The output path exists and is not a directory.
+    #[error("{path}: exists and is not a directory; give --out a directory (or a new path)")]
+    NotADirectory { path: PathBuf },
+    /// Another capsim run is writing into this directory.
+    #[error(
+        "{path}: another capsim run is writing here (its lock is held); wait for it or give another --out"
+    )]
+    Busy { path: PathBuf },
+    /// An output larger than allowed (checked before any work).
+    #[error("{0}")]
+    TooLarge(String),
     /// Encoding a table or document in memory failed (named by what it is).
     #[error("{what}: {message}")]
     Encode { what: String, message: String },
 }
 
 impl OutputError {
+    /// True when the user's choice of output is at fault (exit code 2).
+    pub fn is_bad_input(&self) -> bool {
+        matches!(
+            self,
+            OutputError::NotADirectory { .. } | OutputError::Busy { .. } | OutputError::TooLarge(_)
+        )
+    }
+
     /// An encoding error of `what` (e.g. `sweep.csv`), for `map_err`.
     pub fn encode<E: std::fmt::Display>(what: &str) -> impl FnOnce(E) -> OutputError + '_ {
         move |e| OutputError::Encode { what: what.to_string(), message: e.to_string() }

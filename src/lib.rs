@@ -12,6 +12,7 @@ pub mod engine;
 pub mod error;
 pub mod model;
 pub mod ode;
+pub mod plan;
 pub mod reference;
 pub mod report;
 pub mod rigid;

@@ -53,6 +53,7 @@ impl CliError {
         match self {
             CliError::Scene(_) | CliError::Usage(_) => EXIT_BAD_INPUT,
             CliError::Study(e) if e.is_bad_input() => EXIT_BAD_INPUT,
+            CliError::Output(e) if e.is_bad_input() => EXIT_BAD_INPUT,
             CliError::Sim { .. } | CliError::Study(_) | CliError::Output(_) => EXIT_FAILED,
             CliError::Failed(_) => EXIT_FAILED,
         }

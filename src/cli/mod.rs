@@ -4,6 +4,7 @@
 mod bench;
 mod claims;
 pub mod error;
+mod interrupt;
 mod list;
 mod optimize;
 mod plot;

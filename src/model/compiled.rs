@@ -236,6 +236,38 @@ impl Model {
         self.input.torque(&self.equations(), tau, s)
     }
 
+    /// The resolved description of this model, for `summary.json`: the
+    /// parameters in SI and dimensionless form, the friction law, the
+    /// initial state in SI, the run and both engines' settings.
+    pub fn resolved(&self) -> serde_json::Value {
+        let sc = &self.scale;
+        let input = match &self.input {
+            Input::Harmonic => serde_json::json!({
+                "kind": "harmonic", "h": self.params.h, "omega": self.params.omega,
+            }),
+            Input::Tracking(t) => serde_json::json!({"kind": "tracking", "tracking": t}),
+        };
+        serde_json::json!({
+            "scene": self.name,
+            "params_dimensionless": self.params,
+            "params_si": self.physical(),
+            "scale": self.scale,
+            "friction": self.friction,
+            "normal_force": self.normal_force,
+            "input": input,
+            "initial": {
+                "theta_rad": self.initial.theta,
+                "theta_dot_rad_s": sc.rate(self.initial.theta_d),
+                "x_m": sc.length_m(self.initial.x),
+                "x_dot_m_s": sc.velocity_m_s(self.initial.x_d),
+            },
+            "duration_s": self.duration_s(),
+            "output_interval_s": sc.t_s(self.output_interval_tau),
+            "ode": self.ode,
+            "engine": self.engine,
+        })
+    }
+
     /// The same model with the other normal-force variant.
     pub fn with_normal_force(&self, nf: NormalForce) -> Model {
         Model { normal_force: nf, ..self.clone() }

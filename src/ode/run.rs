@@ -110,15 +110,16 @@ pub fn run_streaming(
     let grid = OutputGrid { start: 0.0, step: step_tau, include_final: true };
     let tau80 = 0.8 * model.duration_tau();
     let inf = f64::INFINITY;
-    let mut obs =
-        ToTrace { scale, eq, out, x80: None, recent: [inf, inf, inf], min_normal: inf };
+    let mut obs = ToTrace { scale, eq, out, x80: None, recent: [inf, inf, inf], min_normal: inf };
     let period = model.period_tau().unwrap_or_else(|| scale.tau(1.0));
     let monitor = Monitor { step: period / MONITOR_PER_PERIOD };
     let end =
         stick_slip::drive(model, model.duration_tau(), grid, &[tau80], Some(monitor), &mut obs)?;
     let (status, liftoff, x80) = match end.outcome {
         Outcome::Completed => (Status::Ok, None, obs.x80),
-        Outcome::Liftoff { tau } => (Status::Liftoff, Some(scale.t_s(tau)), Some(x_at(model, 0.8 * tau)?)),
+        Outcome::Liftoff { tau } => {
+            (Status::Liftoff, Some(scale.t_s(tau)), Some(x_at(model, 0.8 * tau)?))
+        }
     };
     Ok(RunMeta {
         engine: "ode".into(),
@@ -136,9 +137,9 @@ pub fn run_streaming(
         }),
         exact: ExactFigures {
             x_at_80_m: x80,
-            min_normal_force_n: Some(scale.force_n(
-                obs.min_normal.min(end.min_normal).min(end.last.dynamics.normal),
-            )),
+            min_normal_force_n: Some(
+                scale.force_n(obs.min_normal.min(end.min_normal).min(end.last.dynamics.normal)),
+            ),
         },
     })
 }

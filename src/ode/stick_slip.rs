@@ -421,7 +421,11 @@ pub fn drive(
     obs: &mut dyn Observer,
 ) -> Result<RunEnd, SimError> {
     let sys = System { eq: model.equations(), input: model.input() };
-    let tol = Tolerances { rtol: model.ode().rtol, atol: model.ode().atol, max_step: model.ode().max_step };
+    let tol = Tolerances {
+        rtol: model.ode().rtol,
+        atol: model.ode().atol,
+        max_step: model.ode().max_step,
+    };
     let ini = model.initial();
     let y0 = [ini.theta, ini.theta_d, ini.x, ini.x_d, 0.0, 0.0, 0.0, 0.0];
     let snap = 1e-9 * tau_end.abs().max(1.0);
@@ -435,7 +439,14 @@ pub fn drive(
         obs.point(&p);
         let (outcome, min_normal) = (Outcome::Liftoff { tau: 0.0 }, p.dynamics.normal);
         let stats = Stats::default();
-        return Ok(RunEnd { outcome, initial_mode: Mode::Stick, n_switches: 0, stats, last: p, min_normal });
+        return Ok(RunEnd {
+            outcome,
+            initial_mode: Mode::Stick,
+            n_switches: 0,
+            stats,
+            last: p,
+            min_normal,
+        });
     };
     let initial_mode = st.mode;
     let end = |st: &OdeState, outcome, last: Point, min_normal| RunEnd {

@@ -31,3 +31,15 @@ scenes!(
 pub fn find(name: &str) -> Option<&'static str> {
     BUILTIN.iter().find(|(n, _)| *n == name).map(|(_, s)| *s)
 }
+
+/// Up to three built-in names closest to `name` (edit distance at most a
+/// third of its length, or sharing its prefix), closest first.
+pub fn nearest(name: &str) -> Vec<String> {
+    let mut scored: Vec<(usize, &str)> = BUILTIN
+        .iter()
+        .map(|(n, _)| (strsim::levenshtein(name, n), *n))
+        .filter(|(d, n)| *d <= (name.len() / 3).max(2) || (name.len() >= 4 && n.starts_with(name)))
+        .collect();
+    scored.sort();
+    scored.into_iter().take(3).map(|(_, n)| n.to_string()).collect()
+}

@@ -32,9 +32,27 @@ pub struct Source {
 /// A file path if it exists, else a built-in scene name.
 pub fn resolve(name_or_path: &str) -> Result<Source, SceneError> {
     let path = Path::new(name_or_path);
+    if path.is_dir() {
+        return Err(SceneError::Io {
+            path: path.to_path_buf(),
+            source: std::io::Error::other(
+                "is a directory; give a scene file (.toml) or a built-in scene name",
+            ),
+        });
+    }
     if path.is_file() {
-        let text = std::fs::read_to_string(path)
+        let bytes = std::fs::read(path)
             .map_err(|source| SceneError::Io { path: path.to_path_buf(), source })?;
+        let text = String::from_utf8(bytes).map_err(|e| {
+            let ok = &e.as_bytes()[..e.utf8_error().valid_up_to()];
+            let (line, column) = line_col(&String::from_utf8_lossy(ok), ok.len());
+            SceneError::Syntax {
+                origin: name_or_path.to_string(),
+                line,
+                column,
+                message: "not UTF-8 text (a scene file is TOML in UTF-8)".into(),
+            }
+        })?;
         return Ok(Source { origin: name_or_path.to_string(), text });
     }
     if let Some(text) = catalog::find(name_or_path) {
@@ -49,7 +67,10 @@ pub fn resolve(name_or_path: &str) -> Result<Source, SceneError> {
             source: std::io::Error::new(std::io::ErrorKind::NotFound, "no such file"),
         });
     }
-    Err(SceneError::Unknown(name_or_path.to_string()))
+    Err(SceneError::Unknown {
+        name: name_or_path.to_string(),
+        nearest: catalog::nearest(name_or_path),
+    })
 }
 
 /// Resolve, apply `--set` overrides (`section.key=value`), validate.
@@ -91,12 +112,15 @@ pub fn compile_source(src: &Source, overrides: &[Override]) -> Result<Model, Sce
 
 fn syntax(origin: &str, text: &str, e: &toml::de::Error) -> SceneError {
     let (line, column) = e.span().map_or((1, 1), |s| line_col(text, s.start));
-    SceneError::Syntax {
-        origin: origin.to_string(),
-        line,
-        column,
-        message: e.message().trim().to_string(),
+    let mut message = e.message().trim().to_string();
+    // Name the key of a duplicate (the span covers it).
+    if message == "duplicate key"
+        && let Some(key) = e.span().and_then(|s| text.get(s)).map(str::trim)
+        && !key.is_empty()
+    {
+        message = format!("duplicate key `{key}` (each key may appear once in its table)");
     }
+    SceneError::Syntax { origin: origin.to_string(), line, column, message }
 }
 
 /// 1-based line and column of a byte offset.
@@ -148,6 +172,14 @@ fn tracking(
             format!("needs the 7 phase end times t1 … t7, got {}", c.t_s.len()),
         )
     })?;
+    if t[0] <= 0.0 || t.windows(2).any(|w| w[1] <= w[0]) || t.iter().any(|v| !v.is_finite()) {
+        return Err((
+            "control.t_s".to_string(),
+            format!(
+                "{t:?} s: the phase end times t1 … t7 must be finite and increase strictly from > 0 s"
+            ),
+        ));
+    }
     let wn = scale.omega_n();
     let t_tau = t.map(|x| x * wn);
     let profile = crate::control::Profile::new(t_tau, c.theta0_rad, c.p2_over_p1.unwrap_or(0.3))
@@ -175,8 +207,55 @@ fn check(key: &str, v: f64, ok: bool, rule: &str) -> Result<f64, Invalid> {
     if v.is_finite() && ok { Ok(v) } else { Err((key.to_string(), format!("{v} {rule}"))) }
 }
 
+/// Longest scene name.
+pub const MAX_NAME_LEN: usize = 100;
+
+/// A scene name is a single safe path component: it names the default
+/// output folder `out/NAME`, so it must not leave it.
+fn check_name(name: &str) -> Result<(), Invalid> {
+    let bad = |why: &str| Err(("name".to_string(), format!("{name:?} {why}")));
+    if name.is_empty() || name.len() > MAX_NAME_LEN {
+        return bad(&format!("must have 1 to {MAX_NAME_LEN} characters"));
+    }
+    if !name.chars().next().is_some_and(|c| c.is_ascii_alphanumeric()) {
+        return bad("must start with a letter or digit");
+    }
+    if let Some(c) = name.chars().find(|c| !(c.is_ascii_alphanumeric() || "._-".contains(*c))) {
+        return bad(&format!(
+            "contains {c:?}; a scene name may use only letters, digits, '.', '_' and '-' (it names the output folder)"
+        ));
+    }
+    Ok(())
+}
+
+/// The dimensionless values an SI parameter set gives must be finite (e.g.
+/// m_kg = 1e-320 makes λ = M/m infinite): name the SI key responsible.
+fn check_derived(d: &Dimensionless, s: &Scale) -> Result<(), Invalid> {
+    let wn = s.omega_n();
+    let checks = [
+        ("lambda = M_kg/m_kg", d.lambda, "params.m_kg"),
+        ("rho = k/(m g l)", d.rho, "params.k_nm_per_rad"),
+        ("v = c ω_n/(m g l)", d.v, "params.c_nms_per_rad"),
+        ("h = A/(m g l)", d.h, "params.A_nm"),
+        ("omega = Ω/ω_n", d.omega, "params.Omega_rad_s"),
+        ("ω_n = sqrt(g/l)", wn, "params.l_m"),
+    ];
+    for (what, v, key) in checks {
+        if !v.is_finite() {
+            return Err((
+                key.to_string(),
+                format!(
+                    "gives {what} = {v}: the SI values are out of any usable range (the derived value must be a finite number)"
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Semantic checks and unit conversion: the raw file becomes a `Model`.
 pub fn compile(f: &SceneFile) -> Result<Model, Invalid> {
+    check_name(&f.name)?;
     let p = &f.params;
     let (si, dl) = (p.si_keys(), p.dimensionless_keys());
     if !si.is_empty() && !dl.is_empty() {
@@ -205,7 +284,9 @@ pub fn compile(f: &SceneFile) -> Result<Model, Invalid> {
             omega_rad_s: p.Omega_rad_s.unwrap_or(d.omega_rad_s),
         };
         phys.validate().map_err(param_err)?;
-        phys.to_dimensionless()
+        let (d, s) = phys.to_dimensionless();
+        check_derived(&d, &s)?;
+        (d, s)
     } else {
         let (d, s) = (Dimensionless::default(), Scale::default());
         let scale = Scale {

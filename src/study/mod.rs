@@ -33,7 +33,11 @@ pub enum StudyError {
 impl StudyError {
     /// True when the user's input is at fault (exit code 2).
     pub fn is_bad_input(&self) -> bool {
-        matches!(self, StudyError::Scene(_) | StudyError::Input(_))
+        match self {
+            StudyError::Scene(_) | StudyError::Input(_) => true,
+            StudyError::Output(e) => e.is_bad_input(),
+            _ => false,
+        }
     }
 
     /// A failed run, with what it was.

@@ -5,7 +5,7 @@ use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use super::{Summary, Trace};
+use super::{Sample, Summary, Trace};
 use crate::error::OutputError;
 
 /// The contract columns first (issue #2), then the energy columns.
@@ -35,12 +35,23 @@ fn io(path: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
     move |source| OutputError::Io { path: path.to_path_buf(), source }
 }
 
-/// Write `bytes` to `path` through a temporary sibling and a rename.
+/// A temporary sibling of `path` that no other writer uses (process id and
+/// a per-process counter in the name).
+pub fn private_sibling(path: &Path, tag: &str) -> PathBuf {
+    static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    let n = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let name = path.file_name().map_or("out".into(), |f| f.to_string_lossy().to_string());
+    path.with_file_name(format!(".{name}.{}.{n}.{tag}", std::process::id()))
+}
+
+/// Write `bytes` to `path` through a private temporary sibling and a rename.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
-    if let Some(dir) = path.parent() {
+    if let Some(dir) = path.parent()
+        && !dir.as_os_str().is_empty()
+    {
         fs::create_dir_all(dir).map_err(io(dir))?;
     }
-    let tmp: PathBuf = path.with_extension("partial");
+    let tmp: PathBuf = private_sibling(path, "partial");
     let result = (|| {
         let mut f = fs::File::create(&tmp)?;
         f.write_all(bytes)?;
@@ -62,37 +73,106 @@ pub fn csv_bytes<R: AsRef<[String]>>(rows: &[R]) -> Result<Vec<u8>, csv::Error> 
     w.into_inner().map_err(|e| e.into_error().into())
 }
 
-pub fn trace_csv(trace: &Trace) -> Result<Vec<u8>, csv::Error> {
-    let mut w = csv::Writer::from_writer(Vec::with_capacity(trace.samples.len() * 200));
-    w.write_record(COLUMNS)?;
-    for s in &trace.samples {
-        let nums = [s.t_s, s.tau, s.theta_rad, s.theta_dot_rad_s, s.x_m, s.x_dot_m_s, s.x_dimless];
-        let rest = [
-            s.normal_force_n,
-            s.friction_force_n,
-            s.torque_nm,
-            s.power_w,
-            s.kinetic_energy_j,
-            s.potential_energy_j,
-            s.spring_energy_j,
-            s.motor_work_j,
-            s.damper_loss_j,
-            s.friction_loss_j,
-            s.abs_motor_work_j,
-        ];
-        let mut rec: Vec<String> = nums.iter().map(f64::to_string).collect();
-        rec.push(s.mode.as_str().to_string());
-        rec.extend(rest.iter().map(f64::to_string));
-        w.write_record(&rec)?;
+/// One row of trace.csv (f64 in Rust's shortest round-trip form, the mode
+/// as `slip+`, `slip-` or `stick`), appended to `row` with its newline.
+pub fn sample_row(s: &Sample, row: &mut String) {
+    use std::fmt::Write as _;
+    let nums = [s.t_s, s.tau, s.theta_rad, s.theta_dot_rad_s, s.x_m, s.x_dot_m_s, s.x_dimless];
+    let rest = [
+        s.normal_force_n,
+        s.friction_force_n,
+        s.torque_nm,
+        s.power_w,
+        s.kinetic_energy_j,
+        s.potential_energy_j,
+        s.spring_energy_j,
+        s.motor_work_j,
+        s.damper_loss_j,
+        s.friction_loss_j,
+        s.abs_motor_work_j,
+    ];
+    for v in nums {
+        let _ = write!(row, "{v},");
     }
-    w.into_inner().map_err(|e| e.into_error().into())
+    row.push_str(s.mode.as_str());
+    for v in rest {
+        let _ = write!(row, ",{v}");
+    }
+    row.push('\n');
+}
+
+/// The header line of trace.csv.
+pub fn header_row() -> String {
+    let mut h = COLUMNS.join(",");
+    h.push('\n');
+    h
+}
+
+/// trace.csv of an in-memory trace (cannot fail: the `Result` keeps the
+/// signature of a writer).
+pub fn trace_csv(trace: &Trace) -> Result<Vec<u8>, OutputError> {
+    let mut out = header_row();
+    for s in &trace.samples {
+        sample_row(s, &mut out);
+    }
+    Ok(out.into_bytes())
+}
+
+/// Streams samples to a trace.csv as an engine produces them (memory flat in
+/// the run's length). The first I/O error is kept and returned by
+/// [`TraceWriter::finish`]; later samples are dropped.
+pub struct TraceWriter {
+    path: PathBuf,
+    out: std::io::BufWriter<fs::File>,
+    row: String,
+    error: Option<std::io::Error>,
+}
+
+impl TraceWriter {
+    /// Create `path` and write the header.
+    pub fn create(path: &Path) -> Result<TraceWriter, OutputError> {
+        let f = fs::File::create(path).map_err(io(path))?;
+        let mut w = TraceWriter {
+            path: path.to_path_buf(),
+            out: std::io::BufWriter::with_capacity(1 << 16, f),
+            row: String::with_capacity(512),
+            error: None,
+        };
+        w.write_str(&header_row());
+        Ok(w)
+    }
+
+    fn write_str(&mut self, s: &str) {
+        if self.error.is_none()
+            && let Err(e) = self.out.write_all(s.as_bytes())
+        {
+            self.error = Some(e);
+        }
+    }
+
+    /// Append one sample.
+    pub fn sample(&mut self, s: &Sample) {
+        let mut row = std::mem::take(&mut self.row);
+        row.clear();
+        sample_row(s, &mut row);
+        self.write_str(&row);
+        self.row = row;
+    }
+
+    /// Flush and sync; the first error of the run, if any.
+    pub fn finish(mut self) -> Result<(), OutputError> {
+        if let Some(e) = self.error.take() {
+            return Err(OutputError::Io { path: self.path, source: e });
+        }
+        let r = self.out.flush().and_then(|_| self.out.get_ref().sync_data());
+        r.map_err(|source| OutputError::Io { path: self.path.clone(), source })
+    }
 }
 
 /// Write `DIR/trace.csv` and `DIR/summary.json`.
 pub fn write_run(dir: &Path, trace: &Trace, summary: &Summary) -> Result<(), OutputError> {
     let csv_path = dir.join("trace.csv");
-    let bytes =
-        trace_csv(trace).map_err(|source| OutputError::Csv { path: csv_path.clone(), source })?;
+    let bytes = trace_csv(trace)?;
     let json_path = dir.join("summary.json");
     let json = serde_json::to_vec_pretty(summary)
         .map_err(|source| OutputError::Json { path: json_path.clone(), source })?;

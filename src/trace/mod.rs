@@ -3,6 +3,8 @@
 //! and tests read only this.
 
 pub mod csv;
+pub mod recorder;
+pub mod run_dir;
 pub mod summary;
 
 use serde::Serialize;
@@ -178,6 +180,18 @@ impl Trace {
             switches: vec![],
             engine_stats: serde_json::Value::Null,
             exact: ExactFigures::default(),
+        }
+    }
+
+    /// The engine's account of the run (what [`Trace::finish`] took).
+    pub fn meta(&self) -> RunMeta {
+        RunMeta {
+            engine: self.engine.clone(),
+            status: self.status,
+            liftoff_t_s: self.liftoff_t_s,
+            initial_mode: self.initial_mode,
+            engine_stats: self.engine_stats.clone(),
+            exact: self.exact,
         }
     }
 

@@ -148,6 +148,10 @@ impl SummaryBuilder {
 
     /// A mode switch.
     pub fn switch(&mut self, sw: &ModeSwitch) {
+        if self.n_switches == 0 {
+            // The first switch says what the initial mode was.
+            self.mode = sw.from;
+        }
         self.close_phase(sw.t_s);
         self.mode = sw.to;
         self.phase_start = sw.t_s;
@@ -172,8 +176,25 @@ impl SummaryBuilder {
         }
     }
 
-    /// The summary; `min_normal_n` overrides the observed minimum when the
-    /// engine tracked it itself.
+    /// Take the engine's account of the run: the initial mode (if no switch
+    /// told it), the end of a run that lifted off, x at 0.8 T and the minimum
+    /// normal force from the solution.
+    pub fn settle(&mut self, meta: &super::RunMeta) {
+        if self.n_switches == 0 {
+            self.mode = meta.initial_mode;
+        }
+        if let Some(t) = meta.liftoff_t_s {
+            self.replan_end(t);
+        }
+        if let Some(x) = meta.exact.x_at_80_m {
+            self.mark_t80(x);
+        }
+        if let Some(n) = meta.exact.min_normal_force_n {
+            self.min_normal = n;
+        }
+    }
+
+    /// The summary.
     pub fn finish(
         mut self,
         scene: &str,
@@ -222,21 +243,19 @@ impl SummaryBuilder {
 impl Summary {
     /// The summary of an in-memory trace. Traces carry the engine's own
     /// minimum normal force and x at 0.8 T when the engine recorded them
-    /// ([`Trace::exact`]); otherwise the samples stand in.
+    /// (`Trace::exact`); otherwise the samples stand in.
     pub fn of(trace: &Trace) -> Summary {
         let t0 = trace.samples.first().map_or(0.0, |s| s.t_s);
         let t1 = trace.last().map_or(t0, |s| s.t_s);
         let mut b = SummaryBuilder::new(trace.initial_mode, t0, t1);
-        if let Some(x80) = trace.exact.x_at_80_m {
-            b.mark_t80(x80);
-        }
         for s in &trace.samples {
-            b.observe(s.t_s, s.x_m, trace.exact.min_normal_force_n.unwrap_or(s.normal_force_n));
+            b.observe(s.t_s, s.x_m, s.normal_force_n);
             b.sample(s);
         }
         for sw in &trace.switches {
             b.switch(sw);
         }
+        b.settle(&trace.meta());
         b.finish(
             &trace.scene,
             &trace.engine,

@@ -1,0 +1,42 @@
+//! SIGINT and SIGTERM during a run: the run's private temporary files are
+//! removed and the process exits 130 (SIGINT) or 143 (SIGTERM), so an
+//! interrupted run leaves the previous complete output as it was. While
+//! results are being moved into place the handler waits for the move to end.
+
+use std::path::PathBuf;
+use std::sync::{Mutex, MutexGuard, Once};
+
+use signal_hook::consts::{SIGINT, SIGTERM};
+
+/// Temporary paths to remove on a signal.
+static CLEANUP: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+static INSTALL: Once = Once::new();
+
+/// Start the handler thread (once per process).
+pub fn install() {
+    INSTALL.call_once(|| {
+        let Ok(mut signals) = signal_hook::iterator::Signals::new([SIGINT, SIGTERM]) else {
+            return;
+        };
+        std::thread::spawn(move || {
+            if let Some(sig) = signals.forever().next() {
+                let paths = CLEANUP.lock().unwrap_or_else(|e| e.into_inner());
+                for p in paths.iter() {
+                    let _ = std::fs::remove_dir_all(p);
+                }
+                eprintln!("interrupted: nothing written; earlier results are unchanged");
+                std::process::exit(128 + sig);
+            }
+        });
+    });
+}
+
+/// Remove `p` if a signal arrives before [`forget`].
+pub fn remove_on_signal(p: PathBuf) {
+    CLEANUP.lock().unwrap_or_else(|e| e.into_inner()).push(p);
+}
+
+/// Hold off signals while results are moved into place.
+pub fn hold() -> MutexGuard<'static, Vec<PathBuf>> {
+    CLEANUP.lock().unwrap_or_else(|e| e.into_inner())
+}

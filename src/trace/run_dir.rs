@@ -1,0 +1,113 @@
+//! An output directory written as one unit: every engine's files go into a
+//! private temporary directory beside the final ones and are moved into
+//! place together at the end. A failed or interrupted run leaves the previous
+//! complete output as it was and no temporary files; a second run into the
+//! same directory while one is writing is refused (an advisory lock).
+
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use crate::error::OutputError;
+
+/// The lock file inside the output directory while a run writes to it.
+pub const LOCK_NAME: &str = ".capsim.lock";
+
+/// A run's output directory while the run is in progress.
+#[derive(Debug)]
+pub struct RunDir {
+    dir: PathBuf,
+    tmp: PathBuf,
+    lock: Option<fs::File>,
+    created_dir: bool,
+    done: bool,
+}
+
+fn io(path: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
+    move |source| OutputError::Io { path: path.to_path_buf(), source }
+}
+
+impl RunDir {
+    /// Check `dir` (a directory or nothing yet), take its lock and make the
+    /// private temporary directory inside it.
+    pub fn begin(dir: &Path) -> Result<RunDir, OutputError> {
+        if dir.exists() && !dir.is_dir() {
+            return Err(OutputError::NotADirectory { path: dir.to_path_buf() });
+        }
+        let created_dir = !dir.exists();
+        fs::create_dir_all(dir).map_err(io(dir))?;
+        let lock_path = dir.join(LOCK_NAME);
+        let lock = fs::OpenOptions::new()
+            .create(true)
+            .truncate(false)
+            .write(true)
+            .open(&lock_path)
+            .map_err(io(&lock_path))?;
+        if lock.try_lock().is_err() {
+            return Err(OutputError::Busy { path: dir.to_path_buf() });
+        }
+        let tmp = crate::trace::csv::private_sibling(&dir.join("run"), "tmp");
+        fs::create_dir(&tmp).map_err(io(&tmp))?;
+        Ok(RunDir { dir: dir.to_path_buf(), tmp, lock: Some(lock), created_dir, done: false })
+    }
+
+    /// The private temporary directory (for a signal handler to remove).
+    pub fn tmp_path(&self) -> &Path {
+        &self.tmp
+    }
+
+    /// Where one part (e.g. `ode`) is written until the commit.
+    pub fn part(&self, name: &str) -> Result<PathBuf, OutputError> {
+        let p = self.tmp.join(name);
+        fs::create_dir_all(&p).map_err(io(&p))?;
+        Ok(p)
+    }
+
+    /// Move the parts into place: each replaces the previous one of the same
+    /// name. If a move fails, the parts already moved are put back.
+    pub fn commit(mut self, parts: &[&str]) -> Result<(), OutputError> {
+        let old = self.tmp.join(".old");
+        fs::create_dir_all(&old).map_err(io(&old))?;
+        let mut moved: Vec<&str> = vec![];
+        let mut result = Ok(());
+        for &p in parts {
+            let (new, dst, keep) = (self.tmp.join(p), self.dir.join(p), old.join(p));
+            let step = (|| {
+                if dst.exists() {
+                    fs::rename(&dst, &keep)?;
+                }
+                fs::rename(&new, &dst)
+            })();
+            if let Err(e) = step {
+                result = Err(OutputError::Io { path: dst, source: e });
+                break;
+            }
+            moved.push(p);
+        }
+        if result.is_err() {
+            for p in moved {
+                let (dst, keep) = (self.dir.join(p), old.join(p));
+                let _ = fs::rename(&dst, self.tmp.join(p));
+                if keep.exists() {
+                    let _ = fs::rename(&keep, &dst);
+                }
+            }
+        } else {
+            self.done = true;
+        }
+        result
+    }
+}
+
+impl Drop for RunDir {
+    fn drop(&mut self) {
+        let _ = fs::remove_dir_all(&self.tmp);
+        let _ = fs::remove_file(self.dir.join(LOCK_NAME));
+        if let Some(l) = self.lock.take() {
+            let _ = l.unlock();
+        }
+        if self.created_dir && !self.done {
+            // Nothing was committed into a directory this run made.
+            let _ = fs::remove_dir(&self.dir);
+        }
+    }
+}
