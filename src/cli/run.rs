@@ -51,14 +51,19 @@ pub struct RunArgs {
     /// Print nothing but errors.
     #[arg(long, short)]
     pub quiet: bool,
+    /// Also write DIR/report.html: one self-contained page with the robot's
+    /// animation, synchronised plots, the summary and the parameters.
+    #[arg(long)]
+    pub html: bool,
 }
 
 pub fn run(a: RunArgs) -> Result<ExitCode, CliError> {
-    let (quiet, a) = (a.quiet, a.scene);
+    let (quiet, html, a) = (a.quiet, a.html, a.scene);
     let model = load(&a.scene, &a.set)?;
     let out = a.out.unwrap_or_else(|| PathBuf::from("out").join(model.name()));
     let mut code = ExitCode::SUCCESS;
     let engines = a.engine.expand();
+    let mut for_html = vec![];
     for engine in engines {
         let trace = engine.run(&model).map_err(|source| CliError::Sim {
             context: format!("{} engine on scene `{}`", engine.name(), model.name()),
@@ -77,6 +82,41 @@ pub fn run(a: RunArgs) -> Result<ExitCode, CliError> {
             );
             code = ExitCode::from(super::EXIT_LIFTOFF);
         }
+        if html {
+            for_html.push((engine.name(), trace, summary));
+        }
+    }
+    if html {
+        write_html(&out, &model, &for_html, quiet)?;
     }
     Ok(code)
+}
+
+/// `DIR/report.html` from the runs the engines returned.
+fn write_html(
+    out: &std::path::Path,
+    model: &capsim::model::Model,
+    runs: &[(&str, capsim::trace::Trace, Summary)],
+    quiet: bool,
+) -> Result<(), CliError> {
+    use capsim::report::html;
+    let views: Vec<html::RunView> = runs
+        .iter()
+        .map(|(label, trace, summary)| html::RunView { label, trace, summary })
+        .collect();
+    let robot = html::Robot::of(model);
+    let page = html::RunPage {
+        title: &format!("capsim run {}", model.name()),
+        runs: &views,
+        robot: &robot,
+        figures: &[],
+        tables: &[],
+        back: None,
+    };
+    let path = out.join("report.html");
+    capsim::trace::csv::write_atomic(&path, html::run_page(&page).as_bytes())?;
+    if !quiet {
+        println!("wrote {}", path.display());
+    }
+    Ok(())
 }

@@ -2,6 +2,7 @@
 
 pub mod claims;
 pub mod figures;
+pub mod html;
 pub mod markdown;
 pub mod optimize;
 pub mod plot;
