@@ -3,6 +3,7 @@
 
 mod bench;
 mod claims;
+mod completions;
 pub mod error;
 mod list;
 mod optimize;
@@ -14,7 +15,7 @@ mod validate;
 
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
 pub use error::{CliError, EXIT_LIFTOFF};
 
@@ -32,27 +33,73 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// List the built-in scenes.
+    #[command(after_help = "Examples:\n  capsim list")]
     List,
     /// Run a scene and write DIR/<engine>/trace.csv and summary.json.
+    #[command(
+        after_help = "Examples:\n  capsim run paper-fig6-rho0.9\n  capsim run paper-fig6-rho0.9 --engine both --html      # DIR/report.html: the robot animated\n  capsim run scenes/table1-si.toml --set params.mu=0.2 --out out/mu0.2"
+    )]
     Run(run::RunArgs),
     /// Measure solver speed (median wall time over repeats).
+    #[command(after_help = "Examples:\n  capsim bench ode\n  capsim bench all")]
     Bench(bench::BenchArgs),
     /// Cross-check rapier against the ODE model; convergence study; reports.
+    #[command(
+        after_help = "Examples:\n  capsim validate paper-fig6-rho0.9\n  capsim validate --all --out out/validation      # also out/validation/index.html\n  capsim validate --all --ci\n  capsim validate --convergence paper-fig6-rho0.9"
+    )]
     Validate(validate::ValidateArgs),
     /// Poincaré sections over a parameter range; bifurcation diagrams.
+    #[command(
+        after_help = "Examples:\n  capsim sweep paper-fig3 --out out/fig3\n  capsim sweep paper-fig6-rho0.9 --param params.rho --range 0.1:5.1 --steps 200 --out out/rho\n  capsim sweep merge shards/* --out out/rho"
+    )]
     Sweep(sweep::SweepArgs),
     /// Time histories, phase portraits and Poincaré points of one scene (SVG).
+    #[command(
+        after_help = "Examples:\n  capsim plot paper-fig6-rho0.9\n  capsim plot paper-fig7-rho0.5 --engine both --out out/fig7"
+    )]
     Plot(plot::PlotArgs),
     /// The paper's Sec. 3 claims next to what capsim finds (both variants).
+    #[command(
+        after_help = "Examples:\n  capsim claims\n  capsim claims --out validation/PAPER_CLAIMS.md"
+    )]
     Claims(claims::ClaimsArgs),
     /// Tracking scenes: per-cycle metrics, constraint margins, Fig. 14, the paper's claims.
+    #[command(
+        after_help = "Examples:\n  capsim track\n  capsim track table1-tracking --out out/tracking --report out/TRACKING.md"
+    )]
     Track(track::TrackArgs),
     /// Optimise a tracking scene's profile: travel per unit energy under the contact constraints.
+    #[command(
+        after_help = "Examples:\n  capsim optimize\n  capsim optimize table1-tracking --goal travel --report out/OPTIMIZE.md"
+    )]
     Optimize(optimize::OptimizeArgs),
+    /// Print a shell completion script (bash, zsh, fish, elvish, powershell).
+    #[command(
+        after_help = "Examples:\n  capsim completions bash > ~/.local/share/bash-completion/completions/capsim\n  capsim completions zsh > ~/.zfunc/_capsim          # with fpath+=(~/.zfunc) in ~/.zshrc\n  capsim completions fish > ~/.config/fish/completions/capsim.fish"
+    )]
+    Completions(completions::CompletionsArgs),
+    /// Man pages (clap_mangen): print capsim.1, or write every page into --out DIR.
+    #[command(
+        after_help = "Examples:\n  capsim man | man -l -\n  capsim man --out target/man && man -l target/man/capsim-run.1"
+    )]
+    Man(completions::ManArgs),
+}
+
+/// The clap definition of the whole CLI (parser, completions and man pages),
+/// with the example of the nested `sweep merge`.
+fn command() -> clap::Command {
+    Cli::command().mut_subcommand("sweep", |s| {
+        s.mut_subcommand("merge", |m| {
+            m.after_help("Examples:\n  capsim sweep merge shards/* --out sweep-rho")
+        })
+    })
 }
 
 pub fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::from_arg_matches(&command().get_matches()) {
+        Ok(cli) => cli,
+        Err(e) => e.exit(),
+    };
     let result = match cli.command {
         Command::List => list::list(),
         Command::Run(a) => run::run(a),
@@ -63,6 +110,8 @@ pub fn main() -> ExitCode {
         Command::Claims(a) => claims::claims_cmd(a),
         Command::Track(a) => track::track_cmd(a),
         Command::Optimize(a) => optimize::optimize_cmd(a),
+        Command::Completions(a) => completions::completions(a),
+        Command::Man(a) => completions::man(a),
     };
     error::report(result)
 }

@@ -98,6 +98,7 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
         .map(|c| -> Result<CaseResult, CliError> {
             let (r, cc) = validate::run_case(c)?;
             out::write_case(&out.join(&c.name), &r, &cc)?;
+            write_case_html(&out.join(&c.name), &r, &cc)?;
             Ok(r)
         })
         .collect::<Result<_, _>>()?;
@@ -120,6 +121,9 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
     if !results.is_empty() {
         write_atomic(&out.join("index.md"), markdown::index(&results, "").as_bytes())?;
         println!("wrote {}", out.join("index.md").display());
+        let index = capsim::report::html::validation::suite_index(&results);
+        write_atomic(&out.join("index.html"), index.as_bytes())?;
+        println!("wrote {}", out.join("index.html").display());
     }
 
     let study = match &a.convergence {
@@ -145,4 +149,28 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
         println!("wrote {}", path.display());
     }
     Ok(if failed > 0 { ExitCode::from(1) } else { ExitCode::SUCCESS })
+}
+
+/// `DIR/report.html`: the case's page with the SVGs `write_case` just wrote.
+fn write_case_html(
+    dir: &std::path::Path,
+    r: &CaseResult,
+    cc: &validate::CrossCheck,
+) -> Result<(), CliError> {
+    let names = [
+        ("overlay.svg", "θ and x: ODE rigid, ODE paper, rapier"),
+        ("error.svg", "errors against the ODE (rigid)"),
+        ("modes.svg", "contact modes"),
+    ];
+    let mut svgs = vec![];
+    for (file, caption) in names {
+        let p = dir.join(file);
+        let text = std::fs::read_to_string(&p)
+            .map_err(|source| capsim::error::OutputError::Io { path: p, source })?;
+        svgs.push((caption, text));
+    }
+    let figures: Vec<(&str, &str)> = svgs.iter().map(|(c, t)| (*c, t.as_str())).collect();
+    let page = capsim::report::html::validation::case_page(r, cc, &figures);
+    write_atomic(&dir.join(capsim::report::html::validation::CASE_PAGE), page.as_bytes())?;
+    Ok(())
 }

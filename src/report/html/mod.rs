@@ -15,6 +15,7 @@
 pub mod anim;
 mod page;
 mod svg;
+pub mod validation;
 
 use std::fmt::Write;
 

@@ -62,21 +62,16 @@ fn time_range(frames: &[Vec<Frame>]) -> (f64, f64) {
     if lo.is_finite() && hi > lo { (lo, hi) } else { (0.0, 1.0) }
 }
 
-/// One line per run of `f` over the frames.
-fn lines(
-    runs: &[RunView],
-    frames: &[Vec<Frame>],
-    dash: &'static str,
-    suffix: &str,
-    f: fn(&Frame) -> f64,
-) -> Vec<Line> {
+/// One line per run of `f` over the frames; the ghosts dashed so that lines
+/// that agree stay visible.
+fn lines(runs: &[RunView], frames: &[Vec<Frame>], f: fn(&Frame) -> f64) -> Vec<Line> {
     runs.iter()
         .zip(frames)
         .enumerate()
         .map(|(i, (r, fr))| Line {
-            name: format!("{}{suffix}", r.label),
+            name: r.label.to_string(),
             color: COLORS[i % COLORS.len()],
-            dash,
+            dash: if i == 0 { "" } else { "5 3" },
             points: fr.iter().map(|x| (x.t_s, f(x))).collect(),
         })
         .collect()
@@ -104,26 +99,16 @@ fn plots(runs: &[RunView], frames: &[Vec<Frame>]) -> String {
             "pendulum angle θ (from the upright)",
             "θ [rad]",
             t,
-            &lines(runs, frames, "", "", |f| f.theta_rad),
+            &lines(runs, frames, |f| f.theta_rad),
         ),
-        svg::line_plot(
-            "capsule displacement x",
-            "x [m]",
-            t,
-            &lines(runs, frames, "", "", |f| f.x_m),
-        ),
+        svg::line_plot("capsule displacement x", "x [m]", t, &lines(runs, frames, |f| f.x_m)),
         svg::mode_strip(t, &rows),
-        svg::line_plot(
-            "normal force N",
-            "N [N]",
-            t,
-            &lines(runs, frames, "", "", |f| f.normal_force_n),
-        ),
+        svg::line_plot("normal force N", "N [N]", t, &lines(runs, frames, |f| f.normal_force_n)),
         svg::line_plot(
             "friction on the capsule F (+x)",
             "F [N]",
             t,
-            &lines(runs, frames, "", "", |f| f.friction_force_n),
+            &lines(runs, frames, |f| f.friction_force_n),
         ),
         svg::line_plot("energy: ΔE + losses = motor work", "[J]", t, &energy),
     ]
@@ -142,7 +127,7 @@ fn player(robot: &Robot, runs: &[RunView], t: (f64, f64)) -> String {
         );
     }
     format!(
-        "<section id=\"player\"><canvas id=\"robot\" width=\"900\" height=\"380\"></canvas>\n<div class=\"controls\"><button id=\"play\" type=\"button\">▶ play</button> <input id=\"scrub\" type=\"range\" min=\"{}\" max=\"{}\" step=\"any\" value=\"{}\" aria-label=\"time\"> <label>speed <select id=\"speed\"><option value=\"0.1\">0.1×</option><option value=\"0.25\">0.25×</option><option value=\"0.5\">0.5×</option><option value=\"1\" selected>1×</option><option value=\"2\">2×</option><option value=\"5\">5×</option><option value=\"10\">10×</option></select></label> <output id=\"time\">t = {} s</output></div>\n<p class=\"note\">{legend}<br>Drawn from the trace at {} frames per second of robot time (interpolated between frames). Cart position x, rod length l = {} m and angle θ (ball at x − l sin θ, l cos θ above the pivot) are the model's; the shell outline and the pivot's height are schematic. The arc at the pivot is the spring's deflection from the upright (label: the spring torque kθ). Arrows at the contact: normal force N (scaled by (M+m)g) and friction F (scaled by the largest |F| of the run). The patch under the shell shows the contact mode: stick grey, slip+ green, slip− red.</p></section>\n",
+        "<section id=\"player\"><canvas id=\"robot\" width=\"900\" height=\"440\"></canvas>\n<div class=\"controls\"><button id=\"play\" type=\"button\">▶ play</button> <input id=\"scrub\" type=\"range\" min=\"{}\" max=\"{}\" step=\"any\" value=\"{}\" aria-label=\"time\"> <label>speed <select id=\"speed\"><option value=\"0.1\">0.1×</option><option value=\"0.25\">0.25×</option><option value=\"0.5\">0.5×</option><option value=\"1\" selected>1×</option><option value=\"2\">2×</option><option value=\"5\">5×</option><option value=\"10\">10×</option></select></label> <output id=\"time\">t = {} s</output></div>\n<p class=\"note\">{legend}<br>Drawn from the trace at {} frames per second of robot time (interpolated between frames). Cart position x, rod length l = {} m and angle θ (ball at x − l sin θ, l cos θ above the pivot) are the model's; the shell outline and the pivot's height are schematic. The arc at the pivot is the spring's deflection from the upright (label: the spring torque kθ). Arrows at the contact: normal force N (scaled by (M+m)g) and friction F (scaled by the largest |F| of the run). The patch under the shell shows the contact mode: stick grey, slip+ green, slip− red.</p></section>\n",
         num(t.0, 10),
         num(t.1, 10),
         num(t.0, 10),

@@ -27,7 +27,7 @@
   var t = t0, playing = false, lastWall = null;
 
   // Geometry in metres, y up from the floor; the pivot's height is schematic.
-  var PIVOT_Y = 0.3 * l, SHELL_HALF = 1.4 * l, SHELL_H = 1.7 * l;
+  var PIVOT_Y = 0.3 * l, SHELL_HALF = 1.4 * l, SHELL_H = 1.6 * l;
   var W = canvas.width, H = canvas.height, FLOOR = H - 70, S = W / (5.2 * l);
 
   function state(r, time) {
@@ -99,12 +99,12 @@
     ctx.strokeStyle = "#777"; ctx.lineWidth = 1; ctx.setLineDash([3, 3]);
     ctx.beginPath(); ctx.moveTo(px, py); ctx.lineTo(px, py - 0.45 * l * S); ctx.stroke();
     ctx.setLineDash([]);
-    ctx.strokeStyle = "#8e44ad"; ctx.lineWidth = 1.5;
+    ctx.strokeStyle = "#8e44ad"; ctx.lineWidth = 2;
     ctx.beginPath();
     var turns = 40;
     for (var q = 0; q <= turns; q++) {
       var f = q / turns, ang = -Math.PI / 2 - f * s.th;
-      var rad = (0.12 + 0.012 * Math.sin(f * Math.PI * 12)) * l * S;
+      var rad = (0.2 + 0.025 * Math.sin(f * Math.PI * 14)) * l * S;
       var qx = px + rad * Math.cos(ang), qy = py + rad * Math.sin(ang);
       if (q === 0) ctx.moveTo(qx, qy); else ctx.lineTo(qx, qy);
     }
@@ -119,8 +119,15 @@
     ctx.beginPath(); ctx.arc(px, py, 3, 0, 2 * Math.PI); ctx.fill();
     // Forces at the contact: N up, F along x.
     var cxp = X(s.x);
-    arrow(cxp, FLOOR, cxp, FLOOR - (s.N / Nref) * 0.8 * l * S, ghost ? color : "#16a085");
-    arrow(cxp, FLOOR - 2, cxp + (s.F / r.Fmax) * 0.8 * l * S, FLOOR - 2, ghost ? color : "#e67e22");
+    var nTip = FLOOR - (s.N / Nref) * 0.8 * l * S, fTip = cxp + (s.F / r.Fmax) * 0.8 * l * S;
+    arrow(cxp, FLOOR, cxp, nTip, ghost ? color : "#16a085");
+    arrow(cxp, FLOOR - 12, fTip, FLOOR - 12, ghost ? color : "#e67e22");
+    if (!ghost) {
+      ctx.font = "12px sans-serif"; ctx.fillStyle = "#16a085"; ctx.textAlign = "left";
+      ctx.fillText("N", cxp + 5, nTip + 4);
+      ctx.fillStyle = "#e67e22"; ctx.textAlign = s.F < 0 ? "right" : "left";
+      ctx.fillText("F", fTip + (s.F < 0 ? -6 : 6), FLOOR - 8);
+    }
     ctx.restore();
     return mode;
   }

@@ -1,0 +1,76 @@
+//! `capsim completions SHELL` (clap_complete) and `capsim man` (clap_mangen):
+//! generated from the same clap definition as the parser, so they cannot drift.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::Args;
+
+use super::CliError;
+use capsim::error::OutputError;
+use capsim::trace::csv::write_atomic;
+
+#[derive(Args)]
+pub struct CompletionsArgs {
+    /// The shell to complete for.
+    #[arg(value_enum)]
+    pub shell: clap_complete::Shell,
+}
+
+#[derive(Args)]
+pub struct ManArgs {
+    /// Write capsim.1 and one capsim-SUBCOMMAND.1 per subcommand into DIR
+    /// (default: print capsim.1 to standard output).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+}
+
+/// Print the completion script for `a.shell` to standard output.
+pub fn completions(a: CompletionsArgs) -> Result<ExitCode, CliError> {
+    let mut cmd = super::command();
+    clap_complete::generate(a.shell, &mut cmd, "capsim", &mut std::io::stdout());
+    Ok(ExitCode::SUCCESS)
+}
+
+fn render(cmd: &clap::Command) -> Vec<u8> {
+    let mut buf = Vec::new();
+    // Rendering into a Vec<u8> cannot fail for I/O reasons.
+    let _ = clap_mangen::Man::new(cmd.clone()).render(&mut buf);
+    buf
+}
+
+/// One page per subcommand (nested ones too), named as `man capsim-run`
+/// expects: after `Command::build` clap names them `capsim-run`, …
+fn pages(cmd: &clap::Command, out: &mut Vec<(String, Vec<u8>)>) {
+    for sub in cmd.get_subcommands().filter(|s| s.get_name() != "help") {
+        let name = sub.get_display_name().unwrap_or(sub.get_name());
+        out.push((format!("{name}.1"), render(sub)));
+        pages(sub, out);
+    }
+}
+
+/// `capsim man`: the man pages, printed or written into `--out DIR`.
+pub fn man(a: ManArgs) -> Result<ExitCode, CliError> {
+    let mut cmd = super::command();
+    cmd.build();
+    let Some(dir) = a.out else {
+        use std::io::Write;
+        let bytes = render(&cmd);
+        std::io::stdout()
+            .write_all(&bytes)
+            .map_err(|source| OutputError::Io { path: "<stdout>".into(), source })?;
+        return Ok(ExitCode::SUCCESS);
+    };
+    let mut all = vec![("capsim.1".to_string(), render(&cmd))];
+    pages(&cmd, &mut all);
+    for (file, bytes) in &all {
+        write_atomic(&dir.join(file), bytes)?;
+    }
+    println!(
+        "wrote {} man pages to {} (try: man -l {}/capsim-run.1)",
+        all.len(),
+        dir.display(),
+        dir.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}
