@@ -13,7 +13,7 @@ use crate::model::Mode;
 pub const WIDTH: f64 = 900.0;
 const LEFT: f64 = 74.0;
 const RIGHT: f64 = 16.0;
-const TOP: f64 = 24.0;
+const TOP: f64 = 38.0;
 const BOTTOM: f64 = 26.0;
 
 /// The runs' colours, in order (solid run first, then ghosts).
@@ -140,7 +140,7 @@ fn y_range(lines: &[Line]) -> (f64, f64) {
 
 /// A line plot of `lines` against time, with a legend and a cursor.
 pub fn line_plot(title: &str, y_label: &str, t: (f64, f64), lines: &[Line]) -> String {
-    let height = 170.0;
+    let height = 184.0;
     let (x0, x1, y1) = (LEFT, WIDTH - RIGHT, height - BOTTOM);
     let (lo, hi) = y_range(lines);
     let mut s = frame(title, y_label, t, height);
@@ -157,7 +157,8 @@ pub fn line_plot(title: &str, y_label: &str, t: (f64, f64), lines: &[Line]) -> S
             fmt_tick(v)
         );
     }
-    for (k, l) in lines.iter().enumerate() {
+    let mut lx = x0;
+    for l in lines {
         let pts = bucket(&l.points, t.0, t.1, x1 - x0);
         let _ = write!(
             s,
@@ -168,16 +169,17 @@ pub fn line_plot(title: &str, y_label: &str, t: (f64, f64), lines: &[Line]) -> S
             let _ = write!(s, "{:.1},{:.1} ", x0 + (tt - t.0) / (t.1 - t.0) * (x1 - x0), py(*y));
         }
         s.push_str("\"/>");
-        let lx = x1 - 190.0 * (lines.len() - k) as f64;
+        // Legend: one row under the title, entries as wide as their text.
         let _ = write!(
             s,
-            "<line x1=\"{lx}\" x2=\"{}\" y1=\"14\" y2=\"14\" stroke=\"{}\" stroke-dasharray=\"{}\" stroke-width=\"2\"/><text x=\"{}\" y=\"18\" class=\"legend\">{}</text>",
+            "<line x1=\"{lx}\" x2=\"{}\" y1=\"28\" y2=\"28\" stroke=\"{}\" stroke-dasharray=\"{}\" stroke-width=\"2\"/><text x=\"{}\" y=\"32\" class=\"legend\">{}</text>",
             lx + 18.0,
             l.color,
             l.dash,
             lx + 22.0,
             escape(&l.name)
         );
+        lx += 34.0 + 6.2 * l.name.chars().count() as f64;
     }
     s.push_str(&close(height));
     s

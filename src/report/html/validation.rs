@@ -38,11 +38,10 @@ pub fn case_page(r: &CaseResult, cc: &CrossCheck, figures: &[(&str, &str)]) -> S
         RunView { label: "ODE rigid", trace: &cc.rigid, summary: &r.ode_rigid },
         RunView { label: "rapier", trace: &cc.rapier, summary: &r.rapier },
     ];
-    let verdict = Table {
-        caption: format!("Result: {}. {}", if r.passed() { "pass" } else { "FAIL" }, r.why),
-        header: vec!["failed check".into()],
-        rows: r.failures.iter().map(|f| vec![f.to_string()]).collect(),
-    };
+    let mut rows = vec![vec![if r.passed() { "pass" } else { "FAIL" }.to_string(), r.why.clone()]];
+    rows.extend(r.failures.iter().map(|f| vec!["failed".to_string(), f.to_string()]));
+    let verdict =
+        Table { caption: "Result".into(), header: vec!["result".into(), "why".into()], rows };
     let robot = Robot::of(&cc.model);
     run_page(&RunPage {
         title: &format!("capsim validate {}", r.case),
