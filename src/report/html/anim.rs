@@ -33,12 +33,6 @@ pub struct Frame {
     pub normal_force_n: f64,
     /// Friction on the capsule along +x, N.
     pub friction_force_n: f64,
-    /// Mechanical energy (kinetic + gravity + spring), J.
-    pub energy_j: f64,
-    /// ∫ T θ̇ dt, J.
-    pub motor_work_j: f64,
-    /// Damper + friction losses, J.
-    pub losses_j: f64,
 }
 
 fn lerp(a: f64, b: f64, w: f64) -> f64 {
@@ -55,14 +49,11 @@ fn frame(a: &Sample, b: &Sample, t: f64) -> Frame {
         mode: a.mode,
         normal_force_n: l(|s| s.normal_force_n),
         friction_force_n: l(|s| s.friction_force_n),
-        energy_j: l(Sample::mechanical_energy_j),
-        motor_work_j: l(|s| s.motor_work_j),
-        losses_j: l(|s| s.damper_loss_j + s.friction_loss_j),
     }
 }
 
-/// `trace` at t0, t0 + 1/fps, … up to its last sample (which is always the
-/// last frame's source).
+/// `trace` at t0, t0 + 1/fps, …, and at its last sample when that falls
+/// between two frame times (a run that stops at lift-off keeps its end).
 pub fn frames(trace: &Trace, fps: f64) -> Vec<Frame> {
     let s = &trace.samples;
     let (Some(first), Some(last)) = (s.first(), s.last()) else { return vec![] };
@@ -75,6 +66,9 @@ pub fn frames(trace: &Trace, fps: f64) -> Vec<Frame> {
             j += 1;
         }
         out.push(frame(&s[j], &s[(j + 1).min(s.len() - 1)], t));
+    }
+    if out.last().is_some_and(|f| last.t_s > f.t_s) {
+        out.push(frame(last, last, last.t_s));
     }
     out
 }
@@ -103,6 +97,10 @@ fn run_json(label: &str, trace: &Trace, fr: &[Frame]) -> String {
     let mut s = String::from("{");
     let _ = write!(s, "\"label\":{},", serde_json::Value::from(label));
     let _ = write!(s, "\"t0\":{},", num(fr.first().map_or(0.0, |f| f.t_s), 10));
+    let liftoff = trace.liftoff_t_s.map_or("null".into(), |t| num(t, 10));
+    let _ = write!(s, "\"liftoff_t_s\":{liftoff},");
+    // The last frame may be the trace's end rather than t0 + (n − 1)/fps.
+    let _ = write!(s, "\"t_end\":{},", num(fr.last().map_or(0.0, |f| f.t_s), 10));
     array(&mut s, "th", fr.iter().map(|f| num(f.theta_rad, 6)));
     array(&mut s, "x", fr.iter().map(|f| num(f.x_m, 7)));
     array(&mut s, "mode", fr.iter().map(|f| mode_code(f.mode).to_string()));
@@ -142,4 +140,59 @@ pub fn data_json(robot: &Robot, runs: &[RunView], frames: &[Vec<Frame>]) -> Stri
     }
     s.push_str("]}");
     s.replace('<', "\\u003c")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::trace::Status;
+
+    fn sample(t: f64) -> Sample {
+        Sample {
+            t_s: t,
+            tau: t,
+            theta_rad: t,
+            theta_dot_rad_s: 1.0,
+            x_m: 2.0 * t,
+            x_dot_m_s: 2.0,
+            x_dimless: t,
+            mode: if t < 0.2 { Mode::SlipPos } else { Mode::SlipNeg },
+            normal_force_n: 1.0,
+            friction_force_n: 0.0,
+            torque_nm: 0.0,
+            power_w: 0.0,
+            kinetic_energy_j: 0.0,
+            potential_energy_j: 0.0,
+            spring_energy_j: 0.0,
+            motor_work_j: 0.0,
+            damper_loss_j: 0.0,
+            friction_loss_j: 0.0,
+            abs_motor_work_j: 0.0,
+        }
+    }
+
+    #[test]
+    fn frames_interpolate_at_the_frame_rate_and_keep_a_lift_off_end() {
+        // Samples every 0.01 s up to a lift-off at 0.3158 s.
+        let mut samples: Vec<Sample> = (0..=31).map(|i| sample(i as f64 * 0.01)).collect();
+        samples.push(sample(0.3158));
+        let trace = Trace {
+            engine: "ode".into(),
+            scene: "t".into(),
+            status: Status::Liftoff,
+            liftoff_t_s: Some(0.3158),
+            initial_mode: Mode::SlipPos,
+            samples,
+            switches: vec![],
+            engine_stats: serde_json::Value::Null,
+        };
+        let f = frames(&trace, FRAME_RATE_HZ);
+        // 0, 1/30, …, 9/30 = 0.3, then the end.
+        assert_eq!(f.len(), 11);
+        assert_eq!(f[10].t_s, 0.3158);
+        // θ and x are linear in t here, so interpolation is exact to rounding.
+        assert!((f[4].theta_rad - 4.0 / 30.0).abs() < 1e-15);
+        assert!((f[4].x_m - 8.0 / 30.0).abs() < 1e-15);
+        assert_eq!(f[7].mode, Mode::SlipNeg, "7/30 s is after the switch at 0.2 s");
+    }
 }

@@ -6,7 +6,7 @@ use std::fmt::Write;
 use super::anim::{self, FRAME_RATE_HZ, Frame};
 use super::svg::{self, COLORS, Line};
 use super::{Robot, RunPage, RunView, Table, escape, num, table_html};
-use crate::trace::Status;
+use crate::trace::{Sample, Status};
 
 const CSS: &str = include_str!("assets/style.css");
 const PLAYER_JS: &str = include_str!("assets/player.js");
@@ -55,43 +55,49 @@ pub fn figures_page(title: &str, figures: &[(&str, &str)], tables: &[Table]) -> 
     s
 }
 
-fn time_range(frames: &[Vec<Frame>]) -> (f64, f64) {
-    let lo = frames.iter().filter_map(|f| f.first()).map(|f| f.t_s).fold(f64::INFINITY, f64::min);
-    let hi =
-        frames.iter().filter_map(|f| f.last()).map(|f| f.t_s).fold(f64::NEG_INFINITY, f64::max);
+/// The earliest and the latest sample time over all runs.
+fn time_range(runs: &[RunView]) -> (f64, f64) {
+    let samples = || runs.iter().flat_map(|r| r.trace.samples.iter().map(|s| s.t_s));
+    let lo = samples().fold(f64::INFINITY, f64::min);
+    let hi = samples().fold(f64::NEG_INFINITY, f64::max);
     if lo.is_finite() && hi > lo { (lo, hi) } else { (0.0, 1.0) }
 }
 
-/// One line per run of `f` over the frames; the ghosts dashed so that lines
-/// that agree stay visible.
-fn lines(runs: &[RunView], frames: &[Vec<Frame>], f: fn(&Frame) -> f64) -> Vec<Line> {
+/// `f` over every sample of a run (the plots thin to two points per pixel
+/// column, so they use the full trace rather than the animation's frames).
+fn points(r: &RunView, f: &dyn Fn(&Sample) -> f64) -> Vec<(f64, f64)> {
+    r.trace.samples.iter().map(|s| (s.t_s, f(s))).collect()
+}
+
+/// One line per run of `f`; the ghosts dashed so that lines that agree stay
+/// visible.
+fn lines(runs: &[RunView], f: fn(&Sample) -> f64) -> Vec<Line> {
     runs.iter()
-        .zip(frames)
         .enumerate()
-        .map(|(i, (r, fr))| Line {
+        .map(|(i, r)| Line {
             name: r.label.to_string(),
             color: COLORS[i % COLORS.len()],
             dash: if i == 0 { "" } else { "5 3" },
-            points: fr.iter().map(|x| (x.t_s, f(x))).collect(),
+            points: points(r, &f),
         })
         .collect()
 }
 
-fn plots(runs: &[RunView], frames: &[Vec<Frame>]) -> String {
-    let t = time_range(frames);
-    let e0: Vec<f64> = frames.iter().map(|f| f.first().map_or(0.0, |x| x.energy_j)).collect();
+fn plots(runs: &[RunView]) -> String {
+    let t = time_range(runs);
     let mut energy = vec![];
-    for (i, (r, fr)) in runs.iter().zip(frames).enumerate() {
+    for (i, r) in runs.iter().enumerate() {
         let c = COLORS[i % COLORS.len()];
-        let line = |name: &str, dash, f: &dyn Fn(&Frame) -> f64| Line {
+        let e0 = r.trace.samples.first().map_or(0.0, Sample::mechanical_energy_j);
+        let line = |name: &str, dash, f: &dyn Fn(&Sample) -> f64| Line {
             name: format!("{} {name}", r.label),
             color: c,
             dash,
-            points: fr.iter().map(|x| (x.t_s, f(x))).collect(),
+            points: points(r, f),
         };
-        energy.push(line("E − E(0)", "", &|x| x.energy_j - e0[i]));
-        energy.push(line("motor work", "6 3", &|x| x.motor_work_j));
-        energy.push(line("losses", "2 2", &|x| x.losses_j));
+        energy.push(line("E − E(0)", "", &|s| s.mechanical_energy_j() - e0));
+        energy.push(line("motor work", "6 3", &|s| s.motor_work_j));
+        energy.push(line("losses", "2 2", &|s| s.damper_loss_j + s.friction_loss_j));
     }
     let rows: Vec<(&str, _)> = runs.iter().map(|r| (r.label, r.trace.phases())).collect();
     [
@@ -99,16 +105,16 @@ fn plots(runs: &[RunView], frames: &[Vec<Frame>]) -> String {
             "pendulum angle θ (from the upright)",
             "θ [rad]",
             t,
-            &lines(runs, frames, |f| f.theta_rad),
+            &lines(runs, |s| s.theta_rad),
         ),
-        svg::line_plot("capsule displacement x", "x [m]", t, &lines(runs, frames, |f| f.x_m)),
+        svg::line_plot("capsule displacement x", "x [m]", t, &lines(runs, |s| s.x_m)),
         svg::mode_strip(t, &rows),
-        svg::line_plot("normal force N", "N [N]", t, &lines(runs, frames, |f| f.normal_force_n)),
+        svg::line_plot("normal force N", "N [N]", t, &lines(runs, |s| s.normal_force_n)),
         svg::line_plot(
             "friction on the capsule F (+x)",
             "F [N]",
             t,
-            &lines(runs, frames, |f| f.friction_force_n),
+            &lines(runs, |s| s.friction_force_n),
         ),
         svg::line_plot("energy: ΔE + losses = motor work", "[J]", t, &energy),
     ]
@@ -215,14 +221,14 @@ fn parameter_tables(robot: &Robot) -> [Table; 2] {
 pub fn run_page(page: &RunPage) -> String {
     let frames: Vec<Vec<Frame>> =
         page.runs.iter().map(|r| anim::frames(r.trace, FRAME_RATE_HZ)).collect();
-    let t = time_range(&frames);
+    let t = time_range(page.runs);
     let mut s = head(page.title);
     if let Some((text, href)) = page.back {
         let _ = write!(s, "<p><a href=\"{}\">{}</a></p>", escape(href), escape(text));
     }
     let _ = writeln!(s, "<p>{}</p>", escape(&page.robot.description));
     s.push_str(&player(page.robot, page.runs, t));
-    let _ = writeln!(s, "<section id=\"plots\">{}</section>", plots(page.runs, &frames));
+    let _ = writeln!(s, "<section id=\"plots\">{}</section>", plots(page.runs));
     s.push_str(&table_html(&summary_table(page.runs)));
     for tb in parameter_tables(page.robot).iter().chain(page.tables) {
         s.push_str(&table_html(tb));

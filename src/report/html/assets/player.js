@@ -16,9 +16,12 @@
     { name: "slip+", color: "#2ca02c" },
     { name: "slip\u2212", color: "#d62728" }
   ];
-  var fps = D.fps, l = D.l, runs = D.runs;
+  var fps = D.fps, l = D.l;
+  var runs = D.runs.filter(function (r) { return r.th.length > 0; });
   var Nref = (D.M + D.m) * D.g;
-  function tEnd(r) { return r.t0 + (r.th.length - 1) / fps; }
+  function tEnd(r) { return r.t_end; }
+  // Frame i is at t0 + i/fps, except the last, which is at the trace's end.
+  function frameTime(r, i) { return i === r.th.length - 1 ? r.t_end : r.t0 + i / fps; }
   var t0 = Math.min.apply(null, runs.map(function (r) { return r.t0; }));
   var t1 = Math.max.apply(null, runs.map(tEnd));
   runs.forEach(function (r) {
@@ -31,9 +34,10 @@
   var W = canvas.width, H = canvas.height, FLOOR = H - 70, S = W / (5.2 * l);
 
   function state(r, time) {
-    var n = r.th.length, u = (time - r.t0) * fps;
-    u = Math.max(0, Math.min(n - 1, u));
-    var i = Math.floor(u), j = Math.min(i + 1, n - 1), w = u - i;
+    var n = r.th.length;
+    var i = Math.max(0, Math.min(n - 1, Math.floor((time - r.t0) * fps)));
+    var j = Math.min(i + 1, n - 1), ta = frameTime(r, i), tb = frameTime(r, j);
+    var w = tb > ta ? Math.max(0, Math.min(1, (time - ta) / (tb - ta))) : 0;
     function L(a) { return a[i] + (a[j] - a[i]) * w; }
     return { th: L(r.th), x: L(r.x), N: L(r.N), F: L(r.F), mode: r.mode[i], ended: time > tEnd(r) + 1e-9 };
   }
@@ -137,7 +141,8 @@
     ctx.fillStyle = COLORS[k % COLORS.length];
     var kth = D.k * s.th;
     ctx.fillText(
-      r.label + ": " + mode.name + (s.ended ? " (run ended)" : "") +
+      r.label + ": " + mode.name +
+      (s.ended ? (r.liftoff_t_s !== null ? " (lift-off at " + r.liftoff_t_s.toFixed(4) + " s)" : " (run ended)") : "") +
       "  \u03b8 = " + s.th.toFixed(4) + " rad  x = " + s.x.toFixed(5) + " m  N = " + s.N.toFixed(3) +
       " N  F = " + s.F.toFixed(4) + " N  k\u03b8 = " + kth.toFixed(4) + " N\u00b7m",
       10, 18 + 16 * k);
