@@ -2,7 +2,7 @@
 // Loads the page from file:// in Debian's chromium (never a downloaded browser)
 // and fails unless: no console errors, screenshots at two animation times
 // differ where the pendulum is drawn, the time readout advances while playing,
-// and the page makes no network request.
+// the plots' cursors follow the time, and the page makes no network request.
 import { chromium } from "playwright-core";
 import { mkdtempSync, mkdirSync, writeFileSync } from "node:fs";
 import { tmpdir } from "node:os";
@@ -80,6 +80,16 @@ try {
     await page.screenshot({ path: join(out, name.replace(".png", "-page.png")), fullPage: false });
     return png;
   };
+  // The plots' cursors follow the animation.
+  const cursorAt = async (t) => {
+    await page.evaluate((time) => window.capsim.seek(time), t);
+    return page.evaluate(() => Array.from(document.querySelectorAll("svg.plot .cursor"), (c) => +c.getAttribute("x1")));
+  };
+  const [c1, c2] = [await cursorAt(tA), await cursorAt(tB)];
+  console.log(`plot cursors: ${c1.length} plots, x = ${c1[0]?.toFixed(1)} at t = ${tA.toFixed(3)} s, ${c2[0]?.toFixed(1)} at t = ${tB.toFixed(3)} s`);
+  if (!(c1.length > 0 && c1.every((x, i) => (tB > tA) === (c2[i] > x))))
+    fail("the plots' cursors do not follow the animation time");
+
   const a = await shot(tA, "pendulum-a.png");
   const b = await shot(tB, "pendulum-b.png");
   const diff = await page.evaluate(async ([pa, pb]) => {
@@ -104,7 +114,7 @@ try {
 
   await page.screenshot({ path: join(out, "report-full.png"), fullPage: true });
   if (consoleErrors.length) fail(`console errors: ${consoleErrors.join(" | ")}`);
-  if (network.length) fail(`network requests: ${network.join(", ")}`);
+  if (network.length) fail(`network requests: ${[...new Set(network)].join(", ")}`);
 } finally {
   await context.close();
 }
@@ -112,4 +122,4 @@ if (failures.length) {
   console.error(`browser check: ${failures.length} failure(s)`);
   process.exit(1);
 }
-console.log("browser check: 4 passed, 0 failed");
+console.log("browser check: 5 passed, 0 failed");
