@@ -52,6 +52,45 @@ pub struct RunArgs {
     /// Print nothing but errors.
     #[arg(long, short)]
     pub quiet: bool,
+    /// Also write DIR/report.html: one self-contained page with the robot's
+    /// animation, synchronised plots, the summary and the parameters.
+    #[arg(long)]
+    pub html: bool,
+}
+
+/// Most samples of a run kept in memory for the HTML page (the trace is
+/// thinned evenly to this; the page's animation takes 30 frames per second
+/// of robot time from it).
+pub const HTML_MAX_SAMPLES: f64 = 20_000.0;
+
+/// Sends samples to the recorder and keeps an evenly thinned copy (with the
+/// last sample) for the HTML page.
+struct Tee<'a, 'b> {
+    rec: &'a mut Recorder<'b>,
+    keep: Option<(&'a mut capsim::trace::Trace, u64)>,
+    n: u64,
+    last: Option<capsim::trace::Sample>,
+}
+
+impl capsim::trace::TraceObserver for Tee<'_, '_> {
+    fn sample(&mut self, s: &capsim::trace::Sample) {
+        self.rec.sample(s);
+        if let Some((t, every)) = &mut self.keep {
+            if self.n % *every == 0 {
+                t.samples.push(*s);
+                self.last = None;
+            } else {
+                self.last = Some(*s);
+            }
+        }
+        self.n += 1;
+    }
+    fn switch(&mut self, s: &capsim::trace::ModeSwitch) {
+        self.rec.switch(s);
+        if let Some((t, _)) = &mut self.keep {
+            t.switches.push(*s);
+        }
+    }
 }
 
 /// A progress bar over simulated time, drawn only on a terminal.
@@ -80,15 +119,29 @@ fn provenance(model: &Model) -> serde_json::Value {
     })
 }
 
-/// Run one engine into `dir` (inside the run's private directory).
-fn run_engine(model: &Model, engine: Engine, dir: &Path, quiet: bool) -> Result<Summary, CliError> {
+/// Run one engine into `dir` (inside the run's private directory); with
+/// `keep`, also a thinned copy of the trace for the HTML page.
+fn run_engine(
+    model: &Model,
+    engine: Engine,
+    dir: &Path,
+    quiet: bool,
+    keep: Option<&mut capsim::trace::Trace>,
+) -> Result<Summary, CliError> {
     let bar = progress_bar(model, engine, quiet);
     let tick = |t_s: f64| bar.set_position((t_s * 1e3) as u64);
     let mut rec = Recorder::create(model, dir, &tick)?;
-    let meta = engine.run_streaming(model, &mut rec).map_err(|source| CliError::Sim {
+    let every = (capsim::plan::trace_rows(model, engine) / HTML_MAX_SAMPLES).ceil().max(1.0);
+    let mut tee = Tee { rec: &mut rec, keep: keep.map(|t| (t, every as u64)), n: 0, last: None };
+    let meta = engine.run_streaming(model, &mut tee).map_err(|source| CliError::Sim {
         context: format!("{} engine on scene `{}`", engine.name(), model.name()),
         source,
     })?;
+    if let (Some((t, _)), last) = (tee.keep, tee.last) {
+        t.samples.extend(last);
+        let kept = std::mem::replace(t, capsim::trace::Trace::collect(model.name(), engine.name()));
+        *t = kept.finish(meta.clone());
+    }
     bar.finish_and_clear();
     let mut summary = rec.finish(model.name(), &meta)?;
     summary.provenance = Some(provenance(model));
@@ -99,7 +152,7 @@ fn run_engine(model: &Model, engine: Engine, dir: &Path, quiet: bool) -> Result<
 }
 
 pub fn run(a: RunArgs) -> Result<ExitCode, CliError> {
-    let (quiet, a) = (a.quiet, a.scene);
+    let (quiet, a_html, a) = (a.quiet, a.html, a.scene);
     let model = load(&a.scene, &a.set)?;
     let out = out_dir(a.out.as_deref(), model.name());
     let engines = a.engine.expand();
@@ -113,11 +166,19 @@ pub fn run(a: RunArgs) -> Result<ExitCode, CliError> {
     let unit = RunDir::begin(&out)?;
     interrupt::remove_on_signal(unit.tmp_path().to_path_buf());
     let mut summaries = vec![];
+    let mut traces = vec![];
     for &engine in &engines {
         let dir = unit.part(engine.name())?;
-        summaries.push((engine, run_engine(&model, engine, &dir, quiet)?));
+        let mut kept = capsim::trace::Trace::collect(model.name(), engine.name());
+        let summary = run_engine(&model, engine, &dir, quiet, a_html.then_some(&mut kept))?;
+        traces.push((engine.name(), kept, summary.clone()));
+        summaries.push((engine, summary));
     }
-    let names: Vec<&str> = engines.iter().map(|e| e.name()).collect();
+    let mut names: Vec<&str> = engines.iter().map(|e| e.name()).collect();
+    if a_html {
+        write_html(&unit.tmp_path().join("report.html"), &model, &traces)?;
+        names.push("report.html");
+    }
     {
         let mut held = interrupt::hold();
         let tmp = unit.tmp_path().to_path_buf();
@@ -125,6 +186,9 @@ pub fn run(a: RunArgs) -> Result<ExitCode, CliError> {
         held.retain(|p| *p != tmp);
     }
     let mut code = ExitCode::SUCCESS;
+    if a_html && !quiet {
+        println!("wrote {}", out.join("report.html").display());
+    }
     for (engine, summary) in &summaries {
         if !quiet {
             println!("{}\n  wrote {}", summary.human(), out.join(engine.name()).display());
@@ -149,4 +213,28 @@ pub fn warn_liftoff(t_s: Option<f64>) {
         "lift-off: the normal force reached zero at t = {:.9} s; the model does not hold beyond it, the trace stops there",
         t_s.unwrap_or(f64::NAN)
     );
+}
+
+/// The HTML page of the runs (thinned traces) at `path`.
+fn write_html(
+    path: &Path,
+    model: &Model,
+    runs: &[(&str, capsim::trace::Trace, Summary)],
+) -> Result<(), CliError> {
+    use capsim::report::html;
+    let views: Vec<html::RunView> = runs
+        .iter()
+        .map(|(label, trace, summary)| html::RunView { label, trace, summary })
+        .collect();
+    let robot = html::Robot::of(model);
+    let page = html::RunPage {
+        title: &format!("capsim run {}", model.name()),
+        runs: &views,
+        robot: &robot,
+        figures: &[],
+        tables: &[],
+        back: None,
+    };
+    write_atomic(path, html::run_page(&page).as_bytes())?;
+    Ok(())
 }
