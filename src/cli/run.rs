@@ -76,7 +76,7 @@ impl capsim::trace::TraceObserver for Tee<'_, '_> {
     fn sample(&mut self, s: &capsim::trace::Sample) {
         self.rec.sample(s);
         if let Some((t, every)) = &mut self.keep {
-            if self.n % *every == 0 {
+            if self.n.is_multiple_of(*every) {
                 t.samples.push(*s);
                 self.last = None;
             } else {

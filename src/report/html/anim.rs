@@ -185,6 +185,7 @@ mod tests {
             samples,
             switches: vec![],
             engine_stats: serde_json::Value::Null,
+            exact: Default::default(),
         };
         let f = frames(&trace, FRAME_RATE_HZ);
         // 0, 1/30, …, 9/30 = 0.3, then the end.

@@ -47,6 +47,7 @@ fn hand_made_trace(engine: &str) -> Trace {
             ModeSwitch { t_s: 1.2, from: Mode::Stick, to: Mode::SlipPos },
         ],
         engine_stats: serde_json::Value::Null,
+        exact: Default::default(),
     }
 }
 
