@@ -1,6 +1,8 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+use std::collections::BTreeMap;
+
 use clap::Args;
 
 use super::CliError;
@@ -36,6 +38,13 @@ pub struct ValidateArgs {
     /// Also write the whole suite's report here (e.g. validation/REPORT.md).
     #[arg(long)]
     pub report: Option<PathBuf>,
+    /// An upper limit on a metric of metrics.json, e.g. --max final_x_rel=2e-3
+    /// (repeatable; makes an ad-hoc run or an overridden case checked).
+    #[arg(long = "max", value_name = "METRIC=LIMIT")]
+    pub max: Vec<String>,
+    /// A lower limit on a metric, e.g. --at-least mode_agreement=0.999.
+    #[arg(long = "at-least", value_name = "METRIC=LIMIT")]
+    pub at_least: Vec<String>,
     /// Recompute the friction regression grid and rewrite its golden values
     /// (validation/golden/friction_grid.csv); prints what moved.
     #[arg(long)]
@@ -64,28 +73,7 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
     let selected: Vec<Case> = if a.all {
         suite.iter().filter(|c| !a.ci || c.ci).cloned().collect()
     } else if let Some(name) = &a.scene {
-        match suite.iter().find(|c| &c.name == name) {
-            Some(c) if a.set.is_empty() => vec![c.clone()],
-            _ => {
-                eprintln!(
-                    "note: `{name}` is not a suite case with these overrides: report only, no tolerances"
-                );
-                vec![Case {
-                    name: name
-                        .rsplit('/')
-                        .next()
-                        .unwrap_or(name)
-                        .trim_end_matches(".toml")
-                        .to_string(),
-                    scene: name.clone(),
-                    set: a.set.clone(),
-                    why: "ad-hoc run: no tolerances".into(),
-                    max: Default::default(),
-                    at_least: Default::default(),
-                    ci: false,
-                }]
-            }
-        }
+        vec![single_case(name, &suite, &a)?]
     } else {
         vec![]
     };
@@ -108,7 +96,7 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
         println!(
             "{:<24} {}  max|dtheta| {:.3e} rad  |dx(T)| {:.3e} m  modes {:.4}",
             r.case,
-            if r.passed() { "pass" } else { "FAIL" },
+            r.status(),
             m.max_theta_rad,
             m.final_x_abs_m,
             m.mode_agreement
@@ -174,4 +162,67 @@ fn write_case_html(
     let page = capsim::report::html::validation::case_page(r, cc, &figures);
     write_atomic(&dir.join(capsim::report::html::validation::CASE_PAGE), page.as_bytes())?;
     Ok(())
+}
+
+/// `METRIC=LIMIT` pairs of --max / --at-least.
+fn limits(flag: &str, args: &[String]) -> Result<BTreeMap<String, f64>, CliError> {
+    let mut out = BTreeMap::new();
+    for a in args {
+        let bad = |m: &str| CliError::usage(format!("--{flag} {a}: {m}"));
+        let (k, v) =
+            a.split_once('=').ok_or_else(|| bad("expected METRIC=LIMIT, e.g. final_x_rel=2e-3"))?;
+        let v: f64 = v.trim().parse().map_err(|_| bad("the limit is not a number"))?;
+        if !v.is_finite() {
+            return Err(bad("the limit must be finite"));
+        }
+        out.insert(k.trim().to_string(), v);
+    }
+    Ok(out)
+}
+
+/// The case for `validate NAME`: a suite case keeps its limits when only
+/// `[engine]` keys are overridden (is this engine configuration still
+/// valid?); other overrides, or a scene that is not a case, are `unchecked`
+/// unless the user gives limits.
+fn single_case(name: &str, suite: &[Case], a: &ValidateArgs) -> Result<Case, CliError> {
+    let (max, at_least) = (limits("max", &a.max)?, limits("at-least", &a.at_least)?);
+    let user_limits = !(max.is_empty() && at_least.is_empty());
+    let engine_only = a.set.iter().all(|s| s.trim_start().starts_with("engine."));
+    let mut case = match suite.iter().find(|c| c.name == name) {
+        Some(c) => {
+            let mut c = c.clone();
+            c.set.extend(a.set.iter().cloned());
+            c.checked = engine_only;
+            if !engine_only {
+                // The suite's limits were measured for the case as it is.
+                c.max.clear();
+                c.at_least.clear();
+            }
+            c
+        }
+        None => Case {
+            name: name.rsplit('/').next().unwrap_or(name).trim_end_matches(".toml").to_string(),
+            scene: name.to_string(),
+            set: a.set.clone(),
+            why: "ad-hoc run: no tolerances of the suite".into(),
+            max: Default::default(),
+            at_least: Default::default(),
+            ci: false,
+            checked: false,
+        },
+    };
+    if user_limits {
+        case.max.extend(max);
+        case.at_least.extend(at_least);
+        case.why = format!("{} Limits given on the command line.", case.why);
+        case.checked = true;
+    }
+    if !case.checked {
+        eprintln!(
+            "note: `{name}` with these overrides has no tolerances: status `unchecked` (give --max METRIC=LIMIT to check it)"
+        );
+        case.max.clear();
+        case.at_least.clear();
+    }
+    Ok(case)
 }

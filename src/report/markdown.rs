@@ -87,8 +87,7 @@ pub fn case_report(r: &CaseResult) -> String {
         r.scene,
         if r.set.is_empty() { "no overrides".to_string() } else { r.set.join(" ") }
     );
-    let _ =
-        writeln!(s, "**{}**. Tolerances: {}\n", if r.passed() { "PASS" } else { "FAIL" }, r.why);
+    let _ = writeln!(s, "**{}**. Tolerances: {}\n", r.status().to_uppercase(), r.why);
     for f in &r.failures {
         let _ = writeln!(s, "- FAIL {f}");
     }
@@ -143,7 +142,7 @@ pub fn index(results: &[CaseResult], link_prefix: &str) -> String {
             "| [{}]({link_prefix}{}/report.md) | {} | {} | {} | {} | {:.4} | {} / {} |",
             r.case,
             r.case,
-            if r.passed() { "pass" } else { "**FAIL**" },
+            if r.status() == "FAIL" { "**FAIL**" } else { r.status() },
             e(a.max_theta_rad),
             e(a.final_x_abs_m),
             e(a.final_x_rel),

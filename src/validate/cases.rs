@@ -25,6 +25,11 @@ pub struct Case {
     /// Run in CI (`capsim validate --ci`); the report says which are not.
     #[serde(default = "yes")]
     pub ci: bool,
+    /// Whether the limits apply: false for an ad-hoc run or a case whose
+    /// physics was overridden, unless the user gave limits (status
+    /// `unchecked`, never `pass`).
+    #[serde(skip, default = "yes")]
+    pub checked: bool,
 }
 
 fn yes() -> bool {

@@ -69,17 +69,32 @@ pub struct CaseResult {
     pub ode_rigid: Summary,
     pub ode_paper: Summary,
     pub failures: Vec<Failure>,
+    /// Whether the case's limits applied (see [`Case::checked`]).
+    pub checked: bool,
 }
 
 impl CaseResult {
+    /// Checked and within every limit.
     pub fn passed(&self) -> bool {
-        self.failures.is_empty()
+        self.checked && self.failures.is_empty()
+    }
+
+    /// `pass`, `FAIL` or `unchecked` (no limits apply to this run).
+    pub fn status(&self) -> &'static str {
+        if !self.checked {
+            "unchecked"
+        } else if self.failures.is_empty() {
+            "pass"
+        } else {
+            "FAIL"
+        }
     }
 }
 
 /// Run one case; the traces are returned for plotting.
 pub fn run_case(case: &Case) -> Result<(CaseResult, CrossCheck), StudyError> {
     let model = load(&case.scene, &case.set)?;
+    crate::plan::check_rigid_step(&model)?;
     let cc = cross_check(&model)
         .map_err(|source| StudyError::sim(format!("case `{}`", case.name), source))?;
     let vs_rigid = compare(&cc.rigid, &cc.rapier, MATCH_WINDOW_S);
@@ -110,6 +125,7 @@ pub fn run_case(case: &Case) -> Result<(CaseResult, CrossCheck), StudyError> {
         ode_rigid: Summary::of(&cc.rigid),
         ode_paper: Summary::of(&cc.paper),
         failures,
+        checked: case.checked,
     };
     Ok((result, cc))
 }

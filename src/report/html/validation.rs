@@ -38,7 +38,7 @@ pub fn case_page(r: &CaseResult, cc: &CrossCheck, figures: &[(&str, &str)]) -> S
         RunView { label: "ODE rigid", trace: &cc.rigid, summary: &r.ode_rigid },
         RunView { label: "rapier", trace: &cc.rapier, summary: &r.rapier },
     ];
-    let mut rows = vec![vec![if r.passed() { "pass" } else { "FAIL" }.to_string(), r.why.clone()]];
+    let mut rows = vec![vec![r.status().to_string(), r.why.clone()]];
     rows.extend(r.failures.iter().map(|f| vec!["failed".to_string(), f.to_string()]));
     let verdict =
         Table { caption: "Result".into(), header: vec!["result".into(), "why".into()], rows };
@@ -61,7 +61,7 @@ pub fn suite_index(results: &[CaseResult]) -> String {
             let (a, b) = (&r.vs_rigid, &r.vs_paper);
             vec![
                 format!("[{}]({}/{CASE_PAGE})", r.case, r.case),
-                if r.passed() { "pass".into() } else { "FAIL".into() },
+                r.status().into(),
                 num(a.max_theta_rad, 3),
                 num(a.final_x_abs_m, 3),
                 num(a.final_x_rel, 3),
