@@ -1,0 +1,101 @@
+//! One exit-code policy for every subcommand: the same bad inputs give the
+//! same code (2) and a message that names what was wrong, before any work.
+
+use std::process::Command;
+
+fn capsim(args: &[&str]) -> (Option<i32>, String) {
+    let o = Command::new(env!("CARGO_BIN_EXE_capsim")).args(args).output().expect("capsim runs");
+    (o.status.code(), String::from_utf8_lossy(&o.stderr).to_string())
+}
+
+/// (subcommand and its fixed arguments, where the scene goes).
+fn commands(scene: &str) -> Vec<Vec<String>> {
+    let s = scene.to_string();
+    let out = std::env::temp_dir().join(format!("capsim-exit-{}", std::process::id()));
+    let out = out.to_string_lossy().to_string();
+    vec![
+        vec!["run".into(), s.clone(), "--out".into(), out.clone()],
+        vec!["plot".into(), s.clone(), "--out".into(), out.clone()],
+        vec!["validate".into(), s.clone(), "--out".into(), out.clone()],
+        vec!["sweep".into(), s.clone(), "--param".into(), "params.rho".into(), "--range=0.5:1".into(), "--steps".into(), "2".into(), "--out".into(), out.clone()],
+        vec!["track".into(), s.clone(), "--out".into(), out.clone()],
+        vec!["optimize".into(), s.clone(), "--iters".into(), "1".into()],
+    ]
+}
+
+fn check_all(scene: &str, extra: &[&str], needle: &str) {
+    for mut cmd in commands(scene) {
+        cmd.extend(extra.iter().map(|s| s.to_string()));
+        let args: Vec<&str> = cmd.iter().map(String::as_str).collect();
+        let (code, err) = capsim(&args);
+        assert_eq!(code, Some(2), "`capsim {}` exited {code:?}: {err}", args.join(" "));
+        assert!(err.contains(needle), "`capsim {}`: {err}", args.join(" "));
+        assert_eq!(err.matches(needle).count(), 1, "named once: {err}");
+    }
+}
+
+#[test]
+fn an_unknown_scene_is_bad_input_everywhere() {
+    check_all("no-such-scene", &[], "unknown scene `no-such-scene`");
+}
+
+#[test]
+fn a_bad_override_value_is_bad_input_everywhere() {
+    check_all("paper-fig6-rho0.9", &["--set", "params.mu=-1"], "`params.mu`: -1 must be >= 0");
+    check_all("table1-tracking", &["--set", "params.mu=-1"], "`params.mu`: -1 must be >= 0");
+}
+
+#[test]
+fn a_malformed_override_is_bad_input_everywhere() {
+    check_all("paper-fig6-rho0.9", &["--set", "params.rho"], "--set params.rho: expected");
+}
+
+#[test]
+fn a_missing_scene_file_is_bad_input_everywhere() {
+    check_all("/nonexistent/scene.toml", &[], "/nonexistent/scene.toml: no such file");
+}
+
+#[test]
+fn tracking_commands_refuse_a_scene_without_a_profile() {
+    for cmd in [vec!["track", "paper-fig6-rho0.9"], vec!["optimize", "paper-fig6-rho0.9", "--iters", "1"]] {
+        let (code, err) = capsim(&cmd);
+        assert_eq!(code, Some(2), "{cmd:?}: {err}");
+        assert!(err.contains("not a tracking scene"), "{err}");
+    }
+}
+
+#[test]
+fn bad_flag_values_are_bad_input() {
+    for (cmd, needle) in [
+        (vec!["optimize", "--torque-limit-nm", "-1"], "--torque-limit-nm -1"),
+        (vec!["optimize", "--energy-limit-j", "nan"], "--energy-limit-j NaN"),
+        (vec!["optimize", "--iters", "0"], "--iters 0"),
+        (vec!["validate", "paper-fig6-rho0.9", "--max", "final_x_rel=abc"], "--max final_x_rel=abc"),
+        (vec!["run", "paper-fig6-rho0.9", "--set", "engine.dt_s=100", "--engine", "rapier"], "engine.dt_s = 100 s"),
+        (vec!["run", "paper-fig6-rho0.9", "--set", "run.output_interval_s=1e-12"], "rows of trace.csv"),
+        (vec!["run", "paper-fig6-rho0.9", "--set", "name=../../x"], "`name`"),
+        (vec!["sweep", "paper-fig3", "--range", "a:b", "--steps", "2"], "--range a:b"),
+        (vec!["sweep", "paper-fig3", "--shard", "3/2", "--steps", "2"], "--shard 3/2"),
+        (vec!["nosuchcommand"], "nosuchcommand"),
+    ] {
+        let (code, err) = capsim(&cmd);
+        assert_eq!(code, Some(2), "{cmd:?}: {err}");
+        assert!(err.contains(needle), "{cmd:?}: {err}");
+    }
+}
+
+#[test]
+fn a_solver_failure_is_exit_1_and_liftoff_is_exit_3() {
+    let out = std::env::temp_dir().join(format!("capsim-exit-sim-{}", std::process::id()));
+    let out = out.to_string_lossy().to_string();
+    // lambda = 0.01 with mu = 2: Painlevé's paradox stops the ODE with an error.
+    let (code, err) = capsim(&[
+        "run", "paper-fig6-rho0.9", "--out", &out, "--set", "params.lambda=0.01", "--set", "params.mu=2",
+    ]);
+    assert_eq!(code, Some(1), "{err}");
+    assert!(err.contains("Painlevé"), "{err}");
+    for cmd in ["run", "plot"] {
+        let (code, err) = capsim(&[cmd, "liftoff-demo", "--out", &out]);
+        assert_eq!(code, Some(3), "{cmd}: {err}");
+    }
+}
