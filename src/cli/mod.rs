@@ -3,6 +3,7 @@
 
 mod bench;
 mod claims;
+mod continue_cmd;
 pub mod error;
 mod list;
 mod optimize;
@@ -49,6 +50,8 @@ enum Command {
     Track(track::TrackArgs),
     /// Optimise a tracking scene's profile: travel per unit energy under the contact constraints.
     Optimize(optimize::OptimizeArgs),
+    /// Continue a periodic orbit in a parameter: Floquet multipliers, folds, period doublings, tori, grazing.
+    Continue(continue_cmd::ContinueArgs),
 }
 
 pub fn main() -> ExitCode {
@@ -63,6 +66,7 @@ pub fn main() -> ExitCode {
         Command::Claims(a) => claims::claims_cmd(a),
         Command::Track(a) => track::track_cmd(a),
         Command::Optimize(a) => optimize::optimize_cmd(a),
+        Command::Continue(a) => continue_cmd::continue_cmd(a),
     };
     error::report(result)
 }

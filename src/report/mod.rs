@@ -1,6 +1,7 @@
 //! Reports: SVG plots and Markdown tables.
 
 pub mod claims;
+pub mod continuation;
 pub mod figures;
 pub mod markdown;
 pub mod optimize;

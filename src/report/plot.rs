@@ -151,3 +151,60 @@ pub fn mode_strip(path: &Path, rows: &[(&str, Phases)], t_end: f64) -> DrawResul
     root.present()?;
     Ok(())
 }
+
+/// A bifurcation diagram: `dots` (brute-force section points) under branch
+/// segments, each drawn solid when `true` (stable) and dashed otherwise.
+pub fn branch_diagram(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    dots: &[(f64, f64)],
+    segments: &[(bool, Vec<(f64, f64)>)],
+) -> DrawResult {
+    let root = SVGBackend::new(path, (900, 420)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let all = || dots.iter().chain(segments.iter().flat_map(|s| s.1.iter()));
+    let (x0, x1) = range(all().map(|q| q.0).filter(|v| v.is_finite()));
+    let (y0, y1) = range(all().map(|q| q.1).filter(|v| v.is_finite()));
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 16))
+        .margin(8)
+        .x_label_area_size(32)
+        .y_label_area_size(70)
+        .build_cartesian_2d(x0..x1, y0..y1)?;
+    chart.configure_mesh().x_desc(x_label).y_desc(y_label).light_line_style(WHITE).draw()?;
+    chart
+        .draw_series(
+            thin(dots, false).into_iter().map(|q| Circle::new(q, 1, BLUE_.mix(0.6).filled())),
+        )?
+        .label("sweep (stable attractors)")
+        .legend(|(x, y)| Circle::new((x + 10, y), 3, BLUE_.filled()));
+    let (mut solid_named, mut dashed_named) = (false, false);
+    for (stable, pts) in segments {
+        if *stable {
+            let s = chart.draw_series(LineSeries::new(pts.clone(), BLACK.stroke_width(2)))?;
+            if !solid_named {
+                s.label("stable orbit")
+                    .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
+                solid_named = true;
+            }
+        } else {
+            let style = RED_.stroke_width(2);
+            let s = chart.draw_series(DashedLineSeries::new(pts.clone(), 6, 4, style))?;
+            if !dashed_named {
+                s.label("unstable orbit")
+                    .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED_));
+                dashed_named = true;
+            }
+        }
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::UpperLeft)
+        .draw()?;
+    root.present()?;
+    Ok(())
+}

@@ -1,0 +1,167 @@
+//! Pseudo-arclength continuation of fixed points of Pⁿ in (z, p), through
+//! folds, with bifurcation detection and location between points.
+
+use nalgebra::{Matrix4, Vector4};
+
+use super::floquet::{self, Multiplier};
+use super::flow::MapImage;
+use super::shooting::NEWTON_TOL;
+use super::{ContError, EventKind, Problem};
+
+const MAX_CORRECTOR: usize = 12;
+/// Events are located until the bracket is this narrow in the parameter.
+pub const LOCATE_TOL: f64 = 1e-9;
+
+/// One corrected point on the branch.
+#[derive(Debug, Clone)]
+pub struct Point {
+    /// (θ, θ', X', p).
+    pub u: [f64; 4],
+    /// Pⁿ at the point, with its Jacobian.
+    pub image: MapImage,
+    /// Unit tangent of the branch, oriented along the continuation.
+    pub tangent: [f64; 4],
+    /// Floquet multipliers.
+    pub mult: [Multiplier; 3],
+}
+
+impl Point {
+    /// The parameter.
+    pub fn p(&self) -> f64 {
+        self.u[3]
+    }
+}
+
+/// An event located between two branch points.
+#[derive(Debug, Clone)]
+pub struct Located {
+    /// What.
+    pub kind: EventKind,
+    /// The two corrected points that bracket it (< `LOCATE_TOL` apart in p).
+    pub before: Point,
+    /// See `before`.
+    pub after: Point,
+}
+
+fn jacobian4(e: &super::shooting::Eval, t: &[f64; 4]) -> Matrix4<f64> {
+    Matrix4::from_fn(|r, c| {
+        if r == 3 {
+            t[c]
+        } else if c == 3 {
+            e.dp[r]
+        } else {
+            e.image.jac[r][c] - f64::from(u8::from(r == c))
+        }
+    })
+}
+
+/// The tangent: null vector of [Pⁿ_z − I | Pⁿ_p], oriented along `prev`.
+fn tangent(e: &super::shooting::Eval, prev: &[f64; 4]) -> Option<[f64; 4]> {
+    let a = jacobian4(e, prev);
+    let t = a.lu().solve(&Vector4::new(0.0, 0.0, 0.0, 1.0))?;
+    let n = t.norm();
+    let mut out = [t[0] / n, t[1] / n, t[2] / n, t[3] / n];
+    if out.iter().zip(prev).map(|(a, b)| a * b).sum::<f64>() < 0.0 {
+        out = out.map(|v| -v);
+    }
+    Some(out)
+}
+
+impl Problem {
+    /// Newton on F(u) = 0, t·(u − pred) = 0 from the predictor `pred`.
+    pub fn correct(&self, pred: [f64; 4], t: &[f64; 4]) -> Result<Point, ContError> {
+        let mut u = pred;
+        for _ in 0..MAX_CORRECTOR {
+            let e = self.eval([u[0], u[1], u[2]], u[3])?;
+            let norm = e.residual.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            let arc = (0..4).map(|i| t[i] * (u[i] - pred[i])).sum::<f64>();
+            if norm < NEWTON_TOL && arc.abs() < NEWTON_TOL {
+                let tangent = tangent(&e, t).ok_or(ContError::Singular { value: u[3] })?;
+                let mult = floquet::multipliers(&e.image.jac);
+                return Ok(Point { u, image: e.image, tangent, mult });
+            }
+            let a = jacobian4(&e, t);
+            let rhs = Vector4::new(-e.residual[0], -e.residual[1], -e.residual[2], -arc);
+            let du = a.lu().solve(&rhs).ok_or(ContError::Singular { value: u[3] })?;
+            for i in 0..4 {
+                u[i] += du[i];
+            }
+            if u[2].abs() < 1e-14 {
+                u[2] = 0.0;
+            }
+        }
+        Err(ContError::NoConvergence { value: u[3] })
+    }
+
+    /// The point at arclength `s` from `base` along its tangent.
+    fn at(&self, base: &Point, s: f64) -> Result<Point, ContError> {
+        let t = base.tangent;
+        let pred = [0, 1, 2, 3].map(|i| base.u[i] + s * t[i]);
+        self.correct(pred, &t)
+    }
+
+    /// Bisect in arclength between `a` (s = 0) and the point at `s_b` until
+    /// the two sides of `side` are within `LOCATE_TOL` in p.
+    pub fn locate(
+        &self,
+        kind: EventKind,
+        a: &Point,
+        b: &Point,
+        s_b: f64,
+        side: &dyn Fn(&Point) -> bool,
+    ) -> Result<Located, ContError> {
+        let (mut lo, mut hi) = (0.0, s_b);
+        let (mut p_lo, mut p_hi) = (a.clone(), b.clone());
+        let side_a = side(a);
+        // Near a fold p is flat in s: ask for a narrow s-bracket as well.
+        let s_tol = if kind == EventKind::Fold { 1e-5 } else { f64::INFINITY };
+        for _ in 0..80 {
+            if (p_hi.p() - p_lo.p()).abs() < LOCATE_TOL && hi - lo < s_tol {
+                break;
+            }
+            let mid = 0.5 * (lo + hi);
+            let m = self.at(a, mid)?;
+            if side(&m) == side_a {
+                lo = mid;
+                p_lo = m;
+            } else {
+                hi = mid;
+                p_hi = m;
+            }
+        }
+        Ok(Located { kind, before: p_lo, after: p_hi })
+    }
+}
+
+/// Which events happen between two neighbouring points (by sign changes of
+/// the test functions and a change of the switching structure).
+pub fn detect(a: &Point, b: &Point) -> Vec<EventKind> {
+    let mut out = vec![];
+    if a.tangent[3].signum() != b.tangent[3].signum() {
+        out.push(EventKind::Fold);
+    }
+    let pd = |p: &Point| floquet::period_doubling_test(&p.mult) > 0.0;
+    if pd(a) != pd(b) {
+        out.push(EventKind::PeriodDoubling);
+    }
+    let tr = |p: &Point| floquet::torus_test(&p.mult) > 0.0;
+    if tr(a) != tr(b)
+        && (floquet::has_complex_pair(&a.mult, 1e-9) || floquet::has_complex_pair(&b.mult, 1e-9))
+    {
+        out.push(EventKind::Torus);
+    }
+    if a.image.signature() != b.image.signature() {
+        out.push(EventKind::Grazing);
+    }
+    out
+}
+
+/// The side-of-event indicator for `kind` (see [`detect`]).
+pub fn side(kind: EventKind) -> fn(&Point) -> bool {
+    match kind {
+        EventKind::Fold => |p| p.tangent[3] > 0.0,
+        EventKind::PeriodDoubling => |p| floquet::period_doubling_test(&p.mult) > 0.0,
+        EventKind::Torus => |p| floquet::torus_test(&p.mult) > 0.0,
+        EventKind::Grazing => |p| p.image.stick_phases() > 0,
+    }
+}

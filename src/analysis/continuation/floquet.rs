@@ -1,0 +1,85 @@
+//! Floquet multipliers of a periodic orbit (the eigenvalues of the map's
+//! Jacobian), stability, and the test functions whose sign changes mark
+//! bifurcations along a branch.
+
+use nalgebra::{Complex, Matrix3};
+use serde::Serialize;
+
+/// One multiplier, as (re, im).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Multiplier {
+    /// Real part.
+    pub re: f64,
+    /// Imaginary part.
+    pub im: f64,
+}
+
+impl Multiplier {
+    /// |λ|.
+    pub fn abs(&self) -> f64 {
+        self.re.hypot(self.im)
+    }
+
+    fn c(&self) -> Complex<f64> {
+        Complex::new(self.re, self.im)
+    }
+}
+
+impl std::fmt::Display for Multiplier {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.im == 0.0 {
+            write!(f, "{:.6}", self.re)
+        } else {
+            let s = if self.im < 0.0 { '-' } else { '+' };
+            write!(f, "{:.6}{s}{:.6}i", self.re, self.im.abs())
+        }
+    }
+}
+
+/// The eigenvalues of `m`, largest modulus first (ties: larger real part,
+/// then positive imaginary part first). NaN if `m` is not finite.
+pub fn multipliers(m: &[[f64; 3]; 3]) -> [Multiplier; 3] {
+    if m.iter().flatten().any(|v| !v.is_finite()) {
+        return [Multiplier { re: f64::NAN, im: f64::NAN }; 3];
+    }
+    let a = Matrix3::from_fn(|r, c| m[r][c]);
+    let ev = a.complex_eigenvalues();
+    let mut out: Vec<Multiplier> = ev.iter().map(|z| Multiplier { re: z.re, im: z.im }).collect();
+    out.sort_by(|x, y| {
+        y.abs().total_cmp(&x.abs()).then(y.re.total_cmp(&x.re)).then(y.im.total_cmp(&x.im))
+    });
+    [out[0], out[1], out[2]]
+}
+
+/// Largest |λ|.
+pub fn spectral_radius(mu: &[Multiplier; 3]) -> f64 {
+    mu.iter().map(Multiplier::abs).fold(0.0, f64::max)
+}
+
+/// Asymptotically stable: every |λ| < 1.
+pub fn is_stable(mu: &[Multiplier; 3]) -> bool {
+    spectral_radius(mu) < 1.0
+}
+
+/// Π(λ + 1): changes sign where a real multiplier crosses −1 (period doubling).
+pub fn period_doubling_test(mu: &[Multiplier; 3]) -> f64 {
+    mu.iter().map(|m| m.c() + 1.0).product::<Complex<f64>>().re
+}
+
+/// Π_{i<j}(λ_i λ_j − 1): changes sign where a complex pair crosses the unit
+/// circle (torus; also at a neutral saddle λ_i λ_j = 1 with real λ, which the
+/// caller rejects).
+pub fn torus_test(mu: &[Multiplier; 3]) -> f64 {
+    let c: Vec<Complex<f64>> = mu.iter().map(Multiplier::c).collect();
+    ((c[0] * c[1] - 1.0) * (c[0] * c[2] - 1.0) * (c[1] * c[2] - 1.0)).re
+}
+
+/// A complex pair in this set of multipliers (imaginary part above `tol`).
+pub fn has_complex_pair(mu: &[Multiplier; 3], tol: f64) -> bool {
+    mu.iter().any(|m| m.im.abs() > tol)
+}
+
+/// "a, b, c" for reports.
+pub fn list(mu: &[Multiplier; 3]) -> String {
+    mu.iter().map(|m| m.to_string()).collect::<Vec<_>>().join(", ")
+}

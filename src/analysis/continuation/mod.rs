@@ -1,0 +1,407 @@
+//! Periodic orbits of the forced capsule on the stroboscopic section:
+//! shooting (Newton), pseudo-arclength continuation through folds, Floquet
+//! multipliers from the variational equations with saltation matrices, and
+//! location of folds, period doublings, tori and grazing (the switching
+//! structure changes). Derivation: `docs/continuation.md`.
+
+pub mod arclength;
+pub mod floquet;
+pub mod flow;
+pub mod shooting;
+
+use serde::Serialize;
+
+use crate::error::SceneError;
+use crate::model::Model;
+use crate::scene::{Override, Source, compile_source, resolve};
+use crate::study::StudyError;
+use arclength::{Located, Point};
+use floquet::Multiplier;
+use flow::FlowError;
+
+/// Why a continuation could not go on.
+#[derive(Debug, thiserror::Error)]
+pub enum ContError {
+    /// The scene or an override does not load.
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    /// The input has no period.
+    #[error("the input has no period (omega = 0): there is no stroboscopic map")]
+    NoPeriod,
+    /// The map failed at this parameter value.
+    #[error("at {value}: {source}")]
+    Flow {
+        /// Parameter value.
+        value: f64,
+        /// Why.
+        source: FlowError,
+    },
+    /// Newton did not converge.
+    #[error("Newton did not converge at {value}")]
+    NoConvergence {
+        /// Parameter value.
+        value: f64,
+    },
+    /// A singular Newton matrix (a multiplier at +1 without a fold).
+    #[error("singular Newton matrix at {value}")]
+    Singular {
+        /// Parameter value.
+        value: f64,
+    },
+}
+
+impl From<ContError> for StudyError {
+    fn from(e: ContError) -> StudyError {
+        match e {
+            ContError::Scene(s) => StudyError::Scene(s),
+            ContError::NoPeriod => StudyError::Input(e.to_string()),
+            other => StudyError::Numerics(other.to_string()),
+        }
+    }
+}
+
+/// The kinds of events located on a branch.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum EventKind {
+    /// A real multiplier through +1 where the branch turns in p.
+    Fold,
+    /// A real multiplier through −1.
+    PeriodDoubling,
+    /// A complex pair through the unit circle (Neimark–Sacker).
+    Torus,
+    /// The switching structure changes (a stick phase appears or vanishes).
+    Grazing,
+}
+
+impl EventKind {
+    /// The label in `events.csv`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            EventKind::Fold => "fold",
+            EventKind::PeriodDoubling => "period-doubling",
+            EventKind::Torus => "torus",
+            EventKind::Grazing => "grazing",
+        }
+    }
+}
+
+/// One continuation problem: a scene, its overrides, the parameter key and
+/// the period n of the orbit (fixed points of Pⁿ).
+#[derive(Debug, Clone)]
+pub struct Problem {
+    source: Source,
+    sets: Vec<Override>,
+    /// Dotted scene key, e.g. `params.rho`.
+    pub param: String,
+    /// Forcing periods per orbit.
+    pub period: usize,
+    /// DOP853 tolerances of the map.
+    pub rtol: f64,
+    /// See `rtol`.
+    pub atol: f64,
+    /// Relative step of the central difference ∂Pⁿ/∂p.
+    pub dp_step: f64,
+}
+
+impl Problem {
+    /// Load the scene once (errors name the offending override).
+    pub fn new(
+        scene: &str,
+        sets: &[String],
+        param: &str,
+        period: usize,
+    ) -> Result<Problem, SceneError> {
+        let source = resolve(scene)?;
+        let sets = sets.iter().map(|s| Override::parse(s)).collect::<Result<Vec<_>, _>>()?;
+        let pr = Problem {
+            source,
+            sets,
+            param: param.to_string(),
+            period,
+            rtol: 1e-12,
+            atol: 1e-14,
+            dp_step: 1e-6,
+        };
+        compile_source(&pr.source, &pr.sets)?;
+        Ok(pr)
+    }
+
+    /// The model at parameter value `p`.
+    pub fn model_at(&self, p: f64) -> Result<Model, SceneError> {
+        let mut sets = self.sets.clone();
+        sets.push(Override::parse(&format!("{}={p:e}", self.param))?);
+        compile_source(&self.source, &sets)
+    }
+
+    /// The section state after `periods` forcing periods from the scene's
+    /// initial state at p (the attractor when `periods` is long enough).
+    pub fn attractor(&self, p: f64, periods: usize) -> Result<[f64; 3], ContError> {
+        let m = self.model_at(p)?;
+        let ini = m.initial();
+        let z0 = [ini.theta, ini.theta_d, ini.x_d];
+        if periods == 0 {
+            return Ok(z0);
+        }
+        let flow = flow::Flow::new(&m, self.rtol, self.atol).ok_or(ContError::NoPeriod)?;
+        Ok(flow.map(z0, periods, false).map_err(|source| ContError::Flow { value: p, source })?.z)
+    }
+}
+
+/// How far and how finely to continue.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Settings {
+    /// Forcing periods of transient before the first Newton solve.
+    pub transient: usize,
+    /// Largest arclength step.
+    pub ds_max: f64,
+    /// Smallest arclength step before giving up.
+    pub ds_min: f64,
+    /// Most branch points.
+    pub max_points: usize,
+}
+
+impl Settings {
+    /// Defaults for a range [a, b]: steps up to |b − a|/40.
+    pub fn for_range(a: f64, b: f64) -> Settings {
+        let w = (b - a).abs().max(1e-9);
+        Settings { transient: 300, ds_max: w / 40.0, ds_min: w * 1e-7, max_points: 2000 }
+    }
+}
+
+/// A branch point in SI units for output.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BranchPoint {
+    /// Parameter value.
+    pub value: f64,
+    /// Forcing periods per orbit.
+    pub period: usize,
+    /// All |λ| < 1.
+    pub stable: bool,
+    /// Largest |λ|.
+    pub max_abs_multiplier: f64,
+    /// Largest modulus first.
+    pub multipliers: [Multiplier; 3],
+    /// θ on the section, rad.
+    pub theta_rad: f64,
+    /// θ̇ on the section, rad/s.
+    pub theta_dot_rad_s: f64,
+    /// ẋ on the section, m/s.
+    pub x_dot_m_s: f64,
+    /// Mean capsule velocity over the orbit, m/s.
+    pub avg_velocity_m_s: f64,
+    /// Stick phases per forcing period.
+    pub stick_phases_per_period: f64,
+    /// The event located at this point, if any.
+    pub event: Option<EventKind>,
+}
+
+/// A located event with the multipliers on both sides.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BranchEvent {
+    /// Parameter value (middle of the bracket).
+    pub value: f64,
+    /// Bracket width in the parameter.
+    pub bracket: f64,
+    /// What.
+    pub kind: EventKind,
+    /// Multipliers on the side the continuation came from…
+    pub before: [Multiplier; 3],
+    /// …and beyond.
+    pub after: [Multiplier; 3],
+    /// Stick phases per period before and after.
+    pub stick_phases: (usize, usize),
+    /// The sequence of contact modes over the orbit before and after.
+    pub modes: (String, String),
+}
+
+impl BranchEvent {
+    /// The `detail` column: the multipliers either side.
+    pub fn detail(&self) -> String {
+        format!(
+            "multipliers before: {}; after: {}; stick phases {} -> {}; modes {} -> {}",
+            floquet::list(&self.before),
+            floquet::list(&self.after),
+            self.stick_phases.0,
+            self.stick_phases.1,
+            self.modes.0,
+            self.modes.1
+        )
+    }
+}
+
+fn modes(p: &Point) -> String {
+    p.image.signature().iter().map(|m| m.as_str()).collect::<Vec<_>>().join(" ")
+}
+
+/// A continued branch.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Branch {
+    /// Parameter key.
+    pub param: String,
+    /// Forcing periods per orbit.
+    pub period: usize,
+    /// Points in continuation order (located events included).
+    pub points: Vec<BranchPoint>,
+    /// Events in continuation order.
+    pub events: Vec<BranchEvent>,
+    /// Why the continuation stopped before the end of the range, if it did.
+    pub stopped: Option<String>,
+}
+
+impl Problem {
+    /// The SI branch point of a corrected point.
+    pub fn branch_point(
+        &self,
+        pt: &Point,
+        event: Option<EventKind>,
+    ) -> Result<BranchPoint, ContError> {
+        let m = self.model_at(pt.p())?;
+        let sc = m.scale();
+        let span = m.period_tau().ok_or(ContError::NoPeriod)? * self.period as f64;
+        Ok(BranchPoint {
+            value: pt.p(),
+            period: self.period,
+            stable: floquet::is_stable(&pt.mult),
+            max_abs_multiplier: floquet::spectral_radius(&pt.mult),
+            multipliers: pt.mult,
+            theta_rad: pt.u[0],
+            theta_dot_rad_s: sc.rate(pt.u[1]),
+            x_dot_m_s: sc.velocity_m_s(pt.u[2]),
+            avg_velocity_m_s: sc.velocity_m_s(pt.image.dx / span),
+            stick_phases_per_period: pt.image.stick_phases() as f64 / self.period as f64,
+            event,
+        })
+    }
+
+    fn event_of(&self, l: &Located) -> BranchEvent {
+        BranchEvent {
+            value: 0.5 * (l.before.p() + l.after.p()),
+            bracket: (l.after.p() - l.before.p()).abs(),
+            kind: l.kind,
+            before: l.before.mult,
+            after: l.after.mult,
+            stick_phases: (l.before.image.stick_phases(), l.after.image.stick_phases()),
+            modes: (modes(&l.before), modes(&l.after)),
+        }
+    }
+
+    /// The first point: Newton at p = `from` from the attractor reached after
+    /// the transient, its tangent pointing towards `to`.
+    pub fn start(&self, from: f64, to: f64, s: &Settings) -> Result<Point, ContError> {
+        let z0 = self.attractor(from, s.transient)?;
+        let (z, _) = self.newton(z0, from)?;
+        let dir = if to >= from { 1.0 } else { -1.0 };
+        self.correct([z[0], z[1], z[2], from], &[0.0, 0.0, 0.0, dir])
+    }
+
+    /// Continue from `from` to `to` (the branch may turn at folds; it ends
+    /// where it leaves the range, or at `to` exactly).
+    pub fn continue_branch(&self, from: f64, to: f64, s: &Settings) -> Result<Branch, ContError> {
+        let (lo, hi) = (from.min(to), from.max(to));
+        let mut cur = self.start(from, to, s)?;
+        let mut points = vec![self.branch_point(&cur, None)?];
+        let mut events = vec![];
+        let mut ds = s.ds_max / 4.0;
+        let mut stopped = None;
+        while points.len() < s.max_points {
+            let next = match self.at_step(&cur, ds) {
+                Ok(p) => p,
+                Err(e) => {
+                    ds *= 0.5;
+                    if ds < s.ds_min {
+                        stopped = Some(e.to_string());
+                        break;
+                    }
+                    continue;
+                }
+            };
+            for kind in arclength::detect(&cur, &next) {
+                let sig = cur.image.signature();
+                let side: Box<dyn Fn(&Point) -> bool> = match kind {
+                    EventKind::Grazing => Box::new(move |p: &Point| p.image.signature() == sig),
+                    k => Box::new(arclength::side(k)),
+                };
+                if let Ok(l) = self.locate(kind, &cur, &next, ds, &*side) {
+                    points.push(self.branch_point(&l.after, Some(kind))?);
+                    events.push(self.event_of(&l));
+                }
+            }
+            let outside = next.p() > hi || next.p() < lo;
+            if outside {
+                // End exactly on the range's edge when the branch crosses it.
+                let edge = if next.p() > hi { hi } else { lo };
+                let w = (edge - cur.p()) / (next.p() - cur.p());
+                let z = [0, 1, 2].map(|i| cur.u[i] + w * (next.u[i] - cur.u[i]));
+                if let Ok((z, _)) = self.newton(z, edge) {
+                    let t = cur.tangent;
+                    if let Ok(pt) = self.correct([z[0], z[1], z[2], edge], &t) {
+                        points.push(self.branch_point(&pt, None)?);
+                    }
+                }
+                break;
+            }
+            points.push(self.branch_point(&next, None)?);
+            cur = next;
+            ds = (ds * 1.5).min(s.ds_max);
+        }
+        Ok(Branch { param: self.param.clone(), period: self.period, points, events, stopped })
+    }
+
+    fn at_step(&self, base: &Point, ds: f64) -> Result<Point, ContError> {
+        let t = base.tangent;
+        let pred = [0, 1, 2, 3].map(|i| base.u[i] + ds * t[i]);
+        let p = self.correct(pred, &t)?;
+        // Reject a step that jumped far from its prediction (another branch).
+        let dist = (0..4).map(|i| (p.u[i] - pred[i]).abs()).fold(0.0, f64::max);
+        if dist > ds.max(1e-12) {
+            return Err(ContError::NoConvergence { value: p.p() });
+        }
+        Ok(p)
+    }
+}
+
+/// One normal-force variant of the paper-claim study.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ClaimVariant {
+    /// `rigid` or `paper`.
+    pub variant: String,
+    /// Range continued.
+    pub from: f64,
+    /// See `from`.
+    pub to: f64,
+    /// The continued period-1 branch.
+    pub branch: Branch,
+}
+
+/// What happens near ρ = 0.7835 / 0.7839 on `paper-fig3` (both variants).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ClaimStudy {
+    /// Scene.
+    pub scene: String,
+    /// Forcing amplitude h of the scene.
+    pub h: f64,
+    /// The CLI command that reproduces one variant's branch.
+    pub command: String,
+    /// Rigid and paper normal force.
+    pub variants: Vec<ClaimVariant>,
+}
+
+/// Continue the period-1 orbit of `paper-fig3` in ρ over [from, to] for both
+/// normal-force variants and locate what happens.
+pub fn claim_study(from: f64, to: f64) -> Result<ClaimStudy, StudyError> {
+    let scene = "paper-fig3";
+    let mut variants = vec![];
+    let mut h = f64::NAN;
+    for nf in ["rigid", "paper"] {
+        let sets = [format!("model.normal_force={nf}")];
+        let pr = Problem::new(scene, &sets, "params.rho", 1)?;
+        h = pr.model_at(from)?.params().h;
+        let branch = pr.continue_branch(from, to, &Settings::for_range(from, to))?;
+        variants.push(ClaimVariant { variant: nf.to_string(), from, to, branch });
+    }
+    let command = format!(
+        "capsim continue {scene} --param params.rho --from {from} --to {to} [--set model.normal_force=paper] --out DIR"
+    );
+    Ok(ClaimStudy { scene: scene.to_string(), h, command, variants })
+}

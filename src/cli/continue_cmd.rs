@@ -1,0 +1,131 @@
+//! `capsim continue`: a periodic orbit continued in one parameter, with
+//! Floquet multipliers and located bifurcations.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::atomic::AtomicBool;
+
+use clap::Args;
+
+use capsim::analysis::continuation::{Problem, Settings};
+use capsim::analysis::poincare::SectionSettings;
+use capsim::analysis::sweep::{self, SweepSpec, linspace};
+use capsim::engine::Engine;
+use capsim::error::OutputError;
+use capsim::report::continuation as rep;
+use capsim::trace::csv::write_atomic;
+
+use super::CliError;
+
+#[derive(Args)]
+pub struct ContinueArgs {
+    /// A built-in scene or scene file.
+    pub scene: String,
+    /// The continued scene key, e.g. params.rho.
+    #[arg(long)]
+    pub param: String,
+    /// Start value (the orbit is the attractor reached there).
+    #[arg(long)]
+    pub from: f64,
+    /// End value.
+    #[arg(long)]
+    pub to: f64,
+    /// Forcing periods per orbit (2 continues a period-doubled orbit).
+    #[arg(long, default_value_t = 1)]
+    pub period: usize,
+    /// Forcing periods run from the scene's initial state before Newton (0: start Newton there).
+    #[arg(long, default_value_t = 300)]
+    pub transient: usize,
+    /// Brute-force sweep points drawn under the branch (0: none).
+    #[arg(long, default_value_t = 101)]
+    pub sweep_steps: usize,
+    #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
+    pub set: Vec<String>,
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+fn validate(a: &ContinueArgs) -> Result<(), CliError> {
+    if !a.from.is_finite() {
+        return Err(CliError::usage(format!("--from {}: must be a finite number", a.from)));
+    }
+    if !a.to.is_finite() || a.to == a.from {
+        return Err(CliError::usage(format!(
+            "--to {}: must be finite and differ from --from",
+            a.to
+        )));
+    }
+    if !(1..=16).contains(&a.period) {
+        return Err(CliError::usage(format!("--period {}: must be 1 to 16", a.period)));
+    }
+    if a.transient > 100_000 {
+        return Err(CliError::usage(format!(
+            "--transient {}: must be at most 100000",
+            a.transient
+        )));
+    }
+    if a.sweep_steps > 10_000 {
+        return Err(CliError::usage(format!(
+            "--sweep-steps {}: must be at most 10000",
+            a.sweep_steps
+        )));
+    }
+    Ok(())
+}
+
+pub fn continue_cmd(a: ContinueArgs) -> Result<ExitCode, CliError> {
+    validate(&a)?;
+    let pr = Problem::new(&a.scene, &a.set, &a.param, a.period)?;
+    // Both ends must be valid values of the key (exit 2 naming it otherwise).
+    for v in [a.from, a.to] {
+        let m = pr.model_at(v)?;
+        if m.period_tau().is_none() {
+            return Err(CliError::usage("the scene's input has no period (omega = 0)"));
+        }
+        if !matches!(m.input(), capsim::control::Input::Harmonic) {
+            return Err(CliError::usage("continue needs a harmonic input (T = h cos(omega tau))"));
+        }
+    }
+    let settings = Settings { transient: a.transient, ..Settings::for_range(a.from, a.to) };
+    let branch = pr
+        .continue_branch(a.from, a.to, &settings)
+        .map_err(|e| CliError::Failed(format!("continuation failed: {e}")))?;
+    let spec = SweepSpec::new(
+        &a.scene,
+        &a.set,
+        &a.param,
+        linspace(a.from, a.to, a.sweep_steps),
+        Engine::Ode,
+        SectionSettings::default(),
+    )?;
+    let pts = sweep::run(&spec, 0..a.sweep_steps, 0, &AtomicBool::new(false), &|| {});
+    let dots: Vec<(f64, f64)> = pts
+        .iter()
+        .flat_map(|p| p.section.points.iter().map(move |q| (p.value, q.theta_rad)))
+        .collect();
+    std::fs::create_dir_all(&a.out)
+        .map_err(|source| OutputError::Io { path: a.out.clone(), source })?;
+    write_atomic(
+        &a.out.join("branch.csv"),
+        &rep::branch_csv(&branch).map_err(OutputError::encode("branch.csv"))?,
+    )?;
+    write_atomic(
+        &a.out.join("events.csv"),
+        &rep::events_csv(&branch).map_err(OutputError::encode("events.csv"))?,
+    )?;
+    rep::bifurcation_svg(&a.out.join("bifurcation.svg"), &branch, &dots)
+        .map_err(|e| CliError::Failed(format!("bifurcation.svg: {e}")))?;
+    for e in &branch.events {
+        println!("{} at {} = {:.9}: {}", e.kind.as_str(), a.param, e.value, e.detail());
+    }
+    if let Some(why) = &branch.stopped {
+        eprintln!("continuation stopped early: {why}");
+    }
+    println!(
+        "{} branch points, {} events -> {}",
+        branch.points.len(),
+        branch.events.len(),
+        a.out.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}

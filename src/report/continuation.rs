@@ -1,0 +1,146 @@
+//! Continuation outputs: `branch.csv`, `events.csv`, `bifurcation.svg`, and
+//! the Markdown of the paper-claim study (pure functions of the results).
+
+use std::path::Path;
+
+use crate::analysis::continuation::floquet;
+use crate::analysis::continuation::{Branch, ClaimStudy};
+use crate::report::plot;
+
+/// `branch.csv`: one row per branch point.
+pub fn branch_csv(b: &Branch) -> Result<Vec<u8>, csv::Error> {
+    let mut w = csv::Writer::from_writer(vec![]);
+    w.write_record([
+        "value",
+        "period",
+        "stable",
+        "max_abs_multiplier",
+        "mult1_re",
+        "mult1_im",
+        "mult2_re",
+        "mult2_im",
+        "mult3_re",
+        "mult3_im",
+        "theta_rad",
+        "theta_dot_rad_s",
+        "x_dot_m_s",
+        "avg_velocity_m_s",
+        "stick_phases_per_period",
+        "event",
+    ])?;
+    for p in &b.points {
+        let m = &p.multipliers;
+        let mut row = vec![p.value.to_string(), p.period.to_string(), p.stable.to_string()];
+        row.push(p.max_abs_multiplier.to_string());
+        for mu in m {
+            row.push(mu.re.to_string());
+            row.push(mu.im.to_string());
+        }
+        for v in [p.theta_rad, p.theta_dot_rad_s, p.x_dot_m_s, p.avg_velocity_m_s] {
+            row.push(v.to_string());
+        }
+        row.push(p.stick_phases_per_period.to_string());
+        row.push(p.event.map_or(String::new(), |e| e.as_str().to_string()));
+        w.write_record(&row)?;
+    }
+    w.into_inner().map_err(|e| e.into_error().into())
+}
+
+/// `events.csv`: value, kind, detail (multipliers either side).
+pub fn events_csv(b: &Branch) -> Result<Vec<u8>, csv::Error> {
+    let mut w = csv::Writer::from_writer(vec![]);
+    w.write_record(["value", "kind", "detail"])?;
+    for e in &b.events {
+        w.write_record([e.value.to_string(), e.kind.as_str().to_string(), e.detail()])?;
+    }
+    w.into_inner().map_err(|e| e.into_error().into())
+}
+
+/// `bifurcation.svg`: θ on the section against the parameter, the branch
+/// solid where stable and dashed where not, over the sweep's `dots`.
+pub fn bifurcation_svg(
+    path: &Path,
+    b: &Branch,
+    dots: &[(f64, f64)],
+) -> Result<(), Box<dyn std::error::Error>> {
+    let mut segments: Vec<(bool, Vec<(f64, f64)>)> = vec![];
+    for p in &b.points {
+        let q = (p.value, p.theta_rad);
+        match segments.last_mut() {
+            Some((s, pts)) if *s == p.stable => pts.push(q),
+            Some((_, pts)) => {
+                // Share the boundary point so the line has no gap.
+                let last = pts.last().copied();
+                segments.push((p.stable, last.into_iter().chain([q]).collect()));
+            }
+            None => segments.push((p.stable, vec![q])),
+        }
+    }
+    let name = b.param.rsplit('.').next().unwrap_or(&b.param);
+    let title = format!("period-{} orbit continued in {name} (theta on the section)", b.period);
+    plot::branch_diagram(path, &title, name, "theta [rad]", dots, &segments)
+}
+
+/// The paper-claim section: what happens near ρ = 0.7835 / 0.7839 in each
+/// normal-force variant, with the multipliers either side.
+pub fn claim_markdown(c: &ClaimStudy) -> String {
+    let mut s = format!(
+        "### Fig. 3 near rho = 0.78 ({}, h = {}): periodic-orbit continuation\n\n",
+        c.scene, c.h
+    );
+    s.push_str(&format!("Command: `{}`\n\n", c.command));
+    s.push_str(
+        "| variant | event | rho | multipliers before | multipliers after | stick phases |\n",
+    );
+    s.push_str("|---|---|---|---|---|---|\n");
+    for v in &c.variants {
+        for e in &v.branch.events {
+            s.push_str(&format!(
+                "| {} | {} | {:.9} | {} | {} | {} -> {} |\n",
+                v.variant,
+                e.kind.as_str(),
+                e.value,
+                floquet::list(&e.before),
+                floquet::list(&e.after),
+                e.stick_phases.0,
+                e.stick_phases.1
+            ));
+        }
+    }
+    s.push('\n');
+    for v in &c.variants {
+        s.push_str(&variant_sentence(v));
+    }
+    s
+}
+
+fn variant_sentence(v: &crate::analysis::continuation::ClaimVariant) -> String {
+    let b = &v.branch;
+    let all_stable = b.points.iter().all(|p| p.stable);
+    let max_r = b.points.iter().map(|p| p.max_abs_multiplier).fold(0.0, f64::max);
+    let smooth: Vec<&str> =
+        b.events.iter().filter(|e| e.kind.as_str() != "grazing").map(|e| e.kind.as_str()).collect();
+    let graz: Vec<String> = b
+        .events
+        .iter()
+        .filter(|e| e.kind.as_str() == "grazing")
+        .map(|e| {
+            format!("{:.6} ({} -> {} stick phases)", e.value, e.stick_phases.0, e.stick_phases.1)
+        })
+        .collect();
+    format!(
+        "- **{}**: over rho in [{}, {}] the period-1 orbit is {} (largest |multiplier| {:.4}); \
+         {}; switching-structure changes at rho = {}.\n",
+        v.variant,
+        v.from,
+        v.to,
+        if all_stable { "stable throughout" } else { "unstable somewhere" },
+        max_r,
+        if smooth.is_empty() {
+            "no fold, period doubling or torus: the change is not a smooth bifurcation".to_string()
+        } else {
+            format!("smooth bifurcations: {}", smooth.join(", "))
+        },
+        if graz.is_empty() { "none".to_string() } else { graz.join(", ") }
+    )
+}

@@ -1,0 +1,204 @@
+//! Periodic-orbit continuation: the branch is the sweep's attractor where it
+//! is stable, and its Floquet multipliers agree with three independent
+//! computations (finite differences of the map, the pendulum's own
+//! variational equation when the cart cannot move, and the linearised
+//! damped pendulum at small forcing).
+
+use capsim::analysis::continuation::floquet::{Multiplier, multipliers};
+use capsim::analysis::continuation::flow::Flow;
+use capsim::analysis::continuation::{Problem, Settings};
+use capsim::analysis::poincare::SectionSettings;
+use capsim::analysis::sweep::SweepSpec;
+use capsim::engine::Engine;
+
+fn problem(sets: &[&str]) -> Problem {
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    Problem::new("paper-fig3", &sets, "params.rho", 1).unwrap()
+}
+
+fn close(a: &[Multiplier; 3], b: &[Multiplier; 3], tol: f64) -> bool {
+    a.iter().zip(b).all(|(x, y)| (x.re - y.re).abs() < tol && (x.im - y.im).abs() < tol)
+}
+
+/// On a stable stretch each branch point is the section point the brute-force
+/// sweep settles on (both at rtol 1e-12; 1e-8 leaves room for the sweep's
+/// finite transient, which contracts by |λ|max^100 < 1e-40, and the two
+/// drivers' different step sequences).
+#[test]
+fn stable_branch_equals_the_sweeps_attractor() {
+    let pr = problem(&[]);
+    let branch = pr.continue_branch(1.40, 1.50, &Settings::for_range(1.40, 1.50)).unwrap();
+    assert!(branch.points.len() > 10 && branch.stopped.is_none());
+    let sets = vec!["ode.rtol=1e-12".to_string(), "ode.atol=1e-14".to_string()];
+    let settings =
+        SectionSettings { transient_periods: 100, record_periods: 4, ..Default::default() };
+    let spec =
+        SweepSpec::new("paper-fig3", &sets, "params.rho", vec![], Engine::Ode, settings).unwrap();
+    let mut checked = 0;
+    for p in branch.points.iter().step_by(7).filter(|p| p.stable) {
+        let s = spec.eval(p.value);
+        assert_eq!(s.period, Some(1), "rho = {}", p.value);
+        let q = s.points.last().unwrap();
+        let m = pr.model_at(p.value).unwrap();
+        let sc = m.scale();
+        let d = [
+            q.theta_rad - p.theta_rad,
+            (q.theta_dot_rad_s - p.theta_dot_rad_s) / sc.omega_n(),
+            (q.x_dot_m_s - p.x_dot_m_s) / (sc.l_m * sc.omega_n()),
+        ];
+        assert!(d.iter().all(|v| v.abs() < 1e-8), "rho = {}: {d:?}", p.value);
+        let dv = (s.avg_velocity_m_s - p.avg_velocity_m_s).abs();
+        assert!(dv < 1e-8, "rho = {}: average velocity differs by {dv}", p.value);
+        checked += 1;
+    }
+    assert!(checked >= 2);
+}
+
+/// The multipliers from the variational equations with saltation matrices
+/// are the eigenvalues of a central finite-difference Jacobian of the
+/// event-exact map (step 1e-5: truncation ~1e-10, integration noise
+/// 1e-13 / 1e-5 ~ 1e-8), on an orbit without stick (ρ = 0.75) and on orbits
+/// with one and two stick phases per period (ρ = 0.785, 0.79).
+#[test]
+fn multipliers_equal_finite_difference_jacobian_eigenvalues() {
+    for nf in ["rigid", "paper"] {
+        let set = format!("model.normal_force={nf}");
+        let pr = problem(&[&set]);
+        for rho in [0.75, 0.785, 0.79] {
+            let z0 = pr.attractor(rho, 300).unwrap();
+            let (z, img) = pr.newton(z0, rho).unwrap();
+            let m = pr.model_at(rho).unwrap();
+            let flow = Flow::new(&m, pr.rtol, pr.atol).unwrap();
+            let mut fd = [[0.0; 3]; 3];
+            for c in 0..3 {
+                let h = 1e-5;
+                let (mut zp, mut zm) = ([z[0], z[1], z[2]], [z[0], z[1], z[2]]);
+                zp[c] += h;
+                zm[c] -= h;
+                let (a, b) = (flow.map(zp, 1, false).unwrap(), flow.map(zm, 1, false).unwrap());
+                for r in 0..3 {
+                    fd[r][c] = (a.z[r] - b.z[r]) / (2.0 * h);
+                }
+            }
+            let (ours, theirs) = (multipliers(&img.jac), multipliers(&fd));
+            assert!(close(&ours, &theirs, 1e-6), "{nf} rho = {rho}: {ours:?} vs {theirs:?}");
+            if rho > 0.78 {
+                assert!(img.stick_phases() >= 1, "{nf} rho = {rho} should stick");
+                // The stick phase forgets X': one multiplier is zero.
+                assert!(ours[2].abs() < 1e-9, "{nf} rho = {rho}: {ours:?}");
+            }
+        }
+    }
+}
+
+/// θ'' = h cos ωτ + sin θ − ρθ − vθ' and its variational equation
+/// [[0, 1], [cos θ − ρ, −v]], by classical RK4 (independent of DOP853).
+fn pendulum_monodromy(
+    z: [f64; 2],
+    rho: f64,
+    v: f64,
+    h: f64,
+    omega: f64,
+) -> ([f64; 2], [[f64; 2]; 2]) {
+    let f = |t: f64, y: &[f64; 6]| -> [f64; 6] {
+        let (th, w) = (y[0], y[1]);
+        let a = th.cos() - rho;
+        // Φ' = J Φ, Φ = [[y2, y3], [y4, y5]].
+        [
+            w,
+            h * (omega * t).cos() + th.sin() - rho * th - v * w,
+            y[4],
+            y[5],
+            a * y[2] - v * y[4],
+            a * y[3] - v * y[5],
+        ]
+    };
+    let period = 2.0 * std::f64::consts::PI / omega;
+    let n = 20_000;
+    let dt = period / n as f64;
+    let mut y = [z[0], z[1], 1.0, 0.0, 0.0, 1.0];
+    for k in 0..n {
+        let t = k as f64 * dt;
+        let k1 = f(t, &y);
+        let y2: [f64; 6] = std::array::from_fn(|i| y[i] + 0.5 * dt * k1[i]);
+        let k2 = f(t + 0.5 * dt, &y2);
+        let y3: [f64; 6] = std::array::from_fn(|i| y[i] + 0.5 * dt * k2[i]);
+        let k3 = f(t + 0.5 * dt, &y3);
+        let y4: [f64; 6] = std::array::from_fn(|i| y[i] + dt * k3[i]);
+        let k4 = f(t + dt, &y4);
+        for i in 0..6 {
+            y[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+    }
+    ([y[0], y[1]], [[y[2], y[3]], [y[4], y[5]]])
+}
+
+/// Eigenvalues of a 2×2 matrix, larger modulus first, as 3 multipliers with a zero.
+fn eig2(m: [[f64; 2]; 2]) -> [Multiplier; 3] {
+    let (tr, det) = (m[0][0] + m[1][1], m[0][0] * m[1][1] - m[0][1] * m[1][0]);
+    let disc = tr * tr / 4.0 - det;
+    let zero = Multiplier { re: 0.0, im: 0.0 };
+    if disc < 0.0 {
+        let im = (-disc).sqrt();
+        [Multiplier { re: tr / 2.0, im }, Multiplier { re: tr / 2.0, im: -im }, zero]
+    } else {
+        let (a, b) = (tr / 2.0 + disc.sqrt(), tr / 2.0 - disc.sqrt());
+        let (a, b) = if a.abs() >= b.abs() { (a, b) } else { (b, a) };
+        [Multiplier { re: a, im: 0.0 }, Multiplier { re: b, im: 0.0 }, zero]
+    }
+}
+
+/// With μ = 10 the cart never moves: the orbit is the pendulum's, two
+/// multipliers are the pendulum's own and the third is zero (X' is not part
+/// of the stick state). RK4 at T/20000 is accurate to ~1e-12.
+#[test]
+fn large_friction_gives_the_pendulums_multipliers() {
+    let pr = problem(&["params.mu=10"]);
+    let rho = 2.0;
+    let z0 = pr.attractor(rho, 200).unwrap();
+    let (z, img) = pr.newton(z0, rho).unwrap();
+    assert!(img.switches.is_empty() && img.stick_phases() == 1, "the cart must stick throughout");
+    let p = *pr.model_at(rho).unwrap().params();
+    let (end, mono) = pendulum_monodromy([z[0], z[1]], rho, p.v, p.h, p.omega);
+    assert!((end[0] - z[0]).abs() < 1e-8 && (end[1] - z[1]).abs() < 1e-8, "not periodic for RK4");
+    let (ours, theirs) = (multipliers(&img.jac), eig2(mono));
+    assert!(close(&ours, &theirs, 1e-8), "{ours:?} vs {theirs:?}");
+}
+
+/// At small forcing the cart sticks and the pendulum stays near θ = 0, so
+/// the multipliers approach exp(λ T) with λ the eigenvalues of
+/// A = [[0, 1], [1 − ρ, −v]]; the nonlinearity shifts them by O(θ²) ~ h².
+#[test]
+fn small_forcing_approaches_the_linearised_pendulum() {
+    let rho = 2.0;
+    let mut errs = vec![];
+    for h in [1e-2, 1e-3] {
+        let hs = format!("params.h={h}");
+        let pr = problem(&[&hs]);
+        let z0 = pr.attractor(rho, 200).unwrap();
+        let (_, img) = pr.newton(z0, rho).unwrap();
+        let p = *pr.model_at(rho).unwrap().params();
+        let period = 2.0 * std::f64::consts::PI / p.omega;
+        // λ = −v/2 ± i √(ρ − 1 − v²/4) (underdamped for ρ = 2, v = 0.8).
+        let (re, im) = (-p.v / 2.0, (rho - 1.0 - p.v * p.v / 4.0).sqrt());
+        let r = (re * period).exp();
+        let lin = [
+            Multiplier { re: r * (im * period).cos(), im: r * (im * period).sin() },
+            Multiplier { re: r * (im * period).cos(), im: -r * (im * period).sin() },
+            Multiplier { re: 0.0, im: 0.0 },
+        ];
+        let ours = multipliers(&img.jac);
+        let mut lin_sorted = lin;
+        if lin_sorted[0].im < 0.0 {
+            lin_sorted.swap(0, 1);
+        }
+        let err = ours
+            .iter()
+            .zip(&lin_sorted)
+            .map(|(a, b)| (a.re - b.re).abs().max((a.im - b.im).abs()))
+            .fold(0.0, f64::max);
+        errs.push(err);
+    }
+    assert!(errs[1] < 1e-6, "h = 1e-3: {errs:?}");
+    assert!(errs[1] < errs[0] / 20.0, "not converging like h^2: {errs:?}");
+}
