@@ -4,6 +4,9 @@
 //! variational equation when the cart cannot move, and the linearised
 //! damped pendulum at small forcing).
 
+// Index loops over matrix rows and columns read like the formulas.
+#![allow(clippy::needless_range_loop)]
+
 use capsim::analysis::continuation::floquet::{Multiplier, multipliers};
 use capsim::analysis::continuation::flow::Flow;
 use capsim::analysis::continuation::{Problem, Settings};
