@@ -205,3 +205,22 @@ fn small_forcing_approaches_the_linearised_pendulum() {
     assert!(errs[1] < 1e-6, "h = 1e-3: {errs:?}");
     assert!(errs[1] < errs[0] / 20.0, "not converging like h^2: {errs:?}");
 }
+
+/// The paper's "bifurcation at 0.7915" (Fig. 3): near ρ = 0.78 the
+/// period-1 orbit stays stable and only its switching structure changes
+/// (a stick phase appears at 0.78385 rigid / 0.78351 paper, to within the
+/// 1e-4 of `capsim sweep --locate` in validation/PAPER_CLAIMS.md).
+#[test]
+fn paper_claim_near_0_78_is_a_grazing_sliding_point() {
+    let c = capsim::analysis::continuation::claim_study(0.77, 0.80).unwrap();
+    for (v, onset) in c.variants.iter().zip([0.7839, 0.7835]) {
+        assert!(v.branch.points.iter().all(|p| p.stable), "{}", v.variant);
+        let e = v.branch.events.iter().find(|e| e.stick_phases == (0, 1)).unwrap();
+        assert!((e.value - onset).abs() < 1e-4, "{}: {}", v.variant, e.value);
+        assert!(e.bracket < 1e-8, "{}: located to {}", v.variant, e.bracket);
+        assert!(v.branch.events.iter().all(|e| e.kind.as_str() == "grazing"));
+    }
+    let md = capsim::report::continuation::claim_markdown(&c);
+    println!("{md}");
+    assert!(md.contains("no fold, period doubling or torus"));
+}

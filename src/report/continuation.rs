@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use crate::analysis::continuation::floquet;
-use crate::analysis::continuation::{Branch, ClaimStudy};
+use crate::analysis::continuation::{Branch, ClaimStudy, ClaimVariant, EventKind};
 use crate::report::plot;
 
 /// `branch.csv`: one row per branch point.
@@ -81,6 +81,10 @@ pub fn bifurcation_svg(
     plot::branch_diagram(path, &title, name, "theta [rad]", dots, &segments)
 }
 
+/// Offset in the parameter at which the claim table shows the multipliers
+/// away from each event (the bracket ends themselves are 1e-9 apart).
+const AWAY: f64 = 2e-3;
+
 /// The paper-claim section: what happens near ρ = 0.7835 / 0.7839 in each
 /// normal-force variant, with the multipliers either side.
 pub fn claim_markdown(c: &ClaimStudy) -> String {
@@ -89,19 +93,30 @@ pub fn claim_markdown(c: &ClaimStudy) -> String {
         c.scene, c.h
     );
     s.push_str(&format!("Command: `{}`\n\n", c.command));
-    s.push_str(
-        "| variant | event | rho | multipliers before | multipliers after | stick phases |\n",
-    );
-    s.push_str("|---|---|---|---|---|---|\n");
+    s.push_str(&format!(
+        "| variant | event | rho | multipliers at rho - {AWAY} | at the event (before / after) | multipliers at rho + {AWAY} | stick phases |\n"
+    ));
+    s.push_str("|---|---|---|---|---|---|---|\n");
     for v in &c.variants {
         for e in &v.branch.events {
+            let near = |x: f64| {
+                v.branch
+                    .points
+                    .iter()
+                    .min_by(|a, b| (a.value - x).abs().total_cmp(&(b.value - x).abs()))
+                    .map_or(String::from("-"), |p| {
+                        format!("{} (rho = {:.4})", floquet::list(&p.multipliers), p.value)
+                    })
+            };
             s.push_str(&format!(
-                "| {} | {} | {:.9} | {} | {} | {} -> {} |\n",
+                "| {} | {} | {:.9} | {} | {} / {} | {} | {} -> {} |\n",
                 v.variant,
                 e.kind.as_str(),
                 e.value,
+                near(e.value - AWAY),
                 floquet::list(&e.before),
                 floquet::list(&e.after),
+                near(e.value + AWAY),
                 e.stick_phases.0,
                 e.stick_phases.1
             ));
@@ -114,33 +129,50 @@ pub fn claim_markdown(c: &ClaimStudy) -> String {
     s
 }
 
-fn variant_sentence(v: &crate::analysis::continuation::ClaimVariant) -> String {
+fn variant_sentence(v: &ClaimVariant) -> String {
     let b = &v.branch;
     let all_stable = b.points.iter().all(|p| p.stable);
     let max_r = b.points.iter().map(|p| p.max_abs_multiplier).fold(0.0, f64::max);
     let smooth: Vec<&str> =
-        b.events.iter().filter(|e| e.kind.as_str() != "grazing").map(|e| e.kind.as_str()).collect();
+        b.events.iter().filter(|e| e.kind != EventKind::Grazing).map(|e| e.kind.as_str()).collect();
     let graz: Vec<String> = b
         .events
         .iter()
-        .filter(|e| e.kind.as_str() == "grazing")
+        .filter(|e| e.kind == EventKind::Grazing)
         .map(|e| {
             format!("{:.6} ({} -> {} stick phases)", e.value, e.stick_phases.0, e.stick_phases.1)
         })
         .collect();
+    let first = b.events.iter().find(|e| e.kind == EventKind::Grazing && e.stick_phases.0 == 0);
+    let jump = first.map(|e| {
+        let d = e
+            .before
+            .iter()
+            .zip(&e.after)
+            .map(|(x, y)| (x.re - y.re).hypot(x.im - y.im))
+            .fold(0.0, f64::max);
+        format!(
+            " At the first stick onset (rho = {:.6}) the multipliers change by at most {d:.1e} across the event: \
+             the map's Jacobian is continuous there (the slip reversal's saltation factor for X' tends to zero \
+             as the reversal becomes a stick), so stability does not change.",
+            e.value
+        )
+    });
     format!(
         "- **{}**: over rho in [{}, {}] the period-1 orbit is {} (largest |multiplier| {:.4}); \
-         {}; switching-structure changes at rho = {}.\n",
+         {}; switching-structure changes at rho = {}.{}\n",
         v.variant,
         v.from,
         v.to,
         if all_stable { "stable throughout" } else { "unstable somewhere" },
         max_r,
         if smooth.is_empty() {
-            "no fold, period doubling or torus: the change is not a smooth bifurcation".to_string()
+            "no fold, period doubling or torus: none of the changes is a smooth bifurcation"
+                .to_string()
         } else {
             format!("smooth bifurcations: {}", smooth.join(", "))
         },
-        if graz.is_empty() { "none".to_string() } else { graz.join(", ") }
+        if graz.is_empty() { "none".to_string() } else { graz.join(", ") },
+        jump.unwrap_or_default()
     )
 }
