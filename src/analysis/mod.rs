@@ -1,6 +1,7 @@
 //! Analyses of runs: Poincaré sections, period detection, parameter sweeps
 //! and locating where the steady state changes.
 
+pub mod basins;
 pub mod continuation;
 pub mod locate;
 pub mod optimize;

@@ -1,6 +1,7 @@
 //! Command-line interface: argument definitions and one module per
 //! subcommand. The work happens in the library.
 
+mod basins;
 mod bench;
 mod claims;
 mod continue_cmd;
@@ -52,6 +53,8 @@ enum Command {
     Optimize(optimize::OptimizeArgs),
     /// Continue a periodic orbit in a parameter: Floquet multipliers, folds, period doublings, tori, grazing.
     Continue(continue_cmd::ContinueArgs),
+    /// Basins of attraction over a grid of initial (theta, theta_dot).
+    Basins(basins::BasinsArgs),
 }
 
 pub fn main() -> ExitCode {
@@ -67,6 +70,7 @@ pub fn main() -> ExitCode {
         Command::Track(a) => track::track_cmd(a),
         Command::Optimize(a) => optimize::optimize_cmd(a),
         Command::Continue(a) => continue_cmd::continue_cmd(a),
+        Command::Basins(a) => basins::basins_cmd(a),
     };
     error::report(result)
 }

@@ -1,5 +1,6 @@
 //! Reports: SVG plots and Markdown tables.
 
+pub mod basins;
 pub mod claims;
 pub mod continuation;
 pub mod figures;

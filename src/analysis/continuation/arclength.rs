@@ -150,7 +150,7 @@ pub fn detect(a: &Point, b: &Point) -> Vec<EventKind> {
     {
         out.push(EventKind::Torus);
     }
-    if a.image.signature() != b.image.signature() {
+    if a.image.structure() != b.image.structure() {
         out.push(EventKind::Grazing);
     }
     out

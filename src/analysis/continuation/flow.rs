@@ -80,11 +80,26 @@ impl MapImage {
         if n == 0 && self.switches.is_empty() && self.initial_mode == Mode::Stick { 1 } else { n }
     }
 
-    /// The sequence of modes visited (the orbit's switching structure).
+    /// The sequence of modes visited from τ = 0.
     pub fn signature(&self) -> Vec<Mode> {
         let mut v = vec![self.initial_mode];
         v.extend(self.switches.iter().map(|s| s.to));
         v
+    }
+
+    /// The orbit's switching structure: the cyclic sequence of modes, in
+    /// its lexicographically smallest rotation (a switch passing through the
+    /// section instant τ = 0 does not change it).
+    pub fn structure(&self) -> Vec<Mode> {
+        let mut v = self.signature();
+        if v.len() > 1 && v.first() == v.last() {
+            v.pop();
+        }
+        let key = |r: usize| -> Vec<&'static str> {
+            (0..v.len()).map(|k| v[(r + k) % v.len()].as_str()).collect()
+        };
+        let best = (0..v.len()).min_by_key(|&r| key(r)).unwrap_or(0);
+        (0..v.len()).map(|k| v[(best + k) % v.len()]).collect()
     }
 }
 

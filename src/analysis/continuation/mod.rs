@@ -213,13 +213,22 @@ pub struct BranchEvent {
     pub stick_phases: (usize, usize),
     /// The sequence of contact modes over the orbit before and after.
     pub modes: (String, String),
+    /// Net travel per orbit (dimensionless ΔX) at the branch points either
+    /// side: a fold where it changes sign joins a forward and a backward orbit.
+    pub drift: (f64, f64),
 }
 
 impl BranchEvent {
     /// The `detail` column: the multipliers either side.
     pub fn detail(&self) -> String {
+        let joins = if self.kind == EventKind::Fold && self.drift.0 * self.drift.1 < 0.0 {
+            "; the mean velocity changes sign: the forward and backward (mirror) orbits meet here, \
+             a symmetry-breaking pitchfork of the symmetric orbit"
+        } else {
+            ""
+        };
         format!(
-            "multipliers before: {}; after: {}; stick phases {} -> {}; modes {} -> {}",
+            "multipliers before: {}; after: {}; stick phases {} -> {}; modes {} -> {}{joins}",
             floquet::list(&self.before),
             floquet::list(&self.after),
             self.stick_phases.0,
@@ -231,7 +240,7 @@ impl BranchEvent {
 }
 
 fn modes(p: &Point) -> String {
-    p.image.signature().iter().map(|m| m.as_str()).collect::<Vec<_>>().join(" ")
+    p.image.structure().iter().map(|m| m.as_str()).collect::<Vec<_>>().join(" ")
 }
 
 /// A continued branch.
@@ -274,7 +283,7 @@ impl Problem {
         })
     }
 
-    fn event_of(&self, l: &Located) -> BranchEvent {
+    fn event_of(&self, l: &Located, cur: &Point, next: &Point) -> BranchEvent {
         BranchEvent {
             value: 0.5 * (l.before.p() + l.after.p()),
             bracket: (l.after.p() - l.before.p()).abs(),
@@ -283,6 +292,7 @@ impl Problem {
             after: l.after.mult,
             stick_phases: (l.before.image.stick_phases(), l.after.image.stick_phases()),
             modes: (modes(&l.before), modes(&l.after)),
+            drift: (cur.image.dx, next.image.dx),
         }
     }
 
@@ -317,14 +327,14 @@ impl Problem {
                 }
             };
             for kind in arclength::detect(&cur, &next) {
-                let sig = cur.image.signature();
+                let sig = cur.image.structure();
                 let side: Box<dyn Fn(&Point) -> bool> = match kind {
-                    EventKind::Grazing => Box::new(move |p: &Point| p.image.signature() == sig),
+                    EventKind::Grazing => Box::new(move |p: &Point| p.image.structure() == sig),
                     k => Box::new(arclength::side(k)),
                 };
                 if let Ok(l) = self.locate(kind, &cur, &next, ds, &*side) {
                     points.push(self.branch_point(&l.after, Some(kind))?);
-                    events.push(self.event_of(&l));
+                    events.push(self.event_of(&l, &cur, &next));
                 }
             }
             let outside = next.p() > hi || next.p() < lo;

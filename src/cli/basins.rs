@@ -1,0 +1,135 @@
+//! `capsim basins`: which attractor each initial condition reaches.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::Args;
+
+use capsim::analysis::basins::{self, Axis, Identify};
+use capsim::analysis::poincare::SectionSettings;
+use capsim::error::OutputError;
+use capsim::report::basins as rep;
+use capsim::trace::csv::write_atomic;
+
+use super::CliError;
+
+#[derive(Args)]
+pub struct BasinsArgs {
+    /// A built-in scene or scene file.
+    pub scene: String,
+    /// KEY=FROM:TO:N, once for theta_rad and once for theta_dot_rad_s.
+    #[arg(long, value_name = "KEY=FROM:TO:N")]
+    pub grid: Vec<String>,
+    /// Forcing periods dropped before recording.
+    #[arg(long, default_value_t = 100)]
+    pub transient: usize,
+    /// Forcing periods recorded on the section.
+    #[arg(long, default_value_t = 32)]
+    pub record: usize,
+    /// Worker threads (0 = all cores); the result does not depend on it.
+    #[arg(long, default_value_t = 0)]
+    pub threads: usize,
+    #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
+    pub set: Vec<String>,
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+const KEYS: [&str; 2] = ["theta_rad", "theta_dot_rad_s"];
+
+fn parse_grid(s: &str) -> Result<(usize, Axis), CliError> {
+    let usage = |m: &str| CliError::usage(format!("--grid {s}: {m}"));
+    let (key, spec) = s
+        .split_once('=')
+        .ok_or_else(|| usage("takes KEY=FROM:TO:N, e.g. theta_rad=-1.5:1.5:40"))?;
+    let k = KEYS
+        .iter()
+        .position(|&k| k == key.trim())
+        .ok_or_else(|| usage("KEY must be theta_rad or theta_dot_rad_s"))?;
+    let parts: Vec<&str> = spec.split(':').collect();
+    let [a, b, n] = parts[..] else {
+        return Err(usage("takes KEY=FROM:TO:N"));
+    };
+    let num = |v: &str| v.trim().parse::<f64>().ok().filter(|x| x.is_finite());
+    let (Some(a), Some(b)) = (num(a), num(b)) else {
+        return Err(usage("FROM and TO must be finite numbers"));
+    };
+    let n: usize =
+        n.trim().parse().map_err(|_| usage("N must be a whole number from 1 to 1000"))?;
+    if !(1..=1000).contains(&n) {
+        return Err(usage("N must be a whole number from 1 to 1000"));
+    }
+    if n > 1 && b <= a {
+        return Err(usage("TO must be greater than FROM"));
+    }
+    Ok((k, Axis { from: a, to: b, n }))
+}
+
+pub fn basins_cmd(a: BasinsArgs) -> Result<ExitCode, CliError> {
+    let mut axes: [Option<Axis>; 2] = [None, None];
+    for g in &a.grid {
+        let (k, ax) = parse_grid(g)?;
+        if axes[k].replace(ax).is_some() {
+            return Err(CliError::usage(format!("--grid {}: given twice", KEYS[k])));
+        }
+    }
+    let [Some(theta), Some(theta_dot)] = axes else {
+        return Err(CliError::usage(
+            "give --grid theta_rad=FROM:TO:N and --grid theta_dot_rad_s=FROM:TO:M",
+        ));
+    };
+    if !(1..=100_000).contains(&a.transient) {
+        return Err(CliError::usage(format!("--transient {}: must be 1 to 100000", a.transient)));
+    }
+    if !(2..=10_000).contains(&a.record) {
+        return Err(CliError::usage(format!("--record {}: must be 2 to 10000", a.record)));
+    }
+    if a.threads > 1024 {
+        return Err(CliError::usage(format!(
+            "--threads {}: must be 0 (all cores) to 1024",
+            a.threads
+        )));
+    }
+    let model = capsim::scene::load(&a.scene, &a.set)?;
+    if model.period_tau().is_none() {
+        return Err(CliError::usage("the scene's input has no period (omega = 0)"));
+    }
+    let settings = SectionSettings {
+        transient_periods: a.transient,
+        record_periods: a.record,
+        ..Default::default()
+    };
+    let b = basins::basins(&model, theta, theta_dot, &settings, &Identify::default(), a.threads)
+        .map_err(|e| CliError::Failed(format!("thread pool: {e}")))?;
+    std::fs::create_dir_all(&a.out)
+        .map_err(|source| OutputError::Io { path: a.out.clone(), source })?;
+    write_atomic(
+        &a.out.join("basins.csv"),
+        &rep::basins_csv(&b).map_err(OutputError::encode("basins.csv"))?,
+    )?;
+    write_atomic(
+        &a.out.join("attractors.csv"),
+        &rep::attractors_csv(&b).map_err(OutputError::encode("attractors.csv"))?,
+    )?;
+    rep::basins_svg(&a.out.join("basins.svg"), &b)
+        .map_err(|e| CliError::Failed(format!("basins.svg: {e}")))?;
+    for at in &b.attractors {
+        println!(
+            "attractor {}: period {}, avg velocity {:.6e} m/s ({}), {} of {} cells",
+            at.id,
+            at.period,
+            at.avg_velocity_m_s,
+            at.direction,
+            at.cells,
+            b.cells.len()
+        );
+    }
+    let unresolved = b.cells.iter().filter(|c| c.attractor.is_none()).count();
+    println!(
+        "{} cells, {} attractors, {unresolved} unresolved -> {}",
+        b.cells.len(),
+        b.attractors.len(),
+        a.out.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,100 @@
+//! Basin outputs: `basins.csv`, `attractors.csv` and `basins.svg` (pure
+//! functions of [`Basins`]).
+
+use std::path::Path;
+
+use plotters::prelude::*;
+
+use crate::analysis::basins::Basins;
+use crate::report::plot::PALETTE;
+
+/// `basins.csv`: one row per initial condition.
+pub fn basins_csv(b: &Basins) -> Result<Vec<u8>, csv::Error> {
+    let mut w = csv::Writer::from_writer(vec![]);
+    w.write_record(["i", "j", "theta_rad", "theta_dot_rad_s", "attractor", "outcome"])?;
+    for c in &b.cells {
+        w.write_record([
+            c.i.to_string(),
+            c.j.to_string(),
+            c.theta_rad.to_string(),
+            c.theta_dot_rad_s.to_string(),
+            c.attractor.map_or(String::new(), |a| a.to_string()),
+            c.outcome.clone(),
+        ])?;
+    }
+    w.into_inner().map_err(|e| e.into_error().into())
+}
+
+/// `attractors.csv`: one row per attractor (its first section point).
+pub fn attractors_csv(b: &Basins) -> Result<Vec<u8>, csv::Error> {
+    let mut w = csv::Writer::from_writer(vec![]);
+    w.write_record([
+        "attractor",
+        "period",
+        "avg_velocity_m_s",
+        "direction",
+        "theta_rad",
+        "theta_dot_rad_s",
+        "x_dot_m_s",
+        "cells",
+        "basin_fraction",
+    ])?;
+    let n = b.cells.len().max(1) as f64;
+    for a in &b.attractors {
+        let p = a.points.first().copied().unwrap_or([f64::NAN; 3]);
+        w.write_record([
+            a.id.to_string(),
+            a.period.to_string(),
+            a.avg_velocity_m_s.to_string(),
+            a.direction.clone(),
+            p[0].to_string(),
+            p[1].to_string(),
+            p[2].to_string(),
+            a.cells.to_string(),
+            (a.cells as f64 / n).to_string(),
+        ])?;
+    }
+    w.into_inner().map_err(|e| e.into_error().into())
+}
+
+/// `basins.svg`: each cell coloured by its attractor (grey: none).
+pub fn basins_svg(path: &Path, b: &Basins) -> Result<(), Box<dyn std::error::Error>> {
+    let root = SVGBackend::new(path, (760, 640)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let half = |a: &crate::analysis::basins::Axis| {
+        if a.n > 1 { 0.5 * (a.to - a.from) / (a.n - 1) as f64 } else { 0.5 }
+    };
+    let (hx, hy) = (half(&b.theta), half(&b.theta_dot));
+    let legend: Vec<String> = b
+        .attractors
+        .iter()
+        .map(|a| {
+            format!(
+                "{}: period {}, {:.3e} m/s ({})",
+                a.id, a.period, a.avg_velocity_m_s, a.direction
+            )
+        })
+        .collect();
+    let mut chart = ChartBuilder::on(&root)
+        .caption("basins of attraction", ("sans-serif", 16))
+        .margin(8)
+        .x_label_area_size(32)
+        .y_label_area_size(60)
+        .build_cartesian_2d(
+            (b.theta.from - hx)..(b.theta.to + hx),
+            (b.theta_dot.from - hy)..(b.theta_dot.to + hy),
+        )?;
+    chart.configure_mesh().x_desc("theta(0) [rad]").y_desc("theta_dot(0) [rad/s]").draw()?;
+    let color =
+        |a: Option<usize>| a.map_or(RGBColor(190, 190, 190), |k| PALETTE[k % PALETTE.len()]);
+    chart.draw_series(b.cells.iter().map(|c| {
+        let (x, y) = (c.theta_rad, c.theta_dot_rad_s);
+        Rectangle::new([(x - hx, y - hy), (x + hx, y + hy)], color(c.attractor).filled())
+    }))?;
+    for (k, text) in legend.iter().enumerate() {
+        let style = ("sans-serif", 13).into_font().color(&color(Some(k)));
+        root.draw(&Text::new(text.clone(), (80, 40 + 16 * k as i32), style))?;
+    }
+    root.present()?;
+    Ok(())
+}
