@@ -1,0 +1,48 @@
+//! Basins of attraction: where continuation shows two stable orbits at one
+//! parameter value, the basin map finds both, and the map does not depend on
+//! the number of threads.
+
+use capsim::analysis::basins::{Axis, Identify, basins};
+use capsim::analysis::continuation::{Problem, Settings};
+use capsim::analysis::poincare::SectionSettings;
+
+/// paper-fig3 at ρ = 0.9 (the scene's own value): continuing the forward
+/// orbit in ρ it folds at ρ ≈ 1.0055 and comes back to 0.9 as a second,
+/// backward-moving stable orbit (the system's mirror symmetry θ → −θ,
+/// X → −X, τ → τ + T/2 maps one onto the other). A coarse grid of initial
+/// conditions must reach both.
+#[test]
+fn basin_map_finds_both_stable_orbits_of_the_continuation() {
+    let pr = Problem::new("paper-fig3", &[], "params.rho", 1).unwrap();
+    let branch = pr.continue_branch(0.9, 1.02, &Settings::for_range(0.9, 1.02)).unwrap();
+    assert!(branch.events.iter().any(|e| e.kind.as_str() == "fold"));
+    let (first, last) = (&branch.points[0], branch.points.last().unwrap());
+    assert_eq!((first.value, last.value), (0.9, 0.9), "the branch returns to 0.9");
+    assert!(first.stable && last.stable);
+    assert!(first.avg_velocity_m_s > 1e-3 && last.avg_velocity_m_s < -1e-3);
+
+    let model = pr.model_at(0.9).unwrap();
+    let theta = Axis { from: -1.2, to: 1.2, n: 5 };
+    let theta_dot = Axis { from: -4.0, to: 4.0, n: 5 };
+    let s = SectionSettings { transient_periods: 100, record_periods: 8, ..Default::default() };
+    let b1 = basins(&model, theta, theta_dot, &s, &Identify::default(), 1).unwrap();
+    let b2 = basins(&model, theta, theta_dot, &s, &Identify::default(), 2).unwrap();
+    assert_eq!(b1, b2, "the basin map depends on the thread count");
+
+    let sc = model.scale();
+    // Section points settle to the sections' period_tol (1e-6) at rtol 1e-10.
+    let matches = |p: &capsim::analysis::continuation::BranchPoint| {
+        b1.attractors.iter().any(|a| {
+            a.points.iter().any(|q| {
+                (q[0] - p.theta_rad).abs() < 1e-5
+                    && (q[1] - p.theta_dot_rad_s).abs() < 1e-5 * sc.omega_n()
+                    && (q[2] - p.x_dot_m_s).abs() < 1e-5 * sc.l_m * sc.omega_n()
+                    && (a.avg_velocity_m_s - p.avg_velocity_m_s).abs() < 1e-7
+            })
+        })
+    };
+    assert!(matches(first), "forward orbit not in the basin map: {:?}", b1.attractors);
+    assert!(matches(last), "backward orbit not in the basin map: {:?}", b1.attractors);
+    let dirs: Vec<&str> = b1.attractors.iter().map(|a| a.direction.as_str()).collect();
+    assert!(dirs.contains(&"forward") && dirs.contains(&"backward"));
+}
