@@ -224,3 +224,25 @@ fn paper_claim_near_0_78_is_a_grazing_sliding_point() {
     println!("{md}");
     assert!(md.contains("no fold, period doubling or torus"));
 }
+
+/// The model is mirror-symmetric (θ → −θ, X → −X, τ → τ + T/2), so the
+/// fold where the forward and backward orbits meet is the pitchfork of the
+/// symmetric (zero-drift) orbit: continuing that orbit from ρ = 1.5 down
+/// finds a multiplier through +1 at the same ρ (1e-7: both located to 1e-9,
+/// each on its own branch; the symmetric orbit drifts by < 1e-8 m/s against
+/// ~1e-2 m/s of the moving ones, integration error at rtol 1e-12, away from
+/// the located point itself, where Newton is near-singular).
+#[test]
+fn the_fold_of_the_moving_orbits_is_the_pitchfork_of_the_symmetric_orbit() {
+    let pr = problem(&[]);
+    let sym = pr.continue_branch(1.5, 0.95, &Settings::for_range(1.5, 0.95)).unwrap();
+    assert!(
+        sym.points.iter().filter(|p| p.event.is_none()).all(|p| p.avg_velocity_m_s.abs() < 1e-8),
+        "not the symmetric orbit"
+    );
+    let bp: Vec<_> = sym.events.iter().filter(|e| e.kind.as_str() == "branch-point").collect();
+    assert_eq!(bp.len(), 1, "{:?}", sym.events);
+    let moving = pr.continue_branch(0.98, 1.02, &Settings::for_range(0.98, 1.02)).unwrap();
+    let fold = moving.events.iter().find(|e| e.kind.as_str() == "fold").unwrap();
+    assert!((fold.value - bp[0].value).abs() < 1e-7, "{} vs {}", fold.value, bp[0].value);
+}

@@ -140,6 +140,10 @@ pub fn detect(a: &Point, b: &Point) -> Vec<EventKind> {
     if a.tangent[3].signum() != b.tangent[3].signum() {
         out.push(EventKind::Fold);
     }
+    let bp = |p: &Point| floquet::branch_point_test(&p.mult) > 0.0;
+    if bp(a) != bp(b) && !out.contains(&EventKind::Fold) {
+        out.push(EventKind::BranchPoint);
+    }
     let pd = |p: &Point| floquet::period_doubling_test(&p.mult) > 0.0;
     if pd(a) != pd(b) {
         out.push(EventKind::PeriodDoubling);
@@ -160,6 +164,7 @@ pub fn detect(a: &Point, b: &Point) -> Vec<EventKind> {
 pub fn side(kind: EventKind) -> fn(&Point) -> bool {
     match kind {
         EventKind::Fold => |p| p.tangent[3] > 0.0,
+        EventKind::BranchPoint => |p| floquet::branch_point_test(&p.mult) > 0.0,
         EventKind::PeriodDoubling => |p| floquet::period_doubling_test(&p.mult) > 0.0,
         EventKind::Torus => |p| floquet::torus_test(&p.mult) > 0.0,
         EventKind::Grazing => |p| p.image.stick_phases() > 0,

@@ -61,6 +61,12 @@ pub fn is_stable(mu: &[Multiplier; 3]) -> bool {
     spectral_radius(mu) < 1.0
 }
 
+/// Π(λ − 1): changes sign where a real multiplier crosses +1 (a fold, or a
+/// branch point where the branch does not turn).
+pub fn branch_point_test(mu: &[Multiplier; 3]) -> f64 {
+    mu.iter().map(|m| m.c() - 1.0).product::<Complex<f64>>().re
+}
+
 /// Π(λ + 1): changes sign where a real multiplier crosses −1 (period doubling).
 pub fn period_doubling_test(mu: &[Multiplier; 3]) -> f64 {
     mu.iter().map(|m| m.c() + 1.0).product::<Complex<f64>>().re

@@ -66,6 +66,10 @@ impl From<ContError> for StudyError {
 pub enum EventKind {
     /// A real multiplier through +1 where the branch turns in p.
     Fold,
+    /// A real multiplier through +1 where the branch does not turn: a branch
+    /// point (in this mirror-symmetric model, the symmetry-breaking pitchfork
+    /// where the forward and backward orbits split off the symmetric one).
+    BranchPoint,
     /// A real multiplier through −1.
     PeriodDoubling,
     /// A complex pair through the unit circle (Neimark–Sacker).
@@ -79,6 +83,7 @@ impl EventKind {
     pub fn as_str(self) -> &'static str {
         match self {
             EventKind::Fold => "fold",
+            EventKind::BranchPoint => "branch-point",
             EventKind::PeriodDoubling => "period-doubling",
             EventKind::Torus => "torus",
             EventKind::Grazing => "grazing",
