@@ -77,8 +77,10 @@ pub fn continue_cmd(a: ContinueArgs) -> Result<ExitCode, CliError> {
     validate(&a)?;
     let pr = Problem::new(&a.scene, &a.set, &a.param, a.period)?;
     // Both ends must be valid values of the key (exit 2 naming it otherwise).
-    for v in [a.from, a.to] {
-        let m = pr.model_at(v)?;
+    for (flag, v) in [("--from", a.from), ("--to", a.to)] {
+        let m = pr
+            .model_at(v)
+            .map_err(|e| CliError::usage(format!("--param {} with {flag} {v}: {e}", a.param)))?;
         if m.period_tau().is_none() {
             return Err(CliError::usage("the scene's input has no period (omega = 0)"));
         }
@@ -116,7 +118,14 @@ pub fn continue_cmd(a: ContinueArgs) -> Result<ExitCode, CliError> {
     rep::bifurcation_svg(&a.out.join("bifurcation.svg"), &branch, &dots)
         .map_err(|e| CliError::Failed(format!("bifurcation.svg: {e}")))?;
     for e in &branch.events {
-        println!("{} at {} = {:.9}: {}", e.kind.as_str(), a.param, e.value, e.detail());
+        println!(
+            "{} at {} = {:.9} (bracket {:.1e}): {}",
+            e.kind.as_str(),
+            a.param,
+            e.value,
+            e.bracket,
+            e.detail()
+        );
     }
     if let Some(why) = &branch.stopped {
         eprintln!("continuation stopped early: {why}");

@@ -110,13 +110,14 @@ impl Problem {
         s_b: f64,
         side: &dyn Fn(&Point) -> bool,
     ) -> Result<Located, ContError> {
+        if kind == EventKind::Fold {
+            return self.locate_fold(a, s_b);
+        }
         let (mut lo, mut hi) = (0.0, s_b);
         let (mut p_lo, mut p_hi) = (a.clone(), b.clone());
         let side_a = side(a);
-        // Near a fold p is flat in s: ask for a narrow s-bracket as well.
-        let s_tol = if kind == EventKind::Fold { 1e-5 } else { f64::INFINITY };
         for _ in 0..80 {
-            if (p_hi.p() - p_lo.p()).abs() < LOCATE_TOL && hi - lo < s_tol {
+            if (p_hi.p() - p_lo.p()).abs() < LOCATE_TOL {
                 break;
             }
             let mid = 0.5 * (lo + hi);
@@ -130,6 +131,37 @@ impl Problem {
             }
         }
         Ok(Located { kind, before: p_lo, after: p_hi })
+    }
+}
+
+impl Problem {
+    /// A fold is the extremum of p along the branch: golden-section search
+    /// on p(s) over [0, s_b] (not the zero of the tangent's p-component,
+    /// which is ill-conditioned next to a pitchfork, where the branch's
+    /// tangent space is nearly two-dimensional). Next to a pitchfork the
+    /// corrector can also land on the crossing branch, which limits the
+    /// location there to ~1e-7 in p.
+    fn locate_fold(&self, a: &Point, s_b: f64) -> Result<Located, ContError> {
+        const R: f64 = 0.618_033_988_749_894_8;
+        let dir = a.tangent[3].signum();
+        let (mut lo, mut hi) = (0.0, s_b);
+        let (mut x1, mut x2) = (hi - R * (hi - lo), lo + R * (hi - lo));
+        let (mut q1, mut q2) = (self.at(a, x1)?, self.at(a, x2)?);
+        // p varies as (s − s*)² near the fold: stop when s is known to 1e-6.
+        while hi - lo > 1e-6 {
+            if dir * q1.p() > dir * q2.p() {
+                hi = x2;
+                (x2, q2) = (x1, q1);
+                x1 = hi - R * (hi - lo);
+                q1 = self.at(a, x1)?;
+            } else {
+                lo = x1;
+                (x1, q1) = (x2, q2);
+                x2 = lo + R * (hi - lo);
+                q2 = self.at(a, x2)?;
+            }
+        }
+        Ok(Located { kind: EventKind::Fold, before: q1, after: q2 })
     }
 }
 
