@@ -46,3 +46,47 @@ fn basin_map_finds_both_stable_orbits_of_the_continuation() {
     let dirs: Vec<&str> = b1.attractors.iter().map(|a| a.direction.as_str()).collect();
     assert!(dirs.contains(&"forward") && dirs.contains(&"backward"));
 }
+
+fn capsim(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_capsim")).args(args).output().unwrap()
+}
+
+/// Bad grids stop with exit 2 naming the flag; a good one writes the three files.
+#[test]
+fn basins_cli_validates_and_writes() {
+    let out = std::env::temp_dir().join(format!("capsim-basins-{}", std::process::id()));
+    let o = out.to_str().unwrap();
+    for bad in [
+        ["--grid", "theta_rad=1:0:4", "--grid", "theta_dot_rad_s=0:1:3"],
+        ["--grid", "theta=0:1:4", "--grid", "theta_dot_rad_s=0:1:3"],
+        ["--grid", "theta_rad=0:1:0", "--grid", "theta_dot_rad_s=0:1:3"],
+        ["--grid", "theta_rad=0:1:2", "--grid", "theta_rad=0:1:3"],
+    ] {
+        let mut a = vec!["basins", "paper-fig3", "--out", o];
+        a.extend(bad);
+        let r = capsim(&a);
+        assert_eq!(r.status.code(), Some(2), "{a:?}");
+        assert!(String::from_utf8_lossy(&r.stderr).contains("--grid"), "{a:?}");
+    }
+    let r = capsim(&[
+        "basins",
+        "paper-fig3",
+        "--grid",
+        "theta_rad=-1:1:2",
+        "--grid",
+        "theta_dot_rad_s=-2:2:2",
+        "--transient",
+        "60",
+        "--record",
+        "4",
+        "--out",
+        o,
+    ]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let basins = std::fs::read_to_string(out.join("basins.csv")).unwrap();
+    assert_eq!(basins.lines().count(), 5);
+    let att = std::fs::read_to_string(out.join("attractors.csv")).unwrap();
+    assert!(att.starts_with("attractor,period,avg_velocity_m_s,direction,"));
+    assert!(std::fs::read_to_string(out.join("basins.svg")).unwrap().contains("<svg"));
+    let _ = std::fs::remove_dir_all(&out);
+}

@@ -246,3 +246,89 @@ fn the_fold_of_the_moving_orbits_is_the_pitchfork_of_the_symmetric_orbit() {
     let fold = moving.events.iter().find(|e| e.kind.as_str() == "fold").unwrap();
     assert!((fold.value - bp[0].value).abs() < 1e-7, "{} vs {}", fold.value, bp[0].value);
 }
+
+/// `--period 2` continues fixed points of P²: on a period-1 orbit its
+/// multipliers are the squares of the period-1 ones (1e-8: two independent
+/// integrations at rtol 1e-12).
+#[test]
+fn period_two_multipliers_are_squares_on_a_period_one_orbit() {
+    let one = problem(&[]);
+    let two = Problem::new("paper-fig3", &[], "params.rho", 2).unwrap();
+    let z0 = one.attractor(1.4, 200).unwrap();
+    let (z1, img1) = one.newton(z0, 1.4).unwrap();
+    let (z2, img2) = two.newton(z0, 1.4).unwrap();
+    assert!((0..3).all(|i| (z1[i] - z2[i]).abs() < 1e-9));
+    let (m1, m2) = (multipliers(&img1.jac), multipliers(&img2.jac));
+    let sq: Vec<(f64, f64)> =
+        m1.iter().map(|m| (m.re * m.re - m.im * m.im, 2.0 * m.re * m.im)).collect();
+    for a in &m2 {
+        // λ² of a conjugate pair keeps the order by modulus; compare as a set.
+        assert!(
+            sq.iter().any(|s| (a.re - s.0).abs() < 1e-8 && (a.im - s.1).abs() < 1e-8),
+            "{m2:?} vs {sq:?}"
+        );
+    }
+}
+
+fn capsim(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_capsim")).args(args).output().unwrap()
+}
+
+/// Bad flag values stop before any work with exit 2 and name the flag.
+#[test]
+fn continue_rejects_bad_flags_with_exit_2() {
+    let out = std::env::temp_dir().join(format!("capsim-cont-bad-{}", std::process::id()));
+    let o = out.to_str().unwrap();
+    for (args, flag) in [
+        (vec!["--from", "1", "--to", "1"], "--to"),
+        (vec!["--from", "1", "--to", "2", "--period", "0"], "--period"),
+        (vec!["--from", "nan", "--to", "2"], "--from"),
+        (vec!["--from", "1", "--to", "2", "--param", "params.rhoo"], "--param"),
+    ] {
+        let mut a = vec!["continue", "paper-fig3", "--out", o];
+        if !args.contains(&"--param") {
+            a.extend(["--param", "params.rho"]);
+        }
+        a.extend(args.iter());
+        let r = capsim(&a);
+        assert_eq!(r.status.code(), Some(2), "{a:?}");
+        assert!(
+            String::from_utf8_lossy(&r.stderr).contains(flag),
+            "{a:?}: {}",
+            String::from_utf8_lossy(&r.stderr)
+        );
+    }
+    assert!(!out.exists(), "nothing is written on bad input");
+}
+
+/// The three output files, with the contract's columns.
+#[test]
+fn continue_writes_branch_events_and_svg() {
+    let out = std::env::temp_dir().join(format!("capsim-cont-{}", std::process::id()));
+    let o = out.to_str().unwrap();
+    let r = capsim(&[
+        "continue",
+        "paper-fig3",
+        "--param",
+        "params.rho",
+        "--from",
+        "0.78",
+        "--to",
+        "0.79",
+        "--sweep-steps",
+        "3",
+        "--out",
+        o,
+    ]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let branch = std::fs::read_to_string(out.join("branch.csv")).unwrap();
+    assert_eq!(
+        branch.lines().next().unwrap(),
+        "value,period,stable,max_abs_multiplier,mult1_re,mult1_im,mult2_re,mult2_im,mult3_re,mult3_im,theta_rad,theta_dot_rad_s,x_dot_m_s,avg_velocity_m_s,stick_phases_per_period,event"
+    );
+    let events = std::fs::read_to_string(out.join("events.csv")).unwrap();
+    assert_eq!(events.lines().next().unwrap(), "value,kind,detail");
+    assert!(events.lines().skip(1).any(|l| l.contains(",grazing,")));
+    assert!(std::fs::read_to_string(out.join("bifurcation.svg")).unwrap().contains("<svg"));
+    let _ = std::fs::remove_dir_all(&out);
+}
