@@ -61,12 +61,19 @@ fn stable_branch_equals_the_sweeps_attractor() {
 /// are the eigenvalues of a central finite-difference Jacobian of the
 /// event-exact map (step 1e-5: truncation ~1e-10, integration noise
 /// 1e-13 / 1e-5 ~ 1e-8), on an orbit without stick (ρ = 0.75) and on orbits
-/// with one and two stick phases per period (ρ = 0.785, 0.79).
+/// with one and two stick phases per period (ρ = 0.785, 0.79); for both
+/// normal forces, and with static above kinetic friction (the field jumps at
+/// break-away, so that saltation matrix is not the identity).
 #[test]
 fn multipliers_equal_finite_difference_jacobian_eigenvalues() {
-    for nf in ["rigid", "paper"] {
-        let set = format!("model.normal_force={nf}");
-        let pr = problem(&[&set]);
+    for nf in ["rigid", "paper", "static"] {
+        let sets: Vec<String> = if nf == "static" {
+            vec!["params.mu_static=0.015".into(), "params.mu_kinetic=0.01".into()]
+        } else {
+            vec![format!("model.normal_force={nf}")]
+        };
+        let sets: Vec<&str> = sets.iter().map(|s| s.as_str()).collect();
+        let pr = problem(&sets);
         for rho in [0.75, 0.785, 0.79] {
             let z0 = pr.attractor(rho, 300).unwrap();
             let (z, img) = pr.newton(z0, rho).unwrap();
