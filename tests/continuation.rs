@@ -235,7 +235,7 @@ fn paper_claim_near_0_78_is_a_grazing_sliding_point() {
 /// The model is mirror-symmetric (θ → −θ, X → −X, τ → τ + T/2), so the
 /// fold where the forward and backward orbits meet is the pitchfork of the
 /// symmetric (zero-drift) orbit: continuing that orbit from ρ = 1.5 down
-/// finds a multiplier through +1 at the same ρ (1e-7: both located to 1e-9,
+/// finds a multiplier through +1 at the same ρ (1e-8: both located to 1e-9,
 /// each on its own branch; the symmetric orbit drifts by < 1e-8 m/s against
 /// ~1e-2 m/s of the moving ones, integration error at rtol 1e-12, away from
 /// the located point itself, where Newton is near-singular).
@@ -251,7 +251,7 @@ fn the_fold_of_the_moving_orbits_is_the_pitchfork_of_the_symmetric_orbit() {
     assert_eq!(bp.len(), 1, "{:?}", sym.events);
     let moving = pr.continue_branch(0.98, 1.02, &Settings::for_range(0.98, 1.02)).unwrap();
     let fold = moving.events.iter().find(|e| e.kind.as_str() == "fold").unwrap();
-    assert!((fold.value - bp[0].value).abs() < 1e-7, "{} vs {}", fold.value, bp[0].value);
+    assert!((fold.value - bp[0].value).abs() < 1e-8, "{} vs {}", fold.value, bp[0].value);
 }
 
 /// `--period 2` continues fixed points of P²: on a period-1 orbit its

@@ -41,6 +41,8 @@ pub struct Located {
     pub before: Point,
     /// See `before`.
     pub after: Point,
+    /// The event's parameter value.
+    pub value: f64,
 }
 
 fn jacobian4(e: &super::shooting::Eval, t: &[f64; 4]) -> Matrix4<f64> {
@@ -111,7 +113,7 @@ impl Problem {
         side: &dyn Fn(&Point) -> bool,
     ) -> Result<Located, ContError> {
         if kind == EventKind::Fold {
-            return self.locate_fold(a, s_b);
+            return self.locate_fold(a, b, s_b);
         }
         let (mut lo, mut hi) = (0.0, s_b);
         let (mut p_lo, mut p_hi) = (a.clone(), b.clone());
@@ -130,7 +132,8 @@ impl Problem {
                 p_hi = m;
             }
         }
-        Ok(Located { kind, before: p_lo, after: p_hi })
+        let value = 0.5 * (p_lo.p() + p_hi.p());
+        Ok(Located { kind, before: p_lo, after: p_hi, value })
     }
 }
 
@@ -138,31 +141,67 @@ impl Problem {
     /// A fold is the extremum of p along the branch: golden-section search
     /// on p(s) over [0, s_b] (not the zero of the tangent's p-component,
     /// which is ill-conditioned next to a pitchfork, where the branch's
-    /// tangent space is nearly two-dimensional). Next to a pitchfork the
-    /// corrector can also land on the crossing branch, which limits the
-    /// location there to ~1e-7 in p.
-    fn locate_fold(&self, a: &Point, s_b: f64) -> Result<Located, ContError> {
+    /// tangent space is nearly two-dimensional). Trial points are predicted
+    /// on the cubic Hermite through `a` and `b` (error O(Δs⁴), so the
+    /// corrector stays on this branch next to a crossing one),
+    /// the search stops at 1e-4 in s, before it gets so close to a pitchfork
+    /// that the corrector could land on the crossing branch, and the value
+    /// is the vertex of the parabola through the three best trial points
+    /// (error O(Δs³)).
+    fn locate_fold(&self, a: &Point, b: &Point, s_b: f64) -> Result<Located, ContError> {
         const R: f64 = 0.618_033_988_749_894_8;
         let dir = a.tangent[3].signum();
+        let t = a.tangent;
+        // Cubic Hermite through a and b with their tangents (chord length L).
+        let l = (0..4).map(|i| (b.u[i] - a.u[i]).powi(2)).sum::<f64>().sqrt();
+        let trial = |x: f64| {
+            let w = x / s_b;
+            let (w2, w3) = (w * w, w * w * w);
+            let (h00, h10, h01, h11) =
+                (2.0 * w3 - 3.0 * w2 + 1.0, w3 - 2.0 * w2 + w, -2.0 * w3 + 3.0 * w2, w3 - w2);
+            let pred = [0, 1, 2, 3].map(|i| {
+                h00 * a.u[i] + h10 * l * a.tangent[i] + h01 * b.u[i] + h11 * l * b.tangent[i]
+            });
+            self.correct(pred, &t)
+        };
+        let mut seen: Vec<(f64, f64)> = vec![(0.0, a.p()), (s_b, b.p())];
         let (mut lo, mut hi) = (0.0, s_b);
         let (mut x1, mut x2) = (hi - R * (hi - lo), lo + R * (hi - lo));
-        let (mut q1, mut q2) = (self.at(a, x1)?, self.at(a, x2)?);
-        // p varies as (s − s*)² near the fold: stop when s is known to 1e-6.
-        while hi - lo > 1e-6 {
+        let (mut q1, mut q2) = (trial(x1)?, trial(x2)?);
+        seen.extend([(x1, q1.p()), (x2, q2.p())]);
+        while hi - lo > 1e-4 {
             if dir * q1.p() > dir * q2.p() {
                 hi = x2;
                 (x2, q2) = (x1, q1);
                 x1 = hi - R * (hi - lo);
-                q1 = self.at(a, x1)?;
+                q1 = trial(x1)?;
+                seen.push((x1, q1.p()));
             } else {
                 lo = x1;
                 (x1, q1) = (x2, q2);
                 x2 = lo + R * (hi - lo);
-                q2 = self.at(a, x2)?;
+                q2 = trial(x2)?;
+                seen.push((x2, q2.p()));
             }
         }
-        Ok(Located { kind: EventKind::Fold, before: q1, after: q2 })
+        seen.sort_by(|u, v| (dir * v.1).total_cmp(&(dir * u.1)));
+        let value = parabola_vertex(&seen[..3]).unwrap_or(seen[0].1);
+        Ok(Located { kind: EventKind::Fold, before: q1, after: q2, value })
     }
+}
+
+/// The extreme value of the parabola through three (s, p) points.
+fn parabola_vertex(pts: &[(f64, f64)]) -> Option<f64> {
+    let [(x0, y0), (x1, y1), (x2, y2)] = [pts[0], pts[1], pts[2]];
+    let d01 = (y1 - y0) / (x1 - x0);
+    let d12 = (y2 - y1) / (x2 - x1);
+    let c = (d12 - d01) / (x2 - x0);
+    if !(c.is_finite() && c != 0.0) {
+        return None;
+    }
+    // p = y0 + d01 (s − x0) + c (s − x0)(s − x1); dp/ds = 0 at s*.
+    let s = 0.5 * (x0 + x1) - d01 / (2.0 * c);
+    Some(y0 + d01 * (s - x0) + c * (s - x0) * (s - x1))
 }
 
 /// Which events happen between two neighbouring points (by sign changes of

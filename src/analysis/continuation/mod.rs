@@ -290,7 +290,7 @@ impl Problem {
 
     fn event_of(&self, l: &Located, cur: &Point, next: &Point) -> BranchEvent {
         BranchEvent {
-            value: 0.5 * (l.before.p() + l.after.p()),
+            value: l.value,
             bracket: (l.after.p() - l.before.p()).abs(),
             kind: l.kind,
             before: l.before.mult,
