@@ -17,7 +17,17 @@ fn commands(scene: &str) -> Vec<Vec<String>> {
         vec!["run".into(), s.clone(), "--out".into(), out.clone()],
         vec!["plot".into(), s.clone(), "--out".into(), out.clone()],
         vec!["validate".into(), s.clone(), "--out".into(), out.clone()],
-        vec!["sweep".into(), s.clone(), "--param".into(), "params.rho".into(), "--range=0.5:1".into(), "--steps".into(), "2".into(), "--out".into(), out.clone()],
+        vec![
+            "sweep".into(),
+            s.clone(),
+            "--param".into(),
+            "params.rho".into(),
+            "--range=0.5:1".into(),
+            "--steps".into(),
+            "2".into(),
+            "--out".into(),
+            out.clone(),
+        ],
         vec!["track".into(), s.clone(), "--out".into(), out.clone()],
         vec!["optimize".into(), s.clone(), "--iters".into(), "1".into()],
     ]
@@ -57,7 +67,9 @@ fn a_missing_scene_file_is_bad_input_everywhere() {
 
 #[test]
 fn tracking_commands_refuse_a_scene_without_a_profile() {
-    for cmd in [vec!["track", "paper-fig6-rho0.9"], vec!["optimize", "paper-fig6-rho0.9", "--iters", "1"]] {
+    for cmd in
+        [vec!["track", "paper-fig6-rho0.9"], vec!["optimize", "paper-fig6-rho0.9", "--iters", "1"]]
+    {
         let (code, err) = capsim(&cmd);
         assert_eq!(code, Some(2), "{cmd:?}: {err}");
         assert!(err.contains("not a tracking scene"), "{err}");
@@ -70,9 +82,18 @@ fn bad_flag_values_are_bad_input() {
         (vec!["optimize", "--torque-limit-nm", "-1"], "--torque-limit-nm -1"),
         (vec!["optimize", "--energy-limit-j", "nan"], "--energy-limit-j NaN"),
         (vec!["optimize", "--iters", "0"], "--iters 0"),
-        (vec!["validate", "paper-fig6-rho0.9", "--max", "final_x_rel=abc"], "--max final_x_rel=abc"),
-        (vec!["run", "paper-fig6-rho0.9", "--set", "engine.dt_s=100", "--engine", "rapier"], "engine.dt_s = 100 s"),
-        (vec!["run", "paper-fig6-rho0.9", "--set", "run.output_interval_s=1e-12"], "rows of trace.csv"),
+        (
+            vec!["validate", "paper-fig6-rho0.9", "--max", "final_x_rel=abc"],
+            "--max final_x_rel=abc",
+        ),
+        (
+            vec!["run", "paper-fig6-rho0.9", "--set", "engine.dt_s=100", "--engine", "rapier"],
+            "engine.dt_s = 100 s",
+        ),
+        (
+            vec!["run", "paper-fig6-rho0.9", "--set", "run.output_interval_s=1e-12"],
+            "rows of trace.csv",
+        ),
         (vec!["run", "paper-fig6-rho0.9", "--set", "name=../../x"], "`name`"),
         (vec!["sweep", "paper-fig3", "--range", "a:b", "--steps", "2"], "--range a:b"),
         (vec!["sweep", "paper-fig3", "--shard", "3/2", "--steps", "2"], "--shard 3/2"),
@@ -90,7 +111,14 @@ fn a_solver_failure_is_exit_1_and_liftoff_is_exit_3() {
     let out = out.to_string_lossy().to_string();
     // lambda = 0.01 with mu = 2: Painlevé's paradox stops the ODE with an error.
     let (code, err) = capsim(&[
-        "run", "paper-fig6-rho0.9", "--out", &out, "--set", "params.lambda=0.01", "--set", "params.mu=2",
+        "run",
+        "paper-fig6-rho0.9",
+        "--out",
+        &out,
+        "--set",
+        "params.lambda=0.01",
+        "--set",
+        "params.mu=2",
     ]);
     assert_eq!(code, Some(1), "{err}");
     assert!(err.contains("Painlevé"), "{err}");

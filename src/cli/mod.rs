@@ -1,9 +1,11 @@
 //! Command-line interface: argument definitions and one module per
 //! subcommand. The work happens in the library.
 
+mod basins;
 mod bench;
 mod claims;
 mod completions;
+mod continue_cmd;
 pub mod error;
 mod interrupt;
 mod list;
@@ -84,6 +86,16 @@ enum Command {
         after_help = "Examples:\n  capsim man | man -l -\n  capsim man --out target/man && man -l target/man/capsim-run.1"
     )]
     Man(completions::ManArgs),
+    /// Continue a periodic orbit in a parameter: Floquet multipliers, folds, period doublings, tori, grazing.
+    #[command(
+        after_help = "Examples:\n  capsim continue paper-fig3 --param params.rho --from 0.77 --to 0.80 --out out/cont\n  capsim continue paper-fig3 --param params.rho --from 1.5 --to 0.95 --set model.normal_force=paper --out out/cont-paper"
+    )]
+    Continue(continue_cmd::ContinueArgs),
+    /// Basins of attraction over a grid of initial (theta, theta_dot).
+    #[command(
+        after_help = "Examples:\n  capsim basins paper-fig3 --grid theta_rad=-1.5:1.5:30 --grid theta_dot_rad_s=-6:6:30 --out out/basins"
+    )]
+    Basins(basins::BasinsArgs),
 }
 
 /// The clap definition of the whole CLI (parser, completions and man pages),
@@ -113,6 +125,8 @@ pub fn main() -> ExitCode {
         Command::Optimize(a) => optimize::optimize_cmd(a),
         Command::Completions(a) => completions::completions(a),
         Command::Man(a) => completions::man(a),
+        Command::Continue(a) => continue_cmd::continue_cmd(a),
+        Command::Basins(a) => basins::basins_cmd(a),
     };
     error::report(result)
 }

@@ -65,6 +65,8 @@ pub fn markdown(st: &ClaimsStudy) -> String {
         "\nv̄ is the average velocity over the last 20 % of 100 forcing periods (`capsim run SCENE`).\n"
     );
     s.push_str(&reading(st));
+    let _ = writeln!(s);
+    s.push_str(&super::continuation::claim_markdown(&st.continuation));
     let _ = writeln!(
         s,
         "\nThe sweeps themselves: `cargo run --release -- sweep paper-fig3 --locate stick-onset --locate period-change [--set model.normal_force=paper]`, `... sweep paper-fig3 --set params.h=1.0`, `... sweep paper-fig8`."
@@ -181,9 +183,25 @@ fn reading(st: &ClaimsStudy) -> String {
         .iter()
         .flat_map(|f| &f.located)
         .any(|l| l.feature == Feature::PeriodChange && (l.value - 0.7915).abs() < 0.05);
+    let cont = &st.continuation;
+    let smooth = cont
+        .variants
+        .iter()
+        .flat_map(|v| &v.branch.events)
+        .any(|e| e.kind != crate::analysis::continuation::EventKind::Grazing);
+    let stable = cont.variants.iter().all(|v| v.branch.points.iter().all(|p| p.stable));
+    let conclusion = if !smooth && stable {
+        format!(
+            "Continuation of the periodic orbit (below) settles it: on [{}, {}] the orbit stays stable in both variants with no fold, period doubling or torus, and the first event is this grazing-sliding point, with the multipliers continuous across it. The paper's 0.7915 is this grazing point, seen as a kink in the bifurcation diagram.",
+            crate::study::claims::CONTINUATION_RANGE.0,
+            crate::study::claims::CONTINUATION_RANGE.1
+        )
+    } else {
+        "Continuation (below) also finds a smooth bifurcation or an unstable stretch in this range: see its table.".to_string()
+    };
     let _ = writeln!(
         s,
-        "- **The 0.7915 bifurcation.** On the section the motion is period 1 almost everywhere in both variants: we find {} at 0.7915. What does change there is the contact: at ρ = {near:.4} (`rigid`) the steady state gains a stick phase per period (a grazing bifurcation: the capsule's velocity touches zero and the friction first holds it). The paper's 0.7915 is most likely this grazing point, seen as a kink in the bifurcation diagram.",
+        "- **The 0.7915 bifurcation.** On the section the motion is period 1 almost everywhere in both variants: we find {} at 0.7915. What does change there is the contact: at ρ = {near:.4} (`rigid`) the steady state gains a stick phase per period (a grazing bifurcation: the capsule's velocity touches zero and the friction first holds it). {conclusion}",
         if pd_near { "a change of period within 0.05 of it" } else { "no period doubling" }
     );
     s.push_str(&travel_reading(st));

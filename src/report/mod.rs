@@ -1,6 +1,8 @@
 //! Reports: SVG plots and Markdown tables.
 
+pub mod basins;
 pub mod claims;
+pub mod continuation;
 pub mod figures;
 pub mod html;
 pub mod markdown;

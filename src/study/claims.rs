@@ -112,7 +112,13 @@ pub struct ClaimsStudy {
     /// The Fig. 3 points (either variant) that are not period 1 after the
     /// default transient, run again with [`LONG_TRANSIENT`] periods.
     pub long_transient: Vec<Recheck>,
+    /// The periodic orbit continued through ρ ∈ [0.77, 0.80] (both
+    /// variants): what happens at the paper's "bifurcation".
+    pub continuation: crate::analysis::continuation::ClaimStudy,
 }
+
+/// The ρ range continued for the 0.7915 claim.
+pub const CONTINUATION_RANGE: (f64, f64) = (0.77, 0.80);
 
 /// Transient periods of the re-check of points that are not period 1.
 pub const LONG_TRANSIENT: usize = 1000;
@@ -174,5 +180,9 @@ pub fn claims(inp: &ClaimsInputs) -> Result<ClaimsStudy, StudyError> {
         fig8: pair(&inp.fig8),
         runs,
         long_transient,
+        continuation: crate::analysis::continuation::claim_study(
+            CONTINUATION_RANGE.0,
+            CONTINUATION_RANGE.1,
+        )?,
     })
 }

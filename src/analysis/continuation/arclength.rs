@@ -1,0 +1,243 @@
+//! Pseudo-arclength continuation of fixed points of Pⁿ in (z, p), through
+//! folds, with bifurcation detection and location between points.
+
+use nalgebra::{Matrix4, Vector4};
+
+use super::floquet::{self, Multiplier};
+use super::flow::MapImage;
+use super::shooting::NEWTON_TOL;
+use super::{ContError, EventKind, Problem};
+
+const MAX_CORRECTOR: usize = 12;
+/// Events are located until the bracket is this narrow in the parameter.
+pub const LOCATE_TOL: f64 = 1e-9;
+
+/// One corrected point on the branch.
+#[derive(Debug, Clone)]
+pub struct Point {
+    /// (θ, θ', X', p).
+    pub u: [f64; 4],
+    /// Pⁿ at the point, with its Jacobian.
+    pub image: MapImage,
+    /// Unit tangent of the branch, oriented along the continuation.
+    pub tangent: [f64; 4],
+    /// Floquet multipliers.
+    pub mult: [Multiplier; 3],
+}
+
+impl Point {
+    /// The parameter.
+    pub fn p(&self) -> f64 {
+        self.u[3]
+    }
+}
+
+/// An event located between two branch points.
+#[derive(Debug, Clone)]
+pub struct Located {
+    /// What.
+    pub kind: EventKind,
+    /// The two corrected points that bracket it (< `LOCATE_TOL` apart in p).
+    pub before: Point,
+    /// See `before`.
+    pub after: Point,
+    /// The event's parameter value.
+    pub value: f64,
+}
+
+fn jacobian4(e: &super::shooting::Eval, t: &[f64; 4]) -> Matrix4<f64> {
+    Matrix4::from_fn(|r, c| {
+        if r == 3 {
+            t[c]
+        } else if c == 3 {
+            e.dp[r]
+        } else {
+            e.image.jac[r][c] - f64::from(u8::from(r == c))
+        }
+    })
+}
+
+/// The tangent: null vector of [Pⁿ_z − I | Pⁿ_p], oriented along `prev`.
+fn tangent(e: &super::shooting::Eval, prev: &[f64; 4]) -> Option<[f64; 4]> {
+    let a = jacobian4(e, prev);
+    let t = a.lu().solve(&Vector4::new(0.0, 0.0, 0.0, 1.0))?;
+    let n = t.norm();
+    let mut out = [t[0] / n, t[1] / n, t[2] / n, t[3] / n];
+    if out.iter().zip(prev).map(|(a, b)| a * b).sum::<f64>() < 0.0 {
+        out = out.map(|v| -v);
+    }
+    Some(out)
+}
+
+impl Problem {
+    /// Newton on F(u) = 0, t·(u − pred) = 0 from the predictor `pred`.
+    pub fn correct(&self, pred: [f64; 4], t: &[f64; 4]) -> Result<Point, ContError> {
+        let mut u = pred;
+        for _ in 0..MAX_CORRECTOR {
+            let e = self.eval([u[0], u[1], u[2]], u[3])?;
+            let norm = e.residual.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            let arc = (0..4).map(|i| t[i] * (u[i] - pred[i])).sum::<f64>();
+            if norm < NEWTON_TOL && arc.abs() < NEWTON_TOL {
+                let tangent = tangent(&e, t).ok_or(ContError::Singular { value: u[3] })?;
+                let mult = floquet::multipliers(&e.image.jac);
+                return Ok(Point { u, image: e.image, tangent, mult });
+            }
+            let a = jacobian4(&e, t);
+            let rhs = Vector4::new(-e.residual[0], -e.residual[1], -e.residual[2], -arc);
+            let du = a.lu().solve(&rhs).ok_or(ContError::Singular { value: u[3] })?;
+            for i in 0..4 {
+                u[i] += du[i];
+            }
+            if u[2].abs() < 1e-14 {
+                u[2] = 0.0;
+            }
+        }
+        Err(ContError::NoConvergence { value: u[3] })
+    }
+
+    /// The point at arclength `s` from `base` along its tangent.
+    fn at(&self, base: &Point, s: f64) -> Result<Point, ContError> {
+        let t = base.tangent;
+        let pred = [0, 1, 2, 3].map(|i| base.u[i] + s * t[i]);
+        self.correct(pred, &t)
+    }
+
+    /// Bisect in arclength between `a` (s = 0) and the point at `s_b` until
+    /// the two sides of `side` are within `LOCATE_TOL` in p.
+    pub fn locate(
+        &self,
+        kind: EventKind,
+        a: &Point,
+        b: &Point,
+        s_b: f64,
+        side: &dyn Fn(&Point) -> bool,
+    ) -> Result<Located, ContError> {
+        if kind == EventKind::Fold {
+            return self.locate_fold(a, b, s_b);
+        }
+        let (mut lo, mut hi) = (0.0, s_b);
+        let (mut p_lo, mut p_hi) = (a.clone(), b.clone());
+        let side_a = side(a);
+        for _ in 0..80 {
+            if (p_hi.p() - p_lo.p()).abs() < LOCATE_TOL {
+                break;
+            }
+            let mid = 0.5 * (lo + hi);
+            let m = self.at(a, mid)?;
+            if side(&m) == side_a {
+                lo = mid;
+                p_lo = m;
+            } else {
+                hi = mid;
+                p_hi = m;
+            }
+        }
+        let value = 0.5 * (p_lo.p() + p_hi.p());
+        Ok(Located { kind, before: p_lo, after: p_hi, value })
+    }
+}
+
+impl Problem {
+    /// A fold is the extremum of p along the branch: golden-section search
+    /// on p(s) over [0, s_b] (not the zero of the tangent's p-component,
+    /// which is ill-conditioned next to a pitchfork, where the branch's
+    /// tangent space is nearly two-dimensional). Trial points are predicted
+    /// on the cubic Hermite through `a` and `b` (error O(Δs⁴), so the
+    /// corrector stays on this branch next to a crossing one),
+    /// the search stops at 1e-4 in s, before it gets so close to a pitchfork
+    /// that the corrector could land on the crossing branch, and the value
+    /// is the vertex of the parabola through the three best trial points
+    /// (error O(Δs³)).
+    fn locate_fold(&self, a: &Point, b: &Point, s_b: f64) -> Result<Located, ContError> {
+        const R: f64 = 0.618_033_988_749_894_8;
+        let dir = a.tangent[3].signum();
+        let t = a.tangent;
+        // Cubic Hermite through a and b with their tangents (chord length L).
+        let l = (0..4).map(|i| (b.u[i] - a.u[i]).powi(2)).sum::<f64>().sqrt();
+        let trial = |x: f64| {
+            let w = x / s_b;
+            let (w2, w3) = (w * w, w * w * w);
+            let (h00, h10, h01, h11) =
+                (2.0 * w3 - 3.0 * w2 + 1.0, w3 - 2.0 * w2 + w, -2.0 * w3 + 3.0 * w2, w3 - w2);
+            let pred = [0, 1, 2, 3].map(|i| {
+                h00 * a.u[i] + h10 * l * a.tangent[i] + h01 * b.u[i] + h11 * l * b.tangent[i]
+            });
+            self.correct(pred, &t)
+        };
+        let mut seen: Vec<(f64, f64)> = vec![(0.0, a.p()), (s_b, b.p())];
+        let (mut lo, mut hi) = (0.0, s_b);
+        let (mut x1, mut x2) = (hi - R * (hi - lo), lo + R * (hi - lo));
+        let (mut q1, mut q2) = (trial(x1)?, trial(x2)?);
+        seen.extend([(x1, q1.p()), (x2, q2.p())]);
+        while hi - lo > 1e-4 {
+            if dir * q1.p() > dir * q2.p() {
+                hi = x2;
+                (x2, q2) = (x1, q1);
+                x1 = hi - R * (hi - lo);
+                q1 = trial(x1)?;
+                seen.push((x1, q1.p()));
+            } else {
+                lo = x1;
+                (x1, q1) = (x2, q2);
+                x2 = lo + R * (hi - lo);
+                q2 = trial(x2)?;
+                seen.push((x2, q2.p()));
+            }
+        }
+        seen.sort_by(|u, v| (dir * v.1).total_cmp(&(dir * u.1)));
+        let value = parabola_vertex(&seen[..3]).unwrap_or(seen[0].1);
+        Ok(Located { kind: EventKind::Fold, before: q1, after: q2, value })
+    }
+}
+
+/// The extreme value of the parabola through three (s, p) points.
+fn parabola_vertex(pts: &[(f64, f64)]) -> Option<f64> {
+    let [(x0, y0), (x1, y1), (x2, y2)] = [pts[0], pts[1], pts[2]];
+    let d01 = (y1 - y0) / (x1 - x0);
+    let d12 = (y2 - y1) / (x2 - x1);
+    let c = (d12 - d01) / (x2 - x0);
+    if !(c.is_finite() && c != 0.0) {
+        return None;
+    }
+    // p = y0 + d01 (s − x0) + c (s − x0)(s − x1); dp/ds = 0 at s*.
+    let s = 0.5 * (x0 + x1) - d01 / (2.0 * c);
+    Some(y0 + d01 * (s - x0) + c * (s - x0) * (s - x1))
+}
+
+/// Which events happen between two neighbouring points (by sign changes of
+/// the test functions and a change of the switching structure).
+pub fn detect(a: &Point, b: &Point) -> Vec<EventKind> {
+    let mut out = vec![];
+    if a.tangent[3].signum() != b.tangent[3].signum() {
+        out.push(EventKind::Fold);
+    }
+    let bp = |p: &Point| floquet::branch_point_test(&p.mult) > 0.0;
+    if bp(a) != bp(b) && !out.contains(&EventKind::Fold) {
+        out.push(EventKind::BranchPoint);
+    }
+    let pd = |p: &Point| floquet::period_doubling_test(&p.mult) > 0.0;
+    if pd(a) != pd(b) {
+        out.push(EventKind::PeriodDoubling);
+    }
+    let tr = |p: &Point| floquet::torus_test(&p.mult) > 0.0;
+    if tr(a) != tr(b)
+        && (floquet::has_complex_pair(&a.mult, 1e-9) || floquet::has_complex_pair(&b.mult, 1e-9))
+    {
+        out.push(EventKind::Torus);
+    }
+    if a.image.structure() != b.image.structure() {
+        out.push(EventKind::Grazing);
+    }
+    out
+}
+
+/// The side-of-event indicator for `kind` (see [`detect`]).
+pub fn side(kind: EventKind) -> fn(&Point) -> bool {
+    match kind {
+        EventKind::Fold => |p| p.tangent[3] > 0.0,
+        EventKind::BranchPoint => |p| floquet::branch_point_test(&p.mult) > 0.0,
+        EventKind::PeriodDoubling => |p| floquet::period_doubling_test(&p.mult) > 0.0,
+        EventKind::Torus => |p| floquet::torus_test(&p.mult) > 0.0,
+        EventKind::Grazing => |p| p.image.stick_phases() > 0,
+    }
+}
