@@ -10,6 +10,7 @@ pub mod bench;
 pub mod control;
 pub mod engine;
 pub mod error;
+pub mod export;
 pub mod model;
 pub mod ode;
 pub mod reference;

@@ -1,0 +1,302 @@
+"""capsim from Python: the capsule-robot simulator as a library.
+
+The same code as the ``capsim`` command line, called in-process::
+
+    import capsim
+    capsim.scenes()                                   # built-in scene names
+    scene = capsim.load("paper-fig6-rho0.9", set={"params.rho": 1.5})
+    scene.params["dimensionless"]["rho"]              # 1.5
+    run = capsim.run(scene, engine="ode")             # or "rapier", or "both" (a dict)
+    run.summary["avg_velocity_m_s"], run.trace["x_m"]
+    sw = capsim.sweep("paper-fig3", range=(0.1, 5.1), steps=100)
+    capsim.validate("paper-fig6-rho0.9")["vs_rigid"]["max_theta_rad"]
+
+``set=`` takes a dict ``{"section.key": value}`` (or a list of
+``"section.key=value"`` strings): the CLI's ``--set`` with the same checks.
+Numbers are written with ``repr`` (shortest round-trip form), so
+``set={"params.rho": 1.5}`` is ``--set params.rho=1.5``.
+
+Errors are exceptions with the CLI's message (what it prints after
+``error: ``): :class:`SceneError` (bad scene, bad ``set=``; exit 2 in the CLI)
+and :class:`SimulationError` (an engine failed; exit 1). Lift-off is not an
+error: ``run.summary["status"] == "liftoff"`` (exit 3 in the CLI).
+
+Long calls release the GIL. Ctrl-C interrupts a :func:`sweep` as it does the
+CLI: the points in progress finish, the ``KeyboardInterrupt`` is re-raised and
+carries the finished points as ``.sweep`` (a :class:`Sweep`).
+
+Continuation (``capsim continue``) is not bound yet.
+"""
+
+from __future__ import annotations
+
+import json
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+from . import _capsim
+from ._capsim import CapsimError, SceneError, SimulationError
+
+__all__ = [
+    "COLUMNS",
+    "MODES",
+    "CapsimError",
+    "Run",
+    "Scene",
+    "SceneError",
+    "SimulationError",
+    "Sweep",
+    "load",
+    "run",
+    "scenes",
+    "sweep",
+    "validate",
+]
+
+__version__ = "0.1.0"
+
+#: The columns of ``trace.csv``, in order: the keys of :attr:`Run.trace`.
+COLUMNS: Tuple[str, ...] = tuple(_capsim.COLUMNS)
+
+#: ``mode`` strings by integer code: the code is the sliding direction
+#: sgn(ẋ), i.e. ``MODES[code + 1]``: -1 ``"slip-"``, 0 ``"stick"``, +1 ``"slip+"``.
+MODES: Tuple[str, str, str] = ("slip-", "stick", "slip+")
+_MODE_ARRAY = np.array(MODES)
+
+SetArg = Union[None, Mapping[str, Any], Sequence[str]]
+
+
+def _fmt_value(v: Any) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, (int, float, np.integer, np.floating)):
+        return repr(float(v)) if isinstance(v, (float, np.floating)) else str(int(v))
+    return str(v)
+
+
+def _sets(set: SetArg) -> List[str]:
+    """``set=`` as the CLI's ``--set`` strings, in order."""
+    if set is None:
+        return []
+    if isinstance(set, str):
+        return [set]
+    if isinstance(set, Mapping):
+        return [f"{k}={_fmt_value(v)}" for k, v in set.items()]
+    return [str(s) for s in set]
+
+
+def scenes() -> List[str]:
+    """The names of the built-in scenes (``capsim list``)."""
+    return list(_capsim.scenes())
+
+
+class Scene:
+    """A loaded, validated scene: a name or path plus ``set=`` overrides.
+
+    :attr:`params` is the resolved model as a dict: ``dimensionless``
+    (lambda, rho, v, h, omega), ``si`` (the scene's SI keys: M_kg, m_kg, l_m,
+    g_m_s2, k_nm_per_rad, c_nms_per_rad, A_nm, Omega_rad_s), ``scale``,
+    ``friction`` (static_fwd/static_bwd/kinetic_fwd/kinetic_bwd: the only μ),
+    ``normal_force`` ("rigid" or "paper"), ``input``, ``initial`` (SI and
+    dimensionless), ``duration_s``/``duration_tau``, ``output_interval_s``,
+    ``ode``, ``engine`` (rigid-body settings) and ``sweep`` (defaults or None).
+    """
+
+    def __init__(self, source: str, sets: List[str], params: Dict[str, Any]):
+        self.source = source
+        self.sets = list(sets)
+        self.params = params
+
+    @property
+    def name(self) -> str:
+        """The scene's ``name``."""
+        return self.params["name"]
+
+    @property
+    def friction(self) -> Dict[str, float]:
+        """The friction law's coefficients."""
+        return self.params["friction"]
+
+    def __repr__(self) -> str:
+        sets = "".join(f" --set {s}" for s in self.sets)
+        return f"<capsim.Scene {self.source}{sets}>"
+
+
+def load(name_or_path: str, set: SetArg = None) -> Scene:
+    """Load a built-in scene or a scene file with ``set=`` overrides.
+
+    Raises :class:`SceneError` with the CLI's message (and ``file``,
+    ``line``, ``column``, ``key``, ``arg`` where known).
+    """
+    sets = _sets(set)
+    return Scene(name_or_path, sets, json.loads(_capsim.load_scene(name_or_path, sets)))
+
+
+class Run:
+    """One engine's run.
+
+    * :attr:`summary` — the content of ``summary.json`` (same keys, same numbers).
+    * :attr:`trace` — ``trace.csv`` as a dict of NumPy arrays keyed by
+      :data:`COLUMNS`: float64 for every column but ``mode``, which is an
+      array of strings ("slip+", "slip-", "stick").
+    * :attr:`mode_code` — the ``mode`` column as int8 codes, sgn(ẋ):
+      -1 slip-, 0 stick, +1 slip+ (``MODES[code + 1]`` is the string).
+    * :attr:`switches` — the located mode changes: dicts ``t_s``, ``from``, ``to``.
+    """
+
+    def __init__(self, raw: Dict[str, Any]):
+        self.summary: Dict[str, Any] = json.loads(raw["summary"])
+        self.switches: List[Dict[str, Any]] = json.loads(raw["switches"])
+        self.mode_code: np.ndarray = raw["mode_code"]
+        columns = raw["columns"]
+        self.trace: Dict[str, np.ndarray] = {
+            name: (_MODE_ARRAY[self.mode_code + 1] if name == "mode" else columns[name])
+            for name in COLUMNS
+        }
+
+    @property
+    def engine(self) -> str:
+        """"ode" or "rapier"."""
+        return self.summary["engine"]
+
+    @property
+    def status(self) -> str:
+        """"ok" or "liftoff" (the trace stops at lift-off)."""
+        return self.summary["status"]
+
+    def to_pandas(self):
+        """The trace as a pandas DataFrame (needs pandas; ``mode`` categorical)."""
+        try:
+            import pandas as pd
+        except ImportError as e:  # pragma: no cover - depends on the environment
+            raise ImportError("Run.to_pandas() needs pandas: pip install pandas") from e
+        df = pd.DataFrame({k: v for k, v in self.trace.items()})
+        df["mode"] = pd.Categorical(df["mode"], categories=list(MODES))
+        return df
+
+    def __repr__(self) -> str:
+        s = self.summary
+        return (
+            f"<capsim.Run {s['scene']} [{s['engine']}] {s['status']}: "
+            f"{len(self.trace['t_s'])} samples, final x {s['final_x_m']:.6g} m>"
+        )
+
+
+def _source_and_sets(scene_or_name: Union[str, Scene], set: SetArg) -> Tuple[str, List[str]]:
+    if isinstance(scene_or_name, Scene):
+        return scene_or_name.source, scene_or_name.sets + _sets(set)
+    return str(scene_or_name), _sets(set)
+
+
+def run(
+    scene_or_name: Union[str, Scene], engine: str = "ode", set: SetArg = None
+) -> Union[Run, Dict[str, Run]]:
+    """Run a scene (a :class:`Scene`, a built-in name or a file) as ``capsim run``.
+
+    ``engine`` is "ode", "rapier" or "both"; "both" gives ``{"ode": Run,
+    "rapier": Run}``. ``set=`` adds overrides (after a Scene's own).
+    Raises :class:`SceneError` or :class:`SimulationError`; lift-off is
+    ``run.summary["status"] == "liftoff"``.
+    """
+    source, sets = _source_and_sets(scene_or_name, set)
+    engines = ["ode", "rapier"] if engine == "both" else [engine]
+    runs = [Run(r) for r in _capsim.run_engines(source, sets, engines)]
+    if engine == "both":
+        return {r.engine: r for r in runs}
+    return runs[0]
+
+
+class Sweep:
+    """A parameter sweep: one Poincaré section per value.
+
+    * :attr:`table` — ``sweep.csv``'s columns: ``index`` (int64), ``param``
+      (str, the swept key), ``value``, ``outcome`` ("ok"/"liftoff"/"error"),
+      ``period`` (list of int or None where the CSV says "none"),
+      ``avg_velocity_m_s``, ``stick_fraction``, ``stick_phases_per_period``,
+      ``min_normal_force_n`` (float64), ``n_points`` (int64), ``message``.
+    * :attr:`poincare` — ``poincare.csv``'s columns (one row per section
+      point): ``index``, ``value``, ``k``, ``t_s``, ``theta_rad``,
+      ``theta_dot_rad_s``, ``x_m``, ``x_dot_m_s``.
+    * :attr:`interrupted` — True when Ctrl-C stopped it (finished points only).
+    """
+
+    def __init__(self, raw: Dict[str, Any], interrupted: bool = False):
+        self.param: str = raw["param"]
+        table = dict(raw["table"])
+        n = len(table["index"])
+        self.table: Dict[str, Any] = {
+            "index": table["index"],
+            "param": [self.param] * n,
+            **{k: v for k, v in table.items() if k != "index"},
+        }
+        self.poincare: Dict[str, np.ndarray] = dict(raw["poincare"])
+        self.interrupted = interrupted
+
+    def rows(self) -> List[Dict[str, Any]]:
+        """``sweep.csv`` as one dict per row (Python scalars)."""
+        keys = list(self.table)
+        return [
+            {k: (self.table[k][i].item() if isinstance(self.table[k], np.ndarray) else self.table[k][i]) for k in keys}
+            for i in range(len(self.table["index"]))
+        ]
+
+    def to_pandas(self):
+        """(sweep table, Poincaré points) as two pandas DataFrames (needs pandas)."""
+        import pandas as pd
+
+        return pd.DataFrame(self.table), pd.DataFrame(self.poincare)
+
+    def __len__(self) -> int:
+        return len(self.table["index"])
+
+    def __repr__(self) -> str:
+        part = ", interrupted" if self.interrupted else ""
+        return f"<capsim.Sweep {self.param}: {len(self)} points{part}>"
+
+
+def sweep(
+    scene_or_name: Union[str, Scene],
+    param: Optional[str] = None,
+    range: Optional[Tuple[float, float]] = None,
+    steps: Optional[int] = None,
+    engine: str = "ode",
+    transient: int = 100,
+    record: int = 50,
+    period_tol: Optional[float] = None,
+    threads: int = 0,
+    set: SetArg = None,
+    shard: Optional[Tuple[int, int]] = None,
+) -> Sweep:
+    """Poincaré sections over a parameter, as ``capsim sweep``.
+
+    ``param``, ``range=(FROM, TO)`` (inclusive) and ``steps`` default to the
+    scene's ``[sweep]`` table; ``transient``/``record`` are forcing periods;
+    ``period_tol`` defaults to 1e-6 (ODE) or 1e-4 (rapier); ``threads=0`` uses
+    every core; ``shard=(i, n)`` runs slice i of n. The result has the content
+    of ``sweep.csv`` and ``poincare.csv``, bit-identical for any thread count.
+
+    Ctrl-C: the points in progress finish, then ``KeyboardInterrupt`` is
+    raised with the finished points as its ``.sweep`` attribute.
+    """
+    source, sets = _source_and_sets(scene_or_name, set)
+    rng = None if range is None else (float(range[0]), float(range[1]))
+    raw, interrupt = _capsim.run_sweep(
+        source, sets, param, rng, steps, engine, transient, record, period_tol, threads, shard
+    )
+    if interrupt is not None:
+        interrupt.sweep = Sweep(raw, interrupted=True)
+        raise interrupt
+    return Sweep(raw)
+
+
+def validate(case_or_scene: str, set: SetArg = None) -> Dict[str, Any]:
+    """Cross-check rapier against the ODE, as ``capsim validate NAME``.
+
+    A suite case (``validation/cases.toml``) is checked against its
+    tolerances; any other scene (or a case with ``set=``) is an ad-hoc run
+    with none. Returns the case's ``metrics.json`` content: ``vs_rigid`` /
+    ``vs_paper`` metrics, the three summaries and ``failures`` (empty when it
+    passed).
+    """
+    return json.loads(_capsim.validate_case(case_or_scene, _sets(set)))

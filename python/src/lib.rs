@@ -1,0 +1,415 @@
+//! `capsim._capsim`: the native half of the Python package. Each function
+//! takes plain values (scene name or path, `--set` strings), calls the
+//! library with the GIL released, and hands back JSON text (parsed by the
+//! Python half, so the content is byte for byte what the CLI writes to
+//! summary.json / metrics.json) and NumPy arrays (the trace's columns).
+//!
+//! Errors become `capsim.SceneError` / `capsim.SimulationError` with the
+//! CLI's message (what it prints after `error: `).
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc;
+use std::time::Duration;
+
+use numpy::PyArray1;
+use pyo3::IntoPyObjectExt;
+use pyo3::create_exception;
+use pyo3::exceptions::{PyException, PyOSError, PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+use capsim::analysis::poincare::{SectionOutcome, SectionSettings};
+use capsim::analysis::sweep::{self, SweepPoint, SweepSpec, linspace};
+use capsim::engine::Engine;
+use capsim::error::{SceneError as LibSceneError, SimError};
+use capsim::model::Model;
+use capsim::study::StudyError;
+use capsim::trace::{Summary, Trace};
+use capsim::validate::{self, Case};
+
+create_exception!(capsim, CapsimError, PyException, "Base class of capsim's errors.");
+create_exception!(
+    capsim,
+    SceneError,
+    CapsimError,
+    "A scene, `set=` override or case that does not load (the CLI's exit 2). \
+     Attributes: file, line, column, key, arg (None when not known)."
+);
+create_exception!(
+    capsim,
+    SimulationError,
+    CapsimError,
+    "An engine or study failed (the CLI's exit 1). Attributes: engine, scene, tau."
+);
+
+/// How often a sweep looks for Ctrl-C (Python's signal handlers), seconds.
+const SIGNAL_POLL: Duration = Duration::from_millis(50);
+
+fn set_attrs(py: Python<'_>, err: &PyErr, attrs: &[(&str, Option<Py<PyAny>>)]) -> PyResult<()> {
+    let v = err.value(py);
+    for (k, val) in attrs {
+        match val {
+            Some(x) => v.setattr(*k, x)?,
+            None => v.setattr(*k, py.None())?,
+        }
+    }
+    Ok(())
+}
+
+fn obj<'py, T: IntoPyObject<'py>>(py: Python<'py>, v: T) -> Option<Py<PyAny>> {
+    v.into_py_any(py).ok()
+}
+
+/// `file:line:column` → its parts (None if `at` is not of that form).
+fn split_location(at: &str) -> Option<(&str, usize, usize)> {
+    let (rest, col) = at.rsplit_once(':')?;
+    let (file, line) = rest.rsplit_once(':')?;
+    Some((file, line.parse().ok()?, col.parse().ok()?))
+}
+
+/// A library scene error as `capsim.SceneError`, located where the library knows.
+fn scene_error(py: Python<'_>, e: &LibSceneError) -> PyErr {
+    let err = SceneError::new_err(e.to_string());
+    let (mut file, mut line, mut column, mut key, mut arg) = (None, None, None, None, None);
+    match e {
+        LibSceneError::Unknown(_) => {}
+        LibSceneError::Io { path, .. } => file = Some(path.display().to_string()),
+        LibSceneError::Syntax { origin, line: l, column: c, .. } => {
+            (file, line, column) = (Some(origin.clone()), Some(*l), Some(*c));
+        }
+        LibSceneError::Invalid { at, key: k, .. } => {
+            key = Some(k.clone());
+            if let Some(a) = at.strip_prefix("--set ") {
+                arg = Some(a.to_string());
+            } else if let Some((f, l, c)) = split_location(at) {
+                (file, line, column) = (Some(f.to_string()), Some(l), Some(c));
+            } else {
+                file = Some(at.clone());
+            }
+        }
+        LibSceneError::Override { arg: a, .. } => {
+            arg = Some(a.clone());
+            key = a.split_once('=').map(|(k, _)| k.trim().to_string());
+        }
+    }
+    let attrs = [
+        ("file", file.and_then(|v| obj(py, v))),
+        ("line", line.and_then(|v| obj(py, v))),
+        ("column", column.and_then(|v| obj(py, v))),
+        ("key", key.and_then(|v| obj(py, v))),
+        ("arg", arg.and_then(|v| obj(py, v))),
+    ];
+    match set_attrs(py, &err, &attrs) {
+        Ok(()) => err,
+        Err(e) => e,
+    }
+}
+
+fn sim_tau(e: &SimError) -> Option<f64> {
+    match e {
+        SimError::StepTooSmall { tau }
+        | SimError::NonFinite { tau }
+        | SimError::Chattering { tau }
+        | SimError::Painleve { tau, .. } => Some(*tau),
+        SimError::Rigid(_) => None,
+    }
+}
+
+/// An engine failure as `capsim.SimulationError`, worded as the CLI's.
+fn sim_error(py: Python<'_>, engine: Engine, scene: &str, e: &SimError) -> PyErr {
+    let msg = format!("{} engine on scene `{scene}`: {e}", engine.name());
+    let err = SimulationError::new_err(msg);
+    let attrs = [
+        ("engine", obj(py, engine.name())),
+        ("scene", obj(py, scene)),
+        ("tau", sim_tau(e).and_then(|t| obj(py, t))),
+    ];
+    match set_attrs(py, &err, &attrs) {
+        Ok(()) => err,
+        Err(e) => e,
+    }
+}
+
+fn study_error(py: Python<'_>, e: &StudyError) -> PyErr {
+    match e {
+        StudyError::Scene(s) => scene_error(py, s),
+        StudyError::Input(m) => PyValueError::new_err(m.clone()),
+        StudyError::Output(o) => PyOSError::new_err(o.to_string()),
+        StudyError::Sim { source, .. } => {
+            let err = SimulationError::new_err(e.to_string());
+            let attrs = [
+                ("engine", None),
+                ("scene", None),
+                ("tau", sim_tau(source).and_then(|t| obj(py, t))),
+            ];
+            match set_attrs(py, &err, &attrs) {
+                Ok(()) => err,
+                Err(e) => e,
+            }
+        }
+        StudyError::Numerics(m) => SimulationError::new_err(m.clone()),
+    }
+}
+
+fn json_text<T: serde::Serialize>(v: &T) -> PyResult<String> {
+    serde_json::to_string(v).map_err(|e| PyRuntimeError::new_err(e.to_string()))
+}
+
+fn parse_engine(name: &str) -> PyResult<Engine> {
+    match name {
+        "ode" => Ok(Engine::Ode),
+        "rapier" => Ok(Engine::Rapier),
+        other => Err(PyValueError::new_err(format!(
+            "engine `{other}`: must be \"ode\", \"rapier\" or \"both\""
+        ))),
+    }
+}
+
+fn load_model(py: Python<'_>, scene: &str, sets: &[String]) -> PyResult<Model> {
+    py.detach(|| capsim::scene::load(scene, sets)).map_err(|e| scene_error(py, &e))
+}
+
+/// The names of the built-in scenes.
+#[pyfunction]
+fn scenes() -> Vec<&'static str> {
+    capsim::scene::catalog::BUILTIN.iter().map(|(n, _)| *n).collect()
+}
+
+/// Load and validate a scene; its resolved parameters as JSON text.
+#[pyfunction]
+fn load_scene(py: Python<'_>, scene: &str, sets: Vec<String>) -> PyResult<String> {
+    let model = load_model(py, scene, &sets)?;
+    json_text(&capsim::export::model_json(&model))
+}
+
+/// One engine's trace as a dict: summary and switches (JSON text), the
+/// numeric columns (float64 arrays) and the mode codes (int8).
+fn trace_dict<'py>(
+    py: Python<'py>,
+    trace: &Trace,
+    summary: &Summary,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("summary", json_text(summary)?)?;
+    d.set_item("switches", json_text(&trace.switches)?)?;
+    let cols = PyDict::new(py);
+    for (name, values) in capsim::export::numeric_columns(trace) {
+        cols.set_item(name, PyArray1::from_vec(py, values))?;
+    }
+    d.set_item("columns", cols)?;
+    d.set_item("mode_code", PyArray1::from_vec(py, capsim::export::mode_codes(trace)))?;
+    Ok(d)
+}
+
+/// Run a scene on the given engines (in order, on one loaded model, as
+/// `capsim run --engine ...`); a list of per-engine dicts.
+#[pyfunction]
+fn run_engines<'py>(
+    py: Python<'py>,
+    scene: &str,
+    sets: Vec<String>,
+    engines: Vec<String>,
+) -> PyResult<Bound<'py, PyList>> {
+    let engines = engines.iter().map(|e| parse_engine(e)).collect::<PyResult<Vec<_>>>()?;
+    let model = load_model(py, scene, &sets)?;
+    let out = PyList::empty(py);
+    for engine in engines {
+        let (trace, summary) = py
+            .detach(|| {
+                engine.run(&model).map(|t| {
+                    let s = Summary::of(&t);
+                    (t, s)
+                })
+            })
+            .map_err(|e| sim_error(py, engine, model.name(), &e))?;
+        out.append(trace_dict(py, &trace, &summary)?)?;
+    }
+    Ok(out)
+}
+
+/// `sweep.csv`'s and `poincare.csv`'s columns of the finished points.
+fn sweep_dict<'py>(
+    py: Python<'py>,
+    points: &[SweepPoint],
+    param: &str,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("param", param)?;
+    let f = |g: fn(&SweepPoint) -> f64| PyArray1::from_vec(py, points.iter().map(g).collect());
+    let t = PyDict::new(py);
+    t.set_item("index", PyArray1::from_vec(py, points.iter().map(|p| p.index as i64).collect()))?;
+    t.set_item("value", f(|p| p.value))?;
+    let outcome: Vec<&str> = points.iter().map(|p| p.section.outcome.label()).collect();
+    t.set_item("outcome", outcome)?;
+    let period: Vec<Option<usize>> = points.iter().map(|p| p.section.period).collect();
+    t.set_item("period", period)?;
+    t.set_item("avg_velocity_m_s", f(|p| p.section.avg_velocity_m_s))?;
+    t.set_item("stick_fraction", f(|p| p.section.stick_fraction))?;
+    t.set_item("stick_phases_per_period", f(|p| p.section.stick_phases_per_period))?;
+    t.set_item("min_normal_force_n", f(|p| p.section.min_normal_force_n))?;
+    let n: Vec<i64> = points.iter().map(|p| p.section.points.len() as i64).collect();
+    t.set_item("n_points", PyArray1::from_vec(py, n))?;
+    // The same words as sweep.csv's `message` column.
+    let message: Vec<String> = points
+        .iter()
+        .map(|p| match &p.section.outcome {
+            SectionOutcome::Ok => String::new(),
+            SectionOutcome::Liftoff(t) => format!("lift-off at t = {t} s"),
+            SectionOutcome::Error(m) => m.clone(),
+        })
+        .collect();
+    t.set_item("message", message)?;
+    d.set_item("table", t)?;
+
+    let rows: Vec<(&SweepPoint, &capsim::analysis::poincare::SectionPoint)> =
+        points.iter().flat_map(|p| p.section.points.iter().map(move |q| (p, q))).collect();
+    let pc = PyDict::new(py);
+    pc.set_item("index", PyArray1::from_vec(py, rows.iter().map(|r| r.0.index as i64).collect()))?;
+    pc.set_item("value", PyArray1::from_vec(py, rows.iter().map(|r| r.0.value).collect()))?;
+    pc.set_item("k", PyArray1::from_vec(py, rows.iter().map(|r| r.1.k as i64).collect()))?;
+    for (name, g) in [
+        ("t_s", (|q| q.t_s) as fn(&capsim::analysis::poincare::SectionPoint) -> f64),
+        ("theta_rad", |q| q.theta_rad),
+        ("theta_dot_rad_s", |q| q.theta_dot_rad_s),
+        ("x_m", |q| q.x_m),
+        ("x_dot_m_s", |q| q.x_dot_m_s),
+    ] {
+        pc.set_item(name, PyArray1::from_vec(py, rows.iter().map(|r| g(r.1)).collect()))?;
+    }
+    d.set_item("poincare", pc)?;
+    Ok(d)
+}
+
+/// Run the sweep on a worker thread, looking for Ctrl-C every 50 ms with
+/// the GIL released in between; on KeyboardInterrupt set the library's
+/// cancel flag, wait for the points in progress, and hand back the error.
+fn sweep_interruptible(
+    py: Python<'_>,
+    spec: &SweepSpec,
+    indices: std::ops::Range<usize>,
+    threads: usize,
+) -> PyResult<(Vec<SweepPoint>, Option<PyErr>)> {
+    let cancel = AtomicBool::new(false);
+    std::thread::scope(|s| {
+        let (tx, mut rx) = mpsc::channel();
+        let cancel = &cancel;
+        s.spawn(move || {
+            let points = sweep::run(spec, indices, threads, cancel, &|| {});
+            let _ = tx.send(points);
+        });
+        let mut interrupt = None;
+        loop {
+            let (got, back) = py.detach(move || (rx.recv_timeout(SIGNAL_POLL), rx));
+            rx = back;
+            match got {
+                Ok(points) => return Ok((points, interrupt)),
+                Err(mpsc::RecvTimeoutError::Timeout) => {
+                    if interrupt.is_none() {
+                        if let Err(e) = py.check_signals() {
+                            cancel.store(true, Ordering::Relaxed);
+                            interrupt = Some(e);
+                        }
+                    }
+                }
+                Err(mpsc::RecvTimeoutError::Disconnected) => {
+                    return Err(PyRuntimeError::new_err("the sweep's worker thread panicked"));
+                }
+            }
+        }
+    })
+}
+
+/// A Poincaré sweep, as `capsim sweep` (defaults from the scene's `[sweep]`
+/// table). Returns (dict, KeyboardInterrupt or None).
+#[pyfunction]
+#[pyo3(signature = (scene, sets, param, range, steps, engine, transient, record, period_tol, threads, shard))]
+#[allow(clippy::too_many_arguments)]
+fn run_sweep<'py>(
+    py: Python<'py>,
+    scene: &str,
+    sets: Vec<String>,
+    param: Option<String>,
+    range: Option<(f64, f64)>,
+    steps: Option<usize>,
+    engine: &str,
+    transient: usize,
+    record: usize,
+    period_tol: Option<f64>,
+    threads: usize,
+    shard: Option<(usize, usize)>,
+) -> PyResult<(Bound<'py, PyDict>, Option<PyErr>)> {
+    let engine = parse_engine(engine)?;
+    let base = load_model(py, scene, &sets)?;
+    let defaults = base.sweep();
+    let param = param
+        .or(defaults.map(|d| d.param.clone()))
+        .ok_or_else(|| PyValueError::new_err("give param= (the scene has no [sweep] table)"))?;
+    let (from, to) = match range {
+        Some(r) => r,
+        None => defaults
+            .map(|d| (d.from, d.to))
+            .ok_or_else(|| PyValueError::new_err("give range=(FROM, TO)"))?,
+    };
+    if !(from.is_finite() && to.is_finite()) {
+        return Err(PyValueError::new_err("range: FROM and TO must be finite"));
+    }
+    let steps =
+        steps.or(defaults.map(|d| d.steps)).ok_or_else(|| PyValueError::new_err("give steps="))?;
+    let indices = match shard {
+        Some((i, n)) if n == 0 || i >= n => {
+            return Err(PyValueError::new_err(format!("shard ({i}, {n}): need 0 <= I < N")));
+        }
+        Some((i, n)) => i * steps / n..(i + 1) * steps / n,
+        None => 0..steps,
+    };
+    let settings = SectionSettings {
+        transient_periods: transient,
+        record_periods: record,
+        period_tol: period_tol.unwrap_or(if engine == Engine::Ode { 1e-6 } else { 1e-4 }),
+        ..SectionSettings::default()
+    };
+    let spec = py
+        .detach(|| {
+            SweepSpec::new(scene, &sets, &param, linspace(from, to, steps), engine, settings)
+        })
+        .map_err(|e| scene_error(py, &e))?;
+    let (points, interrupt) = sweep_interruptible(py, &spec, indices, threads)?;
+    Ok((sweep_dict(py, &points, &param)?, interrupt))
+}
+
+/// Cross-check one suite case (or an ad-hoc scene, no tolerances) as
+/// `capsim validate NAME`; the case's metrics.json as JSON text.
+#[pyfunction]
+fn validate_case(py: Python<'_>, name: &str, sets: Vec<String>) -> PyResult<String> {
+    let suite = capsim::validate::cases::suite().map_err(|e| scene_error(py, &e))?;
+    let case = match suite.into_iter().find(|c| c.name == name) {
+        Some(c) if sets.is_empty() => c,
+        _ => Case {
+            name: name.rsplit('/').next().unwrap_or(name).trim_end_matches(".toml").to_string(),
+            scene: name.to_string(),
+            set: sets,
+            why: "ad-hoc run: no tolerances".into(),
+            max: Default::default(),
+            at_least: Default::default(),
+            ci: false,
+        },
+    };
+    let result = py.detach(|| validate::run_case(&case).map(|(r, _)| r));
+    json_text(&result.map_err(|e| study_error(py, &e))?)
+}
+
+/// The native module `capsim._capsim`.
+#[pymodule]
+fn _capsim(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("CapsimError", py.get_type::<CapsimError>())?;
+    m.add("SceneError", py.get_type::<SceneError>())?;
+    m.add("SimulationError", py.get_type::<SimulationError>())?;
+    m.add("COLUMNS", capsim::trace::csv::COLUMNS.to_vec())?;
+    m.add_function(wrap_pyfunction!(scenes, m)?)?;
+    m.add_function(wrap_pyfunction!(load_scene, m)?)?;
+    m.add_function(wrap_pyfunction!(run_engines, m)?)?;
+    m.add_function(wrap_pyfunction!(run_sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(validate_case, m)?)?;
+    Ok(())
+}

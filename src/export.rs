@@ -1,0 +1,147 @@
+//! Plain-data views of library types for bindings and scripts (the Python
+//! package): a trace as one `Vec<f64>` per `trace.csv` column, and a model's
+//! resolved parameters as one JSON document. Nothing here computes physics;
+//! every number is read from the same fields the CSV writer reads.
+
+use serde_json::{Value, json};
+
+use crate::control::Input;
+use crate::model::{Mode, Model};
+use crate::trace::csv::COLUMNS;
+use crate::trace::{Sample, Trace};
+
+/// The one column of `trace.csv` that is not a number.
+pub const MODE_COLUMN: &str = "mode";
+
+/// The field of a sample behind a numeric `trace.csv` column (`None` for
+/// `mode` and for names that are not columns).
+pub fn accessor(column: &str) -> Option<fn(&Sample) -> f64> {
+    let f: fn(&Sample) -> f64 = match column {
+        "t_s" => |s| s.t_s,
+        "tau" => |s| s.tau,
+        "theta_rad" => |s| s.theta_rad,
+        "theta_dot_rad_s" => |s| s.theta_dot_rad_s,
+        "x_m" => |s| s.x_m,
+        "x_dot_m_s" => |s| s.x_dot_m_s,
+        "X" => |s| s.x_dimless,
+        "normal_force_n" => |s| s.normal_force_n,
+        "friction_force_n" => |s| s.friction_force_n,
+        "torque_nm" => |s| s.torque_nm,
+        "power_w" => |s| s.power_w,
+        "kinetic_energy_j" => |s| s.kinetic_energy_j,
+        "potential_energy_j" => |s| s.potential_energy_j,
+        "spring_energy_j" => |s| s.spring_energy_j,
+        "motor_work_j" => |s| s.motor_work_j,
+        "damper_loss_j" => |s| s.damper_loss_j,
+        "friction_loss_j" => |s| s.friction_loss_j,
+        "abs_motor_work_j" => |s| s.abs_motor_work_j,
+        _ => return None,
+    };
+    Some(f)
+}
+
+/// Every numeric column of `trace.csv`, in [`COLUMNS`] order (`mode` left
+/// out: see [`mode_codes`]).
+pub fn numeric_columns(trace: &Trace) -> Vec<(&'static str, Vec<f64>)> {
+    COLUMNS
+        .iter()
+        .filter_map(|&name| {
+            accessor(name).map(|f| (name, trace.samples.iter().map(f).collect::<Vec<f64>>()))
+        })
+        .collect()
+}
+
+/// The integer code of a mode: its sliding direction sgn(ẋ) (slip− −1,
+/// stick 0, slip+ +1).
+pub fn mode_code(mode: Mode) -> i8 {
+    match mode {
+        Mode::SlipNeg => -1,
+        Mode::Stick => 0,
+        Mode::SlipPos => 1,
+    }
+}
+
+/// The `mode` column as [`mode_code`]s.
+pub fn mode_codes(trace: &Trace) -> Vec<i8> {
+    trace.samples.iter().map(|s| mode_code(s.mode)).collect()
+}
+
+/// A model's resolved parameters: dimensionless (λ, ρ, v, h, ω), SI (the
+/// scene keys' names), the scale, the friction law, the normal force, the
+/// initial state (both unit systems), run length, solver and engine settings.
+pub fn model_json(model: &Model) -> Value {
+    let (p, s, ini) = (model.params(), model.scale(), model.initial());
+    let ph = model.physical();
+    json!({
+        "name": model.name(),
+        "description": model.description(),
+        "dimensionless": {
+            "lambda": p.lambda, "rho": p.rho, "v": p.v, "h": p.h, "omega": p.omega,
+        },
+        "si": {
+            "M_kg": ph.big_m_kg, "m_kg": ph.m_kg, "l_m": ph.l_m, "g_m_s2": ph.g_m_s2,
+            "k_nm_per_rad": ph.k_nm_per_rad, "c_nms_per_rad": ph.c_nms_per_rad,
+            "A_nm": ph.a_nm, "Omega_rad_s": ph.omega_rad_s,
+        },
+        "scale": { "m_kg": s.m_kg, "l_m": s.l_m, "g_m_s2": s.g_m_s2, "omega_n_rad_s": s.omega_n() },
+        "friction": model.friction(),
+        "normal_force": model.normal_force(),
+        "input": match model.input() {
+            Input::Harmonic => json!("harmonic"),
+            Input::Tracking(t) => json!({ "tracking": t }),
+        },
+        "initial": {
+            "theta_rad": ini.theta,
+            "theta_dot_rad_s": s.rate(ini.theta_d),
+            "x_m": s.length_m(ini.x),
+            "x_dot_m_s": s.velocity_m_s(ini.x_d),
+            "theta": ini.theta, "theta_d": ini.theta_d, "X": ini.x, "X_d": ini.x_d,
+        },
+        "duration_tau": model.duration_tau(),
+        "duration_s": model.duration_s(),
+        "output_interval_tau": model.output_interval_tau(),
+        "output_interval_s": s.t_s(model.output_interval_tau()),
+        "period_tau": model.period_tau(),
+        "ode": model.ode(),
+        "engine": model.engine(),
+        "sweep": model.sweep().map(|d| json!({
+            "param": d.param, "from": d.from, "to": d.to, "steps": d.steps,
+        })),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The columns are the CSV's numbers, bit for bit: parsing `trace.csv`
+    /// back gives the same f64 (Rust writes the shortest round-trip form).
+    #[test]
+    fn columns_are_the_csv_values() {
+        let model = crate::scene::load(
+            "paper-fig6-rho0.9",
+            &["run.duration_periods=3".into(), "run.output_interval_s=0.05".into()],
+        )
+        .unwrap();
+        let trace = crate::ode::run(&model).unwrap();
+        let bytes = crate::trace::csv::trace_csv(&trace).unwrap();
+        let mut r = ::csv::Reader::from_reader(bytes.as_slice());
+        let header: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
+        assert_eq!(header, COLUMNS);
+        let rows: Vec<::csv::StringRecord> = r.records().map(Result::unwrap).collect();
+        assert_eq!(rows.len(), trace.samples.len());
+        let cols = numeric_columns(&trace);
+        assert_eq!(cols.len(), COLUMNS.len() - 1);
+        for (name, values) in &cols {
+            let j = COLUMNS.iter().position(|c| c == name).unwrap();
+            for (row, v) in rows.iter().zip(values) {
+                assert_eq!(row[j].parse::<f64>().unwrap().to_bits(), v.to_bits(), "{name}");
+            }
+        }
+        let j = COLUMNS.iter().position(|c| *c == MODE_COLUMN).unwrap();
+        for (row, s) in rows.iter().zip(&trace.samples) {
+            assert_eq!(&row[j], s.mode.as_str());
+            assert_eq!(f64::from(mode_code(s.mode)), s.mode.sign());
+        }
+    }
+}
