@@ -304,11 +304,11 @@ fn sweep_interruptible(
             match got {
                 Ok(points) => return Ok((points, interrupt)),
                 Err(mpsc::RecvTimeoutError::Timeout) => {
-                    if interrupt.is_none() {
-                        if let Err(e) = py.check_signals() {
-                            cancel.store(true, Ordering::Relaxed);
-                            interrupt = Some(e);
-                        }
+                    if interrupt.is_none()
+                        && let Err(e) = py.check_signals()
+                    {
+                        cancel.store(true, Ordering::Relaxed);
+                        interrupt = Some(e);
                     }
                 }
                 Err(mpsc::RecvTimeoutError::Disconnected) => {
