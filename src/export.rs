@@ -1,5 +1,5 @@
 //! Plain-data views of library types for bindings and scripts (the Python
-//! package): a trace as one `Vec<f64>` per `trace.csv` column, and a model's
+//! package): a trace's `trace.csv` columns as one f64 block, and a model's
 //! resolved parameters as one JSON document. Nothing here computes physics;
 //! every number is read from the same fields the CSV writer reads.
 
@@ -7,48 +7,70 @@ use serde_json::{Value, json};
 
 use crate::control::Input;
 use crate::model::{Mode, Model};
-use crate::trace::csv::COLUMNS;
 use crate::trace::{Sample, Trace};
 
 /// The one column of `trace.csv` that is not a number.
 pub const MODE_COLUMN: &str = "mode";
 
-/// The field of a sample behind a numeric `trace.csv` column (`None` for
-/// `mode` and for names that are not columns).
-pub fn accessor(column: &str) -> Option<fn(&Sample) -> f64> {
-    let f: fn(&Sample) -> f64 = match column {
-        "t_s" => |s| s.t_s,
-        "tau" => |s| s.tau,
-        "theta_rad" => |s| s.theta_rad,
-        "theta_dot_rad_s" => |s| s.theta_dot_rad_s,
-        "x_m" => |s| s.x_m,
-        "x_dot_m_s" => |s| s.x_dot_m_s,
-        "X" => |s| s.x_dimless,
-        "normal_force_n" => |s| s.normal_force_n,
-        "friction_force_n" => |s| s.friction_force_n,
-        "torque_nm" => |s| s.torque_nm,
-        "power_w" => |s| s.power_w,
-        "kinetic_energy_j" => |s| s.kinetic_energy_j,
-        "potential_energy_j" => |s| s.potential_energy_j,
-        "spring_energy_j" => |s| s.spring_energy_j,
-        "motor_work_j" => |s| s.motor_work_j,
-        "damper_loss_j" => |s| s.damper_loss_j,
-        "friction_loss_j" => |s| s.friction_loss_j,
-        "abs_motor_work_j" => |s| s.abs_motor_work_j,
-        _ => return None,
-    };
-    Some(f)
+/// The numeric columns of `crate::trace::csv::COLUMNS` (every one but `mode`), in order.
+pub const NUMERIC_COLUMNS: [&str; 18] = [
+    "t_s",
+    "tau",
+    "theta_rad",
+    "theta_dot_rad_s",
+    "x_m",
+    "x_dot_m_s",
+    "X",
+    "normal_force_n",
+    "friction_force_n",
+    "torque_nm",
+    "power_w",
+    "kinetic_energy_j",
+    "potential_energy_j",
+    "spring_energy_j",
+    "motor_work_j",
+    "damper_loss_j",
+    "friction_loss_j",
+    "abs_motor_work_j",
+];
+
+/// One sample's numbers in [`NUMERIC_COLUMNS`] order.
+#[inline]
+pub fn numeric_row(s: &Sample) -> [f64; 18] {
+    [
+        s.t_s,
+        s.tau,
+        s.theta_rad,
+        s.theta_dot_rad_s,
+        s.x_m,
+        s.x_dot_m_s,
+        s.x_dimless,
+        s.normal_force_n,
+        s.friction_force_n,
+        s.torque_nm,
+        s.power_w,
+        s.kinetic_energy_j,
+        s.potential_energy_j,
+        s.spring_energy_j,
+        s.motor_work_j,
+        s.damper_loss_j,
+        s.friction_loss_j,
+        s.abs_motor_work_j,
+    ]
 }
 
-/// Every numeric column of `trace.csv`, in [`COLUMNS`] order (`mode` left
-/// out: see [`mode_codes`]).
-pub fn numeric_columns(trace: &Trace) -> Vec<(&'static str, Vec<f64>)> {
-    COLUMNS
-        .iter()
-        .filter_map(|&name| {
-            accessor(name).map(|f| (name, trace.samples.iter().map(f).collect::<Vec<f64>>()))
-        })
-        .collect()
+/// The numeric columns as one column-major block: column `j`
+/// ([`NUMERIC_COLUMNS`]`[j]`) is `[j * n .. (j + 1) * n]` for `n` samples
+/// (one allocation, one pass over the samples).
+pub fn numeric_matrix(trace: &Trace) -> Vec<f64> {
+    let n = trace.samples.len();
+    let mut out = vec![0.0; NUMERIC_COLUMNS.len() * n];
+    for (i, s) in trace.samples.iter().enumerate() {
+        for (j, v) in numeric_row(s).into_iter().enumerate() {
+            out[j * n + i] = v;
+        }
+    }
+    out
 }
 
 /// The integer code of a mode: its sliding direction sgn(ẋ) (slip− −1,
@@ -113,6 +135,7 @@ pub fn model_json(model: &Model) -> Value {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::trace::csv::COLUMNS;
 
     /// The columns are the CSV's numbers, bit for bit: parsing `trace.csv`
     /// back gives the same f64 (Rust writes the shortest round-trip form).
@@ -130,11 +153,13 @@ mod tests {
         assert_eq!(header, COLUMNS);
         let rows: Vec<::csv::StringRecord> = r.records().map(Result::unwrap).collect();
         assert_eq!(rows.len(), trace.samples.len());
-        let cols = numeric_columns(&trace);
-        assert_eq!(cols.len(), COLUMNS.len() - 1);
-        for (name, values) in &cols {
+        let names: Vec<&str> = COLUMNS.iter().copied().filter(|c| *c != MODE_COLUMN).collect();
+        assert_eq!(names, NUMERIC_COLUMNS);
+        let (n, block) = (trace.samples.len(), numeric_matrix(&trace));
+        for (k, name) in NUMERIC_COLUMNS.iter().enumerate() {
             let j = COLUMNS.iter().position(|c| c == name).unwrap();
-            for (row, v) in rows.iter().zip(values) {
+            for (i, row) in rows.iter().enumerate() {
+                let v = block[k * n + i];
                 assert_eq!(row[j].parse::<f64>().unwrap().to_bits(), v.to_bits(), "{name}");
             }
         }

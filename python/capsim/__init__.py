@@ -147,11 +147,13 @@ class Run:
 
     def __init__(self, raw: Dict[str, Any]):
         self.summary: Dict[str, Any] = json.loads(raw["summary"])
-        self.switches: List[Dict[str, Any]] = json.loads(raw["switches"])
+        self.switches: List[Dict[str, Any]] = raw["switches"]
         self.mode_code: np.ndarray = raw["mode_code"]
-        columns = raw["columns"]
+        # One (18, n) float64 block from Rust; each column is a contiguous row of it.
+        block = raw["columns"]
+        numeric = dict(zip(raw["column_names"], block))
         self.trace: Dict[str, np.ndarray] = {
-            name: (_MODE_ARRAY[self.mode_code + 1] if name == "mode" else columns[name])
+            name: (_MODE_ARRAY[self.mode_code + 1] if name == "mode" else numeric[name])
             for name in COLUMNS
         }
 

@@ -12,9 +12,11 @@ use std::sync::mpsc;
 use std::time::Duration;
 
 use numpy::PyArray1;
+use numpy::PyArrayMethods;
 use pyo3::IntoPyObjectExt;
 use pyo3::create_exception;
 use pyo3::exceptions::{PyException, PyOSError, PyRuntimeError, PyValueError};
+use pyo3::intern;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
@@ -182,8 +184,8 @@ fn load_scene(py: Python<'_>, scene: &str, sets: Vec<String>) -> PyResult<String
     json_text(&capsim::export::model_json(&model))
 }
 
-/// One engine's trace as a dict: summary and switches (JSON text), the
-/// numeric columns (float64 arrays) and the mode codes (int8).
+/// One engine's trace as a dict: the summary (JSON text), the switches, the
+/// numeric columns (one float64 block, a row per column) and the mode codes (int8).
 fn trace_dict<'py>(
     py: Python<'py>,
     trace: &Trace,
@@ -191,12 +193,20 @@ fn trace_dict<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("summary", json_text(summary)?)?;
-    d.set_item("switches", json_text(&trace.switches)?)?;
-    let cols = PyDict::new(py);
-    for (name, values) in capsim::export::numeric_columns(trace) {
-        cols.set_item(name, PyArray1::from_vec(py, values))?;
+    let switches = PyList::empty(py);
+    for sw in &trace.switches {
+        let e = PyDict::new(py);
+        e.set_item(intern!(py, "t_s"), sw.t_s)?;
+        e.set_item(intern!(py, "from"), sw.from.as_str())?;
+        e.set_item(intern!(py, "to"), sw.to.as_str())?;
+        switches.append(e)?;
     }
-    d.set_item("columns", cols)?;
+    d.set_item("switches", switches)?;
+    let n = trace.samples.len();
+    let block = PyArray1::from_vec(py, capsim::export::numeric_matrix(trace))
+        .reshape([capsim::export::NUMERIC_COLUMNS.len(), n])?;
+    d.set_item("columns", block)?;
+    d.set_item("column_names", capsim::export::NUMERIC_COLUMNS.to_vec())?;
     d.set_item("mode_code", PyArray1::from_vec(py, capsim::export::mode_codes(trace)))?;
     Ok(d)
 }

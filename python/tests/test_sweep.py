@@ -1,0 +1,82 @@
+"""capsim.sweep is `capsim sweep`: the same sweep.csv and poincare.csv
+content, for any thread count; Ctrl-C stops it as it stops the CLI."""
+
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+
+import numpy as np
+
+import capsim
+from conftest import REPO, float_column, read_csv, same_bits
+
+# rho from -0.2 (invalid: its row is an error with the scene's message) over
+# the paper's period-1 range; short transient so the test stays quick.
+ARGS = dict(param="params.rho", range=(-0.2, 2.3), steps=6, transient=20, record=12)
+INT_COLUMNS = {"index", "n_points", "k"}
+STR_COLUMNS = {"param", "outcome", "message"}
+
+
+def cli_sweep(cli, out):
+    cli("sweep", "paper-fig3", "--param", ARGS["param"], "--range=-0.2:2.3", "--steps", ARGS["steps"],
+        "--transient", ARGS["transient"], "--record", ARGS["record"], "--threads", 2, "--out", out)
+
+
+def assert_table_equals_csv(table, path):
+    header, rows = read_csv(path)
+    assert list(table) == header
+    for j, name in enumerate(header):
+        got = table[name]
+        if name in STR_COLUMNS:
+            assert list(got) == [r[j] for r in rows], name
+        elif name == "period":
+            assert [("none" if p is None else str(p)) for p in got] == [r[j] for r in rows]
+        elif name in INT_COLUMNS:
+            assert got.dtype == np.int64 and list(got) == [int(r[j]) for r in rows], name
+        else:
+            assert same_bits(got, float_column(rows, j)), name
+
+
+def test_sweep_equals_cli_files(cli, tmp_path):
+    cli_sweep(cli, tmp_path)
+    sw = capsim.sweep("paper-fig3", threads=1, **ARGS)
+    assert len(sw) == ARGS["steps"] and not sw.interrupted
+    assert_table_equals_csv(sw.table, tmp_path / "sweep.csv")
+    assert_table_equals_csv(sw.poincare, tmp_path / "poincare.csv")
+    outcomes = sw.table["outcome"]
+    assert outcomes[0] == "error" and "params.rho" in sw.table["message"][0]
+    assert outcomes.count("ok") == ARGS["steps"] - 1
+    assert len(sw.poincare["k"]) > 0
+    rows = sw.rows()
+    assert rows[1]["param"] == "params.rho" and isinstance(rows[1]["value"], float)
+
+
+def test_sweep_defaults_come_from_the_scene():
+    sw = capsim.sweep("paper-fig3", steps=3, transient=2, record=3, threads=2, shard=(1, 3))
+    # paper-fig3's [sweep]: params.rho over [0, 5.1]; shard 1 of 3 is the middle value.
+    assert sw.param == "params.rho" and list(sw.table["value"]) == [2.55]
+
+
+def test_ctrl_c_interrupts_a_sweep():
+    """SIGINT to a Python process inside a long sweep: KeyboardInterrupt is
+    raised once the points in progress are done, and carries them."""
+    script = textwrap.dedent(
+        """
+        import os, signal, sys, threading, capsim
+        threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+        try:
+            capsim.sweep("paper-fig3", steps=2000, threads=1)
+        except KeyboardInterrupt as e:
+            sw = e.sweep
+            print("interrupted", len(sw), sw.interrupted, list(sw.table["index"]) == list(range(len(sw))))
+            sys.exit(130)
+        print("finished")
+        """
+    )
+    r = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=600, cwd=REPO)
+    assert r.returncode == 130, r.stdout + r.stderr
+    word, n, flag, ordered = r.stdout.split()
+    # 2000 points take minutes; the interrupt stops it after a few.
+    assert word == "interrupted" and int(n) < 2000 and flag == "True" and ordered == "True"
