@@ -1,17 +1,25 @@
 """What calling capsim.run from Python costs next to the solve inside the CLI.
 
-    python python/bench_run.py [--rounds 7] [--repeats 31]
+    python python/bench_run.py [--pairs 301] [--rounds 5]
 
-The CLI side is `capsim bench ode --repeats N` (the binary in target/release,
-or $CAPSIM_BIN): its line "with the trace sampled every 0.010 s (no I/O)" is
-the ODE solve of paper-fig6-rho0.9 (100 periods, rtol 1e-10) with the trace
-sampled, no scene loading, no summary. The Python side is the whole
-`capsim.run("paper-fig6-rho0.9")`: loading and validating the scene, the
-same solve, Summary::of, and the trace as NumPy arrays.
+The solve is what `capsim bench ode` times on its line "with the trace
+sampled every 0.010 s (no I/O)": `capsim::ode::run` on paper-fig6-rho0.9
+(100 periods, rtol 1e-10), the model loaded beforehand, no summary, no I/O.
 
-The machine is shared, so rounds alternate (CLI, Python, CLI, Python, ...)
-and each side's figure is the median over all rounds of per-round medians.
-A benchmark, not a test: it prints numbers and asserts nothing.
+1. In one process, pairs alternate: the solve alone (the same library
+   function, timed in Rust by `capsim._capsim.bench_solve`) and the whole
+   `capsim.run("paper-fig6-rho0.9")` (loading and validating the scene, the
+   solve, Summary::of, the trace as NumPy arrays). Neighbouring calls see
+   the same machine load, so the ratio of the medians is the cost of the
+   Python call itself. Timed twice: by the calling thread's CPU time (the
+   solve runs on that thread with the GIL released; CPU time does not count
+   the time other processes hold the cores, which dominates wall time on a
+   shared machine) and by wall time.
+2. For reference, `capsim bench ode` itself (the CLI binary in
+   target/release or $CAPSIM_BIN), alternated with rounds of capsim.run:
+   on a shared machine these drift with its load.
+
+A benchmark, not a test: it prints medians and asserts nothing.
 """
 
 from __future__ import annotations
@@ -21,14 +29,36 @@ import os
 import re
 import statistics
 import subprocess
+import sys
 import time
 from pathlib import Path
 
-import capsim
+# This script sits next to the package's source (python/capsim/, without the
+# compiled module): import the installed package, not that directory.
+_HERE = str(Path(__file__).resolve().parent)
+sys.path[:] = [p for p in sys.path if str(Path(p or ".").resolve()) != _HERE]
+import capsim  # noqa: E402
+from capsim import _capsim  # noqa: E402
 
 SCENE = "paper-fig6-rho0.9"
 REPO = Path(__file__).resolve().parents[1]
 LINE = re.compile(r"with the trace sampled every .*: ([0-9.]+) ms")
+
+
+def timed_run(clock=time.perf_counter) -> float:
+    t = clock()
+    capsim.run(SCENE)
+    return clock() - t
+
+
+def interleaved(pairs: int, clock):
+    _capsim.bench_solve(SCENE, [], 3, clock)
+    timed_run(clock)
+    solve, run = [], []
+    for _ in range(pairs):
+        solve.append(_capsim.bench_solve(SCENE, [], 1, clock)[0])
+        run.append(timed_run(clock))
+    return statistics.median(solve) * 1e3, statistics.median(run) * 1e3
 
 
 def cli_median_ms(exe: str, repeats: int) -> float:
@@ -40,33 +70,31 @@ def cli_median_ms(exe: str, repeats: int) -> float:
     return float(m.group(1))
 
 
-def python_median_ms(repeats: int) -> float:
-    capsim.run(SCENE)  # warm-up, as the CLI bench does
-    times = []
-    for _ in range(repeats):
-        t = time.perf_counter()
-        capsim.run(SCENE)
-        times.append(time.perf_counter() - t)
-    return statistics.median(times) * 1e3
-
-
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--rounds", type=int, default=7)
+    ap.add_argument("--pairs", type=int, default=301)
+    ap.add_argument("--rounds", type=int, default=5)
     ap.add_argument("--repeats", type=int, default=31)
     a = ap.parse_args()
-    exe = os.environ.get("CAPSIM_BIN", str(REPO / "target" / "release" / "capsim"))
-    s = capsim.load(SCENE).params
-    assert s["ode"]["rtol"] == 1e-10 and abs(s["duration_tau"] - 100 * s["period_tau"]) < 1e-9, \
+    p = capsim.load(SCENE).params
+    assert p["ode"]["rtol"] == 1e-10 and abs(p["duration_tau"] - 100 * p["period_tau"]) < 1e-9, \
         "the bench compares the CLI's 100 periods at rtol 1e-10"
+
+    for name, clock in [("thread CPU time", time.thread_time), ("wall time", time.perf_counter)]:
+        s, r = interleaved(a.pairs, clock)
+        print(f"interleaved, {a.pairs} pairs, {name}: solve (capsim::ode::run) {s:.3f} ms, "
+              f"capsim.run {r:.3f} ms, ratio {r / s:.3f} ({(r / s - 1) * 100:+.1f} %)")
+
+    exe = os.environ.get("CAPSIM_BIN", str(REPO / "target" / "release" / "capsim"))
     cli, py = [], []
-    for r in range(a.rounds):
+    for _ in range(a.rounds):
         cli.append(cli_median_ms(exe, a.repeats))
-        py.append(python_median_ms(a.repeats))
-        print(f"round {r + 1}: CLI solve {cli[-1]:.3f} ms, capsim.run {py[-1]:.3f} ms")
-    c, p = statistics.median(cli), statistics.median(py)
-    print(f"median of {a.rounds} rounds x {a.repeats} repeats: CLI solve {c:.3f} ms, "
-          f"capsim.run {p:.3f} ms, ratio {p / c:.3f} ({(p / c - 1) * 100:+.1f} %)")
+        timed_run()
+        py.append(statistics.median(timed_run() for _ in range(a.repeats)) * 1e3)
+    c, q = statistics.median(cli), statistics.median(py)
+    print(f"CLI `capsim bench ode` vs capsim.run, {a.rounds} alternating rounds x {a.repeats}: "
+          f"{c:.3f} ms vs {q:.3f} ms, ratio {q / c:.3f} (rounds: CLI "
+          + ", ".join(f"{x:.2f}" for x in cli) + "; Python " + ", ".join(f"{x:.2f}" for x in py) + ")")
 
 
 if __name__ == "__main__":

@@ -1,5 +1,5 @@
 //! Plain-data views of library types for bindings and scripts (the Python
-//! package): a trace's `trace.csv` columns as one f64 block, and a model's
+//! package): a trace's `trace.csv` columns as one `Vec<f64>` each, and a model's
 //! resolved parameters as one JSON document. Nothing here computes physics;
 //! every number is read from the same fields the CSV writer reads.
 
@@ -59,18 +59,24 @@ pub fn numeric_row(s: &Sample) -> [f64; 18] {
     ]
 }
 
-/// The numeric columns as one column-major block: column `j`
-/// ([`NUMERIC_COLUMNS`]`[j]`) is `[j * n .. (j + 1) * n]` for `n` samples
-/// (one allocation, one pass over the samples).
-pub fn numeric_matrix(trace: &Trace) -> Vec<f64> {
+/// The numeric columns, one `Vec` each in [`NUMERIC_COLUMNS`] order. Samples
+/// are transposed in blocks that stay in L1 cache (writing all 18 columns
+/// sample by sample was the slowest part of a Python `run`).
+pub fn numeric_columns(trace: &Trace) -> Vec<Vec<f64>> {
+    const BLOCK: usize = 64;
     let n = trace.samples.len();
-    let mut out = vec![0.0; NUMERIC_COLUMNS.len() * n];
-    for (i, s) in trace.samples.iter().enumerate() {
-        for (j, v) in numeric_row(s).into_iter().enumerate() {
-            out[j * n + i] = v;
+    let mut cols: Vec<Vec<f64>> =
+        (0..NUMERIC_COLUMNS.len()).map(|_| Vec::with_capacity(n)).collect();
+    let mut rows = [[0.0; NUMERIC_COLUMNS.len()]; BLOCK];
+    for chunk in trace.samples.chunks(BLOCK) {
+        for (row, s) in rows.iter_mut().zip(chunk) {
+            *row = numeric_row(s);
+        }
+        for (j, col) in cols.iter_mut().enumerate() {
+            col.extend(rows[..chunk.len()].iter().map(|r| r[j]));
         }
     }
-    out
+    cols
 }
 
 /// The integer code of a mode: its sliding direction sgn(ẋ) (slip− −1,
@@ -155,11 +161,12 @@ mod tests {
         assert_eq!(rows.len(), trace.samples.len());
         let names: Vec<&str> = COLUMNS.iter().copied().filter(|c| *c != MODE_COLUMN).collect();
         assert_eq!(names, NUMERIC_COLUMNS);
-        let (n, block) = (trace.samples.len(), numeric_matrix(&trace));
+        let cols = numeric_columns(&trace);
         for (k, name) in NUMERIC_COLUMNS.iter().enumerate() {
             let j = COLUMNS.iter().position(|c| c == name).unwrap();
+            assert_eq!(cols[k].len(), rows.len());
             for (i, row) in rows.iter().enumerate() {
-                let v = block[k * n + i];
+                let v = cols[k][i];
                 assert_eq!(row[j].parse::<f64>().unwrap().to_bits(), v.to_bits(), "{name}");
             }
         }

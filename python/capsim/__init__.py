@@ -147,15 +147,31 @@ class Run:
 
     def __init__(self, raw: Dict[str, Any]):
         self.summary: Dict[str, Any] = json.loads(raw["summary"])
-        self.switches: List[Dict[str, Any]] = raw["switches"]
+        self._switch_arrays = (raw["switch_t_s"], raw["switch_from"], raw["switch_to"])
+        self._switches: Optional[List[Dict[str, Any]]] = None
         self.mode_code: np.ndarray = raw["mode_code"]
-        # One (18, n) float64 block from Rust; each column is a contiguous row of it.
-        block = raw["columns"]
-        numeric = dict(zip(raw["column_names"], block))
+        numeric = raw["columns"]
         self.trace: Dict[str, np.ndarray] = {
             name: (_MODE_ARRAY[self.mode_code + 1] if name == "mode" else numeric[name])
             for name in COLUMNS
         }
+
+    @property
+    def switches(self) -> List[Dict[str, Any]]:
+        """The located mode changes, in time order: ``{"t_s", "from", "to"}``
+        (modes as strings; made from :attr:`switch_arrays` on first use)."""
+        if self._switches is None:
+            t, a, b = self._switch_arrays
+            self._switches = [
+                {"t_s": float(ti), "from": MODES[ai + 1], "to": MODES[bi + 1]}
+                for ti, ai, bi in zip(t.tolist(), a.tolist(), b.tolist())
+            ]
+        return self._switches
+
+    @property
+    def switch_arrays(self) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The switches as arrays: times (float64, s), from and to (int8 mode codes)."""
+        return self._switch_arrays
 
     @property
     def engine(self) -> str:

@@ -1,7 +1,7 @@
 """Type stubs of the native module capsim._capsim (use the `capsim` package's
 functions: they wrap these)."""
 
-from typing import Any, Dict, List, Optional, Tuple
+from typing import Any, Callable, Dict, List, Optional, Tuple
 
 import numpy as np
 import numpy.typing as npt
@@ -30,8 +30,9 @@ class SimulationError(CapsimError):
 def scenes() -> List[str]: ...
 def load_scene(scene: str, sets: List[str]) -> str: ...
 def run_engines(scene: str, sets: List[str], engines: List[str]) -> List[Dict[str, Any]]:
-    """Per engine: summary (JSON text), switches (list of dicts),
-    columns (float64 array of shape (18, n)), column_names, mode_code (int8)."""
+    """Per engine: summary (JSON text), switch_t_s (float64), switch_from and
+    switch_to (int8 mode codes), columns (float64 arrays by trace.csv
+    column name, all but mode), mode_code (int8)."""
     ...
 
 def run_sweep(
@@ -48,5 +49,8 @@ def run_sweep(
     shard: Optional[Tuple[int, int]],
 ) -> Tuple[Dict[str, Any], Optional[KeyboardInterrupt]]: ...
 def validate_case(name: str, sets: List[str]) -> str: ...
+def bench_solve(scene: str, sets: List[str], repeats: int, clock: Callable[[], float]) -> List[float]:
+    """Seconds (by `clock`) per `capsim::ode::run` of the loaded scene (the CLI's `bench ode` solve)."""
+    ...
 
 _F64 = npt.NDArray[np.float64]

@@ -12,11 +12,9 @@ use std::sync::mpsc;
 use std::time::Duration;
 
 use numpy::PyArray1;
-use numpy::PyArrayMethods;
 use pyo3::IntoPyObjectExt;
 use pyo3::create_exception;
 use pyo3::exceptions::{PyException, PyOSError, PyRuntimeError, PyValueError};
-use pyo3::intern;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
@@ -28,6 +26,10 @@ use capsim::model::Model;
 use capsim::study::StudyError;
 use capsim::trace::{Summary, Trace};
 use capsim::validate::{self, Case};
+
+/// See python/Cargo.toml: freed trace memory stays mapped between calls.
+#[global_allocator]
+static ALLOC: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 create_exception!(capsim, CapsimError, PyException, "Base class of capsim's errors.");
 create_exception!(
@@ -184,8 +186,8 @@ fn load_scene(py: Python<'_>, scene: &str, sets: Vec<String>) -> PyResult<String
     json_text(&capsim::export::model_json(&model))
 }
 
-/// One engine's trace as a dict: the summary (JSON text), the switches, the
-/// numeric columns (one float64 block, a row per column) and the mode codes (int8).
+/// One engine's trace as a dict: the summary (JSON text), the switches (arrays), the
+/// numeric columns (float64 arrays by name) and the mode codes (int8).
 fn trace_dict<'py>(
     py: Python<'py>,
     trace: &Trace,
@@ -193,20 +195,20 @@ fn trace_dict<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("summary", json_text(summary)?)?;
-    let switches = PyList::empty(py);
-    for sw in &trace.switches {
-        let e = PyDict::new(py);
-        e.set_item(intern!(py, "t_s"), sw.t_s)?;
-        e.set_item(intern!(py, "from"), sw.from.as_str())?;
-        e.set_item(intern!(py, "to"), sw.to.as_str())?;
-        switches.append(e)?;
+    // The switches as three arrays (t_s, from and to as mode codes); the
+    // Python side makes its list of dicts on first use.
+    let sw = &trace.switches;
+    d.set_item("switch_t_s", PyArray1::from_vec(py, sw.iter().map(|s| s.t_s).collect()))?;
+    let code = capsim::export::mode_code;
+    d.set_item("switch_from", PyArray1::from_vec(py, sw.iter().map(|s| code(s.from)).collect()))?;
+    d.set_item("switch_to", PyArray1::from_vec(py, sw.iter().map(|s| code(s.to)).collect()))?;
+    let cols = PyDict::new(py);
+    for (name, values) in
+        capsim::export::NUMERIC_COLUMNS.iter().zip(capsim::export::numeric_columns(trace))
+    {
+        cols.set_item(*name, PyArray1::from_vec(py, values))?;
     }
-    d.set_item("switches", switches)?;
-    let n = trace.samples.len();
-    let block = PyArray1::from_vec(py, capsim::export::numeric_matrix(trace))
-        .reshape([capsim::export::NUMERIC_COLUMNS.len(), n])?;
-    d.set_item("columns", block)?;
-    d.set_item("column_names", capsim::export::NUMERIC_COLUMNS.to_vec())?;
+    d.set_item("columns", cols)?;
     d.set_item("mode_code", PyArray1::from_vec(py, capsim::export::mode_codes(trace)))?;
     Ok(d)
 }
@@ -408,6 +410,30 @@ fn validate_case(py: Python<'_>, name: &str, sets: Vec<String>) -> PyResult<Stri
     json_text(&result.map_err(|e| study_error(py, &e))?)
 }
 
+/// For python/bench_run.py: load the scene once, then time `repeats` calls
+/// of the ODE solve with the trace sampled (`capsim::ode::run`, what `capsim
+/// bench ode` times) with `clock` (a Python callable giving seconds, e.g.
+/// `time.perf_counter` or `time.thread_time`); seconds each.
+#[pyfunction]
+fn bench_solve(
+    py: Python<'_>,
+    scene: &str,
+    sets: Vec<String>,
+    repeats: usize,
+    clock: Bound<'_, PyAny>,
+) -> PyResult<Vec<f64>> {
+    let model = load_model(py, scene, &sets)?;
+    let mut out = Vec::with_capacity(repeats);
+    for _ in 0..repeats {
+        let a: f64 = clock.call0()?.extract()?;
+        py.detach(|| capsim::ode::run(&model))
+            .map_err(|e| sim_error(py, Engine::Ode, model.name(), &e))?;
+        let b: f64 = clock.call0()?.extract()?;
+        out.push(b - a);
+    }
+    Ok(out)
+}
+
 /// The native module `capsim._capsim`.
 #[pymodule]
 fn _capsim(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -421,5 +447,6 @@ fn _capsim(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run_engines, m)?)?;
     m.add_function(wrap_pyfunction!(run_sweep, m)?)?;
     m.add_function(wrap_pyfunction!(validate_case, m)?)?;
+    m.add_function(wrap_pyfunction!(bench_solve, m)?)?;
     Ok(())
 }

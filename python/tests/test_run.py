@@ -28,6 +28,13 @@ def assert_same_as_cli(run: capsim.Run, out_dir):
             assert same_bits(run.trace[name], float_column(rows, j)), name
     assert run.summary == read_json(out_dir / "summary.json")
     assert len(run.switches) == run.summary["n_switches"]
+    # The switches chain: each starts in the mode the previous one ended in,
+    # the first in the trace's first mode.
+    sw = run.switches
+    if sw:
+        assert sw[0]["from"] == run.trace["mode"][0]
+        assert all(a["to"] == b["from"] for a, b in zip(sw, sw[1:]))
+        assert all(a["t_s"] <= b["t_s"] for a, b in zip(sw, sw[1:]))
 
 
 @pytest.mark.parametrize("engine", ["ode", "rapier"])
