@@ -34,7 +34,7 @@ def main() -> None:
     print(f"{len(sw)} rho values, {ok.sum()} ok, {len(pc['k'])} section points")
 
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(7, 7), sharex=True)
-    ax1.plot(pc["value"], pc["theta_rad"], ",", color="k", alpha=0.6)
+    ax1.plot(pc["value"], pc["theta_rad"], ".", color="k", ms=1.5)
     ax1.set_ylabel(r"$\theta$ on the section [rad]")
     ax1.set_title("paper-fig3: Poincaré section at the forcing phase (h = 1.5, v = 0.8)")
     ax2.plot(t["value"][ok], t["avg_velocity_m_s"][ok] * 1e3, "-", color="tab:blue", lw=1)

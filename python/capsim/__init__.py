@@ -152,7 +152,7 @@ class Run:
         self.mode_code: np.ndarray = raw["mode_code"]
         numeric = raw["columns"]
         self.trace: Dict[str, np.ndarray] = {
-            name: (_MODE_ARRAY[self.mode_code + 1] if name == "mode" else numeric[name])
+            name: (_MODE_ARRAY.take(self.mode_code + 1) if name == "mode" else numeric[name])
             for name in COLUMNS
         }
 
