@@ -139,7 +139,9 @@ class Run:
     * :attr:`summary` — the content of ``summary.json`` (same keys, same numbers).
     * :attr:`trace` — ``trace.csv`` as a dict of NumPy arrays keyed by
       :data:`COLUMNS`: float64 for every column but ``mode``, which is an
-      array of strings ("slip+", "slip-", "stick").
+      array of strings ("slip+", "slip-", "stick"). The float64 columns are
+      read-only views into the engine's samples (no copy; strided): use
+      ``.copy()`` for a writable, contiguous array.
     * :attr:`mode_code` — the ``mode`` column as int8 codes, sgn(ẋ):
       -1 slip-, 0 stick, +1 slip+ (``MODES[code + 1]`` is the string).
     * :attr:`switches` — the located mode changes: dicts ``t_s``, ``from``, ``to``.

@@ -11,7 +11,10 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc;
 use std::time::Duration;
 
-use numpy::PyArray1;
+use std::mem::{align_of, offset_of, size_of};
+
+use numpy::ndarray::{ArrayView1, ShapeBuilder};
+use numpy::{PyArray1, PyArrayMethods};
 use pyo3::IntoPyObjectExt;
 use pyo3::create_exception;
 use pyo3::exceptions::{PyException, PyOSError, PyRuntimeError, PyValueError};
@@ -24,7 +27,7 @@ use capsim::engine::Engine;
 use capsim::error::{SceneError as LibSceneError, SimError};
 use capsim::model::Model;
 use capsim::study::StudyError;
-use capsim::trace::{Summary, Trace};
+use capsim::trace::{Sample, Summary, Trace};
 use capsim::validate::{self, Case};
 
 /// See python/Cargo.toml: freed trace memory stays mapped between calls.
@@ -186,11 +189,82 @@ fn load_scene(py: Python<'_>, scene: &str, sets: Vec<String>) -> PyResult<String
     json_text(&capsim::export::model_json(&model))
 }
 
-/// One engine's trace as a dict: the summary (JSON text), the switches (arrays), the
-/// numeric columns (float64 arrays by name) and the mode codes (int8).
+/// Owns a trace's samples; the trace's NumPy columns are read-only strided
+/// views into them (no copy: copying 18 columns out of the samples was the
+/// largest cost of a Python `run` after the solve).
+#[pyclass(frozen)]
+struct Samples(Vec<Sample>);
+
+/// Byte offsets of the [`capsim::export::NUMERIC_COLUMNS`] fields in a sample
+/// (same order; python/tests compare every column with the CLI's trace.csv).
+const NUMERIC_OFFSETS: [usize; 18] = [
+    offset_of!(Sample, t_s),
+    offset_of!(Sample, tau),
+    offset_of!(Sample, theta_rad),
+    offset_of!(Sample, theta_dot_rad_s),
+    offset_of!(Sample, x_m),
+    offset_of!(Sample, x_dot_m_s),
+    offset_of!(Sample, x_dimless),
+    offset_of!(Sample, normal_force_n),
+    offset_of!(Sample, friction_force_n),
+    offset_of!(Sample, torque_nm),
+    offset_of!(Sample, power_w),
+    offset_of!(Sample, kinetic_energy_j),
+    offset_of!(Sample, potential_energy_j),
+    offset_of!(Sample, spring_energy_j),
+    offset_of!(Sample, motor_work_j),
+    offset_of!(Sample, damper_loss_j),
+    offset_of!(Sample, friction_loss_j),
+    offset_of!(Sample, abs_motor_work_j),
+];
+// A sample is a whole number of f64s, so a column is an f64 array with a stride.
+const _: () = assert!(size_of::<Sample>().is_multiple_of(size_of::<f64>()));
+const _: () = assert!(align_of::<Sample>() >= align_of::<f64>());
+
+/// The numeric columns as read-only NumPy views into `samples` (kept alive
+/// by the arrays' base object).
+fn column_views<'py>(py: Python<'py>, samples: Vec<Sample>) -> PyResult<Bound<'py, PyDict>> {
+    let cols = PyDict::new(py);
+    let n = samples.len();
+    let names = capsim::export::NUMERIC_COLUMNS;
+    if n == 0 {
+        for name in names {
+            cols.set_item(name, PyArray1::<f64>::from_vec(py, vec![]))?;
+        }
+        return Ok(cols);
+    }
+    let owner = Bound::new(py, Samples(samples))?;
+    let base = owner.get().0.as_ptr().cast::<u8>();
+    let stride = size_of::<Sample>() / size_of::<f64>();
+    for (name, off) in names.iter().zip(NUMERIC_OFFSETS) {
+        // SAFETY: `off` is the offset of an f64 field of `Sample`, so element
+        // k of the view (base + off + k * size_of::<Sample>(), k < n) is that
+        // field of sample k: inside the Vec's allocation and aligned. The Vec
+        // is never changed or moved (a frozen pyclass without methods) and
+        // lives as long as `owner`, the base object of every view; the views
+        // are made read-only before Python sees them.
+        let arr = unsafe {
+            let view =
+                ArrayView1::from_shape_ptr((n,).strides((stride,)), base.add(off).cast::<f64>());
+            PyArray1::borrow_from_array(&view, owner.clone().into_any())
+        };
+        // The guard only flips the writeable flag; dropping it ends the borrow.
+        drop(
+            arr.try_readwrite()
+                .map_err(|e| PyRuntimeError::new_err(e.to_string()))?
+                .make_nonwriteable(),
+        );
+        cols.set_item(*name, arr)?;
+    }
+    Ok(cols)
+}
+
+/// One engine's trace as a dict: the summary (JSON text), the switches
+/// (arrays), the numeric columns (read-only float64 views by name) and the
+/// mode codes (int8).
 fn trace_dict<'py>(
     py: Python<'py>,
-    trace: &Trace,
+    trace: Trace,
     summary: &Summary,
 ) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
@@ -202,14 +276,8 @@ fn trace_dict<'py>(
     let code = capsim::export::mode_code;
     d.set_item("switch_from", PyArray1::from_vec(py, sw.iter().map(|s| code(s.from)).collect()))?;
     d.set_item("switch_to", PyArray1::from_vec(py, sw.iter().map(|s| code(s.to)).collect()))?;
-    let cols = PyDict::new(py);
-    for (name, values) in
-        capsim::export::NUMERIC_COLUMNS.iter().zip(capsim::export::numeric_columns(trace))
-    {
-        cols.set_item(*name, PyArray1::from_vec(py, values))?;
-    }
-    d.set_item("columns", cols)?;
-    d.set_item("mode_code", PyArray1::from_vec(py, capsim::export::mode_codes(trace)))?;
+    d.set_item("mode_code", PyArray1::from_vec(py, capsim::export::mode_codes(&trace)))?;
+    d.set_item("columns", column_views(py, trace.samples)?)?;
     Ok(d)
 }
 
@@ -234,7 +302,7 @@ fn run_engines<'py>(
                 })
             })
             .map_err(|e| sim_error(py, engine, model.name(), &e))?;
-        out.append(trace_dict(py, &trace, &summary)?)?;
+        out.append(trace_dict(py, trace, &summary)?)?;
     }
     Ok(out)
 }

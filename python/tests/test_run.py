@@ -93,3 +93,18 @@ def test_to_pandas_when_installed():
     df = capsim.run(SCENE, set=SETS).to_pandas()
     assert list(df.columns) == list(capsim.COLUMNS)
     assert isinstance(df["mode"].dtype, pd.CategoricalDtype)
+
+
+def test_trace_columns_are_read_only_views_that_outlive_the_run():
+    import gc
+
+    run = capsim.run(SCENE, set=SETS)
+    x, t = run.trace["x_m"], run.trace["t_s"]
+    expected = x.copy()
+    assert not x.flags.writeable
+    with pytest.raises(ValueError):
+        x[0] = 1.0
+    del run
+    gc.collect()
+    # The samples stay alive as long as a column does.
+    assert same_bits(x, expected) and len(t) == len(x)
