@@ -180,49 +180,14 @@ fn limits(flag: &str, args: &[String]) -> Result<BTreeMap<String, f64>, CliError
     Ok(out)
 }
 
-/// The case for `validate NAME`: a suite case keeps its limits when only
-/// `[engine]` keys are overridden (is this engine configuration still
-/// valid?); other overrides, or a scene that is not a case, are `unchecked`
-/// unless the user gives limits.
+/// The case for `validate NAME` (see [`cases::select`]).
 fn single_case(name: &str, suite: &[Case], a: &ValidateArgs) -> Result<Case, CliError> {
     let (max, at_least) = (limits("max", &a.max)?, limits("at-least", &a.at_least)?);
-    let user_limits = !(max.is_empty() && at_least.is_empty());
-    let engine_only = a.set.iter().all(|s| s.trim_start().starts_with("engine."));
-    let mut case = match suite.iter().find(|c| c.name == name) {
-        Some(c) => {
-            let mut c = c.clone();
-            c.set.extend(a.set.iter().cloned());
-            c.checked = engine_only;
-            if !engine_only {
-                // The suite's limits were measured for the case as it is.
-                c.max.clear();
-                c.at_least.clear();
-            }
-            c
-        }
-        None => Case {
-            name: name.rsplit('/').next().unwrap_or(name).trim_end_matches(".toml").to_string(),
-            scene: name.to_string(),
-            set: a.set.clone(),
-            why: "ad-hoc run: no tolerances of the suite".into(),
-            max: Default::default(),
-            at_least: Default::default(),
-            ci: false,
-            checked: false,
-        },
-    };
-    if user_limits {
-        case.max.extend(max);
-        case.at_least.extend(at_least);
-        case.why = format!("{} Limits given on the command line.", case.why);
-        case.checked = true;
-    }
+    let case = cases::select(name, suite, &a.set, max, at_least);
     if !case.checked {
         eprintln!(
             "note: `{name}` with these overrides has no tolerances: status `unchecked` (give --max METRIC=LIMIT to check it)"
         );
-        case.max.clear();
-        case.at_least.clear();
     }
     Ok(case)
 }

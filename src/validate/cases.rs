@@ -58,3 +58,48 @@ pub fn parse(origin: &str, text: &str) -> Result<Vec<Case>, SceneError> {
     })?;
     Ok(f.case)
 }
+
+/// The case for a request `validate NAME --set ... [--max ...]`: a suite case
+/// keeps its limits when only `[engine]` keys are overridden (is this engine
+/// configuration still valid?); other overrides, or a scene that is not a
+/// case, are `unchecked` unless limits are given, which then apply alone.
+pub fn select(
+    name: &str,
+    suite: &[Case],
+    sets: &[String],
+    max: BTreeMap<String, f64>,
+    at_least: BTreeMap<String, f64>,
+) -> Case {
+    let user_limits = !(max.is_empty() && at_least.is_empty());
+    let engine_only = sets.iter().all(|s| s.trim_start().starts_with("engine."));
+    let mut case = match suite.iter().find(|c| c.name == name) {
+        Some(c) => {
+            let mut c = c.clone();
+            c.set.extend(sets.iter().cloned());
+            c.checked = engine_only;
+            c
+        }
+        None => Case {
+            name: name.rsplit('/').next().unwrap_or(name).trim_end_matches(".toml").to_string(),
+            scene: name.to_string(),
+            set: sets.to_vec(),
+            why: "ad-hoc run: no tolerances of the suite".into(),
+            max: Default::default(),
+            at_least: Default::default(),
+            ci: false,
+            checked: false,
+        },
+    };
+    if !case.checked {
+        // The suite's limits were measured for the case as it is.
+        case.max.clear();
+        case.at_least.clear();
+    }
+    if user_limits {
+        case.max.extend(max);
+        case.at_least.extend(at_least);
+        case.why = format!("{} Limits given on the command line.", case.why);
+        case.checked = true;
+    }
+    case
+}
