@@ -47,6 +47,19 @@ pub fn suite_report(
             c.why
         );
     }
+    s.push_str(&reference_section(results));
+    if let Some(st) = study {
+        let _ = writeln!(s, "## Convergence study\n");
+        s.push_str(&accuracy_summary(st));
+        s.push_str(&markdown::convergence(st));
+        let _ = writeln!(s, "\n![convergence]({prefix}convergence/convergence.svg)\n");
+    }
+    s
+}
+
+/// Which ODE variant rapier is closer to, case by case, and the finding.
+fn reference_section(results: &[CaseResult]) -> String {
+    let mut s = String::new();
     let _ = writeln!(s, "\n## Which reference does a rigid body agree with?\n");
     let _ = writeln!(
         s,
@@ -89,12 +102,6 @@ pub fn suite_report(
         s,
         "\n**Finding.** On {rigid_wins} of the {differ} cases where the variants differ, the rigid-body engine is closer to the `rigid` normal force N = (M+m)g − ml(sin θ θ̈ + cos θ θ̇²) than to the paper's eq. (6), which adds −(kθ + cθ̇) sin θ / l. The joint's spring and damper act between pendulum and cart and cancel in the vertical balance of the robot; a physical robot does not feel the paper's extra term. See `docs/model.md`.\n"
     );
-    if let Some(st) = study {
-        let _ = writeln!(s, "## Convergence study\n");
-        s.push_str(&accuracy_summary(st));
-        s.push_str(&markdown::convergence(st));
-        let _ = writeln!(s, "\n![convergence]({prefix}convergence/convergence.svg)\n");
-    }
     s
 }
 
