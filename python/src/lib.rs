@@ -292,12 +292,19 @@ fn run_engines<'py>(
 ) -> PyResult<Bound<'py, PyList>> {
     let engines = engines.iter().map(|e| parse_engine(e)).collect::<PyResult<Vec<_>>>()?;
     let model = load_model(py, scene, &sets)?;
+    // The calling script's arguments stand for the command line.
+    let argv: Vec<String> = py
+        .import("sys")
+        .and_then(|m| m.getattr("argv"))
+        .and_then(|a| a.extract())
+        .unwrap_or_default();
     let out = PyList::empty(py);
     for engine in engines {
         let (trace, summary) = py
             .detach(|| {
                 engine.run(&model).map(|t| {
-                    let s = Summary::of(&t);
+                    let mut s = Summary::of(&t);
+                    s.provenance = Some(capsim::trace::summary::provenance(&model, &argv));
                     (t, s)
                 })
             })

@@ -26,7 +26,12 @@ def assert_same_as_cli(run: capsim.Run, out_dir):
         else:
             assert run.trace[name].dtype == np.float64
             assert same_bits(run.trace[name], float_column(rows, j)), name
-    assert run.summary == read_json(out_dir / "summary.json")
+    cli_summary = read_json(out_dir / "summary.json")
+    # Everything but the command line (the CLI's argv against the script's).
+    del cli_summary["provenance"]["command_line"]
+    py_summary = run.summary
+    del py_summary["provenance"]["command_line"]
+    assert py_summary == cli_summary
     assert len(run.switches) == run.summary["n_switches"]
     # The switches chain: each starts in the mode the previous one ended in,
     # the first in the trace's first mode.

@@ -8,7 +8,7 @@ SCENE = "paper-fig6-rho0.9"
 
 def test_validate_equals_cli_metrics_json(cli, tmp_path):
     r = cli("validate", SCENE, "--set", "run.duration_periods=3", "--out", tmp_path)
-    assert "not a suite case" in r.stderr  # with overrides: an ad-hoc run, no tolerances
+    assert "status `unchecked`" in r.stderr  # with overrides: no tolerances apply
     result = capsim.validate(SCENE, set={"run.duration_periods": 3})
     assert result == read_json(tmp_path / SCENE / "metrics.json")
     assert result["failures"] == [] and result["set"] == ["run.duration_periods=3"]

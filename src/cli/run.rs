@@ -110,14 +110,6 @@ fn progress_bar(model: &Model, engine: Engine, quiet: bool) -> indicatif::Progre
     bar
 }
 
-/// What `summary.json` records about how it was made.
-fn provenance(model: &Model) -> serde_json::Value {
-    serde_json::json!({
-        "capsim_version": env!("CARGO_PKG_VERSION"),
-        "command_line": std::env::args().collect::<Vec<_>>(),
-        "resolved": model.resolved(),
-    })
-}
 
 /// Run one engine into `dir` (inside the run's private directory); with
 /// `keep`, also a thinned copy of the trace for the HTML page.
@@ -144,7 +136,8 @@ fn run_engine(
     }
     bar.finish_and_clear();
     let mut summary = rec.finish(model.name(), &meta)?;
-    summary.provenance = Some(provenance(model));
+    let argv: Vec<String> = std::env::args().collect();
+    summary.provenance = Some(capsim::trace::summary::provenance(model, &argv));
     let json = serde_json::to_vec_pretty(&summary)
         .map_err(capsim::error::OutputError::encode("summary.json"))?;
     write_atomic(&dir.join("summary.json"), &json)?;

@@ -61,6 +61,18 @@ pub struct Summary {
     pub provenance: Option<serde_json::Value>,
 }
 
+/// What `summary.json` records about how a run was made: the capsim
+/// version, the command line (or the calling script's arguments) and the
+/// resolved model (parameters in SI and dimensionless form, friction law,
+/// initial state, run length, both engines' settings).
+pub fn provenance(model: &crate::model::Model, command_line: &[String]) -> serde_json::Value {
+    serde_json::json!({
+        "capsim_version": env!("CARGO_PKG_VERSION"),
+        "command_line": command_line,
+        "resolved": model.resolved(),
+    })
+}
+
 /// Running accumulators of a [`Summary`].
 #[derive(Debug, Clone)]
 pub struct SummaryBuilder {
