@@ -98,3 +98,23 @@ fn rapier_trace_is_bit_identical_between_runs() {
     let b = capsim::trace::csv::trace_csv(&capsim::rigid::run(&m).unwrap()).unwrap();
     assert_eq!(a, b);
 }
+
+#[test]
+fn a_copied_state_steps_on_exactly_like_the_original() {
+    // The engine state is data: a clone taken mid-run and stepped on gives
+    // the same θ, x and contact force to the last bit as the original.
+    let m = model("sticking-mu0.1", &["run.duration_s=1"]);
+    let mut a = capsim::rigid::RigidState::new(&m, Variant::default(), 0.0);
+    for _ in 0..500 {
+        a.step(&m).unwrap();
+    }
+    let mut b = a.clone();
+    for _ in 0..2000 {
+        a.step(&m).unwrap();
+        b.step(&m).unwrap();
+    }
+    assert_eq!(a.kinematics(), b.kinematics());
+    assert_eq!(a.contact(), b.contact());
+    assert_eq!(a.energies(), b.energies());
+    assert_eq!(a.current_mode(), b.current_mode());
+}

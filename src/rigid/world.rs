@@ -25,6 +25,7 @@ pub const FLOOR_FRICTION: f64 = 1.0e9;
 /// Pivot height above the floor, m (the cart's centre coincides with it).
 pub const PIVOT_HEIGHT_M: f64 = 2.0 * PATCH_HALF_HEIGHT_M;
 
+/// The rapier world of the robot and the handles the engine reads.
 pub struct Robot {
     pub world: PhysicsWorld,
     pub floor_collider: ColliderHandle,
@@ -32,6 +33,30 @@ pub struct Robot {
     pub shell: RigidBodyHandle,
     pub cart: RigidBodyHandle,
     pub pendulum: RigidBodyHandle,
+}
+
+impl Clone for Robot {
+    /// A copy of the world's state; the pipelines are workspace only (no
+    /// state carries over between steps in them), so the copy gets new ones.
+    fn clone(&self) -> Self {
+        let w = &self.world;
+        let world = PhysicsWorld {
+            gravity: w.gravity,
+            integration_parameters: w.integration_parameters,
+            physics_pipeline: PhysicsPipeline::new(),
+            collision_pipeline: CollisionPipeline::new(),
+            islands: w.islands.clone(),
+            broad_phase: w.broad_phase.clone(),
+            narrow_phase: w.narrow_phase.clone(),
+            bodies: w.bodies.clone(),
+            colliders: w.colliders.clone(),
+            impulse_joints: w.impulse_joints.clone(),
+            multibody_joints: w.multibody_joints.clone(),
+            soft_bodies: w.soft_bodies.clone(),
+            ccd_solver: w.ccd_solver.clone(),
+        };
+        Robot { world, ..*self }
+    }
 }
 
 /// Variations of the robot used by the engine's own tests (a sliding block,

@@ -1,0 +1,456 @@
+//! The rigid engine's state as data: a [`RigidState`] owns the rapier world
+//! and everything read back from it, and is stepped by a short sequence of
+//! named stages (after rapier's own `PhysicsPipeline::step`):
+//!
+//! friction law → drive torque → step world → read back → energy → mode.
+//!
+//! Rapier integrates with symplectic Euler: velocities live at half steps,
+//! positions at whole steps. The joint angle θ is read as the relative
+//! rotation of pendulum and cart (unwrapped); rates are differenced positions
+//! (the bodies' `angvel` after the position-correction pass is not the rate
+//! of the joint angle), extrapolated to whole steps where a value at t_n is
+//! needed.
+
+use super::rapier::prelude::*;
+use super::real::{fe, re, vec2};
+
+use super::settings::{EngineSettings, SpringModel, TorqueEval};
+use super::start;
+use super::world::{self, Robot, Variant};
+use crate::control::InputState;
+use crate::error::SimError;
+use crate::model::{Mode, Model, Physical};
+use crate::trace::{ModeSwitch, Sample};
+
+/// Joint angle, cart position and their rates at one instant (SI).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Kinematics {
+    /// Joint angle θ, rad.
+    pub theta_rad: f64,
+    /// Joint rate θ̇, rad/s.
+    pub theta_dot_rad_s: f64,
+    /// Cart position x, m.
+    pub x_m: f64,
+    /// Cart velocity ẋ, m/s.
+    pub x_dot_m_s: f64,
+}
+
+/// Energy accumulated since t = 0, J.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Energies {
+    /// Work done by the motor.
+    pub motor_work_j: f64,
+    /// Sum of |work| done by the motor.
+    pub abs_motor_work_j: f64,
+    /// Energy dissipated by the joint damper.
+    pub damper_loss_j: f64,
+    /// Energy dissipated by floor friction.
+    pub friction_loss_j: f64,
+}
+
+/// The floor's force on the shell in the last step, N.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ContactForce {
+    /// Normal part (positive when the floor pushes up).
+    pub normal_n: f64,
+    /// Friction along +x.
+    pub friction_n: f64,
+}
+
+/// The drive torque of the current step and the rate it was evaluated with.
+#[derive(Debug, Clone, Copy, Default)]
+struct Drive {
+    motor_nm: f64,
+    w_eval: f64,
+}
+
+/// The rigid engine at one instant t_n = n dt: the rapier world and the
+/// state read back from it. Step it with [`RigidState::step`], inspect it
+/// with the accessors, copy it with `clone`.
+#[derive(Clone)]
+pub struct RigidState {
+    robot: Robot,
+    s: EngineSettings,
+    p: Physical,
+    /// m g l, N m: the torque scale.
+    mgl: f64,
+    variant: Variant,
+    push_n: f64,
+    /// Steps taken.
+    n: u64,
+    /// The state at t = 0.
+    start: Kinematics,
+    theta: f64,
+    x: f64,
+    /// The pendulum's absolute angle and the shell's x after the last step.
+    raw_prev: f64,
+    x_body_prev: f64,
+    /// Rates of the last two steps (at t_{n−½} and t_{n−3/2}).
+    w_half: f64,
+    w_half_prev: f64,
+    v_half: f64,
+    v_half_prev: f64,
+    /// Increments of the last step.
+    d_theta: f64,
+    dx: f64,
+    drive: Drive,
+    energy: Energies,
+    forces: ContactForce,
+    /// The friction coefficient set on the contact for the last step.
+    mu: f64,
+    mode: Mode,
+    initial_mode: Mode,
+    was_at_rest: bool,
+}
+
+impl RigidState {
+    /// The robot of `model` (a `variant` of it, with a constant horizontal
+    /// push on the shell, N) at t = 0, after the contact has settled.
+    pub fn new(model: &Model, variant: Variant, push_n: f64) -> RigidState {
+        let s: EngineSettings = *model.engine();
+        let p = model.physical();
+        let sc = model.scale();
+        let mut robot = world::build(model, &s, variant);
+        let (theta0, x0) = (model.initial().theta, sc.length_m(model.initial().x));
+        start::settle(&mut robot, &s, theta0, x0);
+        let (w0, v0) = (sc.rate(model.initial().theta_d), sc.velocity_m_s(model.initial().x_d));
+        start::set_initial_velocities(&mut robot, theta0, w0, v0, p.l_m);
+        let raw_prev = fe(robot.world.bodies[robot.pendulum].rotation().angle());
+        let mode = if v0 > 0.0 {
+            Mode::SlipPos
+        } else if v0 < 0.0 {
+            Mode::SlipNeg
+        } else {
+            Mode::Stick
+        };
+        let fr = model.friction();
+        RigidState {
+            robot,
+            s,
+            p,
+            mgl: p.m_kg * p.g_m_s2 * p.l_m,
+            variant,
+            push_n,
+            n: 0,
+            start: Kinematics { theta_rad: theta0, theta_dot_rad_s: w0, x_m: x0, x_dot_m_s: v0 },
+            theta: theta0,
+            x: x0,
+            raw_prev,
+            x_body_prev: x0,
+            w_half: w0,
+            w_half_prev: w0,
+            v_half: v0,
+            v_half_prev: v0,
+            d_theta: 0.0,
+            dx: 0.0,
+            drive: Drive::default(),
+            energy: Energies::default(),
+            forces: ContactForce::default(),
+            mu: fr.static_fwd.max(fr.static_bwd),
+            mode,
+            initial_mode: mode,
+            was_at_rest: false,
+        }
+    }
+
+    /// One step t_n → t_{n+1}; returns the mode switch it made, if any.
+    pub fn step(&mut self, model: &Model) -> Result<Option<ModeSwitch>, SimError> {
+        self.friction_law(model);
+        self.drive_torque(model);
+        self.step_world();
+        self.read_back(model)?;
+        self.energy();
+        let switch = self.mode();
+        self.n += 1;
+        Ok(switch)
+    }
+
+    /// Rapier has one friction coefficient per contact: set the shell's to
+    /// the law's value for the current state. Sliding: kinetic, by the
+    /// direction. At rest: static, for the direction the last friction force
+    /// resisted; but if that force was already at the static limit the
+    /// capsule is breaking away, and kinetic friction acts.
+    fn friction_law(&mut self, model: &Model) {
+        let fr = model.friction();
+        let f = self.forces;
+        let mu_prev = self.mu;
+        self.mu = if self.v_half.abs() >= self.s.stick_speed_m_s {
+            fr.kinetic(Mode::slip(self.v_half))
+        } else if f.friction_n != 0.0 {
+            let dir = Mode::slip(-f.friction_n);
+            let mu_s = if dir == Mode::SlipPos { fr.static_fwd } else { fr.static_bwd };
+            if f.friction_n.abs() >= mu_prev * f.normal_n * (1.0 - 1e-6) && mu_prev >= mu_s {
+                fr.kinetic(dir)
+            } else {
+                mu_s
+            }
+        } else {
+            fr.static_fwd.max(fr.static_bwd)
+        };
+        let r = &mut self.robot;
+        r.world.colliders[r.shell_collider].set_friction(re(self.mu));
+    }
+
+    /// The motor torque (and the spring and damper, unless the joint motor
+    /// is the spring) as a torque pair on pendulum and cart; the test push.
+    fn drive_torque(&mut self, model: &Model) {
+        let (dt, t) = (self.s.dt_s, self.t_s());
+        // Rates at t_n: the last step's, or extrapolated half a step on.
+        let (w_n, v_n) = if self.n >= 1 {
+            (1.5 * self.w_half - 0.5 * self.w_half_prev, 1.5 * self.v_half - 0.5 * self.v_half_prev)
+        } else {
+            (self.w_half, self.v_half)
+        };
+        let (t_eval, th_eval, w_eval) = match self.s.torque {
+            TorqueEval::Explicit => (t, self.theta, self.w_half),
+            TorqueEval::Leapfrog => (t, self.theta, w_n),
+            TorqueEval::Midstep => (t + 0.5 * dt, self.theta + 0.5 * dt * self.w_half, self.w_half),
+        };
+        let at =
+            Kinematics { theta_rad: th_eval, theta_dot_rad_s: w_eval, x_m: self.x, x_dot_m_s: v_n };
+        let motor = motor_torque(model, self.mgl, t_eval, at, self.mode);
+        self.drive = Drive { motor_nm: motor, w_eval };
+        let joint = match self.s.spring {
+            SpringModel::Torque => {
+                motor - self.p.k_nm_per_rad * th_eval - self.p.c_nms_per_rad * w_eval
+            }
+            // The joint's own motor is the spring and damper.
+            SpringModel::JointMotor => motor,
+        };
+        let r = &mut self.robot;
+        for (h, tq) in [(r.pendulum, joint), (r.cart, -joint)] {
+            let b = &mut r.world.bodies[h];
+            b.reset_torques(false);
+            b.add_torque(re(tq), true);
+        }
+        if self.push_n != 0.0 {
+            let b = &mut r.world.bodies[r.shell];
+            b.reset_forces(false);
+            b.add_force(vec2(self.push_n, 0.0), true);
+        }
+    }
+
+    /// Rapier's step (the first one as leapfrog's half kick and drift).
+    fn step_world(&mut self) {
+        if self.n == 0 {
+            start::leapfrog_start(&mut self.robot, self.s.dt_s);
+        } else {
+            self.robot.world.step();
+        }
+    }
+
+    /// θ, x and the half-step rates from the bodies' new positions; the
+    /// contact force from the manifold's impulses.
+    fn read_back(&mut self, model: &Model) -> Result<(), SimError> {
+        let dt = self.s.dt_s;
+        let r = &self.robot;
+        let raw = fe(r.world.bodies[r.pendulum].rotation().angle());
+        let d_theta = start::wrap_pi(raw - self.raw_prev);
+        self.raw_prev = raw;
+        let x_body = fe(r.world.bodies[r.shell].translation().x);
+        let dx = x_body - self.x_body_prev;
+        self.x_body_prev = x_body;
+        if !(d_theta.is_finite() && dx.is_finite()) {
+            return Err(SimError::NonFinite { tau: model.scale().tau(self.t_s()) });
+        }
+        self.theta += d_theta;
+        self.x += dx;
+        (self.d_theta, self.dx) = (d_theta, dx);
+        self.w_half_prev = self.w_half;
+        self.v_half_prev = self.v_half;
+        self.w_half = d_theta / dt;
+        self.v_half = dx / dt;
+        if self.n == 0 {
+            // Rates at −dt/2, for the extrapolation to t = dt.
+            self.w_half_prev = 2.0 * self.start.theta_dot_rad_s - self.w_half;
+            self.v_half_prev = 2.0 * self.start.x_dot_m_s - self.v_half;
+        }
+        let dt_step = if self.n == 0 { 0.5 * dt } else { dt };
+        self.forces = contact_force(&self.robot, dt_step);
+        Ok(())
+    }
+
+    /// Motor work, damper and friction losses of the last step.
+    fn energy(&mut self) {
+        let (motor, d_theta) = (self.drive.motor_nm, self.d_theta);
+        let e = &mut self.energy;
+        e.motor_work_j += motor * d_theta;
+        e.abs_motor_work_j += (motor * d_theta).abs();
+        e.damper_loss_j += self.p.c_nms_per_rad * self.drive.w_eval * d_theta;
+        e.friction_loss_j -= self.forces.friction_n * self.dx;
+    }
+
+    /// Stuck: at rest and the friction inside the cone, for two steps in a
+    /// row (a slip reversal passes through rest for one step). Sliding: the
+    /// direction that the saturated friction opposes (the velocity's sign
+    /// flickers for a step when the solver stops the shell).
+    fn mode(&mut self) -> Option<ModeSwitch> {
+        let f = self.forces;
+        let cone = self.mu * f.normal_n;
+        let saturated = f.friction_n.abs() >= cone * (1.0 - 1e-6);
+        let at_rest = self.v_half.abs() < self.s.stick_speed_m_s && !saturated;
+        let stuck = at_rest && (self.was_at_rest || self.n == 0);
+        self.was_at_rest = at_rest;
+        let new_mode = if stuck {
+            Mode::Stick
+        } else if saturated && f.friction_n != 0.0 {
+            Mode::slip(-f.friction_n)
+        } else if self.v_half != 0.0 {
+            Mode::slip(self.v_half)
+        } else {
+            self.mode
+        };
+        if self.n == 0 {
+            // The mode at t = 0 is what the first step shows.
+            self.initial_mode = new_mode;
+            self.mode = new_mode;
+        }
+        (new_mode != self.mode).then(|| {
+            let t_s = self.t_s() + 0.5 * self.s.dt_s;
+            let sw = ModeSwitch { t_s, from: self.mode, to: new_mode };
+            self.mode = new_mode;
+            sw
+        })
+    }
+
+    /// The time t_n, s.
+    pub fn t_s(&self) -> f64 {
+        self.n as f64 * self.s.dt_s
+    }
+
+    /// Steps taken.
+    pub fn steps(&self) -> u64 {
+        self.n
+    }
+
+    /// θ, x and the rates at t_n (rates extrapolated from the half steps).
+    pub fn kinematics(&self) -> Kinematics {
+        Kinematics {
+            theta_rad: self.theta,
+            theta_dot_rad_s: 1.5 * self.w_half - 0.5 * self.w_half_prev,
+            x_m: self.x,
+            x_dot_m_s: 1.5 * self.v_half - 0.5 * self.v_half_prev,
+        }
+    }
+
+    /// The contact mode now.
+    pub fn current_mode(&self) -> Mode {
+        self.mode
+    }
+
+    /// The contact mode at t = 0 (as the first step shows it).
+    pub fn initial_mode(&self) -> Mode {
+        self.initial_mode
+    }
+
+    /// The floor's force on the shell in the last step.
+    pub fn contact(&self) -> ContactForce {
+        self.forces
+    }
+
+    /// The friction coefficient used in the last step.
+    pub fn mu(&self) -> f64 {
+        self.mu
+    }
+
+    /// Energies accumulated since t = 0.
+    pub fn energies(&self) -> Energies {
+        self.energy
+    }
+
+    /// The shell has left the floor (never for a fixed shell).
+    pub fn lifted_off(&self) -> bool {
+        self.forces.normal_n <= 0.0 && !self.variant.fixed_shell
+    }
+
+    /// The trace sample at t_n.
+    pub fn sample(&self, model: &Model) -> Sample {
+        make_sample(
+            model,
+            self.mgl,
+            self.t_s(),
+            self.kinematics(),
+            self.mode,
+            self.forces,
+            self.energy,
+        )
+    }
+
+    /// The trace sample at t = 0 (its forces are those of the first step).
+    pub fn initial_sample(&self, model: &Model) -> Sample {
+        let e = Energies::default();
+        make_sample(model, self.mgl, 0.0, self.start, self.initial_mode, self.forces, e)
+    }
+}
+
+/// The motor torque, N m, at `t_s` in state `k` and mode `m`.
+fn motor_torque(model: &Model, mgl: f64, t_s: f64, k: Kinematics, m: Mode) -> f64 {
+    let sc = model.scale();
+    let st = InputState {
+        theta: k.theta_rad,
+        theta_d: k.theta_dot_rad_s / sc.omega_n(),
+        x: sc.length_dimless(k.x_m),
+        x_d: k.x_dot_m_s / (sc.l_m * sc.omega_n()),
+        mode: m,
+    };
+    model.torque(sc.tau(t_s), &st) * mgl
+}
+
+fn make_sample(
+    model: &Model,
+    mgl: f64,
+    t_s: f64,
+    k: Kinematics,
+    m: Mode,
+    f: ContactForce,
+    e: Energies,
+) -> Sample {
+    let sc = model.scale();
+    let torque = motor_torque(model, mgl, t_s, k, m);
+    let (w, xd) = (k.theta_dot_rad_s, k.x_dot_m_s);
+    let (kin, pot, spring) =
+        model.equations().energies(k.theta_rad, w / sc.omega_n(), xd / (sc.l_m * sc.omega_n()));
+    Sample {
+        t_s,
+        tau: sc.tau(t_s),
+        theta_rad: k.theta_rad,
+        theta_dot_rad_s: w,
+        x_m: k.x_m,
+        x_dot_m_s: xd,
+        x_dimless: sc.length_dimless(k.x_m),
+        mode: m,
+        normal_force_n: f.normal_n,
+        friction_force_n: f.friction_n,
+        torque_nm: torque,
+        power_w: torque * w,
+        kinetic_energy_j: sc.energy_j(kin),
+        potential_energy_j: sc.energy_j(pot),
+        spring_energy_j: sc.energy_j(spring),
+        motor_work_j: e.motor_work_j,
+        damper_loss_j: e.damper_loss_j,
+        friction_loss_j: e.friction_loss_j,
+        abs_motor_work_j: e.abs_motor_work_j,
+    }
+}
+
+/// Contact force on the shell from the floor (normal, friction along +x), N,
+/// from the contact manifold's impulses of the last step.
+fn contact_force(r: &Robot, dt: f64) -> ContactForce {
+    let Some(pair) = r.world.narrow_phase.contact_pair(r.floor_collider, r.shell_collider) else {
+        return ContactForce::default();
+    };
+    // Impulses are reported as applied to collider 1's body; flip for the shell.
+    let sign = if pair.collider1 == r.shell_collider { 1.0 } else { -1.0 };
+    let mut j = Vector::ZERO;
+    for m in pair.solver_manifolds() {
+        let n = m.data.normal;
+        let t = Vector::new(-n.y, n.x);
+        for pt in &m.points {
+            j += n * pt.data.impulse + t * pt.data.tangent_impulse.x;
+        }
+    }
+    let (fx, fy) = (fe(j.x) * sign / dt, fe(j.y) * sign / dt);
+    // The floor pushes the shell up: orient so that the normal part is positive.
+    let (normal_n, friction_n) = if fy < 0.0 { (-fy, -fx) } else { (fy, fx) };
+    ContactForce { normal_n, friction_n }
+}
