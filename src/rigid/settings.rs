@@ -72,8 +72,9 @@ pub struct EngineSettings {
     pub pendulum_inertia_kgm2: f64,
     /// Half width of the flat contact patch, m. Default 0.05.
     pub patch_half_width_m: f64,
-    /// The capsule counts as stuck while |ẋ| is below this and the friction is
-    /// inside the cone, for two steps in a row, m/s. Default 1e-6.
+    /// Below this |ẋ| the capsule is at rest: the next step is decided by the
+    /// friction that holding it requires (stick inside the static cone, else
+    /// break away; docs/rigid.md), m/s. Default 1e-6.
     pub stick_speed_m_s: f64,
 }
 

@@ -57,11 +57,15 @@ pub struct ContactForce {
     pub friction_n: f64,
 }
 
-/// The drive torque of the current step and the rate it was evaluated with.
+/// The drive torque of the current step and the rates it was evaluated with.
 #[derive(Debug, Clone, Copy, Default)]
 struct Drive {
     motor_nm: f64,
+    /// The joint's whole torque on the pendulum: motor, spring and damper.
+    joint_nm: f64,
     w_eval: f64,
+    /// θ̇ at t_n.
+    w_n: f64,
 }
 
 /// The rigid engine at one instant t_n = n dt: the rapier world and the
@@ -98,9 +102,13 @@ pub struct RigidState {
     forces: ContactForce,
     /// The friction coefficient set on the contact for the last step.
     mu: f64,
+    /// The capsule was at rest when the step began (the step is decided by
+    /// the holding solve) …
+    resting: bool,
+    /// … and the holding solve kept it (the step is a stick step).
+    held: bool,
     mode: Mode,
     initial_mode: Mode,
-    was_at_rest: bool,
 }
 
 impl RigidState {
@@ -149,7 +157,8 @@ impl RigidState {
             mu: fr.static_fwd.max(fr.static_bwd),
             mode,
             initial_mode: mode,
-            was_at_rest: false,
+            resting: false,
+            held: false,
         }
     }
 
@@ -157,7 +166,7 @@ impl RigidState {
     pub fn step(&mut self, model: &Model) -> Result<Option<ModeSwitch>, SimError> {
         self.friction_law(model);
         self.drive_torque(model);
-        self.step_world();
+        self.step_world(model);
         self.read_back(model)?;
         self.energy();
         let switch = self.mode();
@@ -165,30 +174,15 @@ impl RigidState {
         Ok(switch)
     }
 
-    /// Rapier has one friction coefficient per contact: set the shell's to
-    /// the law's value for the current state. Sliding: kinetic, by the
-    /// direction. At rest: static, for the direction the last friction force
-    /// resisted; but if that force was already at the static limit the
-    /// capsule is breaking away, and kinetic friction acts.
+    /// Rapier has one friction coefficient per contact; the law sets it for
+    /// the coming step. Sliding (|ẋ| ≥ `stick_speed_m_s`): the kinetic
+    /// coefficient of the direction of travel. At rest the step is decided
+    /// in [`Self::step_world`] by a holding solve (see docs/rigid.md).
     fn friction_law(&mut self, model: &Model) {
-        let fr = model.friction();
-        let f = self.forces;
-        let mu_prev = self.mu;
-        self.mu = if self.v_half.abs() >= self.s.stick_speed_m_s {
-            fr.kinetic(Mode::slip(self.v_half))
-        } else if f.friction_n != 0.0 {
-            let dir = Mode::slip(-f.friction_n);
-            let mu_s = if dir == Mode::SlipPos { fr.static_fwd } else { fr.static_bwd };
-            if f.friction_n.abs() >= mu_prev * f.normal_n * (1.0 - 1e-6) && mu_prev >= mu_s {
-                fr.kinetic(dir)
-            } else {
-                mu_s
-            }
-        } else {
-            fr.static_fwd.max(fr.static_bwd)
-        };
-        let r = &mut self.robot;
-        r.world.colliders[r.shell_collider].set_friction(re(self.mu));
+        self.resting = self.v_half.abs() < self.s.stick_speed_m_s;
+        if !self.resting {
+            self.mu = model.friction().kinetic(Mode::slip(self.v_half));
+        }
     }
 
     /// The motor torque (and the spring and damper, unless the joint motor
@@ -209,11 +203,10 @@ impl RigidState {
         let at =
             Kinematics { theta_rad: th_eval, theta_dot_rad_s: w_eval, x_m: self.x, x_dot_m_s: v_n };
         let motor = motor_torque(model, self.mgl, t_eval, at, self.mode);
-        self.drive = Drive { motor_nm: motor, w_eval };
+        let joint_nm = motor - self.p.k_nm_per_rad * th_eval - self.p.c_nms_per_rad * w_eval;
+        self.drive = Drive { motor_nm: motor, joint_nm, w_eval, w_n };
         let joint = match self.s.spring {
-            SpringModel::Torque => {
-                motor - self.p.k_nm_per_rad * th_eval - self.p.c_nms_per_rad * w_eval
-            }
+            SpringModel::Torque => joint_nm,
             // The joint's own motor is the spring and damper.
             SpringModel::JointMotor => motor,
         };
@@ -231,12 +224,51 @@ impl RigidState {
     }
 
     /// Rapier's step (the first one as leapfrog's half kick and drift).
-    fn step_world(&mut self) {
-        if self.n == 0 {
-            start::leapfrog_start(&mut self.robot, self.s.dt_s);
-        } else {
-            self.robot.world.step();
+    ///
+    /// At rest, the friction and normal force that holding the capsule over
+    /// this step requires decide it (see [`Self::holding_force`]). Inside the
+    /// static cone (per direction) the capsule is held: rapier steps with
+    /// friction that cannot saturate. Outside, it breaks away: rapier steps
+    /// with the kinetic coefficient of the direction of the drive.
+    fn step_world(&mut self, model: &Model) {
+        self.held = false;
+        if self.resting {
+            let (friction, normal) = self.holding_force();
+            let fr = model.friction();
+            self.held = fr.holds(-friction, normal);
+            self.mu = if self.held { HOLD_MU } else { fr.kinetic(Mode::slip(-friction)) };
         }
+        set_friction(&mut self.robot, self.mu);
+        advance(&mut self.robot, self.n, self.s.dt_s);
+    }
+
+    /// Friction (along +x) and normal force, N, that hold the capsule at t_n
+    /// in the rigid-contact limit: cart and shell at rest, the pendulum
+    /// about a fixed pivot under this step's joint torque τ and gravity,
+    /// m l² θ̈ = τ + m g l sin θ; the floor supplies m a_ball − push
+    /// horizontally and (M + m) g + m a_ball,y vertically. Read from rapier's
+    /// own contact impulses instead, the requirement rings with the soft
+    /// contact for ~2 ms after every start and stop (±50 % at t = 0 on the
+    /// issue-12 case) and breaks away where the capsule must stick.
+    fn holding_force(&self) -> (f64, f64) {
+        let p = &self.p;
+        let g = if self.variant.gravity { p.g_m_s2 } else { 0.0 };
+        let (a_x, a_y) = if self.variant.weld_pendulum {
+            (0.0, 0.0)
+        } else {
+            let (th, w) = (self.theta, self.drive.w_n);
+            let (sin, cos) = th.sin_cos();
+            let th_dd = (self.drive.joint_nm + p.m_kg * g * p.l_m * sin) / (p.m_kg * p.l_m * p.l_m);
+            (-p.l_m * (cos * th_dd - sin * w * w), -p.l_m * (sin * th_dd + cos * w * w))
+        };
+        let friction = p.m_kg * a_x - self.push_n;
+        let normal = p.m_kg * a_y + (p.big_m_kg + p.m_kg) * g;
+        (friction, normal)
+    }
+
+    /// The length of the step being taken (the first is half a step).
+    fn step_dt(&self) -> f64 {
+        if self.n == 0 { 0.5 * self.s.dt_s } else { self.s.dt_s }
     }
 
     /// θ, x and the half-step rates from the bodies' new positions; the
@@ -265,8 +297,8 @@ impl RigidState {
             self.w_half_prev = 2.0 * self.start.theta_dot_rad_s - self.w_half;
             self.v_half_prev = 2.0 * self.start.x_dot_m_s - self.v_half;
         }
-        let dt_step = if self.n == 0 { 0.5 * dt } else { dt };
-        self.forces = contact_force(&self.robot, dt_step);
+        self.forces = contact_force(&self.robot, self.step_dt());
+
         Ok(())
     }
 
@@ -280,22 +312,19 @@ impl RigidState {
         e.friction_loss_j -= self.forces.friction_n * self.dx;
     }
 
-    /// Stuck: at rest and the friction inside the cone, for two steps in a
-    /// row (a slip reversal passes through rest for one step). Sliding: the
-    /// direction that the saturated friction opposes (the velocity's sign
-    /// flickers for a step when the solver stops the shell).
+    /// The mode read-back rule (docs/rigid.md): a step the holding solve
+    /// kept is stick; a step whose friction is saturated slides against it
+    /// (the velocity's sign flickers for a step when the solver stops the
+    /// shell); a step that ends at rest without holding (the stop itself)
+    /// keeps the mode; otherwise the direction of travel.
     fn mode(&mut self) -> Option<ModeSwitch> {
         let f = self.forces;
-        let cone = self.mu * f.normal_n;
-        let saturated = f.friction_n.abs() >= cone * (1.0 - 1e-6);
-        let at_rest = self.v_half.abs() < self.s.stick_speed_m_s && !saturated;
-        let stuck = at_rest && (self.was_at_rest || self.n == 0);
-        self.was_at_rest = at_rest;
-        let new_mode = if stuck {
+        let saturated = f.friction_n.abs() >= self.mu * f.normal_n * (1.0 - 1e-6);
+        let new_mode = if self.held {
             Mode::Stick
         } else if saturated && f.friction_n != 0.0 {
             Mode::slip(-f.friction_n)
-        } else if self.v_half != 0.0 {
+        } else if self.v_half.abs() >= self.s.stick_speed_m_s {
             Mode::slip(self.v_half)
         } else {
             self.mode
@@ -380,6 +409,24 @@ impl RigidState {
     pub fn initial_sample(&self, model: &Model) -> Sample {
         let e = Energies::default();
         make_sample(model, self.mgl, 0.0, self.start, self.initial_mode, self.forces, e)
+    }
+}
+
+/// The friction coefficient of the holding solve: large enough that the
+/// friction impulse never reaches the cone (the floor's own is larger still).
+const HOLD_MU: f64 = 1.0e6;
+
+/// Set the coefficient of the shell's contact (the pair's, see `world::build`).
+fn set_friction(r: &mut Robot, mu: f64) {
+    r.world.colliders[r.shell_collider].set_friction(re(mu));
+}
+
+/// One rapier step of the world after `n` steps (the first as leapfrog's start).
+fn advance(r: &mut Robot, n: u64, dt: f64) {
+    if n == 0 {
+        start::leapfrog_start(r, dt);
+    } else {
+        r.world.step();
     }
 }
 
