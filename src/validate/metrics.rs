@@ -39,6 +39,21 @@ pub struct Metrics {
     pub switches_matched: usize,
     pub switch_offset_max_s: f64,
     pub switch_offset_median_s: f64,
+    /// Stick phases of the reference and of the other trace, and
+    /// |difference| / max(reference, 1).
+    pub stick_phases_ref: usize,
+    pub stick_phases_other: usize,
+    pub stick_phases_rel: f64,
+    /// Slip reversals (slip± → slip∓, with or without a stick phase
+    /// between), both traces, and |difference| / max(reference, 1).
+    pub reversals_ref: usize,
+    pub reversals_other: usize,
+    pub reversals_rel: f64,
+    /// Time spent in stick, s, both traces, and |difference| /
+    /// max(reference, 1 % of the run).
+    pub stick_time_ref_s: f64,
+    pub stick_time_other_s: f64,
+    pub stick_time_rel: f64,
     pub n_unmatched_ref: usize,
     pub n_unmatched_other: usize,
     /// At most 20 of each, earliest first.
@@ -112,6 +127,16 @@ pub fn compare(reference: &Trace, other: &Trace, match_window_s: f64) -> Metrics
         switches_matched: matched,
         switch_offset_max_s: sorted.last().copied().unwrap_or(0.0),
         switch_offset_median_s: sorted.get(sorted.len() / 2).copied().unwrap_or(0.0),
+        stick_phases_ref: ra.n_stick_phases,
+        stick_phases_other: rb.n_stick_phases,
+        stick_phases_rel: count_rel(ra.n_stick_phases, rb.n_stick_phases),
+        reversals_ref: ra.n_reversals,
+        reversals_other: rb.n_reversals,
+        reversals_rel: count_rel(ra.n_reversals, rb.n_reversals),
+        stick_time_ref_s: ra.stick_time_s,
+        stick_time_other_s: rb.stick_time_s,
+        stick_time_rel: (ra.stick_time_s - rb.stick_time_s).abs()
+            / ra.stick_time_s.max(0.01 * la.t_s).max(f64::MIN_POSITIVE),
         n_unmatched_ref: un_a.len(),
         n_unmatched_other: un_b.len(),
         unmatched_ref: un_a.into_iter().take(20).collect(),
@@ -125,6 +150,12 @@ pub fn compare(reference: &Trace, other: &Trace, match_window_s: f64) -> Metrics
         energy_residual_other_rel: rb.energy_residual_rel,
         error_growth: growth(a, b, 10),
     }
+}
+
+/// |a − b| / max(a, 1): a count's relative difference (one phase on a case
+/// with none counts as 100 %).
+fn count_rel(a: usize, b: usize) -> f64 {
+    a.abs_diff(b) as f64 / a.max(1) as f64
 }
 
 /// Split the run into `windows` equal parts: max |Δθ| in each, |Δx| at its end.
