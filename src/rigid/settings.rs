@@ -4,14 +4,18 @@
 
 use serde::{Deserialize, Serialize};
 
-/// How the pendulum is attached to the cart. Only the impulse joint is built
-/// so far; a reduced-coordinate multibody realisation is not implemented (the
-/// key exists so that adding it does not change the scene schema).
+/// How the pendulum is attached to the cart.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum JointKind {
     /// A revolute impulse joint between two plain rigid bodies.
     Impulse,
+    /// A reduced-coordinate multibody chain: fixed root (the floor), the
+    /// cart (shell and cart as one body) on a rotation-locked joint, the
+    /// pendulum on a revolute joint whose implicit motor is the spring and
+    /// damper (stiffness k, damping c, target 0); the drive torque acts on
+    /// the revolute degree of freedom.
+    Multibody,
 }
 
 /// How the spring, damper and motor torques enter each step.

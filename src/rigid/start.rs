@@ -5,7 +5,7 @@ use super::rapier::prelude::*;
 use super::real::{fe, re, vec2};
 
 use super::settings::EngineSettings;
-use super::world::Robot;
+use super::world::{self, Robot};
 
 /// Velocities at t = 0: the cart at ẋ0, the ball moving with the rod.
 pub(crate) fn set_initial_velocities(
@@ -28,6 +28,9 @@ pub(crate) fn set_initial_velocities(
 /// contact's own vertical transient.
 pub(crate) fn settle(r: &mut Robot, s: &EngineSettings, theta0: f64, x0: f64) {
     let steps = (SETTLE_S / s.dt_s).ceil().max(1.0) as usize;
+    if r.multibody.is_some() {
+        return settle_multibody(r, steps, theta0, x0);
+    }
     let pivot_y = |r: &Robot| fe(r.world.bodies[r.cart].translation().y);
     for _ in 0..steps {
         r.world.step();
@@ -50,12 +53,43 @@ pub(crate) fn settle(r: &mut Robot, s: &EngineSettings, theta0: f64, x0: f64) {
     }
 }
 
+/// [`settle`] for the multibody robot: hold x and θ through the
+/// generalized coordinates.
+fn settle_multibody(r: &mut Robot, steps: usize, theta0: f64, x0: f64) {
+    for _ in 0..steps {
+        r.world.step();
+        let v = world::velocity(r);
+        world::set_velocity(r, [0.0, v[1], 0.0]);
+        let (x, th) = coords(r);
+        world::displace(r, [x0 - x, 0.0, wrap_pi(theta0 - th)]);
+    }
+    world::set_velocity(r, [0.0; 3]);
+}
+
+/// The cart's x and the pendulum's angle, m and rad.
+fn coords(r: &Robot) -> (f64, f64) {
+    let x = fe(r.world.bodies[r.cart].translation().x);
+    (x, fe(r.world.bodies[r.pendulum].rotation().angle()))
+}
+
 /// The first step as leapfrog starts: a half kick (a rapier step of dt/2
 /// from the state at t = 0 gives the velocities at t = dt/2, with the
 /// friction direction taken from the real initial velocities), then a full
 /// drift x1 = x0 + dt v(dt/2). Rapier's own first step would land on
 /// v0 + a0 dt, an O(dt) phase error that never goes away.
 pub(crate) fn leapfrog_start(r: &mut Robot, dt: f64) {
+    if r.multibody.is_some() {
+        // The drift doubles the half step's displacement of the coordinates.
+        let (x, th) = coords(r);
+        let y = fe(r.world.bodies[r.cart].translation().y);
+        r.world.integration_parameters.dt = re(0.5 * dt);
+        r.world.step();
+        r.world.integration_parameters.dt = re(dt);
+        let (x1, th1) = coords(r);
+        let y1 = fe(r.world.bodies[r.cart].translation().y);
+        world::displace(r, [x1 - x, y1 - y, wrap_pi(th1 - th)]);
+        return;
+    }
     let poses: Vec<Pose> =
         [r.shell, r.cart, r.pendulum].iter().map(|&h| *r.world.bodies[h].position()).collect();
     r.world.integration_parameters.dt = re(0.5 * dt);

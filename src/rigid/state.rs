@@ -205,11 +205,10 @@ impl RigidState {
         let motor = motor_torque(model, self.mgl, t_eval, at, self.mode);
         let joint_nm = motor - self.p.k_nm_per_rad * th_eval - self.p.c_nms_per_rad * w_eval;
         self.drive = Drive { motor_nm: motor, joint_nm, w_eval, w_n };
-        let joint = match self.s.spring {
-            SpringModel::Torque => joint_nm,
-            // The joint's own motor is the spring and damper.
-            SpringModel::JointMotor => motor,
-        };
+        // With the joint's own motor as the spring and damper (always for
+        // the multibody joint), the torque pair is the drive alone.
+        let motor_spring = self.s.spring == SpringModel::JointMotor;
+        let joint = if motor_spring { motor } else { joint_nm };
         let r = &mut self.robot;
         for (h, tq) in [(r.pendulum, joint), (r.cart, -joint)] {
             let b = &mut r.world.bodies[h];

@@ -13,7 +13,7 @@
 //! come out of the engine.
 
 use super::rapier::prelude::*;
-use super::real::{re, vec2};
+use super::real::{fe, re, vec2};
 
 use crate::model::Model;
 use crate::rigid::EngineSettings;
@@ -33,6 +33,9 @@ pub struct Robot {
     pub shell: RigidBodyHandle,
     pub cart: RigidBodyHandle,
     pub pendulum: RigidBodyHandle,
+    /// The pendulum's multibody joint (`engine.joint = "multibody"`); the
+    /// shell and the cart are then one body (`shell == cart`).
+    pub multibody: Option<MultibodyJointHandle>,
 }
 
 impl Clone for Robot {
@@ -79,35 +82,15 @@ impl Default for Variant {
 /// The world for `model` at its initial state (positions; velocities are set
 /// by the engine).
 pub fn build(model: &Model, s: &EngineSettings, variant: Variant) -> Robot {
+    if s.joint == crate::rigid::JointKind::Multibody {
+        return build_multibody(model, s);
+    }
     let p = model.physical();
     let gravity = vec2(0.0, if variant.gravity { -p.g_m_s2 } else { 0.0 });
-    let mut world = PhysicsWorld { gravity, ..Default::default() };
-    let ip = &mut world.integration_parameters;
-    ip.dt = re(s.dt_s);
-    ip.num_solver_iterations = s.substeps;
-    ip.num_internal_pgs_iterations = s.solver_iterations;
-    let contact = SpringCoefficients::new(re(s.contact_hz), re(s.contact_damping_ratio));
-    ip.contact_softness = contact;
-    ip.static_contact_softness = contact;
-    ip.friction_in_bias_pass = s.friction_in_bias_pass;
-    // Our shell does not rotate; contact data must never be stale.
-    ip.contact_recycling = false;
-    ip.max_ccd_substeps = 0;
-
+    let mut world = world_with(s, gravity);
     let x0 = model.scale().length_m(model.initial().x);
     let theta0 = model.initial().theta;
-
-    let floor_collider = {
-        let floor = world.insert_body(RigidBodyBuilder::fixed().translation(vec2(0.0, -0.5)));
-        // The pair's friction is min(floor, shell): the floor's is huge, so the
-        // shell's coefficient (set by the engine each step) is the pair's.
-        let c = ColliderBuilder::cuboid(re(1.0e4), re(0.5))
-            .friction(re(FLOOR_FRICTION))
-            .friction_combine_rule(CoefficientCombineRule::Min)
-            .restitution(0.0)
-            .restitution_combine_rule(CoefficientCombineRule::Min);
-        world.insert_collider(c, Some(floor))
-    };
+    let floor_collider = insert_floor(&mut world).1;
 
     let shell_mass = p.big_m_kg * s.shell_mass_fraction;
     let cart_mass = p.big_m_kg - shell_mass;
@@ -172,5 +155,142 @@ pub fn build(model: &Model, s: &EngineSettings, variant: Variant) -> Robot {
         world.insert_impulse_joint(cart, pendulum, hinge);
     }
 
-    Robot { world, floor_collider, shell_collider, shell, cart, pendulum }
+    Robot { world, floor_collider, shell_collider, shell, cart, pendulum, multibody: None }
+}
+
+/// An empty world with the engine's integration parameters.
+fn world_with(s: &EngineSettings, gravity: Vector) -> PhysicsWorld {
+    let mut world = PhysicsWorld { gravity, ..Default::default() };
+    let ip = &mut world.integration_parameters;
+    ip.dt = re(s.dt_s);
+    ip.num_solver_iterations = s.substeps;
+    ip.num_internal_pgs_iterations = s.solver_iterations;
+    let contact = SpringCoefficients::new(re(s.contact_hz), re(s.contact_damping_ratio));
+    ip.contact_softness = contact;
+    ip.static_contact_softness = contact;
+    ip.friction_in_bias_pass = s.friction_in_bias_pass;
+    // Our shell does not rotate; contact data must never be stale.
+    ip.contact_recycling = false;
+    ip.max_ccd_substeps = 0;
+    world
+}
+
+/// The floor: a fixed body whose collider's top face is at y = 0.
+fn insert_floor(world: &mut PhysicsWorld) -> (RigidBodyHandle, ColliderHandle) {
+    let floor = world.insert_body(RigidBodyBuilder::fixed().translation(vec2(0.0, -0.5)));
+    // The pair's friction is min(floor, shell): the floor's is huge, so the
+    // shell's coefficient (set by the engine each step) is the pair's.
+    let c = ColliderBuilder::cuboid(re(1.0e4), re(0.5))
+        .friction(re(FLOOR_FRICTION))
+        .friction_combine_rule(CoefficientCombineRule::Min)
+        .restitution(0.0)
+        .restitution_combine_rule(CoefficientCombineRule::Min);
+    (floor, world.insert_collider(c, Some(floor)))
+}
+
+/// The reduced-coordinate robot (see [`crate::rigid::JointKind::Multibody`]).
+/// Generalized coordinates: the cart's x and y (from its initial pose), then θ.
+fn build_multibody(model: &Model, s: &EngineSettings) -> Robot {
+    let p = model.physical();
+    let mut world = world_with(s, vec2(0.0, -p.g_m_s2));
+    let x0 = model.scale().length_m(model.initial().x);
+    let (floor, floor_collider) = insert_floor(&mut world);
+    let (cart, shell_collider) = world.insert(
+        RigidBodyBuilder::dynamic()
+            .translation(vec2(x0, PIVOT_HEIGHT_M))
+            .can_sleep(false)
+            .additional_mass_properties(MassProperties::new(Vector::ZERO, re(p.big_m_kg), 1.0)),
+        ColliderBuilder::cuboid(re(s.patch_half_width_m), re(PATCH_HALF_HEIGHT_M))
+            .translation(vec2(0.0, PATCH_HALF_HEIGHT_M - PIVOT_HEIGHT_M))
+            .density(0.0)
+            .friction(re(model.friction().static_fwd))
+            .friction_combine_rule(CoefficientCombineRule::Min)
+            .restitution(0.0)
+            .restitution_combine_rule(CoefficientCombineRule::Min),
+    );
+    let pendulum = world.insert_body(
+        RigidBodyBuilder::dynamic()
+            .translation(vec2(x0, PIVOT_HEIGHT_M))
+            .can_sleep(false)
+            .additional_mass_properties(MassProperties::new(
+                vec2(0.0, p.l_m),
+                re(p.m_kg),
+                re(s.pendulum_inertia_kgm2),
+            )),
+    );
+    let slide = GenericJointBuilder::new(JointAxesMask::ANG_X)
+        .local_anchor1(vec2(x0, PIVOT_HEIGHT_M + 0.5))
+        .local_anchor2(Vector::ZERO);
+    world.insert_multibody_joint(floor, cart, slide);
+    let mut hinge =
+        RevoluteJointBuilder::new().local_anchor1(Vector::ZERO).local_anchor2(Vector::ZERO);
+    if s.spring == crate::rigid::SpringModel::JointMotor {
+        hinge = hinge.motor_model(MotorModel::ForceBased).motor_position(
+            re(0.0),
+            re(p.k_nm_per_rad),
+            re(p.c_nms_per_rad),
+        );
+    }
+    let multibody = world.insert_multibody_joint(cart, pendulum, hinge);
+    // Rapier gives every free angular degree of freedom a default damping of
+    // 0.1 N m s (for stability); the damper here is c alone.
+    if let Some((mb, _)) = multibody.and_then(|h| world.multibody_joints.get_mut(h)) {
+        mb.damping_mut().fill(re(0.0));
+    }
+    let mut r =
+        Robot { world, floor_collider, shell_collider, shell: cart, cart, pendulum, multibody };
+    displace(&mut r, [0.0, 0.0, model.initial().theta]);
+    r
+}
+
+/// Where (x, y, θ) sit in the multibody's generalized vectors, and their length.
+fn dofs(mb: &Multibody, cart: RigidBodyHandle, pendulum: RigidBodyHandle) -> ([usize; 3], usize) {
+    let at = |h: RigidBodyHandle| {
+        mb.links().find(|l| l.rigid_body_handle() == h).map_or(0, |l| l.assembly_id())
+    };
+    let (c, p) = (at(cart), at(pendulum));
+    ([c, c + 1, p], mb.ndofs())
+}
+
+/// Move the multibody's generalized coordinates by `d` (x, y, θ) and the
+/// bodies with them (nothing for the impulse robot).
+pub fn displace(r: &mut Robot, d: [f64; 3]) {
+    let (cart, pendulum) = (r.cart, r.pendulum);
+    let w = &mut r.world;
+    if let Some((mb, _)) = r.multibody.and_then(|h| w.multibody_joints.get_mut(h)) {
+        mb.forward_kinematics(&w.bodies, false);
+        let (ix, n) = dofs(mb, cart, pendulum);
+        let mut disp = vec![re(0.0); n];
+        for (i, di) in ix.iter().zip(d) {
+            disp[*i] = re(di);
+        }
+        mb.apply_displacements(&disp);
+        mb.forward_kinematics(&w.bodies, false);
+        mb.update_rigid_bodies(&mut w.bodies, false);
+    }
+}
+
+/// Set the multibody's generalized velocities (ẋ, ẏ, θ̇).
+pub fn set_velocity(r: &mut Robot, v: [f64; 3]) {
+    let (cart, pendulum) = (r.cart, r.pendulum);
+    let w = &mut r.world;
+    if let Some((mb, _)) = r.multibody.and_then(|h| w.multibody_joints.get_mut(h)) {
+        let (ix, _) = dofs(mb, cart, pendulum);
+        let mut g = mb.generalized_velocity_mut();
+        for (i, vi) in ix.iter().zip(v) {
+            g[*i] = re(vi);
+        }
+    }
+}
+
+/// The multibody's generalized velocities (ẋ, ẏ, θ̇); zero for the impulse robot.
+pub fn velocity(r: &Robot) -> [f64; 3] {
+    match r.multibody.and_then(|h| r.world.multibody_joints.get(h)) {
+        Some((mb, _)) => {
+            let (ix, _) = dofs(mb, r.cart, r.pendulum);
+            let g = mb.generalized_velocity();
+            ix.map(|i| fe(g[i]))
+        }
+        None => [0.0; 3],
+    }
 }

@@ -9,7 +9,7 @@ use serde::Serialize;
 use super::MATCH_WINDOW_S;
 use super::metrics::compare;
 use crate::model::NormalForce;
-use crate::rigid::{EngineSettings, TorqueEval};
+use crate::rigid::{EngineSettings, JointKind, SpringModel, TorqueEval};
 use crate::scene::load;
 use crate::study::StudyError;
 
@@ -19,6 +19,10 @@ pub struct RapierRow {
     pub substeps: usize,
     pub solver_iterations: usize,
     pub torque: TorqueEval,
+    /// How the pendulum is attached (`engine.joint`).
+    pub joint: JointKind,
+    /// How the spring and damper are realised (`engine.spring`).
+    pub spring: SpringModel,
     pub max_theta_rad: f64,
     pub max_x_m: f64,
     pub final_x_abs_m: f64,
@@ -50,6 +54,8 @@ pub struct Study {
 
 pub const DTS: [f64; 10] = [1e-2, 5e-3, 2e-3, 1e-3, 5e-4, 2e-4, 1e-4, 5e-5, 2e-5, 1e-5];
 pub const SUBSTEPS: [usize; 4] = [1, 2, 4, 8];
+/// The multibody joint's realisations tried at dt = 1e-3 and 1e-4 (issue 12 §3).
+pub const MULTIBODY_SPRINGS: [SpringModel; 2] = [SpringModel::JointMotor, SpringModel::Torque];
 /// PGS iterations tried at dt = 1e-3 and 1e-4.
 pub const SOLVER_ITERATIONS: [usize; 5] = [1, 2, 4, 8, 12];
 const REFERENCE_RTOL: f64 = 1e-12;
@@ -74,30 +80,38 @@ pub fn study(scene: &str, sets: &[String], duration_s: f64) -> Result<Study, Stu
     let default_torque = base.engine().torque;
     let mut rows = Vec::new();
     let pgs = base.engine().solver_iterations;
-    let mut configs: Vec<(f64, usize, TorqueEval, usize)> = Vec::new();
+    let (joint0, spring0) = (base.engine().joint, base.engine().spring);
+    let mut configs: Vec<(f64, usize, TorqueEval, usize, JointKind, SpringModel)> = Vec::new();
     for &dt in &DTS {
         for &ss in &SUBSTEPS {
-            configs.push((dt, ss, default_torque, pgs));
+            configs.push((dt, ss, default_torque, pgs, joint0, spring0));
         }
         for t in [TorqueEval::Explicit, TorqueEval::Leapfrog, TorqueEval::Midstep] {
             if t != default_torque {
-                configs.push((dt, 1, t, pgs));
+                configs.push((dt, 1, t, pgs, joint0, spring0));
             }
         }
         if dt == 1e-3 || dt == 1e-4 {
             for it in SOLVER_ITERATIONS {
                 if it != pgs {
-                    configs.push((dt, 1, default_torque, it));
+                    configs.push((dt, 1, default_torque, it, joint0, spring0));
+                }
+            }
+            for sp in MULTIBODY_SPRINGS {
+                if (JointKind::Multibody, sp) != (joint0, spring0) {
+                    configs.push((dt, 1, default_torque, pgs, JointKind::Multibody, sp));
                 }
             }
         }
     }
-    for (dt, ss, torque, it) in configs {
+    for (dt, ss, torque, it, joint, spring) in configs {
         let m = base.with_engine(EngineSettings {
             dt_s: dt,
             substeps: ss,
             torque,
             solver_iterations: it,
+            joint,
+            spring,
             ..*base.engine()
         });
         let start = Instant::now();
@@ -117,6 +131,8 @@ pub fn study(scene: &str, sets: &[String], duration_s: f64) -> Result<Study, Stu
             substeps: ss,
             solver_iterations: it,
             torque,
+            joint,
+            spring,
             max_theta_rad: c.max_theta_rad,
             max_x_m: c.max_x_m,
             final_x_abs_m: c.final_x_abs_m,
@@ -127,7 +143,12 @@ pub fn study(scene: &str, sets: &[String], duration_s: f64) -> Result<Study, Stu
     }
     let base_rows: Vec<&RapierRow> = rows
         .iter()
-        .filter(|r| r.substeps == 1 && r.torque == default_torque && r.solver_iterations == pgs)
+        .filter(|r| {
+            r.substeps == 1
+                && r.torque == default_torque
+                && r.solver_iterations == pgs
+                && (r.joint, r.spring) == (joint0, spring0)
+        })
         .collect();
     let order_theta =
         slope(&base_rows.iter().map(|r| (r.dt_s, r.max_theta_rad)).collect::<Vec<_>>());
