@@ -34,8 +34,7 @@ impl Engine {
         }
     }
 
-    /// Run `model`, streaming samples and switches to `out` as they are made
-    /// (the ODE streams; the rigid-body engine's trace is replayed).
+    /// Run `model`, streaming samples and switches to `out` as they are made.
     pub fn run_streaming(
         self,
         model: &Model,
@@ -43,16 +42,7 @@ impl Engine {
     ) -> Result<RunMeta, SimError> {
         match self {
             Engine::Ode => crate::ode::run::run_streaming(model, model.output_interval_tau(), out),
-            Engine::Rapier => {
-                let t = crate::rigid::run(model)?;
-                for s in &t.samples {
-                    out.sample(s);
-                }
-                for sw in &t.switches {
-                    out.switch(sw);
-                }
-                Ok(t.meta())
-            }
+            Engine::Rapier => crate::rigid::engine::run_streaming(model, out),
         }
     }
 }

@@ -110,7 +110,6 @@ fn progress_bar(model: &Model, engine: Engine, quiet: bool) -> indicatif::Progre
     bar
 }
 
-
 /// Run one engine into `dir` (inside the run's private directory); with
 /// `keep`, also a thinned copy of the trace for the HTML page.
 fn run_engine(

@@ -82,6 +82,8 @@ pub struct SummaryBuilder {
     /// advance; x there, once seen.
     t80: f64,
     x80: Option<f64>,
+    /// x80 is the engine's own value at 0.8 of the run's actual length.
+    exact_x80: bool,
     /// The previous observation (t, x) for interpolating across 0.8 T.
     prev: Option<(f64, f64)>,
     min_normal: f64,
@@ -103,6 +105,7 @@ impl SummaryBuilder {
             last: None,
             t80: t0_s + 0.8 * (t_end_s - t0_s),
             x80: None,
+            exact_x80: false,
             prev: None,
             min_normal: f64::INFINITY,
             mode: initial_mode,
@@ -200,6 +203,7 @@ impl SummaryBuilder {
         }
         if let Some(x) = meta.exact.x_at_80_m {
             self.mark_t80(x);
+            self.exact_x80 = true;
         }
         if let Some(n) = meta.exact.min_normal_force_n {
             self.min_normal = n;
@@ -220,7 +224,10 @@ impl SummaryBuilder {
         self.close_phase(last.t_s);
         let duration = last.t_s - first.t_s;
         let x80 = self.x80.unwrap_or(last.x_m);
-        let window = last.t_s - self.t80;
+        // The engine's x(0.8 T) is at 0.8 of the run as it ended (a rigid
+        // run ends on a whole step, a lift-off early).
+        let t80 = if self.exact_x80 { first.t_s + 0.8 * duration } else { self.t80 };
+        let window = last.t_s - t80;
         let avg_velocity = if window > 0.0 { (last.x_m - x80) / window } else { 0.0 };
         let d_energy = last.mechanical_energy_j() - first.mechanical_energy_j();
         let losses = last.damper_loss_j + last.friction_loss_j;
