@@ -132,5 +132,5 @@ fn an_interrupted_sweep_leaves_a_valid_partial_csv() {
     let rows: Vec<csv::StringRecord> = r.records().collect::<Result<_, _>>().unwrap();
     assert!(!rows.is_empty() && rows.len() < 4000, "{} rows", rows.len());
     // Finished points only, each a complete row.
-    assert!(rows.iter().all(|row| row.len() == 11 && row.get(3) == Some("ok")));
+    assert!(rows.iter().all(|row| row.len() == 12 && row.get(3) == Some("ok")));
 }

@@ -19,11 +19,21 @@ pub struct SectionSettings {
     pub period_tol: f64,
     /// Longest period looked for, in forcing periods.
     pub max_period: usize,
+    /// Stop the transient as soon as the section point repeats (to
+    /// `period_tol`, with any period up to `max_period`); `transient_periods`
+    /// is then the cap. ODE engine only (rapier runs the cap).
+    pub auto_transient: bool,
 }
 
 impl Default for SectionSettings {
     fn default() -> Self {
-        Self { transient_periods: 100, record_periods: 50, period_tol: 1e-6, max_period: 16 }
+        Self {
+            transient_periods: 100,
+            record_periods: 50,
+            period_tol: 1e-6,
+            max_period: 16,
+            auto_transient: false,
+        }
     }
 }
 
@@ -71,6 +81,9 @@ pub struct Section {
     /// Stick phases per recorded period.
     pub stick_phases_per_period: f64,
     pub min_normal_force_n: f64,
+    /// Forcing periods dropped before recording (fewer than the cap when
+    /// the transient stopped itself).
+    pub transient_periods: usize,
 }
 
 /// Smallest p ≤ max_period with P_{k+p} = P_k over the recorded points.
@@ -130,6 +143,7 @@ fn summarise(
         stick_fraction: stick / span,
         stick_phases_per_period: n_stick as f64 / s.record_periods.max(1) as f64,
         min_normal_force_n,
+        transient_periods: s.transient_periods,
     }
 }
 
@@ -140,6 +154,7 @@ pub fn section(model: &Model, engine: Engine, s: &SectionSettings) -> Section {
     };
     let m = model.with_duration_tau(period_tau * (s.transient_periods + s.record_periods) as f64);
     match engine {
+        Engine::Ode if s.auto_transient => auto_section(&m, period_tau, s),
         Engine::Ode => ode_section(&m, period_tau, s),
         Engine::Rapier => rapier_section(&m, period_tau, s),
     }
@@ -156,11 +171,25 @@ impl Section {
             stick_fraction: f64::NAN,
             stick_phases_per_period: f64::NAN,
             min_normal_force_n: f64::NAN,
+            transient_periods: 0,
         }
     }
 }
 
 fn ode_section(m: &Model, period_tau: f64, s: &SectionSettings) -> Section {
+    ode_section_from(m, period_tau, s, false, f64::INFINITY)
+}
+
+/// The section of a run from `m`'s initial state; `sticking` says that state
+/// is inside a stick phase that began before the run (it is not counted as
+/// a new one), `min_normal` is the smallest normal force before it.
+fn ode_section_from(
+    m: &Model,
+    period_tau: f64,
+    s: &SectionSettings,
+    sticking: bool,
+    min_normal: f64,
+) -> Section {
     let sc = m.scale();
     let start = period_tau * s.transient_periods as f64;
     let grid = OutputGrid { start, step: period_tau, include_final: false };
@@ -187,7 +216,7 @@ fn ode_section(m: &Model, period_tau: f64, s: &SectionSettings) -> Section {
         OdeOutcome::Liftoff { tau } => SectionOutcome::Liftoff(sc.t_s(tau)),
     };
     let mut phases = Vec::with_capacity(info.switches.len() + 1);
-    let (mut a, mut mode) = (0.0, info.initial_mode);
+    let (mut a, mut mode) = (if sticking { f64::NEG_INFINITY } else { 0.0 }, info.initial_mode);
     for sw in &info.switches {
         phases.push((sc.t_s(a), sc.t_s(sw.tau), mode));
         a = sw.tau;
@@ -195,7 +224,90 @@ fn ode_section(m: &Model, period_tau: f64, s: &SectionSettings) -> Section {
     }
     phases.push((sc.t_s(a), sc.t_s(info.last.tau), mode));
     let (t0, t1) = (sc.t_s(start), sc.t_s(info.last.tau));
-    summarise(m, points, &phases, (t0, t1), sc.force_n(info.min_normal), s, outcome)
+    let min_n = sc.force_n(info.min_normal).min(min_normal);
+    summarise(m, points, &phases, (t0, t1), min_n, s, outcome)
+}
+
+/// Cap on `--transient auto` when none is given, in forcing periods.
+pub const AUTO_TRANSIENT_CAP: usize = 1000;
+
+/// True when the section points have settled on a cycle of some period
+/// p ≤ `max_p`: the last p differences e_j = |P_j − P_{j−p}| (max norm) are
+/// below `tol`, and so is the distance still to go estimated from their
+/// decay over one cycle, e·r/(1 − r) with r = e_now/e_before. A repeat alone
+/// is not enough: a slow drift (the capsule's mean speed decaying under
+/// Coulomb friction) repeats to 1e-6 per period long before it has settled.
+fn settled(pts: &[[f64; 3]], tol: f64, max_p: usize) -> bool {
+    let n = pts.len();
+    let diff =
+        |j: usize, p: usize| (0..3).fold(0.0f64, |m, c| m.max((pts[j][c] - pts[j - p][c]).abs()));
+    (1..=max_p.min(n.saturating_sub(1) / 3)).any(|p| {
+        let now = (n - p..n).map(|j| diff(j, p)).fold(0.0, f64::max);
+        let before = (n - 2 * p..n - p).map(|j| diff(j, p)).fold(0.0, f64::max);
+        if now.is_nan() || now >= tol {
+            return false;
+        }
+        if now == 0.0 {
+            return true;
+        }
+        let r = now / before;
+        r < 1.0 && now * r / (1.0 - r) < tol
+    })
+}
+
+/// `--transient auto`: integrate one forcing period at a time from the
+/// initial state until the section points settle on a cycle ([`settled`], or the cap), then record
+/// `record_periods` from that section point. Restarting at a section point
+/// is exact for a τ-periodic input (the phase is the same), so the record is
+/// the steady state a long fixed transient would reach.
+fn auto_section(m: &Model, period_tau: f64, s: &SectionSettings) -> Section {
+    let sc = m.scale();
+    let one = m.with_duration_tau(period_tau);
+    let ini = *m.initial();
+    let mut state = ini;
+    let mut sticking = false;
+    let mut hist = vec![[ini.theta, ini.theta_d, ini.x_d]];
+    let mut min_n = f64::INFINITY;
+    let mut k0 = 0;
+    while k0 < s.transient_periods && !settled(&hist, s.period_tol, s.max_period) {
+        let mut last = None;
+        let grid = OutputGrid { start: period_tau, step: period_tau, include_final: true };
+        let run = simulate(&one.with_initial(state), period_tau, grid, &mut |p| last = Some(*p));
+        let info = match run {
+            Ok(i) => i,
+            Err(e) => return Section::failed(&e.to_string()),
+        };
+        min_n = min_n.min(sc.force_n(info.min_normal));
+        let t_before = sc.t_s(period_tau * k0 as f64);
+        if let OdeOutcome::Liftoff { tau } = info.outcome {
+            let mut sec = Section::failed("");
+            sec.outcome = SectionOutcome::Liftoff(t_before + sc.t_s(tau));
+            sec.min_normal_force_n = min_n;
+            sec.transient_periods = k0;
+            return sec;
+        }
+        let Some(p) = last else {
+            return Section::failed("auto transient: no section point at the period's end");
+        };
+        sticking = p.mode == Mode::Stick;
+        let x_d = if sticking { 0.0 } else { p.y[3] };
+        state = crate::model::Initial { theta: p.y[0], theta_d: p.y[1], x: p.y[2], x_d };
+        hist.push([p.y[0], p.y[1], x_d]);
+        k0 += 1;
+    }
+    let rec = SectionSettings { transient_periods: 0, ..*s };
+    let m_rec = m.with_initial(state).with_duration_tau(period_tau * s.record_periods as f64);
+    let mut sec = ode_section_from(&m_rec, period_tau, &rec, sticking, min_n);
+    let dt = sc.t_s(period_tau * k0 as f64);
+    for q in &mut sec.points {
+        q.k += k0;
+        q.t_s += dt;
+    }
+    if let SectionOutcome::Liftoff(t) = &mut sec.outcome {
+        *t += dt;
+    }
+    sec.transient_periods = k0;
+    sec
 }
 
 /// Rapier samples every `RAPIER_SAMPLE_S`; section points are interpolated

@@ -5,26 +5,44 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::poincare::{Section, SectionOutcome, SectionSettings, section};
 use crate::engine::Engine;
 use crate::error::SceneError;
 use crate::scene::{Override, Source, compile_source, resolve};
+use crate::study::StudyError;
+
+/// A second swept key for a regime map (`--param2 --range2 --steps2`).
+#[derive(Debug, Clone)]
+pub struct Axis {
+    /// Dotted scene key, e.g. `params.v`.
+    pub param: String,
+    /// Its values, in order.
+    pub values: Vec<f64>,
+}
 
 /// What to sweep.
 #[derive(Debug, Clone)]
 pub struct SweepSpec {
+    /// The scene the sweep starts from.
     pub source: Source,
+    /// `--set` overrides applied before the swept value.
     pub sets: Vec<Override>,
     /// Dotted scene key, e.g. `params.rho`.
     pub param: String,
+    /// The swept values, in order.
     pub values: Vec<f64>,
+    /// The engine each point runs on.
     pub engine: Engine,
+    /// Transient, record and period detection.
     pub settings: SectionSettings,
+    /// The second key of a regime map; point `i` is (values[i / n2], second[i % n2]).
+    pub second: Option<Axis>,
 }
 
 impl SweepSpec {
+    /// A one-parameter sweep of `scene`; the scene and the key are checked here.
     pub fn new(
         scene: &str,
         sets: &[String],
@@ -35,28 +53,88 @@ impl SweepSpec {
     ) -> Result<SweepSpec, SceneError> {
         let source = resolve(scene)?;
         let sets = sets.iter().map(|s| Override::parse(s)).collect::<Result<Vec<_>, _>>()?;
-        let spec = SweepSpec { source, sets, param: param.to_string(), values, engine, settings };
+        let spec = SweepSpec {
+            source,
+            sets,
+            param: param.to_string(),
+            values,
+            engine,
+            settings,
+            second: None,
+        };
         // The base scene and the key are checked up front; a value out of
         // range only makes its own row an error.
         compile_source(&spec.source, &spec.sets)?;
-        if let Some(&v) = spec.values.first() {
-            match spec.model_at(v) {
-                Ok(_) | Err(SceneError::Invalid { .. }) => {}
-                Err(e) => return Err(e),
-            }
-        }
+        spec.check_first()?;
         Ok(spec)
     }
 
+    /// The same sweep over a (param, param2) grid: a regime map.
+    pub fn with_second(mut self, param: &str, values: Vec<f64>) -> Result<SweepSpec, SceneError> {
+        self.second = Some(Axis { param: param.to_string(), values });
+        self.check_first()?;
+        Ok(self)
+    }
+
+    fn check_first(&self) -> Result<(), SceneError> {
+        if self.is_empty() {
+            return Ok(());
+        }
+        let (v, v2) = self.coords(0);
+        match self.model_at_point(v, v2) {
+            Ok(_) | Err(SceneError::Invalid { .. }) => Ok(()),
+            Err(e) => Err(e),
+        }
+    }
+
+    /// Number of points (values × values2 for a map).
+    pub fn len(&self) -> usize {
+        self.values.len() * self.second.as_ref().map_or(1, |a| a.values.len())
+    }
+
+    /// True when there is nothing to compute.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The parameter value(s) of linear point index `i` (< `len()`).
+    pub fn coords(&self, i: usize) -> (f64, Option<f64>) {
+        match &self.second {
+            None => (self.values[i], None),
+            Some(a) => {
+                let n2 = a.values.len().max(1);
+                (self.values[i / n2], Some(a.values[i % n2]))
+            }
+        }
+    }
+
+    /// The model at one value of the (first) parameter.
     pub fn model_at(&self, value: f64) -> Result<crate::model::Model, SceneError> {
+        self.model_at_point(value, None)
+    }
+
+    /// The model at a value of the first parameter and, for a map, the second.
+    pub fn model_at_point(
+        &self,
+        value: f64,
+        value2: Option<f64>,
+    ) -> Result<crate::model::Model, SceneError> {
         let mut sets = self.sets.clone();
         sets.push(Override::parse(&format!("{}={value:e}", self.param))?);
+        if let (Some(a), Some(v2)) = (&self.second, value2) {
+            sets.push(Override::parse(&format!("{}={v2:e}", a.param))?);
+        }
         compile_source(&self.source, &sets)
     }
 
     /// The section at one parameter value; invalid values become an error outcome.
     pub fn eval(&self, value: f64) -> Section {
-        match self.model_at(value) {
+        self.eval_point(value, None)
+    }
+
+    /// The section at one grid point; invalid values become an error outcome.
+    pub fn eval_point(&self, value: f64, value2: Option<f64>) -> Section {
+        match self.model_at_point(value, value2) {
             Ok(m) => section(&m, self.engine, &self.settings),
             Err(e) => Section::failed(&e.to_string()),
         }
@@ -72,15 +150,26 @@ pub fn linspace(a: f64, b: f64, n: usize) -> Vec<f64> {
     }
 }
 
+/// One computed point of a sweep or map.
 #[derive(Debug, Clone, Serialize)]
 pub struct SweepPoint {
+    /// Linear point index (row-major over (value, value2) for a map).
     pub index: usize,
+    /// The first parameter's value.
     pub value: f64,
+    /// The second parameter's value (maps only).
+    pub value2: Option<f64>,
+    /// The steady state there.
     pub section: Section,
 }
 
+/// Most worker threads `run_indices` accepts.
+pub const MAX_THREADS: usize = 1024;
+
 /// Evaluate the points with these indices on `threads` threads (0 = all
-/// cores). Points not started when `cancel` is set are left out.
+/// cores). Points not started when `cancel` is set are left out. Kept for
+/// callers that cannot fail: a thread pool that cannot be built falls back
+/// to rayon's global pool.
 pub fn run(
     spec: &SweepSpec,
     indices: std::ops::Range<usize>,
@@ -88,78 +177,177 @@ pub fn run(
     cancel: &AtomicBool,
     on_done: &(dyn Fn() + Sync),
 ) -> Vec<SweepPoint> {
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("thread pool");
-    pool.install(|| {
-        indices
-            .into_par_iter()
-            .filter_map(|i| {
-                if cancel.load(Ordering::Relaxed) {
-                    return None;
-                }
-                let section = spec.eval(spec.values[i]);
-                on_done();
-                Some(SweepPoint { index: i, value: spec.values[i], section })
-            })
-            .collect()
-    })
+    let idx: Vec<usize> = indices.collect();
+    match run_indices(spec, &idx, threads, cancel, on_done) {
+        Ok(p) => p,
+        Err(_) => eval_all(spec, &idx, cancel, on_done),
+    }
+}
+
+/// Evaluate the points with these indices (each `< spec.len()`) on `threads`
+/// threads (0 = all cores, at most [`MAX_THREADS`]), in index order.
+pub fn run_indices(
+    spec: &SweepSpec,
+    indices: &[usize],
+    threads: usize,
+    cancel: &AtomicBool,
+    on_done: &(dyn Fn() + Sync),
+) -> Result<Vec<SweepPoint>, StudyError> {
+    if threads > MAX_THREADS {
+        return Err(StudyError::Input(format!(
+            "--threads {threads}: at most {MAX_THREADS} (0 = all cores)"
+        )));
+    }
+    if let Some(&i) = indices.iter().find(|&&i| i >= spec.len()) {
+        return Err(StudyError::Input(format!("point {i} is outside the sweep's {}", spec.len())));
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| StudyError::Numerics(format!("cannot start {threads} worker threads: {e}")))?;
+    Ok(pool.install(|| eval_all(spec, indices, cancel, on_done)))
+}
+
+fn eval_all(
+    spec: &SweepSpec,
+    indices: &[usize],
+    cancel: &AtomicBool,
+    on_done: &(dyn Fn() + Sync),
+) -> Vec<SweepPoint> {
+    indices
+        .par_iter()
+        .filter_map(|&i| {
+            if cancel.load(Ordering::Relaxed) {
+                return None;
+            }
+            let (value, value2) = spec.coords(i);
+            let section = spec.eval_point(value, value2);
+            on_done();
+            Some(SweepPoint { index: i, value, value2, section })
+        })
+        .collect()
+}
+
+/// The columns of `sweep.csv`; a map adds [`SWEEP_MAP_COLUMNS`] after them.
+pub const SWEEP_COLUMNS: [&str; 12] = [
+    "index",
+    "param",
+    "value",
+    "outcome",
+    "period",
+    "avg_velocity_m_s",
+    "stick_fraction",
+    "stick_phases_per_period",
+    "min_normal_force_n",
+    "n_points",
+    "message",
+    "transient_periods",
+];
+
+/// Extra `sweep.csv` columns of a regime map.
+pub const SWEEP_MAP_COLUMNS: [&str; 2] = ["param2", "value2"];
+
+/// The columns of `map.csv`.
+pub const MAP_COLUMNS: [&str; 8] = [
+    "value",
+    "value2",
+    "period",
+    "avg_velocity_m_s",
+    "stick_fraction",
+    "stick_phases_per_period",
+    "min_normal_force_n",
+    "outcome",
+];
+
+/// The message column of a point: empty when ok.
+pub fn outcome_message(o: &SectionOutcome) -> String {
+    match o {
+        SectionOutcome::Ok => String::new(),
+        SectionOutcome::Liftoff(t) => format!("lift-off at t = {t} s"),
+        SectionOutcome::Error(m) => m.clone(),
+    }
+}
+
+fn period_text(p: Option<usize>) -> String {
+    p.map_or("none".to_string(), |k| k.to_string())
 }
 
 /// `sweep.csv`: one row per value.
 pub fn sweep_csv(points: &[SweepPoint], param: &str) -> Result<Vec<u8>, csv::Error> {
+    sweep_csv_with(points, param, None)
+}
+
+/// `sweep.csv` of a sweep (`param2` None) or a map (the point's `value2`
+/// in the last column).
+pub fn sweep_csv_with(
+    points: &[SweepPoint],
+    param: &str,
+    param2: Option<&str>,
+) -> Result<Vec<u8>, csv::Error> {
     let mut w = csv::Writer::from_writer(vec![]);
-    w.write_record([
-        "index",
-        "param",
-        "value",
-        "outcome",
-        "period",
-        "avg_velocity_m_s",
-        "stick_fraction",
-        "stick_phases_per_period",
-        "min_normal_force_n",
-        "n_points",
-        "message",
-    ])?;
+    let mut header: Vec<&str> = SWEEP_COLUMNS.to_vec();
+    if param2.is_some() {
+        header.extend(SWEEP_MAP_COLUMNS);
+    }
+    w.write_record(&header)?;
     for p in points {
         let s = &p.section;
-        let msg = match &s.outcome {
-            SectionOutcome::Ok => String::new(),
-            SectionOutcome::Liftoff(t) => format!("lift-off at t = {t} s"),
-            SectionOutcome::Error(m) => m.clone(),
-        };
-        w.write_record([
+        let mut rec = vec![
             p.index.to_string(),
             param.to_string(),
             p.value.to_string(),
             s.outcome.label().to_string(),
-            s.period.map_or("none".to_string(), |k| k.to_string()),
+            period_text(s.period),
             s.avg_velocity_m_s.to_string(),
             s.stick_fraction.to_string(),
             s.stick_phases_per_period.to_string(),
             s.min_normal_force_n.to_string(),
             s.points.len().to_string(),
-            msg,
+            outcome_message(&s.outcome),
+            s.transient_periods.to_string(),
+        ];
+        if let Some(q) = param2 {
+            rec.push(q.to_string());
+            rec.push(p.value2.map_or(String::new(), |v| v.to_string()));
+        }
+        w.write_record(&rec)?;
+    }
+    w.into_inner().map_err(|e| e.into_error().into())
+}
+
+/// `map.csv`: one row per grid point, columns [`MAP_COLUMNS`].
+pub fn map_csv(points: &[SweepPoint]) -> Result<Vec<u8>, csv::Error> {
+    let mut w = csv::Writer::from_writer(vec![]);
+    w.write_record(MAP_COLUMNS)?;
+    for p in points {
+        let s = &p.section;
+        w.write_record([
+            p.value.to_string(),
+            p.value2.map_or(String::new(), |v| v.to_string()),
+            period_text(s.period),
+            s.avg_velocity_m_s.to_string(),
+            s.stick_fraction.to_string(),
+            s.stick_phases_per_period.to_string(),
+            s.min_normal_force_n.to_string(),
+            s.outcome.label().to_string(),
         ])?;
     }
     w.into_inner().map_err(|e| e.into_error().into())
 }
 
-/// `poincare.csv`: one row per section point.
+/// `poincare.csv`: one row per section point (a map adds `value2` last).
 pub fn poincare_csv(points: &[SweepPoint]) -> Result<Vec<u8>, csv::Error> {
+    let map = points.iter().any(|p| p.value2.is_some());
     let mut w = csv::Writer::from_writer(vec![]);
-    w.write_record([
-        "index",
-        "value",
-        "k",
-        "t_s",
-        "theta_rad",
-        "theta_dot_rad_s",
-        "x_m",
-        "x_dot_m_s",
-    ])?;
+    let mut header =
+        vec!["index", "value", "k", "t_s", "theta_rad", "theta_dot_rad_s", "x_m", "x_dot_m_s"];
+    if map {
+        header.push("value2");
+    }
+    w.write_record(&header)?;
     for p in points {
         for q in &p.section.points {
-            w.write_record([
+            let mut rec = vec![
                 p.index.to_string(),
                 p.value.to_string(),
                 q.k.to_string(),
@@ -168,8 +356,95 @@ pub fn poincare_csv(points: &[SweepPoint]) -> Result<Vec<u8>, csv::Error> {
                 q.theta_dot_rad_s.to_string(),
                 q.x_m.to_string(),
                 q.x_dot_m_s.to_string(),
-            ])?;
+            ];
+            if map {
+                rec.push(p.value2.map_or(String::new(), |v| v.to_string()));
+            }
+            w.write_record(&rec)?;
         }
     }
     w.into_inner().map_err(|e| e.into_error().into())
+}
+
+/// What produced a sweep directory (`manifest.json`): shards of one sweep
+/// agree on everything but `shard`, `points`, `done` and `complete`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Manifest {
+    /// The capsim version that wrote it.
+    pub capsim_version: String,
+    /// The scene's name.
+    pub scene: String,
+    /// FNV-1a 64 of the resolved base model (scene + `--set`), hex.
+    pub params_hash: String,
+    /// The swept key.
+    pub param: String,
+    /// FROM, TO.
+    pub range: [f64; 2],
+    /// Number of values.
+    pub steps: usize,
+    /// The second key of a map.
+    pub param2: Option<String>,
+    /// FROM2, TO2 of a map.
+    pub range2: Option<[f64; 2]>,
+    /// Number of second values of a map.
+    pub steps2: Option<usize>,
+    /// `ode` or `rapier`.
+    pub engine: String,
+    /// Transient periods, or `auto:CAP`.
+    pub transient: String,
+    /// Recorded periods.
+    pub record: usize,
+    /// Period tolerance.
+    pub period_tol: f64,
+    /// Shard I of N (0 of 1 when unsharded).
+    pub shard: [usize; 2],
+    /// This shard's linear point indices, FROM..TO (TO excluded).
+    pub points: [usize; 2],
+    /// Points finished.
+    pub done: usize,
+    /// True when every point of the shard is finished.
+    pub complete: bool,
+}
+
+impl Manifest {
+    /// The first field in which two manifests describe different sweeps
+    /// (shard index, points and progress aside), as `field: a vs b`.
+    pub fn mismatch(&self, other: &Manifest, same_shard: bool) -> Option<String> {
+        let (Ok(serde_json::Value::Object(a)), Ok(serde_json::Value::Object(b))) =
+            (serde_json::to_value(self), serde_json::to_value(other))
+        else {
+            return Some("manifests cannot be compared".into());
+        };
+        let skip: &[&str] = if same_shard {
+            &["points", "done", "complete"]
+        } else {
+            &["shard", "points", "done", "complete"]
+        };
+        for (k, va) in &a {
+            if skip.contains(&k.as_str()) {
+                continue;
+            }
+            let vb = b.get(k).unwrap_or(&serde_json::Value::Null);
+            if va != vb {
+                return Some(format!("{k}: {va} vs {vb}"));
+            }
+        }
+        if !same_shard && self.shard[1] != other.shard[1] {
+            return Some(format!("shard count: {} vs {}", self.shard[1], other.shard[1]));
+        }
+        None
+    }
+}
+
+/// FNV-1a, 64 bits: a stable fingerprint across runs, machines and Rust
+/// versions (std's hasher promises none of that; a cryptographic hash is not
+/// needed to tell sweeps apart).
+pub fn fnv1a64(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| (h ^ b as u64).wrapping_mul(0x100_0000_01b3))
+}
+
+/// The fingerprint of the resolved base model of `spec`.
+pub fn params_hash(spec: &SweepSpec) -> Result<String, SceneError> {
+    let m = compile_source(&spec.source, &spec.sets)?;
+    Ok(format!("{:016x}", fnv1a64(format!("{m:?}").as_bytes())))
 }

@@ -9,6 +9,7 @@ mod optimize;
 mod plot;
 mod run;
 mod sweep;
+mod sweep_check;
 mod track;
 mod validate;
 
@@ -40,7 +41,7 @@ enum Command {
     /// Cross-check rapier against the ODE model; convergence study; reports.
     Validate(validate::ValidateArgs),
     /// Poincaré sections over a parameter range; bifurcation diagrams.
-    Sweep(sweep::SweepArgs),
+    Sweep(Box<sweep::SweepArgs>),
     /// Time histories, phase portraits and Poincaré points of one scene (SVG).
     Plot(plot::PlotArgs),
     /// The paper's Sec. 3 claims next to what capsim finds (both variants).
@@ -58,7 +59,7 @@ pub fn main() -> ExitCode {
         Command::Run(a) => run::run(a),
         Command::Bench(a) => bench::bench(a),
         Command::Validate(a) => validate::validate(a),
-        Command::Sweep(a) => sweep::sweep_cmd(a),
+        Command::Sweep(a) => sweep::sweep_cmd(*a),
         Command::Plot(a) => plot::plot_cmd(a),
         Command::Claims(a) => claims::claims_cmd(a),
         Command::Track(a) => track::track_cmd(a),

@@ -1,27 +1,32 @@
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use clap::{Args, Subcommand};
 
 use capsim::analysis::locate::{Feature, locate};
 use capsim::analysis::poincare::SectionSettings;
-use capsim::analysis::sweep::{self, SweepSpec, linspace};
+use capsim::analysis::sweep::{self, Manifest, SweepPoint, SweepSpec, linspace};
 use capsim::engine::Engine;
 use capsim::error::OutputError;
+use capsim::report::sweep::{Staging, SweepOutput, partial_path, read_manifest, read_points};
 
 use super::CliError;
+use super::sweep_check as check;
 use capsim::trace::csv::write_atomic;
 
 #[derive(Subcommand)]
 pub enum SweepCommand {
-    /// Join the sweep.csv/poincare.csv of shards into one sweep.
+    /// Join the shards of one sweep (checked by their manifest.json) into one.
     Merge {
         /// Shard output directories.
         dirs: Vec<PathBuf>,
         #[arg(long)]
         out: PathBuf,
+        /// Merge even when shards are missing or incomplete (the gaps are reported).
+        #[arg(long)]
+        allow_gaps: bool,
     },
 }
 
@@ -35,27 +40,37 @@ pub struct SweepArgs {
     /// The swept scene key, e.g. params.rho.
     #[arg(long)]
     pub param: Option<String>,
-    /// FROM:TO, inclusive.
-    #[arg(long)]
+    /// FROM:TO, inclusive (a negative FROM works too: --range -1:1).
+    #[arg(long, allow_hyphen_values = true)]
     pub range: Option<String>,
-    /// Number of values.
+    /// Number of values (1 to 1000000).
     #[arg(long)]
-    pub steps: Option<usize>,
+    pub steps: Option<String>,
+    /// The second key of a regime map (writes map.csv and heat maps).
+    #[arg(long, requires_all = ["range2", "steps2"])]
+    pub param2: Option<String>,
+    /// FROM:TO of the second key, inclusive.
+    #[arg(long, allow_hyphen_values = true, requires = "param2")]
+    pub range2: Option<String>,
+    /// Number of values of the second key.
+    #[arg(long, requires = "param2")]
+    pub steps2: Option<String>,
     #[arg(long, value_enum, default_value = "ode")]
     pub engine: Engine,
-    /// Forcing periods dropped before recording.
-    #[arg(long, default_value_t = 100)]
-    pub transient: usize,
-    /// Forcing periods recorded on the section.
-    #[arg(long, default_value_t = 50)]
-    pub record: usize,
+    /// Forcing periods dropped before recording (0 to 1000000), or `auto`
+    /// (until the section point repeats, at most 1000 periods) or `auto:CAP`.
+    #[arg(long, default_value = "100")]
+    pub transient: String,
+    /// Forcing periods recorded on the section (1 to 100000).
+    #[arg(long, default_value = "50")]
+    pub record: String,
     /// Section points closer than this (dimensionless) are the same point
     /// (default 1e-6 for the ODE, 1e-4 for rapier).
-    #[arg(long)]
-    pub period_tol: Option<f64>,
-    /// Worker threads (0 = all cores).
-    #[arg(long, default_value_t = 0)]
-    pub threads: usize,
+    #[arg(long, allow_hyphen_values = true)]
+    pub period_tol: Option<String>,
+    /// Worker threads (0 = all cores, at most 1024).
+    #[arg(long, default_value = "0")]
+    pub threads: String,
     #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
     pub set: Vec<String>,
     #[arg(long)]
@@ -63,146 +78,271 @@ pub struct SweepArgs {
     /// Run only slice I of N (0-based), e.g. 3/10, for job arrays.
     #[arg(long, value_name = "I/N")]
     pub shard: Option<String>,
+    /// Continue the sweep in --out: compute only the points it is missing.
+    #[arg(long)]
+    pub resume: bool,
     /// Bisect between neighbours where this changes, to 1e-4 in the parameter.
     #[arg(long, value_enum)]
     pub locate: Vec<Feature>,
 }
 
-fn parse_range(s: &str) -> Result<(f64, f64), CliError> {
-    let usage = |m: String| CliError::usage(format!("--range {s}: {m}"));
-    let (a, b) = s.split_once(':').ok_or_else(|| usage("takes FROM:TO, e.g. 0.1:5.1".into()))?;
-    let num = |v: &str| -> Result<f64, CliError> {
-        v.trim().parse::<f64>().map_err(|_| usage(format!("`{v}` is not a number")))
+/// A sweep with every number checked.
+struct Plan {
+    spec: SweepSpec,
+    manifest: Manifest,
+    indices: std::ops::Range<usize>,
+    threads: usize,
+    out: PathBuf,
+}
+
+fn axis(
+    flag: (&str, &str),
+    range: Option<&String>,
+    steps: Option<&String>,
+    default: Option<((f64, f64), usize)>,
+) -> Result<((f64, f64), usize), CliError> {
+    let r = match range {
+        Some(r) => check::range(flag.0, r)?,
+        None => default
+            .map(|d| d.0)
+            .ok_or_else(|| CliError::usage(format!("give {} FROM:TO", flag.0)))?,
     };
-    let (a, b) = (num(a)?, num(b)?);
-    if !(a.is_finite() && b.is_finite()) {
-        return Err(usage("FROM and TO must be finite".into()));
-    }
-    Ok((a, b))
+    let n = match steps {
+        Some(s) => check::count(flag.1, s, 1, check::MAX_STEPS)?,
+        None => {
+            let n =
+                default.map(|d| d.1).ok_or_else(|| CliError::usage(format!("give {}", flag.1)))?;
+            check::count(flag.1, &n.to_string(), 1, check::MAX_STEPS)?
+        }
+    };
+    Ok((r, n))
 }
 
-fn parse_shard(s: &str, n_values: usize) -> Result<std::ops::Range<usize>, CliError> {
-    let usage = |m: &str| CliError::usage(format!("--shard {s}: {m}"));
-    let (i, n) = s.split_once('/').ok_or_else(|| usage("takes I/N, e.g. 0/10"))?;
-    let (i, n): (usize, usize) = (
-        i.trim().parse().map_err(|_| usage("I must be a whole number >= 0"))?,
-        n.trim().parse().map_err(|_| usage("N must be a whole number >= 1"))?,
-    );
-    if n == 0 || i >= n {
-        return Err(usage("need 0 <= I < N"));
-    }
-    Ok(i * n_values / n..(i + 1) * n_values / n)
-}
-
-pub fn sweep_cmd(a: SweepArgs) -> Result<ExitCode, CliError> {
-    if let Some(SweepCommand::Merge { dirs, out }) = a.command {
-        capsim::report::sweep::merge_shards(&dirs, &out)
-            .map_err(|e| CliError::Failed(e.to_string()))?;
-        println!("merged {} shards -> {}", dirs.len(), out.display());
-        return Ok(ExitCode::SUCCESS);
-    }
-    let scene =
-        a.scene.clone().ok_or_else(|| CliError::usage("give a scene (or `sweep merge`)"))?;
-    let base = capsim::scene::load(&scene, &a.set)?;
+fn plan(a: &SweepArgs, scene: &str) -> Result<Plan, CliError> {
+    let base = capsim::scene::load(scene, &a.set)?;
     let defaults = base.sweep();
     let param = a
         .param
         .clone()
         .or(defaults.as_ref().map(|d| d.param.clone()))
         .ok_or_else(|| CliError::usage("give --param (the scene has no [sweep] table)"))?;
-    let (from, to) = match &a.range {
-        Some(r) => parse_range(r)?,
-        None => defaults
-            .as_ref()
-            .map(|d| (d.from, d.to))
-            .ok_or_else(|| CliError::usage("give --range FROM:TO"))?,
+    let d = defaults.as_ref().map(|d| ((d.from, d.to), d.steps));
+    let ((from, to), steps) = axis(("--range", "--steps"), a.range.as_ref(), a.steps.as_ref(), d)?;
+    let second = match &a.param2 {
+        Some(q) => Some((
+            q.clone(),
+            axis(("--range2", "--steps2"), a.range2.as_ref(), a.steps2.as_ref(), None)?,
+        )),
+        None => None,
     };
-    let steps = a
-        .steps
-        .or(defaults.as_ref().map(|d| d.steps))
-        .ok_or_else(|| CliError::usage("give --steps"))?;
+    let n_points = steps * second.as_ref().map_or(1, |s| s.1.1);
+    if n_points > check::MAX_MAP_POINTS {
+        return Err(CliError::usage(format!(
+            "--steps {steps} x --steps2 {}: {n_points} points; at most {}",
+            n_points / steps,
+            check::MAX_MAP_POINTS
+        )));
+    }
+    let (transient, auto) = check::transient(&a.transient)?;
+    if auto && a.engine != Engine::Ode {
+        return Err(CliError::usage("--transient auto: only with --engine ode"));
+    }
+    let record = check::count("--record", &a.record, 1, check::MAX_RECORD)?;
+    let period_tol = match &a.period_tol {
+        Some(t) => check::period_tol(t)?,
+        None if a.engine == Engine::Ode => 1e-6,
+        None => 1e-4,
+    };
+    let threads = check::count("--threads", &a.threads, 0, sweep::MAX_THREADS).map_err(|_| {
+        CliError::usage(format!(
+            "--threads {}: must be 0 (all cores) to {}",
+            a.threads,
+            sweep::MAX_THREADS
+        ))
+    })?;
+    let ((shard_i, shard_n), indices) = match &a.shard {
+        Some(s) => check::shard(s, n_points)?,
+        None => ((0, 1), 0..n_points),
+    };
     let settings = SectionSettings {
-        transient_periods: a.transient,
-        record_periods: a.record,
-        period_tol: a.period_tol.unwrap_or(if a.engine == Engine::Ode { 1e-6 } else { 1e-4 }),
+        transient_periods: transient,
+        record_periods: record,
+        period_tol,
+        auto_transient: auto,
         ..SectionSettings::default()
     };
-    let spec =
-        SweepSpec::new(&scene, &a.set, &param, linspace(from, to, steps), a.engine, settings)?;
-    let indices = match &a.shard {
-        Some(s) => parse_shard(s, steps)?,
-        None => 0..steps,
+    let mut spec =
+        SweepSpec::new(scene, &a.set, &param, linspace(from, to, steps), a.engine, settings)?;
+    if let Some((q, ((f2, t2), n2))) = &second {
+        spec = spec.with_second(q, linspace(*f2, *t2, *n2))?;
+    }
+    let manifest = Manifest {
+        capsim_version: env!("CARGO_PKG_VERSION").to_string(),
+        scene: base.name().to_string(),
+        params_hash: sweep::params_hash(&spec)?,
+        param: param.clone(),
+        range: [from, to],
+        steps,
+        param2: second.as_ref().map(|s| s.0.clone()),
+        range2: second.as_ref().map(|s| [s.1.0.0, s.1.0.1]),
+        steps2: second.as_ref().map(|s| s.1.1),
+        engine: format!("{:?}", a.engine).to_lowercase(),
+        transient: if auto { format!("auto:{transient}") } else { transient.to_string() },
+        record,
+        period_tol,
+        shard: [shard_i, shard_n],
+        points: [indices.start, indices.end],
+        done: 0,
+        complete: false,
     };
     let out = a
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("out").join(format!("sweep-{}", base.name())));
+    Ok(Plan { spec, manifest, indices, threads, out })
+}
 
-    let cancel = Arc::new(AtomicBool::new(false));
-    {
-        let c = cancel.clone();
-        let _ = ctrlc::set_handler(move || c.store(true, Ordering::Relaxed));
+/// The points an earlier run of the same sweep (and shard) left in `--out`
+/// (or `--out.partial`): what `--resume` does not recompute.
+fn earlier_points(p: &Plan) -> Result<Vec<SweepPoint>, CliError> {
+    let partial = partial_path(&p.out);
+    let dir = if partial.is_dir() { partial } else { p.out.clone() };
+    let Some(m) = read_manifest(&dir)? else {
+        if dir.join("sweep.csv").exists() {
+            return Err(CliError::usage(format!(
+                "--resume: {} has no manifest.json (written by an older capsim?); rerun without --resume",
+                dir.display()
+            )));
+        }
+        return Ok(vec![]);
+    };
+    if let Some(why) = p.manifest.mismatch(&m, true) {
+        return Err(CliError::usage(format!(
+            "--resume: {} holds a different sweep ({why}); use another --out or drop --resume",
+            dir.display()
+        )));
     }
-    let bar = indicatif::ProgressBar::new(indices.len() as u64);
+    Ok(read_points(&dir)?)
+}
+
+/// Install SIGINT / SIGTERM flags: `cancel` is set by either, `code` says
+/// which (130 or 143).
+fn signals() -> (Arc<AtomicBool>, Arc<AtomicUsize>) {
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    let cancel = Arc::new(AtomicBool::new(false));
+    let code = Arc::new(AtomicUsize::new(0));
+    for (sig, c) in [(SIGINT, 130), (SIGTERM, 143)] {
+        let ok = signal_hook::flag::register_usize(sig, code.clone(), c)
+            .and_then(|_| signal_hook::flag::register(sig, cancel.clone()));
+        if let Err(e) = ok {
+            eprintln!("warning: cannot catch signal {sig} ({e}); it will end the sweep unsaved");
+        }
+    }
+    (cancel, code)
+}
+
+fn merge_cmd(dirs: &[PathBuf], out: &Path, allow_gaps: bool) -> Result<ExitCode, CliError> {
+    let m = capsim::report::sweep::merge_shards(dirs, out, allow_gaps)?;
+    let gaps =
+        if m.missing > 0 { format!(", {} points missing", m.missing) } else { String::new() };
+    println!("merged {} shards ({} points{gaps}) -> {}", m.shards, m.points, out.display());
+    Ok(ExitCode::SUCCESS)
+}
+
+pub fn sweep_cmd(a: SweepArgs) -> Result<ExitCode, CliError> {
+    if let Some(SweepCommand::Merge { dirs, out, allow_gaps }) = &a.command {
+        return merge_cmd(dirs, out, *allow_gaps);
+    }
+    let scene =
+        a.scene.clone().ok_or_else(|| CliError::usage("give a scene (or `sweep merge`)"))?;
+    let mut p = plan(&a, &scene)?;
+    if p.spec.second.is_some() && !a.locate.is_empty() {
+        return Err(CliError::usage(
+            "--locate works on 1-D sweeps only (drop --param2 or --locate)",
+        ));
+    }
+    let staging = Staging::begin(&p.out)?;
+    let mut points = if a.resume { earlier_points(&p)? } else { vec![] };
+    let have: std::collections::BTreeSet<usize> = points.iter().map(|q| q.index).collect();
+    let todo: Vec<usize> = p.indices.clone().filter(|i| !have.contains(i)).collect();
+
+    let (cancel, code) = signals();
+    let bar = indicatif::ProgressBar::new(todo.len() as u64);
     bar.set_style(
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} points  {elapsed} < {eta}")
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
-    let n_wanted = indices.len();
-    let points = sweep::run(&spec, indices, a.threads, &cancel, &|| bar.inc(1));
+    let new = sweep::run_indices(&p.spec, &todo, p.threads, &cancel, &|| bar.inc(1))?;
     bar.finish_and_clear();
-    let interrupted = cancel.load(Ordering::Relaxed);
+    points.extend(new);
+    points.sort_by_key(|q| q.index);
+    let n_wanted = p.indices.len();
+    p.manifest.done = points.len();
+    p.manifest.complete = points.len() == n_wanted;
+    let interrupted = match code.load(Ordering::Relaxed) {
+        0 if cancel.load(Ordering::Relaxed) => Some(130u8),
+        0 => None,
+        c => Some(if c == 143 { 143 } else { 130 }),
+    };
 
-    std::fs::create_dir_all(&out)
-        .map_err(|source| OutputError::Io { path: out.clone(), source })?;
-    write_atomic(
-        &out.join("sweep.csv"),
-        &sweep::sweep_csv(&points, &param).map_err(OutputError::encode("sweep.csv"))?,
-    )?;
-    write_atomic(
-        &out.join("poincare.csv"),
-        &sweep::poincare_csv(&points).map_err(OutputError::encode("poincare.csv"))?,
-    )?;
-    if interrupted {
+    let located = if p.manifest.complete && !a.locate.is_empty() {
+        Some(located_csv(&p.spec, &points, &a.locate, &p.manifest.param)?)
+    } else {
+        None
+    };
+    let grid = p.spec.second.as_ref().map(|s| (p.spec.values.as_slice(), s.values.as_slice()));
+    SweepOutput { manifest: &p.manifest, points: &points, grid }.write(staging.dir())?;
+    if let Some(bytes) = &located {
+        write_atomic(&staging.dir().join("located.csv"), bytes)?;
+    }
+    let earlier_complete = read_manifest(&p.out).ok().flatten().is_some_and(|m| m.complete);
+    let partial = partial_path(&p.out);
+    let dest =
+        if !p.manifest.complete && earlier_complete { partial.clone() } else { p.out.clone() };
+    staging.commit(&dest)?;
+    if dest == p.out && partial.is_dir() {
+        std::fs::remove_dir_all(&partial)
+            .map_err(|source| OutputError::Io { path: partial.clone(), source })?;
+    }
+    if let Some(c) = interrupted.filter(|_| !p.manifest.complete) {
         eprintln!(
-            "interrupted: {} of {n_wanted} points written to {}",
+            "interrupted: {} of {n_wanted} points written to {}; continue with --resume",
             points.len(),
-            out.display()
+            dest.display()
         );
-        return Ok(ExitCode::from(130));
+        return Ok(ExitCode::from(c));
     }
-    capsim::report::sweep::sweep_plots(&out, &points, &param)
-        .map_err(|e| CliError::Failed(e.to_string()))?;
-    let ok = points.iter().filter(|p| p.section.outcome.label() == "ok").count();
-    println!("{} points ({ok} ok) -> {}", points.len(), out.display());
-
-    if !a.locate.is_empty() {
-        let mut w = csv::Writer::from_writer(vec![]);
-        let enc = |e: csv::Error| OutputError::encode("located.csv")(e);
-        w.write_record(["feature", "value", "lo", "hi", "from", "to", "evaluations"])
-            .map_err(enc)?;
-        for f in &a.locate {
-            for l in locate(&spec, &points, *f, 1e-4) {
-                println!(
-                    "{:?}: {param} = {:.5} ({} -> {}), bracket [{:.6}, {:.6}]",
-                    l.feature, l.value, l.from, l.to, l.lo, l.hi
-                );
-                w.write_record([
-                    format!("{:?}", l.feature),
-                    l.value.to_string(),
-                    l.lo.to_string(),
-                    l.hi.to_string(),
-                    l.from,
-                    l.to,
-                    l.evaluations.to_string(),
-                ])
-                .map_err(enc)?;
-            }
-        }
-        write_atomic(
-            &out.join("located.csv"),
-            &w.into_inner().map_err(OutputError::encode("located.csv"))?,
-        )?;
-    }
+    let ok = points.iter().filter(|q| q.section.outcome.label() == "ok").count();
+    println!("{} points ({ok} ok) -> {}", points.len(), p.out.display());
     Ok(ExitCode::SUCCESS)
+}
+
+fn located_csv(
+    spec: &SweepSpec,
+    points: &[SweepPoint],
+    features: &[Feature],
+    param: &str,
+) -> Result<Vec<u8>, CliError> {
+    let mut w = csv::Writer::from_writer(vec![]);
+    let enc = |e: csv::Error| OutputError::encode("located.csv")(e);
+    w.write_record(["feature", "value", "lo", "hi", "from", "to", "evaluations"]).map_err(enc)?;
+    for f in features {
+        for l in locate(spec, points, *f, 1e-4) {
+            println!(
+                "{:?}: {param} = {:.5} ({} -> {}), bracket [{:.6}, {:.6}]",
+                l.feature, l.value, l.from, l.to, l.lo, l.hi
+            );
+            w.write_record([
+                format!("{:?}", l.feature),
+                l.value.to_string(),
+                l.lo.to_string(),
+                l.hi.to_string(),
+                l.from,
+                l.to,
+                l.evaluations.to_string(),
+            ])
+            .map_err(enc)?;
+        }
+    }
+    Ok(w.into_inner().map_err(OutputError::encode("located.csv"))?)
 }
