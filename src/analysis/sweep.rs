@@ -415,21 +415,37 @@ impl Manifest {
         else {
             return Some("manifests cannot be compared".into());
         };
-        let skip: &[&str] = if same_shard {
-            &["points", "done", "complete"]
-        } else {
-            &["shard", "points", "done", "complete"]
-        };
-        for (k, va) in &a {
-            if skip.contains(&k.as_str()) {
-                continue;
-            }
-            let vb = b.get(k).unwrap_or(&serde_json::Value::Null);
+        // In the order a user would look for the cause.
+        let keys = [
+            "scene",
+            "param",
+            "param2",
+            "params_hash",
+            "range",
+            "steps",
+            "range2",
+            "steps2",
+            "engine",
+            "transient",
+            "record",
+            "period_tol",
+            "capsim_version",
+        ];
+        for k in keys {
+            let (va, vb) = (a.get(k), b.get(k));
             if va != vb {
-                return Some(format!("{k}: {va} vs {vb}"));
+                let show =
+                    |v: Option<&serde_json::Value>| v.map_or("none".into(), |v| v.to_string());
+                return Some(format!("{k}: {} vs {}", show(va), show(vb)));
             }
         }
-        if !same_shard && self.shard[1] != other.shard[1] {
+        if same_shard && self.shard != other.shard {
+            return Some(format!(
+                "shard: {}/{} vs {}/{}",
+                self.shard[0], self.shard[1], other.shard[0], other.shard[1]
+            ));
+        }
+        if self.shard[1] != other.shard[1] {
             return Some(format!("shard count: {} vs {}", self.shard[1], other.shard[1]));
         }
         None

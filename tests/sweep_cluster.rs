@@ -1,0 +1,239 @@
+//! Sweeps on a cluster: SIGTERM, --resume, outputs as one unit, the lock,
+//! and merges that refuse shards which do not belong together.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+const BIN: &str = env!("CARGO_BIN_EXE_capsim");
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("capsim-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn capsim(args: &[&str]) -> Output {
+    Command::new(BIN).args(args).output().unwrap()
+}
+
+fn ok(o: &Output) {
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+fn refused(o: &Output, needle: &str) {
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains(needle), "`{needle}` not in: {err}");
+}
+
+fn s(p: &Path) -> String {
+    p.to_str().unwrap().to_string()
+}
+
+/// Every file of a directory, by name.
+fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut v: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| {
+            let e = e.unwrap();
+            (e.file_name().to_string_lossy().to_string(), std::fs::read(e.path()).unwrap())
+        })
+        .collect();
+    v.sort();
+    v
+}
+
+/// A small sweep: 12 points of paper-fig3.
+const SMALL: [&str; 10] = [
+    "sweep",
+    "paper-fig3",
+    "--range",
+    "0.5:2.0",
+    "--steps",
+    "12",
+    "--transient",
+    "20",
+    "--record",
+    "5",
+];
+
+/// 160 points slow enough (800 transient periods each) to be signalled
+/// part-way on one thread.
+const SLOW: [&str; 10] = [
+    "sweep",
+    "paper-fig3",
+    "--range",
+    "0.3:3.0",
+    "--steps",
+    "160",
+    "--transient",
+    "800",
+    "--record",
+    "10",
+];
+
+fn signal(child: &mut std::process::Child, sig: &str) -> Option<i32> {
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let killed = Command::new("kill").args([sig, &child.id().to_string()]).status().unwrap();
+    assert!(killed.success());
+    child.wait().unwrap().code()
+}
+
+/// SIGTERM (Slurm's time limit) into a directory that holds an earlier
+/// complete result: exit 143, the earlier result untouched, the finished
+/// points in `OUT.partial`; `--resume` then completes the sweep bit for bit
+/// as an uninterrupted run writes it, and the partial directory goes.
+#[test]
+fn sigterm_keeps_the_finished_points_and_resume_completes_them_bit_for_bit() {
+    let d = tmp("sigterm");
+    let (reference, work) = (d.join("ref"), d.join("work"));
+    ok(&capsim(&[&SLOW[..], &["--threads", "2", "--out", &s(&reference)]].concat()));
+    ok(&capsim(&[&SMALL[..], &["--out", &s(&work)]].concat()));
+    let before = files(&work);
+
+    let mut child = Command::new(BIN)
+        .args(SLOW)
+        .args(["--threads", "1", "--out", &s(&work)])
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    assert_eq!(signal(&mut child, "-TERM"), Some(143));
+    assert_eq!(files(&work), before, "an interrupted run replaced a complete result");
+    let partial = d.join("work.partial");
+    let mut r = csv::Reader::from_path(partial.join("sweep.csv")).unwrap();
+    let rows: Vec<csv::StringRecord> = r.records().collect::<Result<_, _>>().unwrap();
+    assert!(!rows.is_empty() && rows.len() < 160, "{} rows", rows.len());
+    assert!(rows.iter().all(|row| row.len() == 12 && row.get(3) == Some("ok")));
+    let manifest = std::fs::read_to_string(partial.join("manifest.json")).unwrap();
+    assert!(manifest.contains("\"complete\": false"), "{manifest}");
+    assert!(!partial.join("bifurcation.svg").exists(), "plots of a partial result");
+
+    ok(&capsim(&[&SLOW[..], &["--threads", "2", "--resume", "--out", &s(&work)]].concat()));
+    assert_eq!(files(&work), files(&reference), "resumed sweep differs from the uninterrupted one");
+    assert!(!partial.exists());
+    let left: Vec<String> = std::fs::read_dir(&d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+        .filter(|n| n.contains("tmp-") || n.contains("old-"))
+        .collect();
+    assert!(left.is_empty(), "temporary directories left: {left:?}");
+}
+
+/// Drop some rows from a complete sweep (as an interruption leaves it) and
+/// resume: only the missing points are computed and the result is identical.
+#[test]
+fn resume_computes_the_missing_points_and_refuses_another_sweep() {
+    let d = tmp("resume");
+    let (full, part) = (d.join("full"), d.join("part"));
+    ok(&capsim(&[&SMALL[..], &["--out", &s(&full)]].concat()));
+    std::fs::create_dir_all(&part).unwrap();
+    let drop = ["2", "5", "6", "11"];
+    for f in ["sweep.csv", "poincare.csv"] {
+        let text = std::fs::read_to_string(full.join(f)).unwrap();
+        let kept: String = text
+            .lines()
+            .filter(|l| !drop.contains(&l.split(',').next().unwrap()))
+            .map(|l| format!("{l}\n"))
+            .collect();
+        std::fs::write(part.join(f), kept).unwrap();
+    }
+    let m = std::fs::read_to_string(full.join("manifest.json")).unwrap();
+    let m = m
+        .replace("\"done\": 12", "\"done\": 8")
+        .replace("\"complete\": true", "\"complete\": false");
+    std::fs::write(part.join("manifest.json"), m).unwrap();
+
+    let other =
+        capsim(&[&SMALL[..], &["--period-tol", "1e-5", "--resume", "--out", &s(&part)]].concat());
+    refused(&other, "holds a different sweep (period_tol");
+    let o = capsim(&[&SMALL[..], &["--resume", "--out", &s(&part)]].concat());
+    ok(&o);
+    assert!(String::from_utf8_lossy(&o.stdout).contains("12 points"));
+    assert_eq!(files(&part), files(&full));
+}
+
+#[test]
+fn an_out_that_is_a_file_is_refused_before_any_work() {
+    let d = tmp("outfile");
+    let f = d.join("results");
+    std::fs::write(&f, "keep me").unwrap();
+    refused(&capsim(&[&SMALL[..], &["--out", &s(&f)]].concat()), "is a file");
+    assert_eq!(std::fs::read_to_string(&f).unwrap(), "keep me");
+    let merge = capsim(&["sweep", "merge", &s(&d), "--out", &s(&f)]);
+    refused(&merge, "is a file");
+}
+
+/// Two sweeps into one --out: the second is refused while the first runs.
+#[test]
+fn a_second_sweep_into_the_same_out_is_refused() {
+    let d = tmp("lock");
+    let out = d.join("out");
+    let mut first = Command::new(BIN)
+        .args(["sweep", "paper-fig3", "--steps", "100", "--transient", "5000", "--threads", "1"])
+        .args(["--out", &s(&out)])
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(800));
+    let second = capsim(&[&SMALL[..], &["--out", &s(&out)]].concat());
+    refused(&second, "another capsim process is writing it");
+    assert_eq!(signal(&mut first, "-INT"), Some(130));
+}
+
+fn shard(d: &Path, scene: &str, name: &str, i: &str, extra: &[&str]) -> PathBuf {
+    let out = d.join(name);
+    let base = [
+        "sweep",
+        scene,
+        "--range",
+        "0.5:2.0",
+        "--steps",
+        "6",
+        "--transient",
+        "10",
+        "--record",
+        "3",
+    ];
+    ok(&capsim(&[&base[..], &["--shard", i, "--out", &s(&out)], extra].concat()));
+    out
+}
+
+#[test]
+fn shards_of_different_sweeps_or_with_gaps_do_not_merge() {
+    let d = tmp("merge");
+    let f3 = shard(&d, "paper-fig3", "f3-0", "0/2", &[]);
+    let f3b = shard(&d, "paper-fig3", "f3-1", "1/2", &[]);
+    let f8 = shard(&d, "paper-fig8", "f8-1", "1/2", &[]);
+    let h = shard(&d, "paper-fig3", "h-1", "1/2", &["--set", "params.h=1.2"]);
+    let three = shard(&d, "paper-fig3", "t-1", "1/3", &[]);
+    let merged = d.join("merged");
+    let m = |dirs: &[&PathBuf], extra: &[&str]| {
+        let mut a = vec!["sweep".to_string(), "merge".into()];
+        a.extend(dirs.iter().map(|p| s(p)));
+        a.extend(["--out".into(), s(&merged)]);
+        a.extend(extra.iter().map(|x| x.to_string()));
+        Command::new(BIN).args(&a).output().unwrap()
+    };
+    refused(
+        &m(&[&f3, &f8], &[]),
+        "are not shards of one sweep (scene: \"paper-fig3\" vs \"paper-fig8\")",
+    );
+    refused(&m(&[&f3, &h], &[]), "params_hash");
+    refused(&m(&[&f3, &three], &[]), "shard");
+    refused(&m(&[&f3, &f3], &[]), "both shard 0/2");
+    refused(&m(&[&f3], &[]), "missing shard(s) 1/2");
+    assert!(!merged.exists(), "a refused merge wrote something");
+
+    ok(&m(&[&f3], &["--allow-gaps"]));
+    let rows = csv::Reader::from_path(merged.join("sweep.csv")).unwrap().records().count();
+    assert_eq!(rows, 3);
+    assert!(
+        std::fs::read_to_string(merged.join("manifest.json"))
+            .unwrap()
+            .contains("\"complete\": false")
+    );
+    ok(&m(&[&f3b, &f3], &[]));
+    let full = shard(&d, "paper-fig3", "full", "0/1", &[]);
+    assert_eq!(files(&merged), files(&full), "merged shards differ from the unsharded sweep");
+}
