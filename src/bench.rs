@@ -4,10 +4,9 @@
 use std::fmt::Write;
 use std::time::Instant;
 
-/// Bench failures: a bad scene override or a failed run.
-pub type BenchError = Box<dyn std::error::Error + Send + Sync>;
 use crate::ode::{OutputGrid, simulate};
 use crate::scene::load;
+use crate::study::StudyError;
 
 /// Median and spread of `repeats` timings of `f`, in seconds.
 pub fn time_median(repeats: usize, mut f: impl FnMut()) -> (f64, f64, f64) {
@@ -26,12 +25,14 @@ pub fn time_median(repeats: usize, mut f: impl FnMut()) -> (f64, f64, f64) {
 /// The ODE solver alone on 100 forcing periods of `paper-fig6-rho0.9` at
 /// rtol 1e-10: once with no output but the final state, once sampling the
 /// trace at the scene's output interval (still no I/O).
-pub fn ode_solver(repeats: usize) -> Result<String, BenchError> {
-    let model =
-        load("paper-fig6-rho0.9", &["ode.rtol=1e-10".into(), "run.duration_periods=100".into()])?;
+pub fn ode_solver(repeats: usize, sets: &[String]) -> Result<String, StudyError> {
+    let mut all = vec!["ode.rtol=1e-10".to_string(), "run.duration_periods=100".to_string()];
+    all.extend_from_slice(sets);
+    let model = load("paper-fig6-rho0.9", &all)?;
     let mut out = String::new();
     let none = OutputGrid { start: 0.0, step: f64::INFINITY, include_final: true };
-    let info = simulate(&model, model.duration_tau(), none, &mut |_| {})?;
+    let info = simulate(&model, model.duration_tau(), none, &mut |_| {})
+        .map_err(|e| StudyError::sim("paper-fig6-rho0.9", e))?;
     let (med, lo, hi) = time_median(repeats, || {
         let _ = simulate(&model, model.duration_tau(), none, &mut |_| {});
     });
@@ -61,12 +62,12 @@ pub fn ode_solver(repeats: usize) -> Result<String, BenchError> {
 
 /// The rapier engine on 10 s of `paper-fig6-rho0.9` at its default settings:
 /// steps per second and the real-time factor.
-pub fn rapier_steps(repeats: usize, sets: &[String]) -> Result<String, BenchError> {
+pub fn rapier_steps(repeats: usize, sets: &[String]) -> Result<String, StudyError> {
     let mut all = vec!["run.duration_s=10".to_string()];
     all.extend_from_slice(sets);
     let model = load("paper-fig6-rho0.9", &all)?;
     let steps = (model.scale().t_s(model.duration_tau()) / model.engine().dt_s).round();
-    crate::rigid::run(&model)?;
+    crate::rigid::run(&model).map_err(|e| StudyError::sim("paper-fig6-rho0.9 on rapier", e))?;
     let (med, lo, hi) = time_median(repeats, || {
         let _ = crate::rigid::run(&model);
     });
@@ -84,7 +85,7 @@ pub fn rapier_steps(repeats: usize, sets: &[String]) -> Result<String, BenchErro
 
 /// A 1000-point rho sweep of `paper-fig3` (rho 0.1..5.1, 100 transient and 50
 /// recorded periods) on the ODE engine, on all cores; and rapier's points/s.
-pub fn sweep(repeats: usize, rapier_points: usize) -> Result<String, BenchError> {
+pub fn sweep(repeats: usize, rapier_points: usize) -> Result<String, StudyError> {
     use crate::analysis::poincare::SectionSettings;
     use crate::analysis::sweep::{SweepSpec, linspace, run};
     use crate::engine::Engine;
@@ -124,4 +125,53 @@ pub fn sweep(repeats: usize, rapier_points: usize) -> Result<String, BenchError>
         ));
     }
     Ok(out)
+}
+
+/// A `size` × `size` (ρ, v) regime map of `paper-fig3` (ρ 0.1..5.1, v
+/// 0.2..2.0, `record` recorded periods) on all cores: with `--transient
+/// auto` (median of `repeats`) and with the fixed 100-period transient (one
+/// run: it is the slow one).
+pub fn map(repeats: usize, size: usize, record: usize) -> Result<String, StudyError> {
+    use crate::analysis::poincare::{AUTO_TRANSIENT_CAP, SectionSettings};
+    use crate::analysis::sweep::{SweepSpec, linspace, run_indices};
+    use crate::engine::Engine;
+    let never = std::sync::atomic::AtomicBool::new(false);
+    let spec = |auto: bool| -> Result<SweepSpec, StudyError> {
+        let settings = SectionSettings {
+            transient_periods: if auto { AUTO_TRANSIENT_CAP } else { 100 },
+            record_periods: record,
+            auto_transient: auto,
+            ..SectionSettings::default()
+        };
+        let s = SweepSpec::new(
+            "paper-fig3",
+            &[],
+            "params.rho",
+            linspace(0.1, 5.1, size),
+            Engine::Ode,
+            settings,
+        )?;
+        Ok(s.with_second("params.v", linspace(0.2, 2.0, size))?)
+    };
+    let (auto, fixed) = (spec(true)?, spec(false)?);
+    let idx: Vec<usize> = (0..auto.len()).collect();
+    let threads = rayon::current_num_threads();
+    let pts = run_indices(&auto, &idx, 0, &never, &|| {})?;
+    let mean_t = pts.iter().map(|p| p.section.transient_periods as f64).sum::<f64>()
+        / pts.len().max(1) as f64;
+    let capped = pts.iter().filter(|p| p.section.transient_periods >= AUTO_TRANSIENT_CAP).count();
+    let (med, lo, hi) = time_median(repeats, || {
+        let _ = run_indices(&auto, &idx, 0, &never, &|| {});
+    });
+    let start = Instant::now();
+    run_indices(&fixed, &idx, 0, &never, &|| {})?;
+    let t_fixed = start.elapsed().as_secs_f64();
+    let n = size * size;
+    Ok(format!(
+        "map, paper-fig3, {size} x {size} (rho 0.1..5.1, v 0.2..2.0), {record} recorded periods, ODE, {threads} threads:\n  \
+         --transient auto (tol 1e-6, cap {AUTO_TRANSIENT_CAP}): {med:.2} s median of {repeats} (min {lo:.2}, max {hi:.2}); {:.0} points/s; mean transient {mean_t:.1} periods, {capped} points at the cap\n  \
+         --transient 100: {t_fixed:.2} s (1 run); {:.0} points/s\n",
+        n as f64 / med,
+        n as f64 / t_fixed
+    ))
 }

@@ -107,8 +107,8 @@ scontrol release "$JOB"
 sleep 2
 squeue -o '%.12i %.8T %.10l %.10M %R'
 while squeue -h -j "$JOB" | grep -q .; do sleep 5; done
-sacct_like() { for i in 0 1 2 3; do printf 'shard %s: ' "$i"; tail -n 1 "$W/log/shard-$i.out"; done; }
-sacct_like
+for i in 0 1 2 3; do printf 'shard %s: ' "$i"; tail -n 1 "$W/log/shard-$i.out"; done
+grep -h "Time limit exhausted\|signal" "$W/log/slurmctld.log" || true
 grep -h '"done"\|"complete"' "$W/shards/3/manifest.json" "$W/shards/3.partial/manifest.json" 2>/dev/null || true
 
 say "merge refuses the incomplete shard (exit 2 expected)"
@@ -118,7 +118,7 @@ echo "exit $?"; set -e
 [ ! -e "$W/merged" ] && echo "nothing written"
 
 say "resubmit shard 3 with --resume"
-RESUME=--resume sbatch --wait --array=3 --time=10 --export=ALL,RESUME=--resume "$W/shard.sh"
+sbatch --wait --array=3 --time=10 --export=ALL,RESUME=--resume "$W/shard.sh"
 tail -n 1 "$W/log/shard-3.out"
 
 say "merge and compare with the unsharded sweep"

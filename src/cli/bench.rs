@@ -1,4 +1,5 @@
 use super::CliError;
+use super::sweep_check::count;
 use std::process::ExitCode;
 
 use clap::{Args, ValueEnum};
@@ -11,6 +12,8 @@ pub enum What {
     Rapier,
     /// A 1000-point ODE sweep (and rapier points/s).
     Sweep,
+    /// A 100 x 100 (rho, v) regime map: --transient auto against a fixed transient.
+    Map,
     All,
 }
 
@@ -18,34 +21,35 @@ pub enum What {
 pub struct BenchArgs {
     #[arg(value_enum, default_value = "all")]
     pub what: What,
-    /// Repeats per measurement (the median is reported).
-    #[arg(long, default_value_t = 11)]
-    pub repeats: usize,
+    /// Repeats per measurement (the median is reported; 1 to 1000).
+    #[arg(long, default_value = "11")]
+    pub repeats: String,
+    /// Grid size of `bench map` (N x N points, 2 to 1000).
+    #[arg(long, default_value = "100")]
+    pub size: String,
+    /// Recorded periods per point of `bench map` (1 to 1000).
+    #[arg(long, default_value = "20")]
+    pub record: String,
     /// Scene overrides for the measured scene (e.g. engine.dt_s=1e-3).
     #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
     pub set: Vec<String>,
 }
 
 pub fn bench(a: BenchArgs) -> Result<ExitCode, CliError> {
+    let repeats = count("--repeats", &a.repeats, 1, 1000)?;
+    let size = count("--size", &a.size, 2, 1000)?;
+    let record = count("--record", &a.record, 1, 1000)?;
     if matches!(a.what, What::Ode | What::All) {
-        print!(
-            "{}",
-            capsim::bench::ode_solver(a.repeats).map_err(|e| CliError::Failed(e.to_string()))?
-        );
+        print!("{}", capsim::bench::ode_solver(repeats, &a.set)?);
     }
     if matches!(a.what, What::Rapier | What::All) {
-        print!(
-            "{}",
-            capsim::bench::rapier_steps(a.repeats.min(5), &a.set)
-                .map_err(|e| CliError::Failed(e.to_string()))?
-        );
+        print!("{}", capsim::bench::rapier_steps(repeats.min(5), &a.set)?);
     }
     if matches!(a.what, What::Sweep | What::All) {
-        print!(
-            "{}",
-            capsim::bench::sweep(a.repeats.min(3), 4)
-                .map_err(|e| CliError::Failed(e.to_string()))?
-        );
+        print!("{}", capsim::bench::sweep(repeats.min(3), 4)?);
+    }
+    if matches!(a.what, What::Map) {
+        print!("{}", capsim::bench::map(repeats.min(5), size, record)?);
     }
     Ok(ExitCode::SUCCESS)
 }

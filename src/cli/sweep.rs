@@ -44,7 +44,7 @@ pub struct SweepArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub range: Option<String>,
     /// Number of values (1 to 1000000).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub steps: Option<String>,
     /// The second key of a regime map (writes map.csv and heat maps).
     #[arg(long, requires_all = ["range2", "steps2"])]
@@ -53,23 +53,23 @@ pub struct SweepArgs {
     #[arg(long, allow_hyphen_values = true, requires = "param2")]
     pub range2: Option<String>,
     /// Number of values of the second key.
-    #[arg(long, requires = "param2")]
+    #[arg(long, allow_hyphen_values = true, requires = "param2")]
     pub steps2: Option<String>,
     #[arg(long, value_enum, default_value = "ode")]
     pub engine: Engine,
     /// Forcing periods dropped before recording (0 to 1000000), or `auto`
     /// (until the section point repeats, at most 1000 periods) or `auto:CAP`.
-    #[arg(long, default_value = "100")]
+    #[arg(long, default_value = "100", allow_hyphen_values = true)]
     pub transient: String,
     /// Forcing periods recorded on the section (1 to 100000).
-    #[arg(long, default_value = "50")]
+    #[arg(long, default_value = "50", allow_hyphen_values = true)]
     pub record: String,
     /// Section points closer than this (dimensionless) are the same point
     /// (default 1e-6 for the ODE, 1e-4 for rapier).
     #[arg(long, allow_hyphen_values = true)]
     pub period_tol: Option<String>,
     /// Worker threads (0 = all cores, at most 1024).
-    #[arg(long, default_value = "0")]
+    #[arg(long, default_value = "0", allow_hyphen_values = true)]
     pub threads: String,
     #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
     pub set: Vec<String>,

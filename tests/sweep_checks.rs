@@ -1,0 +1,101 @@
+//! Every number given to `capsim sweep` / `capsim bench` is checked before
+//! any work: exit 2, the flag and what was typed named, what is valid said;
+//! never a panic, an abort or a hang.
+
+use std::process::Command;
+
+const BIN: &str = env!("CARGO_BIN_EXE_capsim");
+
+/// (extra flags, words the message must contain).
+const BAD: &[(&[&str], &[&str])] = &[
+    (&["--threads", "5000"], &["--threads 5000", "1024"]),
+    (&["--threads", "100000"], &["--threads 100000", "1024"]),
+    (&["--threads", "-1"], &["--threads -1", "0 (all cores) to 1024"]),
+    (&["--record", "-3"], &["--record -3"]),
+    (&["--steps", "18446744073709551615"], &["--steps 18446744073709551615", "1000000"]),
+    (&["--steps", "1e10"], &["--steps 1e10", "10000000000 is too large", "1000000"]),
+    (&["--steps", "0"], &["--steps 0", "from 1 to 1000000"]),
+    (&["--steps", "2.5"], &["--steps 2.5", "whole number"]),
+    (&["--period-tol", "-1"], &["--period-tol -1", "> 0"]),
+    (&["--period-tol", "nan"], &["--period-tol nan"]),
+    (&["--period-tol", "0"], &["--period-tol 0"]),
+    (&["--record", "0"], &["--record 0", "from 1 to 100000"]),
+    (&["--record", "1e9"], &["--record 1e9", "too large"]),
+    (&["--transient", "-5"], &["--transient -5", "auto"]),
+    (&["--transient", "often"], &["--transient often", "auto:CAP"]),
+    (&["--transient", "auto:0"], &["--transient auto:CAP 0"]),
+    (&["--transient", "auto", "--engine", "rapier"], &["--transient auto", "--engine ode"]),
+    (&["--range", "1:inf"], &["--range 1:inf", "finite"]),
+    (&["--range", "a:2"], &["--range a:2", "`a` is not a number"]),
+    (&["--range", "-1"], &["--range -1", "--range=-1:TO"]),
+    (&["--shard", "2/2"], &["--shard 2/2", "I must be"]),
+    (&["--shard", "0/0"], &["--shard 0/0", "N must be"]),
+    (&["--shard", "0/99"], &["--shard 0/99", "the points"]),
+    (&["--shard", "x"], &["--shard x", "I/N"]),
+    (&["--param2", "params.v", "--range2", "0:1", "--steps2", "0"], &["--steps2 0"]),
+    (&["--param2", "params.v", "--range2", "0:nan", "--steps2", "3"], &["--range2 0:nan"]),
+    (&["--param2", "params.v", "--steps2", "3"], &["--range2"]),
+    (
+        &["--steps", "100000", "--param2", "params.v", "--range2", "0:1", "--steps2", "1000"],
+        &["100000000 points", "10000000"],
+    ),
+];
+
+#[test]
+fn bad_numbers_are_refused_with_exit_2_before_any_work() {
+    let base = std::env::temp_dir().join(format!("capsim-checks-{}", std::process::id()));
+    for (i, (flags, words)) in BAD.iter().enumerate() {
+        let out = base.join(i.to_string());
+        let mut args = vec!["sweep", "paper-fig3", "--range", "0.5:1.0", "--steps", "8"];
+        // A flag given twice is a clap error: drop the defaults the case sets.
+        for f in ["--range", "--steps"] {
+            if flags.contains(&f) {
+                let at = args.iter().position(|a| *a == f).unwrap();
+                args.drain(at..at + 2);
+            }
+        }
+        args.extend_from_slice(flags);
+        let o = Command::new(BIN).args(&args).arg("--out").arg(&out).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{flags:?}: {err}");
+        for w in *words {
+            assert!(err.contains(w), "{flags:?}: `{w}` not in {err}");
+        }
+        assert!(!err.contains("panicked"), "{flags:?}: {err}");
+        assert!(!out.exists(), "{flags:?}: wrote {}", out.display());
+    }
+}
+
+/// `--range -1:1` is a value, not a flag: it is accepted (and so is
+/// `--range=-1:1`).
+#[test]
+fn a_negative_range_start_is_a_value() {
+    let base = std::env::temp_dir().join(format!("capsim-negrange-{}", std::process::id()));
+    for (i, r) in [["--range", "-1:1"], ["--range=-1:1", "--steps=3"]].iter().enumerate() {
+        let out = base.join(i.to_string());
+        let mut args =
+            vec!["sweep", "paper-fig3", "--param", "params.h", "--transient", "2", "--record", "2"];
+        args.extend_from_slice(r);
+        if i == 0 {
+            args.extend(["--steps", "3"]);
+        }
+        let o = Command::new(BIN).args(&args).arg("--out").arg(&out).output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let text = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+        assert!(text.contains("params.h,-1,"), "{text}");
+    }
+}
+
+#[test]
+fn bench_counts_are_checked() {
+    for (args, word) in [
+        (&["bench", "sweep", "--repeats", "0"][..], "--repeats 0"),
+        (&["bench", "map", "--repeats", "100000"][..], "--repeats 100000"),
+        (&["bench", "ode", "--set", "params.rho=-1"][..], "rho"),
+    ] {
+        let o = Command::new(BIN).args(args).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(word), "{args:?}: `{word}` not in {err}");
+    }
+}
