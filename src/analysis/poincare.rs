@@ -255,45 +255,114 @@ fn settled(pts: &[[f64; 3]], tol: f64, max_p: usize) -> bool {
     })
 }
 
+/// One forcing period of the auto transient: the section state after it.
+enum Step {
+    /// (θ, θ', X, X') and whether the capsule sticks there.
+    At(crate::model::Initial, bool),
+    /// The run stopped: lift-off at this τ of the period, or an error.
+    Stopped(Section),
+}
+
+fn one_period(one: &Model, state: crate::model::Initial, period_tau: f64, min_n: &mut f64) -> Step {
+    let mut last = None;
+    let grid = OutputGrid { start: period_tau, step: period_tau, include_final: true };
+    let info = match simulate(&one.with_initial(state), period_tau, grid, &mut |p| last = Some(*p))
+    {
+        Ok(i) => i,
+        Err(e) => return Step::Stopped(Section::failed(&e.to_string())),
+    };
+    *min_n = min_n.min(one.scale().force_n(info.min_normal));
+    if let OdeOutcome::Liftoff { tau } = info.outcome {
+        let mut sec = Section::failed("");
+        sec.outcome = SectionOutcome::Liftoff(one.scale().t_s(tau));
+        sec.min_normal_force_n = *min_n;
+        return Step::Stopped(sec);
+    }
+    let Some(p) = last else {
+        return Step::Stopped(Section::failed(
+            "auto transient: no section point at the period's end",
+        ));
+    };
+    let sticking = p.mode == Mode::Stick;
+    let x_d = if sticking { 0.0 } else { p.y[3] };
+    Step::At(crate::model::Initial { theta: p.y[0], theta_d: p.y[1], x: p.y[2], x_d }, sticking)
+}
+
+fn max_diff(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+    (0..3).fold(0.0f64, |m, c| m.max((a[c] - b[c]).abs()))
+}
+
+/// Reduced-rank extrapolation of the fixed point of the section map from
+/// its last five iterates (four differences d_j): the combination Σγ_j P_j,
+/// Σγ_j = 1, that minimises |Σγ_j d_j| (exact for a linear map in 3-D).
+fn extrapolate(p: &[[f64; 3]]) -> Option<[f64; 3]> {
+    let n = p.len();
+    let d: Vec<[f64; 3]> =
+        (n - 5..n - 1).map(|j| std::array::from_fn(|c| p[j + 1][c] - p[j][c])).collect();
+    let g = nalgebra::Matrix4::from_fn(|i, j| (0..3).map(|c| d[i][c] * d[j][c]).sum::<f64>());
+    let reg = 1e-12 * g.trace();
+    let y =
+        (g + nalgebra::Matrix4::identity() * reg).lu().solve(&nalgebra::Vector4::repeat(1.0))?;
+    let sum = y.sum();
+    let x: [f64; 3] = std::array::from_fn(|c| (0..4).map(|j| y[j] / sum * p[n - 5 + j][c]).sum());
+    x.iter().all(|v| v.is_finite()).then_some(x)
+}
+
 /// `--transient auto`: integrate one forcing period at a time from the
-/// initial state until the section points settle on a cycle ([`settled`], or the cap), then record
-/// `record_periods` from that section point. Restarting at a section point
-/// is exact for a τ-periodic input (the phase is the same), so the record is
-/// the steady state a long fixed transient would reach.
+/// initial state until the section points settle on a cycle ([`settled`],
+/// or the cap), then record `record_periods` from that section point.
+/// Restarting at a section point is exact for a τ-periodic input (the phase
+/// is the same). On a smoothly converging approach (one-period differences
+/// below 1e-3 and shrinking) the fixed point is extrapolated from the last
+/// five section points and the run jumps there; a jump that does not
+/// converge faster is undone and not tried again. The record is the steady
+/// state a long fixed transient reaches (to the tolerance).
 fn auto_section(m: &Model, period_tau: f64, s: &SectionSettings) -> Section {
     let sc = m.scale();
     let one = m.with_duration_tau(period_tau);
     let ini = *m.initial();
-    let mut state = ini;
-    let mut sticking = false;
+    let (mut state, mut sticking) = (ini, false);
     let mut hist = vec![[ini.theta, ini.theta_d, ini.x_d]];
     let mut min_n = f64::INFINITY;
     let mut k0 = 0;
+    let mut undo: Option<(crate::model::Initial, Vec<[f64; 3]>, f64)> = None;
+    let mut jumps_allowed = true;
     while k0 < s.transient_periods && !settled(&hist, s.period_tol, s.max_period) {
-        let mut last = None;
-        let grid = OutputGrid { start: period_tau, step: period_tau, include_final: true };
-        let run = simulate(&one.with_initial(state), period_tau, grid, &mut |p| last = Some(*p));
-        let info = match run {
-            Ok(i) => i,
-            Err(e) => return Section::failed(&e.to_string()),
-        };
-        min_n = min_n.min(sc.force_n(info.min_normal));
-        let t_before = sc.t_s(period_tau * k0 as f64);
-        if let OdeOutcome::Liftoff { tau } = info.outcome {
-            let mut sec = Section::failed("");
-            sec.outcome = SectionOutcome::Liftoff(t_before + sc.t_s(tau));
-            sec.min_normal_force_n = min_n;
-            sec.transient_periods = k0;
-            return sec;
+        match one_period(&one, state, period_tau, &mut min_n) {
+            Step::Stopped(mut sec) => {
+                if let SectionOutcome::Liftoff(t) = &mut sec.outcome {
+                    *t += sc.t_s(period_tau * k0 as f64);
+                }
+                sec.transient_periods = k0;
+                return sec;
+            }
+            Step::At(st, stk) => (state, sticking) = (st, stk),
         }
-        let Some(p) = last else {
-            return Section::failed("auto transient: no section point at the period's end");
-        };
-        sticking = p.mode == Mode::Stick;
-        let x_d = if sticking { 0.0 } else { p.y[3] };
-        state = crate::model::Initial { theta: p.y[0], theta_d: p.y[1], x: p.y[2], x_d };
-        hist.push([p.y[0], p.y[1], x_d]);
+        hist.push([state.theta, state.theta_d, state.x_d]);
         k0 += 1;
+        let n = hist.len();
+        let e = |j: usize| max_diff(&hist[j], &hist[j - 1]);
+        if let Some((saved, saved_hist, e_before)) = undo.take() {
+            // One period after a jump: keep it only if it helped.
+            if e(n - 1) >= 0.5 * e_before {
+                (state, hist, jumps_allowed) = (saved, saved_hist, false);
+            }
+            continue;
+        }
+        if jumps_allowed
+            && n >= 6
+            && e(n - 1) < 1e-3
+            && e(n - 1) > s.period_tol
+            && e(n - 1) < e(n - 2)
+            && e(n - 2) < e(n - 3)
+            && let Some(x) = extrapolate(&hist)
+            && max_diff(&x, &hist[n - 1]) < 100.0 * e(n - 1)
+        {
+            undo = Some((state, hist.clone(), e(n - 1)));
+            let x_d = if sticking { 0.0 } else { x[2] };
+            state = crate::model::Initial { theta: x[0], theta_d: x[1], x: state.x, x_d };
+            hist = vec![[x[0], x[1], x_d]];
+        }
     }
     let rec = SectionSettings { transient_periods: 0, ..*s };
     let m_rec = m.with_initial(state).with_duration_tau(period_tau * s.record_periods as f64);
