@@ -8,6 +8,17 @@ use crate::ode::{OutputGrid, simulate};
 use crate::scene::load;
 use crate::study::StudyError;
 
+/// CPU time (user + system) of this process so far, from /proc/self/stat
+/// (Linux; USER_HZ = 100 ticks/s), or None elsewhere. On a shared machine
+/// the wall time says little; CPU time / cores is what a quiet machine takes.
+pub fn cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    let rest = stat.rsplit_once(')')?.1;
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ticks = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0)
+}
+
 /// Median and spread of `repeats` timings of `f`, in seconds.
 pub fn time_median(repeats: usize, mut f: impl FnMut()) -> (f64, f64, f64) {
     f(); // warm-up
@@ -160,17 +171,26 @@ pub fn map(repeats: usize, size: usize, record: usize) -> Result<String, StudyEr
     let mean_t = pts.iter().map(|p| p.section.transient_periods as f64).sum::<f64>()
         / pts.len().max(1) as f64;
     let capped = pts.iter().filter(|p| p.section.transient_periods >= AUTO_TRANSIENT_CAP).count();
+    let cpu0 = cpu_seconds();
     let (med, lo, hi) = time_median(repeats, || {
         let _ = run_indices(&auto, &idx, 0, &never, &|| {});
     });
+    let cpu1 = cpu_seconds();
     let start = Instant::now();
     run_indices(&fixed, &idx, 0, &never, &|| {})?;
     let t_fixed = start.elapsed().as_secs_f64();
+    let cpu2 = cpu_seconds();
+    // time_median runs repeats + 1 times (one warm-up).
+    let cpu = |a: Option<f64>, b: Option<f64>, runs: usize| match (a, b) {
+        (Some(a), Some(b)) => format!("; CPU {:.2} s per run", (b - a) / runs as f64),
+        _ => String::new(),
+    };
+    let (cpu_auto, cpu_fixed) = (cpu(cpu0, cpu1, repeats + 1), cpu(cpu1, cpu2, 1));
     let n = size * size;
     Ok(format!(
         "map, paper-fig3, {size} x {size} (rho 0.1..5.1, v 0.2..2.0), {record} recorded periods, ODE, {threads} threads:\n  \
-         --transient auto (tol 1e-6, cap {AUTO_TRANSIENT_CAP}): {med:.2} s median of {repeats} (min {lo:.2}, max {hi:.2}); {:.0} points/s; mean transient {mean_t:.1} periods, {capped} points at the cap\n  \
-         --transient 100: {t_fixed:.2} s (1 run); {:.0} points/s\n",
+         --transient auto (tol 1e-6, cap {AUTO_TRANSIENT_CAP}): {med:.2} s median of {repeats} (min {lo:.2}, max {hi:.2}); {:.0} points/s{cpu_auto}; mean transient {mean_t:.1} periods, {capped} points at the cap\n  \
+         --transient 100: {t_fixed:.2} s (1 run); {:.0} points/s{cpu_fixed}\n",
         n as f64 / med,
         n as f64 / t_fixed
     ))

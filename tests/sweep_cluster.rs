@@ -223,7 +223,13 @@ fn shards_of_different_sweeps_or_with_gaps_do_not_merge() {
     refused(&m(&[&f3, &three], &[]), "shard");
     refused(&m(&[&f3, &f3], &[]), "both shard 0/2");
     refused(&m(&[&f3], &[]), "missing shard(s) 1/2");
-    assert!(!merged.exists(), "a refused merge wrote something");
+    let written: Vec<_> = std::fs::read_dir(&d)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name())
+        .filter(|n| n.to_string_lossy().contains("merged"))
+        .collect();
+    assert!(written.is_empty(), "a refused merge wrote {written:?}");
 
     ok(&m(&[&f3], &["--allow-gaps"]));
     let rows = csv::Reader::from_path(merged.join("sweep.csv")).unwrap().records().count();

@@ -415,15 +415,9 @@ pub struct Merged {
     pub missing: usize,
 }
 
-/// Join shard directories of one sweep into `out`: every shard must carry a
-/// manifest of the same sweep, each shard 0..N exactly once and complete,
-/// unless `allow_gaps`. Nothing is written on error.
-pub fn merge_shards(dirs: &[PathBuf], out: &Path, allow_gaps: bool) -> Result<Merged, StudyError> {
+/// The manifests of `dirs`, checked to be distinct shards of one sweep.
+fn shard_manifests(dirs: &[PathBuf]) -> Result<Vec<(PathBuf, Manifest)>, StudyError> {
     let input = |m: String| StudyError::Input(format!("sweep merge: {m}"));
-    if dirs.is_empty() {
-        return Err(input("give the shard directories".into()));
-    }
-    let staging = Staging::begin(out)?;
     let mut manifests: Vec<(PathBuf, Manifest)> = vec![];
     for d in dirs {
         let m = read_manifest(d)?.ok_or_else(|| {
@@ -449,6 +443,21 @@ pub fn merge_shards(dirs: &[PathBuf], out: &Path, allow_gaps: bool) -> Result<Me
         }
         manifests.push((d.clone(), m));
     }
+    Ok(manifests)
+}
+
+/// Join shard directories of one sweep into `out`: every shard must carry a
+/// manifest of the same sweep, each shard 0..N exactly once and complete,
+/// unless `allow_gaps`. Nothing is written on error.
+pub fn merge_shards(dirs: &[PathBuf], out: &Path, allow_gaps: bool) -> Result<Merged, StudyError> {
+    let input = |m: String| StudyError::Input(format!("sweep merge: {m}"));
+    if dirs.is_empty() {
+        return Err(input("give the shard directories".into()));
+    }
+    if out.exists() && !out.is_dir() {
+        return Err(input(format!("--out {}: is a file; give a directory", out.display())));
+    }
+    let manifests = shard_manifests(dirs)?;
     let m0 = manifests[0].1.clone();
     let n = m0.shard[1];
     let missing: Vec<String> = (0..n)
@@ -502,6 +511,7 @@ pub fn merge_shards(dirs: &[PathBuf], out: &Path, allow_gaps: bool) -> Result<Me
     };
     let (v1, v2) = manifest_grid(&merged);
     let out_grid = merged.param2.as_ref().map(|_| (v1.as_slice(), v2.as_slice()));
+    let staging = Staging::begin(out)?;
     SweepOutput { manifest: &merged, points: &points, grid: out_grid }.write(staging.dir())?;
     staging.commit(out)?;
     Ok(Merged { shards: manifests.len(), points: points.len(), missing: total - points.len() })
