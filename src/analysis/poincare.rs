@@ -300,7 +300,7 @@ fn extrapolate(p: &[[f64; 3]]) -> Option<[f64; 3]> {
     let d: Vec<[f64; 3]> =
         (n - 5..n - 1).map(|j| std::array::from_fn(|c| p[j + 1][c] - p[j][c])).collect();
     let g = nalgebra::Matrix4::from_fn(|i, j| (0..3).map(|c| d[i][c] * d[j][c]).sum::<f64>());
-    let reg = 1e-12 * g.trace();
+    let reg = 1e-14 * g.trace();
     let y =
         (g + nalgebra::Matrix4::identity() * reg).lu().solve(&nalgebra::Vector4::repeat(1.0))?;
     let sum = y.sum();
@@ -451,5 +451,41 @@ mod tests {
         let chaos: Vec<[f64; 3]> =
             (0..50).map(|k| [((k * k) % 17) as f64 * 0.37, 0.0, 0.0]).collect();
         assert_eq!(detect_period(&chaos, 1e-9, 8), None);
+    }
+
+    /// A linear contraction P_{k+1} = P* + J (P_k − P*) with a complex pair
+    /// (a damped oscillation, as the pendulum's) and a real multiplier.
+    fn linear_orbit(n: usize) -> (Vec<[f64; 3]>, [f64; 3]) {
+        let star = [0.3, -1.2, 0.05];
+        let (r, w, q) = (0.8, 0.9f64, 0.6);
+        let mut e = [0.2, -0.1, 0.05];
+        let mut pts = vec![];
+        for _ in 0..n {
+            pts.push(std::array::from_fn(|c| star[c] + e[c]));
+            e = [
+                r * (w.cos() * e[0] - w.sin() * e[1]),
+                r * (w.sin() * e[0] + w.cos() * e[1]),
+                q * e[2],
+            ];
+        }
+        (pts, star)
+    }
+
+    #[test]
+    fn the_fixed_point_of_a_linear_section_map_is_extrapolated_to_rounding() {
+        let (pts, star) = linear_orbit(12);
+        let x = extrapolate(&pts).unwrap();
+        // The last difference is ~1e-2: a plain iteration is that far off.
+        assert!(max_diff(&x, &star) < 1e-10, "{x:?}");
+    }
+
+    #[test]
+    fn a_repeat_is_not_settled_while_the_distance_to_go_is_larger() {
+        // Differences 1e-7 per step but contracting only by 0.99: about
+        // 1e-5 still to go, so not settled at tol 1e-6.
+        let slow: Vec<[f64; 3]> = (0..10).map(|k| [1e-5 * 0.99f64.powi(k), 0.0, 0.0]).collect();
+        assert!(!settled(&slow, 1e-6, 4));
+        let (fast, _) = linear_orbit(80);
+        assert!(settled(&fast, 1e-6, 4));
     }
 }
