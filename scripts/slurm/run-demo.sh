@@ -3,7 +3,10 @@
 # Slurm cluster on this machine (Debian's slurm-wlm and munge, no cgroups):
 #   1. the unsharded sweep, for reference;
 #   2. a job array of 4 shards, one of which gets a 1-minute time limit with
-#      --signal=TERM@50 so that Slurm sends it SIGTERM part-way;
+#      --signal=B:TERM@50 so that Slurm sends it SIGTERM part-way (B: signals
+#      the batch step, which `exec` makes the sweep itself; without B: Slurm
+#      signals only srun steps). A shard takes longer than the limit, so the
+#      time limit's own SIGTERM stops it at the latest;
 #   3. `sweep merge` refusing the incomplete shard;
 #   4. that shard resubmitted with --resume;
 #   5. the merge, compared byte for byte (cmp) with the unsharded sweep.
@@ -15,8 +18,8 @@ REPO=$(cd "$(dirname "$0")/../.." && pwd)
 W=${W:-/tmp/capsim-slurm-demo}
 CAPSIM=${CAPSIM:-$REPO/target/release/capsim}
 # A small sweep (200 points) made slow enough per point (a long transient) for
-# a shard to outlive the signal: about a minute per shard on one core.
-SWEEP=(sweep paper-fig3 --range 0.5:2.5 --steps 200 --transient ${TRANSIENT:-20000} --record 50)
+# a shard to outlive its limit: over a minute per shard on one core.
+SWEEP=(sweep paper-fig3 --range 0.5:2.5 --steps 200 --transient ${TRANSIENT:-30000} --record 50)
 
 say() { printf '\n== %s\n' "$*"; }
 
@@ -95,7 +98,7 @@ cat > "$W/shard.sh" <<JOB
 #SBATCH --array=0-3
 #SBATCH --cpus-per-task=1
 #SBATCH --time=10
-#SBATCH --signal=TERM@50
+#SBATCH --signal=B:TERM@50
 #SBATCH --output=$W/log/shard-%a.out
 exec "$CAPSIM" ${SWEEP[*]} --threads 1 --shard \${SLURM_ARRAY_TASK_ID}/4 \\
   --out $W/shards/\${SLURM_ARRAY_TASK_ID} \${RESUME:-}
@@ -115,7 +118,8 @@ say "merge refuses the incomplete shard (exit 2 expected)"
 set +e
 "$CAPSIM" sweep merge "$W"/shards/{0,1,2,3} --out "$W/merged"
 echo "exit $?"; set -e
-[ ! -e "$W/merged" ] && echo "nothing written"
+if [ -e "$W/merged" ]; then echo "merged written: the shard was not interrupted"; exit 1; fi
+echo "nothing written"
 
 say "resubmit shard 3 with --resume"
 sbatch --wait --array=3 --time=10 --export=ALL,RESUME=--resume "$W/shard.sh"

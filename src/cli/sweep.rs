@@ -58,7 +58,8 @@ pub struct SweepArgs {
     #[arg(long, value_enum, default_value = "ode")]
     pub engine: Engine,
     /// Forcing periods dropped before recording (0 to 1000000), or `auto`
-    /// (until the section point repeats, at most 1000 periods) or `auto:CAP`.
+    /// (until the section points settle on a cycle, at most 1000 periods) or
+    /// `auto:CAP`.
     #[arg(long, default_value = "100", allow_hyphen_values = true)]
     pub transient: String,
     /// Forcing periods recorded on the section (1 to 100000).
