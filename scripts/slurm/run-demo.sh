@@ -111,7 +111,7 @@ sleep 2
 squeue -o '%.12i %.8T %.10l %.10M %R'
 while squeue -h -j "$JOB" | grep -q .; do sleep 5; done
 for i in 0 1 2 3; do printf 'shard %s: ' "$i"; tail -n 1 "$W/log/shard-$i.out"; done
-grep -h "Time limit exhausted\|signal" "$W/log/slurmctld.log" || true
+grep -h "JobId=${JOB}_3" "$W/log/slurmctld.log" | grep -E "WEXITSTATUS|Time limit" || true
 grep -h '"done"\|"complete"' "$W/shards/3/manifest.json" "$W/shards/3.partial/manifest.json" 2>/dev/null || true
 
 say "merge refuses the incomplete shard (exit 2 expected)"
