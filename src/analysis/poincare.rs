@@ -8,6 +8,7 @@ use crate::model::{Mode, Model};
 use crate::ode::{Outcome as OdeOutcome, OutputGrid, simulate};
 use crate::trace::{Status, Trace};
 
+/// What a section records: transient, record, period detection.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SectionSettings {
     /// Forcing periods dropped before recording.
@@ -37,27 +38,37 @@ impl Default for SectionSettings {
     }
 }
 
+/// One point on the section (t = kT), SI.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SectionPoint {
     /// Forcing period index (t = k T).
     pub k: usize,
+    /// Time, s.
     pub t_s: f64,
+    /// Pendulum angle, rad.
     pub theta_rad: f64,
+    /// Pendulum angular velocity, rad/s.
     pub theta_dot_rad_s: f64,
+    /// Capsule position, m.
     pub x_m: f64,
+    /// Capsule velocity, m/s.
     pub x_dot_m_s: f64,
 }
 
+/// How the run behind a section ended.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "outcome", content = "detail", rename_all = "lowercase")]
 pub enum SectionOutcome {
+    /// Ran to the end.
     Ok,
     /// Lift-off at this time (s); the run stopped there.
     Liftoff(f64),
+    /// The run could not be made (bad value, solver failure).
     Error(String),
 }
 
 impl SectionOutcome {
+    /// `ok`, `liftoff` or `error` (the `outcome` column).
     pub fn label(&self) -> &'static str {
         match self {
             SectionOutcome::Ok => "ok",
@@ -70,7 +81,9 @@ impl SectionOutcome {
 /// A run's steady state seen on the Poincaré section.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Section {
+    /// How the run ended.
     pub outcome: SectionOutcome,
+    /// The recorded section points.
     pub points: Vec<SectionPoint>,
     /// 1, 2, … forcing periods, or None (quasi-periodic or chaotic within K).
     pub period: Option<usize>,
@@ -80,6 +93,7 @@ pub struct Section {
     pub stick_fraction: f64,
     /// Stick phases per recorded period.
     pub stick_phases_per_period: f64,
+    /// Smallest normal force over the run, N.
     pub min_normal_force_n: f64,
     /// Forcing periods dropped before recording (fewer than the cap when
     /// the transient stopped itself).
