@@ -8,6 +8,7 @@ use crate::model::{Mode, Model};
 use crate::ode::{Outcome as OdeOutcome, OutputGrid, simulate};
 use crate::trace::{Status, Trace};
 
+/// What a section records: transient, record, period detection.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SectionSettings {
     /// Forcing periods dropped before recording.
@@ -19,35 +20,55 @@ pub struct SectionSettings {
     pub period_tol: f64,
     /// Longest period looked for, in forcing periods.
     pub max_period: usize,
+    /// Stop the transient as soon as the section point repeats (to
+    /// `period_tol`, with any period up to `max_period`); `transient_periods`
+    /// is then the cap. ODE engine only (rapier runs the cap).
+    pub auto_transient: bool,
 }
 
 impl Default for SectionSettings {
     fn default() -> Self {
-        Self { transient_periods: 100, record_periods: 50, period_tol: 1e-6, max_period: 16 }
+        Self {
+            transient_periods: 100,
+            record_periods: 50,
+            period_tol: 1e-6,
+            max_period: 16,
+            auto_transient: false,
+        }
     }
 }
 
+/// One point on the section (t = kT), SI.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SectionPoint {
     /// Forcing period index (t = k T).
     pub k: usize,
+    /// Time, s.
     pub t_s: f64,
+    /// Pendulum angle, rad.
     pub theta_rad: f64,
+    /// Pendulum angular velocity, rad/s.
     pub theta_dot_rad_s: f64,
+    /// Capsule position, m.
     pub x_m: f64,
+    /// Capsule velocity, m/s.
     pub x_dot_m_s: f64,
 }
 
+/// How the run behind a section ended.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "outcome", content = "detail", rename_all = "lowercase")]
 pub enum SectionOutcome {
+    /// Ran to the end.
     Ok,
     /// Lift-off at this time (s); the run stopped there.
     Liftoff(f64),
+    /// The run could not be made (bad value, solver failure).
     Error(String),
 }
 
 impl SectionOutcome {
+    /// `ok`, `liftoff` or `error` (the `outcome` column).
     pub fn label(&self) -> &'static str {
         match self {
             SectionOutcome::Ok => "ok",
@@ -60,7 +81,9 @@ impl SectionOutcome {
 /// A run's steady state seen on the Poincaré section.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Section {
+    /// How the run ended.
     pub outcome: SectionOutcome,
+    /// The recorded section points.
     pub points: Vec<SectionPoint>,
     /// 1, 2, … forcing periods, or None (quasi-periodic or chaotic within K).
     pub period: Option<usize>,
@@ -70,7 +93,11 @@ pub struct Section {
     pub stick_fraction: f64,
     /// Stick phases per recorded period.
     pub stick_phases_per_period: f64,
+    /// Smallest normal force over the run, N.
     pub min_normal_force_n: f64,
+    /// Forcing periods dropped before recording (fewer than the cap when
+    /// the transient stopped itself).
+    pub transient_periods: usize,
 }
 
 /// Smallest p ≤ max_period with P_{k+p} = P_k over the recorded points.
@@ -130,6 +157,7 @@ fn summarise(
         stick_fraction: stick / span,
         stick_phases_per_period: n_stick as f64 / s.record_periods.max(1) as f64,
         min_normal_force_n,
+        transient_periods: s.transient_periods,
     }
 }
 
@@ -140,6 +168,7 @@ pub fn section(model: &Model, engine: Engine, s: &SectionSettings) -> Section {
     };
     let m = model.with_duration_tau(period_tau * (s.transient_periods + s.record_periods) as f64);
     match engine {
+        Engine::Ode if s.auto_transient => auto_section(&m, period_tau, s),
         Engine::Ode => ode_section(&m, period_tau, s),
         Engine::Rapier => rapier_section(&m, period_tau, s),
     }
@@ -156,11 +185,25 @@ impl Section {
             stick_fraction: f64::NAN,
             stick_phases_per_period: f64::NAN,
             min_normal_force_n: f64::NAN,
+            transient_periods: 0,
         }
     }
 }
 
 fn ode_section(m: &Model, period_tau: f64, s: &SectionSettings) -> Section {
+    ode_section_from(m, period_tau, s, false, f64::INFINITY)
+}
+
+/// The section of a run from `m`'s initial state; `sticking` says that state
+/// is inside a stick phase that began before the run (it is not counted as
+/// a new one), `min_normal` is the smallest normal force before it.
+fn ode_section_from(
+    m: &Model,
+    period_tau: f64,
+    s: &SectionSettings,
+    sticking: bool,
+    min_normal: f64,
+) -> Section {
     let sc = m.scale();
     let start = period_tau * s.transient_periods as f64;
     let grid = OutputGrid { start, step: period_tau, include_final: false };
@@ -187,7 +230,7 @@ fn ode_section(m: &Model, period_tau: f64, s: &SectionSettings) -> Section {
         OdeOutcome::Liftoff { tau } => SectionOutcome::Liftoff(sc.t_s(tau)),
     };
     let mut phases = Vec::with_capacity(info.switches.len() + 1);
-    let (mut a, mut mode) = (0.0, info.initial_mode);
+    let (mut a, mut mode) = (if sticking { f64::NEG_INFINITY } else { 0.0 }, info.initial_mode);
     for sw in &info.switches {
         phases.push((sc.t_s(a), sc.t_s(sw.tau), mode));
         a = sw.tau;
@@ -195,7 +238,159 @@ fn ode_section(m: &Model, period_tau: f64, s: &SectionSettings) -> Section {
     }
     phases.push((sc.t_s(a), sc.t_s(info.last.tau), mode));
     let (t0, t1) = (sc.t_s(start), sc.t_s(info.last.tau));
-    summarise(m, points, &phases, (t0, t1), sc.force_n(info.min_normal), s, outcome)
+    let min_n = sc.force_n(info.min_normal).min(min_normal);
+    summarise(m, points, &phases, (t0, t1), min_n, s, outcome)
+}
+
+/// Cap on `--transient auto` when none is given, in forcing periods.
+pub const AUTO_TRANSIENT_CAP: usize = 1000;
+
+/// True when the section points have settled on a cycle of some period
+/// p ≤ `max_p`: the last p differences e_j = |P_j − P_{j−p}| (max norm) are
+/// below `tol`, and so is the distance still to go estimated from their
+/// decay over one cycle, e·r/(1 − r) with r = e_now/e_before. A repeat alone
+/// is not enough: a slow drift (the capsule's mean speed decaying under
+/// Coulomb friction) repeats to 1e-6 per period long before it has settled.
+fn settled(pts: &[[f64; 3]], tol: f64, max_p: usize) -> bool {
+    let n = pts.len();
+    let diff =
+        |j: usize, p: usize| (0..3).fold(0.0f64, |m, c| m.max((pts[j][c] - pts[j - p][c]).abs()));
+    (1..=max_p.min(n.saturating_sub(1) / 3)).any(|p| {
+        let now = (n - p..n).map(|j| diff(j, p)).fold(0.0, f64::max);
+        let before = (n - 2 * p..n - p).map(|j| diff(j, p)).fold(0.0, f64::max);
+        if now.is_nan() || now >= tol {
+            return false;
+        }
+        if now == 0.0 {
+            return true;
+        }
+        let r = now / before;
+        r < 1.0 && now * r / (1.0 - r) < tol
+    })
+}
+
+/// One forcing period of the auto transient: the section state after it.
+enum Step {
+    /// (θ, θ', X, X') and whether the capsule sticks there.
+    At(crate::model::Initial, bool),
+    /// The run stopped: lift-off at this τ of the period, or an error.
+    Stopped(Section),
+}
+
+fn one_period(one: &Model, state: crate::model::Initial, period_tau: f64, min_n: &mut f64) -> Step {
+    let mut last = None;
+    let grid = OutputGrid { start: period_tau, step: period_tau, include_final: true };
+    let info = match simulate(&one.with_initial(state), period_tau, grid, &mut |p| last = Some(*p))
+    {
+        Ok(i) => i,
+        Err(e) => return Step::Stopped(Section::failed(&e.to_string())),
+    };
+    *min_n = min_n.min(one.scale().force_n(info.min_normal));
+    if let OdeOutcome::Liftoff { tau } = info.outcome {
+        let mut sec = Section::failed("");
+        sec.outcome = SectionOutcome::Liftoff(one.scale().t_s(tau));
+        sec.min_normal_force_n = *min_n;
+        return Step::Stopped(sec);
+    }
+    let Some(p) = last else {
+        return Step::Stopped(Section::failed(
+            "auto transient: no section point at the period's end",
+        ));
+    };
+    let sticking = p.mode == Mode::Stick;
+    let x_d = if sticking { 0.0 } else { p.y[3] };
+    Step::At(crate::model::Initial { theta: p.y[0], theta_d: p.y[1], x: p.y[2], x_d }, sticking)
+}
+
+fn max_diff(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+    (0..3).fold(0.0f64, |m, c| m.max((a[c] - b[c]).abs()))
+}
+
+/// Reduced-rank extrapolation of the fixed point of the section map from
+/// its last five iterates (four differences d_j): the combination Σγ_j P_j,
+/// Σγ_j = 1, that minimises |Σγ_j d_j| (exact for a linear map in 3-D).
+fn extrapolate(p: &[[f64; 3]]) -> Option<[f64; 3]> {
+    let n = p.len();
+    let d: Vec<[f64; 3]> =
+        (n - 5..n - 1).map(|j| std::array::from_fn(|c| p[j + 1][c] - p[j][c])).collect();
+    let g = nalgebra::Matrix4::from_fn(|i, j| (0..3).map(|c| d[i][c] * d[j][c]).sum::<f64>());
+    let reg = 1e-14 * g.trace();
+    let y =
+        (g + nalgebra::Matrix4::identity() * reg).lu().solve(&nalgebra::Vector4::repeat(1.0))?;
+    let sum = y.sum();
+    let x: [f64; 3] = std::array::from_fn(|c| (0..4).map(|j| y[j] / sum * p[n - 5 + j][c]).sum());
+    x.iter().all(|v| v.is_finite()).then_some(x)
+}
+
+/// `--transient auto`: integrate one forcing period at a time from the
+/// initial state until the section points settle on a cycle ([`settled`],
+/// or the cap), then record `record_periods` from that section point.
+/// Restarting at a section point is exact for a τ-periodic input (the phase
+/// is the same). On a smoothly converging approach (one-period differences
+/// below 1e-3 and shrinking) the fixed point is extrapolated from the last
+/// five section points and the run jumps there; a jump that does not
+/// converge faster is undone and not tried again. The record is the steady
+/// state a long fixed transient reaches (to the tolerance).
+fn auto_section(m: &Model, period_tau: f64, s: &SectionSettings) -> Section {
+    let sc = m.scale();
+    let one = m.with_duration_tau(period_tau);
+    let ini = *m.initial();
+    let (mut state, mut sticking) = (ini, false);
+    let mut hist = vec![[ini.theta, ini.theta_d, ini.x_d]];
+    let mut min_n = f64::INFINITY;
+    let mut k0 = 0;
+    let mut undo: Option<(crate::model::Initial, Vec<[f64; 3]>, f64)> = None;
+    let mut jumps_allowed = true;
+    while k0 < s.transient_periods && !settled(&hist, s.period_tol, s.max_period) {
+        match one_period(&one, state, period_tau, &mut min_n) {
+            Step::Stopped(mut sec) => {
+                if let SectionOutcome::Liftoff(t) = &mut sec.outcome {
+                    *t += sc.t_s(period_tau * k0 as f64);
+                }
+                sec.transient_periods = k0;
+                return sec;
+            }
+            Step::At(st, stk) => (state, sticking) = (st, stk),
+        }
+        hist.push([state.theta, state.theta_d, state.x_d]);
+        k0 += 1;
+        let n = hist.len();
+        let e = |j: usize| max_diff(&hist[j], &hist[j - 1]);
+        if let Some((saved, saved_hist, e_before)) = undo.take() {
+            // One period after a jump: keep it only if it helped.
+            if e(n - 1) >= 0.5 * e_before {
+                (state, hist, jumps_allowed) = (saved, saved_hist, false);
+            }
+            continue;
+        }
+        if jumps_allowed
+            && n >= 6
+            && e(n - 1) < 1e-3
+            && e(n - 1) > s.period_tol
+            && e(n - 1) < e(n - 2)
+            && e(n - 2) < e(n - 3)
+            && let Some(x) = extrapolate(&hist)
+            && max_diff(&x, &hist[n - 1]) < 100.0 * e(n - 1)
+        {
+            undo = Some((state, hist.clone(), e(n - 1)));
+            let x_d = if sticking { 0.0 } else { x[2] };
+            state = crate::model::Initial { theta: x[0], theta_d: x[1], x: state.x, x_d };
+            hist = vec![[x[0], x[1], x_d]];
+        }
+    }
+    let rec = SectionSettings { transient_periods: 0, ..*s };
+    let m_rec = m.with_initial(state).with_duration_tau(period_tau * s.record_periods as f64);
+    let mut sec = ode_section_from(&m_rec, period_tau, &rec, sticking, min_n);
+    let dt = sc.t_s(period_tau * k0 as f64);
+    for q in &mut sec.points {
+        q.k += k0;
+        q.t_s += dt;
+    }
+    if let SectionOutcome::Liftoff(t) = &mut sec.outcome {
+        *t += dt;
+    }
+    sec.transient_periods = k0;
+    sec
 }
 
 /// Rapier samples every `RAPIER_SAMPLE_S`; section points are interpolated
@@ -270,5 +465,41 @@ mod tests {
         let chaos: Vec<[f64; 3]> =
             (0..50).map(|k| [((k * k) % 17) as f64 * 0.37, 0.0, 0.0]).collect();
         assert_eq!(detect_period(&chaos, 1e-9, 8), None);
+    }
+
+    /// A linear contraction P_{k+1} = P* + J (P_k − P*) with a complex pair
+    /// (a damped oscillation, as the pendulum's) and a real multiplier.
+    fn linear_orbit(n: usize) -> (Vec<[f64; 3]>, [f64; 3]) {
+        let star = [0.3, -1.2, 0.05];
+        let (r, w, q) = (0.8, 0.9f64, 0.6);
+        let mut e = [0.2, -0.1, 0.05];
+        let mut pts = vec![];
+        for _ in 0..n {
+            pts.push(std::array::from_fn(|c| star[c] + e[c]));
+            e = [
+                r * (w.cos() * e[0] - w.sin() * e[1]),
+                r * (w.sin() * e[0] + w.cos() * e[1]),
+                q * e[2],
+            ];
+        }
+        (pts, star)
+    }
+
+    #[test]
+    fn the_fixed_point_of_a_linear_section_map_is_extrapolated_to_rounding() {
+        let (pts, star) = linear_orbit(12);
+        let x = extrapolate(&pts).unwrap();
+        // The last difference is ~1e-2: a plain iteration is that far off.
+        assert!(max_diff(&x, &star) < 1e-10, "{x:?}");
+    }
+
+    #[test]
+    fn a_repeat_is_not_settled_while_the_distance_to_go_is_larger() {
+        // Differences 1e-7 per step but contracting only by 0.99: about
+        // 1e-5 still to go, so not settled at tol 1e-6.
+        let slow: Vec<[f64; 3]> = (0..10).map(|k| [1e-5 * 0.99f64.powi(k), 0.0, 0.0]).collect();
+        assert!(!settled(&slow, 1e-6, 4));
+        let (fast, _) = linear_orbit(80);
+        assert!(settled(&fast, 1e-6, 4));
     }
 }

@@ -13,6 +13,7 @@ mod optimize;
 mod plot;
 mod run;
 mod sweep;
+mod sweep_check;
 mod track;
 mod validate;
 
@@ -53,9 +54,9 @@ enum Command {
     Validate(validate::ValidateArgs),
     /// Poincaré sections over a parameter range; bifurcation diagrams.
     #[command(
-        after_help = "Examples:\n  capsim sweep paper-fig3 --out out/fig3\n  capsim sweep paper-fig6-rho0.9 --param params.rho --range 0.1:5.1 --steps 200 --out out/rho\n  capsim sweep merge shards/* --out out/rho"
+        after_help = "Examples:\n  capsim sweep paper-fig3 --out out/fig3\n  capsim sweep paper-fig6-rho0.9 --param params.rho --range 0.1:5.1 --steps 200 --out out/rho\n  capsim sweep paper-fig3 --param params.rho --range 0.5:1.5 --steps 100 --param2 params.v --range2 0.2:2 --steps2 100 --transient auto --out out/map\n  capsim sweep merge shards/* --out out/rho"
     )]
-    Sweep(sweep::SweepArgs),
+    Sweep(Box<sweep::SweepArgs>),
     /// Time histories, phase portraits and Poincaré points of one scene (SVG).
     #[command(
         after_help = "Examples:\n  capsim plot paper-fig6-rho0.9\n  capsim plot paper-fig7-rho0.5 --engine both --out out/fig7"
@@ -118,7 +119,7 @@ pub fn main() -> ExitCode {
         Command::Run(a) => run::run(a),
         Command::Bench(a) => bench::bench(a),
         Command::Validate(a) => validate::validate(a),
-        Command::Sweep(a) => sweep::sweep_cmd(a),
+        Command::Sweep(a) => sweep::sweep_cmd(*a),
         Command::Plot(a) => plot::plot_cmd(a),
         Command::Claims(a) => claims::claims_cmd(a),
         Command::Track(a) => track::track_cmd(a),
