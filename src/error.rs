@@ -6,8 +6,11 @@ use std::path::PathBuf;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("`{key}` = {value} {rule}")]
 pub struct ParamError {
+    /// Scene key of the parameter, e.g. `mu`.
     pub key: &'static str,
+    /// The rejected value, in the key's units.
     pub value: f64,
+    /// The rule it breaks, as a phrase (e.g. `must be positive`).
     pub rule: &'static str,
 }
 
@@ -18,38 +21,86 @@ pub enum SceneError {
         "unknown scene `{name}` (not a file, not a built-in scene){}; `capsim list` shows the built-in scenes",
         if nearest.is_empty() { String::new() } else { format!("; did you mean {}?", nearest.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(" or ")) }
     )]
+    /// No file and no built-in scene has this name.
     Unknown {
         /// What the user typed.
         name: String,
         /// The closest built-in names.
         nearest: Vec<String>,
     },
+    /// The scene file could not be read.
     #[error("{path}: {source}")]
-    Io { path: PathBuf, source: std::io::Error },
+    Io {
+        /// The file that failed.
+        path: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
     /// TOML syntax, an unknown key or a wrong type, located in the file.
     #[error("{origin}:{line}:{column}: {message}")]
-    Syntax { origin: String, line: usize, column: usize, message: String },
+    Syntax {
+        /// File name or other origin of the text.
+        origin: String,
+        /// 1-based line of the problem.
+        line: usize,
+        /// 1-based column of the problem.
+        column: usize,
+        /// What is wrong.
+        message: String,
+    },
     /// A value that parses but is not allowed; `at` is `file:line:column` or
     /// `--set key=value`.
     #[error("{at}: `{key}`: {message}")]
-    Invalid { at: String, key: String, message: String },
+    Invalid {
+        /// Where the value came from.
+        at: String,
+        /// The offending key.
+        key: String,
+        /// Why the value is not allowed.
+        message: String,
+    },
+    /// A `--set` argument that cannot be applied.
     #[error("--set {arg}: {message}")]
-    Override { arg: String, message: String },
+    Override {
+        /// The `--set` argument as given.
+        arg: String,
+        /// Why it cannot be applied.
+        message: String,
+    },
 }
 
 /// Failures of a simulation run (lift-off is an outcome, not an error).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SimError {
+    /// The adaptive step shrank below its floor.
     #[error("step size underflow at tau = {tau}: the tolerances cannot be met")]
-    StepTooSmall { tau: f64 },
+    StepTooSmall {
+        /// Dimensionless time of the failure.
+        tau: f64,
+    },
+    /// The state became NaN or infinite.
     #[error("the state became NaN or infinite at tau = {tau}")]
-    NonFinite { tau: f64 },
+    NonFinite {
+        /// Dimensionless time of the failure.
+        tau: f64,
+    },
     #[error("contact mode chatters at tau = {tau} (more than 50 zero-length modes in a row)")]
-    Chattering { tau: f64 },
+    /// The contact mode switched too often without advancing in time.
+    Chattering {
+        /// Dimensionless time of the failure.
+        tau: f64,
+    },
+    /// The slip determinant Δ is not positive: no unique sliding solution.
     #[error(
         "Painlevé's paradox at tau = {tau}: the slip equations' determinant is {det} (no unique sliding solution; lambda is too small for this mu)"
     )]
-    Painleve { tau: f64, det: f64 },
+    Painleve {
+        /// Dimensionless time of the failure.
+        tau: f64,
+        /// The slip determinant Δ there (dimensionless).
+        det: f64,
+    },
+    /// A failure reported by the rigid-body (Rapier) engine.
     #[error("rigid-body engine: {0}")]
     Rigid(String),
 }
@@ -57,26 +108,55 @@ pub enum SimError {
 /// Errors writing results.
 #[derive(Debug, thiserror::Error)]
 pub enum OutputError {
+    /// Creating or writing a file failed.
     #[error("{path}: {source}")]
-    Io { path: PathBuf, source: std::io::Error },
+    Io {
+        /// The file that failed.
+        path: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// Writing a CSV file failed.
     #[error("{path}: {source}")]
-    Csv { path: PathBuf, source: csv::Error },
+    Csv {
+        /// The file that failed.
+        path: PathBuf,
+        /// The CSV error.
+        source: csv::Error,
+    },
+    /// Writing a JSON file failed.
     #[error("{path}: {source}")]
-    Json { path: PathBuf, source: serde_json::Error },
+    Json {
+        /// The file that failed.
+        path: PathBuf,
+        /// The JSON error.
+        source: serde_json::Error,
+    },
     /// The output path exists and is not a directory.
     #[error("{path}: exists and is not a directory; give --out a directory (or a new path)")]
-    NotADirectory { path: PathBuf },
+    NotADirectory {
+        /// The output path.
+        path: PathBuf,
+    },
     /// Another capsim run is writing into this directory.
     #[error(
         "{path}: another capsim run is writing here (its lock is held); wait for it or give another --out"
     )]
-    Busy { path: PathBuf },
+    Busy {
+        /// The locked output directory.
+        path: PathBuf,
+    },
     /// An output larger than allowed (checked before any work).
     #[error("{0}")]
     TooLarge(String),
     /// Encoding a table or document in memory failed (named by what it is).
     #[error("{what}: {message}")]
-    Encode { what: String, message: String },
+    Encode {
+        /// What was being encoded, e.g. `sweep.csv`.
+        what: String,
+        /// The encoder's message.
+        message: String,
+    },
 }
 
 impl OutputError {

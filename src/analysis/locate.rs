@@ -8,6 +8,7 @@ use super::sweep::{SweepPoint, SweepSpec};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, Serialize)]
 #[serde(rename_all = "kebab-case")]
+/// A qualitative change of the steady state to locate along a sweep.
 pub enum Feature {
     /// Stick phases appear or vanish.
     StickOnset,
@@ -29,13 +30,21 @@ fn state(f: Feature, s: &Section) -> Option<String> {
 }
 
 #[derive(Debug, Clone, Serialize)]
+/// One bracketed change of a feature between two sweep values.
 pub struct Located {
+    /// The feature that changes.
     pub feature: Feature,
+    /// Parameter value on the `from` side of the bracket.
     pub lo: f64,
+    /// Parameter value on the `to` side of the bracket.
     pub hi: f64,
+    /// Midpoint of the final bracket: the estimated location.
     pub value: f64,
+    /// State label below the change (e.g. `no-stick`, `period-2`).
     pub from: String,
+    /// State label above the change.
     pub to: String,
+    /// Number of bisection runs spent.
     pub evaluations: usize,
 }
 

@@ -18,16 +18,21 @@ use crate::model::{Initial, Model};
 const PENALTY: f64 = 10.0;
 
 #[derive(Debug, Clone, Serialize)]
+/// One evaluated profile: its parameters, cycle metrics and constraint margins.
 pub struct Candidate {
+    /// Peak pendulum angle θ0 of the profile, rad.
     pub theta0_rad: f64,
+    /// Ratio of the profile's second to first amplitude parameter (dimensionless).
     pub p2_over_p1: f64,
     /// Phase end times t1 … t7, s.
     pub t_s: [f64; 7],
     /// Cycle 2 of a two-cycle run.
     pub cycle: CycleMetrics,
+    /// Contact constraints (9) and (11) along the desired profile.
     pub constraints: ConstraintCheck,
     /// Travel per cycle per unit ∫|Tθ̇| dt, m/J.
     pub travel_per_energy_m_j: f64,
+    /// True when the constraints hold and the peak torque is within the limit.
     pub feasible: bool,
 }
 
@@ -66,6 +71,7 @@ pub fn with_profile(base: &Model, theta0: f64, r: f64, t_s: [f64; 7]) -> Option<
     )
 }
 
+/// Run the profile (θ0, r, phase end times in s) for two cycles and score cycle 2; `None` if it does not run.
 pub fn evaluate(
     base: &Model,
     theta0: f64,
@@ -136,9 +142,13 @@ impl CostFunction for Objective<'_> {
 }
 
 #[derive(Debug, Clone, Serialize)]
+/// Outcome of [`optimize`]: the starting profile, the best found, and the cost.
 pub struct OptimizeResult {
+    /// The scene's own profile, evaluated.
     pub start: Candidate,
+    /// The best profile found.
     pub best: Candidate,
+    /// Number of objective evaluations (engine runs) made.
     pub evaluations: u64,
 }
 

@@ -8,11 +8,15 @@ use crate::model::{Mode, Model};
 use crate::trace::Trace;
 
 #[derive(Debug, Clone, Serialize)]
+/// Travel, torque, tracking error and energy of one cycle of a tracked run.
 pub struct CycleMetrics {
     /// 1-based; 0 for the whole run.
     pub cycle: usize,
+    /// Net cart displacement over the cycle, m.
     pub displacement_m: f64,
+    /// Peak absolute motor torque, N m.
     pub max_abs_torque_nm: f64,
+    /// Peak absolute pendulum angle, rad.
     pub max_abs_theta_rad: f64,
     /// ∫ |T θ̇| dt.
     pub abs_energy_j: f64,
@@ -20,11 +24,13 @@ pub struct CycleMetrics {
     pub positive_work_j: f64,
     /// ∫ T θ̇ dt.
     pub net_work_j: f64,
+    /// RMS of θ minus the desired profile angle over the cycle, rad.
     pub rms_tracking_error_rad: f64,
     /// Fraction of the restoring stage [t3, t7) in stick.
     pub restoring_stick_fraction: f64,
 }
 
+/// The desired profile of a tracking scene, or `None` for other inputs.
 pub fn profile_of(model: &Model) -> Option<&Profile> {
     match &model.input() {
         Input::Tracking(c) => Some(&c.profile),
@@ -92,16 +98,21 @@ pub fn cycle_metrics(model: &Model, trace: &Trace) -> Vec<CycleMetrics> {
 /// the cart is held (stick), in the model's normal-force variant.
 #[derive(Debug, Clone, Serialize)]
 pub struct ConstraintCheck {
+    /// The normal-force variant the margins were computed in.
     pub normal_force: crate::model::NormalForce,
     /// min n over the cycle (eq. 9 wants > 0), in N.
     pub min_normal_n: f64,
+    /// Time of the minimum normal force within the cycle, s.
     pub min_normal_t_s: f64,
     /// min over the restoring stage of μ_s N − |needed friction| (eq. 11 wants ≥ 0), N.
     pub min_cone_margin_n: f64,
+    /// Time of the minimum friction-cone margin within the cycle, s.
     pub min_cone_margin_t_s: f64,
     /// Intervals (s) where a constraint is violated.
     pub normal_violations: Vec<(f64, f64)>,
+    /// Intervals (s) where the friction cone (eq. 11) is violated.
     pub cone_violations: Vec<(f64, f64)>,
+    /// True when neither constraint is violated anywhere.
     pub ok: bool,
     /// Over one cycle: (t s, normal force N, cone margin N or NaN outside the
     /// restoring stage).
@@ -109,6 +120,7 @@ pub struct ConstraintCheck {
     pub margins: Vec<(f64, f64, f64)>,
 }
 
+/// Check constraints (9) and (11) along one cycle of the profile at `samples_per_cycle` points; `None` if not a tracking scene.
 pub fn check_constraints(model: &Model, samples_per_cycle: usize) -> Option<ConstraintCheck> {
     let profile = profile_of(model)?;
     let eq = model.equations();

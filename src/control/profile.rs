@@ -24,12 +24,17 @@
 use serde::Serialize;
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
+/// The seven-phase periodic pendulum trajectory θ(t) that the tracking controller follows.
 pub struct Profile {
     /// Phase end times t1 … t7 (any time unit; the period is t7).
     pub t: [f64; 7],
+    /// Amplitude θ0, rad: θ swings from −θ0 to θ0 and back.
     pub theta0: f64,
+    /// Rate level P1 of phase II, rad per time unit of `t`.
     pub p1: f64,
+    /// Rate level P2 at the end of phase III (P2 = r P1), rad per time unit of `t`.
     pub p2: f64,
+    /// Magnitude P3 of the return rate in phase VI, rad per time unit of `t`.
     pub p3: f64,
 }
 
@@ -65,6 +70,7 @@ impl Profile {
         Ok(Profile { t, theta0, p1, p2, p3 })
     }
 
+    /// The period t7, in the time unit of `t`.
     pub fn period(&self) -> f64 {
         self.t[6]
     }

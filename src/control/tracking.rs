@@ -9,6 +9,7 @@ use super::profile::Profile;
 use crate::model::Equations;
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
+/// Computed-torque plus PD controller that makes θ follow a [`Profile`].
 pub struct Tracking {
     /// The desired trajectory, in τ.
     pub profile: Profile,

@@ -29,7 +29,9 @@ pub enum NormalForce {
 /// Accelerations and contact forces at one instant (dimensionless).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Dynamics {
+    /// Pendulum angular acceleration θ'' (dimensionless).
     pub theta_dd: f64,
+    /// Cart acceleration X'' (dimensionless; zero in stick).
     pub x_dd: f64,
     /// Normal force n = N/(m g).
     pub normal: f64,
@@ -47,8 +49,11 @@ pub struct Dynamics {
 /// The robot's equations for one parameter set and normal-force variant.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Equations {
+    /// Dimensionless parameters λ, ρ, v, h, ω.
     pub p: Dimensionless,
+    /// Which normal force the friction law sees.
     pub normal_force: NormalForce,
+    /// Friction coefficients (kinetic and static, per direction).
     pub friction: Friction,
 }
 

@@ -7,6 +7,7 @@ use serde::Serialize;
 use super::mode::Mode;
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+/// Coulomb friction coefficients (dimensionless), static and kinetic, per sliding direction.
 pub struct Friction {
     /// Stick holds while the needed forward push is within static_fwd · N …
     pub static_fwd: f64,
@@ -19,6 +20,7 @@ pub struct Friction {
 }
 
 impl Friction {
+    /// The same coefficient μ for both directions, static and kinetic.
     pub fn isotropic(mu: f64) -> Friction {
         Friction { static_fwd: mu, static_bwd: mu, kinetic_fwd: mu, kinetic_bwd: mu }
     }

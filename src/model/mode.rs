@@ -26,10 +26,12 @@ impl Mode {
         }
     }
 
+    /// The slip mode in the direction of `sign` (positive → slip+, otherwise slip−).
     pub fn slip(sign: f64) -> Mode {
         if sign > 0.0 { Mode::SlipPos } else { Mode::SlipNeg }
     }
 
+    /// The mode's name as written in traces and scene files (`slip+`, `slip-`, `stick`).
     pub fn as_str(self) -> &'static str {
         match self {
             Mode::SlipPos => "slip+",

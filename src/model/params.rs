@@ -10,8 +10,11 @@ use crate::error::ParamError;
 
 /// Table 1 of the paper: the default robot.
 pub const TABLE1_M_KG: f64 = 0.5;
+/// Table 1 ball mass m, kg.
 pub const TABLE1_SMALL_M_KG: f64 = 0.138;
+/// Table 1 rod length l, m.
 pub const TABLE1_L_M: f64 = 0.3;
+/// Table 1 gravity g, m/s².
 pub const TABLE1_G: f64 = 9.81;
 
 /// The units in which the dimensionless model is written.
@@ -36,15 +39,19 @@ impl Scale {
     pub fn omega_n(&self) -> f64 {
         (self.g_m_s2 / self.l_m).sqrt()
     }
+    /// Dimensionless time τ → seconds.
     pub fn t_s(&self, tau: f64) -> f64 {
         tau / self.omega_n()
     }
+    /// Seconds → dimensionless time τ.
     pub fn tau(&self, t_s: f64) -> f64 {
         t_s * self.omega_n()
     }
+    /// Dimensionless length X → metres.
     pub fn length_m(&self, x_dimless: f64) -> f64 {
         x_dimless * self.l_m
     }
+    /// Metres → dimensionless length X = x/l.
     pub fn length_dimless(&self, x_m: f64) -> f64 {
         x_m / self.l_m
     }
@@ -64,6 +71,7 @@ impl Scale {
     pub fn torque_nm(&self, t_dimless: f64) -> f64 {
         t_dimless * self.m_kg * self.g_m_s2 * self.l_m
     }
+    /// Energy unit m g l, J.
     pub fn energy_j(&self, e_dimless: f64) -> f64 {
         self.torque_nm(e_dimless)
     }
@@ -72,6 +80,7 @@ impl Scale {
         self.torque_nm(p_dimless) * self.omega_n()
     }
 
+    /// Check that m, l and g are finite and positive.
     pub fn validate(&self) -> Result<(), ParamError> {
         positive("m_kg", self.m_kg)?;
         positive("l_m", self.l_m)?;
@@ -102,6 +111,7 @@ impl Default for Dimensionless {
 }
 
 impl Dimensionless {
+    /// Check that every parameter is finite and all but h are non-negative.
     pub fn validate(&self) -> Result<(), ParamError> {
         non_negative("lambda", self.lambda)?;
         non_negative("rho", self.rho)?;
@@ -110,6 +120,7 @@ impl Dimensionless {
         non_negative("omega", self.omega)
     }
 
+    /// The SI parameters of this set on scale `s`.
     pub fn to_physical(&self, s: &Scale) -> Physical {
         let mgl = s.m_kg * s.g_m_s2 * s.l_m; // = m l² ω_n²
         Physical {
@@ -132,7 +143,9 @@ pub struct Physical {
     pub big_m_kg: f64,
     /// Ball mass m, kg.
     pub m_kg: f64,
+    /// Rod length l, m.
     pub l_m: f64,
+    /// Gravity g, m/s².
     pub g_m_s2: f64,
     /// Torsional stiffness k, N·m/rad.
     pub k_nm_per_rad: f64,
@@ -151,6 +164,7 @@ impl Default for Physical {
 }
 
 impl Physical {
+    /// Check that every parameter is finite, m and l and g positive, the rest but A non-negative.
     pub fn validate(&self) -> Result<(), ParamError> {
         non_negative("M_kg", self.big_m_kg)?;
         positive("m_kg", self.m_kg)?;
@@ -162,10 +176,12 @@ impl Physical {
         non_negative("Omega_rad_s", self.omega_rad_s)
     }
 
+    /// The unit scale (m, l, g) of this robot.
     pub fn scale(&self) -> Scale {
         Scale { m_kg: self.m_kg, l_m: self.l_m, g_m_s2: self.g_m_s2 }
     }
 
+    /// The dimensionless parameters and the scale they are measured in.
     pub fn to_dimensionless(&self) -> (Dimensionless, Scale) {
         let s = self.scale();
         let mgl = self.m_kg * self.g_m_s2 * self.l_m;

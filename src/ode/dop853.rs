@@ -16,7 +16,9 @@
 /// Error tolerances.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Tolerances {
+    /// Relative tolerance per component (dimensionless).
     pub rtol: f64,
+    /// Absolute tolerance per component, in the state's units.
     pub atol: f64,
     /// Largest step allowed (the event sampling assumes steps resolve the motion).
     pub max_step: f64,
@@ -259,21 +261,30 @@ const MAX_FACTOR: f64 = 6.0;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum StepFailure {
     /// The step size fell below what floating point can resolve at `t`.
-    StepTooSmall { t: f64 },
+    StepTooSmall {
+        /// Time of the failure.
+        t: f64,
+    },
     /// The right-hand side returned NaN or infinity at `t`.
-    NonFinite { t: f64 },
+    NonFinite {
+        /// Time of the failure.
+        t: f64,
+    },
 }
 
 /// The 7th-order interpolant of one accepted step.
 #[derive(Debug, Clone)]
 pub struct DenseStep<const N: usize> {
+    /// Start of the step.
     pub t0: f64,
+    /// Step size.
     pub h: f64,
     y0: [f64; N],
     f: [[f64; N]; 7],
 }
 
 impl<const N: usize> DenseStep<N> {
+    /// End of the step, t0 + h.
     pub fn t1(&self) -> f64 {
         self.t0 + self.h
     }
@@ -320,6 +331,7 @@ pub struct Hermite<const N: usize> {
 
 impl<const N: usize> Hermite<N> {
     #[inline]
+    /// State at `t` in [t0, t0 + h].
     pub fn eval(&self, t: f64) -> [f64; N] {
         let x = (t - self.t0) / self.h;
         let (x2, x3) = (x * x, x * x * x);
@@ -339,8 +351,11 @@ impl<const N: usize> Hermite<N> {
 /// Counters of the work done.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct Stats {
+    /// Right-hand side evaluations.
     pub rhs_evals: u64,
+    /// Accepted steps.
     pub accepted: u64,
+    /// Rejected steps.
     pub rejected: u64,
 }
 
@@ -348,7 +363,9 @@ pub struct Stats {
 /// passed to each call so that the caller can switch vector fields at events.
 #[derive(Debug, Clone)]
 pub struct Dop853<const N: usize> {
+    /// Current time.
     pub t: f64,
+    /// Current state.
     pub y: [f64; N],
     /// f(t, y).
     pub f: [f64; N],
@@ -363,10 +380,12 @@ pub struct Dop853<const N: usize> {
     h_old: f64,
     k: [[f64; N]; 16],
     extra_done: bool,
+    /// Work done so far.
     pub stats: Stats,
 }
 
 impl<const N: usize> Dop853<N> {
+    /// Start at (t0, y0) with Hairer's initial step-size estimate; `n_err` components enter the error norm.
     pub fn new<F>(rhs: &mut F, t0: f64, y0: [f64; N], tol: Tolerances, n_err: usize) -> Self
     where
         F: FnMut(f64, &[f64; N]) -> [f64; N],

@@ -23,13 +23,21 @@ use crate::model::{Dynamics, Equations, Mode, Model};
 /// State layout: θ, θ', X, X', then the running integrals of motor work
 /// ∫Tθ', damper loss ∫vθ'², friction loss ∫μn|X'| and ∫|Tθ'|.
 pub const N: usize = 8;
+/// Index of the pendulum angle θ, rad.
 pub const THETA: usize = 0;
+/// Index of the pendulum rate θ' (dimensionless).
 pub const THETA_D: usize = 1;
+/// Index of the cart position X = x/l.
 pub const X: usize = 2;
+/// Index of the cart velocity X'.
 pub const X_D: usize = 3;
+/// Index of the motor work ∫Tθ' dτ (units of m g l).
 pub const WORK: usize = 4;
+/// Index of the damper loss ∫vθ'² dτ (units of m g l).
 pub const DAMPER: usize = 5;
+/// Index of the friction loss ∫μn|X'| dτ (units of m g l).
 pub const FRICTION: usize = 6;
+/// Index of the absolute motor work ∫|Tθ'| dτ (units of m g l).
 pub const ABS_WORK: usize = 7;
 /// |Tθ'| has kinks; keep it out of the error norm.
 const N_ERR: usize = 7;
@@ -45,26 +53,37 @@ const MAX_ZERO_LENGTH: usize = 50;
 /// One instant of the solution.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Point {
+    /// Dimensionless time τ.
     pub tau: f64,
+    /// State vector, laid out as the `THETA` … `ABS_WORK` indices.
     pub y: [f64; N],
+    /// Contact mode in force at this instant.
     pub mode: Mode,
+    /// Accelerations and contact forces at this instant.
     pub dynamics: Dynamics,
+    /// Motor torque T, units of m g l.
     pub torque: f64,
 }
 
 /// A located mode switch.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Switch {
+    /// Dimensionless time of the switch.
     pub tau: f64,
+    /// Mode before the switch.
     pub from: Mode,
+    /// Mode after the switch.
     pub to: Mode,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
+/// How a run ended.
 pub enum Outcome {
+    /// The run reached its end time.
     Completed,
     /// The normal force reached zero at this τ (constraint 9).
     Liftoff {
+        /// Dimensionless time of lift-off.
         tau: f64,
     },
 }
@@ -72,10 +91,15 @@ pub enum Outcome {
 /// What a run produced besides its sampled points.
 #[derive(Debug, Clone)]
 pub struct RunInfo {
+    /// Completed, or lift-off at a located instant.
     pub outcome: Outcome,
+    /// The mode at τ = 0.
     pub initial_mode: Mode,
+    /// Every located mode switch, in time order.
     pub switches: Vec<Switch>,
+    /// Work done by the integrator.
     pub stats: Stats,
+    /// The last instant of the solution.
     pub last: Point,
     /// Smallest normal force n seen at step ends and events at or after
     /// `OutputGrid::start` (dimensionless).
@@ -86,8 +110,11 @@ pub struct RunInfo {
 /// the final instant when `include_final`.
 #[derive(Debug, Clone, Copy)]
 pub struct OutputGrid {
+    /// First sample instant, τ.
     pub start: f64,
+    /// Spacing of the samples, τ (infinite: the start only).
     pub step: f64,
+    /// Whether the run's final instant is also emitted.
     pub include_final: bool,
 }
 

@@ -78,6 +78,7 @@ fn metrics_rows(out: &mut String, m: &Metrics) {
     }
 }
 
+/// The Markdown report of one validation case.
 pub fn case_report(r: &CaseResult) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "# Cross-check `{}`\n", r.case);
@@ -154,6 +155,7 @@ pub fn index(results: &[CaseResult], link_prefix: &str) -> String {
     s
 }
 
+/// The Markdown report of a convergence study.
 pub fn convergence(st: &Study) -> String {
     let mut s = String::new();
     let _ = writeln!(

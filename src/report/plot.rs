@@ -10,27 +10,41 @@ use crate::model::Mode;
 
 /// One line of a panel.
 pub struct Series<'a> {
+    /// Legend label.
     pub name: &'a str,
+    /// (x, y) points in drawing order, in the panel's units.
     pub points: Vec<(f64, f64)>,
+    /// Line or dot colour.
     pub color: RGBColor,
 }
 
 /// One chart of a figure; `log_y` plots log10 of the values.
 pub struct Panel<'a> {
+    /// Chart title.
     pub title: String,
+    /// Label of the horizontal axis.
     pub x_label: &'a str,
+    /// Label of the vertical axis.
     pub y_label: String,
+    /// The lines drawn in the chart.
     pub series: Vec<Series<'a>>,
+    /// Plot log10 of the y values.
     pub log_y: bool,
     /// Draw points instead of lines (Poincaré sections, bifurcation diagrams).
     pub dots: bool,
 }
 
+/// Palette blue (also slip+ in mode strips).
 pub const BLUE_: RGBColor = RGBColor(31, 119, 180);
+/// Palette orange (also slip− in mode strips).
 pub const ORANGE_: RGBColor = RGBColor(255, 127, 14);
+/// Palette green.
 pub const GREEN_: RGBColor = RGBColor(44, 160, 44);
+/// Palette red (also stick in mode strips).
 pub const RED_: RGBColor = RGBColor(214, 39, 40);
+/// Palette purple.
 pub const PURPLE_: RGBColor = RGBColor(148, 103, 189);
+/// The series colours in order of use.
 pub const PALETTE: [RGBColor; 5] = [BLUE_, ORANGE_, GREEN_, RED_, PURPLE_];
 
 const MAX_POINTS: usize = 1500;
@@ -125,6 +139,7 @@ fn mode_color(m: Mode) -> RGBColor {
 /// (start s, end s, mode) of each contact phase.
 pub type Phases = Vec<(f64, f64, Mode)>;
 
+/// Draw an SVG at `path`, one row per engine of its contact phases as coloured bars (blue slip+, orange slip−, red stick), over [0, `t_end`] s.
 pub fn mode_strip(path: &Path, rows: &[(&str, Phases)], t_end: f64) -> Result<(), OutputError> {
     draw_mode_strip(path, rows, t_end).map_err(draw_err(path))
 }

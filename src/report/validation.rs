@@ -35,6 +35,7 @@ fn write_json_md(
     write_atomic(&dir.join(md_name), md.as_bytes())
 }
 
+/// Write a case's `metrics.json`, `report.md` and its overlay and error plots into `dir`.
 pub fn write_case(dir: &Path, r: &CaseResult, cc: &CrossCheck) -> Result<(), OutputError> {
     write_json_md(dir, ("metrics.json", "report.md"), r, &markdown::case_report(r))?;
 
@@ -110,6 +111,7 @@ pub fn write_case(dir: &Path, r: &CaseResult, cc: &CrossCheck) -> Result<(), Out
     Ok(())
 }
 
+/// Write a convergence study's `convergence.json`, `convergence.md` and plot into `dir`.
 pub fn write_convergence(dir: &Path, st: &Study) -> Result<(), OutputError> {
     write_json_md(dir, ("convergence.json", "convergence.md"), st, &markdown::convergence(st))?;
     let p = dir.join("convergence.svg");

@@ -28,6 +28,7 @@ scenes!(
     "pdc-tracking",
 );
 
+/// The TOML text of the built-in scene `name`, if there is one.
 pub fn find(name: &str) -> Option<&'static str> {
     BUILTIN.iter().find(|(n, _)| *n == name).map(|(_, s)| *s)
 }

@@ -17,6 +17,7 @@ use crate::model::{
 
 /// Default run length when a scene gives neither duration.
 pub const DEFAULT_PERIODS: f64 = 100.0;
+/// Trace sampling interval when a scene gives none, s.
 pub const DEFAULT_OUTPUT_INTERVAL_S: f64 = 0.01;
 /// μ when a scene gives none (Table 1).
 pub const DEFAULT_MU: f64 = 0.01;
@@ -26,6 +27,7 @@ pub const DEFAULT_MU: f64 = 0.01;
 pub struct Source {
     /// A path for messages: the file given, or `scenes/NAME.toml`.
     pub origin: String,
+    /// The scene's TOML text.
     pub text: String,
 }
 
@@ -80,6 +82,7 @@ pub fn load(name_or_path: &str, overrides: &[String]) -> Result<Model, SceneErro
     compile_source(&src, &ov)
 }
 
+/// Compile a scene's text with the overrides applied into a validated model.
 pub fn compile_source(src: &Source, overrides: &[Override]) -> Result<Model, SceneError> {
     // The file alone first, so that its own errors carry its own positions.
     toml::from_str::<SceneFile>(&src.text).map_err(|e| syntax(&src.origin, &src.text, &e))?;

@@ -3,10 +3,13 @@
 use crate::error::SceneError;
 
 #[derive(Debug, Clone, PartialEq)]
+/// One `--set section.key=value` override of a scene document.
 pub struct Override {
     /// The argument as given, for messages.
     pub arg: String,
+    /// The key path: `[section, key]`, or `[key]` at the top level.
     pub path: Vec<String>,
+    /// The value, parsed as TOML (a bare word is taken as a string).
     pub value: toml::Value,
 }
 
@@ -14,6 +17,7 @@ pub struct Override {
 const EXCLUSIVE: [(&str, &str); 1] = [("run.duration_s", "run.duration_periods")];
 
 impl Override {
+    /// Parse `section.key=value`; errors name the argument.
     pub fn parse(arg: &str) -> Result<Override, SceneError> {
         let err = |m: &str| SceneError::Override { arg: arg.to_string(), message: m.to_string() };
         let (key, raw) = arg.split_once('=').ok_or_else(|| err("expected section.key=value"))?;
@@ -30,10 +34,12 @@ impl Override {
         Ok(Override { arg: arg.to_string(), path, value })
     }
 
+    /// The key path joined with dots, e.g. `params.rho`.
     pub fn dotted(&self) -> String {
         self.path.join(".")
     }
 
+    /// Set the value in the scene document, removing a key it is exclusive with.
     pub fn apply(&self, doc: &mut toml::Table) {
         let dotted = self.dotted();
         for (a, b) in EXCLUSIVE {

@@ -9,21 +9,30 @@ use crate::rigid::EngineSettings;
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
+/// A scene file as parsed, before validation.
 pub struct SceneFile {
+    /// Scene name, shown in reports and traces.
     pub name: String,
     #[serde(default)]
+    /// Free text describing the scene.
     pub description: String,
     #[serde(default)]
+    /// `[params]`: the robot and friction parameters.
     pub params: ParamsTable,
     #[serde(default)]
+    /// `[initial]`: the initial state.
     pub initial: InitialTable,
     #[serde(default)]
+    /// `[run]`: duration and output interval.
     pub run: RunTable,
     #[serde(default)]
+    /// `[model]`: choices of the analytic model.
     pub model: ModelTable,
     #[serde(default)]
+    /// `[ode]`: settings of the ODE engine.
     pub ode: OdeSettings,
     #[serde(default)]
+    /// `[engine]`: settings of the rigid-body engine.
     pub engine: EngineSettings,
     /// Defaults for `capsim sweep` on this scene.
     pub sweep: Option<SweepTable>,
@@ -43,7 +52,9 @@ pub struct ControlTable {
     pub p2_over_p1: Option<f64>,
     /// PD gains on (θ_d − θ, θ̇_d − θ̇). Defaults 400 1/s², 40 1/s.
     pub kp_per_s2: Option<f64>,
+    /// Derivative gain, 1/s (default 40).
     pub kd_per_s: Option<f64>,
+    /// Motor torque bound |T|, N m; none if absent.
     pub torque_limit_nm: Option<f64>,
 }
 
@@ -53,8 +64,11 @@ pub struct ControlTable {
 pub struct SweepTable {
     /// Dotted scene key, e.g. "params.rho".
     pub param: String,
+    /// First value of the sweep.
     pub from: f64,
+    /// Last value of the sweep.
     pub to: f64,
+    /// Number of sweep values.
     pub steps: usize,
 }
 
@@ -64,30 +78,49 @@ pub struct SweepTable {
 #[allow(non_snake_case)]
 pub struct ParamsTable {
     // SI only
+    /// Cart + shell mass M, kg.
     pub M_kg: Option<f64>,
+    /// Torsional stiffness k, N m/rad.
     pub k_nm_per_rad: Option<f64>,
+    /// Torsional damping c, N m s/rad.
     pub c_nms_per_rad: Option<f64>,
+    /// Torque amplitude A, N m.
     pub A_nm: Option<f64>,
+    /// Torque frequency Ω, rad/s.
     pub Omega_rad_s: Option<f64>,
     // dimensionless only
+    /// λ = M/m (dimensionless).
     pub lambda: Option<f64>,
+    /// ρ = k/(m g l) (dimensionless).
     pub rho: Option<f64>,
+    /// v = c/(m l² ω_n) (dimensionless).
     pub v: Option<f64>,
+    /// h = A/(m g l) (dimensionless).
     pub h: Option<f64>,
+    /// ω = Ω/ω_n (dimensionless).
     pub omega: Option<f64>,
     // both: the SI set's masses and lengths, or the dimensionless set's scale
+    /// Ball mass m, kg.
     pub m_kg: Option<f64>,
+    /// Rod length l, m.
     pub l_m: Option<f64>,
+    /// Gravity g, m/s².
     pub g_m_s2: Option<f64>,
+    /// Coulomb friction coefficient μ (dimensionless), for every coefficient unless refined.
     pub mu: Option<f64>,
     // friction laws (either set): static above kinetic, or by direction
+    /// Static friction coefficient, both directions (dimensionless).
     pub mu_static: Option<f64>,
+    /// Kinetic friction coefficient, both directions (dimensionless).
     pub mu_kinetic: Option<f64>,
+    /// Friction coefficient for forward sliding, static = kinetic (dimensionless).
     pub mu_forward: Option<f64>,
+    /// Friction coefficient for backward sliding, static = kinetic (dimensionless).
     pub mu_backward: Option<f64>,
 }
 
 impl ParamsTable {
+    /// The SI-only keys that are set.
     pub fn si_keys(&self) -> Vec<&'static str> {
         let mut k = vec![];
         for (name, v) in [
@@ -104,6 +137,7 @@ impl ParamsTable {
         k
     }
 
+    /// The dimensionless-only keys that are set.
     pub fn dimensionless_keys(&self) -> Vec<&'static str> {
         let mut k = vec![];
         for (name, v) in [
@@ -123,23 +157,34 @@ impl ParamsTable {
 
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
+/// `[initial]`: the initial state (unset values are zero or the scene's default).
 pub struct InitialTable {
+    /// Initial pendulum angle, rad.
     pub theta_rad: Option<f64>,
+    /// Initial pendulum rate, rad/s.
     pub theta_dot_rad_s: Option<f64>,
+    /// Initial cart position, m.
     pub x_m: Option<f64>,
+    /// Initial cart velocity, m/s.
     pub x_dot_m_s: Option<f64>,
 }
 
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
+/// `[run]`: how long to run and how often to sample.
 pub struct RunTable {
+    /// Duration in periods of the input (2π/Ω, or the tracking profile's period); exclusive with `duration_s`.
     pub duration_periods: Option<f64>,
+    /// Duration, s (exclusive with `duration_periods`).
     pub duration_s: Option<f64>,
+    /// Sampling interval of the trace, s.
     pub output_interval_s: Option<f64>,
 }
 
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
+/// `[model]`: choices of the analytic model.
 pub struct ModelTable {
+    /// Which normal force the friction law sees (default `rigid`).
     pub normal_force: Option<NormalForce>,
 }

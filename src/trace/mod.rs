@@ -16,25 +16,35 @@ pub use summary::{Summary, SummaryBuilder};
 /// One sampled instant, SI units (energies in J, relative to θ = 0, x = 0).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Sample {
+    /// Time since the start, s.
     pub t_s: f64,
     /// Dimensionless time τ = ω_n t.
     pub tau: f64,
+    /// Pendulum angle from the upright, rad.
     pub theta_rad: f64,
+    /// Pendulum angular rate, rad/s.
     pub theta_dot_rad_s: f64,
+    /// Cart position, m.
     pub x_m: f64,
+    /// Cart velocity, m/s.
     pub x_dot_m_s: f64,
     /// Dimensionless displacement X = x / l.
     pub x_dimless: f64,
+    /// Contact mode at this instant.
     pub mode: Mode,
+    /// Normal force of the floor on the capsule, N.
     pub normal_force_n: f64,
     /// Friction on the capsule along +x.
     pub friction_force_n: f64,
+    /// Motor torque on the pendulum, N m.
     pub torque_nm: f64,
     /// Motor power T θ̇.
     pub power_w: f64,
+    /// Kinetic energy of cart and ball, J.
     pub kinetic_energy_j: f64,
     /// m g l cos θ.
     pub potential_energy_j: f64,
+    /// Spring energy ½ k θ², J.
     pub spring_energy_j: f64,
     /// ∫ T θ̇ dt since t = 0.
     pub motor_work_j: f64,
@@ -81,14 +91,19 @@ impl Sample {
 /// A change of contact mode at `t_s`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ModeSwitch {
+    /// Time of the switch, s.
     pub t_s: f64,
+    /// Mode before the switch.
     pub from: Mode,
+    /// Mode after the switch.
     pub to: Mode,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
+/// How a run ended.
 pub enum Status {
+    /// The run reached its end time.
     Ok,
     /// The normal force reached zero; the run stopped there.
     Liftoff,
@@ -97,12 +112,19 @@ pub enum Status {
 /// A whole run of one engine.
 #[derive(Debug, Clone, Serialize)]
 pub struct Trace {
+    /// Name of the engine that produced the run (e.g. `ode`, `rapier`).
     pub engine: String,
+    /// Name of the scene that was run.
     pub scene: String,
+    /// How the run ended.
     pub status: Status,
+    /// Time of lift-off, s, if the run stopped there.
     pub liftoff_t_s: Option<f64>,
+    /// Contact mode at t = 0.
     pub initial_mode: Mode,
+    /// Samples at the output interval, in time order.
     pub samples: Vec<Sample>,
+    /// Located mode switches, in time order.
     pub switches: Vec<ModeSwitch>,
     /// Engine-specific counters (RHS evaluations, steps, ...).
     pub engine_stats: serde_json::Value,
@@ -121,6 +143,7 @@ pub struct ExactFigures {
 }
 
 impl Trace {
+    /// The last sample, if any.
     pub fn last(&self) -> Option<&Sample> {
         self.samples.last()
     }

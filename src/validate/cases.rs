@@ -9,10 +9,14 @@ use crate::error::SceneError;
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
+/// One cross-check case: a scene, its overrides and the tolerances on its metrics.
 pub struct Case {
+    /// Name of the case.
     pub name: String,
+    /// Scene to run: a built-in name or a file path.
     pub scene: String,
     #[serde(default)]
+    /// `--set key=value` overrides applied to the scene.
     pub set: Vec<String>,
     /// Why the tolerances are what they are.
     pub why: String,
@@ -44,12 +48,15 @@ struct CaseFile {
 
 /// The suite, compiled into the binary from `validation/cases.toml`.
 pub const SUITE_TOML: &str = include_str!("../../validation/cases.toml");
+/// Path of the suite file, for error messages.
 pub const SUITE_PATH: &str = "validation/cases.toml";
 
+/// The built-in suite of cases.
 pub fn suite() -> Result<Vec<Case>, SceneError> {
     parse(SUITE_PATH, SUITE_TOML)
 }
 
+/// Parse a cases file; `origin` names it in syntax errors.
 pub fn parse(origin: &str, text: &str) -> Result<Vec<Case>, SceneError> {
     let f: CaseFile = toml::from_str(text).map_err(|e| {
         let (line, column) =

@@ -15,26 +15,42 @@ use crate::scene::load;
 use crate::study::StudyError;
 use crate::trace::Summary;
 
+/// Friction coefficients μ of the grid (dimensionless).
 pub const GRID_MU: [f64; 8] = [0.0, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5];
+/// Torque amplitudes h of the grid (dimensionless, units of m g l).
 pub const GRID_H: [f64; 2] = [1.0, 1.5];
+/// Built-in scenes the grid runs.
 pub const GRID_SCENES: [&str; 2] = ["paper-fig6-rho0.9", "paper-fig11-v0.6"];
 /// Forcing periods per grid run (long enough to reach the steady state's
 /// stick-slip pattern, short enough for CI on both engines).
 pub const GRID_PERIODS: f64 = 20.0;
+/// Path of the golden grid values in the repository.
 pub const GOLDEN_PATH: &str = "validation/golden/friction_grid.csv";
+/// The golden grid values, compiled in.
 pub const GOLDEN: &str = include_str!("../../validation/golden/friction_grid.csv");
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// One run of the friction grid: its inputs and steady-state figures.
 pub struct GridRow {
+    /// Built-in scene name.
     pub scene: String,
+    /// Torque amplitude h (dimensionless).
     pub h: f64,
+    /// Friction coefficient μ (dimensionless).
     pub mu: f64,
+    /// Engine name (`ode` or `rapier`).
     pub engine: String,
+    /// Final minus initial cart position, m.
     pub net_displacement_m: f64,
+    /// Average cart velocity over the run's averaging window, m/s.
     pub avg_velocity_m_s: f64,
+    /// Fraction of the run spent in stick (dimensionless).
     pub stick_fraction: f64,
+    /// Number of stick phases.
     pub n_stick_phases: usize,
+    /// Number of changes of slip direction (slip+ ↔ slip−, with or without stick between).
     pub n_reversals: usize,
+    /// Smallest normal force over the run, N.
     pub min_normal_force_n: f64,
 }
 
@@ -81,6 +97,7 @@ pub fn grid() -> Result<Vec<GridRow>, GridError> {
     jobs.par_iter().map(|&(sc, h, mu, e)| row(sc, h, mu, e)).collect()
 }
 
+/// The rows as CSV bytes, with a header.
 pub fn to_csv(rows: &[GridRow]) -> Vec<u8> {
     let mut w = csv::Writer::from_writer(vec![]);
     for r in rows {
@@ -89,6 +106,7 @@ pub fn to_csv(rows: &[GridRow]) -> Vec<u8> {
     w.into_inner().expect("in-memory writer")
 }
 
+/// The golden rows parsed from [`GOLDEN`].
 pub fn golden() -> Result<Vec<GridRow>, GridError> {
     let mut r = csv::Reader::from_reader(GOLDEN.as_bytes());
     r.deserialize()

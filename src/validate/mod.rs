@@ -23,8 +23,11 @@ pub const MATCH_WINDOW_S: f64 = 0.05;
 /// A metric outside its limit.
 #[derive(Debug, Clone, Serialize)]
 pub struct Failure {
+    /// Name of the metric, as in `metrics.json`.
     pub metric: String,
+    /// The measured value.
     pub value: f64,
+    /// The limit it breaks.
     pub limit: f64,
     /// "max" (value must be ≤ limit) or "at_least".
     pub kind: &'static str,
@@ -40,9 +43,13 @@ impl std::fmt::Display for Failure {
 /// The traces of one cross-check: rapier and the ODE in both variants, at the
 /// same instants.
 pub struct CrossCheck {
+    /// The model that was run.
     pub model: Model,
+    /// The rigid-body (rapier) engine's trace.
     pub rapier: Trace,
+    /// The ODE engine's trace with the rigid normal force.
     pub rigid: Trace,
+    /// The ODE engine's trace with the paper's normal force.
     pub paper: Trace,
 }
 
@@ -58,16 +65,27 @@ pub fn cross_check(model: &Model) -> Result<CrossCheck, SimError> {
 }
 
 #[derive(Debug, Clone, Serialize)]
+/// The outcome of one validation case: metrics of both comparisons, summaries and failures.
 pub struct CaseResult {
+    /// Name of the case.
     pub case: String,
+    /// Scene the case runs.
     pub scene: String,
+    /// `--set` overrides applied to the scene.
     pub set: Vec<String>,
+    /// Why the case's tolerances are what they are.
     pub why: String,
+    /// Rapier measured against the ODE with the rigid normal force (the limits apply to these).
     pub vs_rigid: Metrics,
+    /// Rapier measured against the ODE with the paper's normal force.
     pub vs_paper: Metrics,
+    /// Summary of the rapier run.
     pub rapier: Summary,
+    /// Summary of the ODE run, rigid normal force.
     pub ode_rigid: Summary,
+    /// Summary of the ODE run, paper normal force.
     pub ode_paper: Summary,
+    /// Metrics outside their limits (empty when the case passes).
     pub failures: Vec<Failure>,
     /// Whether the case's limits applied (see [`Case::checked`]).
     pub checked: bool,
