@@ -22,7 +22,7 @@ const PENALTY: f64 = 10.0;
 pub struct Candidate {
     /// Peak pendulum angle θ0 of the profile, rad.
     pub theta0_rad: f64,
-    /// Ratio of the profile's second to first amplitude parameter (dimensionless).
+    /// Ratio r = P2/P1 of the profile's rate levels (dimensionless).
     pub p2_over_p1: f64,
     /// Phase end times t1 … t7, s.
     pub t_s: [f64; 7],

@@ -164,7 +164,7 @@ impl Default for Physical {
 }
 
 impl Physical {
-    /// Check that every parameter is finite, m and l and g positive, the rest but A non-negative.
+    /// Check that all are finite, m, l and g positive, and M, k, c and Ω non-negative.
     pub fn validate(&self) -> Result<(), ParamError> {
         non_negative("M_kg", self.big_m_kg)?;
         positive("m_kg", self.m_kg)?;

@@ -44,7 +44,7 @@ pub const GREEN_: RGBColor = RGBColor(44, 160, 44);
 pub const RED_: RGBColor = RGBColor(214, 39, 40);
 /// Palette purple.
 pub const PURPLE_: RGBColor = RGBColor(148, 103, 189);
-/// The series colours in order of use.
+/// The five colours above, indexed by series or class number.
 pub const PALETTE: [RGBColor; 5] = [BLUE_, ORANGE_, GREEN_, RED_, PURPLE_];
 
 const MAX_POINTS: usize = 1500;

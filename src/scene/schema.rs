@@ -157,7 +157,7 @@ impl ParamsTable {
 
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
-/// `[initial]`: the initial state (unset values are zero or the scene's default).
+/// `[initial]`: the initial state; unset values are zero (θ starts on the profile in a tracking scene).
 pub struct InitialTable {
     /// Initial pendulum angle, rad.
     pub theta_rad: Option<f64>,
