@@ -27,11 +27,17 @@ pub const PIVOT_HEIGHT_M: f64 = 2.0 * PATCH_HALF_HEIGHT_M;
 
 /// The rapier world of the robot and the handles the engine reads.
 pub struct Robot {
+    /// The rapier world: bodies, colliders, joints and pipelines.
     pub world: PhysicsWorld,
+    /// The floor's collider (top face at y = 0).
     pub floor_collider: ColliderHandle,
+    /// The shell's cuboid collider: the contact patch with the floor.
     pub shell_collider: ColliderHandle,
+    /// The shell body (rotation locked; the cart itself for the multibody robot).
     pub shell: RigidBodyHandle,
+    /// The cart body, centred on the pivot, carrying the pendulum's joint.
     pub cart: RigidBodyHandle,
+    /// The pendulum body: origin at the pivot, mass m at local (0, l).
     pub pendulum: RigidBodyHandle,
     /// The pendulum's multibody joint (`engine.joint = "multibody"`); the
     /// shell and the cart are then one body (`shell == cart`).
@@ -66,6 +72,7 @@ impl Clone for Robot {
 /// a free spring-damper). The defaults build the robot of the paper.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Variant {
+    /// Gravity g acts downward (off: a weightless world).
     pub gravity: bool,
     /// The shell is a fixed body (the cart cannot move).
     pub fixed_shell: bool,

@@ -13,46 +13,71 @@ use crate::rigid::{EngineSettings, JointKind, SpringModel, TorqueEval};
 use crate::scene::load;
 use crate::study::StudyError;
 
+/// One rapier configuration and its error against the ODE reference (rigid
+/// normal force, rtol 1e-12).
 #[derive(Debug, Clone, Serialize)]
 pub struct RapierRow {
+    /// Time step, s (`engine.dt_s`).
     pub dt_s: f64,
+    /// Substeps per step (`engine.substeps`).
     pub substeps: usize,
+    /// PGS iterations per substep (`engine.solver_iterations`).
     pub solver_iterations: usize,
+    /// How the joint torque is evaluated over a step (`engine.torque`).
     pub torque: TorqueEval,
     /// How the pendulum is attached (`engine.joint`).
     pub joint: JointKind,
     /// How the spring and damper are realised (`engine.spring`).
     pub spring: SpringModel,
+    /// Largest |θ_rapier − θ_ODE| over the common samples, rad.
     pub max_theta_rad: f64,
+    /// Largest |x_rapier − x_ODE| over the common samples, m.
     pub max_x_m: f64,
+    /// |x_rapier − x_ODE| at the last common sample, m.
     pub final_x_abs_m: f64,
+    /// Fraction of samples in the same contact mode as the ODE.
     pub mode_agreement: f64,
+    /// Wall-clock time of the rapier run, s.
     pub wall_s: f64,
+    /// rapier steps per wall-clock second, 1/s.
     pub steps_per_s: f64,
 }
 
+/// The ODE at one rtol, against the ODE at rtol 1e-13.
 #[derive(Debug, Clone, Serialize)]
 pub struct OdeRow {
+    /// Relative tolerance of this run (dimensionless).
     pub rtol: f64,
+    /// Largest |θ − θ_(rtol 1e-13)| over the common samples, rad.
     pub max_theta_rad: f64,
+    /// |x − x_(rtol 1e-13)| at the last common sample, m.
     pub final_x_abs_m: f64,
+    /// Right-hand-side evaluations the integrator made (0 if not reported).
     pub rhs_evals: u64,
 }
 
+/// The convergence study's results for one scene.
 #[derive(Debug, Clone, Serialize)]
 pub struct Study {
+    /// Scene name.
     pub scene: String,
+    /// Simulated time of each run, s.
     pub duration_s: f64,
+    /// One row per rapier configuration tried.
     pub rapier: Vec<RapierRow>,
     /// Least-squares slope of log error against log dt (substeps 1, default torque).
     pub order_theta: f64,
+    /// Observed order for max |Δx|: least-squares slope of log error against log dt (same rows).
     pub order_x: f64,
+    /// One row per ODE rtol tried (1e-6 … 1e-12).
     pub ode: Vec<OdeRow>,
     /// The ODE reference's own rtol.
     pub reference_rtol: f64,
 }
 
+/// rapier time steps tried, s.
 pub const DTS: [f64; 10] = [1e-2, 5e-3, 2e-3, 1e-3, 5e-4, 2e-4, 1e-4, 5e-5, 2e-5, 1e-5];
+/// Substep counts tried at every dt.
 pub const SUBSTEPS: [usize; 4] = [1, 2, 4, 8];
 /// The multibody joint's realisations tried at dt = 1e-3 and 1e-4 (issue 12 §3).
 pub const MULTIBODY_SPRINGS: [SpringModel; 2] = [SpringModel::JointMotor, SpringModel::Torque];

@@ -8,62 +8,100 @@ use crate::trace::{ModeSwitch, Summary, Trace};
 /// A switch of one trace with no partner of the same kind in the other.
 #[derive(Debug, Clone, Serialize)]
 pub struct Unmatched {
+    /// Instant of the switch, s.
     pub t_s: f64,
+    /// Contact mode before the switch.
     pub from: Mode,
+    /// Contact mode after the switch.
     pub to: Mode,
 }
 
+/// How far one trace (`other`) is from a reference trace over their common samples.
 #[derive(Debug, Clone, Serialize)]
 pub struct Metrics {
+    /// Number of common samples compared.
     pub n_samples: usize,
+    /// Instant of the last common sample, s.
     pub t_end_s: f64,
+    /// Largest |θ_other − θ_ref| over the common samples, rad.
     pub max_theta_rad: f64,
+    /// RMS of θ_other − θ_ref over the common samples, rad.
     pub rms_theta_rad: f64,
+    /// Largest |θ̇_other − θ̇_ref| over the common samples, rad/s.
     pub max_theta_dot_rad_s: f64,
+    /// RMS of θ̇_other − θ̇_ref over the common samples, rad/s.
     pub rms_theta_dot_rad_s: f64,
+    /// Largest |x_other − x_ref| over the common samples, m.
     pub max_x_m: f64,
+    /// RMS of x_other − x_ref over the common samples, m.
     pub rms_x_m: f64,
+    /// Largest |ẋ_other − ẋ_ref| over the common samples, m/s.
     pub max_x_dot_m_s: f64,
+    /// RMS of ẋ_other − ẋ_ref over the common samples, m/s.
     pub rms_x_dot_m_s: f64,
+    /// Reference x at the last common sample, x_ref(T), m.
     pub final_x_ref_m: f64,
+    /// Other trace's x at the last common sample, m.
     pub final_x_m: f64,
+    /// |x_ref(T) − x_other(T)| at the last common sample, m.
     pub final_x_abs_m: f64,
     /// |Δx(T)| / max(|x_ref(T)|, 1e-12 m).
     pub final_x_rel: f64,
+    /// Reference average velocity over the last 20 % of its run, m/s.
     pub avg_velocity_ref_m_s: f64,
+    /// |difference| of the two traces' average velocities (last 20 % of the run), m/s.
     pub avg_velocity_abs_m_s: f64,
     /// Fraction of samples in the same contact mode.
     pub mode_agreement: f64,
+    /// Number of mode switches in the reference trace.
     pub switches_ref: usize,
+    /// Number of mode switches in the other trace.
     pub switches_other: usize,
+    /// Reference switches paired with a same-kind switch of the other trace
+    /// within the match window.
     pub switches_matched: usize,
+    /// Largest |t_other − t_ref| over matched switch pairs, s (0 if none).
     pub switch_offset_max_s: f64,
+    /// Median |t_other − t_ref| over matched switch pairs, s (0 if none).
     pub switch_offset_median_s: f64,
-    /// Stick phases of the reference and of the other trace, and
-    /// |difference| / max(reference, 1).
+    /// Stick phases of the reference trace.
     pub stick_phases_ref: usize,
+    /// Stick phases of the other trace.
     pub stick_phases_other: usize,
+    /// |difference| of the stick-phase counts / max(reference, 1).
     pub stick_phases_rel: f64,
     /// Slip reversals (slip± → slip∓, with or without a stick phase
-    /// between), both traces, and |difference| / max(reference, 1).
+    /// between) of the reference trace.
     pub reversals_ref: usize,
+    /// Slip reversals of the other trace.
     pub reversals_other: usize,
+    /// |difference| of the reversal counts / max(reference, 1).
     pub reversals_rel: f64,
-    /// Time spent in stick, s, both traces, and |difference| /
-    /// max(reference, 1 % of the run).
+    /// Time spent in stick by the reference trace, s.
     pub stick_time_ref_s: f64,
+    /// Time spent in stick by the other trace, s.
     pub stick_time_other_s: f64,
+    /// |difference| of the stick times / max(reference, 1 % of the run).
     pub stick_time_rel: f64,
+    /// Number of reference switches with no partner in the other trace.
     pub n_unmatched_ref: usize,
+    /// Number of other-trace switches with no partner in the reference.
     pub n_unmatched_other: usize,
-    /// At most 20 of each, earliest first.
+    /// Unmatched reference switches: at most 20, earliest first.
     pub unmatched_ref: Vec<Unmatched>,
+    /// Unmatched other-trace switches: at most 20, earliest first.
     pub unmatched_other: Vec<Unmatched>,
+    /// Reference motor work ∫ T θ̇ dt up to the last common sample, J.
     pub energy_input_ref_j: f64,
+    /// |difference| of the two traces' motor work at the last common sample, J.
     pub energy_input_abs_j: f64,
+    /// energy_input_abs_j / the reference's ∫ |T θ̇| dt (dimensionless).
     pub energy_input_rel: f64,
+    /// Smallest normal force the reference engine saw, N.
     pub min_normal_ref_n: f64,
+    /// Smallest normal force the other engine saw, N.
     pub min_normal_other_n: f64,
+    /// The other trace's energy-balance residual |W − ΔE − D − F| / scale (dimensionless).
     pub energy_residual_other_rel: f64,
     /// Error growth: per window of the run, (window end s, max |Δθ| rad in it, |Δx| m at its end).
     pub error_growth: Vec<(f64, f64, f64)>,
