@@ -1,3 +1,4 @@
+#![warn(missing_docs)]
 //! capsim: a simulator and validation tool for a self-propelled capsule robot
 //! (an inverted pendulum on a visco-elastic joint inside a capsule that
 //! stick-slips on a floor).

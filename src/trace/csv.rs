@@ -73,10 +73,11 @@ pub fn csv_bytes<R: AsRef<[String]>>(rows: &[R]) -> Result<Vec<u8>, csv::Error> 
     w.into_inner().map_err(|e| e.into_error().into())
 }
 
-/// One row of trace.csv (f64 in Rust's shortest round-trip form, the mode
-/// as `slip+`, `slip-` or `stick`), appended to `row` with its newline.
+/// One row of trace.csv (each f64 in its shortest round-trip form, as the
+/// `ryu` crate writes it: about ten times faster than `Display`, and it
+/// parses back to the same bits), the mode as `slip+`, `slip-` or `stick`,
+/// appended to `row` with its newline.
 pub fn sample_row(s: &Sample, row: &mut String) {
-    use std::fmt::Write as _;
     let nums = [s.t_s, s.tau, s.theta_rad, s.theta_dot_rad_s, s.x_m, s.x_dot_m_s, s.x_dimless];
     let rest = [
         s.normal_force_n,
@@ -91,12 +92,24 @@ pub fn sample_row(s: &Sample, row: &mut String) {
         s.friction_loss_j,
         s.abs_motor_work_j,
     ];
+    let mut buf = ryu::Buffer::new();
+    let mut num = |row: &mut String, v: f64| {
+        if v.is_finite() {
+            let t = buf.format_finite(v);
+            // ryu writes whole numbers as `1.0`; keep them short like `1`.
+            row.push_str(t.strip_suffix(".0").unwrap_or(t));
+        } else {
+            row.push_str(&v.to_string());
+        }
+    };
     for v in nums {
-        let _ = write!(row, "{v},");
+        num(row, v);
+        row.push(',');
     }
     row.push_str(s.mode.as_str());
     for v in rest {
-        let _ = write!(row, ",{v}");
+        row.push(',');
+        num(row, v);
     }
     row.push('\n');
 }
