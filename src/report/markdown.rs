@@ -168,26 +168,43 @@ pub fn convergence(st: &Study) -> String {
         "Observed order (substeps 1, default torque evaluation, least squares over all dt): θ {:.2}, x {:.2}.\n",
         st.order_theta, st.order_x
     );
-    let _ = writeln!(
-        s,
-        "| dt [s] | substeps | PGS iterations | torque | max abs Δθ [rad] | max abs Δx [m] | abs Δx(T) [m] | mode agreement | wall [s] | steps/s |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
-    );
-    for r in &st.rapier {
-        let _ = writeln!(
-            s,
-            "| {:e} | {} | {} | {:?} | {} | {} | {} | {:.4} | {:.3} | {:.0} |",
-            r.dt_s,
-            r.substeps,
-            r.solver_iterations,
-            r.torque,
-            e(r.max_theta_rad),
-            e(r.max_x_m),
-            e(r.final_x_abs_m),
-            r.mode_agreement,
-            r.wall_s,
-            r.steps_per_s
-        );
-    }
+    let rows: Vec<Vec<String>> = st
+        .rapier
+        .iter()
+        .map(|r| {
+            vec![
+                format!("{:e}", r.dt_s),
+                r.substeps.to_string(),
+                r.solver_iterations.to_string(),
+                format!("{:?}", r.torque),
+                format!("{:?}", r.joint).to_lowercase(),
+                format!("{:?}", r.spring).to_lowercase(),
+                e(r.max_theta_rad),
+                e(r.max_x_m),
+                e(r.final_x_abs_m),
+                format!("{:.4}", r.mode_agreement),
+                format!("{:.3}", r.wall_s),
+                format!("{:.0}", r.steps_per_s),
+            ]
+        })
+        .collect();
+    s.push_str(&table(
+        &[
+            "dt [s]",
+            "substeps",
+            "PGS iterations",
+            "torque",
+            "joint",
+            "spring",
+            "max abs Δθ [rad]",
+            "max abs Δx [m]",
+            "abs Δx(T) [m]",
+            "mode agreement",
+            "wall [s]",
+            "steps/s",
+        ],
+        &rows,
+    ));
     let _ = writeln!(
         s,
         "\nThe ODE against itself at rtol 1e-13:\n\n| rtol | max abs Δθ [rad] | abs Δx(T) [m] | RHS evaluations |\n| --- | --- | --- | --- |"
