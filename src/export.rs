@@ -13,26 +13,20 @@ use crate::trace::{Sample, Trace};
 pub const MODE_COLUMN: &str = "mode";
 
 /// The numeric columns of `crate::trace::csv::COLUMNS` (every one but `mode`), in order.
-pub const NUMERIC_COLUMNS: [&str; 18] = [
-    "t_s",
-    "tau",
-    "theta_rad",
-    "theta_dot_rad_s",
-    "x_m",
-    "x_dot_m_s",
-    "X",
-    "normal_force_n",
-    "friction_force_n",
-    "torque_nm",
-    "power_w",
-    "kinetic_energy_j",
-    "potential_energy_j",
-    "spring_energy_j",
-    "motor_work_j",
-    "damper_loss_j",
-    "friction_loss_j",
-    "abs_motor_work_j",
-];
+pub const NUMERIC_COLUMNS: [&str; 18] = {
+    // COLUMNS without `mode` (index 7), computed so the two cannot drift.
+    let all = crate::trace::csv::COLUMNS;
+    let mut out = [""; 18];
+    let (mut i, mut j) = (0, 0);
+    while i < all.len() {
+        if i != 7 {
+            out[j] = all[i];
+            j += 1;
+        }
+        i += 1;
+    }
+    out
+};
 
 /// One sample's numbers in [`NUMERIC_COLUMNS`] order.
 #[inline]

@@ -234,7 +234,8 @@ class Sweep:
       (str, the swept key), ``value``, ``outcome`` ("ok"/"liftoff"/"error"),
       ``period`` (list of int or None where the CSV says "none"),
       ``avg_velocity_m_s``, ``stick_fraction``, ``stick_phases_per_period``,
-      ``min_normal_force_n`` (float64), ``n_points`` (int64), ``message``.
+      ``min_normal_force_n`` (float64), ``n_points`` (int64), ``message``,
+      ``transient_periods`` (int64: forcing periods dropped before recording).
     * :attr:`poincare` — ``poincare.csv``'s columns (one row per section
       point): ``index``, ``value``, ``k``, ``t_s``, ``theta_rad``,
       ``theta_dot_rad_s``, ``x_m``, ``x_dot_m_s``.

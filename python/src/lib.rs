@@ -21,7 +21,7 @@ use pyo3::exceptions::{PyException, PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-use capsim::analysis::poincare::{SectionOutcome, SectionSettings};
+use capsim::analysis::poincare::SectionSettings;
 use capsim::analysis::sweep::{self, SweepPoint, SweepSpec, linspace};
 use capsim::engine::Engine;
 use capsim::error::{SceneError as LibSceneError, SimError};
@@ -339,13 +339,11 @@ fn sweep_dict<'py>(
     // The same words as sweep.csv's `message` column.
     let message: Vec<String> = points
         .iter()
-        .map(|p| match &p.section.outcome {
-            SectionOutcome::Ok => String::new(),
-            SectionOutcome::Liftoff(t) => format!("lift-off at t = {t} s"),
-            SectionOutcome::Error(m) => m.clone(),
-        })
+        .map(|p| capsim::analysis::sweep::outcome_message(&p.section.outcome))
         .collect();
     t.set_item("message", message)?;
+    let transient: Vec<i64> = points.iter().map(|p| p.section.transient_periods as i64).collect();
+    t.set_item("transient_periods", PyArray1::from_vec(py, transient))?;
     d.set_item("table", t)?;
 
     let rows: Vec<(&SweepPoint, &capsim::analysis::poincare::SectionPoint)> =

@@ -15,7 +15,7 @@ from conftest import REPO, float_column, read_csv, same_bits
 # rho from -0.2 (invalid: its row is an error with the scene's message) over
 # the paper's period-1 range; short transient so the test stays quick.
 ARGS = dict(param="params.rho", range=(-0.2, 2.3), steps=6, transient=20, record=12)
-INT_COLUMNS = {"index", "n_points", "k"}
+INT_COLUMNS = {"index", "n_points", "k", "transient_periods"}
 STR_COLUMNS = {"param", "outcome", "message"}
 
 

@@ -7,9 +7,7 @@ use clap::Args;
 
 use capsim::analysis::basins::{self, Axis, Identify};
 use capsim::analysis::poincare::SectionSettings;
-use capsim::error::OutputError;
 use capsim::report::basins as rep;
-use capsim::trace::csv::write_atomic;
 
 use super::CliError;
 
@@ -101,15 +99,9 @@ pub fn basins_cmd(a: BasinsArgs) -> Result<ExitCode, CliError> {
     };
     let b = basins::basins(&model, theta, theta_dot, &settings, &Identify::default(), a.threads)
         .map_err(|e| CliError::Failed(format!("thread pool: {e}")))?;
-    std::fs::create_dir_all(&a.out)
-        .map_err(|source| OutputError::Io { path: a.out.clone(), source })?;
-    write_atomic(
-        &a.out.join("basins.csv"),
-        &rep::basins_csv(&b).map_err(OutputError::encode("basins.csv"))?,
-    )?;
-    write_atomic(
-        &a.out.join("attractors.csv"),
-        &rep::attractors_csv(&b).map_err(OutputError::encode("attractors.csv"))?,
+    super::output::write_csvs(
+        &a.out,
+        vec![("basins.csv", rep::basins_csv(&b)), ("attractors.csv", rep::attractors_csv(&b))],
     )?;
     rep::basins_svg(&a.out.join("basins.svg"), &b)?;
     for at in &b.attractors {

@@ -5,7 +5,6 @@ use clap::Args;
 
 use super::CliError;
 use capsim::study::claims::{ClaimsInputs, claims};
-use capsim::trace::csv::write_atomic;
 
 #[derive(Args)]
 pub struct ClaimsArgs {
@@ -18,12 +17,6 @@ pub fn claims_cmd(a: ClaimsArgs) -> Result<ExitCode, CliError> {
     let inputs = ClaimsInputs::load()?;
     let study = claims(&inputs)?;
     let text = capsim::report::claims::markdown(&study);
-    match a.out {
-        Some(p) => {
-            write_atomic(&p, text.as_bytes())?;
-            println!("wrote {}", p.display());
-        }
-        None => print!("{text}"),
-    }
+    super::output::print_or_write(a.out.as_deref(), &text)?;
     Ok(ExitCode::SUCCESS)
 }

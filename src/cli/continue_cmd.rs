@@ -11,9 +11,7 @@ use capsim::analysis::continuation::{Problem, Settings};
 use capsim::analysis::poincare::SectionSettings;
 use capsim::analysis::sweep::{self, SweepSpec, linspace};
 use capsim::engine::Engine;
-use capsim::error::OutputError;
 use capsim::report::continuation as rep;
-use capsim::trace::csv::write_atomic;
 
 use super::CliError;
 
@@ -105,15 +103,9 @@ pub fn continue_cmd(a: ContinueArgs) -> Result<ExitCode, CliError> {
         .iter()
         .flat_map(|p| p.section.points.iter().map(move |q| (p.value, q.theta_rad)))
         .collect();
-    std::fs::create_dir_all(&a.out)
-        .map_err(|source| OutputError::Io { path: a.out.clone(), source })?;
-    write_atomic(
-        &a.out.join("branch.csv"),
-        &rep::branch_csv(&branch).map_err(OutputError::encode("branch.csv"))?,
-    )?;
-    write_atomic(
-        &a.out.join("events.csv"),
-        &rep::events_csv(&branch).map_err(OutputError::encode("events.csv"))?,
+    super::output::write_csvs(
+        &a.out,
+        vec![("branch.csv", rep::branch_csv(&branch)), ("events.csv", rep::events_csv(&branch))],
     )?;
     rep::bifurcation_svg(&a.out.join("bifurcation.svg"), &branch, &dots)?;
     for e in &branch.events {

@@ -10,6 +10,7 @@ pub mod error;
 mod interrupt;
 mod list;
 mod optimize;
+mod output;
 mod plot;
 mod run;
 mod sweep;

@@ -5,7 +5,6 @@ use clap::Args;
 
 use super::CliError;
 use capsim::study::optimize::{OptimizeSettings, optimize_study};
-use capsim::trace::csv::write_atomic;
 
 #[derive(Args)]
 pub struct OptimizeArgs {
@@ -47,12 +46,6 @@ pub fn optimize_cmd(a: OptimizeArgs) -> Result<ExitCode, CliError> {
     }
     let study = optimize_study(&models, settings)?;
     let s = capsim::report::optimize::markdown(&study);
-    match &a.report {
-        Some(p) => {
-            write_atomic(p, s.as_bytes())?;
-            println!("wrote {}", p.display());
-        }
-        None => print!("{s}"),
-    }
+    super::output::print_or_write(a.report.as_deref(), &s)?;
     Ok(ExitCode::SUCCESS)
 }

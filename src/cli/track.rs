@@ -5,7 +5,6 @@ use clap::Args;
 
 use super::CliError;
 use capsim::study::tracking::{check_tracking_model, tracking};
-use capsim::trace::csv::write_atomic;
 
 #[derive(Args)]
 pub struct TrackArgs {
@@ -45,12 +44,6 @@ pub fn track_cmd(a: TrackArgs) -> Result<ExitCode, CliError> {
     let study = tracking(&models)?;
     capsim::report::tracking::write_files(&study, &out)?;
     let md = capsim::report::tracking::markdown(&study);
-    match &a.report {
-        Some(p) => {
-            write_atomic(p, md.as_bytes())?;
-            println!("wrote {}", p.display());
-        }
-        None => print!("{md}"),
-    }
+    super::output::print_or_write(a.report.as_deref(), &md)?;
     Ok(ExitCode::SUCCESS)
 }

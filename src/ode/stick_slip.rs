@@ -643,7 +643,9 @@ fn find_event(
 
 /// A bracket [a, b] with g(a) > 0 ≥ g(b) for guard `i`, the earliest in the
 /// step; (a, a, g, g) with g ≤ 0 when the guard fails right at the start.
-fn bracket_guard(
+/// (Shared with the continuation's variational flow, which switches by the
+/// same rules.)
+pub(crate) fn bracket_guard(
     g_at: &impl Fn(f64, usize) -> f64,
     i: usize,
     ts: &[f64],

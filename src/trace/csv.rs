@@ -78,20 +78,9 @@ pub fn csv_bytes<R: AsRef<[String]>>(rows: &[R]) -> Result<Vec<u8>, csv::Error> 
 /// parses back to the same bits), the mode as `slip+`, `slip-` or `stick`,
 /// appended to `row` with its newline.
 pub fn sample_row(s: &Sample, row: &mut String) {
-    let nums = [s.t_s, s.tau, s.theta_rad, s.theta_dot_rad_s, s.x_m, s.x_dot_m_s, s.x_dimless];
-    let rest = [
-        s.normal_force_n,
-        s.friction_force_n,
-        s.torque_nm,
-        s.power_w,
-        s.kinetic_energy_j,
-        s.potential_energy_j,
-        s.spring_energy_j,
-        s.motor_work_j,
-        s.damper_loss_j,
-        s.friction_loss_j,
-        s.abs_motor_work_j,
-    ];
+    // The numeric columns in order; `mode` goes after the seventh (X).
+    let all = crate::export::numeric_row(s);
+    let (nums, rest) = all.split_at(7);
     let mut buf = ryu::Buffer::new();
     let mut num = |row: &mut String, v: f64| {
         if v.is_finite() {
@@ -102,12 +91,12 @@ pub fn sample_row(s: &Sample, row: &mut String) {
             row.push_str(&v.to_string());
         }
     };
-    for v in nums {
+    for &v in nums {
         num(row, v);
         row.push(',');
     }
     row.push_str(s.mode.as_str());
-    for v in rest {
+    for &v in rest {
         row.push(',');
         num(row, v);
     }

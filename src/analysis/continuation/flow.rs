@@ -14,7 +14,7 @@ use crate::control::{Input, InputState};
 use crate::error::SimError;
 use crate::model::{Dynamics, Equations, Mode, Model};
 use crate::ode::dop853::{Dop853, StepFailure, Tolerances};
-use crate::ode::events::{locate_crossing, minimize};
+use crate::ode::events::locate_crossing;
 
 /// State: θ, θ', X', X, then Φ row-major (Φ_ij = ∂z_i/∂z0_j).
 pub const NV: usize = 13;
@@ -407,41 +407,14 @@ fn apply(s: &[[f64; 3]; 3], y: &mut [f64; NV]) {
     }
 }
 
-/// The earliest bracket [a, b] with g(a) > 0 ≥ g(b) for guard `i` (the
-/// logic of stick_slip's `bracket_guard`: a mode that starts on its boundary
-/// is searched for a short excursion; interior dips close to zero are refined).
+/// The earliest bracket [a, b] with g(a) > 0 ≥ g(b) for guard `i`: the
+/// driver's own rule (a mode that starts on its boundary is searched for a
+/// short excursion; interior dips close to zero are refined).
 fn bracket(
     g_at: &impl Fn(f64, usize) -> f64,
     i: usize,
     ts: &[f64],
     gs: &[[f64; 3]],
 ) -> Option<(f64, f64, f64, f64)> {
-    let n = ts.len() - 1;
-    if let Some(j) = (1..=n).find(|&j| gs[j][i] <= 0.0) {
-        if gs[j - 1][i] > 0.0 {
-            return Some((ts[j - 1], ts[j], gs[j - 1][i], gs[j][i]));
-        }
-        let (t0, mut bad, mut g_bad) = (ts[0], ts[1], gs[1][i]);
-        for m in 1..=48 {
-            let t = t0 + (ts[1] - t0) * 0.5f64.powi(m);
-            let g = g_at(t, i);
-            if g > 0.0 {
-                return Some((t, bad, g, g_bad));
-            }
-            bad = t;
-            g_bad = g;
-        }
-        return Some((t0, t0, g_bad, g_bad));
-    }
-    for j in 1..n {
-        let (gl, gm, gr) = (gs[j - 1][i], gs[j][i], gs[j + 1][i]);
-        if gm < gl && gm <= gr && gm < 4.0 * (gl.max(gr) - gm) {
-            let (tm, gmin) =
-                minimize(|t| g_at(t, i), ts[j - 1], ts[j + 1], 1e-10 * (ts[n] - ts[0]));
-            if gmin <= 0.0 {
-                return Some((ts[j - 1], tm, gl, gmin));
-            }
-        }
-    }
-    None
+    crate::ode::stick_slip::bracket_guard(g_at, i, ts, gs, true)
 }

@@ -158,16 +158,7 @@ mod tests {
             x_dimless: t,
             mode: if t < 0.2 { Mode::SlipPos } else { Mode::SlipNeg },
             normal_force_n: 1.0,
-            friction_force_n: 0.0,
-            torque_nm: 0.0,
-            power_w: 0.0,
-            kinetic_energy_j: 0.0,
-            potential_energy_j: 0.0,
-            spring_energy_j: 0.0,
-            motor_work_j: 0.0,
-            damper_loss_j: 0.0,
-            friction_loss_j: 0.0,
-            abs_motor_work_j: 0.0,
+            ..Sample::zero()
         }
     }
 
