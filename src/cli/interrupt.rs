@@ -22,7 +22,15 @@ pub fn install() {
             if let Some(sig) = signals.forever().next() {
                 let paths = CLEANUP.lock().unwrap_or_else(|e| e.into_inner());
                 for p in paths.iter() {
-                    let _ = std::fs::remove_dir_all(p);
+                    // A private directory goes whole; a lock file alone; a
+                    // directory the run made only if nothing else is in it.
+                    if p.is_dir() && p.extension().is_some_and(|e| e == "tmp") {
+                        let _ = std::fs::remove_dir_all(p);
+                    } else if p.is_dir() {
+                        let _ = std::fs::remove_dir(p);
+                    } else {
+                        let _ = std::fs::remove_file(p);
+                    }
                 }
                 eprintln!("interrupted: nothing written; earlier results are unchanged");
                 std::process::exit(128 + sig);
@@ -31,7 +39,8 @@ pub fn install() {
     });
 }
 
-/// Remove `p` if a signal arrives before [`forget`].
+/// Remove `p` if a signal arrives: a `*.tmp` directory with its contents, a
+/// file, or an empty directory (in that order of registration).
 pub fn remove_on_signal(p: PathBuf) {
     CLEANUP.lock().unwrap_or_else(|e| e.into_inner()).push(p);
 }

@@ -155,8 +155,13 @@ pub fn run(a: RunArgs) -> Result<ExitCode, CliError> {
         }
     }
     interrupt::install();
+    let existed = out.is_dir();
     let unit = RunDir::begin(&out)?;
     interrupt::remove_on_signal(unit.tmp_path().to_path_buf());
+    interrupt::remove_on_signal(out.join(capsim::trace::run_dir::LOCK_NAME));
+    if !existed {
+        interrupt::remove_on_signal(out.clone());
+    }
     let mut summaries = vec![];
     let mut traces = vec![];
     for &engine in &engines {
@@ -173,9 +178,8 @@ pub fn run(a: RunArgs) -> Result<ExitCode, CliError> {
     }
     {
         let mut held = interrupt::hold();
-        let tmp = unit.tmp_path().to_path_buf();
         unit.commit(&names)?;
-        held.retain(|p| *p != tmp);
+        held.clear();
     }
     let mut code = ExitCode::SUCCESS;
     if a_html && !quiet {

@@ -1,0 +1,209 @@
+//! A run's outputs are one unit: a failed, interrupted or concurrent run
+//! leaves the previous complete output byte-identical and no temporary
+//! files; summary.json records what produced it.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+fn capsim(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_capsim")).args(args).output().expect("capsim runs")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("capsim-unit-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+/// Every file below `dir` with its bytes, sorted.
+fn snapshot(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
+    let mut out = vec![];
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+            } else {
+                out.push((p.clone(), std::fs::read(&p).unwrap()));
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+fn first_run(out: &Path) {
+    let o = capsim(&[
+        "run",
+        "paper-fig6-rho0.9",
+        "--engine",
+        "both",
+        "-q",
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        "run.duration_periods=2",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+#[test]
+fn summary_json_records_what_produced_it() {
+    let out = tmp("prov");
+    first_run(&out);
+    let s: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("ode/summary.json")).unwrap()).unwrap();
+    let p = &s["provenance"];
+    assert_eq!(p["capsim_version"], env!("CARGO_PKG_VERSION"));
+    assert!(p["command_line"].as_array().unwrap().iter().any(|a| a == "run.duration_periods=2"));
+    let r = &p["resolved"];
+    assert_eq!(r["scene"], "paper-fig6-rho0.9");
+    assert_eq!(r["params_dimensionless"]["rho"], 0.9);
+    assert!(r["params_si"]["k_nm_per_rad"].as_f64().unwrap() > 0.0);
+    assert_eq!(r["friction"]["kinetic_fwd"], 0.01);
+    assert!(r["engine"]["dt_s"].is_number() && r["ode"]["rtol"].is_number());
+}
+
+#[test]
+fn a_failed_run_leaves_the_previous_output_byte_identical() {
+    let out = tmp("failed");
+    first_run(&out);
+    let before = snapshot(&out);
+    // Painlevé's paradox stops the ODE with an error after the run started.
+    let o = capsim(&[
+        "run",
+        "paper-fig6-rho0.9",
+        "--engine",
+        "both",
+        "-q",
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        "params.lambda=0.01",
+        "--set",
+        "params.mu=2",
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", String::from_utf8_lossy(&o.stderr));
+    let now = snapshot(&out);
+    let names = |v: &[(PathBuf, Vec<u8>)]| v.iter().map(|x| x.0.clone()).collect::<Vec<_>>();
+    assert_eq!(names(&now), names(&before), "files differ");
+    assert!(now == before, "a file's bytes changed");
+}
+
+#[test]
+fn an_interrupted_run_leaves_the_previous_output_and_no_temporary_files() {
+    let out = tmp("signal");
+    first_run(&out);
+    let before = snapshot(&out);
+    for (signal, code) in [("TERM", 143), ("INT", 130)] {
+        let child = Command::new(env!("CARGO_BIN_EXE_capsim"))
+            .args([
+                "run",
+                "paper-fig6-rho0.9",
+                "--engine",
+                "both",
+                "-q",
+                "--out",
+                out.to_str().unwrap(),
+                "--set",
+                "run.duration_periods=400",
+            ])
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        // Wait until the run's private directory exists, then signal.
+        let t0 = Instant::now();
+        while !std::fs::read_dir(&out)
+            .unwrap()
+            .any(|e| e.unwrap().file_name().to_string_lossy().ends_with(".tmp"))
+        {
+            assert!(t0.elapsed() < Duration::from_secs(20), "the run never started writing");
+            std::thread::sleep(Duration::from_millis(5));
+        }
+        std::thread::sleep(Duration::from_millis(50));
+        let kill =
+            Command::new("kill").args([&format!("-{signal}"), &child.id().to_string()]).status();
+        assert!(kill.unwrap().success());
+        let o = child.wait_with_output().unwrap();
+        assert_eq!(o.status.code(), Some(code), "{}", String::from_utf8_lossy(&o.stderr));
+        let now = snapshot(&out);
+        let names = |v: &[(PathBuf, Vec<u8>)]| v.iter().map(|x| x.0.clone()).collect::<Vec<_>>();
+        assert_eq!(names(&now), names(&before), "SIG{signal}: files differ");
+        assert!(now == before, "SIG{signal}: a file's bytes changed");
+    }
+}
+
+#[test]
+fn a_second_run_into_a_busy_directory_is_refused() {
+    let out = tmp("busy");
+    first_run(&out);
+    let mut long = Command::new(env!("CARGO_BIN_EXE_capsim"))
+        .args([
+            "run",
+            "paper-fig6-rho0.9",
+            "--engine",
+            "rapier",
+            "-q",
+            "--out",
+            out.to_str().unwrap(),
+            "--set",
+            "run.duration_periods=200",
+        ])
+        .spawn()
+        .unwrap();
+    let t0 = Instant::now();
+    while !out.join(".capsim.lock").exists() {
+        assert!(t0.elapsed() < Duration::from_secs(20));
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    std::thread::sleep(Duration::from_millis(50));
+    let o = capsim(&["run", "paper-fig6-rho0.9", "-q", "--out", out.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("another capsim run is writing here"), "{err}");
+    assert!(long.wait().unwrap().success());
+    // The long run committed both parts it had: rapier replaced, ode kept.
+    assert!(out.join("rapier/trace.csv").is_file() && out.join("ode/trace.csv").is_file());
+    assert!(!out.join(".capsim.lock").exists());
+}
+
+#[test]
+fn messages_name_what_the_user_typed() {
+    let dir = tmp("msgs");
+    std::fs::create_dir_all(&dir).unwrap();
+    let cases: Vec<(Vec<String>, &str)> = vec![
+        (vec!["run".into(), "paper-fig6-rho0.8".into()], "did you mean `paper-fig6-rho0.9`"),
+        (vec!["run".into(), dir.to_string_lossy().to_string()], "is a directory"),
+        (
+            vec!["run".into(), "table1-si".into(), "--set".into(), "params.m_kg=1e-320".into()],
+            "`params.m_kg`: gives lambda",
+        ),
+        (
+            vec![
+                "run".into(),
+                "table1-tracking".into(),
+                "--set".into(),
+                "control.t_s=[1,2,3,4,5,6,0.5]".into(),
+            ],
+            "s: the phase end times",
+        ),
+    ];
+    for (args, needle) in cases {
+        let a: Vec<&str> = args.iter().map(String::as_str).collect();
+        let o = capsim(&a);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+    let dup = dir.join("dup.toml");
+    std::fs::write(&dup, "name = \"a\"\nname = \"b\"\n").unwrap();
+    let o = capsim(&["run", dup.to_str().unwrap()]);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("duplicate key `name`"));
+    let bad = dir.join("bad.toml");
+    std::fs::write(&bad, b"name = \"a\xff\"\n").unwrap();
+    let o = capsim(&["run", bad.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("bad.toml:1:") && err.contains("not UTF-8"), "{err}");
+}
