@@ -104,6 +104,12 @@ pub fn basins_cmd(a: BasinsArgs) -> Result<ExitCode, CliError> {
         vec![("basins.csv", rep::basins_csv(&b)), ("attractors.csv", rep::attractors_csv(&b))],
     )?;
     rep::basins_svg(&a.out.join("basins.svg"), &b)?;
+    capsim::report::html::write_figures_index(
+        &a.out,
+        &format!("capsim basins {}", a.scene),
+        &[("which attractor each initial condition reaches", "basins.svg")],
+        &[],
+    )?;
     for at in &b.attractors {
         println!(
             "attractor {}: period {}, avg velocity {:.6e} m/s ({}), {} of {} cells",

@@ -108,6 +108,24 @@ pub fn continue_cmd(a: ContinueArgs) -> Result<ExitCode, CliError> {
         vec![("branch.csv", rep::branch_csv(&branch)), ("events.csv", rep::events_csv(&branch))],
     )?;
     rep::bifurcation_svg(&a.out.join("bifurcation.svg"), &branch, &dots)?;
+    let events = capsim::report::html::Table {
+        caption: "events (events.csv)".into(),
+        header: vec!["value".into(), "kind".into(), "detail".into()],
+        rows: branch
+            .events
+            .iter()
+            .map(|e| vec![format!("{:.9}", e.value), e.kind.as_str().into(), e.detail()])
+            .collect(),
+    };
+    capsim::report::html::write_figures_index(
+        &a.out,
+        &format!("capsim continue {} in {}", a.scene, a.param),
+        &[(
+            "the branch over the brute-force sweep (stable solid, unstable dashed)",
+            "bifurcation.svg",
+        )],
+        &[events],
+    )?;
     for e in &branch.events {
         println!(
             "{} at {} = {:.9} (bracket {:.1e}): {}",

@@ -184,9 +184,22 @@ impl SweepOutput<'_> {
             put("map.csv", &map_csv(self.points).map_err(OutputError::encode("map.csv"))?)?;
             if m.complete {
                 map_plots(dir, self.points, (&m.param, q), grid)?;
+                let figs = [
+                    ("average velocity", "map_avg_velocity.svg"),
+                    ("stick fraction", "map_stick_fraction.svg"),
+                    ("period", "map_period.svg"),
+                ];
+                let title = format!("capsim regime map: {} × {q} ({})", m.param, m.scene);
+                crate::report::html::write_figures_index(dir, &title, &figs, &[])?;
             }
         } else if m.complete {
             sweep_plots(dir, self.points, &m.param)?;
+            let figs = [
+                ("Poincaré section against the parameter", "bifurcation.svg"),
+                ("average velocity", "avg_velocity.svg"),
+            ];
+            let title = format!("capsim sweep: {} ({})", m.param, m.scene);
+            crate::report::html::write_figures_index(dir, &title, &figs, &[])?;
         }
         Ok(())
     }

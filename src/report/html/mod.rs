@@ -26,7 +26,7 @@ use crate::model::params::{Dimensionless, Physical};
 use crate::model::{Friction, Model};
 use crate::trace::{Summary, Trace};
 
-pub use page::{figures_page, run_page};
+pub use page::{figures_page, run_page, write_figures_index};
 
 /// The robot as the report needs it: SI and dimensionless parameters, the
 /// friction law and the normal-force variant (resolved from the scene).

@@ -55,6 +55,28 @@ pub fn figures_page(title: &str, figures: &[(&str, &str)], tables: &[Table]) -> 
     s
 }
 
+/// `dir/index.html`: the SVG files `figures` (caption, file name in `dir`,
+/// already written) inlined on one self-contained page with `tables`.
+pub fn write_figures_index(
+    dir: &std::path::Path,
+    title: &str,
+    figures: &[(&str, &str)],
+    tables: &[Table],
+) -> Result<(), crate::error::OutputError> {
+    let mut svgs = vec![];
+    for (caption, file) in figures {
+        let path = dir.join(file);
+        let svg = std::fs::read_to_string(&path)
+            .map_err(|source| crate::error::OutputError::Io { path, source })?;
+        svgs.push((*caption, svg));
+    }
+    let figs: Vec<(&str, &str)> = svgs.iter().map(|(c, s)| (*c, s.as_str())).collect();
+    crate::trace::csv::write_atomic(
+        &dir.join("index.html"),
+        figures_page(title, &figs, tables).as_bytes(),
+    )
+}
+
 /// The earliest and the latest sample time over all runs.
 fn time_range(runs: &[RunView]) -> (f64, f64) {
     let samples = || runs.iter().flat_map(|r| r.trace.samples.iter().map(|s| s.t_s));
