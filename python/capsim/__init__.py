@@ -49,6 +49,7 @@ __all__ = [
     "Sweep",
     "load",
     "run",
+    "continue_",
     "scenes",
     "sweep",
     "validate",
@@ -309,6 +310,46 @@ def sweep(
         interrupt.sweep = Sweep(raw, interrupted=True)
         raise interrupt
     return Sweep(raw)
+
+
+def _csv_columns(text: str) -> Dict[str, List[Any]]:
+    """A CSV text as {column: values}; numbers as float, the rest as str."""
+    import csv
+    import io
+
+    rows = list(csv.reader(io.StringIO(text)))
+    header, body = rows[0], rows[1:]
+    out: Dict[str, List[Any]] = {}
+    for j, name in enumerate(header):
+        col = [r[j] for r in body]
+        try:
+            out[name] = [float(v) for v in col]
+        except ValueError:
+            out[name] = col
+    return out
+
+
+def continue_(
+    scene: str,
+    param: str,
+    from_: float,
+    to: float,
+    period: int = 1,
+    transient: int = 300,
+    set: SetArg = None,
+) -> Dict[str, Dict[str, List[Any]]]:
+    """Continue a periodic orbit in ``param`` from ``from_`` to ``to``, as
+    ``capsim continue``: shooting on the stroboscopic section, pseudo-arclength
+    continuation, Floquet multipliers, located events.
+
+    Returns ``{"branch": ..., "events": ...}``: the columns of ``branch.csv``
+    and ``events.csv`` (numbers as float, text columns as str), the same
+    content as the CLI's files.
+    """
+    branch, events = _capsim.continue_branch(
+        scene, _sets(set), param, float(from_), float(to), int(period), int(transient)
+    )
+    return {"branch": _csv_columns(branch), "events": _csv_columns(events)}
 
 
 def validate(case_or_scene: str, set: SetArg = None) -> Dict[str, Any]:

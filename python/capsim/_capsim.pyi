@@ -54,3 +54,12 @@ def bench_solve(scene: str, sets: List[str], repeats: int, clock: Callable[[], f
     ...
 
 _F64 = npt.NDArray[np.float64]
+def continue_branch(
+    scene: str,
+    sets: List[str],
+    param: str,
+    from_: float,
+    to: float,
+    period: int = 1,
+    transient: int = 300,
+) -> Tuple[str, str]: ...

@@ -478,6 +478,45 @@ fn validate_case(py: Python<'_>, name: &str, sets: Vec<String>) -> PyResult<Stri
     json_text(&result.map_err(|e| study_error(py, &e))?)
 }
 
+/// Continue a periodic orbit as `capsim continue`: the contents of
+/// `branch.csv` and `events.csv` as CSV text.
+#[pyfunction]
+#[pyo3(signature = (scene, sets, param, from, to, period=1, transient=300))]
+#[allow(clippy::too_many_arguments)]
+fn continue_branch(
+    py: Python<'_>,
+    scene: &str,
+    sets: Vec<String>,
+    param: &str,
+    from: f64,
+    to: f64,
+    period: usize,
+    transient: usize,
+) -> PyResult<(String, String)> {
+    use capsim::analysis::continuation::{Problem, Settings};
+    if !(from.is_finite() && to.is_finite() && from != to) {
+        return Err(PyValueError::new_err(format!(
+            "from_ = {from}, to = {to}: both must be finite and differ"
+        )));
+    }
+    if !(1..=16).contains(&period) {
+        return Err(PyValueError::new_err(format!("period = {period}: must be 1 to 16")));
+    }
+    let pr = Problem::new(scene, &sets, param, period).map_err(|e| scene_error(py, &e))?;
+    let settings = Settings { transient, ..Settings::for_range(from, to) };
+    let branch = py
+        .detach(|| pr.continue_branch(from, to, &settings))
+        .map_err(|e| SimulationError::new_err(format!("continuation failed: {e}")))?;
+    let branch_csv = capsim::report::continuation::branch_csv(&branch)
+        .map_err(|e| PyOSError::new_err(e.to_string()))?;
+    let events_csv = capsim::report::continuation::events_csv(&branch)
+        .map_err(|e| PyOSError::new_err(e.to_string()))?;
+    Ok((
+        String::from_utf8_lossy(&branch_csv).into_owned(),
+        String::from_utf8_lossy(&events_csv).into_owned(),
+    ))
+}
+
 /// For python/bench_run.py: load the scene once, then time `repeats` calls
 /// of the ODE solve with the trace sampled (`capsim::ode::run`, what `capsim
 /// bench ode` times) with `clock` (a Python callable giving seconds, e.g.
@@ -515,6 +554,7 @@ fn _capsim(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run_engines, m)?)?;
     m.add_function(wrap_pyfunction!(run_sweep, m)?)?;
     m.add_function(wrap_pyfunction!(validate_case, m)?)?;
+    m.add_function(wrap_pyfunction!(continue_branch, m)?)?;
     m.add_function(wrap_pyfunction!(bench_solve, m)?)?;
     Ok(())
 }

@@ -1,0 +1,31 @@
+"""capsim.continue_ is `capsim continue`: the same branch.csv and events.csv."""
+
+import capsim
+from conftest import read_csv
+
+
+def test_continue_equals_cli_files(cli, tmp_path):
+    args = ["paper-fig3", "--param", "params.rho", "--from", "0.78", "--to", "0.79",
+            "--sweep-steps", "0", "--out", tmp_path]
+    cli("continue", *args)
+    res = capsim.continue_("paper-fig3", "params.rho", 0.78, 0.79)
+    for name, table in [("branch.csv", res["branch"]), ("events.csv", res["events"])]:
+        header, rows = read_csv(tmp_path / name)
+        assert list(table) == header, name
+        for j, col in enumerate(header):
+            cli_col = [r[j] for r in rows]
+            got = table[col]
+            if got and isinstance(got[0], float):
+                assert got == [float(v) for v in cli_col], (name, col)
+            else:
+                assert got == cli_col, (name, col)
+    # Between 0.78 and 0.79 the orbit gains its first stick phase (grazing).
+    assert "grazing" in res["events"]["kind"]
+    assert all(v == "true" for v in res["branch"]["stable"])
+
+
+def test_continue_bad_range_is_a_value_error():
+    import pytest
+
+    with pytest.raises(ValueError):
+        capsim.continue_("paper-fig3", "params.rho", 0.8, 0.8)
