@@ -39,13 +39,10 @@ pub fn install() {
     });
 }
 
-/// Remove `p` if a signal arrives: a `*.tmp` directory with its contents, a
-/// file, or an empty directory (in that order of registration).
-pub fn remove_on_signal(p: PathBuf) {
-    CLEANUP.lock().unwrap_or_else(|e| e.into_inner()).push(p);
-}
-
-/// Hold off signals while results are moved into place.
+/// Hold off signals (while a run's private files are made and registered,
+/// and while results are moved into place); the guard is the list of paths a
+/// signal removes: a `*.tmp` directory with its contents, a file, or an
+/// empty directory.
 pub fn hold() -> MutexGuard<'static, Vec<PathBuf>> {
     CLEANUP.lock().unwrap_or_else(|e| e.into_inner())
 }

@@ -156,12 +156,18 @@ pub fn run(a: RunArgs) -> Result<ExitCode, CliError> {
     }
     interrupt::install();
     let existed = out.is_dir();
-    let unit = RunDir::begin(&out)?;
-    interrupt::remove_on_signal(unit.tmp_path().to_path_buf());
-    interrupt::remove_on_signal(out.join(capsim::trace::run_dir::LOCK_NAME));
-    if !existed {
-        interrupt::remove_on_signal(out.clone());
-    }
+    // A signal that comes while the private directory is being made waits
+    // until it is registered for removal.
+    let unit = {
+        let mut held = interrupt::hold();
+        let unit = RunDir::begin(&out)?;
+        held.push(unit.tmp_path().to_path_buf());
+        held.push(out.join(capsim::trace::run_dir::LOCK_NAME));
+        if !existed {
+            held.push(out.clone());
+        }
+        unit
+    };
     let mut summaries = vec![];
     let mut traces = vec![];
     for &engine in &engines {
