@@ -34,6 +34,23 @@ fn snapshot(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
     out
 }
 
+/// The same files with the same bytes (names first, for a readable failure).
+fn assert_unchanged(now: &[(PathBuf, Vec<u8>)], before: &[(PathBuf, Vec<u8>)], what: &str) {
+    let names = |v: &[(PathBuf, Vec<u8>)]| v.iter().map(|x| x.0.clone()).collect::<Vec<_>>();
+    assert_eq!(names(now), names(before), "{what}: files differ");
+    assert!(now == before, "{what}: a file's bytes changed");
+}
+
+/// Wait (at most 20 s) until `ready`, then 50 ms more for the run to get going.
+fn wait_until(what: &str, ready: impl Fn() -> bool) {
+    let t0 = Instant::now();
+    while !ready() {
+        assert!(t0.elapsed() < Duration::from_secs(20), "never saw {what}");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    std::thread::sleep(Duration::from_millis(50));
+}
+
 fn first_run(out: &Path) {
     let o = capsim(&[
         "run",
@@ -86,10 +103,7 @@ fn a_failed_run_leaves_the_previous_output_byte_identical() {
         "params.mu=2",
     ]);
     assert_eq!(o.status.code(), Some(1), "{}", String::from_utf8_lossy(&o.stderr));
-    let now = snapshot(&out);
-    let names = |v: &[(PathBuf, Vec<u8>)]| v.iter().map(|x| x.0.clone()).collect::<Vec<_>>();
-    assert_eq!(names(&now), names(&before), "files differ");
-    assert!(now == before, "a file's bytes changed");
+    assert_unchanged(&snapshot(&out), &before, "failed run");
 }
 
 #[test]
@@ -114,24 +128,17 @@ fn an_interrupted_run_leaves_the_previous_output_and_no_temporary_files() {
             .spawn()
             .unwrap();
         // Wait until the run's private directory exists, then signal.
-        let t0 = Instant::now();
-        while !std::fs::read_dir(&out)
-            .unwrap()
-            .any(|e| e.unwrap().file_name().to_string_lossy().ends_with(".tmp"))
-        {
-            assert!(t0.elapsed() < Duration::from_secs(20), "the run never started writing");
-            std::thread::sleep(Duration::from_millis(5));
-        }
-        std::thread::sleep(Duration::from_millis(50));
+        wait_until("the run's private directory", || {
+            std::fs::read_dir(&out)
+                .unwrap()
+                .any(|e| e.unwrap().file_name().to_string_lossy().ends_with(".tmp"))
+        });
         let kill =
             Command::new("kill").args([&format!("-{signal}"), &child.id().to_string()]).status();
         assert!(kill.unwrap().success());
         let o = child.wait_with_output().unwrap();
         assert_eq!(o.status.code(), Some(code), "{}", String::from_utf8_lossy(&o.stderr));
-        let now = snapshot(&out);
-        let names = |v: &[(PathBuf, Vec<u8>)]| v.iter().map(|x| x.0.clone()).collect::<Vec<_>>();
-        assert_eq!(names(&now), names(&before), "SIG{signal}: files differ");
-        assert!(now == before, "SIG{signal}: a file's bytes changed");
+        assert_unchanged(&snapshot(&out), &before, &format!("SIG{signal}"));
     }
 }
 
@@ -153,12 +160,7 @@ fn a_second_run_into_a_busy_directory_is_refused() {
         ])
         .spawn()
         .unwrap();
-    let t0 = Instant::now();
-    while !out.join(".capsim.lock").exists() {
-        assert!(t0.elapsed() < Duration::from_secs(20));
-        std::thread::sleep(Duration::from_millis(5));
-    }
-    std::thread::sleep(Duration::from_millis(50));
+    wait_until("the lock", || out.join(".capsim.lock").exists());
     let o = capsim(&["run", "paper-fig6-rho0.9", "-q", "--out", out.to_str().unwrap()]);
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");

@@ -7,4 +7,5 @@ pub mod locate;
 pub mod optimize;
 pub mod poincare;
 pub mod sweep;
+pub mod sweep_store;
 pub mod tracking;

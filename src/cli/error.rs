@@ -62,6 +62,7 @@ impl CliError {
 
 /// Print the error once and turn it into the process's exit code.
 pub fn report(result: Result<ExitCode, CliError>) -> ExitCode {
+    super::interrupt::defer_to_handler();
     match result {
         Ok(code) => code,
         Err(e) => {

@@ -9,7 +9,7 @@ use capsim::model::Model;
 use capsim::scene::load;
 use capsim::trace::recorder::Recorder;
 use capsim::trace::run_dir::RunDir;
-use capsim::trace::{Status, Summary, csv::write_atomic};
+use capsim::trace::{Status, Summary, csv::write_atomic_in};
 
 /// `--engine`: one engine, or both on the same scene.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -139,7 +139,7 @@ fn run_engine(
     summary.provenance = Some(capsim::trace::summary::provenance(model, &argv));
     let json = serde_json::to_vec_pretty(&summary)
         .map_err(capsim::error::OutputError::encode("summary.json"))?;
-    write_atomic(&dir.join("summary.json"), &json)?;
+    write_atomic_in(&dir.join("summary.json"), &json)?;
     Ok(summary)
 }
 
@@ -237,6 +237,6 @@ fn write_html(
         tables: &[],
         back: None,
     };
-    write_atomic(path, html::run_page(&page).as_bytes())?;
+    write_atomic_in(path, html::run_page(&page).as_bytes())?;
     Ok(())
 }

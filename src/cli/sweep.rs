@@ -8,9 +8,12 @@ use clap::{Args, Subcommand};
 use capsim::analysis::locate::{Feature, locate};
 use capsim::analysis::poincare::SectionSettings;
 use capsim::analysis::sweep::{self, Manifest, SweepPoint, SweepSpec, linspace};
+use capsim::analysis::sweep_store::{
+    Staging, manifest_grid, partial_path, read_manifest, read_points,
+};
 use capsim::engine::Engine;
 use capsim::error::OutputError;
-use capsim::report::sweep::{Staging, SweepOutput, partial_path, read_manifest, read_points};
+use capsim::report::sweep::SweepOutput;
 
 use super::CliError;
 use super::sweep_check as check;
@@ -243,7 +246,12 @@ fn signals() -> (Arc<AtomicBool>, Arc<AtomicUsize>) {
 }
 
 fn merge_cmd(dirs: &[PathBuf], out: &Path, allow_gaps: bool) -> Result<ExitCode, CliError> {
-    let m = capsim::report::sweep::merge_shards(dirs, out, allow_gaps)?;
+    let (merged, points, m) = capsim::analysis::sweep_store::merge_shards(dirs, out, allow_gaps)?;
+    let (v1, v2) = manifest_grid(&merged);
+    let grid = merged.param2.as_ref().map(|_| (v1.as_slice(), v2.as_slice()));
+    let staging = Staging::begin(out)?;
+    SweepOutput { manifest: &merged, points: &points, grid }.write(staging.dir())?;
+    staging.commit(out)?;
     let gaps =
         if m.missing > 0 { format!(", {} points missing", m.missing) } else { String::new() };
     println!("merged {} shards ({} points{gaps}) -> {}", m.shards, m.points, out.display());

@@ -126,6 +126,33 @@ impl Equations {
         f1 - sin + p.rho * theta + p.v * theta_d
     }
 
+    /// Guard values of `mode` from its dynamics `d` and the cart's rate
+    /// X' (all > 0 while the mode holds; order of [`super::Guard::of`]):
+    /// stick μs+ n − D, μs− n + D, n; slip s·X', n, the slip determinant.
+    #[inline]
+    pub fn guards(&self, mode: Mode, d: &Dynamics, x_d: f64) -> [f64; 3] {
+        match mode {
+            Mode::Stick => {
+                let f = &self.friction;
+                [f.static_fwd * d.normal - d.drive, f.static_bwd * d.normal + d.drive, d.normal]
+            }
+            _ => [mode.sign() * x_d, d.normal, d.det],
+        }
+    }
+
+    /// The mode a cart at rest takes, from the stick dynamics `d`: stick if
+    /// the needed friction is inside the static cone, else slip in the
+    /// direction of the push; None on lift-off.
+    pub fn mode_at_rest(&self, d: &Dynamics) -> Option<Mode> {
+        if d.normal <= 0.0 {
+            None
+        } else if self.friction.holds(d.drive, d.normal) {
+            Some(Mode::Stick)
+        } else {
+            Some(Mode::slip(d.drive))
+        }
+    }
+
     /// Mechanical energy split (kinetic, gravitational, spring), units m g l.
     pub fn energies(&self, theta: f64, theta_d: f64, x_d: f64) -> (f64, f64, f64) {
         let kinetic = 0.5 * (self.p.lambda + 1.0) * x_d * x_d - theta.cos() * x_d * theta_d

@@ -10,5 +10,5 @@ pub mod params;
 pub use compiled::{Initial, Model, ModelParts, OdeSettings, SweepDefaults};
 pub use equations::{Dynamics, Equations, NormalForce};
 pub use friction::Friction;
-pub use mode::Mode;
+pub use mode::{Guard, Mode};
 pub use params::{Dimensionless, Physical, Scale};

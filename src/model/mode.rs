@@ -46,3 +46,28 @@ impl std::fmt::Display for Mode {
         f.write_str(self.as_str())
     }
 }
+
+/// What a guard of a contact mode watches (see `Equations::guards`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Guard {
+    /// Slip: s·X' reached zero (the capsule stops).
+    Stopped,
+    /// Stick: the needed friction left the cone forwards.
+    BreakForward,
+    /// Stick: the needed friction left the cone backwards.
+    BreakBackward,
+    /// The normal force reached zero (lift-off).
+    Liftoff,
+    /// Slip: the slip determinant reached zero (Painlevé; an error, not a mode).
+    Painleve,
+}
+
+impl Guard {
+    /// The guards of `mode`, in the order of `Equations::guards`' values.
+    pub fn of(mode: Mode) -> &'static [Guard; 3] {
+        match mode {
+            Mode::Stick => &[Guard::BreakForward, Guard::BreakBackward, Guard::Liftoff],
+            _ => &[Guard::Stopped, Guard::Liftoff, Guard::Painleve],
+        }
+    }
+}

@@ -18,7 +18,7 @@ use super::dop853::{Dop853, Stats, StepFailure, Tolerances};
 use super::events::{locate_crossing, minimize};
 use crate::control::{Input, InputState};
 use crate::error::SimError;
-use crate::model::{Dynamics, Equations, Mode, Model};
+use crate::model::{Dynamics, Equations, Guard, Mode, Model};
 
 /// State layout: θ, θ', X, X', then the running integrals of motor work
 /// ∫Tθ', damper loss ∫vθ'², friction loss ∫μn|X'| and ∫|Tθ'|.
@@ -118,16 +118,6 @@ pub struct OutputGrid {
     pub include_final: bool,
 }
 
-#[derive(Clone, Copy)]
-enum Guard {
-    Stopped,
-    BreakForward,
-    BreakBackward,
-    Liftoff,
-    /// The slip determinant reached zero (an error, not a mode).
-    Painleve,
-}
-
 struct System<'a> {
     eq: Equations,
     input: &'a Input,
@@ -160,35 +150,12 @@ impl System<'_> {
     #[inline]
     fn guards(&self, mode: Mode, tau: f64, y: &[f64; N]) -> ([f64; 3], &'static [Guard]) {
         let (d, _) = self.eval(mode, tau, y);
-        match mode {
-            Mode::Stick => {
-                let f = &self.eq.friction;
-                (
-                    [
-                        f.static_fwd * d.normal - d.drive,
-                        f.static_bwd * d.normal + d.drive,
-                        d.normal,
-                    ],
-                    &[Guard::BreakForward, Guard::BreakBackward, Guard::Liftoff],
-                )
-            }
-            _ => (
-                [mode.sign() * y[X_D], d.normal, d.det],
-                &[Guard::Stopped, Guard::Liftoff, Guard::Painleve],
-            ),
-        }
+        (self.eq.guards(mode, &d, y[X_D]), Guard::of(mode))
     }
 
     /// The mode the cart takes at rest (X' = 0) in state y, or None on lift-off.
     fn mode_at_rest(&self, tau: f64, y: &[f64; N]) -> Option<Mode> {
-        let (d, _) = self.eval(Mode::Stick, tau, y);
-        if d.normal <= 0.0 {
-            None
-        } else if self.eq.friction.holds(d.drive, d.normal) {
-            Some(Mode::Stick)
-        } else {
-            Some(Mode::slip(d.drive))
-        }
+        self.eq.mode_at_rest(&self.eval(Mode::Stick, tau, y).0)
     }
 }
 

@@ -95,7 +95,7 @@ fn paper_table(st: &TrackingStudy) -> String {
         String::from("\n## The paper's Fig. 14 against capsim (5 cycles, ODE, `rigid`)\n\n");
     let ode: Vec<_> = rigid_cases(st)
         .into_iter()
-        .filter_map(|c| c.run(Engine::Ode).and_then(|r| r.total()).map(|t| (c, t)))
+        .filter_map(|c| c.of_engine(Engine::Ode).and_then(|r| r.total()).map(|t| (c, t)))
         .collect();
     let mut rows = vec![];
     for (i, (name, p)) in PAPER.iter().enumerate() {
@@ -180,8 +180,8 @@ fn rapier_travel_gap(st: &TrackingStudy) -> Option<(f64, String)> {
     rigid_cases(st)
         .into_iter()
         .filter_map(|c| {
-            let a = c.run(Engine::Ode)?.total()?.displacement_m;
-            let b = c.run(Engine::Rapier)?.total()?.displacement_m;
+            let a = c.of_engine(Engine::Ode)?.total()?.displacement_m;
+            let b = c.of_engine(Engine::Rapier)?.total()?.displacement_m;
             Some(((b - a).abs() / a.abs().max(1e-12), c.scene.clone()))
         })
         .max_by(|x, y| x.0.total_cmp(&y.0))
@@ -190,7 +190,7 @@ fn rapier_travel_gap(st: &TrackingStudy) -> Option<(f64, String)> {
 fn reading(st: &TrackingStudy) -> String {
     let ode: Vec<_> = rigid_cases(st)
         .into_iter()
-        .filter_map(|c| c.run(Engine::Ode).and_then(|r| r.total()))
+        .filter_map(|c| c.of_engine(Engine::Ode).and_then(|r| r.total()))
         .collect();
     let [a0, b0] = ode.as_slice() else { return String::new() };
     let mut md = String::from("\n## Reading\n\n");

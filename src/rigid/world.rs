@@ -113,12 +113,7 @@ pub fn build(model: &Model, s: &EngineSettings, variant: Variant) -> Robot {
                 re(shell_mass.max(1e-9)),
                 1.0,
             )),
-        ColliderBuilder::cuboid(re(s.patch_half_width_m), re(PATCH_HALF_HEIGHT_M))
-            .density(0.0)
-            .friction(re(model.friction().static_fwd))
-            .friction_combine_rule(CoefficientCombineRule::Min)
-            .restitution(0.0)
-            .restitution_combine_rule(CoefficientCombineRule::Min),
+        contact_patch(model, s),
     );
     let cart = world.insert_body(
         RigidBodyBuilder::dynamic()
@@ -207,13 +202,7 @@ fn build_multibody(model: &Model, s: &EngineSettings) -> Robot {
             .translation(vec2(x0, PIVOT_HEIGHT_M))
             .can_sleep(false)
             .additional_mass_properties(MassProperties::new(Vector::ZERO, re(p.big_m_kg), 1.0)),
-        ColliderBuilder::cuboid(re(s.patch_half_width_m), re(PATCH_HALF_HEIGHT_M))
-            .translation(vec2(0.0, PATCH_HALF_HEIGHT_M - PIVOT_HEIGHT_M))
-            .density(0.0)
-            .friction(re(model.friction().static_fwd))
-            .friction_combine_rule(CoefficientCombineRule::Min)
-            .restitution(0.0)
-            .restitution_combine_rule(CoefficientCombineRule::Min),
+        contact_patch(model, s).translation(vec2(0.0, PATCH_HALF_HEIGHT_M - PIVOT_HEIGHT_M)),
     );
     let pendulum = world.insert_body(
         RigidBodyBuilder::dynamic()
@@ -300,4 +289,16 @@ pub fn velocity(r: &Robot) -> [f64; 3] {
         }
         None => [0.0; 3],
     }
+}
+
+/// The shell's flat contact patch: massless, the friction coefficient the
+/// engine sets each step (pair rule Min with the floor's huge value), no
+/// restitution.
+fn contact_patch(model: &Model, s: &EngineSettings) -> ColliderBuilder {
+    ColliderBuilder::cuboid(re(s.patch_half_width_m), re(PATCH_HALF_HEIGHT_M))
+        .density(0.0)
+        .friction(re(model.friction().static_fwd))
+        .friction_combine_rule(CoefficientCombineRule::Min)
+        .restitution(0.0)
+        .restitution_combine_rule(CoefficientCombineRule::Min)
 }

@@ -66,7 +66,7 @@ pub struct TrackingCase {
 
 impl TrackingCase {
     /// The run of `engine`, if made.
-    pub fn run(&self, engine: Engine) -> Option<&TrackingRun> {
+    pub fn of_engine(&self, engine: Engine) -> Option<&TrackingRun> {
         self.runs.iter().find(|r| r.engine == engine)
     }
 }

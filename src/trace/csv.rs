@@ -44,13 +44,21 @@ pub fn private_sibling(path: &Path, tag: &str) -> PathBuf {
     path.with_file_name(format!(".{name}.{}.{n}.{tag}", std::process::id()))
 }
 
-/// Write `bytes` to `path` through a private temporary sibling and a rename.
+/// Write `bytes` to `path` through a private temporary sibling and a rename
+/// (making the parent directories first).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
     if let Some(dir) = path.parent()
         && !dir.as_os_str().is_empty()
     {
         fs::create_dir_all(dir).map_err(io(dir))?;
     }
+    write_atomic_in(path, bytes)
+}
+
+/// [`write_atomic`] into a directory that must exist already (a run's
+/// private directory: if an interrupt removed it, this fails rather than
+/// making it again).
+pub fn write_atomic_in(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
     let tmp: PathBuf = private_sibling(path, "partial");
     let result = (|| {
         let mut f = fs::File::create(&tmp)?;

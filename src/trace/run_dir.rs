@@ -57,8 +57,10 @@ impl RunDir {
 
     /// Where one part (e.g. `ode`) is written until the commit.
     pub fn part(&self, name: &str) -> Result<PathBuf, OutputError> {
+        // `create_dir`, not `create_dir_all`: a private directory removed by
+        // an interrupt is not made again.
         let p = self.tmp.join(name);
-        fs::create_dir_all(&p).map_err(io(&p))?;
+        fs::create_dir(&p).map_err(io(&p))?;
         Ok(p)
     }
 

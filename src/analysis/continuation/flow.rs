@@ -12,7 +12,7 @@
 
 use crate::control::{Input, InputState};
 use crate::error::SimError;
-use crate::model::{Dynamics, Equations, Mode, Model};
+use crate::model::{Dynamics, Equations, Guard, Mode, Model};
 use crate::ode::dop853::{Dop853, StepFailure, Tolerances};
 use crate::ode::events::locate_crossing;
 
@@ -103,15 +103,6 @@ impl MapImage {
     }
 }
 
-#[derive(Clone, Copy)]
-enum Guard {
-    Stopped,
-    BreakForward,
-    BreakBackward,
-    Liftoff,
-    Painleve,
-}
-
 /// The map of one model (one parameter set).
 pub struct Flow<'a> {
     eq: Equations,
@@ -182,37 +173,14 @@ impl<'a> Flow<'a> {
         out
     }
 
-    /// Guard values in `mode` (all > 0 while it holds), as in stick_slip.
+    /// Guard values in `mode` (all > 0 while it holds): the model's rules.
     fn guards(&self, mode: Mode, tau: f64, z: [f64; 3]) -> ([f64; 3], &'static [Guard]) {
         let d = self.dynamics(mode, tau, z);
-        match mode {
-            Mode::Stick => {
-                let f = &self.eq.friction;
-                (
-                    [
-                        f.static_fwd * d.normal - d.drive,
-                        f.static_bwd * d.normal + d.drive,
-                        d.normal,
-                    ],
-                    &[Guard::BreakForward, Guard::BreakBackward, Guard::Liftoff],
-                )
-            }
-            _ => (
-                [mode.sign() * z[2], d.normal, d.det],
-                &[Guard::Stopped, Guard::Liftoff, Guard::Painleve],
-            ),
-        }
+        (self.eq.guards(mode, &d, z[2]), Guard::of(mode))
     }
 
     fn mode_at_rest(&self, tau: f64, z: [f64; 3]) -> Option<Mode> {
-        let d = self.dynamics(Mode::Stick, tau, z);
-        if d.normal <= 0.0 {
-            None
-        } else if self.eq.friction.holds(d.drive, d.normal) {
-            Some(Mode::Stick)
-        } else {
-            Some(Mode::slip(d.drive))
-        }
+        self.eq.mode_at_rest(&self.dynamics(Mode::Stick, tau, z))
     }
 
     /// The mode a section state starts in (slip by the sign of X', else the mode at rest).

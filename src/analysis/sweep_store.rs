@@ -1,0 +1,341 @@
+//! A sweep's directory on disk: staging it as one unit (a private temporary
+//! directory beside `--out` under an advisory lock), reading its points back
+//! for `--resume`, and checking and joining shards for `sweep merge`. The
+//! files themselves are rendered by `report::sweep`.
+
+use std::collections::BTreeMap;
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use crate::analysis::poincare::{Section, SectionOutcome, SectionPoint};
+use crate::analysis::sweep::{Manifest, SweepPoint, linspace};
+use crate::error::OutputError;
+use crate::study::StudyError;
+
+fn io(path: &Path) -> impl FnOnce(std::io::Error) -> StudyError + '_ {
+    move |source| StudyError::Output(OutputError::Io { path: path.to_path_buf(), source })
+}
+
+/// A private temporary directory beside `--out`, holding an advisory lock on
+/// `--out` (released by the kernel however the process ends), that becomes
+/// `--out` (or `--out.partial`) as a whole by [`Staging::commit`].
+pub struct Staging {
+    tmp: PathBuf,
+    _lock: fs::File,
+}
+
+/// `--out` with `.partial` appended: where an interrupted run's points go
+/// when `--out` already holds a complete result.
+pub fn partial_path(out: &Path) -> PathBuf {
+    let mut s = out.as_os_str().to_owned();
+    s.push(".partial");
+    PathBuf::from(s)
+}
+
+fn sibling(out: &Path, tag: &str) -> Result<PathBuf, StudyError> {
+    let name = out.file_name().ok_or_else(|| {
+        StudyError::Input(format!("--out {}: give a directory name", out.display()))
+    })?;
+    let parent = out.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    Ok(parent.join(format!(".{}.{tag}", name.to_string_lossy())))
+}
+
+impl Staging {
+    /// Check `--out`, take its lock and make the staging directory; nothing
+    /// is computed before this succeeds.
+    pub fn begin(out: &Path) -> Result<Staging, StudyError> {
+        if out.exists() && !out.is_dir() {
+            return Err(StudyError::Input(format!(
+                "--out {}: is a file; give a directory (it is created if missing)",
+                out.display()
+            )));
+        }
+        let lock_path = sibling(out, "lock")?;
+        if let Some(parent) = lock_path.parent() {
+            fs::create_dir_all(parent).map_err(io(parent))?;
+        }
+        let lock = fs::File::create(&lock_path).map_err(io(&lock_path))?;
+        match lock.try_lock() {
+            Ok(()) => {}
+            Err(fs::TryLockError::WouldBlock) => {
+                return Err(StudyError::Input(format!(
+                    "--out {}: another capsim process is writing it (lock {}); wait for it or use another --out",
+                    out.display(),
+                    lock_path.display()
+                )));
+            }
+            Err(fs::TryLockError::Error(e)) => return Err(io(&lock_path)(e)),
+        }
+        let tmp = sibling(out, &format!("tmp-{}", std::process::id()))?;
+        if tmp.exists() {
+            fs::remove_dir_all(&tmp).map_err(io(&tmp))?;
+        }
+        fs::create_dir(&tmp).map_err(io(&tmp))?;
+        Ok(Staging { tmp, _lock: lock })
+    }
+
+    /// The staging directory to write into.
+    pub fn dir(&self) -> &Path {
+        &self.tmp
+    }
+
+    /// Move the staging directory to `to`, replacing what was there.
+    pub fn commit(self, to: &Path) -> Result<(), StudyError> {
+        if to.exists() {
+            let old = sibling(to, &format!("old-{}", std::process::id()))?;
+            if old.exists() {
+                fs::remove_dir_all(&old).map_err(io(&old))?;
+            }
+            fs::rename(to, &old).map_err(io(to))?;
+            fs::rename(&self.tmp, to).map_err(io(to))?;
+            fs::remove_dir_all(&old).map_err(io(&old))?;
+        } else {
+            fs::rename(&self.tmp, to).map_err(io(to))?;
+        }
+        Ok(())
+    }
+}
+
+impl Drop for Staging {
+    fn drop(&mut self) {
+        // After a commit the directory is gone; on an error path it is removed.
+        let _ = fs::remove_dir_all(&self.tmp);
+    }
+}
+
+/// The manifest in `dir`, or None when there is none.
+pub fn read_manifest(dir: &Path) -> Result<Option<Manifest>, StudyError> {
+    let path = dir.join("manifest.json");
+    if !path.exists() {
+        return Ok(None);
+    }
+    let text = fs::read_to_string(&path).map_err(io(&path))?;
+    serde_json::from_str(&text)
+        .map(Some)
+        .map_err(|e| StudyError::Input(format!("{}: not a capsim manifest: {e}", path.display())))
+}
+
+fn bad(path: &Path, line: usize, what: &str) -> StudyError {
+    StudyError::Input(format!("{}:{line}: {what}", path.display()))
+}
+
+type Columns = BTreeMap<String, usize>;
+
+fn columns(path: &Path, r: &mut csv::Reader<fs::File>) -> Result<Columns, StudyError> {
+    let h = r.headers().map_err(|e| bad(path, 1, &e.to_string()))?;
+    Ok(h.iter().enumerate().map(|(i, c)| (c.to_string(), i)).collect())
+}
+
+fn field<T: std::str::FromStr>(
+    path: &Path,
+    line: usize,
+    cols: &Columns,
+    rec: &csv::StringRecord,
+    name: &str,
+) -> Result<T, StudyError> {
+    let text = cols.get(name).and_then(|&i| rec.get(i));
+    text.and_then(|t| t.parse().ok())
+        .ok_or_else(|| bad(path, line, &format!("column {name}: `{}`", text.unwrap_or(""))))
+}
+
+fn read_section_points(dir: &Path) -> Result<BTreeMap<usize, Vec<SectionPoint>>, StudyError> {
+    let path = dir.join("poincare.csv");
+    let mut r = csv::Reader::from_path(&path).map_err(|e| bad(&path, 0, &e.to_string()))?;
+    let cols = columns(&path, &mut r)?;
+    let mut by_index: BTreeMap<usize, Vec<SectionPoint>> = BTreeMap::new();
+    for (n, rec) in r.records().enumerate() {
+        let line = n + 2;
+        let rec = rec.map_err(|e| bad(&path, line, &e.to_string()))?;
+        let f = |name: &str| field::<f64>(&path, line, &cols, &rec, name);
+        let q = SectionPoint {
+            k: field(&path, line, &cols, &rec, "k")?,
+            t_s: f("t_s")?,
+            theta_rad: f("theta_rad")?,
+            theta_dot_rad_s: f("theta_dot_rad_s")?,
+            x_m: f("x_m")?,
+            x_dot_m_s: f("x_dot_m_s")?,
+        };
+        by_index.entry(field(&path, line, &cols, &rec, "index")?).or_default().push(q);
+    }
+    Ok(by_index)
+}
+
+fn parse_outcome(label: &str, message: &str) -> Option<SectionOutcome> {
+    match label {
+        "ok" => Some(SectionOutcome::Ok),
+        "liftoff" => message
+            .strip_prefix("lift-off at t = ")
+            .and_then(|t| t.strip_suffix(" s"))
+            .and_then(|t| t.parse().ok())
+            .map(SectionOutcome::Liftoff),
+        "error" => Some(SectionOutcome::Error(message.to_string())),
+        _ => None,
+    }
+}
+
+/// The points of a sweep directory, exactly as written (numbers are written
+/// in Rust's shortest round-trip form, so they read back bit for bit).
+pub fn read_points(dir: &Path) -> Result<Vec<SweepPoint>, StudyError> {
+    let mut sections = read_section_points(dir)?;
+    let path = dir.join("sweep.csv");
+    let mut r = csv::Reader::from_path(&path).map_err(|e| bad(&path, 0, &e.to_string()))?;
+    let cols = columns(&path, &mut r)?;
+    let mut out = vec![];
+    for (n, rec) in r.records().enumerate() {
+        let line = n + 2;
+        let rec = rec.map_err(|e| bad(&path, line, &e.to_string()))?;
+        let f = |name: &str| field::<f64>(&path, line, &cols, &rec, name);
+        let text = |name: &str| cols.get(name).and_then(|&i| rec.get(i)).unwrap_or("");
+        let index: usize = field(&path, line, &cols, &rec, "index")?;
+        let outcome = parse_outcome(text("outcome"), text("message"))
+            .ok_or_else(|| bad(&path, line, &format!("outcome `{}`", text("outcome"))))?;
+        let period = match text("period") {
+            "none" => None,
+            _ => Some(field(&path, line, &cols, &rec, "period")?),
+        };
+        let value2 = match text("value2") {
+            "" => None,
+            _ => Some(f("value2")?),
+        };
+        let section = Section {
+            outcome,
+            points: sections.remove(&index).unwrap_or_default(),
+            period,
+            avg_velocity_m_s: f("avg_velocity_m_s")?,
+            stick_fraction: f("stick_fraction")?,
+            stick_phases_per_period: f("stick_phases_per_period")?,
+            min_normal_force_n: f("min_normal_force_n")?,
+            transient_periods: field(&path, line, &cols, &rec, "transient_periods")?,
+        };
+        let n_points: usize = field(&path, line, &cols, &rec, "n_points")?;
+        if n_points != section.points.len() {
+            return Err(bad(&path, line, "n_points disagrees with poincare.csv"));
+        }
+        out.push(SweepPoint { index, value: f("value")?, value2, section });
+    }
+    Ok(out)
+}
+
+/// The value grids a manifest describes (the second empty for a sweep).
+pub fn manifest_grid(m: &Manifest) -> (Vec<f64>, Vec<f64>) {
+    let v2 = match (m.range2, m.steps2) {
+        (Some([a, b]), Some(n)) => linspace(a, b, n),
+        _ => vec![],
+    };
+    (linspace(m.range[0], m.range[1], m.steps), v2)
+}
+
+/// What `merge_shards` joined.
+#[derive(Debug, Clone)]
+pub struct Merged {
+    /// Shards joined.
+    pub shards: usize,
+    /// Points in the result.
+    pub points: usize,
+    /// Points of the full sweep missing from the result (`--allow-gaps`).
+    pub missing: usize,
+}
+
+/// The manifests of `dirs`, checked to be distinct shards of one sweep.
+fn shard_manifests(dirs: &[PathBuf]) -> Result<Vec<(PathBuf, Manifest)>, StudyError> {
+    let input = |m: String| StudyError::Input(format!("sweep merge: {m}"));
+    let mut manifests: Vec<(PathBuf, Manifest)> = vec![];
+    for d in dirs {
+        let m = read_manifest(d)?.ok_or_else(|| {
+            input(format!("{}: no manifest.json (not a shard written by this capsim)", d.display()))
+        })?;
+        if let Some((d0, m0)) = manifests.first()
+            && let Some(why) = m0.mismatch(&m, false)
+        {
+            return Err(input(format!(
+                "{} and {} are not shards of one sweep ({why})",
+                d0.display(),
+                d.display()
+            )));
+        }
+        if let Some((dj, _)) = manifests.iter().find(|(_, mj)| mj.shard == m.shard) {
+            return Err(input(format!(
+                "{} and {} are both shard {}/{}",
+                dj.display(),
+                d.display(),
+                m.shard[0],
+                m.shard[1]
+            )));
+        }
+        manifests.push((d.clone(), m));
+    }
+    Ok(manifests)
+}
+
+/// Join shard directories of one sweep: every shard must carry a manifest of
+/// the same sweep, each shard 0..N exactly once and complete, unless
+/// `allow_gaps`. Returns the merged manifest and points (the caller renders
+/// them into `out`; nothing is written here).
+pub fn merge_shards(
+    dirs: &[PathBuf],
+    out: &Path,
+    allow_gaps: bool,
+) -> Result<(Manifest, Vec<SweepPoint>, Merged), StudyError> {
+    let input = |m: String| StudyError::Input(format!("sweep merge: {m}"));
+    if dirs.is_empty() {
+        return Err(input("give the shard directories".into()));
+    }
+    if out.exists() && !out.is_dir() {
+        return Err(input(format!("--out {}: is a file; give a directory", out.display())));
+    }
+    let manifests = shard_manifests(dirs)?;
+    let m0 = manifests[0].1.clone();
+    let n = m0.shard[1];
+    let missing: Vec<String> = (0..n)
+        .filter(|i| !manifests.iter().any(|(_, m)| m.shard[0] == *i))
+        .map(|i| format!("{i}/{n}"))
+        .collect();
+    let incomplete: Vec<String> = manifests
+        .iter()
+        .filter(|(_, m)| !m.complete)
+        .map(|(d, m)| {
+            format!("{} ({} of {} points)", d.display(), m.done, m.points[1] - m.points[0])
+        })
+        .collect();
+    if !allow_gaps && !missing.is_empty() {
+        return Err(input(format!(
+            "missing shard(s) {} (or pass --allow-gaps)",
+            missing.join(", ")
+        )));
+    }
+    if !allow_gaps && !incomplete.is_empty() {
+        return Err(input(format!(
+            "incomplete shard(s): {} (finish them with --resume, or pass --allow-gaps)",
+            incomplete.join(", ")
+        )));
+    }
+    let mut points: Vec<SweepPoint> = vec![];
+    for (d, m) in &manifests {
+        let pts = read_points(d)?;
+        if let Some(p) = pts.iter().find(|p| p.index < m.points[0] || p.index >= m.points[1]) {
+            return Err(input(format!(
+                "{}: point {} is outside its shard's {}..{}",
+                d.display(),
+                p.index,
+                m.points[0],
+                m.points[1]
+            )));
+        }
+        points.extend(pts);
+    }
+    points.sort_by_key(|p| p.index);
+    if let Some(w) = points.windows(2).find(|w| w[0].index == w[1].index) {
+        return Err(input(format!("index {} appears twice", w[0].index)));
+    }
+    let total = m0.steps * m0.steps2.unwrap_or(1);
+    let merged = Manifest {
+        shard: [0, 1],
+        points: [0, total],
+        done: points.len(),
+        complete: points.len() == total,
+        ..m0.clone()
+    };
+    let summary =
+        Merged { shards: manifests.len(), points: points.len(), missing: total - points.len() };
+    Ok((merged, points, summary))
+}
