@@ -14,6 +14,8 @@ pub enum What {
     Sweep,
     /// A 100 x 100 (rho, v) regime map: --transient auto against a fixed transient.
     Map,
+    /// A whole `capsim run` process (100 periods, trace.csv written) against the solve inside it.
+    Run,
     All,
 }
 
@@ -47,6 +49,9 @@ pub fn bench(a: BenchArgs) -> Result<ExitCode, CliError> {
     }
     if matches!(a.what, What::Sweep | What::All) {
         print!("{}", capsim::bench::sweep(repeats.min(3), 4)?);
+    }
+    if matches!(a.what, What::Run | What::All) {
+        print!("{}", super::bench_run::process_vs_solve(repeats.max(5))?);
     }
     if matches!(a.what, What::Map) {
         print!("{}", capsim::bench::map(repeats.min(5), size, record)?);

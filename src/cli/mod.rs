@@ -3,6 +3,7 @@
 
 mod basins;
 mod bench;
+mod bench_run;
 mod claims;
 mod completions;
 mod continue_cmd;

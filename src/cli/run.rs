@@ -120,7 +120,16 @@ fn run_engine(
     keep: Option<&mut capsim::trace::Trace>,
 ) -> Result<Summary, CliError> {
     let bar = progress_bar(model, engine, quiet);
-    let tick = |t_s: f64| bar.set_position((t_s * 1e3) as u64);
+    // The bar moves in steps of 0.1 % of the run: telling it every sample
+    // cost 6 % of a 100-period run's CPU time even when it is hidden.
+    let (step_ms, next) = (bar.length().unwrap_or(1).div_ceil(1000), std::cell::Cell::new(0));
+    let tick = |t_s: f64| {
+        let ms = (t_s * 1e3) as u64;
+        if !quiet && ms >= next.get() {
+            bar.set_position(ms);
+            next.set(ms + step_ms);
+        }
+    };
     let mut rec = Recorder::create(model, dir, &tick)?;
     let every = (capsim::plan::trace_rows(model, engine) / HTML_MAX_SAMPLES).ceil().max(1.0);
     let mut tee = Tee { rec: &mut rec, keep: keep.map(|t| (t, every as u64)), n: 0, last: None };

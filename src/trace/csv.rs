@@ -81,24 +81,16 @@ pub fn csv_bytes<R: AsRef<[String]>>(rows: &[R]) -> Result<Vec<u8>, csv::Error> 
     w.into_inner().map_err(|e| e.into_error().into())
 }
 
-/// One row of trace.csv (each f64 in its shortest round-trip form, as the
-/// `ryu` crate writes it: about ten times faster than `Display`, and it
-/// parses back to the same bits), the mode as `slip+`, `slip-` or `stick`,
-/// appended to `row` with its newline.
+/// One row of trace.csv (each f64 in its shortest round-trip form, as
+/// `zmij` writes it: about ten times faster than `Display` and twice as fast
+/// as `ryu`, and it parses back to the same bits), the mode as `slip+`,
+/// `slip-` or `stick`, appended to `row` with its newline.
 pub fn sample_row(s: &Sample, row: &mut String) {
     // The numeric columns in order; `mode` goes after the seventh (X).
     let all = crate::export::numeric_row(s);
     let (nums, rest) = all.split_at(7);
-    let mut buf = ryu::Buffer::new();
-    let mut num = |row: &mut String, v: f64| {
-        if v.is_finite() {
-            let t = buf.format_finite(v);
-            // ryu writes whole numbers as `1.0`; keep them short like `1`.
-            row.push_str(t.strip_suffix(".0").unwrap_or(t));
-        } else {
-            row.push_str(&v.to_string());
-        }
-    };
+    let mut buf = zmij::Buffer::new();
+    let mut num = |row: &mut String, v: f64| push_f64(row, &mut buf, v);
     for &v in nums {
         num(row, v);
         row.push(',');
@@ -109,6 +101,28 @@ pub fn sample_row(s: &Sample, row: &mut String) {
         num(row, v);
     }
     row.push('\n');
+}
+
+/// `v` as trace.csv writes it: whole numbers without `.0` (`1`, not `1.0`),
+/// positive exponents without `+` (`1e22`): the text the files have always
+/// had, so old files compare byte for byte.
+fn push_f64(row: &mut String, buf: &mut zmij::Buffer, v: f64) {
+    if !v.is_finite() {
+        row.push_str(&v.to_string());
+        return;
+    }
+    let t = buf.format_finite(v);
+    let t = t.strip_suffix(".0").unwrap_or(t);
+    // `+` appears only in `e+NN`, which zmij writes from 1e16 on: most
+    // numbers skip the search (this runs for every number of the trace).
+    let plus = if v.abs() >= 1e15 { t.find('+') } else { None };
+    match plus {
+        Some(plus) => {
+            row.push_str(&t[..plus]);
+            row.push_str(&t[plus + 1..]);
+        }
+        None => row.push_str(t),
+    }
 }
 
 /// The header line of trace.csv.
@@ -128,56 +142,134 @@ pub fn trace_csv(trace: &Trace) -> Result<Vec<u8>, OutputError> {
     Ok(out.into_bytes())
 }
 
+/// Samples per batch handed to the writer thread (about 40 kB).
+const BATCH: usize = 256;
+/// Batches in flight at most: memory stays flat however long the run.
+const IN_FLIGHT: usize = 8;
+
 /// Streams samples to a trace.csv as an engine produces them (memory flat in
-/// the run's length). The first I/O error is kept and returned by
-/// [`TraceWriter::finish`]; later samples are dropped.
+/// the run's length). Formatting the numbers costs more than the ODE solve
+/// that makes them, so batches of samples go to a thread that formats and
+/// writes while the engine goes on. The first I/O error is kept and returned
+/// by [`TraceWriter::finish`]; later samples are dropped.
 pub struct TraceWriter {
     path: PathBuf,
-    out: std::io::BufWriter<fs::File>,
-    row: String,
-    error: Option<std::io::Error>,
+    batch: Vec<Sample>,
+    to_writer: Option<std::sync::mpsc::SyncSender<Vec<Sample>>>,
+    writer: Option<std::thread::JoinHandle<std::io::Result<()>>>,
 }
 
 impl TraceWriter {
-    /// Create `path` and write the header.
+    /// Create `path`, write the header and start the writer thread.
     pub fn create(path: &Path) -> Result<TraceWriter, OutputError> {
         let f = fs::File::create(path).map_err(io(path))?;
-        let mut w = TraceWriter {
+        let (tx, rx) = std::sync::mpsc::sync_channel::<Vec<Sample>>(IN_FLIGHT);
+        let writer = std::thread::Builder::new()
+            .name("trace.csv".into())
+            .spawn(move || write_batches(f, rx))
+            .map_err(io(path))?;
+        Ok(TraceWriter {
             path: path.to_path_buf(),
-            out: std::io::BufWriter::with_capacity(1 << 16, f),
-            row: String::with_capacity(512),
-            error: None,
-        };
-        w.write_str(&header_row());
-        Ok(w)
-    }
-
-    fn write_str(&mut self, s: &str) {
-        if self.error.is_none()
-            && let Err(e) = self.out.write_all(s.as_bytes())
-        {
-            self.error = Some(e);
-        }
+            batch: Vec::with_capacity(BATCH),
+            to_writer: Some(tx),
+            writer: Some(writer),
+        })
     }
 
     /// Append one sample.
     pub fn sample(&mut self, s: &Sample) {
-        let mut row = std::mem::take(&mut self.row);
-        row.clear();
-        sample_row(s, &mut row);
-        self.write_str(&row);
-        self.row = row;
+        self.batch.push(*s);
+        if self.batch.len() == BATCH {
+            self.send();
+        }
+    }
+
+    fn send(&mut self) {
+        let batch = std::mem::replace(&mut self.batch, Vec::with_capacity(BATCH));
+        // A writer that stopped on an error has hung up: its error is what
+        // `finish` reports, so the batch is dropped here.
+        if let Some(tx) = &self.to_writer {
+            let _ = tx.send(batch);
+        }
     }
 
     /// Flush and sync; the first error of the run, if any.
     pub fn finish(mut self) -> Result<(), OutputError> {
-        if let Some(e) = self.error.take() {
-            return Err(OutputError::Io { path: self.path, source: e });
+        if !self.batch.is_empty() {
+            self.send();
         }
-        let r = self.out.flush().and_then(|_| self.out.get_ref().sync_data());
-        r.map_err(|source| OutputError::Io { path: self.path.clone(), source })
+        self.to_writer = None;
+        let done = self.writer.take().map(|w| w.join());
+        match done {
+            Some(Ok(Ok(()))) | None => Ok(()),
+            Some(Ok(Err(source))) => Err(OutputError::Io { path: self.path.clone(), source }),
+            Some(Err(_)) => Err(OutputError::Io {
+                path: self.path.clone(),
+                source: std::io::Error::other("the trace writer thread stopped"),
+            }),
+        }
     }
 }
+
+impl Drop for TraceWriter {
+    /// A run that failed still waits for its writer, so that nothing writes
+    /// into the run's private directory once the caller removes it.
+    fn drop(&mut self) {
+        self.to_writer = None;
+        if let Some(w) = self.writer.take() {
+            let _ = w.join();
+        }
+    }
+}
+
+/// Bytes between two starts of write-back (see [`start_writeback`]).
+const WRITEBACK_EVERY: u64 = 1 << 18;
+
+/// The writer thread: the header, then each batch formatted and written in
+/// order (a batch is one `write`, so no second buffer); synced when the
+/// sender hangs up. Stops at the first error.
+fn write_batches(
+    mut f: fs::File,
+    rx: std::sync::mpsc::Receiver<Vec<Sample>>,
+) -> std::io::Result<()> {
+    let header = header_row();
+    f.write_all(header.as_bytes())?;
+    let (mut written, mut synced) = (header.len() as u64, 0);
+    let mut text = String::with_capacity(BATCH * 400);
+    for batch in rx {
+        text.clear();
+        for s in &batch {
+            sample_row(s, &mut text);
+        }
+        f.write_all(text.as_bytes())?;
+        written += text.len() as u64;
+        if written - synced >= WRITEBACK_EVERY {
+            start_writeback(&f, synced, written);
+            synced = written;
+        }
+    }
+    f.sync_data()
+}
+
+/// Ask the kernel to start writing bytes `from..to` of `f` to disk without
+/// waiting (Linux's `sync_file_range`): the final `sync_data` then waits for
+/// the tail only (on a 2.2 MB trace, ~1 ms less of the run's end). Advice:
+/// an error here changes nothing, `sync_data` reports what matters.
+#[cfg(target_os = "linux")]
+fn start_writeback(f: &fs::File, from: u64, to: u64) {
+    use std::os::fd::AsRawFd;
+    let (Ok(from), Ok(len)) = (i64::try_from(from), i64::try_from(to - from)) else {
+        return;
+    };
+    // SAFETY: a system call on a descriptor that `f` keeps open for the call;
+    // it reads and writes no memory of this process.
+    unsafe {
+        libc::sync_file_range(f.as_raw_fd(), from, len, libc::SYNC_FILE_RANGE_WRITE);
+    }
+}
+
+#[cfg(not(target_os = "linux"))]
+fn start_writeback(_: &fs::File, _: u64, _: u64) {}
 
 /// Write `DIR/trace.csv` and `DIR/summary.json`.
 pub fn write_run(dir: &Path, trace: &Trace, summary: &Summary) -> Result<(), OutputError> {
@@ -188,4 +280,53 @@ pub fn write_run(dir: &Path, trace: &Trace, summary: &Summary) -> Result<(), Out
         .map_err(|source| OutputError::Json { path: json_path.clone(), source })?;
     write_atomic(&csv_path, &bytes)?;
     write_atomic(&json_path, &json)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::push_f64;
+
+    fn text(v: f64) -> String {
+        let mut row = String::new();
+        push_f64(&mut row, &mut zmij::Buffer::new(), v);
+        row
+    }
+
+    #[test]
+    fn numbers_keep_the_text_trace_csv_always_had() {
+        // What ryu and `Display` wrote before zmij: whole numbers without
+        // `.0`, exponents without `+`.
+        let cases = [
+            (1.0, "1"),
+            (-0.0, "-0"),
+            (0.0, "0"),
+            (100.0, "100"),
+            (0.1, "0.1"),
+            (1e-5, "0.00001"),
+            (1e-7, "1e-7"),
+            (-2.5e-12, "-2.5e-12"),
+            (1e15, "1000000000000000"),
+            (1e16, "1e16"),
+            (-1.2345678901234568e17, "-1.2345678901234568e17"),
+            (f64::MAX, "1.7976931348623157e308"),
+            (5e-324, "5e-324"),
+            (f64::NAN, "NaN"),
+            (f64::INFINITY, "inf"),
+            (f64::NEG_INFINITY, "-inf"),
+        ];
+        for (v, want) in cases {
+            assert_eq!(text(v), want, "{v:e}");
+        }
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn every_finite_f64_parses_back_to_its_bits(bits in proptest::num::u64::ANY) {
+            let v = f64::from_bits(bits);
+            proptest::prop_assume!(v.is_finite());
+            let t = text(v);
+            proptest::prop_assert!(!t.contains('+'), "{}", t);
+            proptest::prop_assert_eq!(t.parse::<f64>().unwrap().to_bits(), bits);
+        }
+    }
 }

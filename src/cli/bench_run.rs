@@ -1,0 +1,109 @@
+//! `capsim bench run`: the whole `capsim run` process (start, scene, solve,
+//! trace.csv and summary.json written and synced, commit) against the solve
+//! inside it, measured in alternation so both see the same machine load.
+
+use std::fmt::Write;
+use std::path::Path;
+use std::process::Command;
+use std::time::Instant;
+
+use super::CliError;
+use capsim::error::OutputError;
+
+const SCENE: &str = "paper-fig6-rho0.9";
+/// The same problem as `capsim bench ode`.
+const SETS: [&str; 2] = ["ode.rtol=1e-10", "run.duration_periods=100"];
+
+/// Median of `v` (seconds), sorted in place.
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// CPU time (user + system) of this process's finished children so far, s
+/// (Linux's /proc/self/stat, 10 ms ticks: only a sum over many runs means
+/// something), or None elsewhere.
+fn children_cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    let rest = stat.rsplit_once(')')?.1;
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ticks = f.get(13)?.parse::<f64>().ok()? + f.get(14)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0)
+}
+
+/// One `capsim run` of the benchmark problem into `out`, timed (s).
+fn one_process(exe: &Path, out: &Path) -> Result<f64, CliError> {
+    let mut cmd = Command::new(exe);
+    cmd.args(["run", SCENE, "-q", "--out"]).arg(out);
+    for s in SETS {
+        cmd.args(["--set", s]);
+    }
+    let t = Instant::now();
+    let status = cmd.status().map_err(|source| OutputError::Io { path: exe.into(), source })?;
+    let dt = t.elapsed().as_secs_f64();
+    if !status.success() {
+        return Err(CliError::Failed(format!("`{} run {SCENE}` failed: {status}", exe.display())));
+    }
+    Ok(dt)
+}
+
+/// `repeats` rounds, each a whole process, then the solve with the trace
+/// sampled, then the solve alone; medians and their ratios.
+pub fn process_vs_solve(repeats: usize) -> Result<String, CliError> {
+    let exe = std::env::current_exe()
+        .map_err(|source| OutputError::Io { path: "capsim".into(), source })?;
+    let sets: Vec<String> = SETS.iter().map(|s| s.to_string()).collect();
+    let model = capsim::scene::load(SCENE, &sets)?;
+    let scratch = capsim::trace::csv::private_sibling(&std::env::temp_dir().join("bench"), "run");
+    let out = scratch.join("out");
+    let none = capsim::ode::OutputGrid { start: 0.0, step: f64::INFINITY, include_final: true };
+    let solve = || capsim::ode::simulate(&model, model.duration_tau(), none, &mut |_| {});
+    let sampled = || capsim::ode::run(&model);
+    let sim = |e| CliError::Sim { context: format!("ode engine on scene `{SCENE}`"), source: e };
+    // Warm-up: the binary in the page cache, the output directory made.
+    one_process(&exe, &out)?;
+    let (mut p, mut r, mut s, mut a) = (vec![], vec![], vec![], vec![]);
+    let cpu0 = children_cpu_seconds();
+    let result = (0..repeats.max(1)).try_for_each(|i| {
+        p.push(one_process(&exe, &scratch.join(format!("fresh-{i}")))?);
+        r.push(one_process(&exe, &out)?);
+        let t = Instant::now();
+        sampled().map_err(sim)?;
+        s.push(t.elapsed().as_secs_f64());
+        let t = Instant::now();
+        solve().map_err(sim)?;
+        a.push(t.elapsed().as_secs_f64());
+        Ok::<(), CliError>(())
+    });
+    let runs = (p.len() + r.len()).max(1) as f64;
+    let cpu = children_cpu_seconds().zip(cpu0).map(|(b, a0)| (b - a0) / runs);
+    let _ = std::fs::remove_dir_all(&scratch);
+    result?;
+    let (p, r, s, a) = (median(&mut p), median(&mut r), median(&mut s), median(&mut a));
+    let mut text = format!(
+        "capsim run {SCENE} (100 periods, rtol 1e-10; trace.csv written and synced), medians of {} alternating rounds:\n",
+        repeats.max(1)
+    );
+    let _ = writeln!(text, "  whole process, into a new directory: {:.3} ms", p * 1e3);
+    let _ = writeln!(
+        text,
+        "  whole process, replacing the previous results: {:.3} ms (+ removing the old 2.2 MB trace: the file system's cost)",
+        r * 1e3
+    );
+    if let Some(cpu) = cpu {
+        let _ = writeln!(text, "    (CPU per process, mean: {:.1} ms)", cpu * 1e3);
+    }
+    let _ = writeln!(
+        text,
+        "  the solve with the trace sampled (no I/O): {:.3} ms; process / solve = {:.2}",
+        s * 1e3,
+        p / s
+    );
+    let _ = writeln!(
+        text,
+        "  the solve alone (final state only): {:.3} ms; process / solve = {:.2}",
+        a * 1e3,
+        p / a
+    );
+    Ok(text)
+}
