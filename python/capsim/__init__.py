@@ -153,11 +153,21 @@ class Run:
         self._switch_arrays = (raw["switch_t_s"], raw["switch_from"], raw["switch_to"])
         self._switches: Optional[List[Dict[str, Any]]] = None
         self.mode_code: np.ndarray = raw["mode_code"]
-        numeric = raw["columns"]
-        self.trace: Dict[str, np.ndarray] = {
-            name: (_MODE_ARRAY.take(self.mode_code + 1) if name == "mode" else numeric[name])
-            for name in COLUMNS
-        }
+        self._numeric: Dict[str, np.ndarray] = raw["columns"]
+        self._trace: Optional[Dict[str, np.ndarray]] = None
+
+    @property
+    def trace(self) -> Dict[str, np.ndarray]:
+        """``trace.csv``'s columns by name (made on first use: the ``mode``
+        strings cost more than the float64 views, and a script that reads
+        :attr:`mode_code` or the summary only never needs them)."""
+        if self._trace is None:
+            numeric = self._numeric
+            self._trace = {
+                name: (_MODE_ARRAY.take(self.mode_code + 1) if name == "mode" else numeric[name])
+                for name in COLUMNS
+            }
+        return self._trace
 
     @property
     def switches(self) -> List[Dict[str, Any]]:

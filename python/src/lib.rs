@@ -27,7 +27,7 @@ use capsim::engine::Engine;
 use capsim::error::{SceneError as LibSceneError, SimError};
 use capsim::model::Model;
 use capsim::study::StudyError;
-use capsim::trace::{Sample, Summary, Trace};
+use capsim::trace::{Sample, Summary, Trace, TraceObserver};
 use capsim::validate;
 
 /// See python/Cargo.toml: freed trace memory stays mapped between calls.
@@ -264,9 +264,10 @@ fn column_views<'py>(py: Python<'py>, samples: Vec<Sample>) -> PyResult<Bound<'p
 /// mode codes (int8).
 fn trace_dict<'py>(
     py: Python<'py>,
-    trace: Trace,
+    run: WithCodes,
     summary: &Summary,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let WithCodes { trace, codes } = run;
     let d = PyDict::new(py);
     d.set_item("summary", json_text(summary)?)?;
     // The switches as three arrays (t_s, from and to as mode codes); the
@@ -276,9 +277,26 @@ fn trace_dict<'py>(
     let code = capsim::export::mode_code;
     d.set_item("switch_from", PyArray1::from_vec(py, sw.iter().map(|s| code(s.from)).collect()))?;
     d.set_item("switch_to", PyArray1::from_vec(py, sw.iter().map(|s| code(s.to)).collect()))?;
-    d.set_item("mode_code", PyArray1::from_vec(py, capsim::export::mode_codes(&trace)))?;
+    d.set_item("mode_code", PyArray1::from_vec(py, codes))?;
     d.set_item("columns", column_views(py, trace.samples)?)?;
     Ok(d)
+}
+
+/// A run collected in memory, with the mode column as codes made as the
+/// samples pass (a second pass over the samples touches a megabyte again).
+struct WithCodes {
+    trace: Trace,
+    codes: Vec<i8>,
+}
+
+impl TraceObserver for WithCodes {
+    fn sample(&mut self, s: &Sample) {
+        self.trace.sample(s);
+        self.codes.push(capsim::export::mode_code(s.mode));
+    }
+    fn switch(&mut self, s: &capsim::trace::ModeSwitch) {
+        self.trace.switch(s);
+    }
 }
 
 /// Run a scene on the given engines (in order, on one loaded model, as
@@ -302,11 +320,16 @@ fn run_engines<'py>(
     for engine in engines {
         let (trace, summary) = py
             .detach(|| {
-                engine.run(&model).map(|t| {
-                    let mut s = Summary::of(&t);
-                    s.provenance = Some(capsim::trace::summary::provenance(&model, &argv));
-                    (t, s)
-                })
+                // The trace and its summary in one pass, as `capsim run`.
+                let inner =
+                    WithCodes { trace: Trace::collect(model.name(), engine.name()), codes: vec![] };
+                capsim::trace::recorder::run_observed(&model, engine, inner).map(
+                    |(mut run, meta, mut s)| {
+                        s.provenance = Some(capsim::trace::summary::provenance(&model, &argv));
+                        run.trace = run.trace.finish(meta);
+                        (run, s)
+                    },
+                )
             })
             .map_err(|e| sim_error(py, engine, model.name(), &e))?;
         out.append(trace_dict(py, trace, &summary)?)?;

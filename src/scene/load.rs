@@ -84,8 +84,13 @@ pub fn load(name_or_path: &str, overrides: &[String]) -> Result<Model, SceneErro
 
 /// Compile a scene's text with the overrides applied into a validated model.
 pub fn compile_source(src: &Source, overrides: &[Override]) -> Result<Model, SceneError> {
-    // The file alone first, so that its own errors carry its own positions.
-    toml::from_str::<SceneFile>(&src.text).map_err(|e| syntax(&src.origin, &src.text, &e))?;
+    // The file alone first, so that its own errors carry its own positions;
+    // without overrides that is all (one parse instead of three).
+    let alone =
+        toml::from_str::<SceneFile>(&src.text).map_err(|e| syntax(&src.origin, &src.text, &e))?;
+    if overrides.is_empty() {
+        return compile_file(&alone, src, overrides);
+    }
     let mut table: toml::Table =
         toml::from_str(&src.text).map_err(|e| syntax(&src.origin, &src.text, &e))?;
     let mut file = None;
@@ -101,7 +106,17 @@ pub fn compile_source(src: &Source, overrides: &[Override]) -> Result<Model, Sce
         None => SceneFile::deserialize(toml::Value::Table(table))
             .map_err(|e| syntax(&src.origin, &src.text, &e))?,
     };
-    compile(&file).map_err(|(key, message)| {
+    compile_file(&file, src, overrides)
+}
+
+/// Compile a parsed scene; a rejected key is named where it was set (the
+/// override, or the file's line and column).
+fn compile_file(
+    file: &SceneFile,
+    src: &Source,
+    overrides: &[Override],
+) -> Result<Model, SceneError> {
+    compile(file).map_err(|(key, message)| {
         let at = match overrides.iter().rev().find(|o| o.dotted() == key) {
             Some(o) => format!("--set {}", o.arg),
             None => match locate(&src.text, &key) {

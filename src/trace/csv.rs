@@ -211,6 +211,14 @@ impl TraceWriter {
     }
 }
 
+impl super::TraceObserver for TraceWriter {
+    fn sample(&mut self, s: &Sample) {
+        TraceWriter::sample(self, s);
+    }
+    /// trace.csv has no switch rows (the mode column shows them).
+    fn switch(&mut self, _: &super::ModeSwitch) {}
+}
+
 impl Drop for TraceWriter {
     /// A run that failed still waits for its writer, so that nothing writes
     /// into the run's private directory once the caller removes it.

@@ -1,19 +1,63 @@
-//! A run streamed to disk: trace.csv written as the engine produces samples,
-//! the summary accumulated on the way (memory flat in the run's length).
+//! A run observed once: each sample goes to its destination (trace.csv for
+//! the CLI, memory for Python and the studies) and into the summary on the
+//! way, while it is fresh (memory flat in the run's length when streamed).
 
 use std::path::Path;
 
 use super::csv::TraceWriter;
-use super::{ModeSwitch, RunMeta, Sample, Summary, SummaryBuilder, TraceObserver};
+use super::{ModeSwitch, RunMeta, Sample, Summary, SummaryBuilder, Trace, TraceObserver};
 use crate::error::OutputError;
 use crate::model::{Mode, Model};
 
-/// Writes `DIR/trace.csv` and accumulates the summary of one engine's run.
-pub struct Recorder<'a> {
-    writer: TraceWriter,
+/// Any observer `O`, plus the summary of the run accumulated as the samples
+/// pass (the same numbers as [`Summary::of`] on the whole trace, without a
+/// second pass over it).
+pub struct Summarizing<'a, O> {
+    inner: O,
     builder: SummaryBuilder,
     progress: &'a dyn Fn(f64),
 }
+
+impl<'a, O: TraceObserver> Summarizing<'a, O> {
+    /// Observe a run of `model` into `inner`; `progress` is told the
+    /// simulated time of every sample (s).
+    pub fn new(model: &Model, inner: O, progress: &'a dyn Fn(f64)) -> Self {
+        Summarizing {
+            inner,
+            builder: SummaryBuilder::new(Mode::Stick, 0.0, model.duration_s()),
+            progress,
+        }
+    }
+
+    /// The observer back, and the summary of the run.
+    pub fn finish(mut self, scene: &str, meta: &RunMeta) -> (O, Summary) {
+        self.builder.settle(meta);
+        let summary = self.builder.finish(
+            scene,
+            &meta.engine,
+            meta.status,
+            meta.liftoff_t_s,
+            meta.engine_stats.clone(),
+        );
+        (self.inner, summary)
+    }
+}
+
+impl<O: TraceObserver> TraceObserver for Summarizing<'_, O> {
+    fn sample(&mut self, s: &Sample) {
+        self.inner.sample(s);
+        self.builder.observe(s.t_s, s.x_m, s.normal_force_n);
+        self.builder.sample(s);
+        (self.progress)(s.t_s);
+    }
+    fn switch(&mut self, s: &ModeSwitch) {
+        self.inner.switch(s);
+        self.builder.switch(s);
+    }
+}
+
+/// Writes `DIR/trace.csv` and accumulates the summary of one engine's run.
+pub struct Recorder<'a>(Summarizing<'a, TraceWriter>);
 
 impl<'a> Recorder<'a> {
     /// Start recording a run of `model` into `dir`; `progress` is told the
@@ -23,35 +67,47 @@ impl<'a> Recorder<'a> {
         dir: &Path,
         progress: &'a dyn Fn(f64),
     ) -> Result<Self, OutputError> {
-        Ok(Recorder {
-            writer: TraceWriter::create(&dir.join("trace.csv"))?,
-            builder: SummaryBuilder::new(Mode::Stick, 0.0, model.duration_s()),
-            progress,
-        })
+        let writer = TraceWriter::create(&dir.join("trace.csv"))?;
+        Ok(Recorder(Summarizing::new(model, writer, progress)))
     }
 
     /// Close trace.csv and give the summary of the run.
-    pub fn finish(mut self, scene: &str, meta: &RunMeta) -> Result<Summary, OutputError> {
-        self.writer.finish()?;
-        self.builder.settle(meta);
-        Ok(self.builder.finish(
-            scene,
-            &meta.engine,
-            meta.status,
-            meta.liftoff_t_s,
-            meta.engine_stats.clone(),
-        ))
+    pub fn finish(self, scene: &str, meta: &RunMeta) -> Result<Summary, OutputError> {
+        let (writer, summary) = self.0.finish(scene, meta);
+        writer.finish()?;
+        Ok(summary)
     }
 }
 
 impl TraceObserver for Recorder<'_> {
     fn sample(&mut self, s: &Sample) {
-        self.writer.sample(s);
-        self.builder.observe(s.t_s, s.x_m, s.normal_force_n);
-        self.builder.sample(s);
-        (self.progress)(s.t_s);
+        self.0.sample(s);
     }
     fn switch(&mut self, s: &ModeSwitch) {
-        self.builder.switch(s);
+        self.0.switch(s);
     }
+}
+
+/// Run `model` on `engine` into `inner`, summarised on the way: the observer
+/// back, what the engine said, and the summary `capsim run` writes.
+pub fn run_observed<O: TraceObserver>(
+    model: &Model,
+    engine: crate::engine::Engine,
+    inner: O,
+) -> Result<(O, RunMeta, Summary), crate::error::SimError> {
+    let mut obs = Summarizing::new(model, inner, &|_| {});
+    let meta = engine.run_streaming(model, &mut obs)?;
+    let (inner, summary) = obs.finish(model.name(), &meta);
+    Ok((inner, meta, summary))
+}
+
+/// Run `model` on `engine` into memory: the trace and its summary from one
+/// pass (what `capsim run` writes, without the files).
+pub fn run_in_memory(
+    model: &Model,
+    engine: crate::engine::Engine,
+) -> Result<(Trace, Summary), crate::error::SimError> {
+    let trace = Trace::collect(model.name(), engine.name());
+    let (trace, meta, summary) = run_observed(model, engine, trace)?;
+    Ok((trace.finish(meta), summary))
 }
