@@ -1,0 +1,418 @@
+//! The Markdown renderers of src/report/ on small hand-made results (no
+//! simulation): insta snapshots of the whole text, and the computed
+//! sentences checked to follow the numbers.
+
+use std::path::Path;
+
+use capsim::analysis::optimize::{Candidate, Goal, OptimizeResult};
+use capsim::analysis::tracking::{ConstraintCheck, CycleMetrics};
+use capsim::engine::Engine;
+use capsim::model::{Mode, NormalForce};
+use capsim::report::{markdown, optimize, suite, tracking};
+use capsim::rigid::{JointKind, SpringModel, TorqueEval};
+use capsim::study::optimize::{OptimizeSettings, OptimizeStudy, OptimizedScene};
+use capsim::study::tracking::{Fig14, TrackingCase, TrackingRun, TrackingStudy};
+use capsim::trace::{Status, Summary};
+use capsim::validate::convergence::{OdeRow, RapierRow, Study};
+use capsim::validate::friction::{self, GridRow};
+use capsim::validate::metrics::Unmatched;
+use capsim::validate::{Case, CaseResult, Failure, Metrics};
+
+/// Metrics whose every number is a multiple of `k`.
+fn metrics(k: f64) -> Metrics {
+    Metrics {
+        n_samples: 1001,
+        t_end_s: 10.0,
+        max_theta_rad: 2e-5 * k,
+        rms_theta_rad: 1e-5 * k,
+        max_theta_dot_rad_s: 3e-4 * k,
+        rms_theta_dot_rad_s: 1.5e-4 * k,
+        max_x_m: 4e-5 * k,
+        rms_x_m: 2e-5 * k,
+        max_x_dot_m_s: 5e-4 * k,
+        rms_x_dot_m_s: 2.5e-4 * k,
+        final_x_ref_m: 0.125,
+        final_x_m: 0.125 + 3e-5 * k,
+        final_x_abs_m: 3e-5 * k,
+        final_x_rel: 2.4e-4 * k,
+        avg_velocity_ref_m_s: 0.0125,
+        avg_velocity_abs_m_s: 1e-6 * k,
+        mode_agreement: 0.9998,
+        switches_ref: 40,
+        switches_other: 41,
+        switches_matched: 40,
+        switch_offset_max_s: 2e-4,
+        switch_offset_median_s: 5e-5,
+        stick_phases_ref: 10,
+        stick_phases_other: 10,
+        stick_phases_rel: 0.0,
+        reversals_ref: 20,
+        reversals_other: 20,
+        reversals_rel: 0.0,
+        stick_time_ref_s: 1.5,
+        stick_time_other_s: 1.5,
+        stick_time_rel: 0.0,
+        n_unmatched_ref: 0,
+        n_unmatched_other: 1,
+        unmatched_ref: vec![],
+        unmatched_other: vec![Unmatched { t_s: 3.25, from: Mode::SlipPos, to: Mode::Stick }],
+        energy_input_ref_j: 1.75,
+        energy_input_abs_j: 1e-4 * k,
+        energy_input_rel: 5e-5 * k,
+        min_normal_ref_n: 5.123456,
+        min_normal_other_n: 5.1,
+        energy_residual_other_rel: 1e-3,
+        error_growth: vec![(5.0, 1e-5 * k, 1e-5 * k), (10.0, 2e-5 * k, 3e-5 * k)],
+    }
+}
+
+fn summary(engine: &str) -> Summary {
+    Summary {
+        scene: "paper-fig6-rho0.9".into(),
+        engine: engine.into(),
+        status: Status::Ok,
+        duration_s: 10.0,
+        final_x_m: 0.125,
+        final_X: 0.125 / 0.3,
+        final_theta_rad: 0.5,
+        avg_velocity_m_s: 0.0125,
+        stick_time_s: 1.5,
+        n_stick_phases: 10,
+        n_reversals: 20,
+        n_switches: 40,
+        min_normal_force_n: 5.1,
+        liftoff_t_s: None,
+        energy_input_j: 1.75,
+        abs_energy_input_j: 2.0,
+        damper_loss_j: 0.5,
+        friction_loss_j: 1.25,
+        energy_residual_rel: 1e-9,
+        engine_stats: serde_json::Value::Null,
+        provenance: None,
+    }
+}
+
+/// A case whose `rigid` and `paper` distances are scaled by `kr` and `kp`.
+fn case(name: &str, kr: f64, kp: f64, failures: Vec<Failure>) -> CaseResult {
+    CaseResult {
+        case: name.into(),
+        scene: "paper-fig6-rho0.9".into(),
+        set: vec![],
+        why: "rapier against the rigid ODE on the paper's best case".into(),
+        vs_rigid: metrics(kr),
+        vs_paper: metrics(kp),
+        rapier: summary("rapier"),
+        ode_rigid: summary("ode"),
+        ode_paper: summary("ode"),
+        failures,
+        checked: true,
+    }
+}
+
+fn suite_case(name: &str, ci: bool) -> Case {
+    Case {
+        name: name.into(),
+        scene: "paper-fig6-rho0.9".into(),
+        set: vec![],
+        why: format!("why {name}"),
+        max: Default::default(),
+        at_least: Default::default(),
+        ci,
+        checked: true,
+    }
+}
+
+fn rapier_row(dt_s: f64, substeps: usize, iters: usize, theta: f64, x: f64) -> RapierRow {
+    RapierRow {
+        dt_s,
+        substeps,
+        solver_iterations: iters,
+        torque: TorqueEval::Leapfrog,
+        joint: JointKind::Impulse,
+        spring: SpringModel::Torque,
+        max_theta_rad: theta,
+        max_x_m: 2.0 * x,
+        final_x_abs_m: x,
+        mode_agreement: 0.9995,
+        wall_s: 0.5 / dt_s * 1e-4 * substeps as f64 * iters as f64,
+        steps_per_s: 250_000.0 / substeps as f64,
+    }
+}
+
+/// A convergence study whose default row (dt 1e-4, 1 substep, 1 PGS
+/// iteration) has errors `theta` and `x`.
+fn study(theta: f64, x: f64) -> Study {
+    Study {
+        scene: "paper-fig6-rho0.9".into(),
+        duration_s: 10.0,
+        rapier: vec![
+            rapier_row(1e-4, 1, 1, theta, x),
+            rapier_row(5e-5, 1, 1, theta / 2.0, x / 3.0),
+            rapier_row(1e-4, 2, 1, theta * 1.5, x),
+            rapier_row(1e-4, 1, 4, theta, x / 10.0),
+        ],
+        order_theta: 1.01,
+        order_x: 0.37,
+        ode: vec![
+            OdeRow { rtol: 1e-8, max_theta_rad: 3e-9, final_x_abs_m: 1e-9, rhs_evals: 12000 },
+            OdeRow { rtol: 1e-10, max_theta_rad: 4e-11, final_x_abs_m: 2e-11, rhs_evals: 30000 },
+        ],
+        reference_rtol: 1e-13,
+    }
+}
+
+fn suite_md(results: &[CaseResult], st: Option<&Study>, ci_only: bool) -> String {
+    let cases = [suite_case("best", true), suite_case("slow", false), suite_case("other", true)];
+    suite::suite_report(results, st, Path::new("validation/report"), &cases, ci_only)
+}
+
+#[test]
+fn suite_report_snapshot() {
+    let results = [case("best", 1.0, 2.0, vec![])];
+    insta::assert_snapshot!(suite_md(&results, Some(&study(5e-5, 1e-5)), true));
+}
+
+#[test]
+fn suite_finding_counts_the_cases_closer_to_rigid() {
+    // Closer to rigid, closer to paper, and variants that coincide.
+    let results =
+        [case("a", 1.0, 2.0, vec![]), case("b", 3.0, 2.0, vec![]), case("c", 1.0, 1.0, vec![])];
+    let s = suite_md(&results, None, false);
+    assert!(s.contains("| a | 2.000e-5 | 4.000e-5 | 3.000e-5 | 6.000e-5 | rigid |"), "{s}");
+    assert!(s.contains("| b | 6.000e-5 | 4.000e-5 | 9.000e-5 | 6.000e-5 | paper |"), "{s}");
+    assert!(s.contains("| c | 2.000e-5 | 2.000e-5 | 3.000e-5 | 3.000e-5 | (variants coincide) |"));
+    assert!(s.contains("On 1 of the 2 cases where the variants differ"), "{s}");
+    assert!(!s.contains("## Convergence study"), "no study, no section");
+    // Not ci_only: a case that did not run is not marked skipped.
+    assert!(s.contains("- `other`: why other\n") && s.contains("- `slow` (not in CI): why slow"));
+    let ci = suite_md(&results[..1], None, true);
+    assert!(ci.contains("- `other` (skipped): why other"), "{ci}");
+}
+
+#[test]
+fn suite_accuracy_target_follows_the_errors() {
+    let met = suite_md(&[], Some(&study(5e-5, 1e-5)), true);
+    assert!(met.contains("max abs Δθ = 5.000e-5 rad (met), abs Δx(T) = 1.000e-5 m (met)"), "{met}");
+    // The cheapest configuration meeting both is the default row itself.
+    assert!(
+        met.contains("The cheapest configuration meeting both: dt = 1e-4 s, 1 substep(s), 1 PGS")
+    );
+    let missed = suite_md(&[], Some(&study(2e-4, 1e-4)), true);
+    assert!(missed.contains("(not met), abs Δx(T) = 1.000e-4 m (not met)"), "{missed}");
+    // Only the halved dt meets θ, and nothing meets both.
+    assert!(!missed.contains("The cheapest configuration"), "{missed}");
+    let x_only = suite_md(&[], Some(&study(2e-4, 1.5e-5)), true);
+    assert!(x_only.contains("rad (not met), abs Δx(T) = 1.500e-5 m (met)"), "{x_only}");
+    assert!(
+        x_only.contains("The cheapest configuration meeting both: dt = 5e-5 s"),
+        "halved dt meets both: {x_only}"
+    );
+}
+
+#[test]
+fn case_report_snapshot() {
+    let f = Failure { metric: "max_theta_rad".into(), value: 2e-4, limit: 1e-4, kind: "max" };
+    let r = case("best", 1.0, 2.0, vec![f]);
+    let md = markdown::case_report(&r);
+    assert!(md.contains("**FAIL**. Tolerances:"), "{md}");
+    assert!(markdown::case_report(&case("best", 1.0, 2.0, vec![])).contains("**PASS**."));
+    insta::assert_snapshot!(md);
+}
+
+#[test]
+fn convergence_snapshot() {
+    insta::assert_snapshot!(markdown::convergence(&study(5e-5, 1e-5)));
+}
+
+fn grid_row(scene: &str, h: f64, mu: f64, engine: &str, x: f64) -> GridRow {
+    GridRow {
+        scene: scene.into(),
+        h,
+        mu,
+        engine: engine.into(),
+        net_displacement_m: x,
+        avg_velocity_m_s: x / 20.0,
+        stick_fraction: 0.25,
+        n_stick_phases: 12,
+        n_reversals: 24,
+        min_normal_force_n: 5.0,
+    }
+}
+
+#[test]
+fn friction_report_snapshot() {
+    let rows = [
+        grid_row("paper-fig6-rho0.9", 1.0, 0.1, "ode", 0.0123),
+        grid_row("paper-fig6-rho0.9", 1.0, 0.1, "rapier", 0.0124),
+        grid_row("paper-fig6-rho0.9", 1.0, 0.3, "ode", -0.002),
+        grid_row("paper-fig6-rho0.9", 1.0, 0.3, "rapier", -0.0021),
+    ];
+    let aniso: Vec<(f64, f64)> =
+        (0..21).map(|i| (0.25 + 0.1 * i as f64, 1e-3 * i as f64)).collect();
+    insta::assert_snapshot!(friction::report(
+        &rows,
+        0.4321,
+        &aniso,
+        "report/friction/anisotropy.svg"
+    ));
+}
+
+fn cycle(cycle: usize, travel_m: f64, abs_j: f64, pos_j: f64) -> CycleMetrics {
+    CycleMetrics {
+        cycle,
+        displacement_m: travel_m,
+        max_abs_torque_nm: 0.45,
+        max_abs_theta_rad: 1.2059,
+        abs_energy_j: abs_j,
+        positive_work_j: pos_j,
+        net_work_j: pos_j * 0.5,
+        rms_tracking_error_rad: 1.5e-4,
+        restoring_stick_fraction: 0.875,
+    }
+}
+
+fn constraints(nf: NormalForce, cone_violated: bool) -> ConstraintCheck {
+    ConstraintCheck {
+        normal_force: nf,
+        min_normal_n: 3.5,
+        min_normal_t_s: 0.25,
+        min_cone_margin_n: if cone_violated { -0.0123 } else { 0.0456 },
+        min_cone_margin_t_s: 0.75,
+        normal_violations: vec![],
+        cone_violations: if cone_violated { vec![(0.70012, 0.80049)] } else { vec![] },
+        ok: !cone_violated,
+        margins: vec![],
+    }
+}
+
+fn tracking_case(
+    scene: &str,
+    nf: NormalForce,
+    (ode_m, rapier_m): (f64, f64),
+    (abs_j, pos_j): (f64, f64),
+    cone_violated: bool,
+) -> TrackingCase {
+    let run = |engine, travel| TrackingRun {
+        engine,
+        cycles: vec![cycle(0, travel, abs_j, pos_j), cycle(1, travel / 5.0, abs_j / 5.0, pos_j)],
+        energy_residual_rel: 2e-7,
+    };
+    TrackingCase {
+        scene: scene.into(),
+        normal_force: nf,
+        constraints: constraints(nf, cone_violated),
+        runs: vec![run(Engine::Ode, ode_m), run(Engine::Rapier, rapier_m)],
+        fig14: Fig14 {
+            period_s: 1.0,
+            t_s: vec![],
+            x_m: vec![],
+            torque_nm: vec![],
+            theta_rad: vec![],
+            theta_profile_rad: vec![],
+        },
+    }
+}
+
+/// Two systems in both variants; the proposed one's rapier travel is off by
+/// `gap` (relative), its energy is `abs_j`.
+fn tracking_study(pdc_travel_m: f64, gap: f64, abs_j: f64, cone_violated: bool) -> TrackingStudy {
+    let t = 0.2;
+    let mut cases = vec![];
+    for nf in [NormalForce::Rigid, NormalForce::Paper] {
+        cases.push(tracking_case(
+            "table1-tracking",
+            nf,
+            (t, t * (1.0 + gap)),
+            (abs_j, 0.4),
+            cone_violated,
+        ));
+        cases.push(tracking_case(
+            "pdc-tracking",
+            nf,
+            (pdc_travel_m, pdc_travel_m),
+            (0.6, 0.45),
+            false,
+        ));
+    }
+    TrackingStudy { cases }
+}
+
+#[test]
+fn tracking_snapshot() {
+    insta::assert_snapshot!(tracking::markdown(&tracking_study(0.2, 0.01, 0.5, true)));
+}
+
+#[test]
+fn tracking_reading_follows_the_numbers() {
+    let md = tracking::markdown(&tracking_study(0.2, 0.01, 0.5, false));
+    assert!(md.contains("**Travel is the same for both systems**"), "{md}");
+    assert!(md.contains("the visco-elastic joint saves 16.7 % of ∫abs(Tθ̇)"), "{md}");
+    assert!(md.contains("so ours is not its profile."), "no cone violation: {md}");
+    assert!(md.contains(
+        "- **rapier** reproduces the ODE's travel (`rigid`): the largest difference is 1.000 %"
+    ));
+    let md = tracking::markdown(&tracking_study(0.19, 0.06, 0.7, true));
+    assert!(md.contains("**Travel is not the same for both systems**"), "{md}");
+    assert!(md.contains("the visco-elastic joint costs 16.7 % more of ∫abs(Tθ̇)"), "{md}");
+    assert!(md.contains(", and our restoring stage breaks the friction cone (below)."), "{md}");
+    assert!(md.contains("**violated** at [(0.7, 0.8)] s"), "{md}");
+    assert!(md.contains("- **rapier** does not reproduce the ODE's travel"), "{md}");
+}
+
+fn candidate(travel_m: f64, energy_j: f64, feasible: bool) -> Candidate {
+    Candidate {
+        theta0_rad: 1.2059,
+        p2_over_p1: 0.5,
+        t_s: [0.1, 0.2, 0.3, 0.45, 0.6, 0.8, 1.0],
+        cycle: cycle(2, travel_m, energy_j, energy_j * 0.8),
+        constraints: constraints(NormalForce::Rigid, !feasible),
+        travel_per_energy_m_j: travel_m / energy_j,
+        feasible,
+    }
+}
+
+fn optimize_study(goal: Goal, best_travel_m: f64, feasible: bool, two: bool) -> OptimizeStudy {
+    let scene = |name: &str, start: f64| OptimizedScene {
+        scene: name.into(),
+        result: OptimizeResult {
+            start: candidate(start, 0.1, true),
+            best: candidate(best_travel_m, 0.1, feasible),
+            evaluations: 321,
+        },
+        rapier_start_cm: start * 100.0 * 1.01,
+        rapier_best_cm: best_travel_m * 100.0 * 1.01,
+    };
+    let mut results = vec![scene("table1-tracking", 0.04)];
+    if two {
+        results.push(scene("pdc-tracking", 0.035));
+    }
+    OptimizeStudy {
+        scenes: results.iter().map(|r| r.scene.clone()).collect(),
+        settings: OptimizeSettings { torque_limit_nm: 0.5, goal, energy_limit_j: 0.12, iters: 200 },
+        results,
+    }
+}
+
+#[test]
+fn optimize_snapshot() {
+    insta::assert_snapshot!(optimize::markdown(&optimize_study(
+        Goal::TravelPerEnergy,
+        0.05,
+        true,
+        true
+    )));
+}
+
+#[test]
+fn optimize_sentences_follow_the_numbers() {
+    let up = optimize::markdown(&optimize_study(Goal::Travel, 0.05, true, false));
+    assert!(up.contains("the optimum raises travel per unit energy by a factor 1.25."), "{up}");
+    assert!(up.contains(
+        "--goal travel --report FILE`. Objective: travel per cycle with ∫abs(Tθ̇) dt ≤ 0.1200 J"
+    ));
+    assert!(!up.contains("Each with its own best profile"), "one scene: {up}");
+    let down = optimize::markdown(&optimize_study(Goal::Travel, 0.03, false, false));
+    assert!(down.contains(
+        "lowers travel per unit energy by a factor 0.75; **the optimum is not feasible**"
+    ));
+}
