@@ -25,65 +25,46 @@ pub fn scene_figures(
     let pts = |f: fn(&crate::trace::Sample) -> (f64, f64)| {
         trace.samples.iter().map(f).collect::<Vec<_>>()
     };
-    let line = |name, points, color| Series { name, points, color };
+    let line = Series::new;
     let p = dir.join("time_history.svg");
     let panels = [
-        Panel {
-            title: format!("{name}: capsule displacement"),
-            x_label: "t [s]",
-            y_label: "x [m]".into(),
-            series: vec![line("x", pts(|s| (s.t_s, s.x_m)), plot::BLUE_)],
-            log_y: false,
-            dots: false,
-        },
-        Panel {
-            title: format!("{name}: pendulum angle"),
-            x_label: "t [s]",
-            y_label: "theta [rad]".into(),
-            series: vec![line("theta", pts(|s| (s.t_s, s.theta_rad)), plot::ORANGE_)],
-            log_y: false,
-            dots: false,
-        },
+        Panel::lines(
+            format!("{name}: capsule displacement"),
+            "t [s]",
+            "x [m]",
+            vec![line("x", pts(|s| (s.t_s, s.x_m)), plot::BLUE_)],
+        ),
+        Panel::lines(
+            format!("{name}: pendulum angle"),
+            "t [s]",
+            "theta [rad]",
+            vec![line("theta", pts(|s| (s.t_s, s.theta_rad)), plot::ORANGE_)],
+        ),
     ];
     plot::panels(&p, &panels, 900)?;
     let marks = |f: fn(&crate::analysis::poincare::SectionPoint) -> (f64, f64)| {
         section.map_or(vec![], |s| s.points.iter().map(f).collect())
     };
+    let (theta, theta_dot) = ("theta [rad]", "theta_dot [rad/s]");
     let p = dir.join("phase_pendulum.svg");
-    let panels = [Panel {
-        title: format!(
-            "{name}: pendulum phase portrait, Poincaré points after {transient} periods"
-        ),
-        x_label: "theta [rad]",
-        y_label: "theta_dot [rad/s]".into(),
-        series: vec![
+    let panels = [Panel::lines(
+        format!("{name}: pendulum phase portrait, Poincaré points after {transient} periods"),
+        theta,
+        theta_dot,
+        vec![
             line("trajectory", pts(|s| (s.theta_rad, s.theta_dot_rad_s)), plot::BLUE_),
             line("Poincaré", marks(|q| (q.theta_rad, q.theta_dot_rad_s)), plot::RED_),
         ],
-        log_y: false,
-        dots: false,
-    }];
+    )];
     plot::panels(&p, &panels, 700)?;
     // The section marks are drawn as a second, dotted chart.
     let p = dir.join("poincare.svg");
-    let panels = [Panel {
-        title: format!("{name}: Poincaré section (theta, theta_dot)"),
-        x_label: "theta [rad]",
-        y_label: "theta_dot [rad/s]".into(),
-        series: vec![line("section", marks(|q| (q.theta_rad, q.theta_dot_rad_s)), plot::RED_)],
-        log_y: false,
-        dots: true,
-    }];
-    plot::panels(&p, &panels, 700)?;
+    let section = vec![line("section", marks(|q| (q.theta_rad, q.theta_dot_rad_s)), plot::RED_)];
+    let title = format!("{name}: Poincaré section (theta, theta_dot)");
+    plot::panels(&p, &[Panel::lines(title, theta, theta_dot, section).dots()], 700)?;
     let p = dir.join("phase_capsule.svg");
-    let panels = [Panel {
-        title: format!("{name}: capsule (x, x_dot)"),
-        x_label: "x [m]",
-        y_label: "x_dot [m/s]".into(),
-        series: vec![line("capsule", pts(|s| (s.x_m, s.x_dot_m_s)), plot::GREEN_)],
-        log_y: false,
-        dots: false,
-    }];
-    plot::panels(&p, &panels, 700)?;
+    let capsule = vec![line("capsule", pts(|s| (s.x_m, s.x_dot_m_s)), plot::GREEN_)];
+    let title = format!("{name}: capsule (x, x_dot)");
+    plot::panels(&p, &[Panel::lines(title, "x [m]", "x_dot [m/s]", capsule)], 700)?;
     Ok(())
 }

@@ -34,6 +34,42 @@ pub struct Panel<'a> {
     pub dots: bool,
 }
 
+impl<'a> Series<'a> {
+    /// A series of `points` named `name` in `color`.
+    pub fn new(name: &'a str, points: Vec<(f64, f64)>, color: RGBColor) -> Self {
+        Series { name, points, color }
+    }
+}
+
+impl<'a> Panel<'a> {
+    /// A chart of `series` drawn as lines on a linear y axis.
+    pub fn lines(
+        title: impl Into<String>,
+        x_label: &'a str,
+        y_label: impl Into<String>,
+        series: Vec<Series<'a>>,
+    ) -> Self {
+        Panel {
+            title: title.into(),
+            x_label,
+            y_label: y_label.into(),
+            series,
+            log_y: false,
+            dots: false,
+        }
+    }
+
+    /// The same chart on a log10 y axis.
+    pub fn log_y(self) -> Self {
+        Panel { log_y: true, ..self }
+    }
+
+    /// The same chart drawn as dots.
+    pub fn dots(self) -> Self {
+        Panel { dots: true, ..self }
+    }
+}
+
 /// Palette blue (also slip+ in mode strips).
 pub const BLUE_: RGBColor = RGBColor(31, 119, 180);
 /// Palette orange (also slip− in mode strips).
@@ -83,6 +119,43 @@ pub fn panels(path: &Path, panels: &[Panel], width: u32) -> Result<(), OutputErr
 /// What plotters' SVG backend fails with.
 pub(crate) type DrawResult = Result<(), DrawingAreaErrorKind<std::io::Error>>;
 
+/// A chart drawn on an SVG area, in f64 coordinates.
+pub(crate) type Chart<'a, 'b> = ChartContext<
+    'a,
+    SVGBackend<'b>,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+/// Margin, x label area and y label area of the line charts, px.
+const LINE_CHART: (u32, u32, u32) = (8, 32, 70);
+
+/// A chart on `area` with a sans-serif caption (text, font size), the
+/// margin and label areas `(margin, x area, y area)` and the axis ranges.
+pub(crate) fn frame<'a, 'b>(
+    area: &'a DrawingArea<SVGBackend<'b>, plotters::coord::Shift>,
+    (caption, font): (&str, u32),
+    (margin, x_area, y_area): (u32, u32, u32),
+    x: std::ops::Range<f64>,
+    y: std::ops::Range<f64>,
+) -> Result<Chart<'a, 'b>, DrawingAreaErrorKind<std::io::Error>> {
+    ChartBuilder::on(area)
+        .caption(caption, ("sans-serif", font))
+        .margin(margin)
+        .x_label_area_size(x_area)
+        .y_label_area_size(y_area)
+        .build_cartesian_2d(x, y)
+}
+
+/// The series legend, top left on a translucent white box.
+fn legend<'a, 'b: 'a>(chart: &mut Chart<'a, 'b>) -> DrawResult {
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::UpperLeft)
+        .draw()
+}
+
 fn draw_panels(path: &Path, panels: &[Panel], width: u32) -> DrawResult {
     let h = 300 * panels.len() as u32;
     let root = SVGBackend::new(path, (width, h)).into_drawing_area();
@@ -93,12 +166,7 @@ fn draw_panels(path: &Path, panels: &[Panel], width: u32) -> DrawResult {
             p.series.iter().map(|s| thin(&s.points, p.log_y)).collect();
         let (x0, x1) = range(data.iter().flatten().map(|q| q.0));
         let (y0, y1) = range(data.iter().flatten().map(|q| q.1));
-        let mut chart = ChartBuilder::on(area)
-            .caption(&p.title, ("sans-serif", 16))
-            .margin(8)
-            .x_label_area_size(32)
-            .y_label_area_size(70)
-            .build_cartesian_2d(x0..x1, y0..y1)?;
+        let mut chart = frame(area, (&p.title, 16), LINE_CHART, x0..x1, y0..y1)?;
         let y_desc = if p.log_y { format!("log10 {}", p.y_label) } else { p.y_label.clone() };
         chart.configure_mesh().x_desc(p.x_label).y_desc(y_desc).light_line_style(WHITE).draw()?;
         for (s, pts) in p.series.iter().zip(data) {
@@ -115,12 +183,7 @@ fn draw_panels(path: &Path, panels: &[Panel], width: u32) -> DrawResult {
                     .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
             }
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::UpperLeft)
-            .draw()?;
+        legend(&mut chart)?;
     }
     root.present()?;
     Ok(())
@@ -148,12 +211,8 @@ fn draw_mode_strip(path: &Path, rows: &[(&str, Phases)], t_end: f64) -> DrawResu
     let h = 60 + 40 * rows.len() as u32;
     let root = SVGBackend::new(path, (900, h)).into_drawing_area();
     root.fill(&WHITE)?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption("contact mode (blue slip+, orange slip-, red stick)", ("sans-serif", 14))
-        .margin(8)
-        .x_label_area_size(28)
-        .y_label_area_size(90)
-        .build_cartesian_2d(0.0..t_end, 0.0..rows.len() as f64)?;
+    let caption = ("contact mode (blue slip+, orange slip-, red stick)", 14);
+    let mut chart = frame(&root, caption, (8, 28, 90), 0.0..t_end, 0.0..rows.len() as f64)?;
     let names: Vec<String> = rows.iter().map(|r| r.0.to_string()).collect();
     chart
         .configure_mesh()
@@ -192,60 +251,43 @@ pub fn branch_diagram(
     dots: &[(f64, f64)],
     segments: &[(bool, Vec<(f64, f64)>)],
 ) -> Result<(), OutputError> {
-    draw_branch_diagram(path, title, x_label, y_label, dots, segments).map_err(draw_err(path))
-}
-
-fn draw_branch_diagram(
-    path: &Path,
-    title: &str,
-    x_label: &str,
-    y_label: &str,
-    dots: &[(f64, f64)],
-    segments: &[(bool, Vec<(f64, f64)>)],
-) -> DrawResult {
-    let root = SVGBackend::new(path, (900, 420)).into_drawing_area();
-    root.fill(&WHITE)?;
-    let all = || dots.iter().chain(segments.iter().flat_map(|s| s.1.iter()));
-    let (x0, x1) = range(all().map(|q| q.0).filter(|v| v.is_finite()));
-    let (y0, y1) = range(all().map(|q| q.1).filter(|v| v.is_finite()));
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 16))
-        .margin(8)
-        .x_label_area_size(32)
-        .y_label_area_size(70)
-        .build_cartesian_2d(x0..x1, y0..y1)?;
-    chart.configure_mesh().x_desc(x_label).y_desc(y_label).light_line_style(WHITE).draw()?;
-    chart
-        .draw_series(
-            thin(dots, false).into_iter().map(|q| Circle::new(q, 1, BLUE_.mix(0.6).filled())),
-        )?
-        .label("sweep (stable attractors)")
-        .legend(|(x, y)| Circle::new((x + 10, y), 3, BLUE_.filled()));
-    let (mut solid_named, mut dashed_named) = (false, false);
-    for (stable, pts) in segments {
-        if *stable {
-            let s = chart.draw_series(LineSeries::new(pts.clone(), BLACK.stroke_width(2)))?;
-            if !solid_named {
-                s.label("stable orbit")
-                    .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
-                solid_named = true;
-            }
-        } else {
-            let style = RED_.stroke_width(2);
-            let s = chart.draw_series(DashedLineSeries::new(pts.clone(), 6, 4, style))?;
-            if !dashed_named {
-                s.label("unstable orbit")
-                    .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED_));
-                dashed_named = true;
+    // The drawing as a closure: plotters' errors are mapped once, below.
+    let draw = || -> DrawResult {
+        let root = SVGBackend::new(path, (900, 420)).into_drawing_area();
+        root.fill(&WHITE)?;
+        let all = || dots.iter().chain(segments.iter().flat_map(|s| s.1.iter()));
+        let (x0, x1) = range(all().map(|q| q.0).filter(|v| v.is_finite()));
+        let (y0, y1) = range(all().map(|q| q.1).filter(|v| v.is_finite()));
+        let mut chart = frame(&root, (title, 16), LINE_CHART, x0..x1, y0..y1)?;
+        chart.configure_mesh().x_desc(x_label).y_desc(y_label).light_line_style(WHITE).draw()?;
+        chart
+            .draw_series(
+                thin(dots, false).into_iter().map(|q| Circle::new(q, 1, BLUE_.mix(0.6).filled())),
+            )?
+            .label("sweep (stable attractors)")
+            .legend(|(x, y)| Circle::new((x + 10, y), 3, BLUE_.filled()));
+        let (mut solid_named, mut dashed_named) = (false, false);
+        for (stable, pts) in segments {
+            if *stable {
+                let s = chart.draw_series(LineSeries::new(pts.clone(), BLACK.stroke_width(2)))?;
+                if !solid_named {
+                    s.label("stable orbit")
+                        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
+                    solid_named = true;
+                }
+            } else {
+                let style = RED_.stroke_width(2);
+                let s = chart.draw_series(DashedLineSeries::new(pts.clone(), 6, 4, style))?;
+                if !dashed_named {
+                    s.label("unstable orbit")
+                        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED_));
+                    dashed_named = true;
+                }
             }
         }
-    }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::UpperLeft)
-        .draw()?;
-    root.present()?;
-    Ok(())
+        legend(&mut chart)?;
+        root.present()?;
+        Ok(())
+    };
+    draw().map_err(draw_err(path))
 }

@@ -170,14 +170,12 @@ pub fn friction_section(
     std::fs::create_dir_all(&dir)
         .map_err(|source| crate::error::OutputError::Io { path: dir.clone(), source })?;
     let p = dir.join("anisotropy.svg");
-    let panel = Panel {
-        title: "anisotropic floor: average velocity against mu- / mu+ (mu+ = 0.01)".into(),
-        x_label: "mu- / mu+",
-        y_label: "avg velocity [m/s]".into(),
-        series: vec![Series { name: "ODE", points: aniso.to_vec(), color: plot::BLUE_ }],
-        log_y: false,
-        dots: false,
-    };
+    let panel = Panel::lines(
+        "anisotropic floor: average velocity against mu- / mu+ (mu+ = 0.01)",
+        "mu- / mu+",
+        "avg velocity [m/s]",
+        vec![Series::new("ODE", aniso.to_vec(), plot::BLUE_)],
+    );
     plot::panels(&p, &[panel], 800)?;
     let p = dir.join("grid.svg");
     let mut panels = vec![];
@@ -189,20 +187,15 @@ pub fn friction_section(
                     .map(|r| (r.mu, r.net_displacement_m))
                     .collect()
             };
-            panels.push(Panel {
-                title: format!(
-                    "{sc}, h = {h}: net displacement against mu ({} periods)",
-                    friction::GRID_PERIODS
-                ),
-                x_label: "mu",
-                y_label: "net x [m]".into(),
-                series: vec![
-                    Series { name: "ODE", points: pick("ode"), color: plot::BLUE_ },
-                    Series { name: "rapier", points: pick("rapier"), color: plot::ORANGE_ },
-                ],
-                log_y: false,
-                dots: false,
-            });
+            let title = format!(
+                "{sc}, h = {h}: net displacement against mu ({} periods)",
+                friction::GRID_PERIODS
+            );
+            let series = vec![
+                Series::new("ODE", pick("ode"), plot::BLUE_),
+                Series::new("rapier", pick("rapier"), plot::ORANGE_),
+            ];
+            panels.push(Panel::lines(title, "mu", "net x [m]", series));
         }
     }
     plot::panels(&p, &panels, 800)?;

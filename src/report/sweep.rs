@@ -25,40 +25,27 @@ pub fn sweep_plots(out: &Path, points: &[SweepPoint], param: &str) -> Result<(),
     let dots = |f: fn(&SectionPoint) -> f64| -> Vec<(f64, f64)> {
         points.iter().flat_map(|p| p.section.points.iter().map(move |q| (p.value, f(q)))).collect()
     };
-    let panel = |what: &str, y_label: &str, series: Series<'static>| Panel {
-        title: format!("Poincaré section: {what} against {name}"),
-        x_label: name,
-        y_label: y_label.into(),
-        series: vec![series],
-        log_y: false,
-        dots: true,
+    let panel = |what: &str, y_label: &str, series: Series<'static>| {
+        let title = format!("Poincaré section: {what} against {name}");
+        Panel::lines(title, name, y_label, vec![series]).dots()
     };
     let bif = [
-        panel(
-            "theta",
-            "theta [rad]",
-            Series { name: "theta", points: dots(|q| q.theta_rad), color: plot::BLUE_ },
-        ),
+        panel("theta", "theta [rad]", Series::new("theta", dots(|q| q.theta_rad), plot::BLUE_)),
         panel(
             "capsule velocity",
             "x_dot [m/s]",
-            Series { name: "x_dot", points: dots(|q| q.x_dot_m_s), color: plot::ORANGE_ },
+            Series::new("x_dot", dots(|q| q.x_dot_m_s), plot::ORANGE_),
         ),
     ];
     let p = out.join("bifurcation.svg");
     plot::panels(&p, &bif, 900)?;
-    let vel = [Panel {
-        title: format!("average velocity against {name}"),
-        x_label: name,
-        y_label: "avg velocity [m/s]".into(),
-        series: vec![Series {
-            name: "avg velocity",
-            points: points.iter().map(|p| (p.value, p.section.avg_velocity_m_s)).collect(),
-            color: plot::GREEN_,
-        }],
-        log_y: false,
-        dots: false,
-    }];
+    let avg = points.iter().map(|p| (p.value, p.section.avg_velocity_m_s)).collect();
+    let vel = [Panel::lines(
+        format!("average velocity against {name}"),
+        name,
+        "avg velocity [m/s]",
+        vec![Series::new("avg velocity", avg, plot::GREEN_)],
+    )];
     let p = out.join("avg_velocity.svg");
     plot::panels(&p, &vel, 900)?;
     Ok(())
@@ -129,12 +116,7 @@ fn heat_map(
     } else {
         format!("{}: no finite values", h.title)
     };
-    let mut chart = ChartBuilder::on(&root)
-        .caption(caption, ("sans-serif", 16))
-        .margin(10)
-        .x_label_area_size(40)
-        .y_label_area_size(60)
-        .build_cartesian_2d(x0..x1, y0..y1)?;
+    let mut chart = plot::frame(&root, (&caption, 16), (10, 40, 60), x0..x1, y0..y1)?;
     chart.configure_mesh().x_desc(param).y_desc(param2).disable_mesh().draw()?;
     let n2 = values2.len().max(1);
     chart.draw_series(points.iter().zip(&vals).map(|(p, &v)| {

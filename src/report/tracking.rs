@@ -262,45 +262,27 @@ fn figure14(out: &Path, scene: &str, f: &Fig14) -> Result<(), OutputError> {
     let pts = |ys: &[f64], k: f64, n: usize| -> Vec<(f64, f64)> {
         f.t_s.iter().zip(ys).take(n).map(|(&t, &y)| (t, y * k)).collect()
     };
-    let all = f.t_s.len();
-    let line = |name, points, color| Series { name, points, color };
-    let panel = |title: String, y_label: &str, series| Panel {
-        title,
-        x_label: "t [s]",
-        y_label: y_label.into(),
-        series,
-        log_y: false,
-        dots: false,
-    };
-    let panels = [
-        panel(
-            format!("{scene}: displacement, one cycle"),
-            "x [cm]",
-            vec![line("x", pts(&f.x_m, 100.0, n_one), plot::BLUE_)],
-        ),
-        panel(
-            format!("{scene}: torque, one cycle"),
-            "T [N m]",
-            vec![line("T", pts(&f.torque_nm, 1.0, n_one), plot::RED_)],
-        ),
-        panel(
-            format!("{scene}: displacement, five cycles"),
-            "x [cm]",
-            vec![line("x", pts(&f.x_m, 100.0, all), plot::BLUE_)],
-        ),
-        panel(
-            format!("{scene}: torque, five cycles"),
-            "T [N m]",
-            vec![line("T", pts(&f.torque_nm, 1.0, all), plot::RED_)],
-        ),
-        panel(
-            format!("{scene}: desired and actual angle"),
-            "theta [rad]",
-            vec![
-                line("theta_d", pts(&f.theta_profile_rad, 1.0, n_one), plot::GREEN_),
-                line("theta", pts(&f.theta_rad, 1.0, n_one), plot::ORANGE_),
-            ],
-        ),
-    ];
+    let line = Series::new;
+    let panel =
+        |title: String, y_label: &str, series| Panel::lines(title, "t [s]", y_label, series);
+    let mut panels = vec![];
+    for (span, n) in [("one cycle", n_one), ("five cycles", f.t_s.len())] {
+        let curves = [
+            ("displacement", "x [cm]", "x", &f.x_m, 100.0, plot::BLUE_),
+            ("torque", "T [N m]", "T", &f.torque_nm, 1.0, plot::RED_),
+        ];
+        for (what, y_label, name, ys, k, color) in curves {
+            let series = vec![line(name, pts(ys, k, n), color)];
+            panels.push(panel(format!("{scene}: {what}, {span}"), y_label, series));
+        }
+    }
+    panels.push(panel(
+        format!("{scene}: desired and actual angle"),
+        "theta [rad]",
+        vec![
+            line("theta_d", pts(&f.theta_profile_rad, 1.0, n_one), plot::GREEN_),
+            line("theta", pts(&f.theta_rad, 1.0, n_one), plot::ORANGE_),
+        ],
+    ));
     plot::panels(&out.join(format!("{scene}-fig14.svg")), &panels, 900)
 }

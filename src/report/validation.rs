@@ -45,22 +45,12 @@ pub fn write_case(dir: &Path, r: &CaseResult, cc: &CrossCheck) -> Result<(), Out
         ("ODE paper", &cc.paper, plot::GREEN_),
         ("rapier", &cc.rapier, plot::ORANGE_),
     ];
-    let theta = Panel {
-        title: format!("{}: pendulum angle", r.case),
-        x_label: "t [s]",
-        y_label: "theta [rad]".into(),
-        series: engines.iter().map(|(n, t, c)| series(n, t, |s| s.theta_rad, *c)).collect(),
-        log_y: false,
-        dots: false,
+    let overlay = |what: &str, y_label: &str, f: fn(&crate::trace::Sample) -> f64| {
+        let series = engines.iter().map(|(n, t, c)| series(n, t, f, *c)).collect();
+        Panel::lines(format!("{}: {what}", r.case), "t [s]", y_label, series)
     };
-    let x = Panel {
-        title: format!("{}: capsule displacement", r.case),
-        x_label: "t [s]",
-        y_label: "x [m]".into(),
-        series: engines.iter().map(|(n, t, c)| series(n, t, |s| s.x_m, *c)).collect(),
-        log_y: false,
-        dots: false,
-    };
+    let theta = overlay("pendulum angle", "theta [rad]", |s| s.theta_rad);
+    let x = overlay("capsule displacement", "x [m]", |s| s.x_m);
     plot::panels(&p, &[theta, x], 900)?;
 
     let p = dir.join("error.svg");
@@ -72,24 +62,12 @@ pub fn write_case(dir: &Path, r: &CaseResult, cc: &CrossCheck) -> Result<(), Out
             .map(|(a, b)| (a.t_s, (f(a) - f(b)).abs()))
             .collect()
     };
-    let err = |title: &str, unit: &str, f: fn(&crate::trace::Sample) -> f64| Panel {
-        title: title.to_string(),
-        x_label: "t [s]",
-        y_label: unit.to_string(),
-        series: vec![
-            Series {
-                name: "rapier - ODE rigid",
-                points: diff(f, &cc.rapier),
-                color: plot::ORANGE_,
-            },
-            Series {
-                name: "ODE paper - ODE rigid",
-                points: diff(f, &cc.paper),
-                color: plot::GREEN_,
-            },
-        ],
-        log_y: true,
-        dots: false,
+    let err = |title: &str, unit: &str, f: fn(&crate::trace::Sample) -> f64| {
+        let series = vec![
+            Series::new("rapier - ODE rigid", diff(f, &cc.rapier), plot::ORANGE_),
+            Series::new("ODE paper - ODE rigid", diff(f, &cc.paper), plot::GREEN_),
+        ];
+        Panel::lines(title, "t [s]", unit, series).log_y()
     };
     plot::panels(
         &p,
@@ -139,23 +117,10 @@ pub fn write_convergence(dir: &Path, st: &Study) -> Result<(), OutputError> {
             color: plot::PALETTE[i],
         });
     }
+    let x_label = "log10 dt [s]";
     let panels = [
-        Panel {
-            title: "rapier vs ODE: max |dtheta|".into(),
-            x_label: "log10 dt [s]",
-            y_label: "max |dtheta| [rad]".into(),
-            series: th,
-            log_y: true,
-            dots: false,
-        },
-        Panel {
-            title: "rapier vs ODE: |dx(T)|".into(),
-            x_label: "log10 dt [s]",
-            y_label: "|dx(T)| [m]".into(),
-            series: xs,
-            log_y: true,
-            dots: false,
-        },
+        Panel::lines("rapier vs ODE: max |dtheta|", x_label, "max |dtheta| [rad]", th).log_y(),
+        Panel::lines("rapier vs ODE: |dx(T)|", x_label, "|dx(T)| [m]", xs).log_y(),
     ];
     plot::panels(&p, &panels, 800)?;
     Ok(())
