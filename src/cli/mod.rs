@@ -38,75 +38,128 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// List the built-in scenes.
-    #[command(after_help = "Examples:\n  capsim list")]
     List,
     /// Run a scene and write DIR/<engine>/trace.csv and summary.json.
-    #[command(
-        after_help = "Examples:\n  capsim run paper-fig6-rho0.9\n  capsim run paper-fig6-rho0.9 --engine both --html      # DIR/report.html: the robot animated\n  capsim run scenes/table1-si.toml --set params.mu=0.2 --out out/mu0.2"
-    )]
     Run(run::RunArgs),
     /// Measure solver speed (median wall time over repeats).
-    #[command(after_help = "Examples:\n  capsim bench ode\n  capsim bench all")]
     Bench(bench::BenchArgs),
     /// Cross-check rapier against the ODE model; convergence study; reports.
-    #[command(
-        after_help = "Examples:\n  capsim validate paper-fig6-rho0.9\n  capsim validate --all --out out/validation      # also out/validation/index.html\n  capsim validate --all --ci\n  capsim validate --convergence paper-fig6-rho0.9"
-    )]
     Validate(validate::ValidateArgs),
     /// Poincaré sections over a parameter range; bifurcation diagrams.
-    #[command(
-        after_help = "Examples:\n  capsim sweep paper-fig3 --out out/fig3\n  capsim sweep paper-fig6-rho0.9 --param params.rho --range 0.1:5.1 --steps 200 --out out/rho\n  capsim sweep paper-fig3 --param params.rho --range 0.5:1.5 --steps 100 --param2 params.v --range2 0.2:2 --steps2 100 --transient auto --out out/map\n  capsim sweep merge shards/* --out out/rho"
-    )]
     Sweep(Box<sweep::SweepArgs>),
     /// Time histories, phase portraits and Poincaré points of one scene (SVG).
-    #[command(
-        after_help = "Examples:\n  capsim plot paper-fig6-rho0.9\n  capsim plot paper-fig7-rho0.5 --engine both --out out/fig7"
-    )]
     Plot(plot::PlotArgs),
     /// The paper's Sec. 3 claims next to what capsim finds (both variants).
-    #[command(
-        after_help = "Examples:\n  capsim claims\n  capsim claims --out validation/PAPER_CLAIMS.md"
-    )]
     Claims(claims::ClaimsArgs),
     /// Tracking scenes: per-cycle metrics, constraint margins, Fig. 14, the paper's claims.
-    #[command(
-        after_help = "Examples:\n  capsim track\n  capsim track table1-tracking --out out/tracking --report out/TRACKING.md"
-    )]
     Track(track::TrackArgs),
     /// Optimise a tracking scene's profile: travel per unit energy under the contact constraints.
-    #[command(
-        after_help = "Examples:\n  capsim optimize\n  capsim optimize table1-tracking --goal travel --report out/OPTIMIZE.md"
-    )]
     Optimize(optimize::OptimizeArgs),
     /// Print a shell completion script (bash, zsh, fish, elvish, powershell).
-    #[command(
-        after_help = "Examples:\n  capsim completions bash > ~/.local/share/bash-completion/completions/capsim\n  capsim completions zsh > ~/.zfunc/_capsim          # with fpath+=(~/.zfunc) in ~/.zshrc\n  capsim completions fish > ~/.config/fish/completions/capsim.fish"
-    )]
     Completions(completions::CompletionsArgs),
     /// Man pages (clap_mangen): print capsim.1, or write every page into --out DIR.
-    #[command(
-        after_help = "Examples:\n  capsim man | man -l -\n  capsim man --out target/man && man -l target/man/capsim-run.1"
-    )]
     Man(completions::ManArgs),
     /// Continue a periodic orbit in a parameter: Floquet multipliers, folds, period doublings, tori, grazing.
-    #[command(
-        after_help = "Examples:\n  capsim continue paper-fig3 --param params.rho --from 0.77 --to 0.80 --out out/cont\n  capsim continue paper-fig3 --param params.rho --from 1.5 --to 0.95 --set model.normal_force=paper --out out/cont-paper"
-    )]
     Continue(continue_cmd::ContinueArgs),
     /// Basins of attraction over a grid of initial (theta, theta_dot).
-    #[command(
-        after_help = "Examples:\n  capsim basins paper-fig3 --grid theta_rad=-1.5:1.5:30 --grid theta_dot_rad_s=-6:6:30 --out out/basins"
-    )]
     Basins(basins::BasinsArgs),
 }
 
+/// The examples shown after each subcommand's help (`sweep merge` is the
+/// nested one), one command a line.
+const EXAMPLES: &[(&str, &[&str])] = &[
+    ("list", &["capsim list"]),
+    (
+        "run",
+        &[
+            "capsim run paper-fig6-rho0.9",
+            "capsim run paper-fig6-rho0.9 --engine both --html      # DIR/report.html: the robot animated",
+            "capsim run scenes/table1-si.toml --set params.mu=0.2 --out out/mu0.2",
+        ],
+    ),
+    ("bench", &["capsim bench ode", "capsim bench all"]),
+    (
+        "validate",
+        &[
+            "capsim validate paper-fig6-rho0.9",
+            "capsim validate --all --out out/validation      # also out/validation/index.html",
+            "capsim validate --all --ci",
+            "capsim validate --convergence paper-fig6-rho0.9",
+        ],
+    ),
+    (
+        "sweep",
+        &[
+            "capsim sweep paper-fig3 --out out/fig3",
+            "capsim sweep paper-fig6-rho0.9 --param params.rho --range 0.1:5.1 --steps 200 --out out/rho",
+            "capsim sweep paper-fig3 --param params.rho --range 0.5:1.5 --steps 100 --param2 params.v --range2 0.2:2 --steps2 100 --transient auto --out out/map",
+            "capsim sweep merge shards/* --out out/rho",
+        ],
+    ),
+    (
+        "plot",
+        &[
+            "capsim plot paper-fig6-rho0.9",
+            "capsim plot paper-fig7-rho0.5 --engine both --out out/fig7",
+        ],
+    ),
+    ("claims", &["capsim claims", "capsim claims --out validation/PAPER_CLAIMS.md"]),
+    (
+        "track",
+        &[
+            "capsim track",
+            "capsim track table1-tracking --out out/tracking --report out/TRACKING.md",
+        ],
+    ),
+    (
+        "optimize",
+        &[
+            "capsim optimize",
+            "capsim optimize table1-tracking --goal travel --report out/OPTIMIZE.md",
+        ],
+    ),
+    (
+        "completions",
+        &[
+            "capsim completions bash > ~/.local/share/bash-completion/completions/capsim",
+            "capsim completions zsh > ~/.zfunc/_capsim          # with fpath+=(~/.zfunc) in ~/.zshrc",
+            "capsim completions fish > ~/.config/fish/completions/capsim.fish",
+        ],
+    ),
+    (
+        "man",
+        &["capsim man | man -l -", "capsim man --out target/man && man -l target/man/capsim-run.1"],
+    ),
+    (
+        "continue",
+        &[
+            "capsim continue paper-fig3 --param params.rho --from 0.77 --to 0.80 --out out/cont",
+            "capsim continue paper-fig3 --param params.rho --from 1.5 --to 0.95 --set model.normal_force=paper --out out/cont-paper",
+        ],
+    ),
+    (
+        "basins",
+        &[
+            "capsim basins paper-fig3 --grid theta_rad=-1.5:1.5:30 --grid theta_dot_rad_s=-6:6:30 --out out/basins",
+        ],
+    ),
+    ("sweep merge", &["capsim sweep merge shards/* --out sweep-rho"]),
+];
+
+/// `cmd` with `text` after the help of its subcommand at `path`.
+fn with_after_help(cmd: clap::Command, path: &[&str], text: String) -> clap::Command {
+    match path {
+        [] => cmd.after_help(text),
+        [first, rest @ ..] => cmd.mut_subcommand(*first, |c| with_after_help(c, rest, text)),
+    }
+}
+
 /// The clap definition of the whole CLI (parser, completions and man pages),
-/// with the example of the nested `sweep merge`.
+/// with every subcommand's examples.
 fn command() -> clap::Command {
-    Cli::command().mut_subcommand("sweep", |s| {
-        s.mut_subcommand("merge", |m| {
-            m.after_help("Examples:\n  capsim sweep merge shards/* --out sweep-rho")
-        })
+    EXAMPLES.iter().fold(Cli::command(), |cmd, (path, lines)| {
+        let path: Vec<&str> = path.split(' ').collect();
+        with_after_help(cmd, &path, format!("Examples:\n  {}", lines.join("\n  ")))
     })
 }
 
