@@ -10,6 +10,7 @@ use capsim::analysis::poincare::SectionSettings;
 use capsim::report::basins as rep;
 
 use super::CliError;
+use super::error::require;
 
 #[derive(Args)]
 pub struct BasinsArgs {
@@ -76,18 +77,9 @@ pub fn basins_cmd(a: BasinsArgs) -> Result<ExitCode, CliError> {
             "give --grid theta_rad=FROM:TO:N and --grid theta_dot_rad_s=FROM:TO:M",
         ));
     };
-    if !(1..=100_000).contains(&a.transient) {
-        return Err(CliError::usage(format!("--transient {}: must be 1 to 100000", a.transient)));
-    }
-    if !(2..=10_000).contains(&a.record) {
-        return Err(CliError::usage(format!("--record {}: must be 2 to 10000", a.record)));
-    }
-    if a.threads > 1024 {
-        return Err(CliError::usage(format!(
-            "--threads {}: must be 0 (all cores) to 1024",
-            a.threads
-        )));
-    }
+    require((1..=100_000).contains(&a.transient), "--transient", a.transient, "1 to 100000")?;
+    require((2..=10_000).contains(&a.record), "--record", a.record, "2 to 10000")?;
+    require(a.threads <= 1024, "--threads", a.threads, "0 (all cores) to 1024")?;
     let model = capsim::scene::load(&a.scene, &a.set)?;
     if model.period_tau().is_none() {
         return Err(CliError::usage("the scene's input has no period (omega = 0)"));

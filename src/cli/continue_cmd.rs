@@ -14,6 +14,7 @@ use capsim::engine::Engine;
 use capsim::report::continuation as rep;
 
 use super::CliError;
+use super::error::require;
 
 #[derive(Args)]
 pub struct ContinueArgs {
@@ -44,31 +45,11 @@ pub struct ContinueArgs {
 }
 
 fn validate(a: &ContinueArgs) -> Result<(), CliError> {
-    if !a.from.is_finite() {
-        return Err(CliError::usage(format!("--from {}: must be a finite number", a.from)));
-    }
-    if !a.to.is_finite() || a.to == a.from {
-        return Err(CliError::usage(format!(
-            "--to {}: must be finite and differ from --from",
-            a.to
-        )));
-    }
-    if !(1..=16).contains(&a.period) {
-        return Err(CliError::usage(format!("--period {}: must be 1 to 16", a.period)));
-    }
-    if a.transient > 100_000 {
-        return Err(CliError::usage(format!(
-            "--transient {}: must be at most 100000",
-            a.transient
-        )));
-    }
-    if a.sweep_steps > 10_000 {
-        return Err(CliError::usage(format!(
-            "--sweep-steps {}: must be at most 10000",
-            a.sweep_steps
-        )));
-    }
-    Ok(())
+    require(a.from.is_finite(), "--from", a.from, "a finite number")?;
+    require(a.to.is_finite() && a.to != a.from, "--to", a.to, "finite and differ from --from")?;
+    require((1..=16).contains(&a.period), "--period", a.period, "1 to 16")?;
+    require(a.transient <= 100_000, "--transient", a.transient, "at most 100000")?;
+    require(a.sweep_steps <= 10_000, "--sweep-steps", a.sweep_steps, "at most 10000")
 }
 
 pub fn continue_cmd(a: ContinueArgs) -> Result<ExitCode, CliError> {

@@ -60,6 +60,16 @@ impl CliError {
     }
 }
 
+/// `Ok` when `ok`, else the usage error `FLAG VALUE: must be MUST`.
+pub fn require(
+    ok: bool,
+    flag: &str,
+    value: impl std::fmt::Display,
+    must: &str,
+) -> Result<(), CliError> {
+    if ok { Ok(()) } else { Err(CliError::usage(format!("{flag} {value}: must be {must}"))) }
+}
+
 /// Print the error once and turn it into the process's exit code.
 pub fn report(result: Result<ExitCode, CliError>) -> ExitCode {
     super::interrupt::defer_to_handler();
