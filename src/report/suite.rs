@@ -8,6 +8,14 @@ use crate::validate::convergence;
 use crate::validate::friction;
 use crate::validate::{Case, CaseResult};
 
+/// The report's opening: title, how to regenerate it, what a case is.
+const INTRO: &str = concat!(
+    "# capsim validation report\n\n",
+    "Regenerate with:\n\n```sh\ncargo run --release -- validate --all --convergence paper-fig6-rho0.9 --out validation/report --report validation/REPORT.md\n```\n\n",
+    "Every case runs its scene on the rigid-body engine (rapier) and on the analytic ODE model in both normal-force variants, sampled at the same instants. The `rigid` variant is the reference; tolerances apply to it. Cases and tolerances: `validation/cases.toml`.\n\n",
+    "## Cases\n\n",
+);
+
 /// The whole suite's report (validation/REPORT.md).
 pub fn suite_report(
     results: &[CaseResult],
@@ -18,17 +26,7 @@ pub fn suite_report(
 ) -> String {
     let rel = out.strip_prefix("validation").map_or(out.to_path_buf(), |p| p.to_path_buf());
     let prefix = format!("{}/", rel.display());
-    let mut s = String::new();
-    let _ = writeln!(s, "# capsim validation report\n");
-    let _ = writeln!(
-        s,
-        "Regenerate with:\n\n```sh\ncargo run --release -- validate --all --convergence paper-fig6-rho0.9 --out validation/report --report validation/REPORT.md\n```\n"
-    );
-    let _ = writeln!(
-        s,
-        "Every case runs its scene on the rigid-body engine (rapier) and on the analytic ODE model in both normal-force variants, sampled at the same instants. The `rigid` variant is the reference; tolerances apply to it. Cases and tolerances: `validation/cases.toml`.\n"
-    );
-    let _ = writeln!(s, "## Cases\n");
+    let mut s = String::from(INTRO);
     s.push_str(&markdown::index(results, &prefix));
     let _ = writeln!(s, "\nWhy each tolerance is what it is:\n");
     for c in suite {
@@ -57,18 +55,16 @@ pub fn suite_report(
     s
 }
 
+/// The opening of the reference section, up to its table's rule.
+const REFERENCE_INTRO: &str = concat!(
+    "\n## Which reference does a rigid body agree with?\n\n",
+    "rapier knows nothing of our equations: its normal force is whatever the contact solver needs to hold the shell on the floor. Here is its distance to the two ODE variants on every case.\n\n",
+    "| case | max abs Δθ vs rigid | vs paper | abs Δx(T) vs rigid | vs paper | closer to |\n| --- | --- | --- | --- | --- | --- |\n",
+);
+
 /// Which ODE variant rapier is closer to, case by case, and the finding.
 fn reference_section(results: &[CaseResult]) -> String {
-    let mut s = String::new();
-    let _ = writeln!(s, "\n## Which reference does a rigid body agree with?\n");
-    let _ = writeln!(
-        s,
-        "rapier knows nothing of our equations: its normal force is whatever the contact solver needs to hold the shell on the floor. Here is its distance to the two ODE variants on every case.\n"
-    );
-    let _ = writeln!(
-        s,
-        "| case | max abs Δθ vs rigid | vs paper | abs Δx(T) vs rigid | vs paper | closer to |\n| --- | --- | --- | --- | --- | --- |"
-    );
+    let mut s = String::from(REFERENCE_INTRO);
     let mut rigid_wins = 0;
     let mut differ = 0;
     for r in results {
