@@ -272,6 +272,16 @@ pub enum StepFailure {
     },
 }
 
+/// A failed step is the run's failure at that instant (τ is the stepper's t).
+impl From<StepFailure> for crate::error::SimError {
+    fn from(e: StepFailure) -> Self {
+        match e {
+            StepFailure::StepTooSmall { t } => Self::StepTooSmall { tau: t },
+            StepFailure::NonFinite { t } => Self::NonFinite { tau: t },
+        }
+    }
+}
+
 /// The 7th-order interpolant of one accepted step.
 #[derive(Debug, Clone)]
 pub struct DenseStep<const N: usize> {

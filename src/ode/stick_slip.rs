@@ -14,7 +14,7 @@
 //! interpolant (more densely on the first step after a switch) and refines
 //! any interior local minimum that comes close to zero.
 
-use super::dop853::{Dop853, Stats, StepFailure, Tolerances};
+use super::dop853::{Dop853, Stats, Tolerances};
 use super::events::{locate_crossing, minimize};
 use crate::control::{Input, InputState};
 use crate::error::SimError;
@@ -323,10 +323,7 @@ impl OdeState {
         let grid_start = sched.grid.start;
         while stepper.t < tau_end {
             let t0 = stepper.t;
-            stepper.step(&mut rhs, tau_end).map_err(|e| match e {
-                StepFailure::StepTooSmall { t } => SimError::StepTooSmall { tau: t },
-                StepFailure::NonFinite { t } => SimError::NonFinite { tau: t },
-            })?;
+            stepper.step(&mut rhs, tau_end)?;
             let t1 = stepper.t;
             let g_end = sys.guards(mode, t1, &stepper.y).0;
             let track_normal = |st: &mut OdeState, g: &[f64; 3]| {
@@ -567,91 +564,125 @@ fn find_event(
     kinds: &[Guard],
     n_samples: usize,
 ) -> (Option<(f64, Guard)>, f64) {
-    let h = t1 - t0;
     let g_at = |t: f64, i: usize| -> f64 {
         let y = interp(t);
         sys.guards(mode, t, &y).0[i]
     };
-    let mut ts = [0.0; SAMPLES_AFTER_SWITCH + 1];
-    let mut gs = [[0.0; 3]; SAMPLES_AFTER_SWITCH + 1];
-    ts[0] = t0;
-    gs[0] = g0;
-    for j in 1..=n_samples {
-        ts[j] = if j == n_samples { t1 } else { t0 + h * j as f64 / n_samples as f64 };
-        gs[j] = sys.guards(mode, ts[j], &interp(ts[j])).0;
-    }
     let at_mode_start = t0 == mode_start;
+    let samples = GuardSamples::<{ SAMPLES_AFTER_SWITCH + 1 }>::new(
+        (t0, t1),
+        g0,
+        n_samples,
+        at_mode_start,
+        |t| sys.guards(mode, t, &interp(t)).0,
+    );
+    let gs = &samples.gs;
     let margin = (0..kinds.len())
         .map(|i| {
             let start = if at_mode_start { f64::INFINITY } else { gs[0][i] };
             gs[1..=n_samples].iter().map(|g| g[i]).fold(start, f64::min)
         })
         .fold(f64::INFINITY, f64::min);
-    let mut best: Option<(f64, Guard)> = None;
-    for (i, &kind) in kinds.iter().enumerate() {
-        let bracket = bracket_guard(&g_at, i, &ts[..=n_samples], &gs[..=n_samples], at_mode_start);
-        if let Some((a, b, ga, gb)) = bracket {
-            // Only search where this guard could beat the best so far.
-            if best.is_some_and(|(tb, _)| a >= tb) {
-                continue;
-            }
-            let t = if ga > 0.0 {
-                locate_crossing(|t| g_at(t, i), a, b, ga, gb, EVENT_XTOL)
-            } else {
-                a
-            };
-            if best.is_none_or(|(tb, _)| t < tb) {
-                best = Some((t, kind));
-            }
-        }
-    }
-    (best, margin)
+    let best = samples.earliest_crossing(&g_at, kinds.len());
+    (best.map(|(t, i)| (t, kinds[i])), margin)
 }
 
-/// A bracket [a, b] with g(a) > 0 ≥ g(b) for guard `i`, the earliest in the
-/// step; (a, a, g, g) with g ≤ 0 when the guard fails right at the start.
-/// (Shared with the continuation's variational flow, which switches by the
-/// same rules.)
-pub(crate) fn bracket_guard(
-    g_at: &impl Fn(f64, usize) -> f64,
-    i: usize,
-    ts: &[f64],
-    gs: &[[f64; 3]],
+/// Guard values at `n` + 1 evenly spaced instants of a step (in arrays of
+/// `M` ≥ `n` + 1 entries), where the crossings are looked for. (Shared with
+/// the continuation's variational flow, which switches by the same rules.)
+pub(crate) struct GuardSamples<const M: usize> {
+    ts: [f64; M],
+    gs: [[f64; 3]; M],
+    n: usize,
+    /// The step starts its mode (a guard may be ≤ 0 at its first sample).
     at_mode_start: bool,
-) -> Option<(f64, f64, f64, f64)> {
-    let n = ts.len() - 1;
-    let first_bad = (1..=n).find(|&j| gs[j][i] <= 0.0);
-    if let Some(j) = first_bad {
-        if gs[j - 1][i] > 0.0 {
-            return Some((ts[j - 1], ts[j], gs[j - 1][i], gs[j][i]));
+}
+
+impl<const M: usize> GuardSamples<M> {
+    /// `guards` over `[t0, t1]` (`g0`, given, at t0; t1 exactly).
+    pub(crate) fn new(
+        (t0, t1): (f64, f64),
+        g0: [f64; 3],
+        n: usize,
+        at_mode_start: bool,
+        guards: impl Fn(f64) -> [f64; 3],
+    ) -> Self {
+        let (mut ts, mut gs) = ([0.0; M], [[0.0; 3]; M]);
+        ts[0] = t0;
+        gs[0] = g0;
+        for j in 1..=n {
+            ts[j] = if j == n { t1 } else { t0 + (t1 - t0) * j as f64 / n as f64 };
+            gs[j] = guards(ts[j]);
         }
-        // j − 1 = 0 with g ≤ 0: the mode has just started on its boundary
-        // (g = 0 up to rounding). Look for the short excursion into g > 0
-        // between t0 and t_1, halving towards t0.
-        debug_assert!(j == 1 && at_mode_start);
-        let (t0, mut bad, mut g_bad) = (ts[0], ts[1], gs[1][i]);
-        for m in 1..=48 {
-            let t = t0 + (ts[1] - t0) * 0.5f64.powi(m);
-            let g = g_at(t, i);
-            if g > 0.0 {
-                return Some((t, bad, g, g_bad));
-            }
-            bad = t;
-            g_bad = g;
-        }
-        return Some((t0, t0, g_bad, g_bad));
+        GuardSamples { ts, gs, n, at_mode_start }
     }
-    // No sample is bad: refine interior local minima that come close to zero
-    // (a dip narrower than the sample spacing).
-    for j in 1..n {
-        let (gl, gm, gr) = (gs[j - 1][i], gs[j][i], gs[j + 1][i]);
-        if gm < gl && gm <= gr && gm < 4.0 * (gl.max(gr) - gm) {
-            let (tm, gmin) =
-                minimize(|t| g_at(t, i), ts[j - 1], ts[j + 1], 1e-10 * (ts[n] - ts[0]));
-            if gmin <= 0.0 {
-                return Some((ts[j - 1], tm, gl, gmin));
+
+    /// The earliest crossing of any of the first `n_guards` guards, located
+    /// to [`EVENT_XTOL`] on `g_at`: (τ, guard index).
+    pub(crate) fn earliest_crossing(
+        &self,
+        g_at: &impl Fn(f64, usize) -> f64,
+        n_guards: usize,
+    ) -> Option<(f64, usize)> {
+        let mut best: Option<(f64, usize)> = None;
+        for i in 0..n_guards {
+            if let Some((a, b, ga, gb)) = self.bracket(g_at, i) {
+                // Only search where this guard could beat the best so far.
+                if best.is_some_and(|(tb, _)| a >= tb) {
+                    continue;
+                }
+                let t = if ga > 0.0 {
+                    locate_crossing(|t| g_at(t, i), a, b, ga, gb, EVENT_XTOL)
+                } else {
+                    a
+                };
+                if best.is_none_or(|(tb, _)| t < tb) {
+                    best = Some((t, i));
+                }
             }
         }
+        best
     }
-    None
+
+    /// A bracket [a, b] with g(a) > 0 ≥ g(b) for guard `i`, the earliest in
+    /// the step; (a, a, g, g) with g ≤ 0 when the guard fails right at the start.
+    fn bracket(&self, g_at: &impl Fn(f64, usize) -> f64, i: usize) -> Option<(f64, f64, f64, f64)> {
+        let (ts, gs, at_mode_start) =
+            (&self.ts[..=self.n], &self.gs[..=self.n], self.at_mode_start);
+        let n = ts.len() - 1;
+        let first_bad = (1..=n).find(|&j| gs[j][i] <= 0.0);
+        if let Some(j) = first_bad {
+            if gs[j - 1][i] > 0.0 {
+                return Some((ts[j - 1], ts[j], gs[j - 1][i], gs[j][i]));
+            }
+            // j − 1 = 0 with g ≤ 0: the mode has just started on its boundary
+            // (g = 0 up to rounding). Look for the short excursion into g > 0
+            // between t0 and t_1, halving towards t0.
+            debug_assert!(j == 1 && at_mode_start);
+            let (t0, mut bad, mut g_bad) = (ts[0], ts[1], gs[1][i]);
+            for m in 1..=48 {
+                let t = t0 + (ts[1] - t0) * 0.5f64.powi(m);
+                let g = g_at(t, i);
+                if g > 0.0 {
+                    return Some((t, bad, g, g_bad));
+                }
+                bad = t;
+                g_bad = g;
+            }
+            return Some((t0, t0, g_bad, g_bad));
+        }
+        // No sample is bad: refine interior local minima that come close to zero
+        // (a dip narrower than the sample spacing).
+        for j in 1..n {
+            let (gl, gm, gr) = (gs[j - 1][i], gs[j][i], gs[j + 1][i]);
+            if gm < gl && gm <= gr && gm < 4.0 * (gl.max(gr) - gm) {
+                let (tm, gmin) =
+                    minimize(|t| g_at(t, i), ts[j - 1], ts[j + 1], 1e-10 * (ts[n] - ts[0]));
+                if gmin <= 0.0 {
+                    return Some((ts[j - 1], tm, gl, gmin));
+                }
+            }
+        }
+        None
+    }
 }

@@ -13,8 +13,8 @@
 use crate::control::{Input, InputState};
 use crate::error::SimError;
 use crate::model::{Dynamics, Equations, Guard, Mode, Model};
-use crate::ode::dop853::{Dop853, StepFailure, Tolerances};
-use crate::ode::events::locate_crossing;
+use crate::ode::dop853::{Dop853, Tolerances};
+use crate::ode::stick_slip::GuardSamples;
 
 /// State: θ, θ', X', X, then Φ row-major (Φ_ij = ∂z_i/∂z0_j).
 pub const NV: usize = 13;
@@ -139,12 +139,7 @@ impl<'a> Flow<'a> {
     /// reduced state: its row and column are zero).
     pub fn field_jacobian(&self, mode: Mode, tau: f64, z: [f64; 3]) -> [[f64; 3]; 3] {
         let mut j = [[0.0; 3]; 3];
-        let cols = if mode == Mode::Stick { 2 } else { 3 };
-        for c in 0..cols {
-            let h = FD_STEP * z[c].abs().max(1.0);
-            let (mut zp, mut zm) = (z, z);
-            zp[c] += h;
-            zm[c] -= h;
+        for (c, zp, zm, h) in perturbations(mode, z) {
             let (fp, fm) = (self.field(mode, tau, zp), self.field(mode, tau, zm));
             for r in 0..3 {
                 j[r][c] = (fp[r] - fm[r]) / (2.0 * h);
@@ -206,12 +201,7 @@ impl<'a> Flow<'a> {
         let fp = self.field(to, tau, z);
         let g = |t: f64, zz: [f64; 3]| self.guards(from, t, zz).0[i];
         let mut grad = [0.0; 3];
-        let cols = if from == Mode::Stick { 2 } else { 3 };
-        for c in 0..cols {
-            let h = FD_STEP * z[c].abs().max(1.0);
-            let (mut zp, mut zm) = (z, z);
-            zp[c] += h;
-            zm[c] -= h;
+        for (c, zp, zm, h) in perturbations(from, z) {
             grad[c] = (g(tau, zp) - g(tau, zm)) / (2.0 * h);
         }
         let h = FD_STEP;
@@ -258,10 +248,7 @@ impl<'a> Flow<'a> {
             let mut first = true;
             while st.t < tau_end {
                 let t0 = st.t;
-                st.step(&mut rhs, tau_end).map_err(|e| match e {
-                    StepFailure::StepTooSmall { t } => SimError::StepTooSmall { tau: t },
-                    StepFailure::NonFinite { t } => SimError::NonFinite { tau: t },
-                })?;
+                st.step(&mut rhs, tau_end).map_err(SimError::from)?;
                 let dense = st.dense(&mut rhs);
                 let n = if first { SAMPLES_AFTER_SWITCH } else { SAMPLES };
                 let hit =
@@ -332,32 +319,29 @@ impl<'a> Flow<'a> {
         n: usize,
     ) -> Option<(f64, usize)> {
         let g_at = |t: f64, i: usize| self.guards(mode, t, interp(t)).0[i];
-        let mut ts = [0.0; SAMPLES_AFTER_SWITCH + 1];
-        let mut gs = [[0.0; 3]; SAMPLES_AFTER_SWITCH + 1];
-        ts[0] = t0;
-        gs[0] = g0;
-        for j in 1..=n {
-            ts[j] = if j == n { t1 } else { t0 + (t1 - t0) * j as f64 / n as f64 };
-            gs[j] = self.guards(mode, ts[j], interp(ts[j])).0;
-        }
-        let mut best: Option<(f64, usize)> = None;
-        for i in 0..kinds.len() {
-            if let Some((a, b, ga, gb)) = bracket(&g_at, i, &ts[..=n], &gs[..=n]) {
-                if best.is_some_and(|(tb, _)| a >= tb) {
-                    continue;
-                }
-                let t = if ga > 0.0 {
-                    locate_crossing(|t| g_at(t, i), a, b, ga, gb, EVENT_XTOL)
-                } else {
-                    a
-                };
-                if best.is_none_or(|(tb, _)| t < tb) {
-                    best = Some((t, i));
-                }
-            }
-        }
-        best
+        // As a mode that starts on its boundary: a short excursion is searched
+        // for, interior dips close to zero are refined (the driver's rule).
+        GuardSamples::<{ SAMPLES_AFTER_SWITCH + 1 }>::new((t0, t1), g0, n, true, |t| {
+            self.guards(mode, t, interp(t)).0
+        })
+        .earliest_crossing(&g_at, kinds.len())
     }
+}
+
+/// The central-difference points of `z` in each coordinate of `mode`'s state
+/// (X' is absent from a stick phase's): (coordinate, z + h e_c, z − h e_c, h).
+fn perturbations(
+    mode: Mode,
+    z: [f64; 3],
+) -> impl Iterator<Item = (usize, [f64; 3], [f64; 3], f64)> {
+    let cols = if mode == Mode::Stick { 2 } else { 3 };
+    (0..cols).map(move |c| {
+        let h = FD_STEP * z[c].abs().max(1.0);
+        let (mut zp, mut zm) = (z, z);
+        zp[c] += h;
+        zm[c] -= h;
+        (c, zp, zm, h)
+    })
 }
 
 /// Φ ← S Φ on the packed state.
@@ -373,16 +357,4 @@ fn apply(s: &[[f64; 3]; 3], y: &mut [f64; NV]) {
             y[PHI + 3 * r + c] = phi[r][c];
         }
     }
-}
-
-/// The earliest bracket [a, b] with g(a) > 0 ≥ g(b) for guard `i`: the
-/// driver's own rule (a mode that starts on its boundary is searched for a
-/// short excursion; interior dips close to zero are refined).
-fn bracket(
-    g_at: &impl Fn(f64, usize) -> f64,
-    i: usize,
-    ts: &[f64],
-    gs: &[[f64; 3]],
-) -> Option<(f64, f64, f64, f64)> {
-    crate::ode::stick_slip::bracket_guard(g_at, i, ts, gs, true)
 }
