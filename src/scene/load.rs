@@ -77,9 +77,19 @@ pub fn resolve(name_or_path: &str) -> Result<Source, SceneError> {
 
 /// Resolve, apply `--set` overrides (`section.key=value`), validate.
 pub fn load(name_or_path: &str, overrides: &[String]) -> Result<Model, SceneError> {
+    let (src, ov) = resolve_with(name_or_path, overrides)?;
+    compile_source(&src, &ov)
+}
+
+/// The scene's text and its parsed `overrides`, not yet compiled: what a
+/// study that compiles the scene once per parameter value keeps.
+pub fn resolve_with(
+    name_or_path: &str,
+    overrides: &[String],
+) -> Result<(Source, Vec<Override>), SceneError> {
     let src = resolve(name_or_path)?;
     let ov = overrides.iter().map(|s| Override::parse(s)).collect::<Result<Vec<_>, _>>()?;
-    compile_source(&src, &ov)
+    Ok((src, ov))
 }
 
 /// Compile a scene's text with the overrides applied into a validated model.

@@ -6,5 +6,5 @@ pub mod load;
 pub mod overrides;
 pub mod schema;
 
-pub use load::{Source, compile_source, load, resolve};
+pub use load::{Source, compile_source, load, resolve, resolve_with};
 pub use overrides::Override;

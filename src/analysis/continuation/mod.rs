@@ -13,7 +13,7 @@ use serde::Serialize;
 
 use crate::error::SceneError;
 use crate::model::Model;
-use crate::scene::{Override, Source, compile_source, resolve};
+use crate::scene::{Override, Source, compile_source, resolve_with};
 use crate::study::StudyError;
 use arclength::{Located, Point};
 use floquet::Multiplier;
@@ -117,8 +117,7 @@ impl Problem {
         param: &str,
         period: usize,
     ) -> Result<Problem, SceneError> {
-        let source = resolve(scene)?;
-        let sets = sets.iter().map(|s| Override::parse(s)).collect::<Result<Vec<_>, _>>()?;
+        let (source, sets) = resolve_with(scene, sets)?;
         let pr = Problem {
             source,
             sets,
