@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 use super::poincare::{Section, SectionOutcome, SectionSettings, section};
 use crate::engine::Engine;
 use crate::error::SceneError;
-use crate::scene::{Override, Source, compile_source, resolve};
+use crate::scene::{Override, Source, compile_source, resolve_with};
 use crate::study::StudyError;
 
 /// A second swept key for a regime map (`--param2 --range2 --steps2`).
@@ -51,8 +51,7 @@ impl SweepSpec {
         engine: Engine,
         settings: SectionSettings,
     ) -> Result<SweepSpec, SceneError> {
-        let source = resolve(scene)?;
-        let sets = sets.iter().map(|s| Override::parse(s)).collect::<Result<Vec<_>, _>>()?;
+        let (source, sets) = resolve_with(scene, sets)?;
         let spec = SweepSpec {
             source,
             sets,
@@ -272,6 +271,19 @@ fn period_text(p: Option<usize>) -> String {
     p.map_or("none".to_string(), |k| k.to_string())
 }
 
+/// The steady state's cells that `sweep.csv` and `map.csv` share, in their
+/// column order: period, avg_velocity_m_s, stick_fraction,
+/// stick_phases_per_period, min_normal_force_n.
+fn steady_cells(s: &Section) -> [String; 5] {
+    [
+        period_text(s.period),
+        s.avg_velocity_m_s.to_string(),
+        s.stick_fraction.to_string(),
+        s.stick_phases_per_period.to_string(),
+        s.min_normal_force_n.to_string(),
+    ]
+}
+
 /// `sweep.csv`: one row per value.
 pub fn sweep_csv(points: &[SweepPoint], param: &str) -> Result<Vec<u8>, csv::Error> {
     sweep_csv_with(points, param, None)
@@ -297,15 +309,13 @@ pub fn sweep_csv_with(
             param.to_string(),
             p.value.to_string(),
             s.outcome.label().to_string(),
-            period_text(s.period),
-            s.avg_velocity_m_s.to_string(),
-            s.stick_fraction.to_string(),
-            s.stick_phases_per_period.to_string(),
-            s.min_normal_force_n.to_string(),
+        ];
+        rec.extend(steady_cells(s));
+        rec.extend([
             s.points.len().to_string(),
             outcome_message(&s.outcome),
             s.transient_periods.to_string(),
-        ];
+        ]);
         if let Some(q) = param2 {
             rec.push(q.to_string());
             rec.push(p.value2.map_or(String::new(), |v| v.to_string()));
@@ -321,16 +331,10 @@ pub fn map_csv(points: &[SweepPoint]) -> Result<Vec<u8>, csv::Error> {
     w.write_record(MAP_COLUMNS)?;
     for p in points {
         let s = &p.section;
-        w.write_record([
-            p.value.to_string(),
-            p.value2.map_or(String::new(), |v| v.to_string()),
-            period_text(s.period),
-            s.avg_velocity_m_s.to_string(),
-            s.stick_fraction.to_string(),
-            s.stick_phases_per_period.to_string(),
-            s.min_normal_force_n.to_string(),
-            s.outcome.label().to_string(),
-        ])?;
+        let mut rec = vec![p.value.to_string(), p.value2.map_or(String::new(), |v| v.to_string())];
+        rec.extend(steady_cells(s));
+        rec.push(s.outcome.label().to_string());
+        w.write_record(&rec)?;
     }
     w.into_inner().map_err(|e| e.into_error().into())
 }
