@@ -98,18 +98,11 @@ pub fn rapier_steps(repeats: usize, sets: &[String]) -> Result<String, StudyErro
 /// recorded periods) on the ODE engine, on all cores; and rapier's points/s.
 pub fn sweep(repeats: usize, rapier_points: usize) -> Result<String, StudyError> {
     use crate::analysis::poincare::SectionSettings;
-    use crate::analysis::sweep::{SweepSpec, linspace, run};
+    use crate::analysis::sweep::{linspace, run};
     use crate::engine::Engine;
     let never = std::sync::atomic::AtomicBool::new(false);
     let settings = SectionSettings::default();
-    let spec = SweepSpec::new(
-        "paper-fig3",
-        &[],
-        "params.rho",
-        linspace(0.1, 5.1, 1000),
-        Engine::Ode,
-        settings,
-    )?;
+    let spec = fig3_rho(linspace(0.1, 5.1, 1000), Engine::Ode, settings)?;
     let threads = rayon::current_num_threads();
     let (med, lo, hi) = time_median(repeats, || {
         run(&spec, 0..1000, 0, &never, &|| {});
@@ -119,10 +112,7 @@ pub fn sweep(repeats: usize, rapier_points: usize) -> Result<String, StudyError>
         1000.0 / med
     );
     if rapier_points > 0 {
-        let spec = SweepSpec::new(
-            "paper-fig3",
-            &[],
-            "params.rho",
+        let spec = fig3_rho(
             linspace(0.5, 1.5, rapier_points),
             Engine::Rapier,
             SectionSettings { period_tol: 1e-4, ..settings },
@@ -136,6 +126,23 @@ pub fn sweep(repeats: usize, rapier_points: usize) -> Result<String, StudyError>
         ));
     }
     Ok(out)
+}
+
+/// A sweep of `paper-fig3` over ρ = `values`, the scene every sweep
+/// benchmark runs.
+fn fig3_rho(
+    values: Vec<f64>,
+    engine: crate::engine::Engine,
+    settings: crate::analysis::poincare::SectionSettings,
+) -> Result<crate::analysis::sweep::SweepSpec, crate::error::SceneError> {
+    crate::analysis::sweep::SweepSpec::new(
+        "paper-fig3",
+        &[],
+        "params.rho",
+        values,
+        engine,
+        settings,
+    )
 }
 
 /// A `size` × `size` (ρ, v) regime map of `paper-fig3` (ρ 0.1..5.1, v
@@ -154,14 +161,7 @@ pub fn map(repeats: usize, size: usize, record: usize) -> Result<String, StudyEr
             auto_transient: auto,
             ..SectionSettings::default()
         };
-        let s = SweepSpec::new(
-            "paper-fig3",
-            &[],
-            "params.rho",
-            linspace(0.1, 5.1, size),
-            Engine::Ode,
-            settings,
-        )?;
+        let s = fig3_rho(linspace(0.1, 5.1, size), Engine::Ode, settings)?;
         Ok(s.with_second("params.v", linspace(0.2, 2.0, size))?)
     };
     let (auto, fixed) = (spec(true)?, spec(false)?);
