@@ -416,3 +416,179 @@ fn optimize_sentences_follow_the_numbers() {
         "lowers travel per unit energy by a factor 0.75; **the optimum is not feasible**"
     ));
 }
+
+mod claims {
+    use capsim::analysis::continuation::floquet::Multiplier;
+    use capsim::analysis::continuation::{
+        Branch, BranchEvent, BranchPoint, ClaimStudy, ClaimVariant, EventKind,
+    };
+    use capsim::analysis::locate::{Feature, Located};
+    use capsim::analysis::poincare::{Section, SectionOutcome};
+    use capsim::analysis::sweep::SweepPoint;
+    use capsim::report::claims;
+    use capsim::study::claims::{ClaimRun, ClaimSweep, ClaimsStudy, Recheck};
+
+    /// A sweep over `values`: period 1 except at `not_p1`, fastest at `best`.
+    fn sweep(values: &[f64], best: f64, not_p1: &[f64], located: Vec<Located>) -> ClaimSweep {
+        let points = values
+            .iter()
+            .enumerate()
+            .map(|(index, &value)| SweepPoint {
+                index,
+                value,
+                value2: None,
+                section: Section {
+                    outcome: SectionOutcome::Ok,
+                    points: vec![],
+                    period: if not_p1.contains(&value) { Some(2) } else { Some(1) },
+                    avg_velocity_m_s: if value <= 1.0 {
+                        1e-3 / (1.0 + (value - best).abs())
+                    } else {
+                        0.0
+                    },
+                    stick_fraction: 0.1,
+                    stick_phases_per_period: 1.0,
+                    min_normal_force_n: 5.0,
+                    transient_periods: 100,
+                },
+            })
+            .collect();
+        ClaimSweep { points, located }
+    }
+
+    fn located(feature: Feature, value: f64, from: &str, to: &str) -> Located {
+        Located {
+            feature,
+            lo: value - 1e-4,
+            hi: value + 1e-4,
+            value,
+            from: from.into(),
+            to: to.into(),
+            evaluations: 12,
+        }
+    }
+
+    fn mult(re: f64, im: f64) -> [Multiplier; 3] {
+        [Multiplier { re, im }, Multiplier { re, im: -im }, Multiplier { re: 0.0, im: 0.0 }]
+    }
+
+    fn point(value: f64, stable: bool) -> BranchPoint {
+        BranchPoint {
+            value,
+            period: 1,
+            stable,
+            max_abs_multiplier: if stable { 0.2 } else { 1.2 },
+            multipliers: mult(-0.07, 0.19),
+            theta_rad: 0.5,
+            theta_dot_rad_s: 1.0,
+            x_dot_m_s: 0.01,
+            avg_velocity_m_s: 1e-3,
+            stick_phases_per_period: 0.0,
+            event: None,
+        }
+    }
+
+    fn event(kind: EventKind, value: f64) -> BranchEvent {
+        BranchEvent {
+            value,
+            bracket: 1e-9,
+            kind,
+            before: mult(-0.07, 0.19),
+            after: mult(-0.07, 0.19),
+            stick_phases: (0, 1),
+            modes: ("slip+ slip-".into(), "slip+ stick slip-".into()),
+            drift: (1e-3, 1e-3),
+        }
+    }
+
+    fn summary(x: f64) -> capsim::trace::Summary {
+        capsim::trace::Summary {
+            final_x_m: x,
+            avg_velocity_m_s: x / 100.0,
+            ..super::summary("ode")
+        }
+    }
+
+    /// The study; `fold` adds a fold to the continued branch, `pd_near`
+    /// puts a period change next to 0.7915.
+    fn study(fold: bool, pd_near: bool) -> ClaimsStudy {
+        let rho = [0.5, 0.7, 0.8, 0.9, 1.0, 1.5, 5.0];
+        let onset = || vec![located(Feature::StickOnset, 0.7835, "no-stick", "sticks")];
+        let mut fig3_located = onset();
+        if pd_near {
+            fig3_located.push(located(Feature::PeriodChange, 0.78, "period-1", "period-2"));
+        }
+        let fig3 = [sweep(&rho, 0.9, &[1.5], fig3_located), sweep(&rho, 0.8, &[], onset())];
+        let fig3_h1 = [sweep(&rho, 0.9, &[], vec![]), sweep(&rho, 1.0, &[], vec![])];
+        let v = [0.01, 0.3, 0.6, 1.0, 5.1];
+        let fig8 = [sweep(&v, 0.6, &[], vec![]), sweep(&v, 0.3, &[], vec![])];
+        let runs = [
+            ("paper-fig6-rho0.9", 0.3),
+            ("rho1.5", 0.2),
+            ("rho5", 0.1),
+            ("rho0.5", 1e-3),
+            ("rho0.7", 0.05),
+        ]
+        .iter()
+        .map(|&(scene, x)| ClaimRun {
+            scene: scene.into(),
+            rigid: summary(x),
+            paper: summary(2.0 * x),
+        })
+        .collect();
+        let mut events = vec![event(EventKind::Grazing, 0.7839)];
+        if fold {
+            events.push(event(EventKind::Fold, 0.79));
+        }
+        let branch = Branch {
+            param: "params.rho".into(),
+            period: 1,
+            points: vec![point(0.77, true), point(0.785, true), point(0.80, true)],
+            events,
+            stopped: None,
+        };
+        let variants = ["rigid", "paper"]
+            .iter()
+            .map(|v| ClaimVariant {
+                variant: v.to_string(),
+                from: 0.77,
+                to: 0.80,
+                branch: branch.clone(),
+            })
+            .collect();
+        ClaimsStudy {
+            fig3,
+            fig3_h1,
+            fig8,
+            runs,
+            long_transient: vec![Recheck { variant: 0, value: 1.5, period: Some(1) }],
+            continuation: ClaimStudy {
+                scene: "paper-fig3".into(),
+                h: 1.5,
+                command: "capsim continue paper-fig3 --param params.rho --from 0.77 --to 0.80"
+                    .into(),
+                variants,
+            },
+        }
+    }
+
+    #[test]
+    fn claims_snapshot() {
+        insta::assert_snapshot!(claims::markdown(&study(false, false)));
+    }
+
+    #[test]
+    fn claims_reading_follows_the_numbers() {
+        let calm = claims::markdown(&study(false, false));
+        assert!(calm.contains("Continuation of the periodic orbit (below) settles it"), "{calm}");
+        assert!(calm.contains("we find no period doubling at 0.7915"), "{calm}");
+        assert!(calm.contains("1 of them are then period 1 (a slow transient, not chaos)."));
+        let fold = claims::markdown(&study(true, true));
+        assert!(fold.contains("Continuation (below) also finds a smooth bifurcation"), "{fold}");
+        assert!(fold.contains("we find a change of period within 0.05 of it at 0.7915"), "{fold}");
+        // The best ρ of Fig. 3b: 0.9 in `rigid` (agrees), 0.8 in `paper` (differs).
+        assert!(calm.contains("**agrees**: max avg velocity 1.0000e-3 m/s at ρ = 0.90"), "{calm}");
+        assert!(calm.contains("**differs**: max avg velocity 1.0000e-3 m/s at ρ = 0.80"), "{calm}");
+        assert!(calm.contains("travel 2.00× as far as the rigid-body one"), "{calm}");
+    }
+}
