@@ -592,3 +592,102 @@ mod claims {
         assert!(calm.contains("travel 2.00× as far as the rigid-body one"), "{calm}");
     }
 }
+
+mod sweep_dir {
+    use capsim::analysis::poincare::{Section, SectionOutcome};
+    use capsim::analysis::sweep::{Manifest, SweepPoint};
+    use capsim::report::sweep::SweepOutput;
+
+    fn manifest(complete: bool) -> Manifest {
+        Manifest {
+            capsim_version: "0.1.0".into(),
+            scene: "paper-fig3".into(),
+            params_hash: "abc".into(),
+            param: "params.rho".into(),
+            range: [0.5, 1.5],
+            steps: 2,
+            param2: Some("params.v".into()),
+            range2: Some([0.2, 2.0]),
+            steps2: Some(2),
+            engine: "ode".into(),
+            transient: "100".into(),
+            record: 50,
+            period_tol: 1e-6,
+            shard: [0, 1],
+            points: [0, 4],
+            done: 4,
+            complete,
+        }
+    }
+
+    /// A 2 × 2 map; `period(i)` is point i's period.
+    fn points(period: impl Fn(usize) -> Option<usize>) -> Vec<SweepPoint> {
+        (0..4)
+            .map(|index| SweepPoint {
+                index,
+                value: [0.5, 1.5][index / 2],
+                value2: Some([0.2, 2.0][index % 2]),
+                section: Section {
+                    outcome: if index == 3 {
+                        SectionOutcome::Error("step too small at tau = 1".into())
+                    } else {
+                        SectionOutcome::Ok
+                    },
+                    points: vec![],
+                    period: period(index),
+                    avg_velocity_m_s: 1e-3 * index as f64,
+                    stick_fraction: 0.25,
+                    stick_phases_per_period: 1.0,
+                    min_normal_force_n: 5.5,
+                    transient_periods: 100,
+                },
+            })
+            .collect()
+    }
+
+    fn write(period: impl Fn(usize) -> Option<usize>) -> std::path::PathBuf {
+        static N: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+        let n = N.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let dir =
+            std::env::temp_dir().join(format!("capsim-report-render-{}-{n}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let (m, pts) = (manifest(true), points(period));
+        let grid: (&[f64], &[f64]) = (&[0.5, 1.5], &[0.2, 2.0]);
+        SweepOutput { manifest: &m, points: &pts, grid: Some(grid) }.write(&dir).unwrap();
+        dir
+    }
+
+    fn read(dir: &std::path::Path, name: &str) -> String {
+        std::fs::read_to_string(dir.join(name)).unwrap()
+    }
+
+    #[test]
+    fn map_csvs_snapshot() {
+        let dir = write(|i| if i == 0 { None } else { Some(i) });
+        insta::assert_snapshot!("map_sweep_csv", read(&dir, "sweep.csv"));
+        insta::assert_snapshot!("map_map_csv", read(&dir, "map.csv"));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn heat_map_caption_follows_the_values() {
+        let dir = write(|i| if i == 0 { None } else { Some(i) });
+        let svg = read(&dir, "map_period.svg");
+        assert!(
+            svg.contains(
+                "period [forcing periods]: 1.0000e0 (dark) to 3.0000e0 (yellow); grey = none"
+            ),
+            "{svg}"
+        );
+        assert!(
+            read(&dir, "index.html")
+                .contains("capsim regime map: params.rho × params.v (paper-fig3)")
+        );
+        let _ = std::fs::remove_dir_all(&dir);
+        let dir = write(|_| None);
+        let svg = read(&dir, "map_period.svg");
+        assert!(svg.contains("period [forcing periods]: no finite values"), "{svg}");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
