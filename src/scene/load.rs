@@ -77,35 +77,38 @@ pub fn resolve(name_or_path: &str) -> Result<Source, SceneError> {
 
 /// Resolve, apply `--set` overrides (`section.key=value`), validate.
 pub fn load(name_or_path: &str, overrides: &[String]) -> Result<Model, SceneError> {
+    let (src, ov) = resolve_with(name_or_path, overrides)?;
+    compile_source(&src, &ov)
+}
+
+/// The scene's text and its parsed `overrides`, not yet compiled: what a
+/// study that compiles the scene once per parameter value keeps.
+pub fn resolve_with(
+    name_or_path: &str,
+    overrides: &[String],
+) -> Result<(Source, Vec<Override>), SceneError> {
     let src = resolve(name_or_path)?;
     let ov = overrides.iter().map(|s| Override::parse(s)).collect::<Result<Vec<_>, _>>()?;
-    compile_source(&src, &ov)
+    Ok((src, ov))
 }
 
 /// Compile a scene's text with the overrides applied into a validated model.
 pub fn compile_source(src: &Source, overrides: &[Override]) -> Result<Model, SceneError> {
     // The file alone first, so that its own errors carry its own positions;
     // without overrides that is all (one parse instead of three).
-    let alone =
+    let mut file =
         toml::from_str::<SceneFile>(&src.text).map_err(|e| syntax(&src.origin, &src.text, &e))?;
     if overrides.is_empty() {
-        return compile_file(&alone, src, overrides);
+        return compile_file(&file, src, overrides);
     }
     let mut table: toml::Table =
         toml::from_str(&src.text).map_err(|e| syntax(&src.origin, &src.text, &e))?;
-    let mut file = None;
     for o in overrides {
         o.apply(&mut table);
-        let parsed = SceneFile::deserialize(toml::Value::Table(table.clone())).map_err(|e| {
+        file = SceneFile::deserialize(toml::Value::Table(table.clone())).map_err(|e| {
             SceneError::Override { arg: o.arg.clone(), message: e.message().to_string() }
         })?;
-        file = Some(parsed);
     }
-    let file = match file {
-        Some(f) => f,
-        None => SceneFile::deserialize(toml::Value::Table(table))
-            .map_err(|e| syntax(&src.origin, &src.text, &e))?,
-    };
     compile_file(&file, src, overrides)
 }
 
