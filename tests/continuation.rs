@@ -9,7 +9,7 @@
 
 use capsim::analysis::continuation::floquet::{Multiplier, multipliers};
 use capsim::analysis::continuation::flow::Flow;
-use capsim::analysis::continuation::{Problem, Settings};
+use capsim::analysis::continuation::{EventKind, Problem, Settings};
 use capsim::analysis::poincare::SectionSettings;
 use capsim::analysis::sweep::SweepSpec;
 use capsim::engine::Engine;
@@ -274,6 +274,51 @@ fn period_two_multipliers_are_squares_on_a_period_one_orbit() {
             sq.iter().any(|s| (a.re - s.0).abs() < 1e-8 && (a.im - s.1).abs() < 1e-8),
             "{m2:?} vs {sq:?}"
         );
+    }
+}
+
+/// A smooth period doubling of the model (pure slip, no stick phase): at
+/// ρ = 0.508, going down in v, the period-1 orbit's multiplier passes −1 at
+/// v* ≈ 0.40318 and the sweep's attractor below v* has period 2. Located to
+/// 1e-8 from both sides: on the period-1 branch as `period-doubling` (a
+/// multiplier −1), on the period-2 branch, continued from the sweep's
+/// period-2 attractor at v = 0.37, as the point it grows from (a multiplier
+/// +1, the other two the squares of the period-1 ones).
+#[test]
+fn period_doubling_is_located_from_both_branches() {
+    let rho = "params.rho=0.5081632653061224";
+    let one = Problem::new("paper-fig3", &[rho.to_string()], "params.v", 1).unwrap();
+    let b1 = one.continue_branch(0.45, 0.36, &Settings::for_range(0.45, 0.36)).unwrap();
+    let pd: Vec<_> = b1.events.iter().filter(|e| e.kind == EventKind::PeriodDoubling).collect();
+    assert_eq!(pd.len(), 1, "{:?}", b1.events);
+    let pd1 = pd[0];
+    assert!(pd1.bracket < 1e-8 && pd1.stick_phases == (0, 0), "{pd1:?}");
+    assert!((pd1.after[0].re + 1.0).abs() < 1e-6 && pd1.after[0].im == 0.0, "{pd1:?}");
+    // Stable above v*, unstable below: the period-2 attractor takes over.
+    let (above, below) = (&b1.points[0], b1.points.last().unwrap());
+    assert!(above.stable && !below.stable);
+
+    // 600 periods: the multiplier −0.91 at v = 0.45 contracts to 1e-24.
+    let settings =
+        SectionSettings { transient_periods: 600, record_periods: 8, ..Default::default() };
+    let spec =
+        SweepSpec::new("paper-fig3", &[rho.to_string()], "params.v", vec![], Engine::Ode, settings)
+            .unwrap();
+    assert_eq!(spec.eval(0.37).period, Some(2));
+    assert_eq!(spec.eval(0.45).period, Some(1));
+
+    let two = Problem::new("paper-fig3", &[rho.to_string()], "params.v", 2).unwrap();
+    let b2 = two.continue_branch(0.37, 0.41, &Settings::for_range(0.37, 0.41)).unwrap();
+    assert!(b2.points[0].stable);
+    let pd2: Vec<_> = b2.events.iter().filter(|e| e.kind == EventKind::PeriodDoubling).collect();
+    assert_eq!(pd2.len(), 1, "{:?}", b2.events);
+    let pd2 = pd2[0];
+    assert_eq!(pd2.doubled_from, Some(1));
+    assert!((pd2.value - pd1.value).abs() < 1e-8, "{} vs {}", pd2.value, pd1.value);
+    // P² at the period-1 orbit: the squares of its multipliers.
+    let sq = pd1.after.map(|m| m.re * m.re - m.im * m.im);
+    for m in &pd2.after {
+        assert!(sq.iter().any(|s| (m.re - s).abs() < 1e-6), "{:?} vs {sq:?}", pd2.after);
     }
 }
 

@@ -498,6 +498,7 @@ mod claims {
             stick_phases: (0, 1),
             modes: ("slip+ slip-".into(), "slip+ stick slip-".into()),
             drift: (1e-3, 1e-3),
+            doubled_from: None,
         }
     }
 

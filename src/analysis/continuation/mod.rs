@@ -220,6 +220,10 @@ pub struct BranchEvent {
     /// Net travel per orbit (dimensionless ΔX) at the branch points either
     /// side: a fold where it changes sign joins a forward and a backward orbit.
     pub drift: (f64, f64),
+    /// On a branch of even period n: the orbit here is the period-n/2 orbit
+    /// traversed twice (the event is the period doubling this branch grows
+    /// from; the period-n/2 branch has its multiplier −1 here).
+    pub doubled_from: Option<usize>,
 }
 
 impl BranchEvent {
@@ -231,8 +235,15 @@ impl BranchEvent {
         } else {
             ""
         };
+        let origin = match self.doubled_from {
+            Some(half) => format!(
+                "; the orbit is the period-{half} orbit traversed twice: the period doubling \
+                 this branch grows from (multiplier -1 on the period-{half} branch)"
+            ),
+            None => String::new(),
+        };
         format!(
-            "multipliers before: {}; after: {}; stick phases {} -> {}; modes {} -> {}{joins}",
+            "multipliers before: {}; after: {}; stick phases {} -> {}; modes {} -> {}{joins}{origin}",
             floquet::list(&self.before),
             floquet::list(&self.after),
             self.stick_phases.0,
@@ -287,11 +298,36 @@ impl Problem {
         })
     }
 
+    /// Whether the orbit through `pt` closes after half its periods already,
+    /// with a multiplier −1 of the half-period map: then a +1 multiplier
+    /// (fold or branch point) of this branch is where it grows out of the
+    /// half-period orbit by period doubling. Away from that point the half
+    /// period misses by O(1); at the located event by ~1e-4 (the branch is a
+    /// parabola there, so its state is located to about the square root of
+    /// the bracket in the parameter).
+    fn doubled_from(&self, kind: EventKind, pt: &Point) -> Option<usize> {
+        let plus_one = matches!(kind, EventKind::Fold | EventKind::BranchPoint);
+        if !plus_one || self.period % 2 != 0 {
+            return None;
+        }
+        let half = Problem { period: self.period / 2, ..self.clone() };
+        let z = [pt.u[0], pt.u[1], pt.u[2]];
+        let image = half.image(z, pt.p(), true).ok()?;
+        let closes = (0..3).all(|i| (image.z[i] - z[i]).abs() <= 1e-2 * z[i].abs().max(1.0));
+        let flips = floquet::multipliers(&image.jac)
+            .iter()
+            .any(|m| m.im.abs() < 1e-6 && (m.re + 1.0).abs() < 1e-2);
+        (closes && flips).then_some(half.period)
+    }
+
     fn event_of(&self, l: &Located, cur: &Point, next: &Point) -> BranchEvent {
+        let doubled_from = self.doubled_from(l.kind, &l.after);
         BranchEvent {
             value: l.value,
             bracket: (l.after.p() - l.before.p()).abs(),
-            kind: l.kind,
+            // The period doubling seen from the doubled branch.
+            kind: if doubled_from.is_some() { EventKind::PeriodDoubling } else { l.kind },
+            doubled_from,
             before: l.before.mult,
             after: l.after.mult,
             stick_phases: (l.before.image.stick_phases(), l.after.image.stick_phases()),
@@ -337,8 +373,9 @@ impl Problem {
                     k => Box::new(arclength::side(k)),
                 };
                 if let Ok(l) = self.locate(kind, &cur, &next, ds, &*side) {
-                    points.push(self.branch_point(&l.after, Some(kind))?);
-                    events.push(self.event_of(&l, &cur, &next));
+                    let event = self.event_of(&l, &cur, &next);
+                    points.push(self.branch_point(&l.after, Some(event.kind))?);
+                    events.push(event);
                 }
             }
             let outside = next.p() > hi || next.p() < lo;
