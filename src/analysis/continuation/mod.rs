@@ -307,7 +307,7 @@ impl Problem {
     /// the bracket in the parameter).
     fn doubled_from(&self, kind: EventKind, pt: &Point) -> Option<usize> {
         let plus_one = matches!(kind, EventKind::Fold | EventKind::BranchPoint);
-        if !plus_one || self.period % 2 != 0 {
+        if !plus_one || !self.period.is_multiple_of(2) {
             return None;
         }
         let half = Problem { period: self.period / 2, ..self.clone() };
