@@ -12,6 +12,7 @@ use capsim::analysis::poincare::SectionSettings;
 use capsim::analysis::sweep::{self, SweepSpec, linspace};
 use capsim::engine::Engine;
 use capsim::report::continuation as rep;
+use capsim::study::StudyError;
 
 use super::CliError;
 use super::error::require;
@@ -70,7 +71,11 @@ pub fn continue_cmd(a: ContinueArgs) -> Result<ExitCode, CliError> {
     let settings = Settings { transient: a.transient, ..Settings::for_range(a.from, a.to) };
     let branch = pr
         .continue_branch(a.from, a.to, &settings)
-        .map_err(|e| CliError::Failed(format!("continuation failed: {e}")))?;
+        .map_err(|e| match StudyError::from(e) {
+            // A scene the range makes invalid stays bad input (exit 2).
+            StudyError::Numerics(m) => StudyError::Numerics(format!("continuation failed: {m}")),
+            other => other,
+        })?;
     let spec = SweepSpec::new(
         &a.scene,
         &a.set,

@@ -37,7 +37,9 @@ pub enum CliError {
     /// Results could not be written.
     #[error(transparent)]
     Output(#[from] OutputError),
-    /// Validation tolerances were exceeded (already reported line by line).
+    /// The computation failed for a reason told as text: validation
+    /// tolerances exceeded (already reported line by line), a thread pool
+    /// that cannot start, a benchmarked child process that failed.
     #[error("{0}")]
     Failed(String),
 }
