@@ -69,9 +69,8 @@ pub fn continue_cmd(a: ContinueArgs) -> Result<ExitCode, CliError> {
         }
     }
     let settings = Settings { transient: a.transient, ..Settings::for_range(a.from, a.to) };
-    let branch = pr
-        .continue_branch(a.from, a.to, &settings)
-        .map_err(|e| match StudyError::from(e) {
+    let branch =
+        pr.continue_branch(a.from, a.to, &settings).map_err(|e| match StudyError::from(e) {
             // A scene the range makes invalid stays bad input (exit 2).
             StudyError::Numerics(m) => StudyError::Numerics(format!("continuation failed: {m}")),
             other => other,
