@@ -89,3 +89,45 @@ pub fn has_complex_pair(mu: &[Multiplier; 3], tol: f64) -> bool {
 pub fn list(mu: &[Multiplier; 3]) -> String {
     mu.iter().map(|m| m.to_string()).collect::<Vec<_>>().join(", ")
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A matrix with the complex pair r e^{±iφ} and the real multiplier `q`.
+    fn pair_and(r: f64, phi: f64, q: f64) -> [[f64; 3]; 3] {
+        let (c, s) = (r * phi.cos(), r * phi.sin());
+        [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, q]]
+    }
+
+    fn crosses(test: fn(&[Multiplier; 3]) -> f64, a: [[f64; 3]; 3], b: [[f64; 3]; 3]) -> bool {
+        test(&multipliers(&a)).signum() != test(&multipliers(&b)).signum()
+    }
+
+    #[test]
+    fn each_test_function_changes_sign_at_its_own_crossing_only() {
+        // A complex pair through the unit circle: torus only.
+        let (inside, outside) = (pair_and(0.99, 0.7, 0.3), pair_and(1.01, 0.7, 0.3));
+        assert!(crosses(torus_test, inside, outside));
+        assert!(!crosses(period_doubling_test, inside, outside));
+        assert!(!crosses(branch_point_test, inside, outside));
+        assert!(has_complex_pair(&multipliers(&outside), 1e-9));
+        // A real multiplier through −1: period doubling only.
+        let (a, b) = (pair_and(0.5, 0.7, -0.99), pair_and(0.5, 0.7, -1.01));
+        assert!(crosses(period_doubling_test, a, b));
+        assert!(!crosses(branch_point_test, a, b) && !crosses(torus_test, a, b));
+        // A real multiplier through +1: a fold or branch point only.
+        let (a, b) = (pair_and(0.5, 0.7, 0.99), pair_and(0.5, 0.7, 1.01));
+        assert!(crosses(branch_point_test, a, b));
+        assert!(!crosses(period_doubling_test, a, b) && !crosses(torus_test, a, b));
+    }
+
+    #[test]
+    fn multipliers_are_sorted_by_modulus_and_keep_the_pair() {
+        let mu = multipliers(&pair_and(0.8, 1.1, -0.9));
+        assert!((mu[0].re + 0.9).abs() < 1e-12 && mu[0].im == 0.0);
+        assert!((mu[1].abs() - 0.8).abs() < 1e-12 && mu[1].im > 0.0);
+        assert!((mu[2].im + mu[1].im).abs() < 1e-12);
+        assert!(is_stable(&mu) && (spectral_radius(&mu) - 0.9).abs() < 1e-12);
+    }
+}
