@@ -56,6 +56,12 @@ pub struct EngineSettings {
     /// Projected Gauss–Seidel iterations per substep (rapier's
     /// `num_internal_pgs_iterations`). Default 1.
     pub solver_iterations: usize,
+    /// Unbiased (relax) iterations per substep, after the positions are
+    /// integrated (rapier's `num_internal_stabilization_iterations`). Default 1.
+    pub stabilization_iterations: usize,
+    /// Warm-start the joints' impulses from the previous step (rapier's
+    /// `warmstart_joints`). Default false.
+    pub warmstart_joints: bool,
     /// How the pendulum is attached. Default `impulse`.
     pub joint: JointKind,
     /// When the spring, damper and motor torques are evaluated. Default `leapfrog`.
@@ -67,13 +73,25 @@ pub struct EngineSettings {
     pub contact_hz: f64,
     /// Damping ratio of the floor contact constraint. Default 1.
     pub contact_damping_ratio: f64,
+    /// Natural frequency of the pendulum hinge's constraint softness (and of
+    /// the test variant's pendulum weld; damping ratio 1), Hz.
+    /// Rapier's default is 1e6, soft enough that the pendulum's tiny own
+    /// inertia lets the bob lag its joint angle (docs/rigid.md). Default 1e6.
+    pub joint_hz: f64,
     /// Also solve friction in rapier's biased pass. Default true.
     pub friction_in_bias_pass: bool,
+    /// Shell and cart are one rigid body of mass M carrying the contact patch
+    /// (no weld between them; `shell_mass_fraction` is then unused). Default false.
+    pub one_body: bool,
     /// Share of M carried by the shell; the cart carries the rest. Default 0.5.
     pub shell_mass_fraction: f64,
     /// Rotational inertia of the pendulum bob about its centre, kg m²
     /// (a massless rod with a point mass has 0; the solver needs > 0). Default 1e-9.
     pub pendulum_inertia_kgm2: f64,
+    /// Gives back the joint rate that rapier's velocity projection takes
+    /// each step, as a torque on the pendulum (docs/rigid.md): the share k
+    /// of 1 − cos Δθ the step's θ̇ loses (0: off; 2/3 measured). Default 0.
+    pub rate_compensation: f64,
     /// Half width of the flat contact patch, m. Default 0.05.
     pub patch_half_width_m: f64,
     /// Below this |ẋ| the capsule is at rest: the next step is decided by the
@@ -88,14 +106,19 @@ impl Default for EngineSettings {
             dt_s: 1e-4,
             substeps: 1,
             solver_iterations: 1,
+            stabilization_iterations: 1,
+            warmstart_joints: false,
             joint: JointKind::Impulse,
             torque: TorqueEval::Leapfrog,
             spring: SpringModel::Torque,
             contact_hz: 1000.0,
             contact_damping_ratio: 1.0,
+            joint_hz: 1.0e6,
             friction_in_bias_pass: true,
+            one_body: false,
             shell_mass_fraction: 0.5,
             pendulum_inertia_kgm2: 1e-9,
+            rate_compensation: 0.0,
             patch_half_width_m: 0.05,
             stick_speed_m_s: 1e-6,
         }
@@ -110,6 +133,7 @@ impl EngineSettings {
             ("dt_s", self.dt_s),
             ("contact_hz", self.contact_hz),
             ("contact_damping_ratio", self.contact_damping_ratio),
+            ("joint_hz", self.joint_hz),
             ("pendulum_inertia_kgm2", self.pendulum_inertia_kgm2),
             ("patch_half_width_m", self.patch_half_width_m),
             ("stick_speed_m_s", self.stick_speed_m_s),
@@ -118,6 +142,12 @@ impl EngineSettings {
             if !(v.is_finite() && v > 0.0) {
                 return Err((k, format!("{v} must be a finite number > 0")));
             }
+        }
+        if !(self.rate_compensation.is_finite() && (0.0..=2.0).contains(&self.rate_compensation)) {
+            return Err((
+                "rate_compensation",
+                format!("{} must be a number in [0, 2]", self.rate_compensation),
+            ));
         }
         if self.substeps == 0 || self.substeps > MAX_ITERATIONS {
             return Err(("substeps", format!("{} must be in 1..={MAX_ITERATIONS}", self.substeps)));
@@ -132,6 +162,12 @@ impl EngineSettings {
             return Err((
                 "shell_mass_fraction",
                 format!("{} must be strictly between 0 and 1", self.shell_mass_fraction),
+            ));
+        }
+        if self.stabilization_iterations > MAX_ITERATIONS {
+            return Err((
+                "stabilization_iterations",
+                format!("{} must be in 0..={MAX_ITERATIONS}", self.stabilization_iterations),
             ));
         }
         Ok(())

@@ -209,6 +209,7 @@ impl RigidState {
         // the multibody joint), the torque pair is the drive alone.
         let motor_spring = self.s.spring == SpringModel::JointMotor;
         let joint = if motor_spring { motor } else { joint_nm };
+        let joint = joint + self.projection_compensation();
         let r = &mut self.robot;
         for (h, tq) in [(r.pendulum, joint), (r.cart, -joint)] {
             let b = &mut r.world.bodies[h];
@@ -220,6 +221,33 @@ impl RigidState {
             b.reset_forces(false);
             b.add_force(vec2(self.push_n, 0.0), true);
         }
+    }
+
+    /// The torque that gives back the joint rate rapier's velocity
+    /// projection took in the last step (docs/rigid.md, "Why θ was first
+    /// order"): the maximal-coordinate solver keeps the rod's velocity
+    /// tangent by projecting it onto the tangent of a rod that has turned
+    /// by Δθ since, which shortens θ̇ by a factor 1 − k (1 − cos Δθ)
+    /// (k measured: `engine.rate_compensation`). Uncorrected this is a
+    /// damping ∝ θ̇³ dt, the first-order error of θ. The torque returns
+    /// the rate through the pendulum's inertia about the pivot: m l² when
+    /// the capsule is held, with the cart free to slide otherwise.
+    fn projection_compensation(&self) -> f64 {
+        let k = self.s.rate_compensation;
+        if k == 0.0 || self.n == 0 || self.variant.weld_pendulum {
+            return 0.0;
+        }
+        let p = &self.p;
+        let ml2 = p.m_kg * p.l_m * p.l_m;
+        let cart_free = !(self.held || self.variant.fixed_shell);
+        let share = if cart_free {
+            let c = self.theta.cos();
+            1.0 - p.m_kg * c * c / (p.big_m_kg + p.m_kg)
+        } else {
+            1.0
+        };
+        let inertia = ml2 * share + self.s.pendulum_inertia_kgm2;
+        k * inertia * self.w_half * (1.0 / self.d_theta.cos() - 1.0) / self.s.dt_s
     }
 
     /// Rapier's step (the first one as leapfrog's half kick and drift).

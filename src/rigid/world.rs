@@ -99,6 +99,9 @@ pub fn build(model: &Model, s: &EngineSettings, variant: Variant) -> Robot {
     let theta0 = model.initial().theta;
     let floor_collider = insert_floor(&mut world).1;
 
+    if s.one_body {
+        return build_one_body(model, s, variant, world, floor_collider);
+    }
     let shell_mass = p.big_m_kg * s.shell_mass_fraction;
     let cart_mass = p.big_m_kg - shell_mass;
     let shell_body =
@@ -137,27 +140,85 @@ pub fn build(model: &Model, s: &EngineSettings, variant: Variant) -> Robot {
                 re(s.pendulum_inertia_kgm2),
             )),
     );
+    let softness = SpringCoefficients::new(re(s.joint_hz), re(1.0));
     let fixed = FixedJointBuilder::new()
         .local_anchor1(vec2(0.0, PIVOT_HEIGHT_M - PATCH_HALF_HEIGHT_M))
         .local_anchor2(Vector::ZERO);
     world.insert_impulse_joint(shell, cart, fixed);
     if variant.weld_pendulum {
-        let weld = FixedJointBuilder::new().local_anchor1(Vector::ZERO).local_anchor2(Vector::ZERO);
+        let weld = FixedJointBuilder::new()
+            .local_anchor1(Vector::ZERO)
+            .local_anchor2(Vector::ZERO)
+            .softness(softness);
         world.insert_impulse_joint(cart, pendulum, weld);
     } else {
-        let mut hinge =
-            RevoluteJointBuilder::new().local_anchor1(Vector::ZERO).local_anchor2(Vector::ZERO);
-        if s.spring == crate::rigid::SpringModel::JointMotor {
-            hinge = hinge.motor_model(MotorModel::ForceBased).motor_position(
-                re(0.0),
-                re(p.k_nm_per_rad),
-                re(p.c_nms_per_rad),
-            );
-        }
-        world.insert_impulse_joint(cart, pendulum, hinge);
+        world.insert_impulse_joint(cart, pendulum, hinge(model, s, softness));
     }
 
     Robot { world, floor_collider, shell_collider, shell, cart, pendulum, multibody: None }
+}
+
+/// The robot with shell and cart as one rigid body of mass M (rotation
+/// locked, centred on the pivot, the contact patch below it), the pendulum
+/// on a revolute joint (`engine.one_body`).
+fn build_one_body(
+    model: &Model,
+    s: &EngineSettings,
+    variant: Variant,
+    mut world: PhysicsWorld,
+    floor_collider: ColliderHandle,
+) -> Robot {
+    let p = model.physical();
+    let x0 = model.scale().length_m(model.initial().x);
+    let body =
+        if variant.fixed_shell { RigidBodyBuilder::fixed() } else { RigidBodyBuilder::dynamic() };
+    let (cart, shell_collider) = world.insert(
+        body.translation(vec2(x0, PIVOT_HEIGHT_M))
+            .lock_rotations()
+            .can_sleep(false)
+            .additional_mass_properties(MassProperties::new(Vector::ZERO, re(p.big_m_kg), 1.0)),
+        contact_patch(model, s).translation(vec2(0.0, PATCH_HALF_HEIGHT_M - PIVOT_HEIGHT_M)),
+    );
+    let pendulum = world.insert_body(
+        RigidBodyBuilder::dynamic()
+            .translation(vec2(x0, PIVOT_HEIGHT_M))
+            .rotation(re(model.initial().theta))
+            .can_sleep(false)
+            .additional_mass_properties(MassProperties::new(
+                vec2(0.0, p.l_m),
+                re(p.m_kg),
+                re(s.pendulum_inertia_kgm2),
+            )),
+    );
+    let softness = SpringCoefficients::new(re(s.joint_hz), re(1.0));
+    if variant.weld_pendulum {
+        let weld = FixedJointBuilder::new()
+            .local_anchor1(Vector::ZERO)
+            .local_anchor2(Vector::ZERO)
+            .softness(softness);
+        world.insert_impulse_joint(cart, pendulum, weld);
+    } else {
+        world.insert_impulse_joint(cart, pendulum, hinge(model, s, softness));
+    }
+    Robot { world, floor_collider, shell_collider, shell: cart, cart, pendulum, multibody: None }
+}
+
+/// The pendulum's revolute impulse joint at the pivot (with the spring and
+/// damper as its motor for `engine.spring = "joint-motor"`).
+fn hinge(model: &Model, s: &EngineSettings, softness: SpringCoefficients<Real>) -> RevoluteJoint {
+    let p = model.physical();
+    let mut hinge = RevoluteJointBuilder::new()
+        .local_anchor1(Vector::ZERO)
+        .local_anchor2(Vector::ZERO)
+        .softness(softness);
+    if s.spring == crate::rigid::SpringModel::JointMotor {
+        hinge = hinge.motor_model(MotorModel::ForceBased).motor_position(
+            re(0.0),
+            re(p.k_nm_per_rad),
+            re(p.c_nms_per_rad),
+        );
+    }
+    hinge.build()
 }
 
 /// An empty world with the engine's integration parameters.
@@ -167,6 +228,8 @@ fn world_with(s: &EngineSettings, gravity: Vector) -> PhysicsWorld {
     ip.dt = re(s.dt_s);
     ip.num_solver_iterations = s.substeps;
     ip.num_internal_pgs_iterations = s.solver_iterations;
+    ip.num_internal_stabilization_iterations = s.stabilization_iterations;
+    ip.warmstart_joints = s.warmstart_joints;
     let contact = SpringCoefficients::new(re(s.contact_hz), re(s.contact_damping_ratio));
     ip.contact_softness = contact;
     ip.static_contact_softness = contact;
