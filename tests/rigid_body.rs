@@ -91,6 +91,33 @@ fn paper_scene_agrees_with_the_ode_over_10_s() {
     assert!(dx < 1e-4, "|dx(10 s)| = {dx:.3e} m");
 }
 
+/// max |Δθ| against the ODE of the paper scene with `sets`.
+fn max_dtheta(sets: &[&str]) -> f64 {
+    let m = model("paper-fig6-rho0.9", sets);
+    let (a, b) = (capsim::ode::run(&m).unwrap(), capsim::rigid::run(&m).unwrap());
+    a.samples
+        .iter()
+        .zip(&b.samples)
+        .map(|(p, q)| (p.theta_rad - q.theta_rad).abs())
+        .fold(0.0, f64::max)
+}
+
+/// Rapier's velocity projection takes a share of θ̇ ∝ (1 − cos Δθ) every
+/// step, a damping ∝ θ̇³ dt that made θ's error first order in dt; the
+/// default `engine.rate_compensation` gives it back (docs/rigid.md). A
+/// conservative pendulum (no motor, no damper) on a floor it cannot slide
+/// on, with a stiff hinge so that the projection is the only error left.
+#[test]
+fn the_rate_compensation_removes_the_projection_damping() {
+    let base =
+        ["params.mu=50", "params.h=0", "params.v=0", "run.duration_s=10", "engine.joint_hz=1e9"];
+    let on = max_dtheta(&base);
+    let off = max_dtheta(&[&base[..], &["engine.rate_compensation=0"]].concat());
+    // Measured: 9.1e-5 rad off, 2.5e-6 rad on.
+    assert!(off > 5e-5, "without the compensation max |dtheta| = {off:.3e} rad");
+    assert!(on < 0.1 * off, "max |dtheta| {on:.3e} rad with, {off:.3e} rad without");
+}
+
 #[test]
 fn rapier_trace_is_bit_identical_between_runs() {
     let m = model("sticking-mu0.1", &["run.duration_s=1"]);

@@ -90,7 +90,7 @@ pub struct EngineSettings {
     pub pendulum_inertia_kgm2: f64,
     /// Gives back the joint rate that rapier's velocity projection takes
     /// each step, as a torque on the pendulum (docs/rigid.md): the share k
-    /// of 1 − cos Δθ the step's θ̇ loses (0: off; 2/3 measured). Default 0.
+    /// of 1 − cos Δθ the step's θ̇ loses (0: off). Default 2/3 (measured).
     pub rate_compensation: f64,
     /// Half width of the flat contact patch, m. Default 0.05.
     pub patch_half_width_m: f64,
@@ -118,7 +118,7 @@ impl Default for EngineSettings {
             one_body: false,
             shell_mass_fraction: 0.5,
             pendulum_inertia_kgm2: 1e-9,
-            rate_compensation: 0.0,
+            rate_compensation: 2.0 / 3.0,
             patch_half_width_m: 0.05,
             stick_speed_m_s: 1e-6,
         }
