@@ -19,6 +19,17 @@ sampled every 0.010 s (no I/O)": `capsim::ode::run` on paper-fig6-rho0.9
    target/release or $CAPSIM_BIN), alternated with rounds of capsim.run:
    on a shared machine these drift with its load.
 
+3. By instructions, which the machine's load does not change: `--calls
+   MODE N` makes N calls of MODE ("solve", "run" or "none") after one warm-up
+   of each and exits, for counting under valgrind:
+
+       for m in none solve run; do
+         valgrind --tool=callgrind --callgrind-out-file=/tmp/cg.$m \
+           python python/bench_run.py --calls $m 10 2>&1 | grep Collected
+       done
+
+   (run − none) / N against (solve − none) / N is the call's cost per run.
+
 A benchmark, not a test: it prints medians and asserts nothing.
 """
 
@@ -75,7 +86,20 @@ def main() -> None:
     ap.add_argument("--pairs", type=int, default=301)
     ap.add_argument("--rounds", type=int, default=5)
     ap.add_argument("--repeats", type=int, default=31)
+    ap.add_argument("--calls", nargs=2, metavar=("MODE", "N"))
     a = ap.parse_args()
+    if a.calls:
+        mode, n = a.calls[0], int(a.calls[1])
+        capsim.run(SCENE)
+        _capsim.bench_solve(SCENE, [], 1, time.perf_counter)
+        if mode == "solve":
+            _capsim.bench_solve(SCENE, [], n, time.perf_counter)
+        elif mode == "run":
+            for _ in range(n):
+                capsim.run(SCENE)
+        elif mode != "none":
+            raise SystemExit("--calls MODE is solve, run or none")
+        return
     p = capsim.load(SCENE).params
     assert p["ode"]["rtol"] == 1e-10 and abs(p["duration_tau"] - 100 * p["period_tau"]) < 1e-9, \
         "the bench compares the CLI's 100 periods at rtol 1e-10"
