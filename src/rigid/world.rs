@@ -129,31 +129,12 @@ pub fn build(model: &Model, s: &EngineSettings, variant: Variant) -> Robot {
                 1.0,
             )),
     );
-    let pendulum = world.insert_body(
-        RigidBodyBuilder::dynamic()
-            .translation(vec2(x0, PIVOT_HEIGHT_M))
-            .rotation(re(theta0))
-            .can_sleep(false)
-            .additional_mass_properties(MassProperties::new(
-                vec2(0.0, p.l_m),
-                re(p.m_kg),
-                re(s.pendulum_inertia_kgm2),
-            )),
-    );
-    let softness = SpringCoefficients::new(re(s.joint_hz), re(1.0));
+    let pendulum = insert_pendulum(&mut world, model, s, x0, theta0);
     let fixed = FixedJointBuilder::new()
         .local_anchor1(vec2(0.0, PIVOT_HEIGHT_M - PATCH_HALF_HEIGHT_M))
         .local_anchor2(Vector::ZERO);
     world.insert_impulse_joint(shell, cart, fixed);
-    if variant.weld_pendulum {
-        let weld = FixedJointBuilder::new()
-            .local_anchor1(Vector::ZERO)
-            .local_anchor2(Vector::ZERO)
-            .softness(softness);
-        world.insert_impulse_joint(cart, pendulum, weld);
-    } else {
-        world.insert_impulse_joint(cart, pendulum, hinge(model, s, softness));
-    }
+    attach_pendulum(&mut world, model, s, variant, cart, pendulum);
 
     Robot { world, floor_collider, shell_collider, shell, cart, pendulum, multibody: None }
 }
@@ -179,17 +160,43 @@ fn build_one_body(
             .additional_mass_properties(MassProperties::new(Vector::ZERO, re(p.big_m_kg), 1.0)),
         contact_patch(model, s).translation(vec2(0.0, PATCH_HALF_HEIGHT_M - PIVOT_HEIGHT_M)),
     );
-    let pendulum = world.insert_body(
+    let pendulum = insert_pendulum(&mut world, model, s, x0, model.initial().theta);
+    attach_pendulum(&mut world, model, s, variant, cart, pendulum);
+    Robot { world, floor_collider, shell_collider, shell: cart, cart, pendulum, multibody: None }
+}
+
+/// The pendulum: a dynamic body with its origin at the pivot and the point
+/// mass at (0, l), turned to `theta0`.
+fn insert_pendulum(
+    world: &mut PhysicsWorld,
+    model: &Model,
+    s: &EngineSettings,
+    x0: f64,
+    theta0: f64,
+) -> RigidBodyHandle {
+    let p = model.physical();
+    world.insert_body(
         RigidBodyBuilder::dynamic()
             .translation(vec2(x0, PIVOT_HEIGHT_M))
-            .rotation(re(model.initial().theta))
+            .rotation(re(theta0))
             .can_sleep(false)
             .additional_mass_properties(MassProperties::new(
                 vec2(0.0, p.l_m),
                 re(p.m_kg),
                 re(s.pendulum_inertia_kgm2),
             )),
-    );
+    )
+}
+
+/// The pendulum on the cart: the hinge, or welded (a variant for checks).
+fn attach_pendulum(
+    world: &mut PhysicsWorld,
+    model: &Model,
+    s: &EngineSettings,
+    variant: Variant,
+    cart: RigidBodyHandle,
+    pendulum: RigidBodyHandle,
+) {
     let softness = SpringCoefficients::new(re(s.joint_hz), re(1.0));
     if variant.weld_pendulum {
         let weld = FixedJointBuilder::new()
@@ -200,7 +207,6 @@ fn build_one_body(
     } else {
         world.insert_impulse_joint(cart, pendulum, hinge(model, s, softness));
     }
-    Robot { world, floor_collider, shell_collider, shell: cart, cart, pendulum, multibody: None }
 }
 
 /// The pendulum's revolute impulse joint at the pivot (with the spring and
