@@ -327,6 +327,28 @@ mod tests {
         }
     }
 
+    /// A full disk (Linux's /dev/full fails every write with ENOSPC): the
+    /// writer thread stops at its first error, later samples are dropped
+    /// without blocking the engine, and `finish` names the file.
+    #[cfg(target_os = "linux")]
+    #[test]
+    fn a_write_error_on_the_writer_thread_is_returned_by_finish() {
+        let model = crate::scene::load("paper-fig6-rho0.9", &[]).unwrap();
+        let trace = crate::ode::run(&model).unwrap();
+        let path = std::path::Path::new("/dev/full");
+        let mut w = super::TraceWriter::create(path).unwrap();
+        for s in &trace.samples {
+            w.sample(s);
+        }
+        match w.finish() {
+            Err(crate::error::OutputError::Io { path: p, source }) => {
+                assert_eq!(p, path);
+                assert_eq!(source.raw_os_error(), Some(28), "{source}"); // ENOSPC
+            }
+            other => panic!("expected the write error, got {other:?}"),
+        }
+    }
+
     proptest::proptest! {
         #[test]
         fn every_finite_f64_parses_back_to_its_bits(bits in proptest::num::u64::ANY) {
