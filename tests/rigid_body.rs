@@ -145,3 +145,26 @@ fn a_copied_state_steps_on_exactly_like_the_original() {
     assert_eq!(a.energies(), b.energies());
     assert_eq!(a.current_mode(), b.current_mode());
 }
+
+/// |Δx| against the ODE at the end of `scene` with `sets`.
+fn final_dx(scene: &str, sets: &[&str]) -> f64 {
+    let m = model(scene, sets);
+    let (a, b) = (capsim::ode::run(&m).unwrap(), capsim::rigid::run(&m).unwrap());
+    (a.last().unwrap().x_m - b.last().unwrap().x_m).abs()
+}
+
+/// Stepped with the old direction's kinetic coefficient, a shell that stops
+/// and turns within one step is held at ẋ = 0 for the rest of it: an O(dt)
+/// velocity lost per reversal, a steady drift of x on a case that reverses
+/// every half period. `engine.reversal_friction` gives the step the exact
+/// friction impulse (docs/rigid.md, "The reversal step").
+#[test]
+fn the_reversal_friction_removes_the_reversal_drift() {
+    let base = ["run.duration_s=10", "engine.one_body=true"];
+    let off = final_dx("paper-fig7-rho0.7", &base);
+    let on =
+        final_dx("paper-fig7-rho0.7", &[&base[..], &["engine.reversal_friction=true"]].concat());
+    // Measured: 1.09e-4 m off, 8.2e-6 m on.
+    assert!(off > 5e-5, "without the reversal friction |dx(10 s)| = {off:.3e} m");
+    assert!(on < 0.2 * off, "|dx(10 s)| {on:.3e} m with, {off:.3e} m without");
+}

@@ -92,6 +92,12 @@ pub struct EngineSettings {
     /// each step, as a torque on the pendulum (docs/rigid.md): the share k
     /// of 1 − cos Δθ the step's θ̇ loses (0: off). Default 2/3 (measured).
     pub rate_compensation: f64,
+    /// In the step in which a sliding capsule stops and turns (a reversal
+    /// through rest, predicted from the last two rates), give the contact the
+    /// friction impulse of the exact step: the old direction's kinetic
+    /// friction up to the zero crossing, the new one's after (docs/rigid.md,
+    /// "The reversal step"). Default false.
+    pub reversal_friction: bool,
     /// Half width of the flat contact patch, m. Default 0.05.
     pub patch_half_width_m: f64,
     /// Below this |ẋ| the capsule is at rest: the next step is decided by the
@@ -119,6 +125,7 @@ impl Default for EngineSettings {
             shell_mass_fraction: 0.5,
             pendulum_inertia_kgm2: 1e-9,
             rate_compensation: 2.0 / 3.0,
+            reversal_friction: false,
             patch_half_width_m: 0.05,
             stick_speed_m_s: 1e-6,
         }

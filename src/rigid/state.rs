@@ -107,6 +107,12 @@ pub struct RigidState {
     resting: bool,
     /// … and the holding solve kept it (the step is a stick step).
     held: bool,
+    /// The step is a reversal through rest (`engine.reversal_friction`):
+    /// the direction of travel after it …
+    reversal: Option<Mode>,
+    /// … and the part of its friction (along +x, N) applied as a force on
+    /// the shell because the contact cannot give it.
+    extra_friction_n: f64,
     mode: Mode,
     initial_mode: Mode,
 }
@@ -159,6 +165,8 @@ impl RigidState {
             initial_mode: mode,
             resting: false,
             held: false,
+            reversal: None,
+            extra_friction_n: 0.0,
         }
     }
 
@@ -265,8 +273,66 @@ impl RigidState {
             self.held = fr.holds(-friction, normal);
             self.mu = if self.held { HOLD_MU } else { fr.kinetic(Mode::slip(-friction)) };
         }
+        self.reversal_step(model);
         set_friction(&mut self.robot, self.mu);
+        let extra = self.extra_friction_n;
+        if extra != 0.0 {
+            self.shell_force(self.push_n + extra);
+        }
         advance(&mut self.robot, self.n, self.s.dt_s);
+        if extra != 0.0 {
+            self.shell_force(self.push_n);
+        }
+    }
+
+    /// Set the external horizontal force on the shell, N.
+    fn shell_force(&mut self, f: f64) {
+        let r = &mut self.robot;
+        let b = &mut r.world.bodies[r.shell];
+        b.reset_forces(false);
+        b.add_force(vec2(f, 0.0), true);
+    }
+
+    /// The reversal step (`engine.reversal_friction`; docs/rigid.md, "The
+    /// reversal step"). A sliding capsule whose velocity, extrapolated from
+    /// the last two steps, crosses zero in this step at the fraction s of it,
+    /// and which the holding requirement at rest would not hold but drive
+    /// the other way, gets the exact step's friction impulse:
+    /// μ_old N s dt against the old direction, then μ_new N (1 − s) dt
+    /// against the new one. Stepped with the old coefficient, rapier stops
+    /// the shell at ẋ = 0 and holds it there for the rest of the step (an
+    /// O(dt) velocity lost per reversal, a first-order drift of x). The
+    /// part against the new direction is the contact's (coefficient
+    /// μ_new (1 − s) − μ_old s, saturated since the shell moves the new way
+    /// at the end of the step); if that is negative, the contact gets no
+    /// friction and the net friction is a force on the shell.
+    fn reversal_step(&mut self, model: &Model) {
+        self.reversal = None;
+        self.extra_friction_n = 0.0;
+        if !self.s.reversal_friction || self.resting || self.n < 2 {
+            return;
+        }
+        let (v, v_next) = (self.v_half, 2.0 * self.v_half - self.v_half_prev);
+        if v * v_next >= 0.0 || v_next.abs() < self.s.stick_speed_m_s {
+            return;
+        }
+        let (friction, normal) = self.holding_force();
+        let fr = model.friction();
+        let new = Mode::slip(v_next);
+        if fr.holds(-friction, normal) || Mode::slip(-friction) != new {
+            return;
+        }
+        let s = v / (v - v_next);
+        let (mu_old, mu_new) = (fr.kinetic(Mode::slip(v)), fr.kinetic(new));
+        let mu_eff = mu_new * (1.0 - s) - mu_old * s;
+        self.reversal = Some(new);
+        if mu_eff >= 0.0 {
+            self.mu = mu_eff;
+        } else {
+            // Along the new direction of travel: −sign(v_next) μ_eff N.
+            self.mu = 0.0;
+            self.extra_friction_n = -v_next.signum() * mu_eff * self.forces.normal_n;
+        }
     }
 
     /// Friction (along +x) and normal force, N, that hold the capsule at t_n
@@ -325,6 +391,7 @@ impl RigidState {
             self.v_half_prev = 2.0 * self.start.x_dot_m_s - self.v_half;
         }
         self.forces = contact_force(&self.robot, self.step_dt());
+        self.forces.friction_n += self.extra_friction_n;
 
         Ok(())
     }
@@ -349,6 +416,8 @@ impl RigidState {
         let saturated = f.friction_n.abs() >= self.mu * f.normal_n * (1.0 - 1e-6);
         let new_mode = if self.held {
             Mode::Stick
+        } else if let Some(m) = self.reversal {
+            m
         } else if saturated && f.friction_n != 0.0 {
             Mode::slip(-f.friction_n)
         } else if self.v_half.abs() >= self.s.stick_speed_m_s {
