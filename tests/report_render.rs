@@ -14,7 +14,7 @@ use capsim::study::optimize::{OptimizeSettings, OptimizeStudy, OptimizedScene};
 use capsim::study::tracking::{Fig14, TrackingCase, TrackingRun, TrackingStudy};
 use capsim::trace::{Status, Summary};
 use capsim::validate::convergence::{OdeRow, RapierRow, Study};
-use capsim::validate::friction::{self, GridRow};
+use capsim::validate::friction::GridRow;
 use capsim::validate::metrics::Unmatched;
 use capsim::validate::{Case, CaseResult, Failure, Metrics};
 
@@ -158,6 +158,7 @@ fn study(theta: f64, x: f64) -> Study {
             OdeRow { rtol: 1e-10, max_theta_rad: 4e-11, final_x_abs_m: 2e-11, rhs_evals: 30000 },
         ],
         reference_rtol: 1e-13,
+        settings_row: Some(0),
     }
 }
 
@@ -249,7 +250,7 @@ fn friction_report_snapshot() {
     ];
     let aniso: Vec<(f64, f64)> =
         (0..21).map(|i| (0.25 + 0.1 * i as f64, 1e-3 * i as f64)).collect();
-    insta::assert_snapshot!(friction::report(
+    insta::assert_snapshot!(suite::friction_markdown(
         &rows,
         0.4321,
         &aniso,

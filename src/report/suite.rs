@@ -105,15 +105,8 @@ fn reference_section(results: &[CaseResult]) -> String {
 fn accuracy_summary(st: &convergence::Study) -> String {
     const THETA: f64 = 1e-4;
     const X: f64 = 2e-5;
-    let d = crate::rigid::EngineSettings::default();
     let mut s = String::new();
-    let row = st.rapier.iter().find(|r| {
-        r.dt_s == d.dt_s
-            && r.substeps == d.substeps
-            && r.torque == d.torque
-            && r.solver_iterations == d.solver_iterations
-    });
-    if let Some(r) = row {
+    if let Some(r) = st.settings_row.and_then(|i| st.rapier.get(i)) {
         let _ = writeln!(
             s,
             "**Accuracy target** (10 s of `{}` at dt = 1e-4 s: max abs Δθ ≤ 1e-4 rad, abs Δx(10 s) ≤ 2e-5 m). At the defaults (dt = {:e} s, {} substep, torque `{:?}`): max abs Δθ = {} rad ({}), abs Δx(T) = {} m ({}), {:.0} steps/s.",
@@ -196,7 +189,7 @@ pub fn friction_section(
     }
     plot::panels(&p, &panels, 800)?;
     let rel = out.strip_prefix("validation").map_or(out.to_path_buf(), |p| p.to_path_buf());
-    let mut s = friction::report(
+    let mut s = friction_markdown(
         rows,
         threshold,
         aniso,
@@ -204,4 +197,67 @@ pub fn friction_section(
     );
     s.push_str(&format!("![friction grid]({}/friction/grid.svg)\n", rel.display()));
     Ok(s)
+}
+
+/// The friction section's text: the regression grid (ODE and rapier rows
+/// side by side), the no-slip threshold and the anisotropy sweep.
+pub fn friction_markdown(
+    rows: &[friction::GridRow],
+    threshold: f64,
+    aniso: &[(f64, f64)],
+    plot: &str,
+) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "## Friction\n");
+    let _ = writeln!(
+        s,
+        "Regression grid ({} forcing periods, golden values in `{}`; `cargo run --release -- validate --update-golden` rewrites them, read the diff before committing):\n",
+        friction::GRID_PERIODS,
+        friction::GOLDEN_PATH
+    );
+    let grid: Vec<Vec<String>> = rows
+        .chunks(2)
+        .filter_map(|pair| match pair {
+            [a, b] => Some(vec![
+                a.scene.clone(),
+                a.h.to_string(),
+                a.mu.to_string(),
+                format!("{:.6e}", a.net_displacement_m),
+                format!("{:.6e}", b.net_displacement_m),
+                format!("{:.2e}", (a.net_displacement_m - b.net_displacement_m).abs()),
+                format!("{:.4} / {:.4}", a.stick_fraction, b.stick_fraction),
+                format!("{} / {}", a.n_reversals, b.n_reversals),
+            ]),
+            _ => None,
+        })
+        .collect();
+    s.push_str(&markdown::table(
+        &[
+            "scene",
+            "h",
+            "μ",
+            "net x ODE [m]",
+            "net x rapier [m]",
+            "abs Δ [m]",
+            "stick fraction ODE / rapier",
+            "reversals ODE / rapier",
+        ],
+        &grid,
+    ));
+    let _ = writeln!(
+        s,
+        "\n**No-slip threshold** of `paper-fig6-rho0.9` from the static force balance along the held trajectory (max |D|/n): μ* = {threshold:.6}. Above it neither engine moves the capsule (tests/friction.rs checks 1.02 μ* and 0.98 μ* on both).\n"
+    );
+    let _ = writeln!(
+        s,
+        "**Anisotropy** (`paper-fig6-rho0.9`, μ+ = 0.01 forward, μ− backward, ODE, 50 + 50 periods): average velocity against μ−/μ+.\n"
+    );
+    let sweep: Vec<Vec<String>> = aniso
+        .iter()
+        .step_by(10)
+        .map(|(r, v)| vec![format!("{r:.3}"), format!("{v:.4e}")])
+        .collect();
+    s.push_str(&markdown::table(&["μ−/μ+", "avg velocity [m/s]"], &sweep));
+    let _ = writeln!(s, "\n![anisotropy]({plot})\n");
+    s
 }

@@ -73,6 +73,9 @@ pub struct Study {
     pub ode: Vec<OdeRow>,
     /// The ODE reference's own rtol.
     pub reference_rtol: f64,
+    /// Index in `rapier` of the row at the scene's own engine settings (the
+    /// defaults, unless the scene or `--set` changed them).
+    pub settings_row: Option<usize>,
 }
 
 /// rapier time steps tried, s.
@@ -166,15 +169,16 @@ pub fn study(scene: &str, sets: &[String], duration_s: f64) -> Result<Study, Stu
             steps_per_s: n_steps as f64 / wall,
         });
     }
-    let base_rows: Vec<&RapierRow> = rows
-        .iter()
-        .filter(|r| {
-            r.substeps == 1
-                && r.torque == default_torque
-                && r.solver_iterations == pgs
-                && (r.joint, r.spring) == (joint0, spring0)
-        })
-        .collect();
+    let at_settings = |r: &RapierRow| {
+        r.substeps == 1
+            && r.torque == default_torque
+            && r.solver_iterations == pgs
+            && (r.joint, r.spring) == (joint0, spring0)
+    };
+    let settings_row = rows.iter().position(|r| {
+        at_settings(r) && r.dt_s == base.engine().dt_s && base.engine().substeps == 1
+    });
+    let base_rows: Vec<&RapierRow> = rows.iter().filter(|r| at_settings(r)).collect();
     let order_theta =
         slope(&base_rows.iter().map(|r| (r.dt_s, r.max_theta_rad)).collect::<Vec<_>>());
     let order_x = slope(&base_rows.iter().map(|r| (r.dt_s, r.max_x_m)).collect::<Vec<_>>());
@@ -199,5 +203,6 @@ pub fn study(scene: &str, sets: &[String], duration_s: f64) -> Result<Study, Stu
         order_x,
         ode,
         reference_rtol: REFERENCE_RTOL,
+        settings_row,
     })
 }

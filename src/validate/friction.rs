@@ -2,7 +2,6 @@
 //! two scenes and both engines, its golden values, the no-slip threshold from
 //! the static force balance, and the anisotropy sweep.
 
-use std::fmt::Write;
 use std::sync::atomic::AtomicBool;
 
 use rayon::prelude::*;
@@ -215,52 +214,6 @@ pub fn friction_study() -> Result<FrictionStudy, StudyError> {
 /// The μ−/μ+ ratios of the anisotropy sweep.
 pub fn ratios() -> Vec<f64> {
     linspace(0.25, 4.0, 61)
-}
-
-/// The friction section of validation/REPORT.md.
-pub fn report(rows: &[GridRow], threshold: f64, aniso: &[(f64, f64)], plot: &str) -> String {
-    let mut s = String::new();
-    let _ = writeln!(s, "## Friction\n");
-    let _ = writeln!(
-        s,
-        "Regression grid ({GRID_PERIODS} forcing periods, golden values in `{GOLDEN_PATH}`; `cargo run --release -- validate --update-golden` rewrites them, read the diff before committing):\n"
-    );
-    let _ = writeln!(
-        s,
-        "| scene | h | μ | net x ODE [m] | net x rapier [m] | abs Δ [m] | stick fraction ODE / rapier | reversals ODE / rapier |\n| --- | --- | --- | --- | --- | --- | --- | --- |"
-    );
-    for pair in rows.chunks(2) {
-        if let [a, b] = pair {
-            let _ = writeln!(
-                s,
-                "| {} | {} | {} | {:.6e} | {:.6e} | {:.2e} | {:.4} / {:.4} | {} / {} |",
-                a.scene,
-                a.h,
-                a.mu,
-                a.net_displacement_m,
-                b.net_displacement_m,
-                (a.net_displacement_m - b.net_displacement_m).abs(),
-                a.stick_fraction,
-                b.stick_fraction,
-                a.n_reversals,
-                b.n_reversals
-            );
-        }
-    }
-    let _ = writeln!(
-        s,
-        "\n**No-slip threshold** of `paper-fig6-rho0.9` from the static force balance along the held trajectory (max |D|/n): μ* = {threshold:.6}. Above it neither engine moves the capsule (tests/friction.rs checks 1.02 μ* and 0.98 μ* on both).\n"
-    );
-    let _ = writeln!(
-        s,
-        "**Anisotropy** (`paper-fig6-rho0.9`, μ+ = 0.01 forward, μ− backward, ODE, 50 + 50 periods): average velocity against μ−/μ+.\n"
-    );
-    let _ = writeln!(s, "| μ−/μ+ | avg velocity [m/s] |\n| --- | --- |");
-    for (r, v) in aniso.iter().step_by(10) {
-        let _ = writeln!(s, "| {r:.3} | {v:.4e} |");
-    }
-    let _ = writeln!(s, "\n![anisotropy]({plot})\n");
-    s
 }
 
 #[cfg(test)]
