@@ -12,10 +12,22 @@ use crate::study::StudyError;
 /// (Linux; USER_HZ = 100 ticks/s), or None elsewhere. On a shared machine
 /// the wall time says little; CPU time / cores is what a quiet machine takes.
 pub fn cpu_seconds() -> Option<f64> {
+    stat_seconds(11)
+}
+
+/// CPU time (user + system) of this process's finished children so far
+/// (10 ms ticks: only a sum over many runs means something), or None.
+pub fn children_cpu_seconds() -> Option<f64> {
+    stat_seconds(13)
+}
+
+/// Two consecutive tick counts of /proc/self/stat, counted from the field
+/// after the command name (11: utime, stime; 13: cutime, cstime), in s.
+fn stat_seconds(first: usize) -> Option<f64> {
     let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
     let rest = stat.rsplit_once(')')?.1;
     let f: Vec<&str> = rest.split_whitespace().collect();
-    let ticks = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
+    let ticks = f.get(first)?.parse::<f64>().ok()? + f.get(first + 1)?.parse::<f64>().ok()?;
     Some(ticks / 100.0)
 }
 

@@ -20,17 +20,6 @@ fn median(v: &mut [f64]) -> f64 {
     v[v.len() / 2]
 }
 
-/// CPU time (user + system) of this process's finished children so far, s
-/// (Linux's /proc/self/stat, 10 ms ticks: only a sum over many runs means
-/// something), or None elsewhere.
-fn children_cpu_seconds() -> Option<f64> {
-    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
-    let rest = stat.rsplit_once(')')?.1;
-    let f: Vec<&str> = rest.split_whitespace().collect();
-    let ticks = f.get(13)?.parse::<f64>().ok()? + f.get(14)?.parse::<f64>().ok()?;
-    Some(ticks / 100.0)
-}
-
 /// One `capsim run` of the benchmark problem into `out`, timed (s).
 fn one_process(exe: &Path, out: &Path) -> Result<f64, CliError> {
     let mut cmd = Command::new(exe);
@@ -63,7 +52,7 @@ pub fn process_vs_solve(repeats: usize) -> Result<String, CliError> {
     // Warm-up: the binary in the page cache, the output directory made.
     one_process(&exe, &out)?;
     let (mut p, mut r, mut s, mut a) = (vec![], vec![], vec![], vec![]);
-    let cpu0 = children_cpu_seconds();
+    let cpu0 = capsim::bench::children_cpu_seconds();
     let result = (0..repeats.max(1)).try_for_each(|i| {
         p.push(one_process(&exe, &scratch.join(format!("fresh-{i}")))?);
         r.push(one_process(&exe, &out)?);
@@ -76,7 +65,7 @@ pub fn process_vs_solve(repeats: usize) -> Result<String, CliError> {
         Ok::<(), CliError>(())
     });
     let runs = (p.len() + r.len()).max(1) as f64;
-    let cpu = children_cpu_seconds().zip(cpu0).map(|(b, a0)| (b - a0) / runs);
+    let cpu = capsim::bench::children_cpu_seconds().zip(cpu0).map(|(b, a0)| (b - a0) / runs);
     let _ = std::fs::remove_dir_all(&scratch);
     result?;
     let (p, r, s, a) = (median(&mut p), median(&mut r), median(&mut s), median(&mut a));

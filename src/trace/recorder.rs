@@ -5,7 +5,7 @@
 use std::path::Path;
 
 use super::csv::TraceWriter;
-use super::{ModeSwitch, RunMeta, Sample, Summary, SummaryBuilder, Trace, TraceObserver};
+use super::{ModeSwitch, RunMeta, Sample, Summary, SummaryBuilder, TraceObserver};
 use crate::error::OutputError;
 use crate::model::{Mode, Model};
 
@@ -99,15 +99,4 @@ pub fn run_observed<O: TraceObserver>(
     let meta = engine.run_streaming(model, &mut obs)?;
     let (inner, summary) = obs.finish(model.name(), &meta);
     Ok((inner, meta, summary))
-}
-
-/// Run `model` on `engine` into memory: the trace and its summary from one
-/// pass (what `capsim run` writes, without the files).
-pub fn run_in_memory(
-    model: &Model,
-    engine: crate::engine::Engine,
-) -> Result<(Trace, Summary), crate::error::SimError> {
-    let trace = Trace::collect(model.name(), engine.name());
-    let (trace, meta, summary) = run_observed(model, engine, trace)?;
-    Ok((trace.finish(meta), summary))
 }
