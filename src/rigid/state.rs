@@ -225,9 +225,7 @@ impl RigidState {
             b.add_torque(re(tq), true);
         }
         if self.push_n != 0.0 {
-            let b = &mut r.world.bodies[r.shell];
-            b.reset_forces(false);
-            b.add_force(vec2(self.push_n, 0.0), true);
+            self.shell_force(self.push_n);
         }
     }
 
