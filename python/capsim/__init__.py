@@ -149,7 +149,7 @@ class Run:
     """
 
     def __init__(self, raw: Dict[str, Any]):
-        self.summary: Dict[str, Any] = json.loads(raw["summary"])
+        self.summary: Dict[str, Any] = raw["summary"]
         self._switch_arrays = (raw["switch_t_s"], raw["switch_from"], raw["switch_to"])
         self._switches: Optional[List[Dict[str, Any]]] = None
         self.mode_code: np.ndarray = raw["mode_code"]

@@ -259,7 +259,7 @@ fn column_views<'py>(py: Python<'py>, samples: Vec<Sample>) -> PyResult<Bound<'p
     Ok(cols)
 }
 
-/// One engine's trace as a dict: the summary (JSON text), the switches
+/// One engine's trace as a dict: the summary (a dict), the switches
 /// (arrays), the numeric columns (read-only float64 views by name) and the
 /// mode codes (int8).
 fn trace_dict<'py>(
@@ -269,7 +269,13 @@ fn trace_dict<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let WithCodes { trace, codes } = run;
     let d = PyDict::new(py);
-    d.set_item("summary", json_text(summary)?)?;
+    // As a dict made straight from the JSON value (the text of summary.json,
+    // parsed again by Python's json, cost as much as the rest of the call
+    // outside the solve); through serde_json's value so that a non-finite
+    // number is None here as it is null in summary.json.
+    let value =
+        serde_json::to_value(summary).map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+    d.set_item("summary", pythonize::pythonize(py, &value)?)?;
     // The switches as three arrays (t_s, from and to as mode codes); the
     // Python side makes its list of dicts on first use.
     let sw = &trace.switches;
@@ -321,8 +327,11 @@ fn run_engines<'py>(
         let (trace, summary) = py
             .detach(|| {
                 // The trace and its summary in one pass, as `capsim run`.
-                let inner =
-                    WithCodes { trace: Trace::collect(model.name(), engine.name()), codes: vec![] };
+                let step = model.output_interval_tau();
+                let inner = WithCodes {
+                    trace: Trace::collect_for(&model, engine.name(), step),
+                    codes: Vec::with_capacity(model.samples_hint(step)),
+                };
                 capsim::trace::recorder::run_observed(&model, engine, inner).map(
                     |(mut run, meta, mut s)| {
                         s.provenance = Some(capsim::trace::summary::provenance(&model, &argv));

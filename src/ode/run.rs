@@ -42,7 +42,7 @@ pub fn run(model: &Model) -> Result<Trace, SimError> {
 
 /// Run sampled every `step_tau` (e.g. at another engine's sample instants).
 pub fn run_on_grid(model: &Model, step_tau: f64) -> Result<Trace, SimError> {
-    let mut t = Trace::collect(model.name(), "ode");
+    let mut t = Trace::collect_for(model, "ode", step_tau);
     let meta = run_streaming(model, step_tau, &mut t)?;
     Ok(t.finish(meta))
 }

@@ -9,7 +9,7 @@ pub mod summary;
 
 use serde::Serialize;
 
-use crate::model::Mode;
+use crate::model::{Mode, Model};
 
 pub use summary::{Summary, SummaryBuilder};
 
@@ -204,6 +204,15 @@ impl Trace {
             engine_stats: serde_json::Value::Null,
             exact: ExactFigures::default(),
         }
+    }
+
+    /// An empty trace with room for `model`'s samples every `step_tau`
+    /// (growing a megabyte-sized buffer by doubling copies it; 5 % of a
+    /// 100-period ODE run).
+    pub fn collect_for(model: &Model, engine: &str, step_tau: f64) -> Trace {
+        let mut t = Trace::collect(model.name(), engine);
+        t.samples.reserve_exact(model.samples_hint(step_tau));
+        t
     }
 
     /// The engine's account of the run (what [`Trace::finish`] took).
