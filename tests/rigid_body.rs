@@ -87,8 +87,10 @@ fn paper_scene_agrees_with_the_ode_over_10_s() {
         worst = worst.max((p.theta_rad - q.theta_rad).abs());
     }
     let dx = (a.last().unwrap().x_m - b.last().unwrap().x_m).abs();
-    assert!(worst < 1e-3, "max |dtheta| = {worst:.3e} rad");
-    assert!(dx < 1e-4, "|dx(10 s)| = {dx:.3e} m");
+    // Issue 12's targets at the default settings (measured: 3.1e-7 rad,
+    // 4.6e-7 m).
+    assert!(worst <= 5e-5, "max |dtheta| = {worst:.3e} rad");
+    assert!(dx <= 2e-5, "|dx(10 s)| = {dx:.3e} m");
 }
 
 /// max |Δθ| against the ODE of the paper scene with `sets`.
@@ -102,20 +104,34 @@ fn max_dtheta(sets: &[&str]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// Rapier's velocity projection takes a share of θ̇ ∝ (1 − cos Δθ) every
-/// step, a damping ∝ θ̇³ dt that made θ's error first order in dt; the
-/// default `engine.rate_compensation` gives it back (docs/rigid.md). A
-/// conservative pendulum (no motor, no damper) on a floor it cannot slide
-/// on, with a stiff hinge so that the projection is the only error left.
+/// Rapier's relax pass (the unbiased solve after the positions are
+/// integrated) projects the bob's velocity onto the turned rod and takes a
+/// share of θ̇ ∝ (1 − cos Δθ) every step, a damping ∝ θ̇³ dt that makes θ's
+/// error first order in dt. The defaults have no relax pass; with one,
+/// `engine.rate_compensation = "auto"` gives the rate back with the bob's
+/// share m_c / (m + m_c) of the hinge's correction, on both robots, held and
+/// sliding (docs/rigid.md). A conservative pendulum (no motor, no damper)
+/// with the stiff default hinge, so that the projection is the only error
+/// left.
 #[test]
-fn the_rate_compensation_removes_the_projection_damping() {
-    let base =
-        ["params.mu=50", "params.h=0", "params.v=0", "run.duration_s=10", "engine.joint_hz=1e9"];
-    let on = max_dtheta(&base);
-    let off = max_dtheta(&[&base[..], &["engine.rate_compensation=0"]].concat());
-    // Measured: 9.1e-5 rad off, 2.5e-6 rad on.
-    assert!(off > 5e-5, "without the compensation max |dtheta| = {off:.3e} rad");
-    assert!(on < 0.1 * off, "max |dtheta| {on:.3e} rad with, {off:.3e} rad without");
+fn the_relax_pass_damping_is_absent_by_default_and_compensated_with_it() {
+    let relax = ["engine.stabilization_iterations=1"];
+    let off = ["engine.stabilization_iterations=1", "engine.rate_compensation=0"];
+    for (robot, floor) in [
+        ("engine.one_body=true", "params.mu=50"),
+        ("engine.one_body=true", "params.mu=0"),
+        ("engine.one_body=false", "params.mu=50"),
+        ("engine.one_body=false", "params.mu=0"),
+    ] {
+        let base = [robot, floor, "params.h=0", "params.v=0", "run.duration_s=10"];
+        let with = |extra: &[&str]| max_dtheta(&[&base[..], extra].concat());
+        let (default, damped, compensated) = (with(&[]), with(&off), with(&relax));
+        // Measured: 1.0e-6 to 4.0e-6 rad at the defaults and compensated,
+        // 8.9e-5 to 1.8e-4 rad with the relax pass uncompensated.
+        assert!(damped > 5e-5, "{robot} {floor}: relax pass, no compensation: {damped:.3e} rad");
+        assert!(default < 0.1 * damped, "{robot} {floor}: defaults {default:.3e} rad");
+        assert!(compensated < 0.1 * damped, "{robot} {floor}: compensated {compensated:.3e} rad");
+    }
 }
 
 #[test]
@@ -160,11 +176,10 @@ fn final_dx(scene: &str, sets: &[&str]) -> f64 {
 /// friction impulse (docs/rigid.md, "The reversal step").
 #[test]
 fn the_reversal_friction_removes_the_reversal_drift() {
-    let base = ["run.duration_s=10", "engine.one_body=true"];
-    let off = final_dx("paper-fig7-rho0.7", &base);
-    let on =
-        final_dx("paper-fig7-rho0.7", &[&base[..], &["engine.reversal_friction=true"]].concat());
-    // Measured: 1.09e-4 m off, 8.2e-6 m on.
-    assert!(off > 5e-5, "without the reversal friction |dx(10 s)| = {off:.3e} m");
-    assert!(on < 0.2 * off, "|dx(10 s)| {on:.3e} m with, {off:.3e} m without");
+    let off =
+        final_dx("paper-fig7-rho0.7", &["run.duration_s=10", "engine.reversal_friction=false"]);
+    let on = final_dx("paper-fig7-rho0.7", &["run.duration_s=10"]);
+    // Measured at the defaults (on): 1.5e-7 m; off: 6.1e-6 m.
+    assert!(off > 3e-6, "without the reversal friction |dx(10 s)| = {off:.3e} m");
+    assert!(on < 0.1 * off, "|dx(10 s)| {on:.3e} m with, {off:.3e} m without");
 }

@@ -26,7 +26,7 @@ pub struct ValidateArgs {
     /// Output directory (default: out/validation).
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Scene overrides for a single scene.
+    /// Scene overrides (with --all: of every case).
     #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
     pub set: Vec<String>,
     /// Run the convergence study on this scene (rapier dt 1e-2 … 1e-5, substeps 1–8).
@@ -71,7 +71,15 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
     let out = a.out.clone().unwrap_or_else(|| PathBuf::from("out/validation"));
     let suite = cases::suite()?;
     let selected: Vec<Case> = if a.all {
-        suite.iter().filter(|c| !a.ci || c.ci).cloned().collect()
+        // --set applies to every case, as to a single one: overrides of
+        // [engine] keys keep each case's tolerances (is this engine
+        // configuration still valid on the suite?), others make it unchecked.
+        let (max, at_least) = (limits("max", &a.max)?, limits("at-least", &a.at_least)?);
+        suite
+            .iter()
+            .filter(|c| !a.ci || c.ci)
+            .map(|c| cases::select(&c.name, &suite, &a.set, max.clone(), at_least.clone()))
+            .collect()
     } else if let Some(name) = &a.scene {
         vec![single_case(name, &suite, &a)?]
     } else {

@@ -44,6 +44,74 @@ pub enum SpringModel {
     JointMotor,
 }
 
+/// `engine.rate_compensation`: how much of the joint rate that rapier's
+/// velocity projection takes each step is given back (docs/rigid.md, "Why θ
+/// was first order").
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum RateCompensation {
+    /// `"auto"`: none without a relax pass (`stabilization_iterations = 0`)
+    /// or on the multibody joint, which has no projection; else the bob's
+    /// share of the hinge's radial correction, m_c / (m + m_c), m_c the mass
+    /// the hinge holds the bob to (the cart, or shell and cart with
+    /// `one_body`).
+    Auto,
+    /// This share k of m l² θ̇ (1/cos Δθ − 1) per step, in [0, 2] (0: off).
+    Share(f64),
+}
+
+impl RateCompensation {
+    /// The share k under settings `s` for a bob of mass `m_kg` held to a
+    /// body of `m_c_kg`.
+    pub fn share(self, s: &EngineSettings, m_kg: f64, m_c_kg: f64) -> f64 {
+        match self {
+            RateCompensation::Share(k) => k,
+            RateCompensation::Auto
+                if s.joint == JointKind::Multibody || s.stabilization_iterations == 0 =>
+            {
+                0.0
+            }
+            RateCompensation::Auto => m_c_kg / (m_kg + m_c_kg),
+        }
+    }
+}
+
+impl Serialize for RateCompensation {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            RateCompensation::Auto => s.serialize_str("auto"),
+            RateCompensation::Share(k) => s.serialize_f64(*k),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for RateCompensation {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl serde::de::Visitor<'_> for V {
+            type Value = RateCompensation;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("\"auto\" or a number in [0, 2]")
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<Self::Value, E> {
+                match v {
+                    "auto" => Ok(RateCompensation::Auto),
+                    _ => Err(E::invalid_value(serde::de::Unexpected::Str(v), &self)),
+                }
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<Self::Value, E> {
+                Ok(RateCompensation::Share(v))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<Self::Value, E> {
+                Ok(RateCompensation::Share(v as f64))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<Self::Value, E> {
+                Ok(RateCompensation::Share(v as f64))
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
 /// The `[engine]` table of a scene: missing keys take the defaults,
 /// unknown keys are errors, [`EngineSettings::validate`] checks ranges.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -57,7 +125,10 @@ pub struct EngineSettings {
     /// `num_internal_pgs_iterations`). Default 1.
     pub solver_iterations: usize,
     /// Unbiased (relax) iterations per substep, after the positions are
-    /// integrated (rapier's `num_internal_stabilization_iterations`). Default 1.
+    /// integrated (rapier's `num_internal_stabilization_iterations`). Default
+    /// 0: the relax pass re-projects the bob's velocity onto the rod as it is
+    /// after the step, which takes θ̇ a share of order Δθ² each step, a
+    /// first-order error of θ and of x with it (docs/rigid.md).
     pub stabilization_iterations: usize,
     /// Warm-start the joints' impulses from the previous step (rapier's
     /// `warmstart_joints`). Default false.
@@ -74,29 +145,33 @@ pub struct EngineSettings {
     /// Damping ratio of the floor contact constraint. Default 1.
     pub contact_damping_ratio: f64,
     /// Natural frequency of the pendulum hinge's constraint softness (and of
-    /// the test variant's pendulum weld; damping ratio 1), Hz.
-    /// Rapier's default is 1e6, soft enough that the pendulum's tiny own
-    /// inertia lets the bob lag its joint angle (docs/rigid.md). Default 1e6.
+    /// the test variant's pendulum weld; damping ratio 1), Hz. Default 1e9:
+    /// rapier's own 1e6 is soft enough that the pendulum's tiny own inertia
+    /// lets the bob lag its joint angle (docs/rigid.md).
     pub joint_hz: f64,
     /// Also solve friction in rapier's biased pass. Default true.
     pub friction_in_bias_pass: bool,
     /// Shell and cart are one rigid body of mass M carrying the contact patch
-    /// (no weld between them; `shell_mass_fraction` is then unused). Default false.
+    /// (no weld between them; `shell_mass_fraction` is then unused). Default
+    /// true: the weld, solved once per step beside the hinge and the
+    /// contact, rings the contact (docs/rigid.md).
     pub one_body: bool,
     /// Share of M carried by the shell; the cart carries the rest. Default 0.5.
     pub shell_mass_fraction: f64,
     /// Rotational inertia of the pendulum bob about its centre, kg m²
     /// (a massless rod with a point mass has 0; the solver needs > 0). Default 1e-9.
     pub pendulum_inertia_kgm2: f64,
-    /// Gives back the joint rate that rapier's velocity projection takes
-    /// each step, as a torque on the pendulum (docs/rigid.md): the share k
-    /// of 1 − cos Δθ the step's θ̇ loses (0: off). Default 2/3 (measured).
-    pub rate_compensation: f64,
+    /// Gives back the joint rate that rapier's relax pass takes each step, as
+    /// a torque on the pendulum (docs/rigid.md): a share k of
+    /// m l² θ̇ (1/cos Δθ − 1) per step. Default `auto`: none without a relax
+    /// pass (the default), else the bob's share of the hinge's correction,
+    /// m_c / (m + m_c).
+    pub rate_compensation: RateCompensation,
     /// In the step in which a sliding capsule stops and turns (a reversal
     /// through rest, predicted from the last two rates), give the contact the
     /// friction impulse of the exact step: the old direction's kinetic
     /// friction up to the zero crossing, the new one's after (docs/rigid.md,
-    /// "The reversal step"). Default false.
+    /// "The reversal step"). Default true.
     pub reversal_friction: bool,
     /// Half width of the flat contact patch, m. Default 0.05.
     pub patch_half_width_m: f64,
@@ -112,20 +187,20 @@ impl Default for EngineSettings {
             dt_s: 1e-4,
             substeps: 1,
             solver_iterations: 1,
-            stabilization_iterations: 1,
+            stabilization_iterations: 0,
             warmstart_joints: false,
             joint: JointKind::Impulse,
             torque: TorqueEval::Leapfrog,
             spring: SpringModel::Torque,
             contact_hz: 1000.0,
             contact_damping_ratio: 1.0,
-            joint_hz: 1.0e6,
+            joint_hz: 1.0e9,
             friction_in_bias_pass: true,
-            one_body: false,
+            one_body: true,
             shell_mass_fraction: 0.5,
             pendulum_inertia_kgm2: 1e-9,
-            rate_compensation: 2.0 / 3.0,
-            reversal_friction: false,
+            rate_compensation: RateCompensation::Auto,
+            reversal_friction: true,
             patch_half_width_m: 0.05,
             stick_speed_m_s: 1e-6,
         }
@@ -150,10 +225,12 @@ impl EngineSettings {
                 return Err((k, format!("{v} must be a finite number > 0")));
             }
         }
-        if !(self.rate_compensation.is_finite() && (0.0..=2.0).contains(&self.rate_compensation)) {
+        if let RateCompensation::Share(k) = self.rate_compensation
+            && !(k.is_finite() && (0.0..=2.0).contains(&k))
+        {
             return Err((
                 "rate_compensation",
-                format!("{} must be a number in [0, 2]", self.rate_compensation),
+                format!("{k} must be \"auto\" or a number in [0, 2]"),
             ));
         }
         if self.substeps == 0 || self.substeps > MAX_ITERATIONS {

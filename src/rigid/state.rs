@@ -115,6 +115,8 @@ pub struct RigidState {
     extra_friction_n: f64,
     mode: Mode,
     initial_mode: Mode,
+    /// The share k of the projection's loss given back (`rate_compensation`).
+    comp_share: f64,
 }
 
 impl RigidState {
@@ -167,6 +169,7 @@ impl RigidState {
             held: false,
             reversal: None,
             extra_friction_n: 0.0,
+            comp_share: s.rate_compensation.share(&s, p.m_kg, hinge_partner_kg(&s, &p)),
         }
     }
 
@@ -187,10 +190,27 @@ impl RigidState {
     /// coefficient of the direction of travel. At rest the step is decided
     /// in [`Self::step_world`] by a holding solve (see docs/rigid.md).
     fn friction_law(&mut self, model: &Model) {
-        self.resting = self.v_half.abs() < self.s.stick_speed_m_s;
+        self.resting = self.v_half.abs() < self.s.stick_speed_m_s || self.stopped_by_friction();
         if !self.resting {
             self.mu = model.friction().kinetic(Mode::slip(self.v_half));
         }
+    }
+
+    /// The last step slid (kinetic coefficient, no reversal) but its friction
+    /// stayed inside the cone: the solver was stopping the shell, and what
+    /// is left of its velocity is the solver's residual (with shell and cart
+    /// as one body the hinge's impulse comes after the contact's in the
+    /// solve and leaves a creep of a few µm/s that would take ~50 steps to
+    /// fall under `stick_speed_m_s`). The capsule is at rest: the holding
+    /// solve decides the next step, as after any stop.
+    fn stopped_by_friction(&self) -> bool {
+        let f = self.forces;
+        self.n >= 1
+            && !self.held
+            && self.reversal.is_none()
+            && self.mu < HOLD_MU
+            && f.normal_n > 0.0
+            && f.friction_n.abs() < self.mu * f.normal_n * (1.0 - 1e-6)
     }
 
     /// The motor torque (and the spring and damper, unless the joint motor
@@ -229,30 +249,25 @@ impl RigidState {
         }
     }
 
-    /// The torque that gives back the joint rate rapier's velocity
-    /// projection took in the last step (docs/rigid.md, "Why θ was first
-    /// order"): the maximal-coordinate solver keeps the rod's velocity
-    /// tangent by projecting it onto the tangent of a rod that has turned
-    /// by Δθ since, which shortens θ̇ by a factor 1 − k (1 − cos Δθ)
-    /// (k measured: `engine.rate_compensation`). Uncorrected this is a
-    /// damping ∝ θ̇³ dt, the first-order error of θ. The torque returns
-    /// the rate through the pendulum's inertia about the pivot: m l² when
-    /// the capsule is held, with the cart free to slide otherwise.
+    /// The torque that gives back the joint rate rapier's relax pass took in
+    /// the last step (docs/rigid.md, "Why θ was first order"; none by
+    /// default, which has no relax pass): after the positions are integrated
+    /// the unbiased solve keeps the bob's velocity tangent by projecting it
+    /// onto the tangent of a rod that has turned by Δθ.
+    /// The bob takes the share m_c / (m + m_c) of that correction (the body
+    /// it is hinged to, of mass m_c, the rest), which takes
+    /// k m l² θ̇ (1/cos Δθ − 1) of the angular momentum about the pivot each
+    /// step (k = `comp_share`). Uncorrected this is a damping ∝ θ̇³ dt, the
+    /// first-order error of θ. The torque pair returns that angular momentum
+    /// (held or sliding alike: the loss is an impulse, θ̇'s share of it
+    /// follows from the same inertia the torque acts through).
     fn projection_compensation(&self) -> f64 {
-        let k = self.s.rate_compensation;
+        let k = self.comp_share;
         if k == 0.0 || self.n == 0 || self.variant.weld_pendulum {
             return 0.0;
         }
         let p = &self.p;
-        let ml2 = p.m_kg * p.l_m * p.l_m;
-        let cart_free = !(self.held || self.variant.fixed_shell);
-        let share = if cart_free {
-            let c = self.theta.cos();
-            1.0 - p.m_kg * c * c / (p.big_m_kg + p.m_kg)
-        } else {
-            1.0
-        };
-        let inertia = ml2 * share + self.s.pendulum_inertia_kgm2;
+        let inertia = p.m_kg * p.l_m * p.l_m + self.s.pendulum_inertia_kgm2;
         k * inertia * self.w_half * (1.0 / self.d_theta.cos() - 1.0) / self.s.dt_s
     }
 
@@ -503,6 +518,16 @@ impl RigidState {
     pub fn initial_sample(&self, model: &Model) -> Sample {
         let e = Energies::default();
         make_sample(model, self.mgl, 0.0, self.start, self.initial_mode, self.forces, e)
+    }
+}
+
+/// The mass the hinge holds the bob to: the cart, or shell and cart as one
+/// body (`one_body`, and the multibody chain's cart).
+fn hinge_partner_kg(s: &EngineSettings, p: &Physical) -> f64 {
+    if s.one_body || s.joint == super::settings::JointKind::Multibody {
+        p.big_m_kg
+    } else {
+        p.big_m_kg * (1.0 - s.shell_mass_fraction)
     }
 }
 
