@@ -202,12 +202,14 @@ fn suite_accuracy_target_follows_the_errors() {
     assert!(missed.contains("(not met), abs Δx(T) = 1.000e-4 m (not met)"), "{missed}");
     // Only the halved dt meets θ, and nothing meets both.
     assert!(!missed.contains("The cheapest configuration"), "{missed}");
-    let x_only = suite_md(&[], Some(&study(2e-4, 1.5e-5)), true);
+    let x_only = suite_md(&[], Some(&study(8e-5, 1.5e-5)), true);
     assert!(x_only.contains("rad (not met), abs Δx(T) = 1.500e-5 m (met)"), "{x_only}");
     assert!(
         x_only.contains("The cheapest configuration meeting both: dt = 5e-5 s"),
         "halved dt meets both: {x_only}"
     );
+    // The substep comparison is computed from the rows (2 substeps: 1.5× θ).
+    assert!(met.contains("Substeps: 2 substeps 1.5×"), "{met}");
 }
 
 #[test]

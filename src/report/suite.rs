@@ -103,13 +103,15 @@ fn reference_section(results: &[CaseResult]) -> String {
 
 /// The accuracy target of the validation issue against the study's rows.
 fn accuracy_summary(st: &convergence::Study) -> String {
-    const THETA: f64 = 1e-4;
+    // Issue 12 §2: 10 s of the paper scene at dt = 1e-4 s.
+    const THETA: f64 = 5e-5;
     const X: f64 = 2e-5;
     let mut s = String::new();
-    if let Some(r) = st.settings_row.and_then(|i| st.rapier.get(i)) {
+    let settings = st.settings_row.and_then(|i| st.rapier.get(i));
+    if let Some(r) = settings {
         let _ = writeln!(
             s,
-            "**Accuracy target** (10 s of `{}` at dt = 1e-4 s: max abs Δθ ≤ 1e-4 rad, abs Δx(10 s) ≤ 2e-5 m). At the defaults (dt = {:e} s, {} substep, torque `{:?}`): max abs Δθ = {} rad ({}), abs Δx(T) = {} m ({}), {:.0} steps/s.",
+            "**Accuracy target** (10 s of `{}` at dt = 1e-4 s: max abs Δθ ≤ 5e-5 rad, abs Δx(10 s) ≤ 2e-5 m). At the defaults (dt = {:e} s, {} substep, torque `{:?}`): max abs Δθ = {} rad ({}), abs Δx(T) = {} m ({}), {:.0} steps/s.",
             st.scene,
             r.dt_s,
             r.substeps,
@@ -139,10 +141,53 @@ fn accuracy_summary(st: &convergence::Study) -> String {
             b.steps_per_s
         );
     }
+    let _ = write!(
+        s,
+        "\n**What limits the error.** Observed orders: θ {:.2}, x {:.2}.",
+        st.order_theta, st.order_x
+    );
+    if let Some(r) = settings {
+        // The other torque evaluations and substep counts at the defaults' dt.
+        let like = |q: &convergence::RapierRow| {
+            q.dt_s == r.dt_s
+                && q.solver_iterations == r.solver_iterations
+                && q.joint == r.joint
+                && q.spring == r.spring
+        };
+        let ratio =
+            |q: &convergence::RapierRow| q.max_theta_rad / r.max_theta_rad.max(f64::MIN_POSITIVE);
+        let torques: Vec<String> = st
+            .rapier
+            .iter()
+            .filter(|q| like(q) && q.substeps == r.substeps && q.torque != r.torque)
+            .map(|q| format!("`{:?}` {:.1}×", q.torque, ratio(q)))
+            .collect();
+        if !torques.is_empty() {
+            let _ = write!(
+                s,
+                " At dt = {:e} s, against `{:?}`, the other torque evaluations give θ errors of {}.",
+                r.dt_s,
+                r.torque,
+                torques.join(", ")
+            );
+        }
+        let substeps: Vec<String> = st
+            .rapier
+            .iter()
+            .filter(|q| like(q) && q.torque == r.torque && q.substeps != r.substeps)
+            .map(|q| format!("{} substeps {:.1}×", q.substeps, ratio(q)))
+            .collect();
+        if !substeps.is_empty() {
+            let _ = write!(
+                s,
+                " Substeps: {} (the torque is held over the step while the hinge is re-solved per substep).",
+                substeps.join(", ")
+            );
+        }
+    }
     let _ = writeln!(
         s,
-        "\n**What limits the error.** θ converges at first order (observed order {:.2}) and, at dt = 1e-4 s, the `leapfrog` torque evaluation (spring, damper and motor at t_n with θ_n and the rate extrapolated to t_n, the force time of rapier's symplectic Euler) is about half the error of `explicit` (rate of the last step) and an eighth of `midstep` (everything at t_n + dt/2): a time shift of the torque by dt/2 is the largest error we tried. Substeps make θ worse, not better (the user torque is held over the step while the revolute joint is re-solved per substep). The x error does not converge smoothly in dt (observed order {:.2}): it comes from the contact solver's friction at each slip reversal and stop, solved by projected Gauss–Seidel with one iteration by default; more PGS iterations (`engine.solver_iterations`, rows above) shrink it at fixed dt and remove the short backward slips rapier shows after each stop, at a cost in steps/s. The θ error levels off near 2e-5 rad for dt ≤ 2e-5 s; we have not identified why (candidates: the joint and contact regularisation, the 1e-9 kg m² rotational inertia the pendulum needs, the start-up transient). Defaults: dt = 1e-4 s, 1 substep, 1 PGS iteration, `leapfrog`, contact 1000 Hz — the fastest settings that pass the suite's tolerances and the θ target; raise `engine.solver_iterations` where x and stick counts matter more than speed.\n",
-        st.order_theta, st.order_x
+        " The errors that were first order in dt at the earlier defaults (rapier's relax pass re-projecting the bob's velocity onto the turned rod, the hinge's softness, the shell–cart weld, the friction that held the shell at rest through a reversal) and what removed each are in `docs/rigid.md`.\n"
     );
     s
 }

@@ -221,11 +221,17 @@ fn reading(st: &TrackingStudy) -> String {
         let verdict = if gap <= 0.05 { "reproduces" } else { "does not reproduce" };
         let _ = writeln!(
             md,
-            "- **rapier** {verdict} the ODE's travel (`rigid`): the largest difference is {:.3} % (`{scene}`; tests/tracking.rs holds it within 5 %).",
-            100.0 * gap
+            "- **rapier** {verdict} the ODE's travel (`rigid`): the largest difference is {} % (`{scene}`; tests/tracking.rs holds it within 5 %).",
+            percent(100.0 * gap)
         );
     }
     md
+}
+
+/// A percentage to three decimals, or in exponent form when that would
+/// print 0.000 (rapier's travel differs by 2e-4 % at the defaults).
+fn percent(v: f64) -> String {
+    if v.abs() >= 0.01 { format!("{v:.3}") } else { crate::report::markdown::e(v) }
 }
 
 /// Margins CSVs, Fig. 14 SVGs (the `rigid` cases) and track.json in `out`.
