@@ -117,6 +117,10 @@ pub struct RigidState {
     initial_mode: Mode,
     /// The share k of the projection's loss given back (`rate_compensation`).
     comp_share: f64,
+    /// The drive (the friction holding needs, against) and the normal force
+    /// of the last step, if it was a held resting step (for the break-away
+    /// step's friction, [`breakaway_mu`]).
+    last_hold: Option<(f64, f64)>,
 }
 
 impl RigidState {
@@ -170,6 +174,7 @@ impl RigidState {
             reversal: None,
             extra_friction_n: 0.0,
             comp_share: s.rate_compensation.share(&s, p.m_kg, hinge_partner_kg(&s, &p)),
+            last_hold: None,
         }
     }
 
@@ -280,11 +285,17 @@ impl RigidState {
     /// with the kinetic coefficient of the direction of the drive.
     fn step_world(&mut self, model: &Model) {
         self.held = false;
+        let last_hold = self.last_hold.take();
         if self.resting {
             let (friction, normal) = self.holding_force();
             let fr = model.friction();
             self.held = fr.holds(-friction, normal);
-            self.mu = if self.held { HOLD_MU } else { fr.kinetic(Mode::slip(-friction)) };
+            self.mu = if self.held {
+                self.last_hold = Some((-friction, normal));
+                HOLD_MU
+            } else {
+                breakaway_mu(fr, -friction, normal, last_hold)
+            };
         }
         self.reversal_step(model);
         set_friction(&mut self.robot, self.mu);
@@ -319,10 +330,17 @@ impl RigidState {
     /// μ_new (1 − s) − μ_old s, saturated since the shell moves the new way
     /// at the end of the step); if that is negative, the contact gets no
     /// friction and the net friction is a force on the shell.
+    ///
+    /// A crossing that the holding requirement holds is a stop instead: the
+    /// capsule is at rest inside the step, as the ODE's stick test asks at
+    /// ẋ = 0, so the step is held (stepped with kinetic friction, a shell
+    /// whose drive exceeds μ_k N but not μ_s N would slide through zero and
+    /// never be at rest at a step's end: on a case with μ_s = 1.5 μ_k the
+    /// one-body robot missed 10 of 58 stick phases, X 43 % off).
     fn reversal_step(&mut self, model: &Model) {
         self.reversal = None;
         self.extra_friction_n = 0.0;
-        if !self.s.reversal_friction || self.resting || self.n < 2 {
+        if self.resting || self.n < 2 {
             return;
         }
         let (v, v_next) = (self.v_half, 2.0 * self.v_half - self.v_half_prev);
@@ -331,8 +349,13 @@ impl RigidState {
         }
         let (friction, normal) = self.holding_force();
         let fr = model.friction();
+        if fr.holds(-friction, normal) {
+            self.held = true;
+            self.mu = HOLD_MU;
+            return;
+        }
         let new = Mode::slip(v_next);
-        if fr.holds(-friction, normal) || Mode::slip(-friction) != new {
+        if !self.s.reversal_friction || Mode::slip(-friction) != new {
             return;
         }
         let s = v / (v - v_next);
@@ -521,6 +544,36 @@ impl RigidState {
     }
 }
 
+/// The friction coefficient of a break-away step: the holding requirement
+/// `drive` (against `normal`) has left the static cone since the last step,
+/// which held with `last` = (drive, normal). The capsule broke away at the
+/// fraction σ of the last step where the margin |drive| − μ_s N crossed zero
+/// (linear between the two steps), but the held step kept static friction
+/// to its end. This step's velocity update spans t_n ± dt/2, so the exact
+/// friction impulse over it is μ_s N for (σ − ½) dt and μ_k N for the rest
+/// (σ < ½: the held step already kept μ_s N for (½ − σ) dt too long, given
+/// back here): μ = μ_k + (μ_s − μ_k)(σ − ½), at least 0. Without it the
+/// break-away is half a step late on average, a velocity deficit of
+/// (μ_s − μ_k) N dt / (2 M) per start that accumulates over a run with
+/// many stick phases (x 2.4e-3 relative on a 50-period case with 99).
+fn breakaway_mu(
+    fr: &crate::model::Friction,
+    drive: f64,
+    normal: f64,
+    last: Option<(f64, f64)>,
+) -> f64 {
+    let dir = Mode::slip(drive);
+    let (mu_k, sign) = (fr.kinetic(dir), drive.signum());
+    let mu_s = if drive > 0.0 { fr.static_fwd } else { fr.static_bwd };
+    let Some((d0, n0)) = last else { return mu_k };
+    let (m0, m1) = (sign * d0 - mu_s * n0, drive.abs() - mu_s * normal);
+    if !(m0 < 0.0 && m1 > 0.0) {
+        return mu_k;
+    }
+    let sigma = m0 / (m0 - m1);
+    (mu_k + (mu_s - mu_k) * (sigma - 0.5)).max(0.0)
+}
+
 /// The mass the hinge holds the bob to: the cart, or shell and cart as one
 /// body (`one_body`, and the multibody chain's cart).
 fn hinge_partner_kg(s: &EngineSettings, p: &Physical) -> f64 {
@@ -619,4 +672,32 @@ fn contact_force(r: &Robot, dt: f64) -> ContactForce {
     // The floor pushes the shell up: orient so that the normal part is positive.
     let (normal_n, friction_n) = if fy < 0.0 { (-fy, -fx) } else { (fy, fx) };
     ContactForce { normal_n, friction_n }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::breakaway_mu;
+    use crate::model::Friction;
+
+    const FR: Friction =
+        Friction { static_fwd: 0.3, static_bwd: 0.3, kinetic_fwd: 0.1, kinetic_bwd: 0.1 };
+
+    #[test]
+    fn the_break_away_step_is_timed_by_the_margin_crossing() {
+        // N = 1: the margin |D| − 0.3 goes from −0.1 to +0.1, so the cone was
+        // left halfway through the last step: σ = ½, the kinetic coefficient.
+        assert!((breakaway_mu(&FR, 0.4, 1.0, Some((0.2, 1.0))) - 0.1).abs() < 1e-15);
+        // Left at its very end (σ = 1): half a step more of static friction.
+        let late = breakaway_mu(&FR, 0.3 + 1e-12, 1.0, Some((0.2, 1.0)));
+        assert!((late - 0.2).abs() < 1e-9, "{late}");
+        // Left at its start (σ → 0): half a step of static friction given back.
+        let early = breakaway_mu(&FR, 0.5, 1.0, Some((0.3 - 1e-12, 1.0)));
+        assert!((early - 0.0).abs() < 1e-9, "{early}");
+        // Backwards alike; without a held step before, the kinetic coefficient.
+        assert!((breakaway_mu(&FR, -0.4, 1.0, Some((-0.2, 1.0))) - 0.1).abs() < 1e-15);
+        assert_eq!(breakaway_mu(&FR, 0.4, 1.0, None), 0.1);
+        // Never below 0 (μs > 3 μk and an early crossing).
+        let fr = Friction { static_fwd: 0.5, static_bwd: 0.5, kinetic_fwd: 0.1, kinetic_bwd: 0.1 };
+        assert_eq!(breakaway_mu(&fr, 0.6, 1.0, Some((0.5 - 1e-12, 1.0))), 0.0);
+    }
 }
