@@ -14,7 +14,7 @@ use std::time::Duration;
 use std::mem::{align_of, offset_of, size_of};
 
 use numpy::ndarray::{ArrayView1, ShapeBuilder};
-use numpy::{PyArray1, PyArrayMethods};
+use numpy::{PyArray1, PyUntypedArrayMethods};
 use pyo3::IntoPyObjectExt;
 use pyo3::create_exception;
 use pyo3::exceptions::{PyException, PyOSError, PyRuntimeError, PyValueError};
@@ -176,6 +176,36 @@ fn load_model(py: Python<'_>, scene: &str, sets: &[String]) -> PyResult<Model> {
     py.detach(|| capsim::scene::load(scene, sets)).map_err(|e| scene_error(py, &e))
 }
 
+/// A compiled built-in scene: its name, the overrides, the model.
+type CachedModel = (String, Vec<String>, std::sync::Arc<Model>);
+
+/// The last built-in scene compiled for `run`: a loop of runs of one scene
+/// parses and checks it once. Only built-in scenes, which are part of the
+/// binary; a file is read anew every call.
+static LAST_BUILTIN: std::sync::Mutex<Option<CachedModel>> = std::sync::Mutex::new(None);
+
+fn load_model_cached(
+    py: Python<'_>,
+    scene: &str,
+    sets: &[String],
+) -> PyResult<std::sync::Arc<Model>> {
+    let builtin = capsim::scene::catalog::BUILTIN.iter().any(|(n, _)| *n == scene);
+    if !builtin {
+        return load_model(py, scene, sets).map(std::sync::Arc::new);
+    }
+    let hit = |c: &Option<CachedModel>| {
+        c.as_ref().filter(|(n, s, _)| n == scene && s == sets).map(|(_, _, m)| m.clone())
+    };
+    if let Some(m) = LAST_BUILTIN.lock().ok().and_then(|c| hit(&c)) {
+        return Ok(m);
+    }
+    let m = std::sync::Arc::new(load_model(py, scene, sets)?);
+    if let Ok(mut c) = LAST_BUILTIN.lock() {
+        *c = Some((scene.to_string(), sets.to_vec(), m.clone()));
+    }
+    Ok(m)
+}
+
 /// The names of the built-in scenes.
 #[pyfunction]
 fn scenes() -> Vec<&'static str> {
@@ -248,12 +278,15 @@ fn column_views<'py>(py: Python<'py>, samples: Vec<Sample>) -> PyResult<Bound<'p
                 ArrayView1::from_shape_ptr((n,).strides((stride,)), base.add(off).cast::<f64>());
             PyArray1::borrow_from_array(&view, owner.clone().into_any())
         };
-        // The guard only flips the writeable flag; dropping it ends the borrow.
-        drop(
-            arr.try_readwrite()
-                .map_err(|e| PyRuntimeError::new_err(e.to_string()))?
-                .make_nonwriteable(),
-        );
+        // Read-only before Python sees it: the flag itself, not through
+        // rust-numpy's borrow tracking (a global table looked up per array;
+        // 18 of them were a third of the call's cost outside the solve).
+        // SAFETY: `arr` is a live array made just above and not yet shared;
+        // clearing NPY_ARRAY_WRITEABLE is what `make_nonwriteable` does.
+        unsafe {
+            (*numpy::npyffi::_PyArray_GET_ITEM_DATA(arr.as_array_ptr())).flags &=
+                !numpy::npyffi::NPY_ARRAY_WRITEABLE;
+        }
         cols.set_item(*name, arr)?;
     }
     Ok(cols)
@@ -315,7 +348,7 @@ fn run_engines<'py>(
     engines: Vec<String>,
 ) -> PyResult<Bound<'py, PyList>> {
     let engines = engines.iter().map(|e| parse_engine(e)).collect::<PyResult<Vec<_>>>()?;
-    let model = load_model(py, scene, &sets)?;
+    let model = load_model_cached(py, scene, &sets)?;
     // The calling script's arguments stand for the command line.
     let argv: Vec<String> = py
         .import("sys")

@@ -113,3 +113,14 @@ def test_trace_columns_are_read_only_views_that_outlive_the_run():
     gc.collect()
     # The samples stay alive as long as a column does.
     assert same_bits(x, expected) and len(t) == len(x)
+
+
+def test_repeated_runs_of_a_scene_follow_their_overrides():
+    # run() keeps the last compiled built-in scene: a run with other
+    # overrides must compile them, and the first scene's runs stay the same.
+    a = capsim.run("paper-fig6-rho0.9", set={"run.duration_s": 1})
+    b = capsim.run("paper-fig6-rho0.9", set={"run.duration_s": 1, "params.rho": 1.5})
+    c = capsim.run("paper-fig6-rho0.9", set={"run.duration_s": 1})
+    assert a.summary["final_x_m"] != b.summary["final_x_m"]
+    assert a.summary == c.summary
+    assert (a.trace["x_m"] == c.trace["x_m"]).all()
