@@ -1,6 +1,6 @@
 """What calling capsim.run from Python costs next to the solve inside the CLI.
 
-    python python/bench_run.py [--pairs 301] [--rounds 5]
+    python python/bench_run.py [--pairs 301] [--rounds 9]
 
 The solve is what `capsim bench ode` times on its line "with the trace
 sampled every 0.010 s (no I/O)": `capsim::ode::run` on paper-fig6-rho0.9
@@ -17,7 +17,9 @@ sampled every 0.010 s (no I/O)": `capsim::ode::run` on paper-fig6-rho0.9
    shared machine) and by wall time.
 2. For reference, `capsim bench ode` itself (the CLI binary in
    target/release or $CAPSIM_BIN), alternated with rounds of capsim.run:
-   on a shared machine these drift with its load.
+   on a shared machine these drift with its load, so the ratio is taken
+   per round (each Python round right after its CLI round) and its median
+   quoted.
 
 3. By instructions, which the machine's load does not change: `--calls
    MODE N` makes N calls of MODE ("solve", "run" or "none") after one warm-up
@@ -84,7 +86,7 @@ def cli_median_ms(exe: str, repeats: int) -> float:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--pairs", type=int, default=301)
-    ap.add_argument("--rounds", type=int, default=5)
+    ap.add_argument("--rounds", type=int, default=9)
     ap.add_argument("--repeats", type=int, default=31)
     ap.add_argument("--calls", nargs=2, metavar=("MODE", "N"))
     a = ap.parse_args()
@@ -116,9 +118,13 @@ def main() -> None:
         timed_run()
         py.append(statistics.median(timed_run() for _ in range(a.repeats)) * 1e3)
     c, q = statistics.median(cli), statistics.median(py)
+    # Each Python round runs right after its CLI round: the ratio per round
+    # sees one machine load; its median is what to quote.
+    per_round = sorted(y / x for x, y in zip(cli, py))
     print(f"CLI `capsim bench ode` vs capsim.run, {a.rounds} alternating rounds x {a.repeats}: "
-          f"{c:.3f} ms vs {q:.3f} ms, ratio {q / c:.3f} (rounds: CLI "
-          + ", ".join(f"{x:.2f}" for x in cli) + "; Python " + ", ".join(f"{x:.2f}" for x in py) + ")")
+          f"{c:.3f} ms vs {q:.3f} ms; ratio per round: median {statistics.median(per_round):.3f} "
+          f"(min {per_round[0]:.3f}, max {per_round[-1]:.3f}); rounds: CLI "
+          + ", ".join(f"{x:.2f}" for x in cli) + "; Python " + ", ".join(f"{x:.2f}" for x in py))
 
 
 if __name__ == "__main__":
