@@ -131,3 +131,46 @@ fn both_engines_write_the_same_schema_and_plot_writes_its_figures() {
         assert!(out.join("ode").join(f).is_file(), "{f}");
     }
 }
+
+#[test]
+fn run_timings_name_every_stage_and_add_up() {
+    let out = tmp("timings");
+    let o = capsim(&[
+        "run",
+        "paper-fig6-rho0.9",
+        "-q",
+        "--timings",
+        "--set",
+        "run.duration_s=0.5",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    let ms: Vec<(f64, &str)> = err
+        .lines()
+        .filter_map(|l| {
+            let (v, what) = l.trim().split_once(" ms  ")?;
+            Some((v.parse().ok()?, what))
+        })
+        .collect();
+    for stage in ["scene loaded", "ode: solved", "trace.csv's last rows", "results committed"] {
+        assert!(ms.iter().any(|(_, w)| w.contains(stage)), "no `{stage}` in:\n{err}");
+    }
+    let (total, last) = ms.split_last().expect("a total line");
+    assert!(last.iter().all(|(v, _)| *v >= 0.0));
+    let sum: f64 = last.iter().map(|(v, _)| v).sum();
+    assert!(total.1.starts_with("total") && (sum - total.0).abs() < 0.01, "{err}");
+    // Without the flag, nothing on stderr.
+    let quiet = capsim(&[
+        "run",
+        "paper-fig6-rho0.9",
+        "-q",
+        "--set",
+        "run.duration_s=0.5",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(quiet.status.success() && quiet.stderr.is_empty());
+    let _ = std::fs::remove_dir_all(&out);
+}

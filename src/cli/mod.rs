@@ -14,6 +14,7 @@ mod optimize;
 mod output;
 mod plot;
 mod run;
+mod stages;
 mod sweep;
 mod sweep_check;
 mod track;
@@ -165,6 +166,7 @@ fn command() -> clap::Command {
 }
 
 pub fn main() -> ExitCode {
+    stages::start();
     let cli = match Cli::from_arg_matches(&command().get_matches()) {
         Ok(cli) => cli,
         Err(e) => e.exit(),

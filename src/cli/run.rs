@@ -3,6 +3,7 @@ use std::process::ExitCode;
 
 use clap::Args;
 
+use super::stages::Stages;
 use super::{CliError, interrupt};
 use capsim::engine::Engine;
 use capsim::model::Model;
@@ -56,6 +57,10 @@ pub struct RunArgs {
     /// animation, synchronised plots, the summary and the parameters.
     #[arg(long)]
     pub html: bool,
+    /// Print on stderr the wall time of each stage of the run (arguments,
+    /// scene, output directory, solve, trace.csv's end, summary, commit).
+    #[arg(long)]
+    pub timings: bool,
 }
 
 /// Most samples of a run kept in memory for the HTML page (the trace is
@@ -118,6 +123,7 @@ fn run_engine(
     dir: &Path,
     quiet: bool,
     keep: Option<&mut capsim::trace::Trace>,
+    stages: &mut Stages,
 ) -> Result<Summary, CliError> {
     let bar = progress_bar(model, engine, quiet);
     // The bar moves in steps of 0.1 % of the run: telling it every sample
@@ -131,6 +137,7 @@ fn run_engine(
         }
     };
     let mut rec = Recorder::create(model, dir, &tick)?;
+    stages.mark(&format!("{}: trace.csv created, its writer thread started", engine.name()));
     let every = (capsim::plan::trace_rows(model, engine) / HTML_MAX_SAMPLES).ceil().max(1.0);
     let mut tee = Tee { rec: &mut rec, keep: keep.map(|t| (t, every as u64)), n: 0, last: None };
     let meta = engine.run_streaming(model, &mut tee).map_err(|source| CliError::Sim {
@@ -142,19 +149,27 @@ fn run_engine(
         let kept = std::mem::replace(t, capsim::trace::Trace::collect(model.name(), engine.name()));
         *t = kept.finish(meta.clone());
     }
+    stages.mark(&format!(
+        "{}: solved, samples streamed (formatted and written on the writer thread meanwhile)",
+        engine.name()
+    ));
     bar.finish_and_clear();
     let mut summary = rec.finish(model.name(), &meta)?;
+    stages.mark(&format!("{}: trace.csv's last rows formatted, written, synced", engine.name()));
     let argv: Vec<String> = std::env::args().collect();
     summary.provenance = Some(capsim::trace::summary::provenance(model, &argv));
     let json = serde_json::to_vec_pretty(&summary)
         .map_err(capsim::error::OutputError::encode("summary.json"))?;
     write_atomic_in(&dir.join("summary.json"), &json)?;
+    stages.mark(&format!("{}: summary.json written and synced", engine.name()));
     Ok(summary)
 }
 
 pub fn run(a: RunArgs) -> Result<ExitCode, CliError> {
+    let mut stages = Stages::new(a.timings);
     let (quiet, a_html, a) = (a.quiet, a.html, a.scene);
     let model = load(&a.scene, &a.set)?;
+    stages.mark("scene loaded and checked");
     let out = out_dir(a.out.as_deref(), model.name());
     let engines = a.engine.expand();
     let plan = capsim::plan::plan(&model, &engines, &out)?;
@@ -164,6 +179,7 @@ pub fn run(a: RunArgs) -> Result<ExitCode, CliError> {
         }
     }
     interrupt::install();
+    stages.mark("run planned, signal handler installed");
     let existed = out.is_dir();
     // A signal that comes while the private directory is being made waits
     // until it is registered for removal.
@@ -177,12 +193,14 @@ pub fn run(a: RunArgs) -> Result<ExitCode, CliError> {
         }
         unit
     };
+    stages.mark("output directory locked, private directory made");
     let mut summaries = vec![];
     let mut traces = vec![];
     for &engine in &engines {
         let dir = unit.part(engine.name())?;
         let mut kept = capsim::trace::Trace::collect(model.name(), engine.name());
-        let summary = run_engine(&model, engine, &dir, quiet, a_html.then_some(&mut kept))?;
+        let summary =
+            run_engine(&model, engine, &dir, quiet, a_html.then_some(&mut kept), &mut stages)?;
         traces.push((engine.name(), kept, summary.clone()));
         summaries.push((engine, summary));
     }
@@ -196,6 +214,8 @@ pub fn run(a: RunArgs) -> Result<ExitCode, CliError> {
         unit.commit(&names)?;
         held.clear();
     }
+    stages.mark("results committed (moved into place together)");
+    stages.print();
     let mut code = ExitCode::SUCCESS;
     if a_html && !quiet {
         println!("wrote {}", out.join("report.html").display());

@@ -1,0 +1,51 @@
+//! `capsim run --timings`: where a run's wall time goes, stage by stage,
+//! counted from the start of `main`. What comes before `main` (starting the
+//! process, loading and relocating the binary) is what `capsim --version`
+//! takes as a whole process.
+
+use std::sync::OnceLock;
+use std::time::Instant;
+
+static START: OnceLock<Instant> = OnceLock::new();
+
+/// Mark the start of `main` (the origin of every stage time).
+pub fn start() {
+    START.get_or_init(Instant::now);
+}
+
+/// The stages of one run and the wall time each took, ms; empty when off.
+pub struct Stages {
+    on: bool,
+    last_s: f64,
+    rows: Vec<(String, f64)>,
+}
+
+impl Stages {
+    /// Stages timed from here on if `on` (the first is argument parsing).
+    pub fn new(on: bool) -> Stages {
+        let mut s = Stages { on, last_s: 0.0, rows: vec![] };
+        s.mark("arguments parsed (from the start of main)");
+        s
+    }
+
+    /// The stage `what` ended now.
+    pub fn mark(&mut self, what: &str) {
+        if !self.on {
+            return;
+        }
+        let t = START.get().map_or(0.0, |s| s.elapsed().as_secs_f64());
+        self.rows.push((what.to_string(), (t - self.last_s) * 1e3));
+        self.last_s = t;
+    }
+
+    /// The table on stderr (nothing when off).
+    pub fn print(&self) {
+        if !self.on {
+            return;
+        }
+        for (what, ms) in &self.rows {
+            eprintln!("{ms:9.3} ms  {what}");
+        }
+        eprintln!("{:9.3} ms  total from the start of main", self.last_s * 1e3);
+    }
+}
