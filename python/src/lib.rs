@@ -189,7 +189,9 @@ fn load_model_cached(
     scene: &str,
     sets: &[String],
 ) -> PyResult<std::sync::Arc<Model>> {
-    let builtin = capsim::scene::catalog::BUILTIN.iter().any(|(n, _)| *n == scene);
+    // A file of that name is read before the built-in (`scene::load`).
+    let builtin = capsim::scene::catalog::BUILTIN.iter().any(|(n, _)| *n == scene)
+        && !std::path::Path::new(scene).exists();
     if !builtin {
         return load_model(py, scene, sets).map(std::sync::Arc::new);
     }
@@ -302,13 +304,24 @@ fn trace_dict<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let WithCodes { trace, codes } = run;
     let d = PyDict::new(py);
-    // As a dict made straight from the JSON value (the text of summary.json,
-    // parsed again by Python's json, cost as much as the rest of the call
-    // outside the solve); through serde_json's value so that a non-finite
-    // number is None here as it is null in summary.json.
-    let value =
-        serde_json::to_value(summary).map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
-    d.set_item("summary", pythonize::pythonize(py, &value)?)?;
+    // As a dict made in Rust (the text of summary.json, parsed again by
+    // Python's json, cost as much as the rest of the call outside the
+    // solve), in summary.json's key order; a non-finite figure is None, as
+    // it is null in summary.json (only the top level has plain floats: the
+    // nested values are JSON values already).
+    let dict = pythonize::pythonize(py, summary)?.cast_into::<PyDict>()?;
+    let non_finite: Vec<_> = dict
+        .iter()
+        .filter(|(_, v)| {
+            v.is_instance_of::<pyo3::types::PyFloat>()
+                && v.extract::<f64>().is_ok_and(|x| !x.is_finite())
+        })
+        .map(|(k, _)| k)
+        .collect();
+    for k in non_finite {
+        dict.set_item(k, py.None())?;
+    }
+    d.set_item("summary", dict)?;
     // The switches as three arrays (t_s, from and to as mode codes); the
     // Python side makes its list of dicts on first use.
     let sw = &trace.switches;

@@ -26,7 +26,7 @@ pub struct ValidateArgs {
     /// Output directory (default: out/validation).
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Scene overrides (with --all: of every case).
+    /// Scene overrides (with --all: of every case; not of the convergence study).
     #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
     pub set: Vec<String>,
     /// Run the convergence study on this scene (rapier dt 1e-2 … 1e-5, substeps 1–8).
@@ -92,7 +92,13 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
     let results: Vec<CaseResult> = selected
         .par_iter()
         .map(|c| -> Result<CaseResult, CliError> {
-            let (r, cc) = validate::run_case(c)?;
+            // With --all --set, an override may not fit every case: say which.
+            let (r, cc) = validate::run_case(c).map_err(|e| match e {
+                capsim::study::StudyError::Scene(s) if a.all => {
+                    CliError::usage(format!("case `{}`: {s}", c.name))
+                }
+                other => other.into(),
+            })?;
             out::write_case(&out.join(&c.name), &r, &cc)?;
             write_case_html(&out.join(&c.name), &r, &cc)?;
             Ok(r)

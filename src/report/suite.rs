@@ -171,13 +171,16 @@ fn accuracy_summary(st: &convergence::Study) -> String {
                 torques.join(", ")
             );
         }
-        let substeps: Vec<String> = st
+        let others: Vec<&convergence::RapierRow> = st
             .rapier
             .iter()
             .filter(|q| like(q) && q.torque == r.torque && q.substeps != r.substeps)
-            .map(|q| format!("{} substeps {:.1}×", q.substeps, ratio(q)))
             .collect();
-        if !substeps.is_empty() {
+        let substeps: Vec<String> =
+            others.iter().map(|q| format!("{} substeps {:.1}×", q.substeps, ratio(q))).collect();
+        if !substeps.is_empty() && others.iter().any(|q| ratio(q) <= 1.0) {
+            let _ = write!(s, " Substeps: {}.", substeps.join(", "));
+        } else if !substeps.is_empty() {
             let _ = write!(
                 s,
                 " Substeps: {} (the torque is held over the step while the hinge is re-solved per substep).",

@@ -352,6 +352,7 @@ impl RigidState {
         if fr.holds(-friction, normal) {
             self.held = true;
             self.mu = HOLD_MU;
+            self.last_hold = Some((-friction, normal));
             return;
         }
         let new = Mode::slip(v_next);
