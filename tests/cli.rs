@@ -174,3 +174,33 @@ fn run_timings_name_every_stage_and_add_up() {
     assert!(quiet.status.success() && quiet.stderr.is_empty());
     let _ = std::fs::remove_dir_all(&out);
 }
+
+/// `validate --all --set`: the overrides reach every case. An `[engine]`
+/// override keeps each case's tolerances (a far too coarse step fails them
+/// all); any other makes every case unchecked unless limits are given.
+#[test]
+fn validate_all_applies_the_overrides_to_every_case() {
+    let out = tmp("validate-all");
+    let run = |sets: &[&str]| {
+        let mut args = vec!["validate", "--all", "--out", out.to_str().unwrap()];
+        args.extend_from_slice(sets);
+        let o = capsim(&args);
+        let text = String::from_utf8_lossy(&o.stdout).to_string();
+        let statuses: Vec<String> = text
+            .lines()
+            .filter_map(|l| l.split_whitespace().nth(1).map(str::to_string))
+            .filter(|s| ["pass", "FAIL", "unchecked"].contains(&s.as_str()))
+            .collect();
+        (o.status.code(), statuses)
+    };
+    let (code, st) = run(&["--set", "engine.dt_s=0.02"]);
+    assert_eq!(code, Some(1));
+    assert!(st.len() >= 20 && st.iter().all(|s| s == "FAIL"), "{st:?}");
+    let (code, st) = run(&["--set", "run.duration_s=0.5"]);
+    assert_eq!(code, Some(0));
+    assert!(st.len() >= 20 && st.iter().all(|s| s == "unchecked"), "{st:?}");
+    let (code, st) = run(&["--set", "run.duration_s=0.5", "--max", "final_x_abs_m=0"]);
+    assert_eq!(code, Some(1), "limits given: checked");
+    assert!(st.iter().any(|s| s == "FAIL"), "{st:?}");
+    let _ = std::fs::remove_dir_all(&out);
+}
