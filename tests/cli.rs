@@ -7,6 +7,13 @@ fn capsim(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_capsim")).args(args).output().expect("capsim runs")
 }
 
+/// `capsim run paper-fig6-rho0.9 --out OUT EXTRA...`.
+fn run_paper(out: &Path, extra: &[&str]) -> std::process::Output {
+    let mut args = vec!["run", "paper-fig6-rho0.9", "--out", out.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    capsim(&args)
+}
+
 fn tmp(name: &str) -> std::path::PathBuf {
     let d = std::env::temp_dir().join(format!("capsim-cli-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
@@ -16,15 +23,7 @@ fn tmp(name: &str) -> std::path::PathBuf {
 #[test]
 fn run_writes_trace_and_summary_with_the_contract_columns() {
     let out = tmp("run");
-    let o = capsim(&[
-        "run",
-        "paper-fig6-rho0.9",
-        "--out",
-        out.to_str().unwrap(),
-        "--set",
-        "run.duration_periods=2",
-        "-q",
-    ]);
+    let o = run_paper(&out, &["--set", "run.duration_periods=2", "-q"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let csv = std::fs::read_to_string(out.join("ode/trace.csv")).unwrap();
     let header = csv.lines().next().unwrap();
@@ -135,16 +134,7 @@ fn both_engines_write_the_same_schema_and_plot_writes_its_figures() {
 #[test]
 fn run_timings_name_every_stage_and_add_up() {
     let out = tmp("timings");
-    let o = capsim(&[
-        "run",
-        "paper-fig6-rho0.9",
-        "-q",
-        "--timings",
-        "--set",
-        "run.duration_s=0.5",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let o = run_paper(&out, &["-q", "--timings", "--set", "run.duration_s=0.5"]);
     assert!(o.status.success());
     let err = String::from_utf8_lossy(&o.stderr);
     let ms: Vec<(f64, &str)> = err
@@ -162,15 +152,7 @@ fn run_timings_name_every_stage_and_add_up() {
     let sum: f64 = last.iter().map(|(v, _)| v).sum();
     assert!(total.1.starts_with("total") && (sum - total.0).abs() < 0.01, "{err}");
     // Without the flag, nothing on stderr.
-    let quiet = capsim(&[
-        "run",
-        "paper-fig6-rho0.9",
-        "-q",
-        "--set",
-        "run.duration_s=0.5",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let quiet = run_paper(&out, &["-q", "--set", "run.duration_s=0.5"]);
     assert!(quiet.status.success() && quiet.stderr.is_empty());
     let _ = std::fs::remove_dir_all(&out);
 }

@@ -373,10 +373,10 @@ fn run_engines<'py>(
         let (trace, summary) = py
             .detach(|| {
                 // The trace and its summary in one pass, as `capsim run`.
-                let step = model.output_interval_tau();
+                let rows = capsim::plan::trace_rows(&model, engine);
                 let inner = WithCodes {
-                    trace: Trace::collect_for(&model, engine.name(), step),
-                    codes: Vec::with_capacity(model.samples_hint(step)),
+                    trace: Trace::collect_with_room(model.name(), engine.name(), rows),
+                    codes: Vec::with_capacity(capsim::trace::room(rows)),
                 };
                 capsim::trace::recorder::run_observed(&model, engine, inner).map(
                     |(mut run, meta, mut s)| {

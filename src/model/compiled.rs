@@ -202,13 +202,6 @@ impl Model {
     pub fn output_interval_tau(&self) -> f64 {
         self.output_interval_tau
     }
-    /// How many samples a run sampled every `step_tau` will hold (a capacity
-    /// hint for collecting it in memory: the events may add a few; capped at
-    /// 2^20 samples, past which the buffer grows as it goes).
-    pub fn samples_hint(&self, step_tau: f64) -> usize {
-        let n = self.duration_tau / step_tau;
-        if n.is_finite() && n >= 0.0 { (n as usize).saturating_add(2).min(1 << 20) } else { 0 }
-    }
     /// ODE settings.
     pub fn ode(&self) -> &OdeSettings {
         &self.ode

@@ -42,7 +42,9 @@ pub fn run(model: &Model) -> Result<Trace, SimError> {
 
 /// Run sampled every `step_tau` (e.g. at another engine's sample instants).
 pub fn run_on_grid(model: &Model, step_tau: f64) -> Result<Trace, SimError> {
-    let mut t = Trace::collect_for(model, "ode", step_tau);
+    // The samples of this grid (as `plan::trace_rows` counts the output's).
+    let rows = (model.duration_tau() / step_tau).floor() + 2.0;
+    let mut t = Trace::collect_with_room(model.name(), "ode", rows);
     let meta = run_streaming(model, step_tau, &mut t)?;
     Ok(t.finish(meta))
 }

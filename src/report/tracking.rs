@@ -292,3 +292,13 @@ fn figure14(out: &Path, scene: &str, f: &Fig14) -> Result<(), OutputError> {
     ));
     plot::panels(&out.join(format!("{scene}-fig14.svg")), &panels, 900)
 }
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn small_percentages_keep_their_digits() {
+        assert_eq!(super::percent(1.0), "1.000");
+        assert_eq!(super::percent(0.013), "0.013");
+        assert_eq!(super::percent(2.377e-4), crate::report::markdown::e(2.377e-4));
+    }
+}

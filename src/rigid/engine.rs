@@ -23,11 +23,8 @@ pub fn run(model: &Model) -> Result<Trace, SimError> {
 /// Run a variation of the robot (see [`Variant`]) with a constant horizontal
 /// force `push_n` on the shell; used by the engine's tests.
 pub fn run_variant(model: &Model, variant: Variant, push_n: f64) -> Result<Trace, SimError> {
-    // Room for the samples rapier takes: every `every` steps (the output
-    // interval rounded to whole steps), plus the last.
-    let (_, every, n_steps) = sampling(model);
-    let mut t = Trace::collect(model.name(), "rapier");
-    t.samples.reserve_exact(((n_steps / every) as usize).saturating_add(2).min(1 << 20));
+    let rows = crate::plan::trace_rows(model, crate::engine::Engine::Rapier);
+    let mut t = Trace::collect_with_room(model.name(), "rapier", rows);
     let meta = stream_variant(model, variant, push_n, &mut t)?;
     Ok(t.finish(meta))
 }

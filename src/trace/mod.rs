@@ -9,7 +9,7 @@ pub mod summary;
 
 use serde::Serialize;
 
-use crate::model::{Mode, Model};
+use crate::model::Mode;
 
 pub use summary::{Summary, SummaryBuilder};
 
@@ -142,6 +142,13 @@ pub struct ExactFigures {
     pub min_normal_force_n: Option<f64>,
 }
 
+/// A capacity for `rows` samples (e.g. [`crate::plan::trace_rows`]): the
+/// count, capped at 2^20 (past that the buffer grows as it goes), 0 if it is
+/// not a finite count.
+pub fn room(rows: f64) -> usize {
+    if rows.is_finite() && rows >= 0.0 { (rows as usize).min(1 << 20) } else { 0 }
+}
+
 impl Trace {
     /// The last sample, if any.
     pub fn last(&self) -> Option<&Sample> {
@@ -206,12 +213,12 @@ impl Trace {
         }
     }
 
-    /// An empty trace with room for `model`'s samples every `step_tau`
-    /// (growing a megabyte-sized buffer by doubling copies it; 5 % of a
-    /// 100-period ODE run).
-    pub fn collect_for(model: &Model, engine: &str, step_tau: f64) -> Trace {
-        let mut t = Trace::collect(model.name(), engine);
-        t.samples.reserve_exact(model.samples_hint(step_tau));
+    /// An empty trace with room for `rows` samples ([`room`]; growing a
+    /// megabyte-sized buffer by doubling copies it, 5 % of a 100-period ODE
+    /// run).
+    pub fn collect_with_room(scene: &str, engine: &str, rows: f64) -> Trace {
+        let mut t = Trace::collect(scene, engine);
+        t.samples.reserve_exact(room(rows));
         t
     }
 
@@ -245,5 +252,17 @@ impl TraceObserver for Trace {
     }
     fn switch(&mut self, s: &ModeSwitch) {
         self.switches.push(*s);
+    }
+}
+
+#[cfg(test)]
+mod room_tests {
+    #[test]
+    fn room_is_the_count_capped_and_never_from_a_non_number() {
+        assert_eq!(super::room(6465.0), 6465);
+        assert_eq!(super::room(1e12), 1 << 20);
+        assert_eq!(super::room(f64::NAN), 0);
+        assert_eq!(super::room(-3.0), 0);
+        assert_eq!(super::room(f64::INFINITY), 0);
     }
 }
