@@ -21,6 +21,20 @@ pub fn children_cpu_seconds() -> Option<f64> {
     stat_seconds(13)
 }
 
+/// CPU time of the calling thread so far (s; for `capsim run --timings`).
+#[cfg(target_os = "linux")]
+pub fn thread_cpu_s() -> Option<f64> {
+    let mut ts = libc::timespec { tv_sec: 0, tv_nsec: 0 };
+    // SAFETY: writes only the `timespec` it is given, which lives across the call.
+    let ok = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) } == 0;
+    ok.then(|| ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9)
+}
+
+#[cfg(not(target_os = "linux"))]
+pub fn thread_cpu_s() -> Option<f64> {
+    None
+}
+
 /// Two consecutive tick counts of /proc/self/stat, counted from the field
 /// after the command name (11: utime, stime; 13: cutime, cstime), in s.
 fn stat_seconds(first: usize) -> Option<f64> {

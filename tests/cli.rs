@@ -147,10 +147,19 @@ fn run_timings_name_every_stage_and_add_up() {
     for stage in ["scene loaded", "ode: solved", "trace.csv's last rows", "results committed"] {
         assert!(ms.iter().any(|(_, w)| w.contains(stage)), "no `{stage}` in:\n{err}");
     }
-    let (total, last) = ms.split_last().expect("a total line");
-    assert!(last.iter().all(|(v, _)| *v >= 0.0));
-    let sum: f64 = last.iter().map(|(v, _)| v).sum();
-    assert!(total.1.starts_with("total") && (sum - total.0).abs() < 0.01, "{err}");
+    let at = ms.iter().position(|(_, w)| w.starts_with("total")).expect("a total line");
+    let (stages, total, cpu) = (&ms[..at], ms[at], &ms[at + 1..]);
+    assert!(stages.iter().all(|(v, _)| *v >= 0.0));
+    let sum: f64 = stages.iter().map(|(v, _)| v).sum();
+    assert!((sum - total.0).abs() < 0.01, "{err}");
+    // Then the CPU time of each thread (not part of the wall total).
+    if cfg!(target_os = "linux") {
+        for thread in ["trace.csv's writer thread", "the main thread"] {
+            let c = cpu.iter().find(|(_, w)| w.contains(thread));
+            assert!(c.is_some_and(|(v, _)| *v > 0.0), "no CPU time of {thread} in:\n{err}");
+        }
+    }
+    assert!(cpu.iter().all(|(_, w)| w.starts_with("CPU time of")), "{err}");
     // Without the flag, nothing on stderr.
     let quiet = run_paper(&out, &["-q", "--set", "run.duration_s=0.5"]);
     assert!(quiet.status.success() && quiet.stderr.is_empty());

@@ -58,7 +58,8 @@ pub struct RunArgs {
     #[arg(long)]
     pub html: bool,
     /// Print on stderr the wall time of each stage of the run (arguments,
-    /// scene, output directory, solve, trace.csv's end, summary, commit).
+    /// scene, output directory, solve, trace.csv's end, summary, commit),
+    /// then the CPU time of the main and the trace writer's threads.
     #[arg(long)]
     pub timings: bool,
 }
@@ -154,8 +155,9 @@ fn run_engine(
         engine.name()
     ));
     bar.finish_and_clear();
-    let mut summary = rec.finish(model.name(), &meta)?;
+    let (mut summary, writer_cpu_s) = rec.finish(model.name(), &meta)?;
     stages.mark(&format!("{}: trace.csv's last rows formatted, written, synced", engine.name()));
+    stages.cpu(&format!("{}: trace.csv's writer thread", engine.name()), writer_cpu_s);
     let argv: Vec<String> = std::env::args().collect();
     summary.provenance = Some(capsim::trace::summary::provenance(model, &argv));
     let json = serde_json::to_vec_pretty(&summary)
@@ -215,6 +217,7 @@ pub fn run(a: RunArgs) -> Result<ExitCode, CliError> {
         held.clear();
     }
     stages.mark("results committed (moved into place together)");
+    stages.cpu("the main thread (from the start of the process)", capsim::bench::thread_cpu_s());
     stages.print();
     let mut code = ExitCode::SUCCESS;
     if a_html && !quiet {

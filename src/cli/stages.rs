@@ -1,7 +1,8 @@
 //! `capsim run --timings`: where a run's wall time goes, stage by stage,
 //! counted from the start of `main`. What comes before `main` (starting the
 //! process, loading and relocating the binary) is what `capsim --version`
-//! takes as a whole process.
+//! takes as a whole process. After the table, the CPU time of each thread:
+//! the writer's runs beside the solve, so the wall total does not show it.
 
 use std::sync::OnceLock;
 use std::time::Instant;
@@ -18,12 +19,14 @@ pub struct Stages {
     on: bool,
     last_s: f64,
     rows: Vec<(String, f64)>,
+    /// CPU times (ms) shown after the table, not part of the wall total.
+    cpu: Vec<(String, f64)>,
 }
 
 impl Stages {
     /// Stages timed from here on if `on` (the first is argument parsing).
     pub fn new(on: bool) -> Stages {
-        let mut s = Stages { on, last_s: 0.0, rows: vec![] };
+        let mut s = Stages { on, last_s: 0.0, rows: vec![], cpu: vec![] };
         s.mark("arguments parsed (from the start of main)");
         s
     }
@@ -38,6 +41,13 @@ impl Stages {
         self.last_s = t;
     }
 
+    /// A thread took `cpu_s` of CPU time doing `what` (shown if known).
+    pub fn cpu(&mut self, what: &str, cpu_s: Option<f64>) {
+        if let (true, Some(c)) = (self.on, cpu_s) {
+            self.cpu.push((what.to_string(), c * 1e3));
+        }
+    }
+
     /// The table on stderr (nothing when off).
     pub fn print(&self) {
         if !self.on {
@@ -47,5 +57,8 @@ impl Stages {
             eprintln!("{ms:9.3} ms  {what}");
         }
         eprintln!("{:9.3} ms  total from the start of main", self.last_s * 1e3);
+        for (what, ms) in &self.cpu {
+            eprintln!("{ms:9.3} ms  CPU time of {what}");
+        }
     }
 }

@@ -156,7 +156,10 @@ pub struct TraceWriter {
     path: PathBuf,
     batch: Vec<Sample>,
     to_writer: Option<std::sync::mpsc::SyncSender<Vec<Sample>>>,
-    writer: Option<std::thread::JoinHandle<std::io::Result<()>>>,
+    /// Batches the writer is done with, filled again: the engine's thread
+    /// does not allocate one per batch for the writer's thread to free.
+    recycled: std::sync::mpsc::Receiver<Vec<Sample>>,
+    writer: Option<std::thread::JoinHandle<std::io::Result<Option<f64>>>>,
 }
 
 impl TraceWriter {
@@ -164,14 +167,16 @@ impl TraceWriter {
     pub fn create(path: &Path) -> Result<TraceWriter, OutputError> {
         let f = fs::File::create(path).map_err(io(path))?;
         let (tx, rx) = std::sync::mpsc::sync_channel::<Vec<Sample>>(IN_FLIGHT);
+        let (back, recycled) = std::sync::mpsc::channel::<Vec<Sample>>();
         let writer = std::thread::Builder::new()
             .name("trace.csv".into())
-            .spawn(move || write_batches(f, rx))
+            .spawn(move || write_batches(f, rx, back))
             .map_err(io(path))?;
         Ok(TraceWriter {
             path: path.to_path_buf(),
             batch: Vec::with_capacity(BATCH),
             to_writer: Some(tx),
+            recycled,
             writer: Some(writer),
         })
     }
@@ -185,7 +190,8 @@ impl TraceWriter {
     }
 
     fn send(&mut self) {
-        let batch = std::mem::replace(&mut self.batch, Vec::with_capacity(BATCH));
+        let empty = self.recycled.try_recv().unwrap_or_else(|_| Vec::with_capacity(BATCH));
+        let batch = std::mem::replace(&mut self.batch, empty);
         // A writer that stopped on an error has hung up: its error is what
         // `finish` reports, so the batch is dropped here.
         if let Some(tx) = &self.to_writer {
@@ -193,15 +199,17 @@ impl TraceWriter {
         }
     }
 
-    /// Flush and sync; the first error of the run, if any.
-    pub fn finish(mut self) -> Result<(), OutputError> {
+    /// Flush and sync; the first error of the run, if any, or the CPU time
+    /// the writer thread took (s; `None` where the system does not say).
+    pub fn finish(mut self) -> Result<Option<f64>, OutputError> {
         if !self.batch.is_empty() {
             self.send();
         }
         self.to_writer = None;
         let done = self.writer.take().map(|w| w.join());
         match done {
-            Some(Ok(Ok(()))) | None => Ok(()),
+            Some(Ok(Ok(cpu))) => Ok(cpu),
+            None => Ok(None),
             Some(Ok(Err(source))) => Err(OutputError::Io { path: self.path.clone(), source }),
             Some(Err(_)) => Err(OutputError::Io {
                 path: self.path.clone(),
@@ -235,20 +243,24 @@ const WRITEBACK_EVERY: u64 = 1 << 18;
 
 /// The writer thread: the header, then each batch formatted and written in
 /// order (a batch is one `write`, so no second buffer); synced when the
-/// sender hangs up. Stops at the first error.
+/// sender hangs up. Stops at the first error; else its CPU time (s).
 fn write_batches(
     mut f: fs::File,
     rx: std::sync::mpsc::Receiver<Vec<Sample>>,
-) -> std::io::Result<()> {
+    back: std::sync::mpsc::Sender<Vec<Sample>>,
+) -> std::io::Result<Option<f64>> {
     let header = header_row();
     f.write_all(header.as_bytes())?;
     let (mut written, mut synced) = (header.len() as u64, 0);
     let mut text = String::with_capacity(BATCH * 400);
-    for batch in rx {
+    for mut batch in rx {
         text.clear();
         for s in &batch {
             sample_row(s, &mut text);
         }
+        batch.clear();
+        // The engine may be done already: then the batch is freed here.
+        let _ = back.send(batch);
         f.write_all(text.as_bytes())?;
         written += text.len() as u64;
         if written - synced >= WRITEBACK_EVERY {
@@ -256,7 +268,8 @@ fn write_batches(
             synced = written;
         }
     }
-    f.sync_data()
+    f.sync_data()?;
+    Ok(crate::bench::thread_cpu_s())
 }
 
 /// Ask the kernel to start writing bytes `from..to` of `f` to disk without

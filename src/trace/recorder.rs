@@ -71,11 +71,16 @@ impl<'a> Recorder<'a> {
         Ok(Recorder(Summarizing::new(model, writer, progress)))
     }
 
-    /// Close trace.csv and give the summary of the run.
-    pub fn finish(self, scene: &str, meta: &RunMeta) -> Result<Summary, OutputError> {
+    /// Close trace.csv and give the summary of the run, with the CPU time
+    /// its writer thread took (s; `None` where the system does not say).
+    pub fn finish(
+        self,
+        scene: &str,
+        meta: &RunMeta,
+    ) -> Result<(Summary, Option<f64>), OutputError> {
         let (writer, summary) = self.0.finish(scene, meta);
-        writer.finish()?;
-        Ok(summary)
+        let writer_cpu_s = writer.finish()?;
+        Ok((summary, writer_cpu_s))
     }
 }
 
