@@ -254,6 +254,28 @@ fn the_fold_of_the_moving_orbits_is_the_pitchfork_of_the_symmetric_orbit() {
     assert!((fold.value - bp[0].value).abs() < 1e-8, "{} vs {}", fold.value, bp[0].value);
 }
 
+/// With μs > μk on `sticking-mu0.1` the stable branch ends near ρ = 0.9697033,
+/// where the holding friction inside its stick phase reaches the static
+/// limit (backwards): past it the stick phase breaks and no period-1 orbit
+/// continues. The continuation stops there and says which guard grazes; the
+/// tangent's p-component, spoiled by the p-difference straddling that point,
+/// is not reported as a fold (there is no multiplier near +1: 0.924 at most).
+#[test]
+fn a_branch_ending_at_a_grazing_stops_there_without_a_false_fold() {
+    let sets: Vec<String> =
+        ["params.mu_static=0.15", "params.mu_kinetic=0.1"].iter().map(|s| s.to_string()).collect();
+    let pr = Problem::new("sticking-mu0.1", &sets, "params.rho", 1).unwrap();
+    let b = pr.continue_branch(0.96, 0.98, &Settings::for_range(0.96, 0.98)).unwrap();
+    assert!(b.events.is_empty(), "{:?}", b.events);
+    let last = b.points.last().unwrap().value;
+    assert!((last - 0.9697033).abs() < 1e-6, "ends at {last}");
+    let why = b.stopped.expect("stopped early");
+    assert!(why.contains("static limit, backwards"), "{why}");
+    let within: f64 =
+        why.rsplit("within ").next().unwrap().split(' ').next().unwrap().parse().unwrap();
+    assert!(within < 1e-6, "{why}");
+}
+
 /// `--period 2` continues fixed points of P²: on a period-1 orbit its
 /// multipliers are the squares of the period-1 ones (1e-8: two independent
 /// integrations at rtol 1e-12).

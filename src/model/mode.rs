@@ -63,6 +63,21 @@ pub enum Guard {
 }
 
 impl Guard {
+    /// What the guard's value measures, for messages.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Guard::Stopped => "the slip velocity s*X' (a stop when it reaches zero)",
+            Guard::BreakForward => {
+                "the holding friction's margin to the static limit, forwards (break-away at zero)"
+            }
+            Guard::BreakBackward => {
+                "the holding friction's margin to the static limit, backwards (break-away at zero)"
+            }
+            Guard::Liftoff => "the normal force (lift-off at zero)",
+            Guard::Painleve => "the slip determinant (Painleve at zero)",
+        }
+    }
+
     /// The guards of `mode`, in the order of `Equations::guards`' values.
     pub fn of(mode: Mode) -> &'static [Guard; 3] {
         match mode {

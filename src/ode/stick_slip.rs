@@ -644,6 +644,24 @@ impl<const M: usize> GuardSamples<M> {
         best
     }
 
+    /// Each guard's smallest interior local minimum over the samples, refined
+    /// by the parabola through it and its neighbours (∞ where it has none):
+    /// how close the step came to a grazing.
+    pub(crate) fn dips(&self) -> [f64; 3] {
+        let mut out = [f64::INFINITY; 3];
+        for (i, o) in out.iter_mut().enumerate() {
+            for j in 1..self.n {
+                let (gl, gm, gr) = (self.gs[j - 1][i], self.gs[j][i], self.gs[j + 1][i]);
+                if gm < gl && gm <= gr {
+                    let curv = gl - 2.0 * gm + gr;
+                    let v = if curv > 0.0 { gm - (gr - gl) * (gr - gl) / (8.0 * curv) } else { gm };
+                    *o = o.min(v);
+                }
+            }
+        }
+        out
+    }
+
     /// A bracket [a, b] with g(a) > 0 ≥ g(b) for guard `i`, the earliest in
     /// the step; (a, a, g, g) with g ≤ 0 when the guard fails right at the start.
     fn bracket(&self, g_at: &impl Fn(f64, usize) -> f64, i: usize) -> Option<(f64, f64, f64, f64)> {

@@ -186,8 +186,23 @@ impl Problem {
         }
         seen.sort_by(|u, v| (dir * v.1).total_cmp(&(dir * u.1)));
         let value = parabola_vertex(&seen[..3]).unwrap_or(seen[0].1);
+        if !is_turn(&seen, value) {
+            // The tangent's p-component flipped but p(s) does not turn: the
+            // tangent was wrong (the p-difference of F straddled a point
+            // where the map is not smooth), not a fold.
+            return Err(ContError::NoConvergence { value });
+        }
         Ok(Located { kind: EventKind::Fold, before: q1, after: q2, value })
     }
+}
+
+/// Whether the (s, p) trial points, sorted best first, show a turn with its
+/// extreme value at `vertex`: the vertex lies no farther beyond the best
+/// point than the three best points spread (p(s) is a parabola next to a
+/// fold), or within `LOCATE_TOL` of it.
+fn is_turn(sorted: &[(f64, f64)], vertex: f64) -> bool {
+    let spread = (sorted[0].1 - sorted[2].1).abs();
+    (vertex - sorted[0].1).abs() <= spread.max(LOCATE_TOL)
 }
 
 /// The extreme value of the parabola through three (s, p) points.
@@ -239,5 +254,30 @@ pub fn side(kind: EventKind) -> fn(&Point) -> bool {
         EventKind::PeriodDoubling => |p| floquet::period_doubling_test(&p.mult) > 0.0,
         EventKind::Torus => |p| floquet::torus_test(&p.mult) > 0.0,
         EventKind::Grazing => |p| p.image.stick_phases() > 0,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{is_turn, parabola_vertex};
+
+    #[test]
+    fn a_turn_has_its_vertex_next_to_the_best_points() {
+        // p = 1 - (s - 0.5)^2: a fold at p = 1, trial points around it.
+        let mut pts: Vec<(f64, f64)> =
+            [0.0, 0.3, 0.45, 0.52, 1.0].iter().map(|&s| (s, 1.0 - (s - 0.5) * (s - 0.5))).collect();
+        pts.sort_by(|u, v| v.1.total_cmp(&u.1));
+        let v = parabola_vertex(&pts[..3]).unwrap();
+        assert!((v - 1.0).abs() < 1e-12 && is_turn(&pts, v));
+        // p rising ever more slowly towards 0.9697033 (where the map stops
+        // being smooth) with no turn: the vertex of the three best points
+        // lies far beyond them, as on `sticking-mu0.1` at mu_s = 0.15.
+        let mut mono: Vec<(f64, f64)> = [0.0, 0.5, 0.8, 0.9, 1.0]
+            .iter()
+            .map(|&s: &f64| (s, 0.9697033 - 1e-7 * (1.0 - s).powf(0.5)))
+            .collect();
+        mono.sort_by(|u, v| v.1.total_cmp(&u.1));
+        let v = parabola_vertex(&mono[..3]).unwrap();
+        assert!(!is_turn(&mono, v), "vertex {v}");
     }
 }

@@ -71,6 +71,10 @@ pub struct MapImage {
     pub initial_mode: Mode,
     /// Every switch, in order.
     pub switches: Vec<SwitchEvent>,
+    /// The guard that came closest to zero inside a mode without crossing
+    /// (its smallest interior dip over the guard samples), and its value:
+    /// the map stops being smooth where one reaches zero (a grazing).
+    pub closest: Option<(Guard, f64)>,
 }
 
 impl MapImage {
@@ -236,6 +240,7 @@ impl<'a> Flow<'a> {
         let n_err = if var { NV } else { 4 };
         let mut switches = Vec::new();
         let (mut tau, mut h_last, mut zero_length) = (0.0, f64::INFINITY, 0usize);
+        let mut closest: Option<(Guard, f64)> = None;
         'modes: loop {
             let mut rhs = |t: f64, s: &[f64; NV]| self.rhs(mode, t, s, var);
             let mut st = Dop853::restart(&mut rhs, tau, y, self.tol, n_err, h_last);
@@ -251,8 +256,13 @@ impl<'a> Flow<'a> {
                 st.step(&mut rhs, tau_end).map_err(SimError::from)?;
                 let dense = st.dense(&mut rhs);
                 let n = if first { SAMPLES_AFTER_SWITCH } else { SAMPLES };
-                let hit =
-                    self.find_event(mode, &|t| zof(&dense.eval(t)), t0, st.t, g_prev, kinds, n);
+                let interp = |t| zof(&dense.eval(t));
+                let (hit, dips) = self.find_event(mode, &interp, t0, st.t, g_prev, kinds, n);
+                for (k, &g) in kinds.iter().zip(&dips) {
+                    if closest.is_none_or(|(_, c)| g < c) {
+                        closest = Some((*k, g));
+                    }
+                }
                 let Some((t_ev, i)) = hit else {
                     g_prev = self.guards(mode, st.t, zof(&st.y)).0;
                     first = false;
@@ -302,11 +312,12 @@ impl<'a> Flow<'a> {
                 }
             }
             let z = zof(&st.y);
-            return Ok(MapImage { z, dx: st.y[3], jac, initial_mode, switches });
+            return Ok(MapImage { z, dx: st.y[3], jac, initial_mode, switches, closest });
         }
     }
 
-    /// The first guard crossing in [t0, t1] on the interpolant, as (τ, guard index).
+    /// The first guard crossing in [t0, t1] on the interpolant, as (τ, guard
+    /// index), and each guard's closest dip towards zero in the step.
     #[allow(clippy::too_many_arguments)]
     fn find_event(
         &self,
@@ -317,14 +328,15 @@ impl<'a> Flow<'a> {
         g0: [f64; 3],
         kinds: &[Guard],
         n: usize,
-    ) -> Option<(f64, usize)> {
+    ) -> (Option<(f64, usize)>, [f64; 3]) {
         let g_at = |t: f64, i: usize| self.guards(mode, t, interp(t)).0[i];
         // As a mode that starts on its boundary: a short excursion is searched
         // for, interior dips close to zero are refined (the driver's rule).
-        GuardSamples::<{ SAMPLES_AFTER_SWITCH + 1 }>::new((t0, t1), g0, n, true, |t| {
-            self.guards(mode, t, interp(t)).0
-        })
-        .earliest_crossing(&g_at, kinds.len())
+        let samples =
+            GuardSamples::<{ SAMPLES_AFTER_SWITCH + 1 }>::new((t0, t1), g0, n, true, |t| {
+                self.guards(mode, t, interp(t)).0
+            });
+        (samples.earliest_crossing(&g_at, kinds.len()), samples.dips())
     }
 }
 

@@ -360,7 +360,23 @@ impl Problem {
                 Err(e) => {
                     ds *= 0.5;
                     if ds < s.ds_min {
-                        stopped = Some(e.to_string());
+                        let closest = match cur.image.closest {
+                            Some((g, v)) => format!(
+                                "; the guard closest to zero inside a mode: {}, within {:.1e} of zero",
+                                g.describe(),
+                                v.abs()
+                            ),
+                            None => String::new(),
+                        };
+                        stopped = Some(format!(
+                            "{e}, with steps down to {:.1e} in arclength; the last point on the \
+                             branch: {} = {:.9}, modes {}, multipliers {}{closest}",
+                            s.ds_min,
+                            self.param,
+                            cur.p(),
+                            modes(&cur),
+                            floquet::list(&cur.mult)
+                        ));
                         break;
                     }
                     continue;
