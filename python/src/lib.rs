@@ -154,7 +154,7 @@ fn study_error(py: Python<'_>, e: &StudyError) -> PyErr {
                 Err(e) => e,
             }
         }
-        StudyError::Numerics(m) => SimulationError::new_err(m.clone()),
+        StudyError::Numerics(m) | StudyError::Liftoff(m) => SimulationError::new_err(m.clone()),
     }
 }
 

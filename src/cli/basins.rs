@@ -49,9 +49,10 @@ fn parse_grid(s: &str) -> Result<(usize, Axis), CliError> {
     let [a, b, n] = parts[..] else {
         return Err(usage("takes KEY=FROM:TO:N"));
     };
-    let num = |v: &str| v.trim().parse::<f64>().ok().filter(|x| x.is_finite());
+    let max = super::sweep_check::MAX_ABS_VALUE;
+    let num = |v: &str| v.trim().parse::<f64>().ok().filter(|x| x.abs() <= max);
     let (Some(a), Some(b)) = (num(a), num(b)) else {
-        return Err(usage("FROM and TO must be finite numbers"));
+        return Err(usage(&format!("FROM and TO must be finite numbers within ±{max:e}")));
     };
     let n: usize =
         n.trim().parse().map_err(|_| usage("N must be a whole number from 1 to 1000"))?;
@@ -84,6 +85,8 @@ pub fn basins_cmd(a: BasinsArgs) -> Result<ExitCode, CliError> {
     if model.period_tau().is_none() {
         return Err(CliError::usage("the scene's input has no period (omega = 0)"));
     }
+    let unit = super::output::begin(&a.out)?;
+    let dir = unit.tmp_path();
     let settings = SectionSettings {
         transient_periods: a.transient,
         record_periods: a.record,
@@ -92,16 +95,17 @@ pub fn basins_cmd(a: BasinsArgs) -> Result<ExitCode, CliError> {
     let b = basins::basins(&model, theta, theta_dot, &settings, &Identify::default(), a.threads)
         .map_err(|e| CliError::Failed(format!("thread pool: {e}")))?;
     super::output::write_csvs(
-        &a.out,
+        dir,
         vec![("basins.csv", rep::basins_csv(&b)), ("attractors.csv", rep::attractors_csv(&b))],
     )?;
-    rep::basins_svg(&a.out.join("basins.svg"), &b)?;
+    rep::basins_svg(&dir.join("basins.svg"), &b)?;
     capsim::report::html::write_figures_index(
-        &a.out,
+        dir,
         &format!("capsim basins {}", a.scene),
         &[("which attractor each initial condition reaches", "basins.svg")],
         &[],
     )?;
+    super::output::commit(unit, &["basins.csv", "attractors.csv", "basins.svg", "index.html"])?;
     for at in &b.attractors {
         println!(
             "attractor {}: period {}, avg velocity {:.6e} m/s ({}), {} of {} cells",

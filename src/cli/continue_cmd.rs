@@ -15,7 +15,7 @@ use capsim::report::continuation as rep;
 use capsim::study::StudyError;
 
 use super::CliError;
-use super::error::require;
+use super::error::{num, require};
 
 #[derive(Args)]
 pub struct ContinueArgs {
@@ -25,10 +25,10 @@ pub struct ContinueArgs {
     #[arg(long)]
     pub param: String,
     /// Start value (the orbit is the attractor reached there).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub from: f64,
     /// End value.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub to: f64,
     /// Forcing periods per orbit (2 continues a period-doubled orbit).
     #[arg(long, default_value_t = 1)]
@@ -46,8 +46,11 @@ pub struct ContinueArgs {
 }
 
 fn validate(a: &ContinueArgs) -> Result<(), CliError> {
-    require(a.from.is_finite(), "--from", a.from, "a finite number")?;
-    require(a.to.is_finite() && a.to != a.from, "--to", a.to, "finite and differ from --from")?;
+    let max = super::sweep_check::MAX_ABS_VALUE;
+    let within = format!("a finite number within ±{max:e}");
+    require(a.from.abs() <= max, "--from", num(a.from), &within)?;
+    require(a.to.abs() <= max, "--to", num(a.to), &within)?;
+    require(a.to != a.from, "--to", num(a.to), "a value other than --from's")?;
     require((1..=16).contains(&a.period), "--period", a.period, "1 to 16")?;
     require(a.transient <= 100_000, "--transient", a.transient, "at most 100000")?;
     require(a.sweep_steps <= 10_000, "--sweep-steps", a.sweep_steps, "at most 10000")
@@ -68,6 +71,8 @@ pub fn continue_cmd(a: ContinueArgs) -> Result<ExitCode, CliError> {
             return Err(CliError::usage("continue needs a harmonic input (T = h cos(omega tau))"));
         }
     }
+    let unit = super::output::begin(&a.out)?;
+    let dir = unit.tmp_path();
     let settings = Settings { transient: a.transient, ..Settings::for_range(a.from, a.to) };
     let branch =
         pr.continue_branch(a.from, a.to, &settings).map_err(|e| match StudyError::from(e) {
@@ -89,10 +94,10 @@ pub fn continue_cmd(a: ContinueArgs) -> Result<ExitCode, CliError> {
         .flat_map(|p| p.section.points.iter().map(move |q| (p.value, q.theta_rad)))
         .collect();
     super::output::write_csvs(
-        &a.out,
+        dir,
         vec![("branch.csv", rep::branch_csv(&branch)), ("events.csv", rep::events_csv(&branch))],
     )?;
-    rep::bifurcation_svg(&a.out.join("bifurcation.svg"), &branch, &dots)?;
+    rep::bifurcation_svg(&dir.join("bifurcation.svg"), &branch, &dots)?;
     let events = capsim::report::html::Table {
         caption: "events (events.csv)".into(),
         header: vec!["value".into(), "kind".into(), "detail".into()],
@@ -103,7 +108,7 @@ pub fn continue_cmd(a: ContinueArgs) -> Result<ExitCode, CliError> {
             .collect(),
     };
     capsim::report::html::write_figures_index(
-        &a.out,
+        dir,
         &format!("capsim continue {} in {}", a.scene, a.param),
         &[(
             "the branch over the brute-force sweep (stable solid, unstable dashed)",
@@ -111,6 +116,7 @@ pub fn continue_cmd(a: ContinueArgs) -> Result<ExitCode, CliError> {
         )],
         &[events],
     )?;
+    super::output::commit(unit, &["branch.csv", "events.csv", "bifurcation.svg", "index.html"])?;
     for e in &branch.events {
         println!(
             "{} at {} = {:.9} (bracket {:.1e}): {}",

@@ -54,6 +54,7 @@ impl CliError {
     pub fn exit_code(&self) -> u8 {
         match self {
             CliError::Scene(_) | CliError::Usage(_) => EXIT_BAD_INPUT,
+            CliError::Study(StudyError::Liftoff(_)) => EXIT_LIFTOFF,
             CliError::Study(e) if e.is_bad_input() => EXIT_BAD_INPUT,
             CliError::Output(e) if e.is_bad_input() => EXIT_BAD_INPUT,
             CliError::Sim { .. } | CliError::Study(_) | CliError::Output(_) => EXIT_FAILED,
@@ -63,6 +64,12 @@ impl CliError {
 }
 
 /// `Ok` when `ok`, else the usage error `FLAG VALUE: must be MUST`.
+/// `v` as a message shows it: plain in the usual range, with an exponent
+/// beyond it (not 1e300's 301 digits).
+pub fn num(v: f64) -> String {
+    if v == 0.0 || (1e-4..1e15).contains(&v.abs()) { v.to_string() } else { format!("{v:e}") }
+}
+
 pub fn require(
     ok: bool,
     flag: &str,

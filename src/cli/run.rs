@@ -9,7 +9,6 @@ use capsim::engine::Engine;
 use capsim::model::Model;
 use capsim::scene::load;
 use capsim::trace::recorder::Recorder;
-use capsim::trace::run_dir::RunDir;
 use capsim::trace::{Status, Summary, csv::write_atomic_in};
 
 /// `--engine`: one engine, or both on the same scene.
@@ -182,19 +181,7 @@ pub fn run(a: RunArgs) -> Result<ExitCode, CliError> {
     }
     interrupt::install();
     stages.mark("run planned, signal handler installed");
-    let existed = out.is_dir();
-    // A signal that comes while the private directory is being made waits
-    // until it is registered for removal.
-    let unit = {
-        let mut held = interrupt::hold();
-        let unit = RunDir::begin(&out)?;
-        held.push(unit.tmp_path().to_path_buf());
-        held.push(out.join(capsim::trace::run_dir::LOCK_NAME));
-        if !existed {
-            held.push(out.clone());
-        }
-        unit
-    };
+    let unit = super::output::begin(&out)?;
     stages.mark("output directory locked, private directory made");
     let mut summaries = vec![];
     let mut traces = vec![];
@@ -211,11 +198,7 @@ pub fn run(a: RunArgs) -> Result<ExitCode, CliError> {
         write_html(&unit.tmp_path().join("report.html"), &model, &traces)?;
         names.push("report.html");
     }
-    {
-        let mut held = interrupt::hold();
-        unit.commit(&names)?;
-        held.clear();
-    }
+    super::output::commit(unit, &names)?;
     stages.mark("results committed (moved into place together)");
     stages.cpu("the main thread (from the start of the process)", capsim::bench::thread_cpu_s());
     stages.print();

@@ -11,6 +11,11 @@ pub const MAX_MAP_POINTS: usize = 10_000_000;
 pub const MAX_TRANSIENT: usize = 1_000_000;
 /// Most recorded periods (`--record`).
 pub const MAX_RECORD: usize = 100_000;
+/// Largest magnitude of a swept, continued or gridded value: far beyond any
+/// physical parameter or state, and small enough that differences of two
+/// values and the plots' axes stay finite (at 1e308 a map's heat-map axis
+/// never finished its tick marks).
+pub const MAX_ABS_VALUE: f64 = 1e12;
 
 /// A whole number `min..=max` given to `flag`.
 pub fn count(flag: &str, text: &str, min: usize, max: usize) -> Result<usize, CliError> {
@@ -44,8 +49,8 @@ pub fn range(flag: &str, s: &str) -> Result<(f64, f64), CliError> {
         v.trim().parse::<f64>().map_err(|_| usage(format!("`{v}` is not a number")))
     };
     let (a, b) = (num(a)?, num(b)?);
-    if !(a.is_finite() && b.is_finite()) {
-        return Err(usage("FROM and TO must be finite".into()));
+    if !(a.abs() <= MAX_ABS_VALUE && b.abs() <= MAX_ABS_VALUE) {
+        return Err(usage(format!("FROM and TO must be finite numbers within ±{MAX_ABS_VALUE:e}")));
     }
     Ok((a, b))
 }

@@ -28,6 +28,10 @@ pub enum StudyError {
     /// Reading or writing files the study works from.
     #[error(transparent)]
     Output(#[from] OutputError),
+    /// The normal force reaches zero where the study needs contact (exit 3,
+    /// as a run that lifts off).
+    #[error("{0}")]
+    Liftoff(String),
 }
 
 impl StudyError {

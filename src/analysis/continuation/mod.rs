@@ -55,6 +55,9 @@ impl From<ContError> for StudyError {
         match e {
             ContError::Scene(s) => StudyError::Scene(s),
             ContError::NoPeriod => StudyError::Input(e.to_string()),
+            ContError::Flow { source: FlowError::Liftoff { .. }, .. } => StudyError::Liftoff(
+                format!("{e} (the normal force reaches zero: there is no contact orbit)"),
+            ),
             other => StudyError::Numerics(other.to_string()),
         }
     }
@@ -357,6 +360,20 @@ impl Problem {
         while points.len() < s.max_points {
             let next = match self.at_step(&cur, ds) {
                 Ok(p) => p,
+                // The step left the key's valid values (mu < 0): smaller
+                // steps approach the edge, where the branch ends.
+                Err(ContError::Scene(e)) => {
+                    ds *= 0.5;
+                    if ds < s.ds_min {
+                        stopped = Some(format!(
+                            "the branch reaches the edge of {}'s valid values at {} (beyond it: {e})",
+                            self.param,
+                            cur.p()
+                        ));
+                        break;
+                    }
+                    continue;
+                }
                 Err(e) => {
                     ds *= 0.5;
                     if ds < s.ds_min {
@@ -409,6 +426,11 @@ impl Problem {
                 break;
             }
             points.push(self.branch_point(&next, None)?);
+            // On the range's far end already (to 1e-9): the branch is done
+            // (at mu = 0 it would go on along the family of drifting orbits).
+            if (next.p() - to).abs() <= arclength::LOCATE_TOL * to.abs().max(1.0) {
+                break;
+            }
             cur = next;
             ds = (ds * 1.5).min(s.ds_max);
         }

@@ -31,8 +31,20 @@ impl Problem {
         let image = self.image(z, p, true)?;
         let residual = [0, 1, 2].map(|i| image.z[i] - z[i]);
         let h = self.dp_step * p.abs().max(1.0);
-        let (a, b) = (self.image(z, p + h, false)?, self.image(z, p - h, false)?);
-        let dp = [0, 1, 2].map(|i| (a.z[i] - b.z[i]) / (2.0 * h));
+        // Central, or one-sided where p ± h is no valid value of the key (at
+        // the edge of its range: rho - h at rho = 0 is no scene).
+        let side = |q: f64| match self.image(z, q, false) {
+            Ok(img) => Ok(Ok((q, img.z))),
+            Err(e @ ContError::Scene(_)) => Ok(Err(e)),
+            Err(e) => Err(e),
+        };
+        let (a, b) = match (side(p + h)?, side(p - h)?) {
+            (Ok(a), Ok(b)) => (a, b),
+            (Ok(a), Err(_)) => (a, (p, image.z)),
+            (Err(_), Ok(b)) => ((p, image.z), b),
+            (Err(e), Err(_)) => return Err(e),
+        };
+        let dp = [0, 1, 2].map(|i| (a.1[i] - b.1[i]) / (a.0 - b.0));
         Ok(Eval { image, residual, dp })
     }
 
