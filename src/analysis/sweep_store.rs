@@ -21,6 +21,7 @@ fn io(path: &Path) -> impl FnOnce(std::io::Error) -> StudyError + '_ {
 /// `--out` (or `--out.partial`) as a whole by [`Staging::commit`].
 pub struct Staging {
     tmp: PathBuf,
+    lock_path: PathBuf,
     _lock: fs::File,
 }
 
@@ -50,6 +51,18 @@ impl Staging {
                 out.display()
             )));
         }
+        if out.is_dir() {
+            let foreign = foreign_entries(out)?;
+            if !foreign.is_empty() {
+                return Err(StudyError::Input(format!(
+                    "--out {}: holds {}, which a sweep does not write, and a sweep replaces the \
+                     whole directory: move {}, or give another --out",
+                    out.display(),
+                    foreign.join(", "),
+                    if foreign.len() == 1 { "it" } else { "them" }
+                )));
+            }
+        }
         let lock_path = sibling(out, "lock")?;
         if let Some(parent) = lock_path.parent() {
             fs::create_dir_all(parent).map_err(io(parent))?;
@@ -71,7 +84,7 @@ impl Staging {
             fs::remove_dir_all(&tmp).map_err(io(&tmp))?;
         }
         fs::create_dir(&tmp).map_err(io(&tmp))?;
-        Ok(Staging { tmp, _lock: lock })
+        Ok(Staging { tmp, lock_path, _lock: lock })
     }
 
     /// The staging directory to write into.
@@ -96,10 +109,45 @@ impl Staging {
     }
 }
 
+/// Every file a sweep's directory can hold (`report::sweep`, `located.csv`).
+const SWEEP_FILES: [&str; 11] = [
+    "manifest.json",
+    "sweep.csv",
+    "poincare.csv",
+    "map.csv",
+    "located.csv",
+    "bifurcation.svg",
+    "avg_velocity.svg",
+    "map_avg_velocity.svg",
+    "map_stick_fraction.svg",
+    "map_period.svg",
+    "index.html",
+];
+
+/// The entries of `dir` a sweep does not write (sorted; at most five named).
+fn foreign_entries(dir: &Path) -> Result<Vec<String>, StudyError> {
+    let mut names: Vec<String> = fs::read_dir(dir)
+        .map_err(io(dir))?
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().to_string())
+        .filter(|n| !SWEEP_FILES.contains(&n.as_str()))
+        .collect();
+    names.sort();
+    if names.len() > 5 {
+        let more = names.len() - 5;
+        names.truncate(5);
+        names.push(format!("and {more} more"));
+    }
+    Ok(names)
+}
+
 impl Drop for Staging {
     fn drop(&mut self) {
         // After a commit the directory is gone; on an error path it is removed.
         let _ = fs::remove_dir_all(&self.tmp);
+        // The lock file goes too (the lock itself ends when the file closes,
+        // right after): nothing is left beside --out.
+        let _ = fs::remove_file(&self.lock_path);
     }
 }
 

@@ -83,7 +83,11 @@ pub fn basins_cmd(a: BasinsArgs) -> Result<ExitCode, CliError> {
     require(a.threads <= 1024, "--threads", a.threads, "0 (all cores) to 1024")?;
     let model = capsim::scene::load(&a.scene, &a.set)?;
     if model.period_tau().is_none() {
-        return Err(CliError::usage("the scene's input has no period (omega = 0)"));
+        return Err(CliError::usage(format!(
+            "{}: the input has no period (params.omega = 0), and basins are told apart on the \
+             stroboscopic section: give --set params.omega=VALUE > 0",
+            a.scene
+        )));
     }
     let unit = super::output::begin(&a.out)?;
     let dir = unit.tmp_path();

@@ -23,7 +23,8 @@ pub enum What {
 pub struct BenchArgs {
     #[arg(value_enum, default_value = "all")]
     pub what: What,
-    /// Repeats per measurement (the median is reported; 1 to 1000).
+    /// Repeats per measurement (the median is reported; 1 to 1000; at most 5
+    /// for rapier and map, 3 for sweep, at least 5 for run).
     #[arg(long, default_value = "11")]
     pub repeats: String,
     /// Grid size of `bench map` (N x N points, 2 to 1000).
@@ -32,7 +33,8 @@ pub struct BenchArgs {
     /// Recorded periods per point of `bench map` (1 to 1000).
     #[arg(long, default_value = "20")]
     pub record: String,
-    /// Scene overrides for the measured scene (e.g. engine.dt_s=1e-3).
+    /// Scene overrides for the measured scene of `bench ode` and `bench
+    /// rapier` (e.g. engine.dt_s=1e-3); sweep, map and run measure fixed problems.
     #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
     pub set: Vec<String>,
 }
@@ -41,6 +43,13 @@ pub fn bench(a: BenchArgs) -> Result<ExitCode, CliError> {
     let repeats = count("--repeats", &a.repeats, 1, 1000)?;
     let size = count("--size", &a.size, 2, 1000)?;
     let record = count("--record", &a.record, 1, 1000)?;
+    if matches!(a.what, What::Sweep | What::Map | What::Run) && !a.set.is_empty() {
+        return Err(CliError::usage(format!(
+            "--set {}: only bench ode and bench rapier take overrides (sweep, map and run \
+             measure fixed problems)",
+            a.set[0]
+        )));
+    }
     if matches!(a.what, What::Ode | What::All) {
         print!("{}", capsim::bench::ode_solver(repeats, &a.set)?);
     }

@@ -58,6 +58,14 @@ fn validate(a: &ContinueArgs) -> Result<(), CliError> {
 
 pub fn continue_cmd(a: ContinueArgs) -> Result<ExitCode, CliError> {
     validate(&a)?;
+    if !a.param.trim().starts_with("params.") {
+        return Err(CliError::usage(format!(
+            "--param {}: continue a physical parameter, a key under [params] (e.g. params.rho, \
+             params.v, params.mu); run., initial., ode. and model. keys do not move the \
+             periodic orbit continuously",
+            a.param
+        )));
+    }
     let pr = Problem::new(&a.scene, &a.set, &a.param, a.period)?;
     // Both ends must be valid values of the key (exit 2 naming it otherwise).
     for (flag, v) in [("--from", a.from), ("--to", a.to)] {
@@ -65,7 +73,11 @@ pub fn continue_cmd(a: ContinueArgs) -> Result<ExitCode, CliError> {
             .model_at(v)
             .map_err(|e| CliError::usage(format!("--param {} with {flag} {v}: {e}", a.param)))?;
         if m.period_tau().is_none() {
-            return Err(CliError::usage("the scene's input has no period (omega = 0)"));
+            return Err(CliError::usage(format!(
+                "{}: the input has no period (params.omega = 0 at {flag} {v}), and a periodic \
+                 orbit needs one: give --set params.omega=VALUE > 0",
+                a.scene
+            )));
         }
         if !matches!(m.input(), capsim::control::Input::Harmonic) {
             return Err(CliError::usage("continue needs a harmonic input (T = h cos(omega tau))"));

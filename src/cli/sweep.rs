@@ -132,6 +132,20 @@ fn plan(a: &SweepArgs, scene: &str) -> Result<Plan, CliError> {
         .ok_or_else(|| CliError::usage("give --param (the scene has no [sweep] table)"))?;
     let d = defaults.as_ref().map(|d| ((d.from, d.to), d.steps));
     let ((from, to), steps) = axis(("--range", "--steps"), a.range.as_ref(), a.steps.as_ref(), d)?;
+    if a.param2.as_deref().is_some_and(|q| q.trim() == param.trim()) {
+        return Err(CliError::usage(format!(
+            "--param2 {param}: the same key as --param; give a second, different key"
+        )));
+    }
+    let sweeps_omega = [Some(param.as_str()), a.param2.as_deref()]
+        .iter()
+        .any(|k| k.is_some_and(|k| k.trim() == "params.omega"));
+    if base.period_tau().is_none() && !sweeps_omega {
+        return Err(CliError::usage(format!(
+            "{scene}: the input has no period (params.omega = 0), and every point's Poincare \
+             section needs one: give --set params.omega=VALUE > 0, or sweep params.omega"
+        )));
+    }
     let second = match &a.param2 {
         Some(q) => Some((
             q.clone(),

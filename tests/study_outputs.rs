@@ -1,0 +1,231 @@
+//! `continue`, `sweep` maps and `basins` on hostile input: numbers checked
+//! before work (exit 2), lift-off exits 3, results written as one unit, and
+//! nothing of the user's lost or left behind.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn capsim(args: &[&str]) -> (Option<i32>, String) {
+    let o = Command::new(env!("CARGO_BIN_EXE_capsim")).args(args).output().expect("capsim runs");
+    (o.status.code(), String::from_utf8_lossy(&o.stderr).to_string())
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("capsim-study-out-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+const MAP: [&str; 12] = [
+    "sweep",
+    "paper-fig3",
+    "--param",
+    "params.rho",
+    "--range",
+    "0.5:1",
+    "--steps",
+    "2",
+    "--transient",
+    "10",
+    "--record",
+    "5",
+];
+
+#[test]
+fn values_too_large_for_a_range_are_refused_before_any_work() {
+    let d = tmp("huge");
+    let out = d.join("o");
+    let mut map: Vec<&str> = MAP.to_vec();
+    map.extend(["--param2", "params.v", "--range2", "0.5:1e308", "--steps2", "2"]);
+    map.extend(["--out", s(&out)]);
+    let basins = [
+        "basins",
+        "paper-fig3",
+        "--grid",
+        "theta_rad=-1e308:1e308:2",
+        "--grid",
+        "theta_dot_rad_s=-1:1:1",
+        "--out",
+        s(&out),
+    ];
+    let cont = [
+        "continue",
+        "paper-fig3",
+        "--param",
+        "params.rho",
+        "--from",
+        "1e308",
+        "--to",
+        "1",
+        "--out",
+        s(&out),
+    ];
+    for args in [&map[..], &basins[..], &cont[..]] {
+        let (code, err) = capsim(args);
+        assert_eq!(code, Some(2), "{args:?}: {err}");
+        assert!(err.contains("within ±1e12"), "{err}");
+        assert!(!err.contains("00000000000000000000"), "digits spelled out: {err}");
+    }
+    assert!(!out.exists());
+}
+
+#[test]
+fn a_continuation_that_lifts_off_exits_3() {
+    let d = tmp("liftoff");
+    let out = d.join("o");
+    let (code, err) = capsim(&[
+        "continue",
+        "liftoff-demo",
+        "--param",
+        "params.rho",
+        "--from",
+        "5",
+        "--to",
+        "5.1",
+        "--sweep-steps",
+        "0",
+        "--out",
+        s(&out),
+    ]);
+    assert_eq!(code, Some(3), "{err}");
+    assert!(err.contains("lift-off") && err.contains("no contact orbit"), "{err}");
+    // Nothing committed into the directory the run would have made.
+    assert!(!out.exists());
+}
+
+#[test]
+fn continue_checks_its_output_and_key_before_the_work() {
+    let d = tmp("cont-args");
+    let file = d.join("afile");
+    std::fs::write(&file, "mine").unwrap();
+    let base = ["continue", "paper-fig3", "--param", "params.rho", "--from", "0.9", "--to", "0.95"];
+    let mut a = base.to_vec();
+    a.extend(["--out", s(&file)]);
+    let (code, err) = capsim(&a);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("not a directory"), "{err}");
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "mine");
+    let out = d.join("o");
+    let (code, err) = capsim(&[
+        "continue",
+        "paper-fig3",
+        "--param",
+        "run.duration_periods",
+        "--from",
+        "10",
+        "--to",
+        "20",
+        "--out",
+        s(&out),
+    ]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("a key under [params]"), "{err}");
+    // A negative start is a number, not a flag (and rho < 0 is no scene).
+    let (code, err) = capsim(&[
+        "continue",
+        "paper-fig3",
+        "--param",
+        "params.rho",
+        "--from",
+        "-1",
+        "--to",
+        "0.1",
+        "--out",
+        s(&out),
+    ]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("must be >= 0") && !err.contains("-- -1"), "{err}");
+}
+
+/// rho = 0 is a valid start: the parameter difference is one-sided there
+/// (it failed with the internal rho - h before).
+#[test]
+fn continuation_starts_at_the_edge_of_a_keys_values() {
+    let d = tmp("edge");
+    let out = d.join("o");
+    let (code, err) = capsim(&[
+        "continue",
+        "paper-fig3",
+        "--param",
+        "params.rho",
+        "--from",
+        "0",
+        "--to",
+        "0.05",
+        "--sweep-steps",
+        "0",
+        "--out",
+        s(&out),
+    ]);
+    assert_eq!(code, Some(0), "{err}");
+    let branch = std::fs::read_to_string(out.join("branch.csv")).unwrap();
+    assert!(branch.lines().nth(1).unwrap().starts_with("0,"), "{branch}");
+    for f in ["branch.csv", "events.csv", "bifurcation.svg", "index.html"] {
+        assert!(out.join(f).exists(), "{f}");
+    }
+    // Only the results: no private directory or lock file left.
+    let names: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+        .collect();
+    assert_eq!(names.len(), 4, "{names:?}");
+}
+
+#[test]
+fn a_sweep_does_not_replace_a_directory_holding_other_files() {
+    let d = tmp("foreign");
+    let out = d.join("o");
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(out.join("notes.txt"), "mine").unwrap();
+    let mut a = MAP.to_vec();
+    a.extend(["--out", s(&out)]);
+    let (code, err) = capsim(&a);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("notes.txt") && err.contains("a sweep does not write"), "{err}");
+    assert_eq!(std::fs::read_to_string(out.join("notes.txt")).unwrap(), "mine");
+    // Into a fresh directory it runs, and leaves no lock file beside it.
+    let fresh = d.join("fresh");
+    let mut a = MAP.to_vec();
+    a.extend(["--out", s(&fresh)]);
+    let (code, err) = capsim(&a);
+    assert_eq!(code, Some(0), "{err}");
+    let beside: Vec<String> = std::fs::read_dir(&d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+        .collect();
+    assert!(beside.iter().all(|n| !n.ends_with(".lock")), "{beside:?}");
+    // Run again into its own output: allowed (it holds only a sweep's files).
+    let (code, err) = capsim(&a);
+    assert_eq!(code, Some(0), "{err}");
+}
+
+#[test]
+fn a_map_needs_two_keys_and_a_period() {
+    let d = tmp("map-args");
+    let out = d.join("o");
+    let mut a = MAP.to_vec();
+    a.extend(["--param2", "params.rho", "--range2", "0.5:1", "--steps2", "2", "--out", s(&out)]);
+    let (code, err) = capsim(&a);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("the same key as --param"), "{err}");
+    let mut a = MAP.to_vec();
+    a.extend(["--set", "params.omega=0", "--set", "run.duration_s=10", "--out", s(&out)]);
+    let (code, err) = capsim(&a);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("no period") && err.contains("params.omega=VALUE > 0"), "{err}");
+    assert!(!out.exists());
+}
+
+#[test]
+fn bench_refuses_overrides_it_would_ignore() {
+    for what in ["map", "run", "sweep"] {
+        let (code, err) = capsim(&["bench", what, "--set", "params.rho=nan"]);
+        assert_eq!(code, Some(2), "bench {what}: {err}");
+        assert!(err.contains("only bench ode and bench rapier"), "{err}");
+    }
+}
