@@ -218,6 +218,13 @@ fn a_map_needs_two_keys_and_a_period() {
     let (code, err) = capsim(&a);
     assert_eq!(code, Some(2), "{err}");
     assert!(err.contains("no period") && err.contains("params.omega=VALUE > 0"), "{err}");
+    // A second key no point can take (SI beside dimensionless): every point
+    // would fail, so the map is refused before any work.
+    let mut a = MAP.to_vec();
+    a.extend(["--param2", "params.M_kg", "--range2", "1:2", "--steps2", "2", "--out", s(&out)]);
+    let (code, err) = capsim(&a);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("mixes SI keys (M_kg)"), "{err}");
     assert!(!out.exists());
 }
 

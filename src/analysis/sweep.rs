@@ -75,13 +75,24 @@ impl SweepSpec {
         Ok(self)
     }
 
+    /// The key and the first point's values must compile; a value out of
+    /// range is an error row, unless the last point's is too (then every
+    /// point of the sweep likely fails: refused before any work).
     fn check_first(&self) -> Result<(), SceneError> {
         if self.is_empty() {
             return Ok(());
         }
-        let (v, v2) = self.coords(0);
-        match self.model_at_point(v, v2) {
-            Ok(_) | Err(SceneError::Invalid { .. }) => Ok(()),
+        let at = |i: usize| {
+            let (v, v2) = self.coords(i);
+            self.model_at_point(v, v2)
+        };
+        match at(0) {
+            Ok(_) => Ok(()),
+            Err(e @ SceneError::Invalid { .. }) => match at(self.len() - 1) {
+                Ok(_) => Ok(()),
+                Err(SceneError::Invalid { .. }) => Err(e),
+                Err(other) => Err(other),
+            },
             Err(e) => Err(e),
         }
     }
