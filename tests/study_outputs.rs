@@ -21,6 +21,12 @@ fn s(p: &Path) -> &str {
     p.to_str().unwrap()
 }
 
+/// `capsim continue SCENE --param KEY --from A --to B --sweep-steps 0 --out OUT`.
+fn cont(scene: &str, key: &str, from: &str, to: &str, out: &Path) -> (Option<i32>, String) {
+    let args = ["continue", scene, "--param", key, "--from", from, "--to", to];
+    capsim(&[&args[..], &["--sweep-steps", "0", "--out", s(out)]].concat())
+}
+
 const MAP: [&str; 12] = [
     "sweep",
     "paper-fig3",
@@ -53,20 +59,9 @@ fn values_too_large_for_a_range_are_refused_before_any_work() {
         "--out",
         s(&out),
     ];
-    let cont = [
-        "continue",
-        "paper-fig3",
-        "--param",
-        "params.rho",
-        "--from",
-        "1e308",
-        "--to",
-        "1",
-        "--out",
-        s(&out),
-    ];
-    for args in [&map[..], &basins[..], &cont[..]] {
-        let (code, err) = capsim(args);
+    let runs =
+        [capsim(&map), capsim(&basins), cont("paper-fig3", "params.rho", "1e308", "1", &out)];
+    for (args, (code, err)) in ["map", "basins", "continue"].iter().zip(runs) {
         assert_eq!(code, Some(2), "{args:?}: {err}");
         assert!(err.contains("within ±1e12"), "{err}");
         assert!(!err.contains("00000000000000000000"), "digits spelled out: {err}");
@@ -78,20 +73,7 @@ fn values_too_large_for_a_range_are_refused_before_any_work() {
 fn a_continuation_that_lifts_off_exits_3() {
     let d = tmp("liftoff");
     let out = d.join("o");
-    let (code, err) = capsim(&[
-        "continue",
-        "liftoff-demo",
-        "--param",
-        "params.rho",
-        "--from",
-        "5",
-        "--to",
-        "5.1",
-        "--sweep-steps",
-        "0",
-        "--out",
-        s(&out),
-    ]);
+    let (code, err) = cont("liftoff-demo", "params.rho", "5", "5.1", &out);
     assert_eq!(code, Some(3), "{err}");
     assert!(err.contains("lift-off") && err.contains("no contact orbit"), "{err}");
     // Nothing committed into the directory the run would have made.
@@ -103,41 +85,16 @@ fn continue_checks_its_output_and_key_before_the_work() {
     let d = tmp("cont-args");
     let file = d.join("afile");
     std::fs::write(&file, "mine").unwrap();
-    let base = ["continue", "paper-fig3", "--param", "params.rho", "--from", "0.9", "--to", "0.95"];
-    let mut a = base.to_vec();
-    a.extend(["--out", s(&file)]);
-    let (code, err) = capsim(&a);
+    let (code, err) = cont("paper-fig3", "params.rho", "0.9", "0.95", &file);
     assert_eq!(code, Some(2), "{err}");
     assert!(err.contains("not a directory"), "{err}");
     assert_eq!(std::fs::read_to_string(&file).unwrap(), "mine");
     let out = d.join("o");
-    let (code, err) = capsim(&[
-        "continue",
-        "paper-fig3",
-        "--param",
-        "run.duration_periods",
-        "--from",
-        "10",
-        "--to",
-        "20",
-        "--out",
-        s(&out),
-    ]);
+    let (code, err) = cont("paper-fig3", "run.duration_periods", "10", "20", &out);
     assert_eq!(code, Some(2), "{err}");
     assert!(err.contains("a key under [params]"), "{err}");
     // A negative start is a number, not a flag (and rho < 0 is no scene).
-    let (code, err) = capsim(&[
-        "continue",
-        "paper-fig3",
-        "--param",
-        "params.rho",
-        "--from",
-        "-1",
-        "--to",
-        "0.1",
-        "--out",
-        s(&out),
-    ]);
+    let (code, err) = cont("paper-fig3", "params.rho", "-1", "0.1", &out);
     assert_eq!(code, Some(2), "{err}");
     assert!(err.contains("must be >= 0") && !err.contains("-- -1"), "{err}");
 }
@@ -148,20 +105,7 @@ fn continue_checks_its_output_and_key_before_the_work() {
 fn continuation_starts_at_the_edge_of_a_keys_values() {
     let d = tmp("edge");
     let out = d.join("o");
-    let (code, err) = capsim(&[
-        "continue",
-        "paper-fig3",
-        "--param",
-        "params.rho",
-        "--from",
-        "0",
-        "--to",
-        "0.05",
-        "--sweep-steps",
-        "0",
-        "--out",
-        s(&out),
-    ]);
+    let (code, err) = cont("paper-fig3", "params.rho", "0", "0.05", &out);
     assert_eq!(code, Some(0), "{err}");
     let branch = std::fs::read_to_string(out.join("branch.csv")).unwrap();
     assert!(branch.lines().nth(1).unwrap().starts_with("0,"), "{branch}");
