@@ -580,6 +580,8 @@ fn continue_branch(
     if !(1..=16).contains(&period) {
         return Err(PyValueError::new_err(format!("period = {period}: must be 1 to 16")));
     }
+    capsim::analysis::continuation::check_param(param)
+        .map_err(|m| PyValueError::new_err(format!("param = {m}")))?;
     let pr = Problem::new(scene, &sets, param, period).map_err(|e| scene_error(py, &e))?;
     let settings = Settings { transient, ..Settings::for_range(from, to) };
     let branch = py

@@ -29,3 +29,11 @@ def test_continue_bad_range_is_a_value_error():
 
     with pytest.raises(ValueError):
         capsim.continue_("paper-fig3", "params.rho", 0.8, 0.8)
+
+
+def test_continue_takes_params_keys_only():
+    import pytest
+
+    # The periodic orbit does not move with a run. key: refused, as the CLI does.
+    with pytest.raises(ValueError, match="a key under \\[params\\]"):
+        capsim.continue_("paper-fig3", "run.duration_periods", 10, 20)

@@ -58,14 +58,8 @@ fn validate(a: &ContinueArgs) -> Result<(), CliError> {
 
 pub fn continue_cmd(a: ContinueArgs) -> Result<ExitCode, CliError> {
     validate(&a)?;
-    if !a.param.trim().starts_with("params.") {
-        return Err(CliError::usage(format!(
-            "--param {}: continue a physical parameter, a key under [params] (e.g. params.rho, \
-             params.v, params.mu); run., initial., ode. and model. keys do not move the \
-             periodic orbit continuously",
-            a.param
-        )));
-    }
+    capsim::analysis::continuation::check_param(&a.param)
+        .map_err(|m| CliError::usage(format!("--param {m}")))?;
     let pr = Problem::new(&a.scene, &a.set, &a.param, a.period)?;
     // Both ends must be valid values of the key (exit 2 naming it otherwise).
     for (flag, v) in [("--from", a.from), ("--to", a.to)] {

@@ -63,6 +63,21 @@ impl From<ContError> for StudyError {
     }
 }
 
+/// Whether `param` can be continued: a physical parameter, a key under
+/// `[params]` (the periodic orbit does not move with run., initial., ode.
+/// or model. keys); the message says what would be valid.
+pub fn check_param(param: &str) -> Result<(), String> {
+    if param.trim().starts_with("params.") {
+        Ok(())
+    } else {
+        Err(format!(
+            "{param}: continue a physical parameter, a key under [params] (e.g. params.rho, \
+             params.v, params.mu); run., initial., ode. and model. keys do not move the \
+             periodic orbit continuously"
+        ))
+    }
+}
+
 /// The kinds of events located on a branch.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
