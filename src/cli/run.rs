@@ -243,7 +243,7 @@ fn write_html(
         .iter()
         .map(|(label, trace, summary)| html::RunView { label, trace, summary })
         .collect();
-    let robot = html::Robot::of(model);
+    let robot = model.card();
     let page = html::RunPage {
         title: &format!("capsim run {}", model.name()),
         runs: &views,

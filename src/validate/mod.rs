@@ -10,7 +10,7 @@ pub mod metrics;
 use serde::Serialize;
 
 use crate::error::SimError;
-use crate::model::{Model, NormalForce};
+use crate::model::{Model, ModelCard, NormalForce};
 use crate::scene::load;
 use crate::study::StudyError;
 use crate::trace::{Summary, Trace};
@@ -43,8 +43,8 @@ impl std::fmt::Display for Failure {
 /// The traces of one cross-check: rapier and the ODE in both variants, at the
 /// same instants.
 pub struct CrossCheck {
-    /// The model that was run.
-    pub model: Model,
+    /// The robot that was run, as the report shows it.
+    pub card: ModelCard,
     /// The rigid-body (rapier) engine's trace.
     pub rapier: Trace,
     /// The ODE engine's trace with the rigid normal force.
@@ -61,7 +61,7 @@ pub fn cross_check(model: &Model) -> Result<CrossCheck, SimError> {
     let step = model.scale().tau(every as f64 * dt);
     let rigid = crate::ode::run_on_grid(&m.with_normal_force(NormalForce::Rigid), step)?;
     let paper = crate::ode::run_on_grid(&m.with_normal_force(NormalForce::Paper), step)?;
-    Ok(CrossCheck { model: model.clone(), rapier, rigid, paper })
+    Ok(CrossCheck { card: model.card(), rapier, rigid, paper })
 }
 
 #[derive(Debug, Clone, Serialize)]

@@ -9,8 +9,9 @@
 
 use std::fmt::Write;
 
-use super::{Robot, RunView, num};
+use super::{RunView, num};
 use crate::model::Mode;
+use crate::model::ModelCard;
 use crate::trace::{Sample, Trace};
 
 /// Frames per second of robot time (not of wall time): the animation's and
@@ -119,7 +120,7 @@ fn run_json(label: &str, trace: &Trace, fr: &[Frame]) -> String {
 
 /// The player's data: frame rate, geometry and every run's frames. Safe to
 /// embed in a `<script type="application/json">` (no `<` in it).
-pub fn data_json(robot: &Robot, runs: &[RunView], frames: &[Vec<Frame>]) -> String {
+pub fn data_json(robot: &ModelCard, runs: &[RunView], frames: &[Vec<Frame>]) -> String {
     let p = &robot.physical;
     let mut s = String::from("{");
     let _ = write!(

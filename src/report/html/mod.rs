@@ -2,7 +2,7 @@
 //! network access, that opens from `file://`.
 //!
 //! Every function here is a pure function of typed results (traces, their
-//! summaries, the robot's parameters) returning a `String`; the CLI writes it
+//! summaries, the robot's [`ModelCard`]) returning a `String`; the CLI writes it
 //! with [`crate::trace::csv::write_atomic`].
 //!
 //! * [`run_page`]: the animation of the robot drawn from the traces (decimated
@@ -19,52 +19,10 @@ pub mod validation;
 
 use std::fmt::Write;
 
-use serde::Serialize;
-
-use crate::model::equations::NormalForce;
-use crate::model::params::{Dimensionless, Physical};
-use crate::model::{Friction, Model};
+use crate::model::ModelCard;
 use crate::trace::{Summary, Trace};
 
 pub use page::{figures_page, run_page, write_figures_index};
-
-/// The robot as the report needs it: SI and dimensionless parameters, the
-/// friction law and the normal-force variant (resolved from the scene).
-#[derive(Debug, Clone, Serialize)]
-pub struct Robot {
-    /// Scene name.
-    pub scene: String,
-    /// The scene's description.
-    pub description: String,
-    /// The robot in SI units (the rod length l is the drawn length).
-    pub physical: Physical,
-    /// λ, ρ, v, h, ω.
-    pub params: Dimensionless,
-    /// The friction law (μ lives only here).
-    pub friction: Friction,
-    /// `rigid` or `paper`.
-    pub normal_force: String,
-    /// The input's period in s, if it has one.
-    pub period_s: Option<f64>,
-}
-
-impl Robot {
-    /// The report's view of a loaded model.
-    pub fn of(model: &Model) -> Robot {
-        Robot {
-            scene: model.name().to_string(),
-            description: model.description().to_string(),
-            physical: model.physical(),
-            params: *model.params(),
-            friction: *model.friction(),
-            normal_force: match model.normal_force() {
-                NormalForce::Rigid => "rigid".into(),
-                NormalForce::Paper => "paper".into(),
-            },
-            period_s: model.period_tau().map(|p| model.scale().t_s(p)),
-        }
-    }
-}
 
 /// One engine's run on the page: a label (e.g. `ode`, `rapier`, `ODE rigid`),
 /// its trace and its summary. The first run is drawn solid, the others as
@@ -98,7 +56,7 @@ pub struct RunPage<'a> {
     /// The engines' runs, first one solid, the rest as ghosts.
     pub runs: &'a [RunView<'a>],
     /// The robot (geometry for the drawing, parameters for the table).
-    pub robot: &'a Robot,
+    pub robot: &'a ModelCard,
     /// Extra figures under the plots as (caption, `<svg>` text), e.g. the
     /// validation overlays; an XML prolog and namespace are dropped.
     pub figures: &'a [(&'a str, &'a str)],

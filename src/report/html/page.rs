@@ -5,7 +5,8 @@ use std::fmt::Write;
 
 use super::anim::{self, FRAME_RATE_HZ, Frame};
 use super::svg::{self, COLORS, Line};
-use super::{Robot, RunPage, RunView, Table, escape, num, table_html};
+use super::{RunPage, RunView, Table, escape, num, table_html};
+use crate::model::ModelCard;
 use crate::trace::{Sample, Status};
 
 const CSS: &str = include_str!("assets/style.css");
@@ -143,7 +144,7 @@ fn plots(runs: &[RunView]) -> String {
     .concat()
 }
 
-fn player(robot: &Robot, runs: &[RunView], t: (f64, f64)) -> String {
+fn player(robot: &ModelCard, runs: &[RunView], t: (f64, f64)) -> String {
     let mut legend = String::new();
     for (i, r) in runs.iter().enumerate() {
         let how = if i == 0 { "solid" } else { "ghost" };
@@ -198,7 +199,7 @@ fn summary_table(runs: &[RunView]) -> Table {
     }
 }
 
-fn parameter_tables(robot: &Robot) -> [Table; 2] {
+fn parameter_tables(robot: &ModelCard) -> [Table; 2] {
     let (p, d, f) = (&robot.physical, &robot.params, &robot.friction);
     let row = |k: &str, v: f64, u: &str| vec![k.to_string(), num(v, 8), u.to_string()];
     let header = vec!["key".to_string(), "value".into(), "unit".into()];

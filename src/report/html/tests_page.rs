@@ -51,8 +51,8 @@ fn hand_made_trace(engine: &str) -> Trace {
     }
 }
 
-fn robot() -> Robot {
-    Robot {
+fn robot() -> ModelCard {
+    ModelCard {
         scene: "hand-made".into(),
         description: "a <hand-made> trace".into(),
         physical: Physical::default(),

@@ -1,7 +1,7 @@
 //! The validation suite as HTML: `DIR/index.html` (the suite table) and one
 //! page per case (both engines' animation, the overlays and error plots).
 
-use super::{Robot, RunPage, RunView, Table, figures_page, num, run_page};
+use super::{RunPage, RunView, Table, figures_page, num, run_page};
 use crate::validate::{CaseResult, CrossCheck, metrics::Metrics};
 
 /// The file name of a case's page inside its directory.
@@ -42,7 +42,7 @@ pub fn case_page(r: &CaseResult, cc: &CrossCheck, figures: &[(&str, &str)]) -> S
     rows.extend(r.failures.iter().map(|f| vec!["failed".to_string(), f.to_string()]));
     let verdict =
         Table { caption: "Result".into(), header: vec!["result".into(), "why".into()], rows };
-    let robot = Robot::of(&cc.model);
+    let robot = cc.card.clone();
     run_page(&RunPage {
         title: &format!("capsim validate {}", r.case),
         runs: &runs,
