@@ -49,10 +49,10 @@ fn parse_grid(s: &str) -> Result<(usize, Axis), CliError> {
     let [a, b, n] = parts[..] else {
         return Err(usage("takes KEY=FROM:TO:N"));
     };
-    let max = super::sweep_check::MAX_ABS_VALUE;
-    let num = |v: &str| v.trim().parse::<f64>().ok().filter(|x| x.abs() <= max);
+    use super::sweep_check::{BOUNDED, bounded};
+    let num = |v: &str| v.trim().parse::<f64>().ok().filter(|x| bounded(*x));
     let (Some(a), Some(b)) = (num(a), num(b)) else {
-        return Err(usage(&format!("FROM and TO must be finite numbers within ±{max:e}")));
+        return Err(usage(&format!("FROM and TO must be {BOUNDED}")));
     };
     let n: usize =
         n.trim().parse().map_err(|_| usage("N must be a whole number from 1 to 1000"))?;
@@ -83,11 +83,7 @@ pub fn basins_cmd(a: BasinsArgs) -> Result<ExitCode, CliError> {
     require(a.threads <= 1024, "--threads", a.threads, "0 (all cores) to 1024")?;
     let model = capsim::scene::load(&a.scene, &a.set)?;
     if model.period_tau().is_none() {
-        return Err(CliError::usage(format!(
-            "{}: the input has no period (params.omega = 0), and basins are told apart on the \
-             stroboscopic section: give --set params.omega=VALUE > 0",
-            a.scene
-        )));
+        return Err(super::error::no_period(&a.scene, "the stroboscopic section", ""));
     }
     let unit = super::output::begin(&a.out)?;
     let dir = unit.tmp_path();

@@ -46,10 +46,9 @@ pub struct ContinueArgs {
 }
 
 fn validate(a: &ContinueArgs) -> Result<(), CliError> {
-    let max = super::sweep_check::MAX_ABS_VALUE;
-    let within = format!("a finite number within ±{max:e}");
-    require(a.from.abs() <= max, "--from", num(a.from), &within)?;
-    require(a.to.abs() <= max, "--to", num(a.to), &within)?;
+    use super::sweep_check::{BOUNDED, bounded};
+    require(bounded(a.from), "--from", num(a.from), BOUNDED)?;
+    require(bounded(a.to), "--to", num(a.to), BOUNDED)?;
     require(a.to != a.from, "--to", num(a.to), "a value other than --from's")?;
     require((1..=16).contains(&a.period), "--period", a.period, "1 to 16")?;
     require(a.transient <= 100_000, "--transient", a.transient, "at most 100000")?;
@@ -67,11 +66,7 @@ pub fn continue_cmd(a: ContinueArgs) -> Result<ExitCode, CliError> {
             .model_at(v)
             .map_err(|e| CliError::usage(format!("--param {} with {flag} {v}: {e}", a.param)))?;
         if m.period_tau().is_none() {
-            return Err(CliError::usage(format!(
-                "{}: the input has no period (params.omega = 0 at {flag} {v}), and a periodic \
-                 orbit needs one: give --set params.omega=VALUE > 0",
-                a.scene
-            )));
+            return Err(super::error::no_period(&a.scene, "a periodic orbit", ""));
         }
         if !matches!(m.input(), capsim::control::Input::Harmonic) {
             return Err(CliError::usage("continue needs a harmonic input (T = h cos(omega tau))"));

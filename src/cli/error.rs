@@ -64,6 +64,15 @@ impl CliError {
 }
 
 /// `Ok` when `ok`, else the usage error `FLAG VALUE: must be MUST`.
+/// The usage error for a scene whose input has no period, which `needs`
+/// (e.g. "a periodic orbit") requires; `alt` adds a second way out.
+pub fn no_period(scene: &str, needs: &str, alt: &str) -> CliError {
+    CliError::usage(format!(
+        "{scene}: the input has no period (params.omega = 0), and {needs} needs one: give --set \
+         params.omega=VALUE > 0{alt}"
+    ))
+}
+
 /// `v` as a message shows it: plain in the usual range, with an exponent
 /// beyond it (not 1e300's 301 digits).
 pub fn num(v: f64) -> String {

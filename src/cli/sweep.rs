@@ -141,10 +141,11 @@ fn plan(a: &SweepArgs, scene: &str) -> Result<Plan, CliError> {
         .iter()
         .any(|k| k.is_some_and(|k| k.trim() == "params.omega"));
     if base.period_tau().is_none() && !sweeps_omega {
-        return Err(CliError::usage(format!(
-            "{scene}: the input has no period (params.omega = 0), and every point's Poincare \
-             section needs one: give --set params.omega=VALUE > 0, or sweep params.omega"
-        )));
+        return Err(super::error::no_period(
+            scene,
+            "every point's Poincare section",
+            ", or sweep params.omega",
+        ));
     }
     let second = match &a.param2 {
         Some(q) => Some((

@@ -17,6 +17,15 @@ pub const MAX_RECORD: usize = 100_000;
 /// never finished its tick marks).
 pub const MAX_ABS_VALUE: f64 = 1e12;
 
+/// Whether `v` is a value a range, grid or `--from`/`--to` may take (finite,
+/// within [`MAX_ABS_VALUE`]); [`BOUNDED`] says so in a message.
+pub fn bounded(v: f64) -> bool {
+    v.abs() <= MAX_ABS_VALUE
+}
+
+/// What [`bounded`] asks for, for messages.
+pub const BOUNDED: &str = "within ±1e12 (finite)";
+
 /// A whole number `min..=max` given to `flag`.
 pub fn count(flag: &str, text: &str, min: usize, max: usize) -> Result<usize, CliError> {
     let t = text.trim();
@@ -49,8 +58,8 @@ pub fn range(flag: &str, s: &str) -> Result<(f64, f64), CliError> {
         v.trim().parse::<f64>().map_err(|_| usage(format!("`{v}` is not a number")))
     };
     let (a, b) = (num(a)?, num(b)?);
-    if !(a.abs() <= MAX_ABS_VALUE && b.abs() <= MAX_ABS_VALUE) {
-        return Err(usage(format!("FROM and TO must be finite numbers within ±{MAX_ABS_VALUE:e}")));
+    if !(bounded(a) && bounded(b)) {
+        return Err(usage(format!("FROM and TO must be {BOUNDED}")));
     }
     Ok((a, b))
 }
@@ -97,4 +106,15 @@ pub fn shard(
     let i = count("--shard I/N: I", i, 0, n - 1)
         .map_err(|_| usage(format!("I must be a whole number from 0 to {}", n - 1)))?;
     Ok(((i, n), i * n_points / n..(i + 1) * n_points / n))
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_bound_message_names_the_bound() {
+        assert!(super::BOUNDED.contains(&format!("±{:e}", super::MAX_ABS_VALUE)));
+        assert!(
+            super::bounded(-1e12) && !super::bounded(1.0000001e12) && !super::bounded(f64::NAN)
+        );
+    }
 }

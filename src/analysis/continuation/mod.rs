@@ -375,40 +375,10 @@ impl Problem {
         while points.len() < s.max_points {
             let next = match self.at_step(&cur, ds) {
                 Ok(p) => p,
-                // The step left the key's valid values (mu < 0): smaller
-                // steps approach the edge, where the branch ends.
-                Err(ContError::Scene(e)) => {
-                    ds *= 0.5;
-                    if ds < s.ds_min {
-                        stopped = Some(format!(
-                            "the branch reaches the edge of {}'s valid values at {} (beyond it: {e})",
-                            self.param,
-                            cur.p()
-                        ));
-                        break;
-                    }
-                    continue;
-                }
                 Err(e) => {
                     ds *= 0.5;
                     if ds < s.ds_min {
-                        let closest = match cur.image.closest {
-                            Some((g, v)) => format!(
-                                "; the guard closest to zero inside a mode: {}, within {:.1e} of zero",
-                                g.describe(),
-                                v.abs()
-                            ),
-                            None => String::new(),
-                        };
-                        stopped = Some(format!(
-                            "{e}, with steps down to {:.1e} in arclength; the last point on the \
-                             branch: {} = {:.9}, modes {}, multipliers {}{closest}",
-                            s.ds_min,
-                            self.param,
-                            cur.p(),
-                            modes(&cur),
-                            floquet::list(&cur.mult)
-                        ));
+                        stopped = Some(self.stop_reason(&e, &cur, s.ds_min));
                         break;
                     }
                     continue;
@@ -450,6 +420,36 @@ impl Problem {
             ds = (ds * 1.5).min(s.ds_max);
         }
         Ok(Branch { param: self.param.clone(), period: self.period, points, events, stopped })
+    }
+
+    /// Why the branch ends at `cur`, where steps down to `ds_min` failed
+    /// with `e`: the edge of the key's valid values (the step left them,
+    /// e.g. mu < 0), or a point the corrector cannot pass, with the guard
+    /// that came closest to zero there (a grazing makes the map non-smooth).
+    fn stop_reason(&self, e: &ContError, cur: &Point, ds_min: f64) -> String {
+        if let ContError::Scene(e) = e {
+            return format!(
+                "the branch reaches the edge of {}'s valid values at {} (beyond it: {e})",
+                self.param,
+                cur.p()
+            );
+        }
+        let closest = match cur.image.closest {
+            Some((g, v)) => format!(
+                "; the guard closest to zero inside a mode: {}, within {:.1e} of zero",
+                g.describe(),
+                v.abs()
+            ),
+            None => String::new(),
+        };
+        format!(
+            "{e}, with steps down to {ds_min:.1e} in arclength; the last point on the branch: \
+             {} = {:.9}, modes {}, multipliers {}{closest}",
+            self.param,
+            cur.p(),
+            modes(cur),
+            floquet::list(&cur.mult)
+        )
     }
 
     fn at_step(&self, base: &Point, ds: f64) -> Result<Point, ContError> {
