@@ -1,6 +1,6 @@
 //! Typed errors of the library. The CLI adds context and picks exit codes.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// A parameter outside its physical range.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -138,6 +138,17 @@ pub enum OutputError {
         /// The output path.
         path: PathBuf,
     },
+    /// `--out` cannot be made or written where it is: a parent that is a
+    /// file, a read-only or pseudo file system, no permission.
+    #[error(
+        "--out {path}: cannot make or write the output directory there ({source}); give --out a directory you can write to"
+    )]
+    OutDir {
+        /// The output directory as given.
+        path: PathBuf,
+        /// What the system said.
+        source: std::io::Error,
+    },
     /// Another capsim run is writing into this directory.
     #[error(
         "{path}: another capsim run is writing here (its lock is held); wait for it or give another --out"
@@ -164,8 +175,31 @@ impl OutputError {
     pub fn is_bad_input(&self) -> bool {
         matches!(
             self,
-            OutputError::NotADirectory { .. } | OutputError::Busy { .. } | OutputError::TooLarge(_)
+            OutputError::NotADirectory { .. }
+                | OutputError::OutDir { .. }
+                | OutputError::Busy { .. }
+                | OutputError::TooLarge(_)
         )
+    }
+
+    /// An error making or locking the output directory `out` (or its
+    /// staging beside it): the user's choice of `out` when the system says
+    /// the path cannot hold it, else a plain I/O failure (exit code 1).
+    pub fn out_dir(out: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
+        use std::io::ErrorKind as K;
+        move |source| match source.kind() {
+            K::PermissionDenied
+            | K::NotADirectory
+            | K::IsADirectory
+            | K::ReadOnlyFilesystem
+            | K::NotFound
+            | K::AlreadyExists
+            | K::InvalidInput
+            | K::InvalidFilename
+            | K::Unsupported
+            | K::CrossesDevices => OutputError::OutDir { path: out.to_path_buf(), source },
+            _ => OutputError::Io { path: out.to_path_buf(), source },
+        }
     }
 
     /// An encoding error of `what` (e.g. `sweep.csv`), for `map_err`.

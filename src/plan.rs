@@ -102,6 +102,16 @@ fn free_bytes(out: &Path) -> Option<u64> {
     fs4::available_space(".").ok()
 }
 
+/// `bytes` as a message shows it: `0 bytes`, `512 bytes`, `2.2 MB`, `1.3 GB`.
+fn size_text(bytes: f64) -> String {
+    match bytes {
+        b if b < 1e3 => format!("{b:.0} bytes"),
+        b if b < 1e6 => format!("{:.1} kB", b / 1e3),
+        b if b < 1e9 => format!("{:.1} MB", b / 1e6),
+        b => format!("{:.1} GB", b / 1e9),
+    }
+}
+
 /// Plan a run of `model` on `engines` into `out`.
 pub fn plan(model: &Model, engines: &[Engine], out: &Path) -> Result<RunPlan, StudyError> {
     let mut rows = vec![];
@@ -127,11 +137,11 @@ pub fn plan(model: &Model, engines: &[Engine], out: &Path) -> Result<RunPlan, St
         && bytes > 0.9 * free as f64
     {
         return Err(StudyError::Output(OutputError::TooLarge(format!(
-            "{}: the trace would take about {:.2} GB ({:.3e} rows) but only {:.2} GB are free: raise run.output_interval_s or shorten the run",
+            "--out {}: the trace would take about {} ({:.0} rows) but the file system there has {} free: give --out a directory with room, raise run.output_interval_s or shorten the run",
             out.display(),
-            bytes / 1e9,
+            size_text(bytes),
             rows.iter().map(|r| r.1).sum::<f64>(),
-            free as f64 / 1e9
+            size_text(free as f64)
         ))));
     }
     let mut warnings = vec![];

@@ -180,3 +180,44 @@ fn bench_refuses_overrides_it_would_ignore() {
         assert!(err.contains("only bench ode and bench rapier"), "{err}");
     }
 }
+
+/// An `--out` that cannot be a directory (under a file, on a pseudo file
+/// system) is the user's choice at fault: exit 2 before any work, a message
+/// naming `--out` as given and none of capsim's own lock or staging paths.
+#[cfg(target_os = "linux")]
+#[test]
+fn an_out_that_cannot_be_a_directory_is_bad_input_everywhere() {
+    for out in ["/dev/null/x", "/proc/capsim-x"] {
+        let commands: [Vec<&str>; 4] = [
+            vec!["run", "paper-fig6-rho0.9", "-q"],
+            MAP.to_vec(),
+            vec![
+                "continue",
+                "paper-fig6-rho0.9",
+                "--param",
+                "params.rho",
+                "--from",
+                "0.9",
+                "--to",
+                "0.91",
+                "--sweep-steps",
+                "0",
+            ],
+            vec![
+                "basins",
+                "paper-fig6-rho0.9",
+                "--grid",
+                "theta_rad=0:1:2",
+                "--grid",
+                "theta_dot_rad_s=0:1:2",
+            ],
+        ];
+        for c in commands {
+            let (code, err) = capsim(&[&c[..], &["--out", out]].concat());
+            assert_eq!(code, Some(2), "{c:?} --out {out}: {err}");
+            assert!(err.contains(&format!("--out {out}:")), "{c:?}: {err}");
+            assert!(!err.contains(".lock") && !err.contains(".tmp"), "{c:?}: {err}");
+            assert_eq!(err.lines().count(), 1, "{c:?}: {err}");
+        }
+    }
+}

@@ -63,11 +63,12 @@ impl Staging {
                 )));
             }
         }
+        let refused = |e| StudyError::Output(OutputError::out_dir(out)(e));
         let lock_path = sibling(out, "lock")?;
         if let Some(parent) = lock_path.parent() {
-            fs::create_dir_all(parent).map_err(io(parent))?;
+            fs::create_dir_all(parent).map_err(refused)?;
         }
-        let lock = fs::File::create(&lock_path).map_err(io(&lock_path))?;
+        let lock = fs::File::create(&lock_path).map_err(refused)?;
         match lock.try_lock() {
             Ok(()) => {}
             Err(fs::TryLockError::WouldBlock) => {
@@ -77,13 +78,13 @@ impl Staging {
                     lock_path.display()
                 )));
             }
-            Err(fs::TryLockError::Error(e)) => return Err(io(&lock_path)(e)),
+            Err(fs::TryLockError::Error(e)) => return Err(refused(e)),
         }
         let tmp = sibling(out, &format!("tmp-{}", std::process::id()))?;
         if tmp.exists() {
             fs::remove_dir_all(&tmp).map_err(io(&tmp))?;
         }
-        fs::create_dir(&tmp).map_err(io(&tmp))?;
+        fs::create_dir(&tmp).map_err(refused)?;
         Ok(Staging { tmp, lock_path, _lock: lock })
     }
 

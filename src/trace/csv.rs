@@ -31,7 +31,7 @@ pub const COLUMNS: [&str; 19] = [
     "abs_motor_work_j",
 ];
 
-fn io(path: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
+pub(super) fn io(path: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
     move |source| OutputError::Io { path: path.to_path_buf(), source }
 }
 
@@ -142,156 +142,6 @@ pub fn trace_csv(trace: &Trace) -> Result<Vec<u8>, OutputError> {
     Ok(out.into_bytes())
 }
 
-/// Samples per batch handed to the writer thread (about 40 kB).
-const BATCH: usize = 256;
-/// Batches in flight at most: memory stays flat however long the run.
-const IN_FLIGHT: usize = 8;
-
-/// Streams samples to a trace.csv as an engine produces them (memory flat in
-/// the run's length). Formatting the numbers costs more than the ODE solve
-/// that makes them, so batches of samples go to a thread that formats and
-/// writes while the engine goes on. The first I/O error is kept and returned
-/// by [`TraceWriter::finish`]; later samples are dropped.
-pub struct TraceWriter {
-    path: PathBuf,
-    batch: Vec<Sample>,
-    to_writer: Option<std::sync::mpsc::SyncSender<Vec<Sample>>>,
-    /// Batches the writer is done with, filled again: the engine's thread
-    /// does not allocate one per batch for the writer's thread to free.
-    recycled: std::sync::mpsc::Receiver<Vec<Sample>>,
-    writer: Option<std::thread::JoinHandle<std::io::Result<Option<f64>>>>,
-}
-
-impl TraceWriter {
-    /// Create `path`, write the header and start the writer thread.
-    pub fn create(path: &Path) -> Result<TraceWriter, OutputError> {
-        let f = fs::File::create(path).map_err(io(path))?;
-        let (tx, rx) = std::sync::mpsc::sync_channel::<Vec<Sample>>(IN_FLIGHT);
-        let (back, recycled) = std::sync::mpsc::channel::<Vec<Sample>>();
-        let writer = std::thread::Builder::new()
-            .name("trace.csv".into())
-            .spawn(move || write_batches(f, rx, back))
-            .map_err(io(path))?;
-        Ok(TraceWriter {
-            path: path.to_path_buf(),
-            batch: Vec::with_capacity(BATCH),
-            to_writer: Some(tx),
-            recycled,
-            writer: Some(writer),
-        })
-    }
-
-    /// Append one sample.
-    pub fn sample(&mut self, s: &Sample) {
-        self.batch.push(*s);
-        if self.batch.len() == BATCH {
-            self.send();
-        }
-    }
-
-    fn send(&mut self) {
-        let empty = self.recycled.try_recv().unwrap_or_else(|_| Vec::with_capacity(BATCH));
-        let batch = std::mem::replace(&mut self.batch, empty);
-        // A writer that stopped on an error has hung up: its error is what
-        // `finish` reports, so the batch is dropped here.
-        if let Some(tx) = &self.to_writer {
-            let _ = tx.send(batch);
-        }
-    }
-
-    /// Flush and sync; the first error of the run, if any, or the CPU time
-    /// the writer thread took (s; `None` where the system does not say).
-    pub fn finish(mut self) -> Result<Option<f64>, OutputError> {
-        if !self.batch.is_empty() {
-            self.send();
-        }
-        self.to_writer = None;
-        let done = self.writer.take().map(|w| w.join());
-        match done {
-            Some(Ok(Ok(cpu))) => Ok(cpu),
-            None => Ok(None),
-            Some(Ok(Err(source))) => Err(OutputError::Io { path: self.path.clone(), source }),
-            Some(Err(_)) => Err(OutputError::Io {
-                path: self.path.clone(),
-                source: std::io::Error::other("the trace writer thread stopped"),
-            }),
-        }
-    }
-}
-
-impl super::TraceObserver for TraceWriter {
-    fn sample(&mut self, s: &Sample) {
-        TraceWriter::sample(self, s);
-    }
-    /// trace.csv has no switch rows (the mode column shows them).
-    fn switch(&mut self, _: &super::ModeSwitch) {}
-}
-
-impl Drop for TraceWriter {
-    /// A run that failed still waits for its writer, so that nothing writes
-    /// into the run's private directory once the caller removes it.
-    fn drop(&mut self) {
-        self.to_writer = None;
-        if let Some(w) = self.writer.take() {
-            let _ = w.join();
-        }
-    }
-}
-
-/// Bytes between two starts of write-back (see [`start_writeback`]).
-const WRITEBACK_EVERY: u64 = 1 << 18;
-
-/// The writer thread: the header, then each batch formatted and written in
-/// order (a batch is one `write`, so no second buffer); synced when the
-/// sender hangs up. Stops at the first error; else its CPU time (s).
-fn write_batches(
-    mut f: fs::File,
-    rx: std::sync::mpsc::Receiver<Vec<Sample>>,
-    back: std::sync::mpsc::Sender<Vec<Sample>>,
-) -> std::io::Result<Option<f64>> {
-    let header = header_row();
-    f.write_all(header.as_bytes())?;
-    let (mut written, mut synced) = (header.len() as u64, 0);
-    let mut text = String::with_capacity(BATCH * 400);
-    for mut batch in rx {
-        text.clear();
-        for s in &batch {
-            sample_row(s, &mut text);
-        }
-        batch.clear();
-        // The engine may be done already: then the batch is freed here.
-        let _ = back.send(batch);
-        f.write_all(text.as_bytes())?;
-        written += text.len() as u64;
-        if written - synced >= WRITEBACK_EVERY {
-            start_writeback(&f, synced, written);
-            synced = written;
-        }
-    }
-    f.sync_data()?;
-    Ok(crate::bench::thread_cpu_s())
-}
-
-/// Ask the kernel to start writing bytes `from..to` of `f` to disk without
-/// waiting (Linux's `sync_file_range`): the final `sync_data` then waits for
-/// the tail only (on a 2.2 MB trace, ~1 ms less of the run's end). Advice:
-/// an error here changes nothing, `sync_data` reports what matters.
-#[cfg(target_os = "linux")]
-fn start_writeback(f: &fs::File, from: u64, to: u64) {
-    use std::os::fd::AsRawFd;
-    let (Ok(from), Ok(len)) = (i64::try_from(from), i64::try_from(to - from)) else {
-        return;
-    };
-    // SAFETY: a system call on a descriptor that `f` keeps open for the call;
-    // it reads and writes no memory of this process.
-    unsafe {
-        libc::sync_file_range(f.as_raw_fd(), from, len, libc::SYNC_FILE_RANGE_WRITE);
-    }
-}
-
-#[cfg(not(target_os = "linux"))]
-fn start_writeback(_: &fs::File, _: u64, _: u64) {}
-
 /// Write `DIR/trace.csv` and `DIR/summary.json`.
 pub fn write_run(dir: &Path, trace: &Trace, summary: &Summary) -> Result<(), OutputError> {
     let csv_path = dir.join("trace.csv");
@@ -337,28 +187,6 @@ mod tests {
         ];
         for (v, want) in cases {
             assert_eq!(text(v), want, "{v:e}");
-        }
-    }
-
-    /// A full disk (Linux's /dev/full fails every write with ENOSPC): the
-    /// writer thread stops at its first error, later samples are dropped
-    /// without blocking the engine, and `finish` names the file.
-    #[cfg(target_os = "linux")]
-    #[test]
-    fn a_write_error_on_the_writer_thread_is_returned_by_finish() {
-        let model = crate::scene::load("paper-fig6-rho0.9", &[]).unwrap();
-        let trace = crate::ode::run(&model).unwrap();
-        let path = std::path::Path::new("/dev/full");
-        let mut w = super::TraceWriter::create(path).unwrap();
-        for s in &trace.samples {
-            w.sample(s);
-        }
-        match w.finish() {
-            Err(crate::error::OutputError::Io { path: p, source }) => {
-                assert_eq!(p, path);
-                assert_eq!(source.raw_os_error(), Some(28), "{source}"); // ENOSPC
-            }
-            other => panic!("expected the write error, got {other:?}"),
         }
     }
 

@@ -5,6 +5,7 @@
 pub mod csv;
 pub mod recorder;
 pub mod run_dir;
+pub mod stream;
 pub mod summary;
 
 use serde::Serialize;

@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use super::csv::TraceWriter;
+use super::stream::TraceWriter;
 use super::{ModeSwitch, RunMeta, Sample, Summary, SummaryBuilder, TraceObserver};
 use crate::error::OutputError;
 use crate::model::{Mode, Model};

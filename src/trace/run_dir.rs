@@ -34,19 +34,20 @@ impl RunDir {
             return Err(OutputError::NotADirectory { path: dir.to_path_buf() });
         }
         let created_dir = !dir.exists();
-        fs::create_dir_all(dir).map_err(io(dir))?;
+        let refused = OutputError::out_dir;
+        fs::create_dir_all(dir).map_err(refused(dir))?;
         let lock_path = dir.join(LOCK_NAME);
         let lock = fs::OpenOptions::new()
             .create(true)
             .truncate(false)
             .write(true)
             .open(&lock_path)
-            .map_err(io(&lock_path))?;
+            .map_err(refused(dir))?;
         if lock.try_lock().is_err() {
             return Err(OutputError::Busy { path: dir.to_path_buf() });
         }
         let tmp = crate::trace::csv::private_sibling(&dir.join("run"), "tmp");
-        fs::create_dir(&tmp).map_err(io(&tmp))?;
+        fs::create_dir(&tmp).map_err(refused(dir))?;
         Ok(RunDir { dir: dir.to_path_buf(), tmp, lock: Some(lock), created_dir, done: false })
     }
 

@@ -1,0 +1,272 @@
+//! trace.csv streamed as an engine makes its samples: memory flat in the
+//! run's length, the formatting shared between the engine's thread and a
+//! writer thread.
+//!
+//! Formatting 19 numbers a row costs about as much as the ODE solve that
+//! makes them, so the rows are formatted on a second thread while the
+//! engine goes on. When that thread falls behind (a batch already waiting
+//! for it), the engine's thread formats the next batch itself and hands over
+//! text: neither thread waits for the other, and the run's end does not wait
+//! for a backlog of batches. Either thread writes the same bytes, in order.
+
+use std::fs;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::mpsc::{Receiver, Sender, SyncSender};
+
+use super::Sample;
+use super::csv::{header_row, io, sample_row};
+use crate::error::OutputError;
+
+/// Samples per batch (about 40 kB of samples, 90 kB of text).
+const BATCH: usize = 256;
+/// Bytes of text a batch takes, with room to spare.
+const BATCH_TEXT: usize = BATCH * 400;
+/// Batches in flight at most: memory stays flat however long the run.
+const IN_FLIGHT: usize = 8;
+
+/// What the engine's thread hands the writer thread, in row order.
+enum Batch {
+    /// Samples for the writer to format.
+    Samples(Vec<Sample>),
+    /// Rows the engine's thread formatted because the writer was behind.
+    Rows(String),
+}
+
+/// Buffers the writer thread is done with, for the engine's thread to fill
+/// again: neither thread allocates one per batch for the other to free.
+struct Spares {
+    samples: Receiver<Vec<Sample>>,
+    rows: Receiver<String>,
+}
+
+/// Streams samples to a trace.csv. The first I/O error is kept and returned
+/// by [`TraceWriter::finish`]; later samples are dropped.
+pub struct TraceWriter {
+    path: PathBuf,
+    batch: Vec<Sample>,
+    /// `None` once the writer thread has stopped (on an error) or at the end.
+    to_writer: Option<SyncSender<Batch>>,
+    spares: Spares,
+    /// Batches sent that the writer thread has not yet taken: more than
+    /// none means it is behind.
+    waiting: Arc<AtomicUsize>,
+    writer: Option<std::thread::JoinHandle<std::io::Result<Option<f64>>>>,
+}
+
+impl TraceWriter {
+    /// Create `path`, write the header and start the writer thread.
+    pub fn create(path: &Path) -> Result<TraceWriter, OutputError> {
+        let f = fs::File::create(path).map_err(io(path))?;
+        let (tx, rx) = std::sync::mpsc::sync_channel::<Batch>(IN_FLIGHT);
+        let (samples_back, samples) = std::sync::mpsc::channel();
+        let (rows_back, rows) = std::sync::mpsc::channel();
+        let waiting = Arc::new(AtomicUsize::new(0));
+        let writer_waiting = Arc::clone(&waiting);
+        let writer = std::thread::Builder::new()
+            .name("trace.csv".into())
+            .spawn(move || write_batches(f, rx, writer_waiting, samples_back, rows_back))
+            .map_err(io(path))?;
+        Ok(TraceWriter {
+            path: path.to_path_buf(),
+            batch: Vec::with_capacity(BATCH),
+            to_writer: Some(tx),
+            spares: Spares { samples, rows },
+            waiting,
+            writer: Some(writer),
+        })
+    }
+
+    /// Append one sample.
+    pub fn sample(&mut self, s: &Sample) {
+        self.batch.push(*s);
+        if self.batch.len() == BATCH {
+            self.send(false);
+        }
+    }
+
+    /// Hand the current batch over: as samples while the writer keeps up, as
+    /// formatted rows when it is behind or when this is the run's `last`
+    /// batch (this thread has nothing else to do then).
+    fn send(&mut self, last: bool) {
+        let Some(tx) = &self.to_writer else {
+            // The writer stopped on an error, which `finish` reports.
+            self.batch.clear();
+            return;
+        };
+        let behind = self.waiting.load(Ordering::Acquire) > 0;
+        let batch = if behind || last {
+            let mut rows =
+                self.spares.rows.try_recv().unwrap_or_else(|_| String::with_capacity(BATCH_TEXT));
+            rows.clear();
+            for s in &self.batch {
+                sample_row(s, &mut rows);
+            }
+            self.batch.clear();
+            Batch::Rows(rows)
+        } else {
+            let empty =
+                self.spares.samples.try_recv().unwrap_or_else(|_| Vec::with_capacity(BATCH));
+            Batch::Samples(std::mem::replace(&mut self.batch, empty))
+        };
+        self.waiting.fetch_add(1, Ordering::AcqRel);
+        if tx.send(batch).is_err() {
+            self.to_writer = None;
+        }
+    }
+
+    /// Flush and sync; the first error of the run, if any, or the CPU time
+    /// the writer thread took (s; `None` where the system does not say).
+    pub fn finish(mut self) -> Result<Option<f64>, OutputError> {
+        if !self.batch.is_empty() {
+            self.send(true);
+        }
+        self.to_writer = None;
+        let done = self.writer.take().map(|w| w.join());
+        match done {
+            Some(Ok(Ok(cpu))) => Ok(cpu),
+            None => Ok(None),
+            Some(Ok(Err(source))) => Err(OutputError::Io { path: self.path.clone(), source }),
+            Some(Err(_)) => Err(OutputError::Io {
+                path: self.path.clone(),
+                source: std::io::Error::other("the trace writer thread stopped"),
+            }),
+        }
+    }
+}
+
+impl super::TraceObserver for TraceWriter {
+    fn sample(&mut self, s: &Sample) {
+        TraceWriter::sample(self, s);
+    }
+    /// trace.csv has no switch rows (the mode column shows them).
+    fn switch(&mut self, _: &super::ModeSwitch) {}
+}
+
+impl Drop for TraceWriter {
+    /// A run that failed still waits for its writer, so that nothing writes
+    /// into the run's private directory once the caller removes it.
+    fn drop(&mut self) {
+        self.to_writer = None;
+        if let Some(w) = self.writer.take() {
+            let _ = w.join();
+        }
+    }
+}
+
+/// Bytes between two starts of write-back (see [`start_writeback`]).
+const WRITEBACK_EVERY: u64 = 1 << 18;
+
+/// The writer thread: the header, then each batch (formatted here if it
+/// came as samples) written in order, one `write` a batch; synced when the
+/// sender hangs up. Stops at the first error; else its CPU time (s).
+fn write_batches(
+    mut f: fs::File,
+    rx: Receiver<Batch>,
+    waiting: Arc<AtomicUsize>,
+    samples_back: Sender<Vec<Sample>>,
+    rows_back: Sender<String>,
+) -> std::io::Result<Option<f64>> {
+    let header = header_row();
+    f.write_all(header.as_bytes())?;
+    let (mut written, mut synced) = (header.len() as u64, 0);
+    let mut text = String::with_capacity(BATCH_TEXT);
+    for batch in rx {
+        waiting.fetch_sub(1, Ordering::AcqRel);
+        // The engine may be done already: then a spare is freed here.
+        let len = match batch {
+            Batch::Samples(mut samples) => {
+                text.clear();
+                for s in &samples {
+                    sample_row(s, &mut text);
+                }
+                samples.clear();
+                let _ = samples_back.send(samples);
+                f.write_all(text.as_bytes())?;
+                text.len()
+            }
+            Batch::Rows(rows) => {
+                f.write_all(rows.as_bytes())?;
+                let len = rows.len();
+                let _ = rows_back.send(rows);
+                len
+            }
+        };
+        written += len as u64;
+        if written - synced >= WRITEBACK_EVERY {
+            start_writeback(&f, synced, written);
+            synced = written;
+        }
+    }
+    f.sync_data()?;
+    Ok(crate::bench::thread_cpu_s())
+}
+
+/// Ask the kernel to start writing bytes `from..to` of `f` to disk without
+/// waiting (Linux's `sync_file_range`): the final `sync_data` then waits for
+/// the tail only (on a 2.2 MB trace, ~1 ms less of the run's end). Advice:
+/// an error here changes nothing, `sync_data` reports what matters.
+#[cfg(target_os = "linux")]
+fn start_writeback(f: &fs::File, from: u64, to: u64) {
+    use std::os::fd::AsRawFd;
+    let (Ok(from), Ok(len)) = (i64::try_from(from), i64::try_from(to - from)) else {
+        return;
+    };
+    // SAFETY: a system call on a descriptor that `f` keeps open for the call;
+    // it reads and writes no memory of this process.
+    unsafe {
+        libc::sync_file_range(f.as_raw_fd(), from, len, libc::SYNC_FILE_RANGE_WRITE);
+    }
+}
+
+#[cfg(not(target_os = "linux"))]
+fn start_writeback(_: &fs::File, _: u64, _: u64) {}
+
+#[cfg(test)]
+mod tests {
+    use super::TraceWriter;
+
+    /// The rows are the same bytes whichever thread formatted them: a
+    /// streamed trace.csv equals the one made in memory at once.
+    #[test]
+    fn a_streamed_trace_equals_the_one_made_at_once() {
+        let model = crate::scene::load("paper-fig6-rho0.9", &[]).unwrap();
+        let trace = crate::ode::run(&model).unwrap();
+        let dir = std::env::temp_dir().join(format!("capsim-stream-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("trace.csv");
+        let mut w = TraceWriter::create(&path).unwrap();
+        for s in &trace.samples {
+            w.sample(s);
+        }
+        w.finish().unwrap();
+        let streamed = std::fs::read(&path).unwrap();
+        std::fs::remove_dir_all(&dir).unwrap();
+        assert!(trace.samples.len() > 8 * super::BATCH, "{} samples", trace.samples.len());
+        assert!(streamed == super::super::csv::trace_csv(&trace).unwrap());
+    }
+
+    /// A full disk (Linux's /dev/full fails every write with ENOSPC): the
+    /// writer thread stops at its first error, later samples are dropped
+    /// without blocking the engine, and `finish` names the file.
+    #[cfg(target_os = "linux")]
+    #[test]
+    fn a_write_error_on_the_writer_thread_is_returned_by_finish() {
+        let model = crate::scene::load("paper-fig6-rho0.9", &[]).unwrap();
+        let trace = crate::ode::run(&model).unwrap();
+        let path = std::path::Path::new("/dev/full");
+        let mut w = TraceWriter::create(path).unwrap();
+        for s in &trace.samples {
+            w.sample(s);
+        }
+        match w.finish() {
+            Err(crate::error::OutputError::Io { path: p, source }) => {
+                assert_eq!(p, path);
+                assert_eq!(source.raw_os_error(), Some(28), "{source}"); // ENOSPC
+            }
+            other => panic!("expected the write error, got {other:?}"),
+        }
+    }
+}
