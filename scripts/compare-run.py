@@ -1,6 +1,7 @@
 """Two capsim binaries, whole `capsim run` processes in alternation.
 
     python3 scripts/compare-run.py OLD_CAPSIM NEW_CAPSIM [--pairs 100] [--dir /dev/shm/capsim-compare]
+                                   [--set KEY=VALUE ...]
 
 Runs `run paper-fig6-rho0.9 -q` at `bench run`'s problem (100 periods, rtol
 1e-10, trace.csv written) with each binary in turn, each into a fresh output
@@ -8,7 +9,9 @@ directory, the order swapped every pair so that both see the same machine
 load. Prints each binary's median wall time and the median of the per-pair
 ratios NEW/OLD: on a shared machine the load drifts by tens of per cent over
 a minute, and the per-pair ratio is what survives it. A measurement, not a
-test.
+test. `--set` adds an override to the problem (e.g. `--set
+run.output_interval_s=0.001`: a trace ten times denser, where the writer
+rather than the solve sets the pace).
 """
 
 from __future__ import annotations
@@ -25,10 +28,11 @@ PROBLEM = ["run", "paper-fig6-rho0.9", "-q", "--set", "ode.rtol=1e-10",
            "--set", "run.duration_periods=100"]
 
 
-def one(binary: str, out: pathlib.Path) -> float:
+def one(binary: str, out: pathlib.Path, sets: list[str]) -> float:
     """Wall time of one whole process into `out` (s), the directory removed after."""
+    extra = [arg for s in sets for arg in ("--set", s)]
     start = time.perf_counter()
-    subprocess.run([binary, *PROBLEM, "--out", str(out)], check=True)
+    subprocess.run([binary, *PROBLEM, *extra, "--out", str(out)], check=True)
     elapsed = time.perf_counter() - start
     shutil.rmtree(out)
     return elapsed
@@ -40,6 +44,7 @@ def main() -> int:
     ap.add_argument("new")
     ap.add_argument("--pairs", type=int, default=100)
     ap.add_argument("--dir", default="/dev/shm/capsim-compare")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     a = ap.parse_args()
     if a.pairs < 1:
         ap.error("--pairs must be at least 1")
@@ -47,12 +52,12 @@ def main() -> int:
     root.mkdir(parents=True, exist_ok=True)
     binaries = [a.old, a.new]
     for b in binaries:  # warm-up: both binaries in the page cache
-        one(b, root / "warm")
+        one(b, root / "warm", a.set)
     times: dict[str, list[float]] = {b: [] for b in binaries}
     for i in range(a.pairs):
         order = binaries if i % 2 == 0 else binaries[::-1]
         for b in order:
-            times[b].append(one(b, root / f"pair{i}-{binaries.index(b)}"))
+            times[b].append(one(b, root / f"pair{i}-{binaries.index(b)}", a.set))
     for b in binaries:
         print(f"{statistics.median(times[b]) * 1e3:8.3f} ms  {b}")
     ratios = [n / o for o, n in zip(times[a.old], times[a.new])]
