@@ -649,49 +649,52 @@ mod sweep_dir {
             .collect()
     }
 
-    fn write(period: impl Fn(usize) -> Option<usize>) -> std::path::PathBuf {
-        static N: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
-        let n = N.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-        let dir =
-            std::env::temp_dir().join(format!("capsim-report-render-{}-{n}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
+    /// The map directory's files, rendered in memory (nothing on disk).
+    fn render(period: impl Fn(usize) -> Option<usize>) -> capsim::report::files::Files {
         let (m, pts) = (manifest(true), points(period));
         let grid: (&[f64], &[f64]) = (&[0.5, 1.5], &[0.2, 2.0]);
-        SweepOutput { manifest: &m, points: &pts, grid: Some(grid) }.write(&dir).unwrap();
-        dir
-    }
-
-    fn read(dir: &std::path::Path, name: &str) -> String {
-        std::fs::read_to_string(dir.join(name)).unwrap()
+        SweepOutput { manifest: &m, points: &pts, grid: Some(grid) }.files().unwrap()
     }
 
     #[test]
     fn map_csvs_snapshot() {
-        let dir = write(|i| if i == 0 { None } else { Some(i) });
-        insta::assert_snapshot!("map_sweep_csv", read(&dir, "sweep.csv"));
-        insta::assert_snapshot!("map_map_csv", read(&dir, "map.csv"));
-        let _ = std::fs::remove_dir_all(&dir);
+        let files = render(|i| if i == 0 { None } else { Some(i) });
+        insta::assert_snapshot!("map_sweep_csv", files.text("sweep.csv").unwrap());
+        insta::assert_snapshot!("map_map_csv", files.text("map.csv").unwrap());
     }
 
     #[test]
     fn heat_map_caption_follows_the_values() {
-        let dir = write(|i| if i == 0 { None } else { Some(i) });
-        let svg = read(&dir, "map_period.svg");
+        let files = render(|i| if i == 0 { None } else { Some(i) });
+        let svg = files.text("map_period.svg").unwrap();
         assert!(
             svg.contains(
                 "period [forcing periods]: 1.0000e0 (dark) to 3.0000e0 (yellow); grey = none"
             ),
             "{svg}"
         );
-        assert!(
-            read(&dir, "index.html")
-                .contains("capsim regime map: params.rho × params.v (paper-fig3)")
+        let index = files.text("index.html").unwrap();
+        assert!(index.contains("capsim regime map: params.rho × params.v (paper-fig3)"));
+        // The page inlines the very SVG the directory holds.
+        let body = svg.find("<svg").and_then(|k| svg[k..].find('>').map(|e| k + e + 1)).unwrap();
+        let inlined = &svg[body..body + 300];
+        assert!(index.contains(inlined), "index.html does not inline map_period.svg");
+        let names: Vec<&str> = files.names().collect();
+        assert_eq!(
+            names,
+            [
+                "manifest.json",
+                "sweep.csv",
+                "poincare.csv",
+                "map.csv",
+                "map_avg_velocity.svg",
+                "map_stick_fraction.svg",
+                "map_period.svg",
+                "index.html"
+            ]
         );
-        let _ = std::fs::remove_dir_all(&dir);
-        let dir = write(|_| None);
-        let svg = read(&dir, "map_period.svg");
+        let files = render(|_| None);
+        let svg = files.text("map_period.svg").unwrap();
         assert!(svg.contains("period [forcing periods]: no finite values"), "{svg}");
-        let _ = std::fs::remove_dir_all(&dir);
     }
 }

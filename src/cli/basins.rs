@@ -86,7 +86,6 @@ pub fn basins_cmd(a: BasinsArgs) -> Result<ExitCode, CliError> {
         return Err(super::error::no_period(&a.scene, "the stroboscopic section", ""));
     }
     let unit = super::output::begin(&a.out)?;
-    let dir = unit.tmp_path();
     let settings = SectionSettings {
         transient_periods: a.transient,
         record_periods: a.record,
@@ -94,18 +93,8 @@ pub fn basins_cmd(a: BasinsArgs) -> Result<ExitCode, CliError> {
     };
     let b = basins::basins(&model, theta, theta_dot, &settings, &Identify::default(), a.threads)
         .map_err(|e| CliError::Failed(format!("thread pool: {e}")))?;
-    super::output::write_csvs(
-        dir,
-        vec![("basins.csv", rep::basins_csv(&b)), ("attractors.csv", rep::attractors_csv(&b))],
-    )?;
-    rep::basins_svg(&dir.join("basins.svg"), &b)?;
-    capsim::report::html::write_figures_index(
-        dir,
-        &format!("capsim basins {}", a.scene),
-        &[("which attractor each initial condition reaches", "basins.svg")],
-        &[],
-    )?;
-    super::output::commit(unit, &["basins.csv", "attractors.csv", "basins.svg", "index.html"])?;
+    let files = rep::files(&a.scene, &b)?;
+    super::output::write_and_commit(unit, &files)?;
     for at in &b.attractors {
         println!(
             "attractor {}: period {}, avg velocity {:.6e} m/s ({}), {} of {} cells",

@@ -73,7 +73,6 @@ pub fn continue_cmd(a: ContinueArgs) -> Result<ExitCode, CliError> {
         }
     }
     let unit = super::output::begin(&a.out)?;
-    let dir = unit.tmp_path();
     let settings = Settings { transient: a.transient, ..Settings::for_range(a.from, a.to) };
     let branch =
         pr.continue_branch(a.from, a.to, &settings).map_err(|e| match StudyError::from(e) {
@@ -94,30 +93,8 @@ pub fn continue_cmd(a: ContinueArgs) -> Result<ExitCode, CliError> {
         .iter()
         .flat_map(|p| p.section.points.iter().map(move |q| (p.value, q.theta_rad)))
         .collect();
-    super::output::write_csvs(
-        dir,
-        vec![("branch.csv", rep::branch_csv(&branch)), ("events.csv", rep::events_csv(&branch))],
-    )?;
-    rep::bifurcation_svg(&dir.join("bifurcation.svg"), &branch, &dots)?;
-    let events = capsim::report::html::Table {
-        caption: "events (events.csv)".into(),
-        header: vec!["value".into(), "kind".into(), "detail".into()],
-        rows: branch
-            .events
-            .iter()
-            .map(|e| vec![format!("{:.9}", e.value), e.kind.as_str().into(), e.detail()])
-            .collect(),
-    };
-    capsim::report::html::write_figures_index(
-        dir,
-        &format!("capsim continue {} in {}", a.scene, a.param),
-        &[(
-            "the branch over the brute-force sweep (stable solid, unstable dashed)",
-            "bifurcation.svg",
-        )],
-        &[events],
-    )?;
-    super::output::commit(unit, &["branch.csv", "events.csv", "bifurcation.svg", "index.html"])?;
+    let files = rep::files(&a.scene, &branch, &dots)?;
+    super::output::write_and_commit(unit, &files)?;
     for e in &branch.events {
         println!(
             "{} at {} = {:.9} (bracket {:.1e}): {}",

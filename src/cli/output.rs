@@ -5,7 +5,6 @@
 use std::path::Path;
 
 use super::{CliError, interrupt};
-use capsim::error::OutputError;
 use capsim::trace::csv::write_atomic;
 use capsim::trace::run_dir::{LOCK_NAME, RunDir};
 
@@ -37,6 +36,17 @@ pub fn commit(unit: RunDir, names: &[&str]) -> Result<(), CliError> {
     Ok(())
 }
 
+/// Write the rendered `files` into `unit`'s private directory and move them
+/// into place together.
+pub fn write_and_commit(
+    unit: RunDir,
+    files: &capsim::report::files::Files,
+) -> Result<(), CliError> {
+    capsim::trace::csv::write_files(unit.tmp_path(), files)?;
+    let names: Vec<&str> = files.names().collect();
+    commit(unit, &names)
+}
+
 /// Write `text` to `path` (atomically) and say so, or print it.
 pub fn print_or_write(path: Option<&Path>, text: &str) -> Result<(), CliError> {
     match path {
@@ -45,19 +55,6 @@ pub fn print_or_write(path: Option<&Path>, text: &str) -> Result<(), CliError> {
             println!("wrote {}", p.display());
         }
         None => print!("{text}"),
-    }
-    Ok(())
-}
-
-/// Create `dir` and write each (file name, encoded bytes) into it.
-pub fn write_csvs(
-    dir: &Path,
-    files: Vec<(&str, Result<Vec<u8>, csv::Error>)>,
-) -> Result<(), CliError> {
-    std::fs::create_dir_all(dir)
-        .map_err(|source| OutputError::Io { path: dir.to_path_buf(), source })?;
-    for (name, bytes) in files {
-        write_atomic(&dir.join(name), &bytes.map_err(OutputError::encode(name))?)?;
     }
     Ok(())
 }

@@ -25,13 +25,13 @@ pub fn plot_cmd(p: PlotArgs) -> Result<ExitCode, CliError> {
     for engine in a.engine.expand() {
         let figs = capsim::study::figures::scene_figures(&model, engine, transient_arg)?;
         let dir = out.join(engine.name());
-        capsim::report::figures::scene_figures(
+        let files = capsim::report::figures::scene_figures(
             model.name(),
             &figs.trace,
             figs.section.as_ref(),
             figs.transient,
-            &dir,
         )?;
+        capsim::trace::csv::write_files(&dir, &files)?;
         if let Some(s) = &figs.section {
             println!(
                 "{} [{}]: period {} on the section, avg velocity {:.6e} m/s after {} periods; plots in {}",

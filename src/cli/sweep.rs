@@ -265,7 +265,8 @@ fn merge_cmd(dirs: &[PathBuf], out: &Path, allow_gaps: bool) -> Result<ExitCode,
     let (v1, v2) = manifest_grid(&merged);
     let grid = merged.param2.as_ref().map(|_| (v1.as_slice(), v2.as_slice()));
     let staging = Staging::begin(out)?;
-    SweepOutput { manifest: &merged, points: &points, grid }.write(staging.dir())?;
+    let files = SweepOutput { manifest: &merged, points: &points, grid }.files()?;
+    capsim::trace::csv::write_files(staging.dir(), &files)?;
     staging.commit(out)?;
     let gaps =
         if m.missing > 0 { format!(", {} points missing", m.missing) } else { String::new() };
@@ -315,7 +316,8 @@ pub fn sweep_cmd(a: SweepArgs) -> Result<ExitCode, CliError> {
         None
     };
     let grid = p.spec.second.as_ref().map(|s| (p.spec.values.as_slice(), s.values.as_slice()));
-    SweepOutput { manifest: &p.manifest, points: &points, grid }.write(staging.dir())?;
+    let files = SweepOutput { manifest: &p.manifest, points: &points, grid }.files()?;
+    capsim::trace::csv::write_files(staging.dir(), &files)?;
     if let Some(bytes) = &located {
         write_atomic(&staging.dir().join("located.csv"), bytes)?;
     }

@@ -42,7 +42,7 @@ pub fn track_cmd(a: TrackArgs) -> Result<ExitCode, CliError> {
     }
     let out = a.out.clone().unwrap_or_else(|| PathBuf::from("out/tracking"));
     let study = tracking(&models)?;
-    capsim::report::tracking::write_files(&study, &out)?;
+    capsim::trace::csv::write_files(&out, &capsim::report::tracking::files(&study)?)?;
     let md = capsim::report::tracking::markdown(&study);
     super::output::print_or_write(a.report.as_deref(), &md)?;
     Ok(ExitCode::SUCCESS)

@@ -99,8 +99,7 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
                 }
                 other => other.into(),
             })?;
-            out::write_case(&out.join(&c.name), &r, &cc)?;
-            write_case_html(&out.join(&c.name), &r, &cc)?;
+            capsim::trace::csv::write_files(&out.join(&c.name), &out::case_files(&r, &cc)?)?;
             Ok(r)
         })
         .collect::<Result<_, _>>()?;
@@ -132,7 +131,7 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
         Some(name) => {
             let st = convergence::study(name, &[], a.convergence_duration_s)?;
             let dir = out.join("convergence");
-            out::write_convergence(&dir, &st)?;
+            capsim::trace::csv::write_files(&dir, &out::convergence_files(&st)?)?;
             println!(
                 "convergence: order theta {:.2}, x {:.2}; wrote {}",
                 st.order_theta,
@@ -147,35 +146,13 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
     if let Some(path) = &a.report {
         let mut text = suite::suite_report(&results, study.as_ref(), &out, &suite, a.ci);
         let fr = friction::friction_study()?;
-        text.push_str(&suite::friction_section(&out, &fr)?);
+        let (friction_text, friction_files) = suite::friction_section(&out, &fr)?;
+        capsim::trace::csv::write_files(&out, &friction_files)?;
+        text.push_str(&friction_text);
         write_atomic(path, text.as_bytes())?;
         println!("wrote {}", path.display());
     }
     Ok(if failed > 0 { ExitCode::from(1) } else { ExitCode::SUCCESS })
-}
-
-/// `DIR/report.html`: the case's page with the SVGs `write_case` just wrote.
-fn write_case_html(
-    dir: &std::path::Path,
-    r: &CaseResult,
-    cc: &validate::CrossCheck,
-) -> Result<(), CliError> {
-    let names = [
-        ("overlay.svg", "θ and x: ODE rigid, ODE paper, rapier"),
-        ("error.svg", "errors against the ODE (rigid)"),
-        ("modes.svg", "contact modes"),
-    ];
-    let mut svgs = vec![];
-    for (file, caption) in names {
-        let p = dir.join(file);
-        let text = std::fs::read_to_string(&p)
-            .map_err(|source| capsim::error::OutputError::Io { path: p, source })?;
-        svgs.push((caption, text));
-    }
-    let figures: Vec<(&str, &str)> = svgs.iter().map(|(c, t)| (*c, t.as_str())).collect();
-    let page = capsim::report::html::validation::case_page(r, cc, &figures);
-    write_atomic(&dir.join(capsim::report::html::validation::CASE_PAGE), page.as_bytes())?;
-    Ok(())
 }
 
 /// `METRIC=LIMIT` pairs of --max / --at-least.

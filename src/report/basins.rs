@@ -1,12 +1,28 @@
-//! Basin outputs: `basins.csv`, `attractors.csv` and `basins.svg` (pure
-//! functions of [`Basins`]).
-
-use std::path::Path;
+//! Basin outputs: `basins.csv`, `attractors.csv`, `basins.svg` and
+//! `index.html` (pure functions of [`Basins`]).
 
 use plotters::prelude::*;
 
 use crate::analysis::basins::Basins;
+use crate::error::OutputError;
+use crate::report::files::Files;
 use crate::report::plot::PALETTE;
+
+/// Every file of `capsim basins`'s directory for the basins `b` of `scene`.
+pub fn files(scene: &str, b: &Basins) -> Result<Files, OutputError> {
+    let mut files = Files::new();
+    files.add("basins.csv", basins_csv(b).map_err(OutputError::encode("basins.csv"))?);
+    files.add("attractors.csv", attractors_csv(b).map_err(OutputError::encode("attractors.csv"))?);
+    files.add("basins.svg", basins_svg(b)?);
+    let page = crate::report::html::figures_index(
+        &format!("capsim basins {scene}"),
+        &[("which attractor each initial condition reaches", "basins.svg")],
+        &files,
+        &[],
+    )?;
+    files.add("index.html", page);
+    Ok(files)
+}
 
 /// `basins.csv`: one row per initial condition.
 pub fn basins_csv(b: &Basins) -> Result<Vec<u8>, csv::Error> {
@@ -58,12 +74,14 @@ pub fn attractors_csv(b: &Basins) -> Result<Vec<u8>, csv::Error> {
 }
 
 /// `basins.svg`: each cell coloured by its attractor (grey: none).
-pub fn basins_svg(path: &Path, b: &Basins) -> Result<(), crate::error::OutputError> {
-    draw_basins(path, b).map_err(super::plot::draw_err(path))
+pub fn basins_svg(b: &Basins) -> Result<String, OutputError> {
+    super::plot::svg_text("basins.svg", (760, 640), |root| draw_basins(root, b))
 }
 
-fn draw_basins(path: &Path, b: &Basins) -> super::plot::DrawResult {
-    let root = SVGBackend::new(path, (760, 640)).into_drawing_area();
+fn draw_basins(
+    root: &DrawingArea<SVGBackend, plotters::coord::Shift>,
+    b: &Basins,
+) -> super::plot::DrawResult {
     root.fill(&WHITE)?;
     let half = |a: &crate::analysis::basins::Axis| {
         if a.n > 1 { 0.5 * (a.to - a.from) / (a.n - 1) as f64 } else { 0.5 }
@@ -79,7 +97,7 @@ fn draw_basins(path: &Path, b: &Basins) -> super::plot::DrawResult {
             )
         })
         .collect();
-    let mut chart = ChartBuilder::on(&root)
+    let mut chart = ChartBuilder::on(root)
         .caption("basins of attraction", ("sans-serif", 16))
         .margin(8)
         .x_label_area_size(32)
@@ -99,6 +117,5 @@ fn draw_basins(path: &Path, b: &Basins) -> super::plot::DrawResult {
         let style = ("sans-serif", 13).into_font().color(&color(Some(k)));
         root.draw(&Text::new(text.clone(), (80, 40 + 16 * k as i32), style))?;
     }
-    root.present()?;
     Ok(())
 }

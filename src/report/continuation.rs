@@ -1,11 +1,42 @@
-//! Continuation outputs: `branch.csv`, `events.csv`, `bifurcation.svg`, and
-//! the Markdown of the paper-claim study (pure functions of the results).
-
-use std::path::Path;
+//! Continuation outputs: `branch.csv`, `events.csv`, `bifurcation.svg`,
+//! `index.html`, and the Markdown of the paper-claim study (pure functions
+//! of the results).
 
 use crate::analysis::continuation::floquet;
 use crate::analysis::continuation::{Branch, ClaimStudy, ClaimVariant, EventKind};
+use crate::error::OutputError;
+use crate::report::files::Files;
 use crate::report::plot;
+
+/// Every file of `capsim continue`'s directory: the branch of `scene`
+/// continued in its `param`, over the brute-force sweep's section points
+/// `dots` (value, θ).
+pub fn files(scene: &str, b: &Branch, dots: &[(f64, f64)]) -> Result<Files, OutputError> {
+    let mut files = Files::new();
+    files.add("branch.csv", branch_csv(b).map_err(OutputError::encode("branch.csv"))?);
+    files.add("events.csv", events_csv(b).map_err(OutputError::encode("events.csv"))?);
+    files.add("bifurcation.svg", bifurcation_svg(b, dots)?);
+    let events = crate::report::html::Table {
+        caption: "events (events.csv)".into(),
+        header: vec!["value".into(), "kind".into(), "detail".into()],
+        rows: b
+            .events
+            .iter()
+            .map(|e| vec![format!("{:.9}", e.value), e.kind.as_str().into(), e.detail()])
+            .collect(),
+    };
+    let page = crate::report::html::figures_index(
+        &format!("capsim continue {scene} in {}", b.param),
+        &[(
+            "the branch over the brute-force sweep (stable solid, unstable dashed)",
+            "bifurcation.svg",
+        )],
+        &files,
+        &[events],
+    )?;
+    files.add("index.html", page);
+    Ok(files)
+}
 
 /// `branch.csv`: one row per branch point.
 pub fn branch_csv(b: &Branch) -> Result<Vec<u8>, csv::Error> {
@@ -58,11 +89,7 @@ pub fn events_csv(b: &Branch) -> Result<Vec<u8>, csv::Error> {
 
 /// `bifurcation.svg`: θ on the section against the parameter, the branch
 /// solid where stable and dashed where not, over the sweep's `dots`.
-pub fn bifurcation_svg(
-    path: &Path,
-    b: &Branch,
-    dots: &[(f64, f64)],
-) -> Result<(), crate::error::OutputError> {
+pub fn bifurcation_svg(b: &Branch, dots: &[(f64, f64)]) -> Result<String, OutputError> {
     let mut segments: Vec<(bool, Vec<(f64, f64)>)> = vec![];
     for p in &b.points {
         let q = (p.value, p.theta_rad);
@@ -78,7 +105,7 @@ pub fn bifurcation_svg(
     }
     let name = b.param.rsplit('.').next().unwrap_or(&b.param);
     let title = format!("period-{} orbit continued in {name} (theta on the section)", b.period);
-    plot::branch_diagram(path, &title, name, "theta [rad]", dots, &segments)
+    plot::branch_diagram("bifurcation.svg", &title, name, "theta [rad]", dots, &segments)
 }
 
 /// Offset in the parameter at which the claim table shows the multipliers

@@ -1,6 +1,5 @@
-//! SVG plots with plotters (SVG backend: no system fonts needed).
-
-use std::path::Path;
+//! SVG plots with plotters (SVG backend: no system fonts needed), rendered
+//! to text; each takes the file name it will have, for its error messages.
 
 use plotters::prelude::*;
 pub use plotters::style::RGBColor;
@@ -107,13 +106,29 @@ fn range(vals: impl Iterator<Item = f64>) -> (f64, f64) {
 }
 
 /// Drawing failures, named by the file being drawn.
-pub(crate) fn draw_err<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> OutputError + '_ {
-    move |e| OutputError::Encode { what: path.display().to_string(), message: e.to_string() }
+pub(crate) fn draw_err<E: std::fmt::Display>(name: &str) -> impl Fn(E) -> OutputError + '_ {
+    move |e| OutputError::Encode { what: name.to_string(), message: e.to_string() }
 }
 
-/// Panels stacked vertically in one SVG at `path`.
-pub fn panels(path: &Path, panels: &[Panel], width: u32) -> Result<(), OutputError> {
-    draw_panels(path, panels, width).map_err(draw_err(path))
+/// The SVG text `draw` makes on a `size` canvas (`name`: the file it is
+/// for, in error messages). Plotters writes it when the backend is dropped.
+pub(crate) fn svg_text(
+    name: &str,
+    size: (u32, u32),
+    draw: impl FnOnce(&DrawingArea<SVGBackend, plotters::coord::Shift>) -> DrawResult,
+) -> Result<String, OutputError> {
+    let mut text = String::new();
+    {
+        let root = SVGBackend::with_string(&mut text, size).into_drawing_area();
+        draw(&root).map_err(draw_err(name))?;
+        root.present().map_err(draw_err(name))?;
+    }
+    Ok(text)
+}
+
+/// Panels stacked vertically in one SVG (`name`: the file it is for).
+pub fn panels(name: &str, panels: &[Panel], width: u32) -> Result<String, OutputError> {
+    svg_text(name, (width, 300 * panels.len() as u32), |root| draw_panels(root, panels))
 }
 
 /// What plotters' SVG backend fails with.
@@ -156,9 +171,10 @@ fn legend<'a, 'b: 'a>(chart: &mut Chart<'a, 'b>) -> DrawResult {
         .draw()
 }
 
-fn draw_panels(path: &Path, panels: &[Panel], width: u32) -> DrawResult {
-    let h = 300 * panels.len() as u32;
-    let root = SVGBackend::new(path, (width, h)).into_drawing_area();
+fn draw_panels(
+    root: &DrawingArea<SVGBackend, plotters::coord::Shift>,
+    panels: &[Panel],
+) -> DrawResult {
     root.fill(&WHITE)?;
     let areas = root.split_evenly((panels.len(), 1));
     for (area, p) in areas.iter().zip(panels) {
@@ -185,7 +201,6 @@ fn draw_panels(path: &Path, panels: &[Panel], width: u32) -> DrawResult {
         }
         legend(&mut chart)?;
     }
-    root.present()?;
     Ok(())
 }
 
@@ -202,17 +217,21 @@ fn mode_color(m: Mode) -> RGBColor {
 /// (start s, end s, mode) of each contact phase.
 pub type Phases = Vec<(f64, f64, Mode)>;
 
-/// Draw an SVG at `path`, one row per engine of its contact phases as coloured bars (blue slip+, orange slip−, red stick), over [0, `t_end`] s.
-pub fn mode_strip(path: &Path, rows: &[(&str, Phases)], t_end: f64) -> Result<(), OutputError> {
-    draw_mode_strip(path, rows, t_end).map_err(draw_err(path))
+/// An SVG (`name`: its file) with one row per engine of its contact phases
+/// as coloured bars (blue slip+, orange slip−, red stick), over [0, `t_end`] s.
+pub fn mode_strip(name: &str, rows: &[(&str, Phases)], t_end: f64) -> Result<String, OutputError> {
+    let h = 60 + 40 * rows.len() as u32;
+    svg_text(name, (900, h), |root| draw_mode_strip(root, rows, t_end))
 }
 
-fn draw_mode_strip(path: &Path, rows: &[(&str, Phases)], t_end: f64) -> DrawResult {
-    let h = 60 + 40 * rows.len() as u32;
-    let root = SVGBackend::new(path, (900, h)).into_drawing_area();
+fn draw_mode_strip(
+    root: &DrawingArea<SVGBackend, plotters::coord::Shift>,
+    rows: &[(&str, Phases)],
+    t_end: f64,
+) -> DrawResult {
     root.fill(&WHITE)?;
     let caption = ("contact mode (blue slip+, orange slip-, red stick)", 14);
-    let mut chart = frame(&root, caption, (8, 28, 90), 0.0..t_end, 0.0..rows.len() as f64)?;
+    let mut chart = frame(root, caption, (8, 28, 90), 0.0..t_end, 0.0..rows.len() as f64)?;
     let names: Vec<String> = rows.iter().map(|r| r.0.to_string()).collect();
     chart
         .configure_mesh()
@@ -237,28 +256,26 @@ fn draw_mode_strip(path: &Path, rows: &[(&str, Phases)], t_end: f64) -> DrawResu
                 .map(|&(a, b, m)| Rectangle::new([(a, y0), (b, y1)], mode_color(m).filled())),
         )?;
     }
-    root.present()?;
     Ok(())
 }
 
-/// A bifurcation diagram: `dots` (brute-force section points) under branch
-/// segments, each drawn solid when `true` (stable) and dashed otherwise.
+/// A bifurcation diagram (`name`: its file): `dots` (brute-force section
+/// points) under branch segments, each drawn solid when `true` (stable) and
+/// dashed otherwise.
 pub fn branch_diagram(
-    path: &Path,
+    name: &str,
     title: &str,
     x_label: &str,
     y_label: &str,
     dots: &[(f64, f64)],
     segments: &[(bool, Vec<(f64, f64)>)],
-) -> Result<(), OutputError> {
-    // The drawing as a closure: plotters' errors are mapped once, below.
-    let draw = || -> DrawResult {
-        let root = SVGBackend::new(path, (900, 420)).into_drawing_area();
+) -> Result<String, OutputError> {
+    svg_text(name, (900, 420), |root| {
         root.fill(&WHITE)?;
         let all = || dots.iter().chain(segments.iter().flat_map(|s| s.1.iter()));
         let (x0, x1) = range(all().map(|q| q.0).filter(|v| v.is_finite()));
         let (y0, y1) = range(all().map(|q| q.1).filter(|v| v.is_finite()));
-        let mut chart = frame(&root, (title, 16), LINE_CHART, x0..x1, y0..y1)?;
+        let mut chart = frame(root, (title, 16), LINE_CHART, x0..x1, y0..y1)?;
         chart.configure_mesh().x_desc(x_label).y_desc(y_label).light_line_style(WHITE).draw()?;
         chart
             .draw_series(
@@ -286,8 +303,6 @@ pub fn branch_diagram(
             }
         }
         legend(&mut chart)?;
-        root.present()?;
         Ok(())
-    };
-    draw().map_err(draw_err(path))
+    })
 }

@@ -195,26 +195,23 @@ fn accuracy_summary(st: &convergence::Study) -> String {
     s
 }
 
-/// The friction grid, threshold and anisotropy sweep for the suite report;
-/// writes its two plots into `out/friction`.
+/// The friction grid, threshold and anisotropy sweep for the suite report,
+/// and its two plots (`friction/anisotropy.svg`, `friction/grid.svg`, for the
+/// directory `out` that the report links to).
 pub fn friction_section(
     out: &std::path::Path,
     st: &friction::FrictionStudy,
-) -> Result<String, crate::error::OutputError> {
+) -> Result<(String, crate::report::files::Files), crate::error::OutputError> {
     use crate::report::plot::{self, Panel, Series};
     let (rows, threshold, aniso) = (&st.grid, st.threshold, &st.anisotropy);
-    let dir = out.join("friction");
-    std::fs::create_dir_all(&dir)
-        .map_err(|source| crate::error::OutputError::Io { path: dir.clone(), source })?;
-    let p = dir.join("anisotropy.svg");
+    let mut files = crate::report::files::Files::new();
     let panel = Panel::lines(
         "anisotropic floor: average velocity against mu- / mu+ (mu+ = 0.01)",
         "mu- / mu+",
         "avg velocity [m/s]",
         vec![Series::new("ODE", aniso.to_vec(), plot::BLUE_)],
     );
-    plot::panels(&p, &[panel], 800)?;
-    let p = dir.join("grid.svg");
+    files.add("friction/anisotropy.svg", plot::panels("anisotropy.svg", &[panel], 800)?);
     let mut panels = vec![];
     for sc in friction::GRID_SCENES {
         for h in friction::GRID_H {
@@ -235,7 +232,7 @@ pub fn friction_section(
             panels.push(Panel::lines(title, "mu", "net x [m]", series));
         }
     }
-    plot::panels(&p, &panels, 800)?;
+    files.add("friction/grid.svg", plot::panels("grid.svg", &panels, 800)?);
     let rel = out.strip_prefix("validation").map_or(out.to_path_buf(), |p| p.to_path_buf());
     let mut s = friction_markdown(
         rows,
@@ -244,7 +241,7 @@ pub fn friction_section(
         &format!("{}/friction/anisotropy.svg", rel.display()),
     );
     s.push_str(&format!("![friction grid]({}/friction/grid.svg)\n", rel.display()));
-    Ok(s)
+    Ok((s, files))
 }
 
 /// The friction section's text: the regression grid (ODE and rapier rows

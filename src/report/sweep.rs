@@ -2,25 +2,22 @@
 //! manifest, bifurcation plots, heat maps, index.html), rendered from its
 //! points. Staging, reading back and merging are `analysis::sweep_store`.
 
-use std::fs;
-use std::path::Path;
-
 use plotters::prelude::*;
 use plotters::style::colors::colormaps::ViridisRGB;
 
 use crate::analysis::poincare::{Section, SectionPoint};
 use crate::analysis::sweep::{Manifest, SweepPoint, map_csv, poincare_csv, sweep_csv_with};
 use crate::error::OutputError;
+use crate::report::files::Files;
 use crate::report::plot::{self, Panel, Series};
-use crate::study::StudyError;
-
-fn io(path: &Path) -> impl FnOnce(std::io::Error) -> StudyError + '_ {
-    move |source| StudyError::Output(OutputError::Io { path: path.to_path_buf(), source })
-}
 
 /// `bifurcation.svg` (θ and ẋ section points against the parameter) and
-/// `avg_velocity.svg` in `out`.
-pub fn sweep_plots(out: &Path, points: &[SweepPoint], param: &str) -> Result<(), OutputError> {
+/// `avg_velocity.svg`, added to `files`.
+pub fn sweep_plots(
+    files: &mut Files,
+    points: &[SweepPoint],
+    param: &str,
+) -> Result<(), OutputError> {
     let name = param.rsplit('.').next().unwrap_or(param);
     let dots = |f: fn(&SectionPoint) -> f64| -> Vec<(f64, f64)> {
         points.iter().flat_map(|p| p.section.points.iter().map(move |q| (p.value, f(q)))).collect()
@@ -37,8 +34,7 @@ pub fn sweep_plots(out: &Path, points: &[SweepPoint], param: &str) -> Result<(),
             Series::new("x_dot", dots(|q| q.x_dot_m_s), plot::ORANGE_),
         ),
     ];
-    let p = out.join("bifurcation.svg");
-    plot::panels(&p, &bif, 900)?;
+    files.add("bifurcation.svg", plot::panels("bifurcation.svg", &bif, 900)?);
     let avg = points.iter().map(|p| (p.value, p.section.avg_velocity_m_s)).collect();
     let vel = [Panel::lines(
         format!("average velocity against {name}"),
@@ -46,8 +42,7 @@ pub fn sweep_plots(out: &Path, points: &[SweepPoint], param: &str) -> Result<(),
         "avg velocity [m/s]",
         vec![Series::new("avg velocity", avg, plot::GREEN_)],
     )];
-    let p = out.join("avg_velocity.svg");
-    plot::panels(&p, &vel, 900)?;
+    files.add("avg_velocity.svg", plot::panels("avg_velocity.svg", &vel, 900)?);
     Ok(())
 }
 
@@ -60,9 +55,10 @@ struct Heat<'a> {
 }
 
 /// The regime map's heat maps: `map_avg_velocity.svg`, `map_stick_fraction.svg`
-/// and `map_period.svg` (period; grey = no period up to the longest looked for).
+/// and `map_period.svg` (period; grey = no period up to the longest looked
+/// for), added to `files`.
 pub fn map_plots(
-    out: &Path,
+    files: &mut Files,
     points: &[SweepPoint],
     (param, param2): (&str, &str),
     (values, values2): (&[f64], &[f64]),
@@ -81,9 +77,10 @@ pub fn map_plots(
         },
     ];
     for h in &heats {
-        let path = out.join(h.file);
-        heat_map(&path, points, h, (param, param2), (values, values2))
-            .map_err(plot::draw_err(&path))?;
+        let svg = plot::svg_text(h.file, (800, 700), |root| {
+            heat_map(root, points, h, (param, param2), (values, values2))
+        })?;
+        files.add(h.file, svg);
     }
     Ok(())
 }
@@ -95,7 +92,7 @@ fn cell_edges(v: &[f64]) -> Vec<f64> {
 }
 
 fn heat_map(
-    path: &Path,
+    root: &DrawingArea<SVGBackend, plotters::coord::Shift>,
     points: &[SweepPoint],
     h: &Heat,
     (param, param2): (&str, &str),
@@ -109,14 +106,13 @@ fn heat_map(
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
     let (x0, x1) = (e1[0].min(e1[e1.len() - 1]), e1[0].max(e1[e1.len() - 1]));
     let (y0, y1) = (e2[0].min(e2[e2.len() - 1]), e2[0].max(e2[e2.len() - 1]));
-    let root = SVGBackend::new(path, (800, 700)).into_drawing_area();
     root.fill(&WHITE)?;
     let caption = if lo.is_finite() {
         format!("{}: {lo:.4e} (dark) to {hi:.4e} (yellow); grey = none", h.title)
     } else {
         format!("{}: no finite values", h.title)
     };
-    let mut chart = plot::frame(&root, (&caption, 16), (10, 40, 60), x0..x1, y0..y1)?;
+    let mut chart = plot::frame(root, (&caption, 16), (10, 40, 60), x0..x1, y0..y1)?;
     chart.configure_mesh().x_desc(param).y_desc(param2).disable_mesh().draw()?;
     let n2 = values2.len().max(1);
     chart.draw_series(points.iter().zip(&vals).map(|(p, &v)| {
@@ -129,7 +125,6 @@ fn heat_map(
         };
         Rectangle::new([(e1[i], e2[j]), (e1[i + 1], e2[j + 1])], color.filled())
     }))?;
-    root.present()?;
     Ok(())
 }
 
@@ -145,41 +140,42 @@ pub struct SweepOutput<'a> {
 }
 
 impl SweepOutput<'_> {
-    /// Write every file into `dir` (a fresh staging directory).
-    pub fn write(&self, dir: &Path) -> Result<(), StudyError> {
+    /// Every file of the directory, rendered.
+    pub fn files(&self) -> Result<Files, OutputError> {
         let m = self.manifest;
-        let put = |name: &str, bytes: &[u8]| fs::write(dir.join(name), bytes).map_err(io(dir));
-        let json = serde_json::to_vec_pretty(m)
-            .map_err(|source| OutputError::Json { path: dir.join("manifest.json"), source })?;
-        put("manifest.json", &json)?;
+        let mut files = Files::new();
+        let json = serde_json::to_vec_pretty(m).map_err(OutputError::encode("manifest.json"))?;
+        files.add("manifest.json", json);
         let sweep = sweep_csv_with(self.points, &m.param, m.param2.as_deref())
             .map_err(OutputError::encode("sweep.csv"))?;
-        put("sweep.csv", &sweep)?;
-        put(
+        files.add("sweep.csv", sweep);
+        files.add(
             "poincare.csv",
-            &poincare_csv(self.points).map_err(OutputError::encode("poincare.csv"))?,
-        )?;
+            poincare_csv(self.points).map_err(OutputError::encode("poincare.csv"))?,
+        );
         if let (Some(q), Some(grid)) = (&m.param2, self.grid) {
-            put("map.csv", &map_csv(self.points).map_err(OutputError::encode("map.csv"))?)?;
+            files.add("map.csv", map_csv(self.points).map_err(OutputError::encode("map.csv"))?);
             if m.complete {
-                map_plots(dir, self.points, (&m.param, q), grid)?;
+                map_plots(&mut files, self.points, (&m.param, q), grid)?;
                 let figs = [
                     ("average velocity", "map_avg_velocity.svg"),
                     ("stick fraction", "map_stick_fraction.svg"),
                     ("period", "map_period.svg"),
                 ];
                 let title = format!("capsim regime map: {} × {q} ({})", m.param, m.scene);
-                crate::report::html::write_figures_index(dir, &title, &figs, &[])?;
+                let page = crate::report::html::figures_index(&title, &figs, &files, &[])?;
+                files.add("index.html", page);
             }
         } else if m.complete {
-            sweep_plots(dir, self.points, &m.param)?;
+            sweep_plots(&mut files, self.points, &m.param)?;
             let figs = [
                 ("Poincaré section against the parameter", "bifurcation.svg"),
                 ("average velocity", "avg_velocity.svg"),
             ];
             let title = format!("capsim sweep: {} ({})", m.param, m.scene);
-            crate::report::html::write_figures_index(dir, &title, &figs, &[])?;
+            let page = crate::report::html::figures_index(&title, &figs, &files, &[])?;
+            files.add("index.html", page);
         }
-        Ok(())
+        Ok(files)
     }
 }

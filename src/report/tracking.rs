@@ -3,15 +3,15 @@
 //! Fig. 14 SVGs and track.json.
 
 use std::fmt::Write as _;
-use std::path::Path;
 
 use super::markdown::table;
 use crate::engine::Engine;
 use crate::error::OutputError;
 use crate::model::NormalForce;
+use crate::report::files::Files;
 use crate::report::plot::{self, Panel, Series};
 use crate::study::tracking::{Fig14, TrackingCase, TrackingStudy};
-use crate::trace::csv::{csv_bytes, write_atomic};
+use crate::trace::csv::csv_bytes;
 
 /// The paper's Fig. 14 numbers over five cycles: (travel cm, max |T| N m, max θ rad, energy J).
 const PAPER: [(&str, [f64; 4]); 2] =
@@ -234,10 +234,9 @@ fn percent(v: f64) -> String {
     if v.abs() >= 0.01 { format!("{v:.3}") } else { crate::report::markdown::e(v) }
 }
 
-/// Margins CSVs, Fig. 14 SVGs (the `rigid` cases) and track.json in `out`.
-pub fn write_files(st: &TrackingStudy, out: &Path) -> Result<(), OutputError> {
-    std::fs::create_dir_all(out)
-        .map_err(|source| OutputError::Io { path: out.to_path_buf(), source })?;
+/// Margins CSVs, Fig. 14 SVGs (the `rigid` cases) and track.json.
+pub fn files(st: &TrackingStudy) -> Result<Files, OutputError> {
+    let mut files = Files::new();
     let mut json = vec![];
     for c in &st.cases {
         let nf = nf_name(c.normal_force);
@@ -247,7 +246,8 @@ pub fn write_files(st: &TrackingStudy, out: &Path) -> Result<(), OutputError> {
         for (t, n, m) in &c.constraints.margins {
             rows.push(vec![t.to_string(), n.to_string(), m.to_string()]);
         }
-        write_atomic(&out.join(&name), &csv_bytes(&rows).map_err(OutputError::encode(&name))?)?;
+        let csv = csv_bytes(&rows).map_err(OutputError::encode(&name))?;
+        files.add(name, csv);
         json.push(
             serde_json::json!({"scene": c.scene, "normal_force": nf, "constraints": c.constraints}),
         );
@@ -255,15 +255,18 @@ pub fn write_files(st: &TrackingStudy, out: &Path) -> Result<(), OutputError> {
             json.push(serde_json::json!({"scene": c.scene, "normal_force": nf, "engine": r.engine.name(), "cycles": r.cycles, "energy_residual_rel": r.energy_residual_rel}));
         }
         if c.normal_force == NormalForce::Rigid {
-            figure14(out, &c.scene, &c.fig14)?;
+            let name = format!("{}-fig14.svg", c.scene);
+            let svg = figure14(&name, &c.scene, &c.fig14)?;
+            files.add(name, svg);
         }
     }
     let bytes = serde_json::to_vec_pretty(&json).map_err(OutputError::encode("track.json"))?;
-    write_atomic(&out.join("track.json"), &bytes)
+    files.add("track.json", bytes);
+    Ok(files)
 }
 
 /// Fig. 14 (a–d): displacement and torque over one and five cycles; θ_d against θ.
-fn figure14(out: &Path, scene: &str, f: &Fig14) -> Result<(), OutputError> {
+fn figure14(file: &str, scene: &str, f: &Fig14) -> Result<String, OutputError> {
     let n_one = f.t_s.iter().take_while(|&&t| t <= f.period_s).count();
     let pts = |ys: &[f64], k: f64, n: usize| -> Vec<(f64, f64)> {
         f.t_s.iter().zip(ys).take(n).map(|(&t, &y)| (t, y * k)).collect()
@@ -290,7 +293,7 @@ fn figure14(out: &Path, scene: &str, f: &Fig14) -> Result<(), OutputError> {
             line("theta", pts(&f.theta_rad, 1.0, n_one), plot::ORANGE_),
         ],
     ));
-    plot::panels(&out.join(format!("{scene}-fig14.svg")), &panels, 900)
+    plot::panels(file, &panels, 900)
 }
 
 #[cfg(test)]

@@ -1,12 +1,11 @@
-//! Writing a case's outputs: report.md, metrics.json and its SVG plots.
+//! A case's outputs (report.md, metrics.json, its SVG plots, report.html)
+//! and a convergence study's, rendered.
 
-use std::path::Path;
-
+use super::files::Files;
 use super::markdown;
 use super::plot::{self, Panel, Series};
 use crate::error::OutputError;
 use crate::trace::Trace;
-use crate::trace::csv::write_atomic;
 use crate::validate::convergence::Study;
 use crate::validate::{CaseResult, CrossCheck};
 
@@ -19,27 +18,30 @@ fn series<'a>(
     Series { name, points: t.samples.iter().map(|s| (s.t_s, f(s))).collect(), color: c }
 }
 
-/// `DIR/JSON_NAME` (every number) and the Markdown `DIR/MD_NAME` beside it.
-fn write_json_md(
-    dir: &Path,
+/// `JSON_NAME` (every number) and the Markdown `MD_NAME` beside it.
+fn json_md(
     (json_name, md_name): (&str, &str),
     value: &impl serde::Serialize,
-    md: &str,
-) -> Result<(), OutputError> {
-    std::fs::create_dir_all(dir)
-        .map_err(|source| OutputError::Io { path: dir.to_path_buf(), source })?;
-    let json_path = dir.join(json_name);
-    let json = serde_json::to_vec_pretty(value)
-        .map_err(|source| OutputError::Json { path: json_path.clone(), source })?;
-    write_atomic(&json_path, &json)?;
-    write_atomic(&dir.join(md_name), md.as_bytes())
+    md: String,
+) -> Result<Files, OutputError> {
+    let mut files = Files::new();
+    files.add(json_name, serde_json::to_vec_pretty(value).map_err(OutputError::encode(json_name))?);
+    files.add(md_name, md);
+    Ok(files)
 }
 
-/// Write a case's `metrics.json`, `report.md` and its overlay and error plots into `dir`.
-pub fn write_case(dir: &Path, r: &CaseResult, cc: &CrossCheck) -> Result<(), OutputError> {
-    write_json_md(dir, ("metrics.json", "report.md"), r, &markdown::case_report(r))?;
+/// The figures of a case's page (file, caption), in page order.
+const CASE_FIGURES: [(&str, &str); 3] = [
+    ("overlay.svg", "θ and x: ODE rigid, ODE paper, rapier"),
+    ("error.svg", "errors against the ODE (rigid)"),
+    ("modes.svg", "contact modes"),
+];
 
-    let p = dir.join("overlay.svg");
+/// A case's `metrics.json`, `report.md`, its overlay, error and mode plots,
+/// and its `report.html` with them inlined.
+pub fn case_files(r: &CaseResult, cc: &CrossCheck) -> Result<Files, OutputError> {
+    let mut files = json_md(("metrics.json", "report.md"), r, markdown::case_report(r))?;
+
     let engines = [
         ("ODE rigid", &cc.rigid, plot::BLUE_),
         ("ODE paper", &cc.paper, plot::GREEN_),
@@ -51,9 +53,8 @@ pub fn write_case(dir: &Path, r: &CaseResult, cc: &CrossCheck) -> Result<(), Out
     };
     let theta = overlay("pendulum angle", "theta [rad]", |s| s.theta_rad);
     let x = overlay("capsule displacement", "x [m]", |s| s.x_m);
-    plot::panels(&p, &[theta, x], 900)?;
+    files.add("overlay.svg", plot::panels("overlay.svg", &[theta, x], 900)?);
 
-    let p = dir.join("error.svg");
     let diff = |f: fn(&crate::trace::Sample) -> f64, other: &Trace| -> Vec<(f64, f64)> {
         cc.rigid
             .samples
@@ -69,30 +70,31 @@ pub fn write_case(dir: &Path, r: &CaseResult, cc: &CrossCheck) -> Result<(), Out
         ];
         Panel::lines(title, "t [s]", unit, series).log_y()
     };
-    plot::panels(
-        &p,
-        &[
-            err("error in theta", "|dtheta| [rad]", |s| s.theta_rad),
-            err("error in x", "|dx| [m]", |s| s.x_m),
-        ],
-        900,
-    )?;
+    let errors = [
+        err("error in theta", "|dtheta| [rad]", |s| s.theta_rad),
+        err("error in x", "|dx| [m]", |s| s.x_m),
+    ];
+    files.add("error.svg", plot::panels("error.svg", &errors, 900)?);
 
-    let p = dir.join("modes.svg");
     let t_end = cc.rigid.last().map_or(1.0, |s| s.t_s);
     let rows = vec![
         ("ODE rigid", cc.rigid.phases()),
         ("ODE paper", cc.paper.phases()),
         ("rapier", cc.rapier.phases()),
     ];
-    plot::mode_strip(&p, &rows, t_end)?;
-    Ok(())
+    files.add("modes.svg", plot::mode_strip("modes.svg", &rows, t_end)?);
+    let figures = CASE_FIGURES
+        .iter()
+        .map(|(file, caption)| Ok((*caption, files.text(file)?)))
+        .collect::<Result<Vec<_>, OutputError>>()?;
+    let page = super::html::validation::case_page(r, cc, &figures);
+    files.add(super::html::validation::CASE_PAGE, page);
+    Ok(files)
 }
 
-/// Write a convergence study's `convergence.json`, `convergence.md` and plot into `dir`.
-pub fn write_convergence(dir: &Path, st: &Study) -> Result<(), OutputError> {
-    write_json_md(dir, ("convergence.json", "convergence.md"), st, &markdown::convergence(st))?;
-    let p = dir.join("convergence.svg");
+/// A convergence study's `convergence.json`, `convergence.md` and plot.
+pub fn convergence_files(st: &Study) -> Result<Files, OutputError> {
+    let mut files = json_md(("convergence.json", "convergence.md"), st, markdown::convergence(st))?;
     let mut th = vec![];
     let mut xs = vec![];
     for (i, ss) in crate::validate::convergence::SUBSTEPS.iter().enumerate() {
@@ -122,6 +124,6 @@ pub fn write_convergence(dir: &Path, st: &Study) -> Result<(), OutputError> {
         Panel::lines("rapier vs ODE: max |dtheta|", x_label, "max |dtheta| [rad]", th).log_y(),
         Panel::lines("rapier vs ODE: |dx(T)|", x_label, "|dx(T)| [m]", xs).log_y(),
     ];
-    plot::panels(&p, &panels, 800)?;
-    Ok(())
+    files.add("convergence.svg", plot::panels("convergence.svg", &panels, 800)?);
+    Ok(files)
 }

@@ -55,6 +55,15 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
     write_atomic_in(path, bytes)
 }
 
+/// Each of `files` into `dir` (made if missing), each file atomically.
+pub fn write_files(dir: &Path, files: &crate::report::files::Files) -> Result<(), OutputError> {
+    fs::create_dir_all(dir).map_err(io(dir))?;
+    for (name, bytes) in files.iter() {
+        write_atomic(&dir.join(name), bytes)?;
+    }
+    Ok(())
+}
+
 /// [`write_atomic`] into a directory that must exist already (a run's
 /// private directory: if an interrupt removed it, this fails rather than
 /// making it again).

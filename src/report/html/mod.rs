@@ -2,8 +2,8 @@
 //! network access, that opens from `file://`.
 //!
 //! Every function here is a pure function of typed results (traces, their
-//! summaries, the robot's [`ModelCard`]) returning a `String`; the CLI writes it
-//! with [`crate::trace::csv::write_atomic`].
+//! summaries, the robot's [`ModelCard`], rendered SVG text) returning a
+//! `String`; the CLI writes it with [`crate::trace::csv::write_atomic`].
 //!
 //! * [`run_page`]: the animation of the robot drawn from the traces (decimated
 //!   to [`anim::FRAME_RATE_HZ`] frames per second of robot time), plots under
@@ -22,7 +22,7 @@ use std::fmt::Write;
 use crate::model::ModelCard;
 use crate::trace::{Summary, Trace};
 
-pub use page::{figures_page, run_page, write_figures_index};
+pub use page::{figures_index, figures_page, run_page};
 
 /// One engine's run on the page: a label (e.g. `ode`, `rapier`, `ODE rigid`),
 /// its trace and its summary. The first run is drawn solid, the others as

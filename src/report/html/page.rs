@@ -56,26 +56,20 @@ pub fn figures_page(title: &str, figures: &[(&str, &str)], tables: &[Table]) -> 
     s
 }
 
-/// `dir/index.html`: the SVG files `figures` (caption, file name in `dir`,
-/// already written) inlined on one self-contained page with `tables`.
-pub fn write_figures_index(
-    dir: &std::path::Path,
+/// A page of the rendered SVG `figures` (caption, file name in `files`)
+/// inlined with `tables`: a sweep's, a continuation's or a basin map's
+/// `index.html`.
+pub fn figures_index(
     title: &str,
     figures: &[(&str, &str)],
+    files: &crate::report::files::Files,
     tables: &[Table],
-) -> Result<(), crate::error::OutputError> {
-    let mut svgs = vec![];
-    for (caption, file) in figures {
-        let path = dir.join(file);
-        let svg = std::fs::read_to_string(&path)
-            .map_err(|source| crate::error::OutputError::Io { path, source })?;
-        svgs.push((*caption, svg));
-    }
-    let figs: Vec<(&str, &str)> = svgs.iter().map(|(c, s)| (*c, s.as_str())).collect();
-    crate::trace::csv::write_atomic(
-        &dir.join("index.html"),
-        figures_page(title, &figs, tables).as_bytes(),
-    )
+) -> Result<String, crate::error::OutputError> {
+    let figs = figures
+        .iter()
+        .map(|(caption, name)| Ok((*caption, files.text(name)?)))
+        .collect::<Result<Vec<_>, crate::error::OutputError>>()?;
+    Ok(figures_page(title, &figs, tables))
 }
 
 /// The earliest and the latest sample time over all runs.
