@@ -9,6 +9,7 @@
 pub mod analysis;
 pub mod bench;
 pub mod control;
+pub mod cpu_time;
 pub mod engine;
 pub mod error;
 pub mod export;

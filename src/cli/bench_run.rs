@@ -52,7 +52,7 @@ pub fn process_vs_solve(repeats: usize) -> Result<String, CliError> {
     // Warm-up: the binary in the page cache, the output directory made.
     one_process(&exe, &out)?;
     let (mut p, mut r, mut s, mut a) = (vec![], vec![], vec![], vec![]);
-    let cpu0 = capsim::bench::children_cpu_seconds();
+    let cpu0 = capsim::cpu_time::children_cpu_seconds();
     let result = (0..repeats.max(1)).try_for_each(|i| {
         p.push(one_process(&exe, &scratch.join(format!("fresh-{i}")))?);
         r.push(one_process(&exe, &out)?);
@@ -65,7 +65,7 @@ pub fn process_vs_solve(repeats: usize) -> Result<String, CliError> {
         Ok::<(), CliError>(())
     });
     let runs = (p.len() + r.len()).max(1) as f64;
-    let cpu = capsim::bench::children_cpu_seconds().zip(cpu0).map(|(b, a0)| (b - a0) / runs);
+    let cpu = capsim::cpu_time::children_cpu_seconds().zip(cpu0).map(|(b, a0)| (b - a0) / runs);
     let _ = std::fs::remove_dir_all(&scratch);
     result?;
     let (p, r, s, a) = (median(&mut p), median(&mut r), median(&mut s), median(&mut a));

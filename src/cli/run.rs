@@ -200,7 +200,7 @@ pub fn run(a: RunArgs) -> Result<ExitCode, CliError> {
     }
     super::output::commit(unit, &names)?;
     stages.mark("results committed (moved into place together)");
-    stages.cpu("the main thread (from the start of the process)", capsim::bench::thread_cpu_s());
+    stages.cpu("the main thread (from the start of the process)", capsim::cpu_time::thread_cpu_s());
     stages.print();
     let mut code = ExitCode::SUCCESS;
     if a_html && !quiet {

@@ -201,7 +201,7 @@ fn write_batches(
         }
     }
     f.sync_data()?;
-    Ok(crate::bench::thread_cpu_s())
+    Ok(crate::cpu_time::thread_cpu_s())
 }
 
 /// Ask the kernel to start writing bytes `from..to` of `f` to disk without
