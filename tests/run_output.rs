@@ -209,3 +209,24 @@ fn messages_name_what_the_user_typed() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("bad.toml:1:") && err.contains("not UTF-8"), "{err}");
 }
+
+/// A run killed earlier under the process id this one gets (ids repeat in
+/// containers and batch jobs) left its private directory behind: the next
+/// run with that id removes it under the lock and goes on.
+#[cfg(unix)]
+#[test]
+fn a_private_directory_left_under_the_same_process_id_does_not_block_a_run() {
+    let out = tmp("stale-pid");
+    std::fs::create_dir_all(&out).unwrap();
+    // `exec` keeps the shell's process id, so the names are the run's own.
+    let script = format!(
+        "for n in 0 1 2 3; do mkdir -p '{0}/.run.'$$.$n.tmp/ode; done; exec '{1}' run \
+         paper-fig6-rho0.9 -q --out '{0}' --set run.duration_periods=2",
+        out.display(),
+        env!("CARGO_BIN_EXE_capsim")
+    );
+    let o = Command::new("sh").args(["-c", &script]).output().expect("sh runs");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(out.join("ode/trace.csv").is_file());
+    let _ = std::fs::remove_dir_all(&out);
+}

@@ -36,19 +36,35 @@ impl RunDir {
         let created_dir = !dir.exists();
         let refused = OutputError::out_dir;
         fs::create_dir_all(dir).map_err(refused(dir))?;
+        // A directory this call made goes again if the lock cannot be had.
+        let undo = |e: OutputError| {
+            if created_dir {
+                let _ = fs::remove_dir(dir);
+            }
+            e
+        };
         let lock_path = dir.join(LOCK_NAME);
         let lock = fs::OpenOptions::new()
             .create(true)
             .truncate(false)
             .write(true)
             .open(&lock_path)
-            .map_err(refused(dir))?;
+            .map_err(|e| undo(refused(dir)(e)))?;
         if lock.try_lock().is_err() {
-            return Err(OutputError::Busy { path: dir.to_path_buf() });
+            return Err(undo(OutputError::Busy { path: dir.to_path_buf() }));
         }
         let tmp = crate::trace::csv::private_sibling(&dir.join("run"), "tmp");
-        fs::create_dir(&tmp).map_err(refused(dir))?;
-        Ok(RunDir { dir: dir.to_path_buf(), tmp, lock: Some(lock), created_dir, done: false })
+        // From here on `Drop` removes the lock file and what this run made.
+        let unit =
+            RunDir { dir: dir.to_path_buf(), tmp, lock: Some(lock), created_dir, done: false };
+        // A run killed earlier under the same process id (ids repeat in
+        // containers and batch jobs) left this name behind: the lock says no
+        // live run owns it.
+        if unit.tmp.exists() {
+            fs::remove_dir_all(&unit.tmp).map_err(io(&unit.tmp))?;
+        }
+        fs::create_dir(&unit.tmp).map_err(refused(dir))?;
+        Ok(unit)
     }
 
     /// The private temporary directory (for a signal handler to remove).
