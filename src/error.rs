@@ -170,6 +170,26 @@ pub enum OutputError {
     },
 }
 
+/// Whether an I/O error of `kind` on a path the user gave says the path
+/// cannot be written there (a parent that is a file, a read-only or pseudo
+/// file system, no permission), rather than that the system failed.
+pub fn path_at_fault(kind: std::io::ErrorKind) -> bool {
+    use std::io::ErrorKind as K;
+    matches!(
+        kind,
+        K::PermissionDenied
+            | K::NotADirectory
+            | K::IsADirectory
+            | K::ReadOnlyFilesystem
+            | K::NotFound
+            | K::AlreadyExists
+            | K::InvalidInput
+            | K::InvalidFilename
+            | K::Unsupported
+            | K::CrossesDevices
+    )
+}
+
 impl OutputError {
     /// True when the user's choice of output is at fault (exit code 2).
     pub fn is_bad_input(&self) -> bool {
@@ -186,19 +206,12 @@ impl OutputError {
     /// staging beside it): the user's choice of `out` when the system says
     /// the path cannot hold it, else a plain I/O failure (exit code 1).
     pub fn out_dir(out: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
-        use std::io::ErrorKind as K;
-        move |source| match source.kind() {
-            K::PermissionDenied
-            | K::NotADirectory
-            | K::IsADirectory
-            | K::ReadOnlyFilesystem
-            | K::NotFound
-            | K::AlreadyExists
-            | K::InvalidInput
-            | K::InvalidFilename
-            | K::Unsupported
-            | K::CrossesDevices => OutputError::OutDir { path: out.to_path_buf(), source },
-            _ => OutputError::Io { path: out.to_path_buf(), source },
+        move |source| {
+            if path_at_fault(source.kind()) {
+                OutputError::OutDir { path: out.to_path_buf(), source }
+            } else {
+                OutputError::Io { path: out.to_path_buf(), source }
+            }
         }
     }
 

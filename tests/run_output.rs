@@ -230,3 +230,36 @@ fn a_private_directory_left_under_the_same_process_id_does_not_block_a_run() {
     assert!(out.join("ode/trace.csv").is_file());
     let _ = std::fs::remove_dir_all(&out);
 }
+
+/// `plot` has no run directory: an interrupt during its solve exits 130 or
+/// 143 with a message, and the plots of an earlier call stay as they were.
+#[cfg(unix)]
+#[test]
+fn an_interrupted_plot_exits_with_the_signals_code_and_keeps_earlier_plots() {
+    let out = tmp("plot-signal");
+    let plot = |periods: &str| {
+        let args = ["plot", "paper-fig6-rho0.9", "--out", out.to_str().unwrap(), "--set"];
+        let mut c = Command::new(env!("CARGO_BIN_EXE_capsim"));
+        c.args(args).arg(format!("run.duration_periods={periods}"));
+        c.args(["--set", "run.output_interval_s=1"]);
+        c.stdout(Stdio::null()).stderr(Stdio::piped());
+        c
+    };
+    let first = plot("2").output().unwrap();
+    assert!(first.status.success(), "{}", String::from_utf8_lossy(&first.stderr));
+    let before = snapshot(&out);
+    for (signal, code) in [("INT", 130), ("TERM", 143)] {
+        let child = plot("100000").spawn().unwrap();
+        // Long enough to be past the start and into the solve.
+        std::thread::sleep(Duration::from_millis(300));
+        let kill =
+            Command::new("kill").args([&format!("-{signal}"), &child.id().to_string()]).status();
+        assert!(kill.unwrap().success());
+        let o = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(code), "{err}");
+        assert!(err.starts_with("interrupted"), "{err}");
+        assert_unchanged(&snapshot(&out), &before, &format!("SIG{signal}"));
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}

@@ -221,3 +221,45 @@ fn an_out_that_cannot_be_a_directory_is_bad_input_everywhere() {
         }
     }
 }
+
+/// A bad output path of the commands without a run directory is refused
+/// before the work (claims takes seconds otherwise), with exit 2 and one
+/// line naming the flag.
+#[cfg(target_os = "linux")]
+#[test]
+fn outputs_of_every_command_are_checked_before_the_work() {
+    let commands: [&[&str]; 7] = [
+        &["plot", "paper-fig6-rho0.9", "--out", "/dev/null/x"],
+        &["track", "table1-tracking", "--out", "/dev/null/x"],
+        &["validate", "paper-fig6-rho0.9", "--out", "/dev/null/x"],
+        &["validate", "paper-fig6-rho0.9", "--out", "/tmp", "--report", "/dev/null/r.md"],
+        &["claims", "--out", "/dev/null/claims.md"],
+        &["claims", "--out", "/tmp"],
+        &["man", "--out", "/proc/capsim-man"],
+    ];
+    for c in commands {
+        let (code, err) = capsim(c);
+        assert_eq!(code, Some(2), "{c:?}: {err}");
+        let flag = if c.contains(&"--report") { "--report" } else { "--out" };
+        assert!(err.starts_with(&format!("error: {flag} ")), "{c:?}: {err}");
+        assert_eq!(err.lines().count(), 1, "{c:?}: {err}");
+    }
+}
+
+/// What clap refuses is one line too (the valid values kept), and text the
+/// user typed with a newline in it is shown escaped, not as a second line.
+#[test]
+fn every_error_is_one_line() {
+    let cases: [(&[&str], &str); 4] = [
+        (&["run", "paper-fig6-rho0.9", "--engine", "bogus"], "possible values: ode, rapier, both"),
+        (&["run"], "<SCENE>"),
+        (&["bogus-command"], "bogus-command"),
+        (&["run", "no-such\nscene"], "no-such\\nscene"),
+    ];
+    for (args, needle) in cases {
+        let (code, err) = capsim(args);
+        assert_eq!(code, Some(2), "{args:?}: {err}");
+        assert_eq!(err.lines().count(), 1, "{args:?}: {err}");
+        assert!(err.starts_with("error: ") && err.contains(needle), "{args:?}: {err}");
+    }
+}

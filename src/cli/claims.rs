@@ -14,6 +14,9 @@ pub struct ClaimsArgs {
 }
 
 pub fn claims_cmd(a: ClaimsArgs) -> Result<ExitCode, CliError> {
+    if let Some(path) = &a.out {
+        super::output::check_file("--out", path)?;
+    }
     let inputs = ClaimsInputs::load()?;
     let study = claims(&inputs)?;
     let text = capsim::report::claims::markdown(&study);

@@ -61,6 +61,7 @@ pub fn man(a: ManArgs) -> Result<ExitCode, CliError> {
             .map_err(|source| OutputError::Io { path: "<stdout>".into(), source })?;
         return Ok(ExitCode::SUCCESS);
     };
+    super::output::check_dir("--out", &dir)?;
     let mut all = vec![("capsim.1".to_string(), render(&cmd))];
     pages(&cmd, &mut all);
     for (file, bytes) in &all {

@@ -55,7 +55,15 @@ pub fn install() {
                         let _ = std::fs::remove_file(p);
                     }
                 }
-                eprintln!("interrupted: nothing written; earlier results are unchanged");
+                if paths.is_empty() {
+                    // A command without a run directory (plot, validate, …):
+                    // its files are written whole, each, under `hold`.
+                    eprintln!(
+                        "interrupted: stopped before the end; any file it had written is complete"
+                    );
+                } else {
+                    eprintln!("interrupted: nothing written; earlier results are unchanged");
+                }
                 std::process::exit(128 + sig);
             }
         });

@@ -167,10 +167,24 @@ fn command() -> clap::Command {
 
 pub fn main() -> ExitCode {
     stages::start();
-    let cli = match Cli::from_arg_matches(&command().get_matches()) {
+    let parsed = command().try_get_matches().and_then(|m| Cli::from_arg_matches(&m));
+    let cli = match parsed {
         Ok(cli) => cli,
-        Err(e) => e.exit(),
+        Err(e) => return error::usage_error(e),
     };
+    // The commands that write as they go or at the end, without a run
+    // directory of their own (run, continue and basins install the handler
+    // with it; sweep has its own): an interrupt exits 130/143 with a message.
+    if matches!(
+        cli.command,
+        Command::Plot(_)
+            | Command::Validate(_)
+            | Command::Track(_)
+            | Command::Optimize(_)
+            | Command::Claims(_)
+    ) {
+        interrupt::install();
+    }
     let result = match cli.command {
         Command::List => list::list(),
         Command::Run(a) => run::run(a),

@@ -38,6 +38,9 @@ pub fn optimize_cmd(a: OptimizeArgs) -> Result<ExitCode, CliError> {
         iters: a.iters,
     };
     settings.validate()?;
+    if let Some(path) = &a.report {
+        super::output::check_file("--report", path)?;
+    }
     let mut models = vec![];
     for scene in super::track::default_tracking_scenes(&a.scenes) {
         let m = capsim::scene::load(&scene, &a.set)?;

@@ -5,6 +5,7 @@
 use std::path::Path;
 
 use super::{CliError, interrupt};
+use capsim::error::OutputError;
 use capsim::trace::csv::write_atomic;
 use capsim::trace::run_dir::{LOCK_NAME, RunDir};
 
@@ -33,6 +34,62 @@ pub fn commit(unit: RunDir, names: &[&str]) -> Result<(), CliError> {
     let mut held = interrupt::hold();
     unit.commit(names)?;
     held.clear();
+    Ok(())
+}
+
+/// The error for `flag PATH` that cannot be written: bad input when the
+/// path is at fault, else an I/O failure.
+fn refused(flag: &str, path: &Path, e: std::io::Error) -> CliError {
+    if capsim::error::path_at_fault(e.kind()) {
+        CliError::usage(format!(
+            "{flag} {}: cannot write there ({e}); give {flag} a path you can write to",
+            path.display()
+        ))
+    } else {
+        OutputError::Io { path: path.to_path_buf(), source: e }.into()
+    }
+}
+
+/// Make `dir` if missing and a file in it, removed again: the errors name
+/// `shown`, the value of `flag`.
+fn probe(flag: &str, shown: &Path, dir: &Path) -> Result<(), CliError> {
+    std::fs::create_dir_all(dir).map_err(|e| refused(flag, shown, e))?;
+    let probe = capsim::trace::csv::private_sibling(&dir.join("probe"), "probe");
+    std::fs::File::create(&probe).map_err(|e| refused(flag, shown, e))?;
+    let _ = std::fs::remove_file(&probe);
+    Ok(())
+}
+
+/// Make `dir` (the value of `flag`) if missing and check that a file can be
+/// made in it, before any work: a bad output path costs nothing.
+pub fn check_dir(flag: &str, dir: &Path) -> Result<(), CliError> {
+    if dir.exists() && !dir.is_dir() {
+        return Err(CliError::usage(format!(
+            "{flag} {}: exists and is not a directory; give {flag} a directory (or a new path)",
+            dir.display()
+        )));
+    }
+    probe(flag, dir, dir)
+}
+
+/// Check, before any work, that the file `path` (the value of `flag`) can
+/// be written: not a directory, its directory made and writable.
+pub fn check_file(flag: &str, path: &Path) -> Result<(), CliError> {
+    if path.is_dir() {
+        return Err(CliError::usage(format!(
+            "{flag} {}: is a directory; give {flag} a file path",
+            path.display()
+        )));
+    }
+    let parent = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    probe(flag, path, parent)
+}
+
+/// Write the rendered `files` into `dir`, a signal waiting until they are
+/// (each file is written whole; a command without a run directory).
+pub fn write_files(dir: &Path, files: &capsim::report::files::Files) -> Result<(), CliError> {
+    let _held = interrupt::hold();
+    capsim::trace::csv::write_files(dir, files)?;
     Ok(())
 }
 

@@ -21,6 +21,7 @@ pub fn plot_cmd(p: PlotArgs) -> Result<ExitCode, CliError> {
     let (transient_arg, a) = (p.transient, p.scene);
     let model = capsim::scene::load(&a.scene, &a.set)?;
     let out = super::run::out_dir(a.out.as_deref(), model.name());
+    super::output::check_dir("--out", &out)?;
     let mut code = ExitCode::SUCCESS;
     for engine in a.engine.expand() {
         let figs = capsim::study::figures::scene_figures(&model, engine, transient_arg)?;
@@ -31,7 +32,7 @@ pub fn plot_cmd(p: PlotArgs) -> Result<ExitCode, CliError> {
             figs.section.as_ref(),
             figs.transient,
         )?;
-        capsim::trace::csv::write_files(&dir, &files)?;
+        super::output::write_files(&dir, &files)?;
         if let Some(s) = &figs.section {
             println!(
                 "{} [{}]: period {} on the section, avg velocity {:.6e} m/s after {} periods; plots in {}",

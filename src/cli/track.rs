@@ -41,8 +41,12 @@ pub fn track_cmd(a: TrackArgs) -> Result<ExitCode, CliError> {
         }
     }
     let out = a.out.clone().unwrap_or_else(|| PathBuf::from("out/tracking"));
+    super::output::check_dir("--out", &out)?;
+    if let Some(path) = &a.report {
+        super::output::check_file("--report", path)?;
+    }
     let study = tracking(&models)?;
-    capsim::trace::csv::write_files(&out, &capsim::report::tracking::files(&study)?)?;
+    super::output::write_files(&out, &capsim::report::tracking::files(&study)?)?;
     let md = capsim::report::tracking::markdown(&study);
     super::output::print_or_write(a.report.as_deref(), &md)?;
     Ok(ExitCode::SUCCESS)

@@ -88,6 +88,10 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
     if selected.is_empty() && a.convergence.is_none() && a.report.is_none() {
         return Err(CliError::usage("nothing to do: give a scene, --all or --convergence NAME"));
     }
+    super::output::check_dir("--out", &out)?;
+    if let Some(path) = &a.report {
+        super::output::check_file("--report", path)?;
+    }
 
     let results: Vec<CaseResult> = selected
         .par_iter()
@@ -99,7 +103,7 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
                 }
                 other => other.into(),
             })?;
-            capsim::trace::csv::write_files(&out.join(&c.name), &out::case_files(&r, &cc)?)?;
+            super::output::write_files(&out.join(&c.name), &out::case_files(&r, &cc)?)?;
             Ok(r)
         })
         .collect::<Result<_, _>>()?;
@@ -131,7 +135,7 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
         Some(name) => {
             let st = convergence::study(name, &[], a.convergence_duration_s)?;
             let dir = out.join("convergence");
-            capsim::trace::csv::write_files(&dir, &out::convergence_files(&st)?)?;
+            super::output::write_files(&dir, &out::convergence_files(&st)?)?;
             println!(
                 "convergence: order theta {:.2}, x {:.2}; wrote {}",
                 st.order_theta,
@@ -147,7 +151,7 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
         let mut text = suite::suite_report(&results, study.as_ref(), &out, &suite, a.ci);
         let fr = friction::friction_study()?;
         let (friction_text, friction_files) = suite::friction_section(&out, &fr)?;
-        capsim::trace::csv::write_files(&out, &friction_files)?;
+        super::output::write_files(&out, &friction_files)?;
         text.push_str(&friction_text);
         write_atomic(path, text.as_bytes())?;
         println!("wrote {}", path.display());
