@@ -144,6 +144,14 @@ fn resume_computes_the_missing_points_and_refuses_another_sweep() {
         .replace("\"complete\": true", "\"complete\": false");
     std::fs::write(part.join("manifest.json"), m).unwrap();
 
+    // Without --resume the unfinished points are not thrown away.
+    let unfinished = files(&part);
+    let again = capsim(&[&SMALL[..], &["--out", &s(&part)]].concat());
+    refused(&again, "holds 8 of 12 points of an unfinished run of this sweep");
+    assert_eq!(files(&part), unfinished, "a refused run changed the unfinished points");
+    // What a killed run (SIGKILL: no clean-up) left beside --out goes.
+    let stale = d.join(".part.tmp-99999");
+    std::fs::create_dir_all(stale.join("x")).unwrap();
     let other =
         capsim(&[&SMALL[..], &["--period-tol", "1e-5", "--resume", "--out", &s(&part)]].concat());
     refused(&other, "holds a different sweep (period_tol");
@@ -151,6 +159,7 @@ fn resume_computes_the_missing_points_and_refuses_another_sweep() {
     ok(&o);
     assert!(String::from_utf8_lossy(&o.stdout).contains("12 points"));
     assert_eq!(files(&part), files(&full));
+    assert!(!stale.exists(), "a killed run's staging directory was left");
 }
 
 #[test]

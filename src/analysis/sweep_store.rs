@@ -41,6 +41,28 @@ fn sibling(out: &Path, tag: &str) -> Result<PathBuf, StudyError> {
     Ok(parent.join(format!(".{}.{tag}", name.to_string_lossy())))
 }
 
+/// Remove `.NAME.tmp-PID` and `.NAME.old-PID` beside `out` (call under the
+/// lock).
+fn remove_stale(out: &Path) -> Result<(), StudyError> {
+    let Some(name) = out.file_name().map(|n| n.to_string_lossy().to_string()) else {
+        return Ok(());
+    };
+    let parent = out.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let Ok(entries) = fs::read_dir(parent) else { return Ok(()) };
+    let stale = |e: &str| {
+        ["tmp-", "old-"].iter().any(|tag| {
+            e.strip_prefix(&format!(".{name}.{tag}"))
+                .is_some_and(|pid| !pid.is_empty() && pid.bytes().all(|b| b.is_ascii_digit()))
+        })
+    };
+    for e in entries.flatten() {
+        if stale(&e.file_name().to_string_lossy()) && e.path().is_dir() {
+            fs::remove_dir_all(e.path()).map_err(io(&e.path()))?;
+        }
+    }
+    Ok(())
+}
+
 impl Staging {
     /// Check `--out`, take its lock and make the staging directory; nothing
     /// is computed before this succeeds.
@@ -80,6 +102,9 @@ impl Staging {
             }
             Err(fs::TryLockError::Error(e)) => return Err(refused(e)),
         }
+        // Staging and old directories of runs that were killed (SIGKILL,
+        // a node lost): the lock says none of them is live.
+        remove_stale(out)?;
         let tmp = sibling(out, &format!("tmp-{}", std::process::id()))?;
         if tmp.exists() {
             fs::remove_dir_all(&tmp).map_err(io(&tmp))?;

@@ -244,6 +244,33 @@ fn earlier_points(p: &Plan) -> Result<Vec<SweepPoint>, CliError> {
     Ok(read_points(&dir)?)
 }
 
+/// Without `--resume`: refuse to start again over an unfinished run's points
+/// (in `--out.partial`, or in `--out` itself when nothing complete was
+/// there), which the new run would replace.
+fn refuse_unfinished(p: &Plan) -> Result<(), CliError> {
+    for dir in [partial_path(&p.out), p.out.clone()] {
+        let Some(m) = read_manifest(&dir)? else { continue };
+        if m.complete {
+            continue;
+        }
+        let wanted = m.points[1].saturating_sub(m.points[0]);
+        let same = p.manifest.mismatch(&m, true).is_none();
+        return Err(CliError::usage(format!(
+            "--out {}: {} holds {} of {wanted} points of an unfinished {}sweep, which this run would replace: {}",
+            p.out.display(),
+            dir.display(),
+            m.done,
+            if same { "run of this " } else { "other " },
+            if same {
+                "continue it with --resume, or remove it to start again"
+            } else {
+                "remove it, or give another --out"
+            }
+        )));
+    }
+    Ok(())
+}
+
 /// Install SIGINT / SIGTERM flags: `cancel` is set by either, `code` says
 /// which (130 or 143).
 fn signals() -> (Arc<AtomicBool>, Arc<AtomicUsize>) {
@@ -285,6 +312,9 @@ pub fn sweep_cmd(a: SweepArgs) -> Result<ExitCode, CliError> {
         return Err(CliError::usage(
             "--locate works on 1-D sweeps only (drop --param2 or --locate)",
         ));
+    }
+    if !a.resume {
+        refuse_unfinished(&p)?;
     }
     let staging = Staging::begin(&p.out)?;
     let mut points = if a.resume { earlier_points(&p)? } else { vec![] };
