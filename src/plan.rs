@@ -104,10 +104,11 @@ fn free_bytes(out: &Path) -> Option<u64> {
 
 /// `bytes` as a message shows it: `0 bytes`, `512 bytes`, `2.2 MB`, `1.3 GB`.
 fn size_text(bytes: f64) -> String {
+    // Each unit up to where its rounded figure would reach 1000.
     match bytes {
-        b if b < 1e3 => format!("{b:.0} bytes"),
-        b if b < 1e6 => format!("{:.1} kB", b / 1e3),
-        b if b < 1e9 => format!("{:.1} MB", b / 1e6),
+        b if b < 999.5 => format!("{b:.0} bytes"),
+        b if b < 999.95e3 => format!("{:.1} kB", b / 1e3),
+        b if b < 999.95e6 => format!("{:.1} MB", b / 1e6),
         b => format!("{:.1} GB", b / 1e9),
     }
 }
@@ -137,7 +138,7 @@ pub fn plan(model: &Model, engines: &[Engine], out: &Path) -> Result<RunPlan, St
         && bytes > 0.9 * free as f64
     {
         return Err(StudyError::Output(OutputError::TooLarge(format!(
-            "--out {}: the trace would take about {} ({:.0} rows) but the file system there has {} free: give --out a directory with room, raise run.output_interval_s or shorten the run",
+            "--out {}: the trace would take about {} ({:.0} rows) and the file system there has {} free (capsim keeps a tenth of it spare): give --out a directory with room, raise run.output_interval_s or shorten the run",
             out.display(),
             size_text(bytes),
             rows.iter().map(|r| r.1).sum::<f64>(),
@@ -153,4 +154,23 @@ pub fn plan(model: &Model, engines: &[Engine], out: &Path) -> Result<RunPlan, St
         ));
     }
     Ok(RunPlan { rows, bytes, seconds, warnings })
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn sizes_read_in_the_unit_their_rounded_figure_fits() {
+        let cases = [
+            (0.0, "0 bytes"),
+            (999.0, "999 bytes"),
+            (999.6, "1.0 kB"),
+            (2.2e6, "2.2 MB"),
+            (999.96e3, "1.0 MB"),
+            (999.96e6, "1.0 GB"),
+            (3.5e12, "3500.0 GB"),
+        ];
+        for (b, want) in cases {
+            assert_eq!(super::size_text(b), want, "{b}");
+        }
+    }
 }

@@ -179,7 +179,7 @@ fn messages_name_what_the_user_typed() {
         (vec!["run".into(), "paper-fig6-rho0.8".into()], "did you mean `paper-fig6-rho0.9`"),
         (vec!["run".into(), dir.to_string_lossy().to_string()], "is a directory"),
         (
-            vec!["run".into(), "table1-si".into(), "--set".into(), "params.m_kg=1e-320".into()],
+            vec!["run".into(), "table1-si".into(), "--set".into(), "params.m_kg=1e-13".into()],
             "`params.m_kg`: gives lambda",
         ),
         (

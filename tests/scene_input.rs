@@ -13,7 +13,10 @@ fn write_scene(name: &str, body: &str) -> PathBuf {
 }
 
 fn err_of(body: &str, sets: &[&str]) -> String {
-    let p = write_scene(&format!("s{}.toml", body.len() + sets.len() * 1000), body);
+    // One file per call: tests run in parallel in this process.
+    static N: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let n = N.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let p = write_scene(&format!("s{n}.toml"), body);
     let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
     match load(p.to_str().unwrap(), &sets) {
         Ok(_) => panic!("expected an error for:\n{body}\n{sets:?}"),
@@ -134,4 +137,49 @@ fn unknown_scene_says_how_to_list() {
 fn syntax_error_is_located() {
     let e = err_of("name = \"t\"\n[params\nrho = 1\n", &[]);
     assert!(e.starts_with("FILE:2:"), "{e}");
+}
+
+/// Numbers too large or too small for the products of the equations (1e308
+/// overflowed to inf energies with exit 0; 1e-320 made quotients infinite)
+/// are refused where they are set, in the file or on the command line.
+#[test]
+fn numbers_beyond_the_computable_range_are_refused_where_set() {
+    let e = err_of("name = \"t\"\n[params]\nrho = 1e308\n", &[]);
+    assert!(e.starts_with("FILE:3:1:") && e.contains("`params.rho`"), "{e}");
+    assert!(e.contains("within ±1e12"), "{e}");
+    let e = err_of(OK, &["params.m_kg=1e13"]);
+    assert!(e.starts_with("--set params.m_kg=1e13:"), "{e}");
+    let e = err_of(OK, &["ode.atol=1e-320"]);
+    assert!(e.contains("`ode.atol`") && e.contains("at least 1e-300"), "{e}");
+    let e = err_of("name = \"t\"\n[initial]\nx_dot_m_s = -2e12\n", &[]);
+    assert!(e.contains("`initial.x_dot_m_s`") && e.contains("-2e12"), "{e}");
+    // The edges themselves, zero and negative values are computed with.
+    for ok in ["params.rho=1e12", "initial.x_m=-1e12", "params.h=0", "ode.atol=1e-300"] {
+        let p = write_scene("edges.toml", OK);
+        load(p.to_str().unwrap(), &[ok.to_string()]).unwrap_or_else(|e| panic!("{ok}: {e}"));
+    }
+}
+
+/// A path that is not a regular file (a FIFO, a device) is refused without
+/// reading it, and a file over 1 MiB is refused by its size.
+#[cfg(unix)]
+#[test]
+fn a_scene_path_that_is_not_a_small_regular_file_is_refused_unread() {
+    for dev in ["/dev/zero", "/dev/null"] {
+        let e = load(dev, &[]).unwrap_err().to_string();
+        assert!(e.contains("is not a regular file"), "{e}");
+    }
+    let big = write_scene("big.toml", "");
+    std::fs::File::options().write(true).open(&big).unwrap().set_len(3 << 30).unwrap();
+    let e = load(big.to_str().unwrap(), &[]).unwrap_err().to_string();
+    assert!(e.contains("a scene file is at most 1048576 bytes"), "{e}");
+    std::fs::remove_file(&big).unwrap();
+}
+
+/// A number serde writes in full (1e308 as 309 digits) comes back in
+/// exponent form in the message.
+#[test]
+fn huge_numbers_in_messages_are_written_short() {
+    let e = err_of(OK, &["engine.substeps=1e308"]);
+    assert!(e.contains("1e308") && e.len() < 200, "{e}");
 }

@@ -53,7 +53,8 @@ fn same(a: &Summary, b: &Summary, what: &str) {
 #[test]
 fn the_ode_summary_does_not_depend_on_the_output_interval() {
     let base = summary(Engine::Ode, "0.01", &[]);
-    for dt in ["0.001", "0.5", "10", "1e300"] {
+    // 1e12 s, the largest interval a scene takes: the ends only.
+    for dt in ["0.001", "0.5", "10", "1e12"] {
         same(&base, &summary(Engine::Ode, dt, &[]), dt);
     }
     // With a stick phase per period as well.

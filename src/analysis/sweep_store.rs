@@ -85,7 +85,20 @@ impl Staging {
                 )));
             }
         }
-        let refused = |e| StudyError::Output(OutputError::out_dir(out)(e));
+        // The lock and the staging directory go beside `--out`: its parent
+        // must take them.
+        let parent = out.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        let refused = |e: std::io::Error| {
+            if crate::error::path_at_fault(e.kind()) {
+                StudyError::Input(format!(
+                    "--out {}: cannot write beside it in {} ({e}), where a sweep keeps its lock and stages its results; give --out a path whose directory you can write to",
+                    out.display(),
+                    parent.display()
+                ))
+            } else {
+                StudyError::Output(OutputError::Io { path: out.to_path_buf(), source: e })
+            }
+        };
         let lock_path = sibling(out, "lock")?;
         if let Some(parent) = lock_path.parent() {
             fs::create_dir_all(parent).map_err(refused)?;

@@ -100,7 +100,13 @@ pub fn write_and_commit(
     files: &capsim::report::files::Files,
 ) -> Result<(), CliError> {
     capsim::trace::csv::write_files(unit.tmp_path(), files)?;
-    let names: Vec<&str> = files.names().collect();
+    // What moves into place is each top-level entry (`sub/x` moves `sub`).
+    let mut names: Vec<&str> = vec![];
+    for top in files.names().map(|n| n.split('/').next().unwrap_or(n)) {
+        if !names.contains(&top) {
+            names.push(top);
+        }
+    }
     commit(unit, &names)
 }
 

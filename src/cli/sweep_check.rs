@@ -35,9 +35,9 @@ pub fn count(flag: &str, text: &str, min: usize, max: usize) -> Result<usize, Cl
         Ok(n) if n < min as u128 => Err(CliError::usage(format!("{flag} {text}: must be {valid}"))),
         Ok(_) => Err(CliError::usage(format!("{flag} {text}: too large; must be {valid}"))),
         Err(_) => match t.parse::<f64>() {
-            Ok(x) if x.is_finite() && x.fract() == 0.0 && x > max as f64 => {
-                Err(CliError::usage(format!("{flag} {text}: {x:.0} is too large; must be {valid}")))
-            }
+            Ok(x) if x.is_finite() && x.fract() == 0.0 && x > max as f64 => Err(CliError::usage(
+                format!("{flag} {text}: {} is too large; must be {valid}", super::error::num(x)),
+            )),
             _ => Err(CliError::usage(format!("{flag} {text}: must be {valid}"))),
         },
     }

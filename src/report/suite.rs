@@ -211,7 +211,7 @@ pub fn friction_section(
         "avg velocity [m/s]",
         vec![Series::new("ODE", aniso.to_vec(), plot::BLUE_)],
     );
-    files.add("friction/anisotropy.svg", plot::panels("anisotropy.svg", &[panel], 800)?);
+    files.add("friction/anisotropy.svg", plot::panels("friction/anisotropy.svg", &[panel], 800)?);
     let mut panels = vec![];
     for sc in friction::GRID_SCENES {
         for h in friction::GRID_H {
@@ -232,7 +232,7 @@ pub fn friction_section(
             panels.push(Panel::lines(title, "mu", "net x [m]", series));
         }
     }
-    files.add("friction/grid.svg", plot::panels("grid.svg", &panels, 800)?);
+    files.add("friction/grid.svg", plot::panels("friction/grid.svg", &panels, 800)?);
     let rel = out.strip_prefix("validation").map_or(out.to_path_buf(), |p| p.to_path_buf());
     let mut s = friction_markdown(
         rows,

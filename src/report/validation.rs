@@ -53,7 +53,7 @@ pub fn case_files(r: &CaseResult, cc: &CrossCheck) -> Result<Files, OutputError>
     };
     let theta = overlay("pendulum angle", "theta [rad]", |s| s.theta_rad);
     let x = overlay("capsule displacement", "x [m]", |s| s.x_m);
-    files.add("overlay.svg", plot::panels("overlay.svg", &[theta, x], 900)?);
+    files.add("overlay.svg", plot::panels(&format!("{}/overlay.svg", r.case), &[theta, x], 900)?);
 
     let diff = |f: fn(&crate::trace::Sample) -> f64, other: &Trace| -> Vec<(f64, f64)> {
         cc.rigid
@@ -74,7 +74,7 @@ pub fn case_files(r: &CaseResult, cc: &CrossCheck) -> Result<Files, OutputError>
         err("error in theta", "|dtheta| [rad]", |s| s.theta_rad),
         err("error in x", "|dx| [m]", |s| s.x_m),
     ];
-    files.add("error.svg", plot::panels("error.svg", &errors, 900)?);
+    files.add("error.svg", plot::panels(&format!("{}/error.svg", r.case), &errors, 900)?);
 
     let t_end = cc.rigid.last().map_or(1.0, |s| s.t_s);
     let rows = vec![
@@ -82,7 +82,7 @@ pub fn case_files(r: &CaseResult, cc: &CrossCheck) -> Result<Files, OutputError>
         ("ODE paper", cc.paper.phases()),
         ("rapier", cc.rapier.phases()),
     ];
-    files.add("modes.svg", plot::mode_strip("modes.svg", &rows, t_end)?);
+    files.add("modes.svg", plot::mode_strip(&format!("{}/modes.svg", r.case), &rows, t_end)?);
     let figures = CASE_FIGURES
         .iter()
         .map(|(file, caption)| Ok((*caption, files.text(file)?)))
@@ -124,6 +124,6 @@ pub fn convergence_files(st: &Study) -> Result<Files, OutputError> {
         Panel::lines("rapier vs ODE: max |dtheta|", x_label, "max |dtheta| [rad]", th).log_y(),
         Panel::lines("rapier vs ODE: |dx(T)|", x_label, "|dx(T)| [m]", xs).log_y(),
     ];
-    files.add("convergence.svg", plot::panels("convergence.svg", &panels, 800)?);
+    files.add("convergence.svg", plot::panels("convergence/convergence.svg", &panels, 800)?);
     Ok(files)
 }

@@ -31,6 +31,10 @@ pub struct Source {
     pub text: String,
 }
 
+/// The largest scene file read (a scene is a few hundred bytes; this keeps
+/// a wrong path to a huge file from filling memory).
+pub const MAX_SCENE_BYTES: u64 = 1 << 20;
+
 /// A file path if it exists, else a built-in scene name.
 pub fn resolve(name_or_path: &str) -> Result<Source, SceneError> {
     let path = Path::new(name_or_path);
@@ -42,9 +46,31 @@ pub fn resolve(name_or_path: &str) -> Result<Source, SceneError> {
             ),
         });
     }
+    let io = |message: String| SceneError::Io {
+        path: path.to_path_buf(),
+        source: std::io::Error::other(message),
+    };
     if path.is_file() {
-        let bytes = std::fs::read(path)
-            .map_err(|source| SceneError::Io { path: path.to_path_buf(), source })?;
+        let size = std::fs::metadata(path).map(|m| m.len()).unwrap_or(0);
+        if size > MAX_SCENE_BYTES {
+            return Err(io(format!(
+                "is {size} bytes; a scene file is at most {MAX_SCENE_BYTES} bytes (1 MiB)"
+            )));
+        }
+        // Read at most one byte past the limit: the file may grow meanwhile.
+        let mut bytes = vec![];
+        std::io::Read::read_to_end(
+            &mut std::io::Read::take(
+                std::fs::File::open(path)
+                    .map_err(|source| SceneError::Io { path: path.to_path_buf(), source })?,
+                MAX_SCENE_BYTES + 1,
+            ),
+            &mut bytes,
+        )
+        .map_err(|source| SceneError::Io { path: path.to_path_buf(), source })?;
+        if bytes.len() as u64 > MAX_SCENE_BYTES {
+            return Err(io(format!("a scene file is at most {MAX_SCENE_BYTES} bytes (1 MiB)")));
+        }
         let text = String::from_utf8(bytes).map_err(|e| {
             let ok = &e.as_bytes()[..e.utf8_error().valid_up_to()];
             let (line, column) = line_col(&String::from_utf8_lossy(ok), ok.len());
@@ -62,6 +88,12 @@ pub fn resolve(name_or_path: &str) -> Result<Source, SceneError> {
             origin: format!("scenes/{name_or_path}.toml"),
             text: text.to_string(),
         });
+    }
+    if path.exists() {
+        // A FIFO, a device, a socket: reading it could block or never end.
+        return Err(io(
+            "is not a regular file; give a scene file (.toml) or a built-in scene name".into(),
+        ));
     }
     if name_or_path.ends_with(".toml") || name_or_path.contains('/') {
         return Err(SceneError::Io {
@@ -106,7 +138,7 @@ pub fn compile_source(src: &Source, overrides: &[Override]) -> Result<Model, Sce
     for o in overrides {
         o.apply(&mut table);
         file = SceneFile::deserialize(toml::Value::Table(table.clone())).map_err(|e| {
-            SceneError::Override { arg: o.arg.clone(), message: e.message().to_string() }
+            SceneError::Override { arg: o.arg.clone(), message: short_numbers(e.message()) }
         })?;
     }
     compile_file(&file, src, overrides)
@@ -131,9 +163,33 @@ fn compile_file(
     })
 }
 
+/// `message` with each number of more than 24 digits (serde writes a float
+/// such as 1e308 in full) in exponent form.
+fn short_numbers(message: &str) -> String {
+    let mut out = String::with_capacity(message.len());
+    let mut run = String::new();
+    let flush = |run: &mut String, out: &mut String| {
+        match run.parse::<f64>() {
+            Ok(v) if run.len() > 24 => out.push_str(&format!("{v:e}")),
+            _ => out.push_str(run),
+        }
+        run.clear();
+    };
+    for c in message.chars() {
+        if c.is_ascii_digit() || (c == '.' && !run.is_empty()) {
+            run.push(c);
+        } else {
+            flush(&mut run, &mut out);
+            out.push(c);
+        }
+    }
+    flush(&mut run, &mut out);
+    out
+}
+
 fn syntax(origin: &str, text: &str, e: &toml::de::Error) -> SceneError {
     let (line, column) = e.span().map_or((1, 1), |s| line_col(text, s.start));
-    let mut message = e.message().trim().to_string();
+    let mut message = short_numbers(e.message().trim());
     // Name the key of a duplicate (the span covers it).
     if message == "duplicate key"
         && let Some(key) = e.span().and_then(|s| text.get(s)).map(str::trim)
@@ -228,6 +284,30 @@ fn check(key: &str, v: f64, ok: bool, rule: &str) -> Result<f64, Invalid> {
     if v.is_finite() && ok { Ok(v) } else { Err((key.to_string(), format!("{v} {rule}"))) }
 }
 
+/// The largest size of any number a scene gives: beyond it products of
+/// parameters overflow or lose all precision (and no robot needs it).
+pub const MAX_MAGNITUDE: f64 = 1e12;
+/// The smallest size of a nonzero number a scene gives (subnormal numbers
+/// below it carry a few bits and make quotients infinite).
+pub const MIN_MAGNITUDE: f64 = 1e-300;
+
+/// Every number of the scene within ±[`MAX_MAGNITUDE`] and, unless 0, at
+/// least [`MIN_MAGNITUDE`] in size (NaN and the infinities are left to each
+/// key's own rule, which says what it takes).
+fn check_magnitudes(f: &SceneFile) -> Result<(), Invalid> {
+    for (key, v) in f.numbers() {
+        if v.is_finite() && (v.abs() > MAX_MAGNITUDE || (v != 0.0 && v.abs() < MIN_MAGNITUDE)) {
+            return Err((
+                key,
+                format!(
+                    "{v:e} is beyond what capsim computes with: give a value within ±{MAX_MAGNITUDE:e} and, unless 0, at least {MIN_MAGNITUDE:e} in size"
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Longest scene name.
 pub const MAX_NAME_LEN: usize = 100;
 
@@ -249,8 +329,9 @@ fn check_name(name: &str) -> Result<(), Invalid> {
     Ok(())
 }
 
-/// The dimensionless values an SI parameter set gives must be finite (e.g.
-/// m_kg = 1e-320 makes λ = M/m infinite): name the SI key responsible.
+/// The dimensionless values an SI parameter set gives must be finite and
+/// within ±[`MAX_MAGNITUDE`] (e.g. m_kg = 1e-13 makes λ = M/m = 5e12): name
+/// the SI key responsible.
 fn check_derived(d: &Dimensionless, s: &Scale) -> Result<(), Invalid> {
     let wn = s.omega_n();
     let checks = [
@@ -262,11 +343,11 @@ fn check_derived(d: &Dimensionless, s: &Scale) -> Result<(), Invalid> {
         ("ω_n = sqrt(g/l)", wn, "params.l_m"),
     ];
     for (what, v, key) in checks {
-        if !v.is_finite() {
+        if !v.is_finite() || v.abs() > MAX_MAGNITUDE {
             return Err((
                 key.to_string(),
                 format!(
-                    "gives {what} = {v}: the SI values are out of any usable range (the derived value must be a finite number)"
+                    "gives {what} = {v:e}: the SI values are out of any usable range (the derived value must be a finite number within ±{MAX_MAGNITUDE:e})"
                 ),
             ));
         }
@@ -277,6 +358,7 @@ fn check_derived(d: &Dimensionless, s: &Scale) -> Result<(), Invalid> {
 /// Semantic checks and unit conversion: the raw file becomes a `Model`.
 pub fn compile(f: &SceneFile) -> Result<Model, Invalid> {
     check_name(&f.name)?;
+    check_magnitudes(f)?;
     let p = &f.params;
     let (si, dl) = (p.si_keys(), p.dimensionless_keys());
     if !si.is_empty() && !dl.is_empty() {

@@ -119,6 +119,73 @@ pub struct ParamsTable {
     pub mu_backward: Option<f64>,
 }
 
+impl SceneFile {
+    /// Every number the scene gives, with its dotted key (the settings of
+    /// the engines included), for the one magnitude check all of them pass.
+    pub fn numbers(&self) -> Vec<(String, f64)> {
+        let p = &self.params;
+        let mut v: Vec<(String, Option<f64>)> = [
+            ("params.M_kg", p.M_kg),
+            ("params.k_nm_per_rad", p.k_nm_per_rad),
+            ("params.c_nms_per_rad", p.c_nms_per_rad),
+            ("params.A_nm", p.A_nm),
+            ("params.Omega_rad_s", p.Omega_rad_s),
+            ("params.lambda", p.lambda),
+            ("params.rho", p.rho),
+            ("params.v", p.v),
+            ("params.h", p.h),
+            ("params.omega", p.omega),
+            ("params.m_kg", p.m_kg),
+            ("params.l_m", p.l_m),
+            ("params.g_m_s2", p.g_m_s2),
+            ("params.mu", p.mu),
+            ("params.mu_static", p.mu_static),
+            ("params.mu_kinetic", p.mu_kinetic),
+            ("params.mu_forward", p.mu_forward),
+            ("params.mu_backward", p.mu_backward),
+            ("initial.theta_rad", self.initial.theta_rad),
+            ("initial.theta_dot_rad_s", self.initial.theta_dot_rad_s),
+            ("initial.x_m", self.initial.x_m),
+            ("initial.x_dot_m_s", self.initial.x_dot_m_s),
+            ("run.duration_periods", self.run.duration_periods),
+            ("run.duration_s", self.run.duration_s),
+            ("run.output_interval_s", self.run.output_interval_s),
+            ("ode.rtol", Some(self.ode.rtol)),
+            ("ode.atol", Some(self.ode.atol)),
+            ("ode.max_step", Some(self.ode.max_step)),
+            ("engine.dt_s", Some(self.engine.dt_s)),
+            ("engine.contact_hz", Some(self.engine.contact_hz)),
+            ("engine.contact_damping_ratio", Some(self.engine.contact_damping_ratio)),
+            ("engine.joint_hz", Some(self.engine.joint_hz)),
+            ("engine.pendulum_inertia_kgm2", Some(self.engine.pendulum_inertia_kgm2)),
+            ("engine.patch_half_width_m", Some(self.engine.patch_half_width_m)),
+            ("engine.stick_speed_m_s", Some(self.engine.stick_speed_m_s)),
+        ]
+        .into_iter()
+        .map(|(k, x)| (k.to_string(), x))
+        .collect();
+        if let Some(c) = &self.control {
+            v.extend(
+                c.t_s.iter().enumerate().map(|(i, &t)| (format!("control.t_s[{i}]"), Some(t))),
+            );
+            for (k, x) in [
+                ("control.theta0_rad", Some(c.theta0_rad)),
+                ("control.p2_over_p1", c.p2_over_p1),
+                ("control.kp_per_s2", c.kp_per_s2),
+                ("control.kd_per_s", c.kd_per_s),
+                ("control.torque_limit_nm", c.torque_limit_nm),
+            ] {
+                v.push((k.to_string(), x));
+            }
+        }
+        if let Some(s) = &self.sweep {
+            v.push(("sweep.from".into(), Some(s.from)));
+            v.push(("sweep.to".into(), Some(s.to)));
+        }
+        v.into_iter().filter_map(|(k, x)| x.map(|x| (k, x))).collect()
+    }
+}
+
 impl ParamsTable {
     /// The SI-only keys that are set.
     pub fn si_keys(&self) -> Vec<&'static str> {

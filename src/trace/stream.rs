@@ -88,8 +88,9 @@ impl TraceWriter {
     }
 
     /// Hand the current batch over: as samples while the writer keeps up, as
-    /// formatted rows when it is behind or when this is the run's `last`
-    /// batch (this thread has nothing else to do then).
+    /// formatted rows when it is behind or when this is the run's `last`,
+    /// partial batch (this thread has nothing else to do then; a last batch
+    /// that fills up goes from `sample` like the others).
     fn send(&mut self, last: bool) {
         let Some(tx) = &self.to_writer else {
             // The writer stopped on an error, which `finish` reports.
