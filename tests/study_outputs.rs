@@ -263,3 +263,20 @@ fn every_error_is_one_line() {
         assert!(err.starts_with("error: ") && err.contains(needle), "{args:?}: {err}");
     }
 }
+
+/// A sweep's or a branch's own value that the scene refuses is named as
+/// that value, not as a `--set` the user never gave.
+#[test]
+fn a_refused_value_of_the_study_is_named_as_such() {
+    let out = tmp("own-value");
+    let sweep = ["sweep", "paper-fig3", "--param", "params.rho", "--range=-1:-0.5", "--steps", "3"];
+    let (code, err) = capsim(&[&sweep[..], &["--out", s(&out)]].concat());
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("params.rho = -1 (a point of the sweep)") && !err.contains("--set"),
+        "{err}"
+    );
+    let (code, err) = cont("paper-fig6-rho0.9", "params.rho", "-1", "0.9", &out);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("params.rho = -1 (on the branch)") && !err.contains("--set"), "{err}");
+}

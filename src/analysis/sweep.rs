@@ -129,12 +129,16 @@ impl SweepSpec {
         value: f64,
         value2: Option<f64>,
     ) -> Result<crate::model::Model, SceneError> {
-        let mut sets = self.sets.clone();
-        sets.push(Override::parse(&format!("{}={value:e}", self.param))?);
+        let mut values = vec![(self.param.as_str(), value)];
         if let (Some(a), Some(v2)) = (&self.second, value2) {
-            sets.push(Override::parse(&format!("{}={v2:e}", a.param))?);
+            values.push((a.param.as_str(), v2));
         }
-        compile_source(&self.source, &sets)
+        crate::scene::load::compile_with_values(
+            &self.source,
+            &self.sets,
+            &values,
+            "a point of the sweep",
+        )
     }
 
     /// The section at one parameter value; invalid values become an error outcome.

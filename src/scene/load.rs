@@ -144,6 +144,39 @@ pub fn compile_source(src: &Source, overrides: &[Override]) -> Result<Model, Sce
     compile_file(&file, src, overrides)
 }
 
+/// Compile `src` with the user's `overrides` and a study's own `values`
+/// (key, value: a sweep's point, a continuation's parameter) set on top. An
+/// error about one of those names it as `key = value (what)`, not as a
+/// `--set` the user never gave.
+pub fn compile_with_values(
+    src: &Source,
+    overrides: &[Override],
+    values: &[(&str, f64)],
+    what: &str,
+) -> Result<Model, SceneError> {
+    let mut sets = overrides.to_vec();
+    let ours: Vec<(String, String)> =
+        values.iter().map(|(k, v)| (format!("{k}={v:e}"), format!("{k} = {v} ({what})"))).collect();
+    for (arg, _) in &ours {
+        sets.push(Override::parse(arg)?);
+    }
+    compile_source(src, &sets).map_err(|e| match e {
+        SceneError::Invalid { at, key, message } => {
+            let shown = ours.iter().find(|(arg, _)| at == format!("--set {arg}"));
+            SceneError::Invalid { at: shown.map_or(at, |(_, s)| s.clone()), key, message }
+        }
+        SceneError::Override { arg, message } => match ours.iter().find(|(a, _)| *a == arg) {
+            Some((_, shown)) => SceneError::Invalid {
+                at: shown.clone(),
+                key: arg.split('=').next().unwrap_or_default().to_string(),
+                message,
+            },
+            None => SceneError::Override { arg, message },
+        },
+        other => other,
+    })
+}
+
 /// Compile a parsed scene; a rejected key is named where it was set (the
 /// override, or the file's line and column).
 fn compile_file(

@@ -151,9 +151,12 @@ impl Problem {
 
     /// The model at parameter value `p`.
     pub fn model_at(&self, p: f64) -> Result<Model, SceneError> {
-        let mut sets = self.sets.clone();
-        sets.push(Override::parse(&format!("{}={p:e}", self.param))?);
-        compile_source(&self.source, &sets)
+        crate::scene::load::compile_with_values(
+            &self.source,
+            &self.sets,
+            &[(self.param.as_str(), p)],
+            "on the branch",
+        )
     }
 
     /// The section state after `periods` forcing periods from the scene's
