@@ -26,13 +26,21 @@ impl OptimizeSettings {
     /// Range checks of the user's numbers (the error names the flag).
     pub fn validate(&self) -> Result<(), StudyError> {
         let bad = |flag: &str, v: f64, rule: &str| {
+            let v = if v == 0.0 || (1e-4..1e15).contains(&v.abs()) {
+                v.to_string()
+            } else {
+                format!("{v:e}")
+            };
             Err(StudyError::Input(format!("--{flag} {v}: {rule}")))
         };
-        if !(self.torque_limit_nm.is_finite() && self.torque_limit_nm > 0.0) {
-            return bad("torque-limit-nm", self.torque_limit_nm, "must be a finite number > 0");
+        let max = crate::scene::load::MAX_MAGNITUDE;
+        let rule = format!("must be a number > 0 and at most {max:e}");
+        let ok = |v: f64| v.is_finite() && v > 0.0 && v <= max;
+        if !ok(self.torque_limit_nm) {
+            return bad("torque-limit-nm", self.torque_limit_nm, &rule);
         }
-        if !(self.energy_limit_j.is_finite() && self.energy_limit_j > 0.0) {
-            return bad("energy-limit-j", self.energy_limit_j, "must be a finite number > 0");
+        if !ok(self.energy_limit_j) {
+            return bad("energy-limit-j", self.energy_limit_j, &rule);
         }
         if !(1..=100_000).contains(&self.iters) {
             return bad("iters", self.iters as f64, "must be in 1..=100000");
