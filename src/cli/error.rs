@@ -73,6 +73,17 @@ pub fn no_period(scene: &str, needs: &str, alt: &str) -> CliError {
     ))
 }
 
+/// A whole-number flag's value, with a message that says so ("abc" is not
+/// "an invalid digit"); each command checks the range it takes.
+pub fn whole_number(s: &str) -> Result<usize, String> {
+    s.trim().parse::<usize>().map_err(|_| "must be a whole number (0, 1, 2, …)".to_string())
+}
+
+/// [`whole_number`] for a `u64` flag.
+pub fn whole_number_u64(s: &str) -> Result<u64, String> {
+    s.trim().parse::<u64>().map_err(|_| "must be a whole number (0, 1, 2, …)".to_string())
+}
+
 /// `v` as a message shows it: plain in the usual range, with an exponent
 /// beyond it (not 1e300's 301 digits).
 pub fn num(v: f64) -> String {
