@@ -88,6 +88,10 @@ fn bad_flag_values_are_bad_input() {
             "--max final_x_rel=abc",
         ),
         (
+            vec!["validate", "paper-fig6-rho0.9", "--max", "final_x_rell=1"],
+            "did you mean `final_x_rel`?",
+        ),
+        (
             vec!["run", "paper-fig6-rho0.9", "--set", "engine.dt_s=100", "--engine", "rapier"],
             "engine.dt_s = 100 s",
         ),

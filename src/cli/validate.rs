@@ -170,9 +170,30 @@ fn limits(flag: &str, args: &[String]) -> Result<BTreeMap<String, f64>, CliError
         if !v.is_finite() {
             return Err(bad("the limit must be finite"));
         }
-        out.insert(k.trim().to_string(), v);
+        let k = k.trim();
+        if !capsim::validate::metrics::Metrics::NAMES.contains(&k) {
+            let known = match strsim_nearest(k) {
+                Some(n) => format!("did you mean `{n}`? (a number key of metrics.json)"),
+                None => format!(
+                    "the metrics are the number keys of metrics.json: {}",
+                    capsim::validate::metrics::Metrics::NAMES.join(", ")
+                ),
+            };
+            return Err(bad(&format!("`{k}` is not a metric; {known}")));
+        }
+        out.insert(k.to_string(), v);
     }
     Ok(out)
+}
+
+/// The metric nearest to `k`, if one is near.
+fn strsim_nearest(k: &str) -> Option<&'static str> {
+    capsim::validate::metrics::Metrics::NAMES
+        .iter()
+        .map(|n| (strsim::levenshtein(k, n), *n))
+        .min()
+        .filter(|(d, _)| *d <= 3)
+        .map(|(_, n)| n)
 }
 
 /// The case for `validate NAME` (see [`cases::select`]).

@@ -108,6 +108,50 @@ pub struct Metrics {
 }
 
 impl Metrics {
+    /// The names of the numeric metrics (the number keys of metrics.json),
+    /// which tolerances may name.
+    pub const NAMES: &'static [&'static str] = &[
+        "n_samples",
+        "t_end_s",
+        "max_theta_rad",
+        "rms_theta_rad",
+        "max_theta_dot_rad_s",
+        "rms_theta_dot_rad_s",
+        "max_x_m",
+        "rms_x_m",
+        "max_x_dot_m_s",
+        "rms_x_dot_m_s",
+        "final_x_ref_m",
+        "final_x_m",
+        "final_x_abs_m",
+        "final_x_rel",
+        "avg_velocity_ref_m_s",
+        "avg_velocity_abs_m_s",
+        "mode_agreement",
+        "switches_ref",
+        "switches_other",
+        "switches_matched",
+        "switch_offset_max_s",
+        "switch_offset_median_s",
+        "stick_phases_ref",
+        "stick_phases_other",
+        "stick_phases_rel",
+        "reversals_ref",
+        "reversals_other",
+        "reversals_rel",
+        "stick_time_ref_s",
+        "stick_time_other_s",
+        "stick_time_rel",
+        "n_unmatched_ref",
+        "n_unmatched_other",
+        "energy_input_ref_j",
+        "energy_input_abs_j",
+        "energy_input_rel",
+        "min_normal_ref_n",
+        "min_normal_other_n",
+        "energy_residual_other_rel",
+    ];
+
     /// A metric by its JSON name, for tolerance checks.
     pub fn get(&self, name: &str) -> Option<f64> {
         let v = serde_json::to_value(self).ok()?;
@@ -249,4 +293,28 @@ fn match_switches(
         .map(|(s, _)| Unmatched { t_s: s.t_s, from: s.from, to: s.to })
         .collect();
     (offsets.len(), offsets, un_a, un_b)
+}
+
+#[cfg(test)]
+mod names_tests {
+    /// `Metrics::NAMES` is exactly the number keys a comparison serialises.
+    #[test]
+    fn the_metric_names_are_the_number_keys_of_metrics_json() {
+        let model =
+            crate::scene::load("paper-fig6-rho0.9", &["run.duration_periods=2".into()]).unwrap();
+        let t = crate::ode::run(&model).unwrap();
+        let m = super::compare(&t, &t, 0.1);
+        let v = serde_json::to_value(&m).unwrap();
+        let mut keys: Vec<&str> = v
+            .as_object()
+            .unwrap()
+            .iter()
+            .filter(|(_, x)| x.is_number() || x.is_null())
+            .map(|(k, _)| k.as_str())
+            .collect();
+        let mut names = super::Metrics::NAMES.to_vec();
+        keys.sort_unstable();
+        names.sort_unstable();
+        assert_eq!(keys, names);
+    }
 }
