@@ -32,14 +32,14 @@ enum Batch {
     /// Samples for the writer to format.
     Samples(Vec<Sample>),
     /// Rows the engine's thread formatted because the writer was behind.
-    Rows(String),
+    Rows(Vec<u8>),
 }
 
 /// Buffers the writer thread is done with, for the engine's thread to fill
 /// again: neither thread allocates one per batch for the other to free.
 struct Spares {
     samples: Receiver<Vec<Sample>>,
-    rows: Receiver<String>,
+    rows: Receiver<Vec<u8>>,
 }
 
 /// Streams samples to a trace.csv. The first I/O error is kept and returned
@@ -100,7 +100,7 @@ impl TraceWriter {
         let behind = self.waiting.load(Ordering::Acquire) > 0;
         let batch = if behind || last {
             let mut rows =
-                self.spares.rows.try_recv().unwrap_or_else(|_| String::with_capacity(BATCH_TEXT));
+                self.spares.rows.try_recv().unwrap_or_else(|_| Vec::with_capacity(BATCH_TEXT));
             rows.clear();
             for s in &self.batch {
                 sample_row(s, &mut rows);
@@ -168,12 +168,12 @@ fn write_batches(
     rx: Receiver<Batch>,
     waiting: Arc<AtomicUsize>,
     samples_back: Sender<Vec<Sample>>,
-    rows_back: Sender<String>,
+    rows_back: Sender<Vec<u8>>,
 ) -> std::io::Result<Option<f64>> {
     let header = header_row();
     f.write_all(header.as_bytes())?;
     let (mut written, mut synced) = (header.len() as u64, 0);
-    let mut text = String::with_capacity(BATCH_TEXT);
+    let mut text = Vec::with_capacity(BATCH_TEXT);
     for batch in rx {
         waiting.fetch_sub(1, Ordering::AcqRel);
         // The engine may be done already: then a spare is freed here.
@@ -185,11 +185,11 @@ fn write_batches(
                 }
                 samples.clear();
                 let _ = samples_back.send(samples);
-                f.write_all(text.as_bytes())?;
+                f.write_all(&text)?;
                 text.len()
             }
             Batch::Rows(rows) => {
-                f.write_all(rows.as_bytes())?;
+                f.write_all(&rows)?;
                 let len = rows.len();
                 let _ = rows_back.send(rows);
                 len
