@@ -232,6 +232,16 @@ fn shards_of_different_sweeps_or_with_gaps_do_not_merge() {
     refused(&m(&[&f3, &three], &[]), "shard");
     refused(&m(&[&f3, &f3], &[]), "both shard 0/2");
     refused(&m(&[&f3], &[]), "missing shard(s) 1/2");
+    // A shard whose manifest does not match its rows (edited, cut short).
+    let cut = d.join("cut-1");
+    std::fs::create_dir_all(&cut).unwrap();
+    for f in ["manifest.json", "sweep.csv", "poincare.csv"] {
+        std::fs::copy(f3b.join(f), cut.join(f)).unwrap();
+    }
+    let text = std::fs::read_to_string(cut.join("sweep.csv")).unwrap();
+    let short: Vec<&str> = text.lines().collect();
+    std::fs::write(cut.join("sweep.csv"), short[..short.len() - 1].join("\n") + "\n").unwrap();
+    refused(&m(&[&f3, &cut], &[]), "manifest.json says 3 points are done, sweep.csv holds 2");
     let written: Vec<_> = std::fs::read_dir(&d)
         .unwrap()
         .filter_map(|e| e.ok())

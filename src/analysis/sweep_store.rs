@@ -399,6 +399,14 @@ pub fn merge_shards(
     let mut points: Vec<SweepPoint> = vec![];
     for (d, m) in &manifests {
         let pts = read_points(d)?;
+        if pts.len() != m.done {
+            return Err(input(format!(
+                "{}: manifest.json says {} points are done, sweep.csv holds {}: the shard was changed or cut short; run it again with --resume",
+                d.display(),
+                m.done,
+                pts.len()
+            )));
+        }
         if let Some(p) = pts.iter().find(|p| p.index < m.points[0] || p.index >= m.points[1]) {
             return Err(input(format!(
                 "{}: point {} is outside its shard's {}..{}",
