@@ -83,6 +83,7 @@ fn bad_flag_values_are_bad_input() {
         (vec!["optimize", "--energy-limit-j", "nan"], "--energy-limit-j NaN"),
         (vec!["optimize", "--iters", "0"], "--iters 0"),
         (vec!["optimize", "--torque-limit-nm", "1e308"], "--torque-limit-nm 1e308: must be"),
+        (vec!["basins", "paper-fig6-rho0.9", "--transient", "abc"], "must be a whole number"),
         (
             vec!["validate", "paper-fig6-rho0.9", "--max", "final_x_rel=abc"],
             "--max final_x_rel=abc",
