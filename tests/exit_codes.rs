@@ -84,6 +84,17 @@ fn bad_flag_values_are_bad_input() {
         (vec!["optimize", "--iters", "0"], "--iters 0"),
         (vec!["optimize", "--torque-limit-nm", "1e308"], "--torque-limit-nm 1e308: must be"),
         (vec!["basins", "paper-fig6-rho0.9", "--transient", "abc"], "must be a whole number"),
+        (vec!["optimize", "--energy-limit-j", "abc"], "must be a number"),
+        (
+            vec![
+                "validate",
+                "--convergence",
+                "paper-fig6-rho0.9",
+                "--convergence-duration-s",
+                "nan",
+            ],
+            "--convergence-duration-s NaN: must be",
+        ),
         (
             vec!["validate", "paper-fig6-rho0.9", "--max", "final_x_rel=abc"],
             "--max final_x_rel=abc",

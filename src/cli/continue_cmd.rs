@@ -25,10 +25,10 @@ pub struct ContinueArgs {
     #[arg(long)]
     pub param: String,
     /// Start value (the orbit is the attractor reached there).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_negative_numbers = true, value_parser = super::error::number)]
     pub from: f64,
     /// End value.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_negative_numbers = true, value_parser = super::error::number)]
     pub to: f64,
     /// Forcing periods per orbit (2 continues a period-doubled orbit).
     #[arg(long, default_value_t = 1, value_parser = super::error::whole_number)]

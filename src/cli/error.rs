@@ -79,6 +79,12 @@ pub fn whole_number(s: &str) -> Result<usize, String> {
     s.trim().parse::<usize>().map_err(|_| "must be a whole number (0, 1, 2, …)".to_string())
 }
 
+/// A number flag's value (`nan` and `inf` pass here; each command says what
+/// range it takes): "abc" is "not a number", not "an invalid float literal".
+pub fn number(s: &str) -> Result<f64, String> {
+    s.trim().parse::<f64>().map_err(|_| "must be a number, e.g. 0.5 or 1e-3".to_string())
+}
+
 /// [`whole_number`] for a `u64` flag.
 pub fn whole_number_u64(s: &str) -> Result<u64, String> {
     s.trim().parse::<u64>().map_err(|_| "must be a whole number (0, 1, 2, …)".to_string())

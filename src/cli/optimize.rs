@@ -14,13 +14,13 @@ pub struct OptimizeArgs {
     #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
     pub set: Vec<String>,
     /// Bound on |T|, N m (default: the paper's PDC maximum, 0.5037).
-    #[arg(long, default_value_t = 0.5037, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 0.5037, allow_negative_numbers = true, value_parser = super::error::number)]
     pub torque_limit_nm: f64,
     #[arg(long, value_enum, default_value = "travel-per-energy")]
     pub goal: capsim::analysis::optimize::Goal,
     /// With --goal travel: the bound on ∫|Tθ̇| dt per cycle, J (default: the
     /// paper's 0.5525 J over five cycles).
-    #[arg(long, default_value_t = 0.5525 / 5.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 0.5525 / 5.0, allow_negative_numbers = true, value_parser = super::error::number)]
     pub energy_limit_j: f64,
     /// Nelder–Mead iterations.
     #[arg(long, default_value_t = 300, value_parser = super::error::whole_number_u64)]

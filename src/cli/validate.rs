@@ -33,7 +33,7 @@ pub struct ValidateArgs {
     #[arg(long, value_name = "NAME")]
     pub convergence: Option<String>,
     /// Length of the convergence runs, s.
-    #[arg(long, default_value_t = 10.0)]
+    #[arg(long, default_value_t = 10.0, value_parser = super::error::number)]
     pub convergence_duration_s: f64,
     /// Also write the whole suite's report here (e.g. validation/REPORT.md).
     #[arg(long)]
@@ -87,6 +87,15 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
     };
     if selected.is_empty() && a.convergence.is_none() && a.report.is_none() {
         return Err(CliError::usage("nothing to do: give a scene, --all or --convergence NAME"));
+    }
+    if a.convergence.is_some() {
+        let d = a.convergence_duration_s;
+        super::error::require(
+            d.is_finite() && d > 0.0 && d <= capsim::scene::load::MAX_MAGNITUDE,
+            "--convergence-duration-s",
+            super::error::num(d),
+            "a duration in seconds > 0 (at most 1e12)",
+        )?;
     }
     super::output::check_dir("--out", &out)?;
     if let Some(path) = &a.report {
