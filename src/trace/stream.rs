@@ -26,6 +26,10 @@ const BATCH: usize = 256;
 const BATCH_TEXT: usize = BATCH * 400;
 /// Batches in flight at most: memory stays flat however long the run.
 const IN_FLIGHT: usize = 8;
+/// Batches waiting for the writer thread at which the engine's thread
+/// formats the next one itself (2 and 3 measured no different from 1 on
+/// `bench run`'s problem; the machine's noise was larger).
+const BEHIND: usize = 1;
 
 /// What the engine's thread hands the writer thread, in row order.
 enum Batch {
@@ -97,7 +101,7 @@ impl TraceWriter {
             self.batch.clear();
             return;
         };
-        let behind = self.waiting.load(Ordering::Acquire) > 0;
+        let behind = self.waiting.load(Ordering::Acquire) >= BEHIND;
         let batch = if behind || last {
             let mut rows =
                 self.spares.rows.try_recv().unwrap_or_else(|_| Vec::with_capacity(BATCH_TEXT));
