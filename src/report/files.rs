@@ -25,13 +25,6 @@ impl Files {
         }
     }
 
-    /// Every file of `other`, its names under `dir/`.
-    pub fn add_under(&mut self, dir: &str, other: Files) {
-        for (name, bytes) in other.0 {
-            self.add(format!("{dir}/{name}"), bytes);
-        }
-    }
-
     /// The text of `name` (an SVG to inline in a page): an error naming the
     /// file if it was not rendered or is not UTF-8.
     pub fn text(&self, name: &str) -> Result<&str, OutputError> {
@@ -65,9 +58,7 @@ mod tests {
         f.add("a.svg", "<svg/>");
         f.add("b.csv", vec![b'1']);
         f.add("a.svg", "<svg>2</svg>");
-        let mut g = Files::new();
-        g.add("c.svg", "<svg/>");
-        f.add_under("sub", g);
+        f.add("sub/c.svg", "<svg/>");
         assert_eq!(f.names().collect::<Vec<_>>(), ["a.svg", "b.csv", "sub/c.svg"]);
         assert_eq!(f.text("a.svg").unwrap(), "<svg>2</svg>");
         let err = f.text("missing.svg").unwrap_err().to_string();
