@@ -170,6 +170,12 @@ pub enum OutputError {
     },
 }
 
+/// `v` as a message shows it: plain in the usual range, with an exponent
+/// beyond it (not 1e300's 301 digits).
+pub fn num(v: f64) -> String {
+    if v == 0.0 || (1e-4..1e15).contains(&v.abs()) { v.to_string() } else { format!("{v:e}") }
+}
+
 /// Whether an I/O error of `kind` on a path the user gave says the path
 /// cannot be written there (a parent that is a file, a read-only or pseudo
 /// file system, no permission), rather than that the system failed.

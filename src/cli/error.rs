@@ -75,8 +75,8 @@ pub fn no_period(scene: &str, needs: &str, alt: &str) -> CliError {
 
 /// A whole-number flag's value, with a message that says so ("abc" is not
 /// "an invalid digit"); each command checks the range it takes.
-pub fn whole_number(s: &str) -> Result<usize, String> {
-    s.trim().parse::<usize>().map_err(|_| "must be a whole number (0, 1, 2, …)".to_string())
+pub fn whole_number<T: std::str::FromStr>(s: &str) -> Result<T, String> {
+    s.trim().parse::<T>().map_err(|_| "must be a whole number (0, 1, 2, …)".to_string())
 }
 
 /// A number flag's value (`nan` and `inf` pass here; each command says what
@@ -85,16 +85,7 @@ pub fn number(s: &str) -> Result<f64, String> {
     s.trim().parse::<f64>().map_err(|_| "must be a number, e.g. 0.5 or 1e-3".to_string())
 }
 
-/// [`whole_number`] for a `u64` flag.
-pub fn whole_number_u64(s: &str) -> Result<u64, String> {
-    s.trim().parse::<u64>().map_err(|_| "must be a whole number (0, 1, 2, …)".to_string())
-}
-
-/// `v` as a message shows it: plain in the usual range, with an exponent
-/// beyond it (not 1e300's 301 digits).
-pub fn num(v: f64) -> String {
-    if v == 0.0 || (1e-4..1e15).contains(&v.abs()) { v.to_string() } else { format!("{v:e}") }
-}
+pub use capsim::error::num;
 
 pub fn require(
     ok: bool,

@@ -11,11 +11,11 @@ pub const MAX_MAP_POINTS: usize = 10_000_000;
 pub const MAX_TRANSIENT: usize = 1_000_000;
 /// Most recorded periods (`--record`).
 pub const MAX_RECORD: usize = 100_000;
-/// Largest magnitude of a swept, continued or gridded value: far beyond any
-/// physical parameter or state, and small enough that differences of two
-/// values and the plots' axes stay finite (at 1e308 a map's heat-map axis
-/// never finished its tick marks).
-pub const MAX_ABS_VALUE: f64 = 1e12;
+/// Largest magnitude of a swept, continued or gridded value: the scene's own
+/// bound, far beyond any physical parameter or state, and small enough that
+/// differences of two values and the plots' axes stay finite (at 1e308 a
+/// map's heat-map axis never finished its tick marks).
+pub const MAX_ABS_VALUE: f64 = capsim::scene::load::MAX_MAGNITUDE;
 
 /// Whether `v` is a value a range, grid or `--from`/`--to` may take (finite,
 /// within [`MAX_ABS_VALUE`]); [`BOUNDED`] says so in a message.

@@ -5,7 +5,6 @@
 use std::fmt::Write as _;
 
 use super::markdown::table;
-use crate::engine::Engine;
 use crate::error::OutputError;
 use crate::model::NormalForce;
 use crate::report::files::Files;
@@ -95,7 +94,7 @@ fn paper_table(st: &TrackingStudy) -> String {
         String::from("\n## The paper's Fig. 14 against capsim (5 cycles, ODE, `rigid`)\n\n");
     let ode: Vec<_> = rigid_cases(st)
         .into_iter()
-        .filter_map(|c| c.of_engine(Engine::Ode).and_then(|r| r.total()).map(|t| (c, t)))
+        .filter_map(|c| c.ode().and_then(|r| r.total()).map(|t| (c, t)))
         .collect();
     let mut rows = vec![];
     for (i, (name, p)) in PAPER.iter().enumerate() {
@@ -180,18 +179,16 @@ fn rapier_travel_gap(st: &TrackingStudy) -> Option<(f64, String)> {
     rigid_cases(st)
         .into_iter()
         .filter_map(|c| {
-            let a = c.of_engine(Engine::Ode)?.total()?.displacement_m;
-            let b = c.of_engine(Engine::Rapier)?.total()?.displacement_m;
+            let a = c.ode()?.total()?.displacement_m;
+            let b = c.rapier()?.total()?.displacement_m;
             Some(((b - a).abs() / a.abs().max(1e-12), c.scene.clone()))
         })
         .max_by(|x, y| x.0.total_cmp(&y.0))
 }
 
 fn reading(st: &TrackingStudy) -> String {
-    let ode: Vec<_> = rigid_cases(st)
-        .into_iter()
-        .filter_map(|c| c.of_engine(Engine::Ode).and_then(|r| r.total()))
-        .collect();
+    let ode: Vec<_> =
+        rigid_cases(st).into_iter().filter_map(|c| c.ode().and_then(|r| r.total())).collect();
     let [a0, b0] = ode.as_slice() else { return String::new() };
     let mut md = String::from("\n## Reading\n\n");
     let (ta, tb) = (a0.displacement_m * 100.0, b0.displacement_m * 100.0);

@@ -51,13 +51,7 @@ pub fn resolve(name_or_path: &str) -> Result<Source, SceneError> {
         source: std::io::Error::other(message),
     };
     if path.is_file() {
-        let size = std::fs::metadata(path).map(|m| m.len()).unwrap_or(0);
-        if size > MAX_SCENE_BYTES {
-            return Err(io(format!(
-                "is {size} bytes; a scene file is at most {MAX_SCENE_BYTES} bytes (1 MiB)"
-            )));
-        }
-        // Read at most one byte past the limit: the file may grow meanwhile.
+        // At most one byte past the limit is read, however large the file.
         let mut bytes = vec![];
         std::io::Read::read_to_end(
             &mut std::io::Read::take(
@@ -69,7 +63,9 @@ pub fn resolve(name_or_path: &str) -> Result<Source, SceneError> {
         )
         .map_err(|source| SceneError::Io { path: path.to_path_buf(), source })?;
         if bytes.len() as u64 > MAX_SCENE_BYTES {
-            return Err(io(format!("a scene file is at most {MAX_SCENE_BYTES} bytes (1 MiB)")));
+            return Err(io(format!(
+                "is larger than 1 MiB; a scene file is at most {MAX_SCENE_BYTES} bytes"
+            )));
         }
         let text = String::from_utf8(bytes).map_err(|e| {
             let ok = &e.as_bytes()[..e.utf8_error().valid_up_to()];
@@ -155,22 +151,23 @@ pub fn compile_with_values(
     what: &str,
 ) -> Result<Model, SceneError> {
     let mut sets = overrides.to_vec();
-    let ours: Vec<(String, String)> =
-        values.iter().map(|(k, v)| (format!("{k}={v:e}"), format!("{k} = {v} ({what})"))).collect();
-    for (arg, _) in &ours {
+    let args: Vec<String> = values.iter().map(|(k, v)| format!("{k}={v:e}")).collect();
+    for arg in &args {
         sets.push(Override::parse(arg)?);
     }
+    // Which of the study's values `arg` is, as the message shows it.
+    let shown = |arg: &str| {
+        let i = args.iter().position(|a| a == arg)?;
+        let (k, v) = values[i];
+        Some((k, format!("{k} = {v} ({what})")))
+    };
     compile_source(src, &sets).map_err(|e| match e {
         SceneError::Invalid { at, key, message } => {
-            let shown = ours.iter().find(|(arg, _)| at == format!("--set {arg}"));
-            SceneError::Invalid { at: shown.map_or(at, |(_, s)| s.clone()), key, message }
+            let at = at.strip_prefix("--set ").and_then(shown).map_or(at.clone(), |(_, s)| s);
+            SceneError::Invalid { at, key, message }
         }
-        SceneError::Override { arg, message } => match ours.iter().find(|(a, _)| *a == arg) {
-            Some((_, shown)) => SceneError::Invalid {
-                at: shown.clone(),
-                key: arg.split('=').next().unwrap_or_default().to_string(),
-                message,
-            },
+        SceneError::Override { arg, message } => match shown(&arg) {
+            Some((k, at)) => SceneError::Invalid { at, key: k.to_string(), message },
             None => SceneError::Override { arg, message },
         },
         other => other,
@@ -331,7 +328,7 @@ fn check_magnitudes(f: &SceneFile) -> Result<(), Invalid> {
     for (key, v) in f.numbers() {
         if v.is_finite() && (v.abs() > MAX_MAGNITUDE || (v != 0.0 && v.abs() < MIN_MAGNITUDE)) {
             return Err((
-                key,
+                key.into_owned(),
                 format!(
                     "{v:e} is beyond what capsim computes with: give a value within ±{MAX_MAGNITUDE:e} and, unless 0, at least {MIN_MAGNITUDE:e} in size"
                 ),

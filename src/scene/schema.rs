@@ -122,9 +122,9 @@ pub struct ParamsTable {
 impl SceneFile {
     /// Every number the scene gives, with its dotted key (the settings of
     /// the engines included), for the one magnitude check all of them pass.
-    pub fn numbers(&self) -> Vec<(String, f64)> {
+    pub fn numbers(&self) -> Vec<(std::borrow::Cow<'static, str>, f64)> {
         let p = &self.params;
-        let mut v: Vec<(String, Option<f64>)> = [
+        let mut v: Vec<(std::borrow::Cow<'static, str>, Option<f64>)> = [
             ("params.M_kg", p.M_kg),
             ("params.k_nm_per_rad", p.k_nm_per_rad),
             ("params.c_nms_per_rad", p.c_nms_per_rad),
@@ -162,11 +162,14 @@ impl SceneFile {
             ("engine.stick_speed_m_s", Some(self.engine.stick_speed_m_s)),
         ]
         .into_iter()
-        .map(|(k, x)| (k.to_string(), x))
+        .map(|(k, x)| (k.into(), x))
         .collect();
         if let Some(c) = &self.control {
             v.extend(
-                c.t_s.iter().enumerate().map(|(i, &t)| (format!("control.t_s[{i}]"), Some(t))),
+                c.t_s
+                    .iter()
+                    .enumerate()
+                    .map(|(i, &t)| (format!("control.t_s[{i}]").into(), Some(t))),
             );
             for (k, x) in [
                 ("control.theta0_rad", Some(c.theta0_rad)),
@@ -175,7 +178,7 @@ impl SceneFile {
                 ("control.kd_per_s", c.kd_per_s),
                 ("control.torque_limit_nm", c.torque_limit_nm),
             ] {
-                v.push((k.to_string(), x));
+                v.push((k.into(), x));
             }
         }
         if let Some(s) = &self.sweep {

@@ -26,12 +26,7 @@ impl OptimizeSettings {
     /// Range checks of the user's numbers (the error names the flag).
     pub fn validate(&self) -> Result<(), StudyError> {
         let bad = |flag: &str, v: f64, rule: &str| {
-            let v = if v == 0.0 || (1e-4..1e15).contains(&v.abs()) {
-                v.to_string()
-            } else {
-                format!("{v:e}")
-            };
-            Err(StudyError::Input(format!("--{flag} {v}: {rule}")))
+            Err(StudyError::Input(format!("--{flag} {}: {rule}", crate::error::num(v))))
         };
         let max = crate::scene::load::MAX_MAGNITUDE;
         let rule = format!("must be a number > 0 and at most {max:e}");

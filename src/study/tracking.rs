@@ -66,8 +66,18 @@ pub struct TrackingCase {
 
 impl TrackingCase {
     /// The run of `engine`, if made.
-    pub fn of_engine(&self, engine: Engine) -> Option<&TrackingRun> {
+    fn of_engine(&self, engine: Engine) -> Option<&TrackingRun> {
         self.runs.iter().find(|r| r.engine == engine)
+    }
+
+    /// The ODE engine's run, if made (what the reports compare against).
+    pub fn ode(&self) -> Option<&TrackingRun> {
+        self.of_engine(Engine::Ode)
+    }
+
+    /// The rigid-body engine's run, if made.
+    pub fn rapier(&self) -> Option<&TrackingRun> {
+        self.of_engine(Engine::Rapier)
     }
 }
 

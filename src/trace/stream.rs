@@ -27,8 +27,7 @@ const BATCH_TEXT: usize = BATCH * 400;
 /// Batches in flight at most: memory stays flat however long the run.
 const IN_FLIGHT: usize = 8;
 /// Batches waiting for the writer thread at which the engine's thread
-/// formats the next one itself (2 and 3 measured no different from 1 on
-/// `bench run`'s problem; the machine's noise was larger).
+/// formats the next one itself: as soon as one waits.
 const BEHIND: usize = 1;
 
 /// What the engine's thread hands the writer thread, in row order.
