@@ -36,8 +36,25 @@ fn one_process(exe: &Path, out: &Path) -> Result<f64, CliError> {
     Ok(dt)
 }
 
-/// `repeats` rounds, each a whole process, then the solve with the trace
-/// sampled, then the solve alone; medians and their ratios.
+/// One `capsim --version` process, timed (s): what starting and ending this
+/// binary costs before any work.
+fn start_only(exe: &Path) -> Result<f64, CliError> {
+    let t = Instant::now();
+    let status = Command::new(exe)
+        .arg("--version")
+        .stdout(std::process::Stdio::null())
+        .status()
+        .map_err(|source| OutputError::Io { path: exe.into(), source })?;
+    let dt = t.elapsed().as_secs_f64();
+    if !status.success() {
+        return Err(CliError::Failed(format!("`{} --version` failed: {status}", exe.display())));
+    }
+    Ok(dt)
+}
+
+/// `repeats` rounds, each a whole process, the binary's start alone, then
+/// the solve with the trace sampled, then the solve alone; medians and
+/// their ratios.
 pub fn process_vs_solve(repeats: usize) -> Result<String, CliError> {
     let exe = std::env::current_exe()
         .map_err(|source| OutputError::Io { path: "capsim".into(), source })?;
@@ -51,11 +68,18 @@ pub fn process_vs_solve(repeats: usize) -> Result<String, CliError> {
     let sim = |e| CliError::Sim { context: format!("ode engine on scene `{SCENE}`"), source: e };
     // Warm-up: the binary in the page cache, the output directory made.
     one_process(&exe, &out)?;
-    let (mut p, mut r, mut s, mut a) = (vec![], vec![], vec![], vec![]);
+    let (mut p, mut r, mut s, mut a, mut v) = (vec![], vec![], vec![], vec![], vec![]);
     let cpu0 = capsim::cpu_time::children_cpu_seconds();
+    let mut start_cpu = 0.0;
     let result = (0..repeats.max(1)).try_for_each(|i| {
         p.push(one_process(&exe, &scratch.join(format!("fresh-{i}")))?);
         r.push(one_process(&exe, &out)?);
+        // Its CPU time is kept out of the per-process mean below.
+        let c0 = capsim::cpu_time::children_cpu_seconds();
+        v.push(start_only(&exe)?);
+        if let (Some(c0), Some(c1)) = (c0, capsim::cpu_time::children_cpu_seconds()) {
+            start_cpu += c1 - c0;
+        }
         let t = Instant::now();
         sampled().map_err(sim)?;
         s.push(t.elapsed().as_secs_f64());
@@ -65,10 +89,13 @@ pub fn process_vs_solve(repeats: usize) -> Result<String, CliError> {
         Ok::<(), CliError>(())
     });
     let runs = (p.len() + r.len()).max(1) as f64;
-    let cpu = capsim::cpu_time::children_cpu_seconds().zip(cpu0).map(|(b, a0)| (b - a0) / runs);
+    let cpu = capsim::cpu_time::children_cpu_seconds()
+        .zip(cpu0)
+        .map(|(b, a0)| (b - a0 - start_cpu) / runs);
     let _ = std::fs::remove_dir_all(&scratch);
     result?;
     let (p, r, s, a) = (median(&mut p), median(&mut r), median(&mut s), median(&mut a));
+    let v = median(&mut v);
     let mut text = format!(
         "capsim run {SCENE} (100 periods, rtol 1e-10; trace.csv written and synced), medians of {} alternating rounds:\n",
         repeats.max(1)
@@ -93,6 +120,12 @@ pub fn process_vs_solve(repeats: usize) -> Result<String, CliError> {
         "  the solve alone (final state only): {:.3} ms; process / solve = {:.2}",
         a * 1e3,
         p / a
+    );
+    let _ = writeln!(
+        text,
+        "  starting and ending the binary alone (`capsim --version`): {:.3} ms; the rest of the process / the sampled solve = {:.2}",
+        v * 1e3,
+        (p - v) / s
     );
     Ok(text)
 }

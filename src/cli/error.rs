@@ -116,14 +116,19 @@ pub fn one_line(text: &str) -> String {
         .collect()
 }
 
+/// Whether clap stopped to show help (or the version) rather than on an error.
+pub fn is_help(e: &clap::Error) -> bool {
+    use clap::error::ErrorKind as K;
+    matches!(
+        e.kind(),
+        K::DisplayHelp | K::DisplayVersion | K::DisplayHelpOnMissingArgumentOrSubcommand
+    )
+}
+
 /// A command line clap refused: help and version as clap prints them; any
 /// other error on one line (without the usage block), exit code 2.
 pub fn usage_error(e: clap::Error) -> ExitCode {
-    use clap::error::ErrorKind as K;
-    if matches!(
-        e.kind(),
-        K::DisplayHelp | K::DisplayVersion | K::DisplayHelpOnMissingArgumentOrSubcommand
-    ) {
+    if is_help(&e) {
         e.exit()
     }
     let text = e.render().to_string();

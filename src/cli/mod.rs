@@ -167,7 +167,13 @@ fn command() -> clap::Command {
 
 pub fn main() -> ExitCode {
     stages::start();
-    let parsed = command().try_get_matches().and_then(|m| Cli::from_arg_matches(&m));
+    // The examples are for the help text only: a request for help parses
+    // again with them (adding them to every parse was a third of its time).
+    let parsed = match Cli::command().try_get_matches() {
+        Err(e) if error::is_help(&e) => command().try_get_matches(),
+        parsed => parsed,
+    };
+    let parsed = parsed.and_then(|m| Cli::from_arg_matches(&m));
     let cli = match parsed {
         Ok(cli) => cli,
         Err(e) => return error::usage_error(e),
