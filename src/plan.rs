@@ -22,6 +22,17 @@ pub const STEPS_PER_PERIOD_MIN: f64 = 20.0;
 pub const RIGID_STEPS_PER_S: f64 = 3e5;
 /// A run longer than this (estimated) prints its estimate first.
 pub const WARN_SECONDS: f64 = 60.0;
+/// Longest ODE integration one run or one study point may ask for, in τ =
+/// ω_n t (this machine solves ~2e5 τ/s at rtol 1e-10: about 1.5 hours).
+pub const MAX_ODE_TAU: f64 = 1e9;
+/// ODE solves per second of τ, for the estimate in messages.
+pub const ODE_TAU_PER_S: f64 = 2e5;
+/// Most steps `ode.max_step` may force on one run (~1.2e6 steps/s: about
+/// half an hour).
+pub const MAX_ODE_STEPS: f64 = 2e9;
+/// Most samples of a trace kept in memory (Python's `run`, the validation
+/// cross-check): about 3 GB at ~300 bytes a sample with its arrays.
+pub const MAX_MEMORY_ROWS: f64 = 1e7;
 
 /// What a run will produce and cost.
 #[derive(Debug, Clone)]
@@ -40,6 +51,12 @@ pub struct RunPlan {
 fn q(v: f64) -> String {
     let (a, b) = (format!("{v}"), format!("{v:e}"));
     if b.len() < a.len() { b } else { a }
+}
+
+/// A duration estimate in hours as a message shows it (`59.8 h`, `3.7e297 h`).
+fn hours(seconds: f64) -> String {
+    let h = seconds / 3600.0;
+    if h < 1e6 { format!("{h:.1} h") } else { format!("{h:.1e} h") }
 }
 
 fn input(msg: String) -> StudyError {
@@ -68,12 +85,68 @@ pub fn check_rigid_step(model: &Model) -> Result<f64, StudyError> {
     let steps = (dur / dt).round();
     if steps > MAX_RIGID_STEPS {
         return Err(input(format!(
-            "engine.dt_s = {} s over {dur:.6} s is {steps:.3e} rigid-body steps (about {:.1} h); the limit is {MAX_RIGID_STEPS:e} steps: raise engine.dt_s or shorten the run",
+            "engine.dt_s = {} s over {dur:.6} s is {steps:.3e} rigid-body steps (about {}); the limit is {MAX_RIGID_STEPS:e} steps: raise engine.dt_s or shorten the run",
             q(dt),
-            steps / RIGID_STEPS_PER_S / 3600.0
+            hours(steps / RIGID_STEPS_PER_S)
+        )));
+    }
+    // Each substep is a whole step, and each solver iteration a pass over
+    // the constraints: the work grows with their product.
+    let (sub, iters) = (model.engine().substeps, model.engine().solver_iterations);
+    let work = steps * (sub * iters) as f64;
+    if work > MAX_RIGID_STEPS {
+        return Err(input(format!(
+            "engine.substeps = {sub} × engine.solver_iterations = {iters} over {steps:.3e} steps is {work:.3e} step-iterations (about {}); the limit is {MAX_RIGID_STEPS:e}: lower them (the defaults are 1 and 1), raise engine.dt_s or shorten the run",
+            hours(work / RIGID_STEPS_PER_S)
         )));
     }
     Ok(steps)
+}
+
+/// Check, before any work, that one run of `model` on `engine` over its
+/// duration ends in a bounded time: the ODE's length in τ and the steps
+/// `ode.max_step` forces, or the rigid-body steps.
+pub fn check_cost(model: &Model, engine: Engine) -> Result<(), StudyError> {
+    if engine == Engine::Rapier {
+        return check_rigid_step(model).map(|_| ());
+    }
+    let tau = model.duration_tau();
+    if tau > MAX_ODE_TAU {
+        return Err(input(format!(
+            "{:.6e} s of robot time is {tau:.3e} τ (ω_n t) of integration (about {}); the limit is {MAX_ODE_TAU:e} τ: shorten the run (run.duration_s, run.duration_periods or a study's periods), or raise params.omega if the forcing period is what makes it long",
+            model.duration_s(),
+            hours(tau / ODE_TAU_PER_S)
+        )));
+    }
+    let max_step = model.ode().max_step;
+    let steps = tau / max_step;
+    if steps > MAX_ODE_STEPS {
+        return Err(input(format!(
+            "ode.max_step = {} over {tau:.3e} τ forces at least {steps:.3e} steps; the limit is {MAX_ODE_STEPS:e}: raise ode.max_step (the default is 0.25) or shorten the run",
+            q(max_step)
+        )));
+    }
+    Ok(())
+}
+
+/// Check, before any work, that the traces of `model` on `engines` fit in
+/// memory when they are kept there rather than streamed to trace.csv.
+pub fn check_in_memory(model: &Model, engines: &[Engine]) -> Result<(), StudyError> {
+    for &e in engines {
+        check_cost(model, e)?;
+        let r = trace_rows(model, e);
+        if r > MAX_MEMORY_ROWS {
+            let interval = model.scale().t_s(model.output_interval_tau());
+            return Err(input(format!(
+                "run.output_interval_s = {} s over {:.6} s gives {r:.3e} samples on {}, kept in memory (about {:.1} GB); the limit is {MAX_MEMORY_ROWS:e} samples: raise run.output_interval_s or shorten the run (`capsim run` streams longer traces to trace.csv)",
+                q(interval),
+                model.duration_s(),
+                e.name(),
+                r * 300.0 / 1e9
+            )));
+        }
+    }
+    Ok(())
 }
 
 /// The rows an engine writes for `model`.
@@ -120,6 +193,8 @@ pub fn plan(model: &Model, engines: &[Engine], out: &Path) -> Result<RunPlan, St
     for &e in engines {
         if e == Engine::Rapier {
             seconds += check_rigid_step(model)? / RIGID_STEPS_PER_S;
+        } else {
+            check_cost(model, e)?;
         }
         let r = trace_rows(model, e);
         if r > MAX_TRACE_ROWS {

@@ -78,6 +78,8 @@ fn tracking_commands_refuse_a_scene_without_a_profile() {
 
 #[test]
 fn bad_flag_values_are_bad_input() {
+    let cont_out = std::env::temp_dir().join(format!("capsim-exit-cont-{}", std::process::id()));
+    let cont_out = cont_out.to_string_lossy().to_string();
     for (cmd, needle) in [
         (vec!["optimize", "--torque-limit-nm", "-1"], "--torque-limit-nm -1"),
         (vec!["optimize", "--energy-limit-j", "nan"], "--energy-limit-j NaN"),
@@ -112,6 +114,52 @@ fn bad_flag_values_are_bad_input() {
             "rows of trace.csv",
         ),
         (vec!["run", "paper-fig6-rho0.9", "--set", "name=../../x"], "`name`"),
+        // Runs that would not end in a bounded time, refused before work.
+        (
+            vec![
+                "run",
+                "paper-fig3",
+                "--set",
+                "params.omega=1e-9",
+                "--set",
+                "run.output_interval_s=1e9",
+            ],
+            "τ (ω_n t) of integration",
+        ),
+        (vec!["run", "paper-fig3", "--set", "ode.max_step=1e-12"], "ode.max_step = 1e-12"),
+        (
+            vec![
+                "run",
+                "paper-fig6-rho0.9",
+                "--engine",
+                "rapier",
+                "--set",
+                "engine.substeps=1000",
+                "--set",
+                "engine.solver_iterations=1000",
+            ],
+            "engine.substeps = 1000 × engine.solver_iterations = 1000",
+        ),
+        (
+            vec!["validate", "paper-fig6-rho0.9", "--set", "run.duration_periods=1e7"],
+            "kept in memory",
+        ),
+        (
+            vec![
+                "continue",
+                "paper-fig3",
+                "--param",
+                "params.omega",
+                "--from",
+                "1e-9",
+                "--to",
+                "1e-8",
+                "--out",
+                &cont_out,
+            ],
+            "τ (ω_n t) of integration",
+        ),
+        (vec!["run", "paper-fig3", "--set", "params.rho=1\nparams.v=2"], "must be one line"),
         (vec!["sweep", "paper-fig3", "--range", "a:b", "--steps", "2"], "--range a:b"),
         (vec!["sweep", "paper-fig3", "--shard", "3/2", "--steps", "2"], "--shard 3/2"),
         (vec!["nosuchcommand"], "nosuchcommand"),
@@ -120,6 +168,8 @@ fn bad_flag_values_are_bad_input() {
         assert_eq!(code, Some(2), "{cmd:?}: {err}");
         assert!(err.contains(needle), "{cmd:?}: {err}");
     }
+    // Refused before the output directory was made.
+    assert!(!std::path::Path::new(&cont_out).exists());
 }
 
 #[test]

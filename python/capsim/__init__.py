@@ -17,15 +17,15 @@ Numbers are written with ``repr`` (shortest round-trip form), so
 ``set={"params.rho": 1.5}`` is ``--set params.rho=1.5``.
 
 Errors are exceptions with the CLI's message (what it prints after
-``error: ``): :class:`SceneError` (bad scene, bad ``set=``; exit 2 in the CLI)
-and :class:`SimulationError` (an engine failed; exit 1). Lift-off is not an
-error: ``run.summary["status"] == "liftoff"`` (exit 3 in the CLI).
+``error: ``), all :class:`CapsimError`: :class:`SceneError` (bad scene, bad
+``set=``; exit 2 in the CLI), :class:`InputError` (any other argument refused
+before work starts, also a ``ValueError``; exit 2) and
+:class:`SimulationError` (an engine or study failed; exit 1). Lift-off is not
+an error: ``run.summary["status"] == "liftoff"`` (exit 3 in the CLI).
 
 Long calls release the GIL. Ctrl-C interrupts a :func:`sweep` as it does the
 CLI: the points in progress finish, the ``KeyboardInterrupt`` is re-raised and
 carries the finished points as ``.sweep`` (a :class:`Sweep`).
-
-Continuation (``capsim continue``) is not bound yet.
 """
 
 from __future__ import annotations
@@ -36,12 +36,13 @@ from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 import numpy as np
 
 from . import _capsim
-from ._capsim import CapsimError, SceneError, SimulationError
+from ._capsim import CapsimError, InputError, SceneError, SimulationError
 
 __all__ = [
     "COLUMNS",
     "MODES",
     "CapsimError",
+    "InputError",
     "Run",
     "Scene",
     "SceneError",
@@ -72,7 +73,16 @@ def _fmt_value(v: Any) -> str:
     if isinstance(v, bool):
         return "true" if v else "false"
     if isinstance(v, (int, float, np.integer, np.floating)):
-        return repr(float(v)) if isinstance(v, (float, np.floating)) else str(int(v))
+        if isinstance(v, (float, np.floating)):
+            return repr(float(v))
+        if abs(int(v)) < 2**63:
+            return str(int(v))
+        # Beyond TOML's 64-bit integers: as a float (inf past 1.8e308),
+        # which the scene's checks then refuse by its size.
+        try:
+            return repr(float(v))
+        except OverflowError:
+            return "inf" if v > 0 else "-inf"
     return str(v)
 
 
@@ -84,7 +94,14 @@ def _sets(set: SetArg) -> List[str]:
         return [set]
     if isinstance(set, Mapping):
         return [f"{k}={_fmt_value(v)}" for k, v in set.items()]
-    return [str(s) for s in set]
+    if isinstance(set, (list, tuple)) and all(isinstance(s, str) for s in set):
+        return list(set)
+    shown = repr(set)
+    shown = shown if len(shown) <= 40 else shown[:40] + "…"
+    raise InputError(
+        f"set = {shown}: must be a dict {{\"section.key\": value}}, a \"section.key=value\" "
+        "string or a list of them"
+    )
 
 
 def scenes() -> List[str]:
@@ -94,6 +111,10 @@ def scenes() -> List[str]:
 
 class Scene:
     """A loaded, validated scene: a name or path plus ``set=`` overrides.
+
+    A Scene refers to its file, it does not copy it: each call that takes
+    the Scene (:func:`run`, :func:`sweep`) reads the file again, relative to
+    the working directory of that call, and sees any edit made since.
 
     :attr:`params` is the resolved model as a dict: ``dimensionless``
     (lambda, rho, v, h, omega), ``si`` (the scene's SI keys: M_kg, m_kg, l_m,
@@ -312,9 +333,8 @@ def sweep(
     raised with the finished points as its ``.sweep`` attribute.
     """
     source, sets = _source_and_sets(scene_or_name, set)
-    rng = None if range is None else (float(range[0]), float(range[1]))
     raw, interrupt = _capsim.run_sweep(
-        source, sets, param, rng, steps, engine, transient, record, period_tol, threads, shard
+        source, sets, param, range, steps, engine, transient, record, period_tol, threads, shard
     )
     if interrupt is not None:
         interrupt.sweep = Sweep(raw, interrupted=True)
@@ -352,14 +372,16 @@ def continue_(
     ``capsim continue``: shooting on the stroboscopic section, pseudo-arclength
     continuation, Floquet multipliers, located events.
 
-    Returns ``{"branch": ..., "events": ...}``: the columns of ``branch.csv``
-    and ``events.csv`` (numbers as float, text columns as str), the same
-    content as the CLI's files.
+    Returns ``{"branch": ..., "events": ..., "stopped": ...}``: the columns
+    of ``branch.csv`` and ``events.csv`` (numbers as float, text columns as
+    str), the same content as the CLI's files, and why the branch ended
+    before ``to`` (what the CLI prints as ``continuation stopped early: ...``)
+    or None when it reached ``to``.
     """
-    branch, events = _capsim.continue_branch(
-        scene, _sets(set), param, float(from_), float(to), int(period), int(transient)
+    branch, events, stopped = _capsim.continue_branch(
+        scene, _sets(set), param, from_, to, period, transient
     )
-    return {"branch": _csv_columns(branch), "events": _csv_columns(events)}
+    return {"branch": _csv_columns(branch), "events": _csv_columns(events), "stopped": stopped}
 
 
 def validate(case_or_scene: str, set: SetArg = None) -> Dict[str, Any]:

@@ -19,7 +19,8 @@ use pyo3::IntoPyObjectExt;
 use pyo3::create_exception;
 use pyo3::exceptions::{PyException, PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::sync::PyOnceLock;
+use pyo3::types::{PyBool, PyDict, PyList, PyTuple, PyType};
 
 use capsim::analysis::poincare::SectionSettings;
 use capsim::analysis::sweep::{self, SweepPoint, SweepSpec, linspace};
@@ -48,6 +49,73 @@ create_exception!(
     CapsimError,
     "An engine or study failed (the CLI's exit 1). Attributes: engine, scene, tau."
 );
+
+/// `capsim.InputError`: an argument refused before any work (the CLI's exit
+/// 2 for a bad flag). A `CapsimError` and a `ValueError` both, so either
+/// `except` catches it; made at import (two bases: not `create_exception!`).
+static INPUT_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+
+fn input_error(py: Python<'_>, msg: String) -> PyErr {
+    match INPUT_ERROR.get(py) {
+        Some(t) => PyErr::from_type(t.bind(py).clone(), msg),
+        None => PyValueError::new_err(msg),
+    }
+}
+
+/// `v` as a message shows it: its `repr`, cut at 40 characters.
+fn shown(v: &Bound<'_, PyAny>) -> String {
+    let r = v.repr().map(|r| r.to_string()).unwrap_or_else(|_| "?".into());
+    if r.chars().count() > 40 {
+        format!("{}…", r.chars().take(40).collect::<String>())
+    } else {
+        r
+    }
+}
+
+/// The whole-number argument `name` (an int, not a bool or a float) in
+/// `min..=max`.
+fn whole(
+    py: Python<'_>,
+    name: &str,
+    v: &Bound<'_, PyAny>,
+    min: usize,
+    max: usize,
+) -> PyResult<usize> {
+    let n = if v.is_instance_of::<PyBool>() { None } else { v.extract::<i128>().ok() };
+    match n {
+        Some(n) if (min as i128..=max as i128).contains(&n) => Ok(n as usize),
+        _ => Err(input_error(
+            py,
+            format!("{name} = {}: must be a whole number from {min} to {max}", shown(v)),
+        )),
+    }
+}
+
+/// The number argument `name` (an int or a float, not a bool), finite and
+/// within ±1e12 (the scene's bound on every number).
+fn number(py: Python<'_>, name: &str, v: &Bound<'_, PyAny>) -> PyResult<f64> {
+    let x = if v.is_instance_of::<PyBool>() { None } else { v.extract::<f64>().ok() };
+    match x {
+        Some(x) if sweep::bounded(x) => Ok(x),
+        _ => Err(input_error(
+            py,
+            format!("{name} = {}: must be a number {}", shown(v), sweep::BOUNDED),
+        )),
+    }
+}
+
+/// A pair `(a, b)` of numbers given as `name` (a tuple or list of two).
+fn pair(py: Python<'_>, name: &str, v: &Bound<'_, PyAny>) -> PyResult<(f64, f64)> {
+    let items: Option<Vec<Bound<'_, PyAny>>> =
+        if v.is_instance_of::<pyo3::types::PyString>() { None } else { v.extract().ok() };
+    match items.as_deref() {
+        Some([a, b]) => Ok((number(py, name, a)?, number(py, name, b)?)),
+        _ => Err(input_error(
+            py,
+            format!("{name} = {}: must be a pair (FROM, TO) of numbers", shown(v)),
+        )),
+    }
+}
 
 /// How often a sweep looks for Ctrl-C (Python's signal handlers), seconds.
 const SIGNAL_POLL: Duration = Duration::from_millis(50);
@@ -140,7 +208,7 @@ fn sim_error(py: Python<'_>, engine: Engine, scene: &str, e: &SimError) -> PyErr
 fn study_error(py: Python<'_>, e: &StudyError) -> PyErr {
     match e {
         StudyError::Scene(s) => scene_error(py, s),
-        StudyError::Input(m) => PyValueError::new_err(m.clone()),
+        StudyError::Input(m) => input_error(py, m.clone()),
         StudyError::Output(o) => PyOSError::new_err(o.to_string()),
         StudyError::Sim { source, .. } => {
             let err = SimulationError::new_err(e.to_string());
@@ -162,13 +230,14 @@ fn json_text<T: serde::Serialize>(v: &T) -> PyResult<String> {
     serde_json::to_string(v).map_err(|e| PyRuntimeError::new_err(e.to_string()))
 }
 
-fn parse_engine(name: &str) -> PyResult<Engine> {
+/// One engine by name; `both` is `run`'s alone, so `also` names it there.
+fn parse_engine(py: Python<'_>, name: &str, also: &str) -> PyResult<Engine> {
     match name {
         "ode" => Ok(Engine::Ode),
         "rapier" => Ok(Engine::Rapier),
-        other => Err(PyValueError::new_err(format!(
-            "engine `{other}`: must be \"ode\", \"rapier\" or \"both\""
-        ))),
+        other => {
+            Err(input_error(py, format!("engine `{other}`: must be \"ode\"{also} or \"rapier\"")))
+        }
     }
 }
 
@@ -360,8 +429,11 @@ fn run_engines<'py>(
     sets: Vec<String>,
     engines: Vec<String>,
 ) -> PyResult<Bound<'py, PyList>> {
-    let engines = engines.iter().map(|e| parse_engine(e)).collect::<PyResult<Vec<_>>>()?;
+    let engines =
+        engines.iter().map(|e| parse_engine(py, e, ", \"both\"")).collect::<PyResult<Vec<_>>>()?;
     let model = load_model_cached(py, scene, &sets)?;
+    // The traces are kept in memory: their size and cost checked first.
+    capsim::plan::check_in_memory(&model, &engines).map_err(|e| study_error(py, &e))?;
     // The calling script's arguments stand for the command line.
     let argv: Vec<String> = py
         .import("sys")
@@ -492,37 +564,77 @@ fn run_sweep<'py>(
     scene: &str,
     sets: Vec<String>,
     param: Option<String>,
-    range: Option<(f64, f64)>,
-    steps: Option<usize>,
+    range: Option<Bound<'py, PyAny>>,
+    steps: Option<Bound<'py, PyAny>>,
     engine: &str,
-    transient: usize,
-    record: usize,
-    period_tol: Option<f64>,
-    threads: usize,
-    shard: Option<(usize, usize)>,
+    transient: Bound<'py, PyAny>,
+    record: Bound<'py, PyAny>,
+    period_tol: Option<Bound<'py, PyAny>>,
+    threads: Bound<'py, PyAny>,
+    shard: Option<Bound<'py, PyAny>>,
 ) -> PyResult<(Bound<'py, PyDict>, Option<PyErr>)> {
-    let engine = parse_engine(engine)?;
+    use capsim::analysis::sweep::{MAX_RECORD, MAX_STEPS, MAX_THREADS, MAX_TRANSIENT};
+    // Every argument checked before the scene is compiled (as `capsim sweep`).
+    let engine = parse_engine(py, engine, "")?;
+    let range = range.map(|r| pair(py, "range", &r)).transpose()?;
+    let steps = steps.map(|n| whole(py, "steps", &n, 1, MAX_STEPS)).transpose()?;
+    let transient = whole(py, "transient", &transient, 0, MAX_TRANSIENT)?;
+    let record = whole(py, "record", &record, 1, MAX_RECORD)?;
+    let period_tol = match period_tol {
+        None => None,
+        Some(t) => match t.extract::<f64>() {
+            Ok(x) if !t.is_instance_of::<PyBool>() && sweep::valid_period_tol(x) => Some(x),
+            _ => {
+                return Err(input_error(
+                    py,
+                    format!(
+                        "period_tol = {}: must be a number > 0 and <= 1 (e.g. 1e-6)",
+                        shown(&t)
+                    ),
+                ));
+            }
+        },
+    };
+    let threads = whole(py, "threads", &threads, 0, MAX_THREADS)?;
+    let shard = match shard {
+        None => None,
+        Some(t) => {
+            let items: Option<Vec<Bound<'py, PyAny>>> = t.extract().ok();
+            match items.as_deref() {
+                Some([i, n]) => Some((
+                    whole(py, "shard's I", i, 0, usize::MAX >> 1)?,
+                    whole(py, "shard's N", n, 1, usize::MAX >> 1)?,
+                )),
+                _ => {
+                    return Err(input_error(
+                        py,
+                        format!("shard = {}: must be a pair (I, N) of whole numbers", shown(&t)),
+                    ));
+                }
+            }
+        }
+    };
     let base = load_model(py, scene, &sets)?;
     let defaults = base.sweep();
     let param = param
         .or(defaults.map(|d| d.param.clone()))
-        .ok_or_else(|| PyValueError::new_err("give param= (the scene has no [sweep] table)"))?;
+        .ok_or_else(|| input_error(py, "give param= (the scene has no [sweep] table)".into()))?;
     let (from, to) = match range {
         Some(r) => r,
-        None => defaults
-            .map(|d| (d.from, d.to))
-            .ok_or_else(|| PyValueError::new_err("give range=(FROM, TO)"))?,
+        None => defaults.map(|d| (d.from, d.to)).ok_or_else(|| {
+            input_error(py, "give range=(FROM, TO) (the scene has no [sweep] table)".into())
+        })?,
     };
-    if !(from.is_finite() && to.is_finite()) {
-        return Err(PyValueError::new_err("range: FROM and TO must be finite"));
-    }
-    let steps =
-        steps.or(defaults.map(|d| d.steps)).ok_or_else(|| PyValueError::new_err("give steps="))?;
+    let steps = steps
+        .or(defaults.map(|d| d.steps))
+        .ok_or_else(|| input_error(py, "give steps= (the scene has no [sweep] table)".into()))?;
     let indices = match shard {
-        Some((i, n)) if n == 0 || i >= n => {
-            return Err(PyValueError::new_err(format!("shard ({i}, {n}): need 0 <= I < N")));
-        }
-        Some((i, n)) => i * steps / n..(i + 1) * steps / n,
+        Some((i, n)) => sweep::shard_range(i, n, steps).ok_or_else(|| {
+            input_error(
+                py,
+                format!("shard = ({i}, {n}): need 0 <= I < N <= {} (the points)", steps.max(1)),
+            )
+        })?,
         None => 0..steps,
     };
     let settings = SectionSettings {
@@ -559,34 +671,39 @@ fn validate_case(py: Python<'_>, name: &str, sets: Vec<String>) -> PyResult<Stri
 /// Continue a periodic orbit as `capsim continue`: the contents of
 /// `branch.csv` and `events.csv` as CSV text.
 #[pyfunction]
-#[pyo3(signature = (scene, sets, param, from, to, period=1, transient=300))]
+#[pyo3(signature = (scene, sets, param, from, to, period, transient))]
 #[allow(clippy::too_many_arguments)]
-fn continue_branch(
-    py: Python<'_>,
+fn continue_branch<'py>(
+    py: Python<'py>,
     scene: &str,
     sets: Vec<String>,
     param: &str,
-    from: f64,
-    to: f64,
-    period: usize,
-    transient: usize,
-) -> PyResult<(String, String)> {
-    use capsim::analysis::continuation::{Problem, Settings};
-    if !(from.is_finite() && to.is_finite() && from != to) {
-        return Err(PyValueError::new_err(format!(
-            "from_ = {from}, to = {to}: both must be finite and differ"
-        )));
+    from: Bound<'py, PyAny>,
+    to: Bound<'py, PyAny>,
+    period: Bound<'py, PyAny>,
+    transient: Bound<'py, PyAny>,
+) -> PyResult<(String, String, Option<String>)> {
+    use capsim::analysis::continuation::{self as cont, Problem, Settings};
+    let (from, to) = (number(py, "from_", &from)?, number(py, "to", &to)?);
+    if from == to {
+        return Err(input_error(py, format!("to = {to}: must differ from from_")));
     }
-    if !(1..=16).contains(&period) {
-        return Err(PyValueError::new_err(format!("period = {period}: must be 1 to 16")));
-    }
-    capsim::analysis::continuation::check_param(param)
-        .map_err(|m| PyValueError::new_err(format!("param = {m}")))?;
+    let period = whole(py, "period", &period, 1, cont::MAX_PERIOD)?;
+    let transient = whole(py, "transient", &transient, 0, cont::MAX_TRANSIENT)?;
+    cont::check_param(param).map_err(|m| input_error(py, format!("param = {m}")))?;
     let pr = Problem::new(scene, &sets, param, period).map_err(|e| scene_error(py, &e))?;
+    cont::check_ends(&pr, [("from_", from), ("to", to)]).map_err(|e| study_error(py, &e))?;
+    pr.check_start(from, transient).map_err(|e| study_error(py, &StudyError::from(e)))?;
     let settings = Settings { transient, ..Settings::for_range(from, to) };
-    let branch = py
-        .detach(|| pr.continue_branch(from, to, &settings))
-        .map_err(|e| SimulationError::new_err(format!("continuation failed: {e}")))?;
+    let branch = py.detach(|| pr.continue_branch(from, to, &settings)).map_err(|e| {
+        match StudyError::from(e) {
+            // A value the range makes invalid stays bad input (the CLI's exit 2).
+            StudyError::Numerics(m) => {
+                SimulationError::new_err(format!("continuation failed: {m}"))
+            }
+            other => study_error(py, &other),
+        }
+    })?;
     let branch_csv = capsim::report::continuation::branch_csv(&branch)
         .map_err(|e| PyOSError::new_err(e.to_string()))?;
     let events_csv = capsim::report::continuation::events_csv(&branch)
@@ -594,6 +711,7 @@ fn continue_branch(
     Ok((
         String::from_utf8_lossy(&branch_csv).into_owned(),
         String::from_utf8_lossy(&events_csv).into_owned(),
+        branch.stopped.clone(),
     ))
 }
 
@@ -606,10 +724,12 @@ fn bench_solve(
     py: Python<'_>,
     scene: &str,
     sets: Vec<String>,
-    repeats: usize,
+    repeats: Bound<'_, PyAny>,
     clock: Bound<'_, PyAny>,
 ) -> PyResult<Vec<f64>> {
+    let repeats = whole(py, "repeats", &repeats, 1, 1000)?;
     let model = load_model(py, scene, &sets)?;
+    capsim::plan::check_in_memory(&model, &[Engine::Ode]).map_err(|e| study_error(py, &e))?;
     let mut out = Vec::with_capacity(repeats);
     for _ in 0..repeats {
         let a: f64 = clock.call0()?.extract()?;
@@ -628,6 +748,24 @@ fn _capsim(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("CapsimError", py.get_type::<CapsimError>())?;
     m.add("SceneError", py.get_type::<SceneError>())?;
     m.add("SimulationError", py.get_type::<SimulationError>())?;
+    let bases = PyTuple::new(
+        py,
+        [py.get_type::<CapsimError>().into_any(), py.get_type::<PyValueError>().into_any()],
+    )?;
+    let body = PyDict::new(py);
+    body.set_item("__module__", "capsim")?;
+    body.set_item(
+        "__doc__",
+        "An argument refused before any work (the CLI's exit 2 for a bad flag): \
+         a CapsimError and a ValueError.",
+    )?;
+    let input = py
+        .import("builtins")?
+        .getattr("type")?
+        .call1(("InputError", bases, body))?
+        .cast_into::<PyType>()?;
+    let _ = INPUT_ERROR.set(py, input.clone().unbind());
+    m.add("InputError", input)?;
     m.add("COLUMNS", capsim::trace::csv::COLUMNS.to_vec())?;
     m.add_function(wrap_pyfunction!(scenes, m)?)?;
     m.add_function(wrap_pyfunction!(load_scene, m)?)?;

@@ -22,6 +22,8 @@ def test_continue_equals_cli_files(cli, tmp_path):
     # Between 0.78 and 0.79 the orbit gains its first stick phase (grazing).
     assert "grazing" in res["events"]["kind"]
     assert all(v == "true" for v in res["branch"]["stable"])
+    # It reached --to, so the CLI printed no "continuation stopped early".
+    assert res["stopped"] is None
 
 
 def test_continue_bad_range_is_a_value_error():

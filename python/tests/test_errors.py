@@ -92,7 +92,9 @@ def test_set_dict_is_the_cli_flag(cli):
 
 
 def test_step_size_underflow_is_a_simulation_error(cli, tmp_path):
-    sets = ["ode.max_step=1e-300", "run.duration_periods=1"]
+    # A step below what f64 resolves at t = 0, over a run short enough
+    # that the step count is within the limit checked before work.
+    sets = ["ode.max_step=1e-16", "run.duration_s=1e-8"]
     msg = cli_error(cli, ["run", SCENE, "--out", tmp_path, *sum((["--set", s] for s in sets), [])], 1)
     with pytest.raises(capsim.SimulationError) as e:
         capsim.run(SCENE, set=sets)
@@ -127,3 +129,86 @@ def test_hierarchy():
     assert not issubclass(capsim.SceneError, capsim.SimulationError)
     with pytest.raises(ValueError, match="engine `euler`"):
         capsim.run(SCENE, engine="euler")
+    assert issubclass(capsim.InputError, capsim.CapsimError)
+    assert issubclass(capsim.InputError, ValueError)
+
+
+def test_costly_runs_are_refused_before_work_with_the_cli_message(cli, tmp_path):
+    # Each of these would exhaust memory or run for hours: refused at once.
+    for sets, engine in [
+        ({"engine.dt_s": 1e-9}, "rapier"),
+        ({"engine.substeps": 1000, "engine.solver_iterations": 1000}, "rapier"),
+        ({"ode.max_step": 1e-12}, "ode"),
+        ({"params.omega": 1e-9, "run.output_interval_s": 1e9}, "ode"),
+    ]:
+        args = ["run", SCENE, "--engine", engine, "--out", tmp_path]
+        for k, v in sets.items():
+            args += ["--set", f"{k}={v!r}"]
+        msg = cli_error(cli, args, 2)
+        with pytest.raises(capsim.InputError) as e:
+            capsim.run(SCENE, engine=engine, set=sets)
+        assert str(e.value) == msg
+    # A trace kept in memory has its own, lower limit than trace.csv's.
+    with pytest.raises(capsim.InputError, match="kept in memory"):
+        capsim.run(SCENE, set={"run.output_interval_s": 1e-6})
+
+
+@pytest.mark.parametrize(
+    "kwargs, needle",
+    [
+        (dict(steps=10**9), "steps = 1000000000: must be a whole number from 1 to 1000000"),
+        (dict(steps=-1), "steps = -1"),
+        (dict(steps=3.0), "steps = 3.0"),
+        (dict(steps=True), "steps = True"),
+        (dict(record=0), "record = 0"),
+        (dict(record=10**12), "record = 1000000000000"),
+        (dict(transient=10**7), "transient = 10000000"),
+        (dict(period_tol=float("nan")), "period_tol = nan"),
+        (dict(period_tol=0), "period_tol = 0"),
+        (dict(threads=10**6), "threads = 1000000"),
+        (dict(range=(0.5, 1, 2)), "range = (0.5, 1, 2)"),
+        (dict(range=(-1e308, 1e308)), "within ±1e12"),
+        (dict(shard=(2**62, 2**62 + 1)), "need 0 <= I < N <= 4"),
+        (dict(shard=(1, 100)), "need 0 <= I < N <= 4"),
+        (dict(engine="both"), 'engine `both`: must be "ode" or "rapier"'),
+    ],
+)
+def test_sweep_arguments_are_checked_before_work(kwargs, needle):
+    args = dict(param="params.rho", range=(0.5, 1.0), steps=4, transient=2, record=2)
+    args.update(kwargs)
+    with pytest.raises(capsim.InputError) as e:
+        capsim.sweep("paper-fig3", **args)
+    assert needle in str(e.value)
+
+
+def test_a_sweep_point_too_long_to_integrate_is_an_error_row():
+    sw = capsim.sweep("paper-fig3", param="params.omega", range=(1e-12, 1e-12), steps=1,
+                      transient=2, record=2)
+    assert sw.table["outcome"] == ["error"]
+    assert "of integration" in sw.table["message"][0]
+
+
+@pytest.mark.parametrize(
+    "args, kwargs, needle",
+    [
+        (("table1-tracking", "params.rho", 0.78, 0.79), {}, "needs a harmonic input"),
+        (("paper-fig3", "params.rho", 0.78, 1e300), {}, "to = 1e+300"),
+        (("paper-fig3", "params.rho", 0.78, 0.79), dict(period=2.5), "period = 2.5"),
+        (("paper-fig3", "params.rho", 0.78, 0.79), dict(period=True), "period = True"),
+        (("paper-fig3", "params.rho", 0.78, 0.79), dict(transient=10**12), "transient = "),
+        (("paper-fig3", "params.rho", -5, -1), {}, "-5 must be >= 0"),
+        (("paper-fig3", "params.omega", 1e-9, 1e-8), {}, "of integration"),
+    ],
+)
+def test_continue_arguments_are_checked_before_work(args, kwargs, needle):
+    with pytest.raises(capsim.InputError) as e:
+        capsim.continue_(*args, **kwargs)
+    assert needle in str(e.value)
+
+
+def test_set_must_be_a_mapping_or_strings_on_one_line():
+    with pytest.raises(capsim.InputError, match="set = 5"):
+        capsim.run(SCENE, set=5)
+    with pytest.raises(capsim.SceneError, match="must be one line") as e:
+        capsim.load(SCENE, set=["params.rho=1\nparams.v=2"])
+    assert "\n" not in str(e.value)

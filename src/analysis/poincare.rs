@@ -167,6 +167,11 @@ pub fn section(model: &Model, engine: Engine, s: &SectionSettings) -> Section {
         return Section::failed("the input has no period (omega = 0)");
     };
     let m = model.with_duration_tau(period_tau * (s.transient_periods + s.record_periods) as f64);
+    // A point that would not end in a bounded time (a tiny forcing
+    // frequency, a tiny ode.max_step) is an error row, not a hang.
+    if let Err(e) = crate::plan::check_cost(&m, engine) {
+        return Section::failed(&e.to_string());
+    }
     match engine {
         Engine::Ode if s.auto_transient => auto_section(&m, period_tau, s),
         Engine::Ode => ode_section(&m, period_tau, s),

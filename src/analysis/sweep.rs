@@ -179,6 +179,44 @@ pub struct SweepPoint {
 
 /// Most worker threads `run_indices` accepts.
 pub const MAX_THREADS: usize = 1024;
+/// Most values per swept axis (`--steps`, `--steps2`).
+pub const MAX_STEPS: usize = 1_000_000;
+/// Most points of a regime map (`--steps` × `--steps2`).
+pub const MAX_MAP_POINTS: usize = 10_000_000;
+/// Most transient periods (`--transient N` or `auto:N`).
+pub const MAX_TRANSIENT: usize = 1_000_000;
+/// Most recorded periods (`--record`).
+pub const MAX_RECORD: usize = 100_000;
+/// Largest magnitude of a swept, continued or gridded value: the scene's own
+/// bound, far beyond any physical parameter or state, and small enough that
+/// differences of two values and the plots' axes stay finite (at 1e308 a
+/// map's heat-map axis never finished its tick marks).
+pub const MAX_ABS_VALUE: f64 = crate::scene::load::MAX_MAGNITUDE;
+
+/// Whether `v` is a value a range, grid or `--from`/`--to` may take (finite,
+/// within [`MAX_ABS_VALUE`]); [`BOUNDED`] says so in a message.
+pub fn bounded(v: f64) -> bool {
+    v.abs() <= MAX_ABS_VALUE
+}
+
+/// What [`bounded`] asks for, for messages.
+pub const BOUNDED: &str = "within ±1e12 (finite)";
+
+/// Whether a period tolerance is valid: a number in (0, 1].
+pub fn valid_period_tol(x: f64) -> bool {
+    x.is_finite() && x > 0.0 && x <= 1.0
+}
+
+/// The linear point indices of shard `i` of `n` over `points` points (the
+/// same split as `--shard I/N`); `None` unless 0 ≤ i < n ≤ max(points, 1).
+pub fn shard_range(i: usize, n: usize, points: usize) -> Option<std::ops::Range<usize>> {
+    if n == 0 || i >= n || n > points.max(1) {
+        return None;
+    }
+    // n ≤ points ≤ MAX_MAP_POINTS: the products cannot overflow.
+    let (i, n, p) = (i as u128, n as u128, points as u128);
+    Some((i * p / n) as usize..((i + 1) * p / n) as usize)
+}
 
 /// Evaluate the points with these indices on `threads` threads (0 = all
 /// cores). Points not started when `cancel` is set are left out. Kept for

@@ -50,8 +50,9 @@ fn validate(a: &ContinueArgs) -> Result<(), CliError> {
     require(bounded(a.from), "--from", num(a.from), BOUNDED)?;
     require(bounded(a.to), "--to", num(a.to), BOUNDED)?;
     require(a.to != a.from, "--to", num(a.to), "a value other than --from's")?;
-    require((1..=16).contains(&a.period), "--period", a.period, "1 to 16")?;
-    require(a.transient <= 100_000, "--transient", a.transient, "at most 100000")?;
+    use capsim::analysis::continuation::{MAX_PERIOD, MAX_TRANSIENT};
+    require((1..=MAX_PERIOD).contains(&a.period), "--period", a.period, "1 to 16")?;
+    require(a.transient <= MAX_TRANSIENT, "--transient", a.transient, "at most 100000")?;
     require(a.sweep_steps <= 10_000, "--sweep-steps", a.sweep_steps, "at most 10000")
 }
 
@@ -72,6 +73,7 @@ pub fn continue_cmd(a: ContinueArgs) -> Result<ExitCode, CliError> {
             return Err(CliError::usage("continue needs a harmonic input (T = h cos(omega tau))"));
         }
     }
+    pr.check_start(a.from, a.transient).map_err(StudyError::from)?;
     let unit = super::output::begin(&a.out)?;
     let settings = Settings { transient: a.transient, ..Settings::for_range(a.from, a.to) };
     let branch =

@@ -3,28 +3,10 @@
 
 use super::CliError;
 
-/// Most values per swept axis (`--steps`, `--steps2`).
-pub const MAX_STEPS: usize = 1_000_000;
-/// Most points of a regime map (`--steps` × `--steps2`).
-pub const MAX_MAP_POINTS: usize = 10_000_000;
-/// Most transient periods (`--transient N` or `auto:N`).
-pub const MAX_TRANSIENT: usize = 1_000_000;
-/// Most recorded periods (`--record`).
-pub const MAX_RECORD: usize = 100_000;
-/// Largest magnitude of a swept, continued or gridded value: the scene's own
-/// bound, far beyond any physical parameter or state, and small enough that
-/// differences of two values and the plots' axes stay finite (at 1e308 a
-/// map's heat-map axis never finished its tick marks).
-pub const MAX_ABS_VALUE: f64 = capsim::scene::load::MAX_MAGNITUDE;
-
-/// Whether `v` is a value a range, grid or `--from`/`--to` may take (finite,
-/// within [`MAX_ABS_VALUE`]); [`BOUNDED`] says so in a message.
-pub fn bounded(v: f64) -> bool {
-    v.abs() <= MAX_ABS_VALUE
-}
-
-/// What [`bounded`] asks for, for messages.
-pub const BOUNDED: &str = "within ±1e12 (finite)";
+// The limits live in the library, shared with the Python package.
+pub use capsim::analysis::sweep::{
+    BOUNDED, MAX_MAP_POINTS, MAX_RECORD, MAX_STEPS, MAX_TRANSIENT, bounded,
+};
 
 /// A whole number `min..=max` given to `flag`.
 pub fn count(flag: &str, text: &str, min: usize, max: usize) -> Result<usize, CliError> {
@@ -67,7 +49,7 @@ pub fn range(flag: &str, s: &str) -> Result<(f64, f64), CliError> {
 /// A finite number in (0, 1].
 pub fn period_tol(text: &str) -> Result<f64, CliError> {
     match text.trim().parse::<f64>() {
-        Ok(x) if x.is_finite() && x > 0.0 && x <= 1.0 => Ok(x),
+        Ok(x) if capsim::analysis::sweep::valid_period_tol(x) => Ok(x),
         _ => Err(CliError::usage(format!(
             "--period-tol {text}: must be a number > 0 and <= 1 (dimensionless, e.g. 1e-6)"
         ))),
@@ -105,14 +87,16 @@ pub fn shard(
     })?;
     let i = count("--shard I/N: I", i, 0, n - 1)
         .map_err(|_| usage(format!("I must be a whole number from 0 to {}", n - 1)))?;
-    Ok(((i, n), i * n_points / n..(i + 1) * n_points / n))
+    let r = capsim::analysis::sweep::shard_range(i, n, n_points)
+        .ok_or_else(|| usage(format!("I must be below N, and N at most {}", n_points.max(1))))?;
+    Ok(((i, n), r))
 }
 
 #[cfg(test)]
 mod tests {
     #[test]
     fn the_bound_message_names_the_bound() {
-        assert!(super::BOUNDED.contains(&format!("±{:e}", super::MAX_ABS_VALUE)));
+        assert!(super::BOUNDED.contains(&format!("±{:e}", capsim::analysis::sweep::MAX_ABS_VALUE)));
         assert!(
             super::bounded(-1e12) && !super::bounded(1.0000001e12) && !super::bounded(f64::NAN)
         );

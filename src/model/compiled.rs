@@ -53,7 +53,7 @@ impl Default for OdeSettings {
 impl OdeSettings {
     /// Range checks; the error names the key and what would be valid.
     pub fn validate(&self) -> Result<(), (&'static str, String)> {
-        let bad = |k, v: f64, rule: &str| Err((k, format!("{v} {rule}")));
+        let bad = |k, v: f64, rule: &str| Err((k, format!("{} {rule}", crate::error::num(v))));
         if !(self.rtol.is_finite() && self.rtol > 0.0 && self.rtol < 1.0) {
             return bad("rtol", self.rtol, "must be in (0, 1)");
         }

@@ -222,7 +222,7 @@ impl EngineSettings {
         ];
         for (k, v) in positive {
             if !(v.is_finite() && v > 0.0) {
-                return Err((k, format!("{v} must be a finite number > 0")));
+                return Err((k, format!("{} must be a finite number > 0", crate::error::num(v))));
             }
         }
         if let RateCompensation::Share(k) = self.rate_compensation
@@ -230,7 +230,7 @@ impl EngineSettings {
         {
             return Err((
                 "rate_compensation",
-                format!("{k} must be \"auto\" or a number in [0, 2]"),
+                format!("{} must be \"auto\" or a number in [0, 2]", crate::error::num(k)),
             ));
         }
         if self.substeps == 0 || self.substeps > MAX_ITERATIONS {
@@ -245,7 +245,10 @@ impl EngineSettings {
         if !(self.shell_mass_fraction > 0.0 && self.shell_mass_fraction < 1.0) {
             return Err((
                 "shell_mass_fraction",
-                format!("{} must be strictly between 0 and 1", self.shell_mass_fraction),
+                format!(
+                    "{} must be strictly between 0 and 1",
+                    crate::error::num(self.shell_mass_fraction)
+                ),
             ));
         }
         if self.stabilization_iterations > MAX_ITERATIONS {

@@ -20,6 +20,16 @@ impl Override {
     /// Parse `section.key=value`; errors name the argument.
     pub fn parse(arg: &str) -> Result<Override, SceneError> {
         let err = |m: &str| SceneError::Override { arg: arg.to_string(), message: m.to_string() };
+        // A newline would smuggle a second key into the TOML value below,
+        // where it was silently dropped.
+        if arg.chars().any(char::is_control) {
+            // The message stays on one line: the argument shown escaped.
+            let arg = arg.escape_debug().to_string();
+            let message = "must be one line, without a newline or other control character \
+                           (give each key its own --set)"
+                .to_string();
+            return Err(SceneError::Override { arg, message });
+        }
         let (key, raw) = arg.split_once('=').ok_or_else(|| err("expected section.key=value"))?;
         let path: Vec<String> = key.trim().split('.').map(|s| s.trim().to_string()).collect();
         if path.iter().any(String::is_empty) || path.len() > 2 {

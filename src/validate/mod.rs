@@ -9,6 +9,7 @@ pub mod metrics;
 
 use serde::Serialize;
 
+use crate::engine::Engine;
 use crate::error::SimError;
 use crate::model::{Model, ModelCard, NormalForce};
 use crate::scene::load;
@@ -112,7 +113,8 @@ impl CaseResult {
 /// Run one case; the traces are returned for plotting.
 pub fn run_case(case: &Case) -> Result<(CaseResult, CrossCheck), StudyError> {
     let model = load(&case.scene, &case.set)?;
-    crate::plan::check_rigid_step(&model)?;
+    // The cross-check keeps its three traces in memory.
+    crate::plan::check_in_memory(&model, &[Engine::Ode, Engine::Rapier])?;
     let cc = cross_check(&model)
         .map_err(|source| StudyError::sim(format!("case `{}`", case.name), source))?;
     let vs_rigid = compare(&cc.rigid, &cc.rapier, MATCH_WINDOW_S);

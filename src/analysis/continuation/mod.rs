@@ -36,6 +36,15 @@ pub enum ContError {
         /// Why.
         source: FlowError,
     },
+    /// The integration asked for would not end in a bounded time
+    /// ([`crate::plan::check_cost`]: a tiny forcing frequency, a long transient).
+    #[error("at {}: {message}", crate::error::num(*value))]
+    TooLong {
+        /// Parameter value.
+        value: f64,
+        /// What is too long, and what would be valid.
+        message: String,
+    },
     /// Newton did not converge.
     #[error("Newton did not converge at {value}")]
     NoConvergence {
@@ -54,13 +63,40 @@ impl From<ContError> for StudyError {
     fn from(e: ContError) -> StudyError {
         match e {
             ContError::Scene(s) => StudyError::Scene(s),
-            ContError::NoPeriod => StudyError::Input(e.to_string()),
+            ContError::NoPeriod | ContError::TooLong { .. } => StudyError::Input(e.to_string()),
             ContError::Flow { source: FlowError::Liftoff { .. }, .. } => StudyError::Liftoff(
                 format!("{e} (the normal force reaches zero: there is no contact orbit)"),
             ),
             other => StudyError::Numerics(other.to_string()),
         }
     }
+}
+
+/// Most forcing periods per orbit (`--period`).
+pub const MAX_PERIOD: usize = 16;
+/// Most transient periods before the first Newton solve (`--transient`).
+pub const MAX_TRANSIENT: usize = 100_000;
+
+/// The checks of a continuation request that need the scene: both ends are
+/// valid values of the key, the input is harmonic with a period. `ends`
+/// pairs each value with how the caller names it (`from_`, `to`).
+pub fn check_ends(pr: &Problem, ends: [(&str, f64); 2]) -> Result<(), StudyError> {
+    for (name, v) in ends {
+        let m = pr
+            .model_at(v)
+            .map_err(|e| StudyError::Input(format!("{} with {name} {v}: {e}", pr.param)))?;
+        if m.period_tau().is_none() {
+            return Err(StudyError::Input(format!(
+                "{name} {v}: the input has no period (omega = 0): there is no periodic orbit to continue"
+            )));
+        }
+        if !matches!(m.input(), crate::control::Input::Harmonic) {
+            return Err(StudyError::Input(
+                "continue needs a harmonic input (T = h cos(omega tau))".into(),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Whether `param` can be continued: a physical parameter, a key under
@@ -168,9 +204,28 @@ impl Problem {
         if periods == 0 {
             return Ok(z0);
         }
+        check_length(&m, p, periods)?;
         let flow = flow::Flow::new(&m, self.rtol, self.atol).ok_or(ContError::NoPeriod)?;
         Ok(flow.map(z0, periods, false).map_err(|source| ContError::Flow { value: p, source })?.z)
     }
+}
+
+impl Problem {
+    /// Before any work: the transient and one orbit at the start value `p`
+    /// are integrations that end in a bounded time.
+    pub fn check_start(&self, p: f64, transient: usize) -> Result<(), ContError> {
+        let m = self.model_at(p)?;
+        check_length(&m, p, transient.max(self.period))
+    }
+}
+
+/// `periods` forcing periods of `m` (at parameter value `p`) must be an
+/// integration that ends in a bounded time.
+pub(crate) fn check_length(m: &Model, p: f64, periods: usize) -> Result<(), ContError> {
+    let Some(period_tau) = m.period_tau() else { return Err(ContError::NoPeriod) };
+    let m = m.with_duration_tau(period_tau * periods as f64);
+    crate::plan::check_cost(&m, crate::engine::Engine::Ode)
+        .map_err(|e| ContError::TooLong { value: p, message: e.to_string() })
 }
 
 /// How far and how finely to continue.

@@ -22,6 +22,7 @@ impl Problem {
     /// Pⁿ at (z, p), with its Jacobian when `var`.
     pub fn image(&self, z: [f64; 3], p: f64, var: bool) -> Result<MapImage, ContError> {
         let model = self.model_at(p)?;
+        super::check_length(&model, p, self.period)?;
         let flow = Flow::new(&model, self.rtol, self.atol).ok_or(ContError::NoPeriod)?;
         flow.map(z, self.period, var).map_err(|source| ContError::Flow { value: p, source })
     }
