@@ -103,6 +103,12 @@ pub enum SimError {
     /// A failure reported by the rigid-body (Rapier) engine.
     #[error("rigid-body engine: {0}")]
     Rigid(String),
+    /// The observer asked the engine to stop (Python's Ctrl-C).
+    #[error("interrupted at tau = {tau}")]
+    Interrupted {
+        /// Dimensionless time where the engine stopped.
+        tau: f64,
+    },
 }
 
 /// Errors writing results.

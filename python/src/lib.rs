@@ -185,7 +185,8 @@ fn sim_tau(e: &SimError) -> Option<f64> {
         SimError::StepTooSmall { tau }
         | SimError::NonFinite { tau }
         | SimError::Chattering { tau }
-        | SimError::Painleve { tau, .. } => Some(*tau),
+        | SimError::Painleve { tau, .. }
+        | SimError::Interrupted { tau } => Some(*tau),
         SimError::Rigid(_) => None,
     }
 }
@@ -371,7 +372,7 @@ fn trace_dict<'py>(
     run: WithCodes,
     summary: &Summary,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let WithCodes { trace, codes } = run;
+    let WithCodes { trace, codes, .. } = run;
     let d = PyDict::new(py);
     // As a dict made in Rust (the text of summary.json, parsed again by
     // Python's json, cost as much as the rest of the call outside the
@@ -404,19 +405,24 @@ fn trace_dict<'py>(
 }
 
 /// A run collected in memory, with the mode column as codes made as the
-/// samples pass (a second pass over the samples touches a megabyte again).
-struct WithCodes {
+/// samples pass (a second pass over the samples touches a megabyte again);
+/// the engine stops when `cancel` is set (Ctrl-C).
+struct WithCodes<'a> {
     trace: Trace,
     codes: Vec<i8>,
+    cancel: &'a AtomicBool,
 }
 
-impl TraceObserver for WithCodes {
+impl TraceObserver for WithCodes<'_> {
     fn sample(&mut self, s: &Sample) {
         self.trace.sample(s);
         self.codes.push(capsim::export::mode_code(s.mode));
     }
     fn switch(&mut self, s: &capsim::trace::ModeSwitch) {
         self.trace.switch(s);
+    }
+    fn stop(&self) -> bool {
+        self.cancel.load(Ordering::Relaxed)
     }
 }
 
@@ -441,24 +447,28 @@ fn run_engines<'py>(
         .and_then(|a| a.extract())
         .unwrap_or_default();
     let out = PyList::empty(py);
+    let cancel = AtomicBool::new(false);
     for engine in engines {
-        let (trace, summary) = py
-            .detach(|| {
-                // The trace and its summary in one pass, as `capsim run`.
-                let rows = capsim::plan::trace_rows(&model, engine);
-                let inner = WithCodes {
-                    trace: Trace::collect_with_room(model.name(), engine.name(), rows),
-                    codes: Vec::with_capacity(capsim::trace::room(rows)),
-                };
-                capsim::trace::recorder::run_observed(&model, engine, inner).map(
-                    |(mut run, meta, mut s)| {
-                        s.provenance = Some(capsim::trace::summary::provenance(&model, &argv));
-                        run.trace = run.trace.finish(meta);
-                        (run, s)
-                    },
-                )
-            })
-            .map_err(|e| sim_error(py, engine, model.name(), &e))?;
+        let (run, interrupt) = interruptible(py, &cancel, || {
+            // The trace and its summary in one pass, as `capsim run`.
+            let rows = capsim::plan::trace_rows(&model, engine);
+            let inner = WithCodes {
+                trace: Trace::collect_with_room(model.name(), engine.name(), rows),
+                codes: Vec::with_capacity(capsim::trace::room(rows)),
+                cancel: &cancel,
+            };
+            capsim::trace::recorder::run_observed(&model, engine, inner).map(
+                |(mut run, meta, mut s)| {
+                    s.provenance = Some(capsim::trace::summary::provenance(&model, &argv));
+                    run.trace = run.trace.finish(meta);
+                    (run, s)
+                },
+            )
+        })?;
+        if let Some(e) = interrupt {
+            return Err(e);
+        }
+        let (trace, summary) = run.map_err(|e| sim_error(py, engine, model.name(), &e))?;
         out.append(trace_dict(py, trace, &summary)?)?;
     }
     Ok(out)
@@ -515,29 +525,26 @@ fn sweep_dict<'py>(
     Ok(d)
 }
 
-/// Run the sweep on a worker thread, looking for Ctrl-C every 50 ms with
-/// the GIL released in between; on KeyboardInterrupt set the library's
-/// cancel flag, wait for the points in progress, and hand back the error.
-fn sweep_interruptible(
+/// Run `work` on a worker thread, looking for Ctrl-C every 50 ms with the
+/// GIL released in between; on KeyboardInterrupt set `cancel` (which `work`
+/// watches: a sweep finishes the points in progress, an engine stops at its
+/// next step), wait for it, and hand back the error beside its result.
+fn interruptible<T: Send>(
     py: Python<'_>,
-    spec: &SweepSpec,
-    indices: std::ops::Range<usize>,
-    threads: usize,
-) -> PyResult<(Vec<SweepPoint>, Option<PyErr>)> {
-    let cancel = AtomicBool::new(false);
+    cancel: &AtomicBool,
+    work: impl FnOnce() -> T + Send,
+) -> PyResult<(T, Option<PyErr>)> {
     std::thread::scope(|s| {
         let (tx, mut rx) = mpsc::channel();
-        let cancel = &cancel;
         s.spawn(move || {
-            let points = sweep::run(spec, indices, threads, cancel, &|| {});
-            let _ = tx.send(points);
+            let _ = tx.send(work());
         });
         let mut interrupt = None;
         loop {
             let (got, back) = py.detach(move || (rx.recv_timeout(SIGNAL_POLL), rx));
             rx = back;
             match got {
-                Ok(points) => return Ok((points, interrupt)),
+                Ok(v) => return Ok((v, interrupt)),
                 Err(mpsc::RecvTimeoutError::Timeout) => {
                     if interrupt.is_none()
                         && let Err(e) = py.check_signals()
@@ -547,7 +554,7 @@ fn sweep_interruptible(
                     }
                 }
                 Err(mpsc::RecvTimeoutError::Disconnected) => {
-                    return Err(PyRuntimeError::new_err("the sweep's worker thread panicked"));
+                    return Err(PyRuntimeError::new_err("capsim's worker thread panicked"));
                 }
             }
         }
@@ -648,7 +655,9 @@ fn run_sweep<'py>(
             SweepSpec::new(scene, &sets, &param, linspace(from, to, steps), engine, settings)
         })
         .map_err(|e| scene_error(py, &e))?;
-    let (points, interrupt) = sweep_interruptible(py, &spec, indices, threads)?;
+    let cancel = AtomicBool::new(false);
+    let (points, interrupt) =
+        interruptible(py, &cancel, || sweep::run(&spec, indices, threads, &cancel, &|| {}))?;
     Ok((sweep_dict(py, &points, &param)?, interrupt))
 }
 

@@ -8,6 +8,7 @@ import sys
 import textwrap
 
 import numpy as np
+import pytest
 
 import capsim
 from conftest import REPO, float_column, read_csv, same_bits
@@ -80,3 +81,27 @@ def test_ctrl_c_interrupts_a_sweep():
     word, n, flag, ordered = r.stdout.split()
     # 2000 points take minutes; the interrupt stops it after a few.
     assert word == "interrupted" and int(n) < 2000 and flag == "True" and ordered == "True"
+
+
+@pytest.mark.parametrize("engine, periods", [("ode", 300000), ("rapier", 3000)])
+def test_ctrl_c_interrupts_a_run(engine, periods):
+    """SIGINT inside a long run: the engine stops at its next step and
+    KeyboardInterrupt is raised (a run of about a minute ends in a second)."""
+    script = textwrap.dedent(
+        f"""
+        import os, signal, sys, threading, time, capsim
+        threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+        t0 = time.monotonic()
+        try:
+            capsim.run("paper-fig6-rho0.9", engine="{engine}",
+                       set={{"run.duration_periods": {periods}, "run.output_interval_s": 1.0}})
+        except KeyboardInterrupt:
+            print("interrupted", time.monotonic() - t0)
+            sys.exit(130)
+        print("finished", time.monotonic() - t0)
+        """
+    )
+    r = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=600, cwd=REPO)
+    assert r.returncode == 130, r.stdout + r.stderr
+    word, seconds = r.stdout.split()
+    assert word == "interrupted" and float(seconds) < 30, r.stdout

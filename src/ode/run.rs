@@ -89,6 +89,9 @@ impl Observer for ToTrace<'_> {
         let t_s = self.scale.t_s(s.tau);
         self.out.switch(&ModeSwitch { t_s, from: s.from, to: s.to });
     }
+    fn stop(&self) -> bool {
+        self.out.stop()
+    }
 }
 
 /// x (m) at `tau` of a run of `model` (for the velocity window of a run that

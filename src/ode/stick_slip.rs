@@ -171,6 +171,10 @@ pub trait Observer {
     fn monitor(&mut self, _p: &Point) {}
     /// A located mode switch.
     fn switch(&mut self, _s: &Switch) {}
+    /// Whether the run should stop now (asked once a step).
+    fn stop(&self) -> bool {
+        false
+    }
 }
 
 /// How a run ended, without the switch list (see [`RunInfo`] for that).
@@ -322,6 +326,9 @@ impl OdeState {
         let n_idx = if mode == Mode::Stick { 2 } else { 1 };
         let grid_start = sched.grid.start;
         while stepper.t < tau_end {
+            if obs.stop() {
+                return Err(SimError::Interrupted { tau: stepper.t });
+            }
             let t0 = stepper.t;
             stepper.step(&mut rhs, tau_end)?;
             let t1 = stepper.t;

@@ -69,6 +69,10 @@ fn stream_variant(
     let mut exact = Exact { t80, prev: (0.0, x0), x80: None, min_normal: f64::INFINITY };
     let (mut status, mut liftoff) = (Status::Ok, None);
     for n in 1..=n_steps {
+        if out.stop() {
+            let tau = model.scale().tau(state.t_s());
+            return Err(SimError::Interrupted { tau });
+        }
         if let Some(sw) = state.step(model)? {
             out.switch(&sw);
         }

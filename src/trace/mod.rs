@@ -179,6 +179,11 @@ pub trait TraceObserver {
     fn sample(&mut self, s: &Sample);
     /// A mode switch.
     fn switch(&mut self, s: &ModeSwitch);
+    /// Whether the engine should stop now (Python's Ctrl-C); engines ask
+    /// once a step and end with [`crate::error::SimError::Interrupted`].
+    fn stop(&self) -> bool {
+        false
+    }
 }
 
 /// What an engine says about a run besides its samples and switches.

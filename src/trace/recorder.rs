@@ -54,6 +54,9 @@ impl<O: TraceObserver> TraceObserver for Summarizing<'_, O> {
         self.inner.switch(s);
         self.builder.switch(s);
     }
+    fn stop(&self) -> bool {
+        self.inner.stop()
+    }
 }
 
 /// Writes `DIR/trace.csv` and accumulates the summary of one engine's run.
