@@ -33,6 +33,7 @@ finish their work before the ``KeyboardInterrupt`` is raised.
 from __future__ import annotations
 
 import json
+import os
 from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
@@ -147,14 +148,15 @@ class Scene:
         return f"<capsim.Scene {self.source}{sets}>"
 
 
-def load(name_or_path: str, set: SetArg = None) -> Scene:
-    """Load a built-in scene or a scene file with ``set=`` overrides.
+def load(name_or_path: Union[str, "os.PathLike[str]"], set: SetArg = None) -> Scene:
+    """Load a built-in scene or a scene file (a str or a path) with ``set=`` overrides.
 
     Raises :class:`SceneError` with the CLI's message (and ``file``,
     ``line``, ``column``, ``key``, ``arg`` where known).
     """
     sets = _sets(set)
-    return Scene(name_or_path, sets, json.loads(_capsim.load_scene(name_or_path, sets)))
+    source = str(name_or_path)
+    return Scene(source, sets, json.loads(_capsim.load_scene(source, sets)))
 
 
 class Run:

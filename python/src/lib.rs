@@ -158,7 +158,9 @@ fn scene_error(py: Python<'_>, e: &LibSceneError) -> PyErr {
                 arg = Some(a.to_string());
             } else if let Some((f, l, c)) = split_location(at) {
                 (file, line, column) = (Some(f.to_string()), Some(l), Some(c));
-            } else {
+            } else if std::path::Path::new(at).is_file() {
+                // Else `at` names a study's own value ("params.rho = -1 (a
+                // point of the sweep)"), not a file.
                 file = Some(at.clone());
             }
         }

@@ -212,3 +212,14 @@ def test_set_must_be_a_mapping_or_strings_on_one_line():
     with pytest.raises(capsim.SceneError, match="must be one line") as e:
         capsim.load(SCENE, set=["params.rho=1\nparams.v=2"])
     assert "\n" not in str(e.value)
+
+
+def test_a_scene_path_may_be_a_pathlib_path_and_file_is_only_ever_a_file(tmp_path):
+    p = tmp_path / "s.toml"
+    p.write_text((capsim_root() / "scenes" / f"{SCENE}.toml").read_text())
+    assert capsim.load(p).name == SCENE
+    # A sweep point's own value is named in the message, not as a file.
+    sw = None
+    with pytest.raises(capsim.SceneError) as e:
+        sw = capsim.sweep(SCENE, param="params.rho", range=(-2, -1), steps=2, transient=1, record=1)
+    assert sw is None and e.value.file is None and "a point of the sweep" in str(e.value)
