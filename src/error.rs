@@ -199,7 +199,7 @@ pub fn path_at_fault(kind: std::io::ErrorKind) -> bool {
             | K::InvalidFilename
             | K::Unsupported
             | K::CrossesDevices
-    )
+    ) || format!("{kind:?}") == "FilesystemLoop" // a symlink loop (its name is not stable yet)
 }
 
 impl OutputError {

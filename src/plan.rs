@@ -138,11 +138,11 @@ pub fn check_in_memory(model: &Model, engines: &[Engine]) -> Result<(), StudyErr
         if r > MAX_MEMORY_ROWS {
             let interval = model.scale().t_s(model.output_interval_tau());
             return Err(input(format!(
-                "run.output_interval_s = {} s over {:.6} s gives {r:.3e} samples on {}, kept in memory (about {:.1} GB); the limit is {MAX_MEMORY_ROWS:e} samples: raise run.output_interval_s or shorten the run (`capsim run` streams longer traces to trace.csv)",
+                "run.output_interval_s = {} s over {:.6} s gives {r:.3e} samples on {}, kept in memory (about {}); the limit is {MAX_MEMORY_ROWS:e} samples: raise run.output_interval_s or shorten the run (`capsim run` streams longer traces to trace.csv)",
                 q(interval),
                 model.duration_s(),
                 e.name(),
-                r * 300.0 / 1e9
+                size_text(r * 300.0)
             )));
         }
     }
@@ -182,7 +182,8 @@ fn size_text(bytes: f64) -> String {
         b if b < 999.5 => format!("{b:.0} bytes"),
         b if b < 999.95e3 => format!("{:.1} kB", b / 1e3),
         b if b < 999.95e6 => format!("{:.1} MB", b / 1e6),
-        b => format!("{:.1} GB", b / 1e9),
+        b if b < 1e15 => format!("{:.1} GB", b / 1e9),
+        b => format!("{:.1e} GB", b / 1e9),
     }
 }
 
@@ -200,10 +201,10 @@ pub fn plan(model: &Model, engines: &[Engine], out: &Path) -> Result<RunPlan, St
         if r > MAX_TRACE_ROWS {
             let interval = model.scale().t_s(model.output_interval_tau());
             return Err(input(format!(
-                "run.output_interval_s = {} s over {:.6} s gives {r:.3e} rows of trace.csv ({:.1} GB); the limit is {MAX_TRACE_ROWS:e} rows: raise run.output_interval_s or shorten the run",
+                "run.output_interval_s = {} s over {:.6} s gives {r:.3e} rows of trace.csv ({}); the limit is {MAX_TRACE_ROWS:e} rows: raise run.output_interval_s or shorten the run",
                 q(interval),
                 model.duration_s(),
-                r * BYTES_PER_ROW / 1e9
+                size_text(r * BYTES_PER_ROW)
             )));
         }
         rows.push((e, r));
@@ -243,6 +244,7 @@ mod tests {
             (999.96e3, "1.0 MB"),
             (999.96e6, "1.0 GB"),
             (3.5e12, "3500.0 GB"),
+            (3.4e304, "3.4e295 GB"),
         ];
         for (b, want) in cases {
             assert_eq!(super::size_text(b), want, "{b}");

@@ -80,6 +80,9 @@ fn tracking_commands_refuse_a_scene_without_a_profile() {
 fn bad_flag_values_are_bad_input() {
     let cont_out = std::env::temp_dir().join(format!("capsim-exit-cont-{}", std::process::id()));
     let cont_out = cont_out.to_string_lossy().to_string();
+    // `plot` makes its --out (to check it can write there) before the study.
+    let plot_out = std::env::temp_dir().join(format!("capsim-exit-plot-{}", std::process::id()));
+    let plot_out = plot_out.to_string_lossy().to_string();
     for (cmd, needle) in [
         (vec!["optimize", "--torque-limit-nm", "-1"], "--torque-limit-nm -1"),
         (vec!["optimize", "--energy-limit-j", "nan"], "--energy-limit-j NaN"),
@@ -160,6 +163,38 @@ fn bad_flag_values_are_bad_input() {
             "τ (ω_n t) of integration",
         ),
         (vec!["run", "paper-fig3", "--set", "params.rho=1\nparams.v=2"], "must be one line"),
+        (
+            vec![
+                "sweep",
+                "paper-fig3",
+                "--param",
+                "params.rho",
+                "--range",
+                "1:2",
+                "--steps",
+                "2",
+                "--set",
+                "params.omega=1e-8",
+                "--out",
+                &cont_out,
+            ],
+            "params.rho = 1 (a point of the sweep): ",
+        ),
+        (
+            vec!["plot", "paper-fig6-rho0.9", "--transient", "1000000", "--out", &plot_out],
+            "--transient 1000000: the run has 100 forcing periods",
+        ),
+        (
+            vec![
+                "plot",
+                "paper-fig6-rho0.9",
+                "--set",
+                "run.duration_periods=1e7",
+                "--out",
+                &plot_out,
+            ],
+            "kept in memory",
+        ),
         (vec!["sweep", "paper-fig3", "--range", "a:b", "--steps", "2"], "--range a:b"),
         (vec!["sweep", "paper-fig3", "--shard", "3/2", "--steps", "2"], "--shard 3/2"),
         (vec!["nosuchcommand"], "nosuchcommand"),
@@ -170,6 +205,7 @@ fn bad_flag_values_are_bad_input() {
     }
     // Refused before the output directory was made.
     assert!(!std::path::Path::new(&cont_out).exists());
+    let _ = std::fs::remove_dir_all(&plot_out);
 }
 
 #[test]

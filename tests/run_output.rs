@@ -111,7 +111,7 @@ fn an_interrupted_run_leaves_the_previous_output_and_no_temporary_files() {
     let out = tmp("signal");
     first_run(&out);
     let before = snapshot(&out);
-    for (signal, code) in [("TERM", 143), ("INT", 130)] {
+    for (signal, code) in [("TERM", 143), ("INT", 130), ("HUP", 129)] {
         let child = Command::new(env!("CARGO_BIN_EXE_capsim"))
             .args([
                 "run",
@@ -228,6 +228,31 @@ fn a_private_directory_left_under_the_same_process_id_does_not_block_a_run() {
     let o = Command::new("sh").args(["-c", &script]).output().expect("sh runs");
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(out.join("ode/trace.csv").is_file());
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+/// Runs killed under other process ids (SIGKILL leaves no chance to clean)
+/// left their private directories: the next run, holding the lock, removes
+/// them all and leaves a file of the user's alone.
+#[test]
+fn private_directories_of_killed_runs_are_removed_by_the_next_run() {
+    let out = tmp("stale-other-pids");
+    for pid in [1, 99999, 4242] {
+        std::fs::create_dir_all(out.join(format!(".run.{pid}.0.tmp/ode"))).unwrap();
+    }
+    std::fs::write(out.join(".run.notes.txt"), "mine").unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_capsim"))
+        .args(["run", "paper-fig6-rho0.9", "-q", "--set", "run.duration_periods=2", "--out"])
+        .arg(&out)
+        .output()
+        .expect("capsim runs");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mut names: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names, [".run.notes.txt", "ode"]);
     let _ = std::fs::remove_dir_all(&out);
 }
 

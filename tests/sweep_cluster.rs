@@ -262,3 +262,38 @@ fn shards_of_different_sweeps_or_with_gaps_do_not_merge() {
     let full = shard(&d, "paper-fig3", "full", "0/1", &[]);
     assert_eq!(files(&merged), files(&full), "merged shards differ from the unsharded sweep");
 }
+
+/// A shard edited by hand (a value moved off the grid, a NaN on an `ok`
+/// row) or holding a FIFO or a device where its files go is refused, and
+/// quickly: a FIFO blocked the read forever, `/dev/zero` filled memory.
+#[cfg(unix)]
+#[test]
+fn a_tampered_shard_or_one_whose_files_are_not_files_does_not_merge() {
+    let d = tmp("merge-tampered");
+    let a = shard(&d, "paper-fig3", "a", "0/2", &[]);
+    let b = shard(&d, "paper-fig3", "b", "1/2", &[]);
+    let merged = s(&d.join("merged"));
+    let merge = || capsim(&["sweep", "merge", &s(&a), &s(&b), "--out", &merged]);
+    ok(&merge());
+    let csv = std::fs::read_to_string(b.join("sweep.csv")).unwrap();
+    let edit = |from: usize, to: &str| {
+        // Field `from` of the first data row replaced by `to`.
+        let mut lines: Vec<String> = csv.lines().map(String::from).collect();
+        let mut f: Vec<String> = lines[1].split(',').map(String::from).collect();
+        f[from] = to.into();
+        lines[1] = f.join(",");
+        std::fs::write(b.join("sweep.csv"), lines.join("\n") + "\n").unwrap();
+    };
+    edit(2, "0.1");
+    refused(&merge(), "its value is not the manifest's grid value");
+    edit(5, "NaN");
+    refused(&merge(), "an `ok` row with a number that is not finite");
+    std::fs::remove_file(b.join("sweep.csv")).unwrap();
+    std::os::unix::fs::symlink("/dev/zero", b.join("sweep.csv")).unwrap();
+    refused(&merge(), "not a regular file");
+    std::fs::remove_file(b.join("sweep.csv")).unwrap();
+    let fifo = Command::new("mkfifo").arg(b.join("sweep.csv")).status().unwrap();
+    assert!(fifo.success());
+    refused(&merge(), "not a regular file");
+    let _ = std::fs::remove_dir_all(&d);
+}

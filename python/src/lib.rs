@@ -657,6 +657,7 @@ fn run_sweep<'py>(
             SweepSpec::new(scene, &sets, &param, linspace(from, to, steps), engine, settings)
         })
         .map_err(|e| scene_error(py, &e))?;
+    spec.check_cost().map_err(|e| study_error(py, &e))?;
     let cancel = AtomicBool::new(false);
     let (points, interrupt) =
         interruptible(py, &cancel, || sweep::run(&spec, indices, threads, &cancel, &|| {}))?;

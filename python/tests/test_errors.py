@@ -182,10 +182,15 @@ def test_sweep_arguments_are_checked_before_work(kwargs, needle):
 
 
 def test_a_sweep_point_too_long_to_integrate_is_an_error_row():
-    sw = capsim.sweep("paper-fig3", param="params.omega", range=(1e-12, 1e-12), steps=1,
+    # One such point is an error row; a sweep whose first and last points
+    # both are is refused before any work.
+    sw = capsim.sweep("paper-fig3", param="params.omega", range=(1.7, 1e-12), steps=2,
                       transient=2, record=2)
-    assert sw.table["outcome"] == ["error"]
-    assert "of integration" in sw.table["message"][0]
+    assert sw.table["outcome"] == ["ok", "error"]
+    assert "of integration" in sw.table["message"][1]
+    with pytest.raises(capsim.InputError, match="a point of the sweep"):
+        capsim.sweep("paper-fig3", param="params.omega", range=(1e-12, 1e-12), steps=1,
+                     transient=2, record=2)
 
 
 @pytest.mark.parametrize(

@@ -97,6 +97,35 @@ impl SweepSpec {
         }
     }
 
+    /// Before any work: the first or the last point must be an integration
+    /// that ends in a bounded time ([`crate::plan::check_cost`]); when both
+    /// are not, every point likely is not, and the sweep is refused (one
+    /// point that is not becomes an error row).
+    pub fn check_cost(&self) -> Result<(), StudyError> {
+        if self.is_empty() {
+            return Ok(());
+        }
+        let at = |i: usize| -> Result<(), StudyError> {
+            let (v, v2) = self.coords(i);
+            let Ok(m) = self.model_at_point(v, v2) else { return Ok(()) };
+            let Some(period_tau) = m.period_tau() else { return Ok(()) };
+            let s = &self.settings;
+            let m =
+                m.with_duration_tau(period_tau * (s.transient_periods + s.record_periods) as f64);
+            crate::plan::check_cost(&m, self.engine).map_err(|e| {
+                let mut at = format!("{} = {}", self.param, crate::error::num(v));
+                if let (Some(a), Some(v2)) = (&self.second, v2) {
+                    at += &format!(", {} = {}", a.param, crate::error::num(v2));
+                }
+                StudyError::Input(format!("{at} (a point of the sweep): {e}"))
+            })
+        };
+        match at(0) {
+            Err(e) if at(self.len() - 1).is_err() => Err(e),
+            _ => Ok(()),
+        }
+    }
+
     /// Number of points (values × values2 for a map).
     pub fn len(&self) -> usize {
         self.values.len() * self.second.as_ref().map_or(1, |a| a.values.len())
@@ -193,14 +222,16 @@ pub const MAX_RECORD: usize = 100_000;
 /// map's heat-map axis never finished its tick marks).
 pub const MAX_ABS_VALUE: f64 = crate::scene::load::MAX_MAGNITUDE;
 
-/// Whether `v` is a value a range, grid or `--from`/`--to` may take (finite,
-/// within [`MAX_ABS_VALUE`]); [`BOUNDED`] says so in a message.
+/// Whether `v` is a value a range, grid or `--from`/`--to` may take: the
+/// scene's own bounds on every number (finite, within [`MAX_ABS_VALUE`],
+/// not below 1e-300 in size unless 0); [`BOUNDED`] says so in a message.
 pub fn bounded(v: f64) -> bool {
-    v.abs() <= MAX_ABS_VALUE
+    let a = v.abs();
+    a <= MAX_ABS_VALUE && (a == 0.0 || a >= crate::scene::load::MIN_MAGNITUDE)
 }
 
 /// What [`bounded`] asks for, for messages.
-pub const BOUNDED: &str = "within ±1e12 (finite)";
+pub const BOUNDED: &str = "within ±1e12 (finite) and, unless 0, at least 1e-300 in size";
 
 /// Whether a period tolerance is valid: a number in (0, 1].
 pub fn valid_period_tol(x: f64) -> bool {

@@ -190,13 +190,44 @@ impl Drop for Staging {
     }
 }
 
+/// Largest manifest.json read (it holds the scene's text, at most 1 MiB).
+const MAX_MANIFEST_BYTES: u64 = 16 << 20;
+
+/// `path`, opened if it is a regular file (a FIFO would block the read
+/// forever, `/dev/zero` fill memory): bad input otherwise.
+fn open_regular(path: &Path) -> Result<fs::File, StudyError> {
+    match fs::metadata(path) {
+        Ok(m) if m.is_file() => fs::File::open(path).map_err(io(path)),
+        Ok(_) => Err(StudyError::Input(format!(
+            "{}: not a regular file (a directory, FIFO or device); a sweep directory holds the files capsim wrote",
+            path.display()
+        ))),
+        Err(e) => Err(StudyError::Input(format!(
+            "{}: {e}; a sweep directory holds manifest.json, sweep.csv and poincare.csv",
+            path.display()
+        ))),
+    }
+}
+
 /// The manifest in `dir`, or None when there is none.
 pub fn read_manifest(dir: &Path) -> Result<Option<Manifest>, StudyError> {
+    use std::io::Read;
     let path = dir.join("manifest.json");
-    if !path.exists() {
+    if fs::symlink_metadata(&path).is_err() {
         return Ok(None);
     }
-    let text = fs::read_to_string(&path).map_err(io(&path))?;
+    let mut text = String::new();
+    open_regular(&path)?
+        .take(MAX_MANIFEST_BYTES + 1)
+        .read_to_string(&mut text)
+        .map_err(io(&path))?;
+    if text.len() as u64 > MAX_MANIFEST_BYTES {
+        return Err(StudyError::Input(format!(
+            "{}: larger than {} MiB, not a capsim manifest",
+            path.display(),
+            MAX_MANIFEST_BYTES >> 20
+        )));
+    }
     serde_json::from_str(&text)
         .map(Some)
         .map_err(|e| StudyError::Input(format!("{}: not a capsim manifest: {e}", path.display())))
@@ -207,6 +238,11 @@ fn bad(path: &Path, line: usize, what: &str) -> StudyError {
 }
 
 type Columns = BTreeMap<String, usize>;
+
+/// A CSV file of a sweep directory, opened (a regular file only).
+fn csv_reader(path: &Path) -> Result<csv::Reader<fs::File>, StudyError> {
+    Ok(csv::Reader::from_reader(open_regular(path)?))
+}
 
 fn columns(path: &Path, r: &mut csv::Reader<fs::File>) -> Result<Columns, StudyError> {
     let h = r.headers().map_err(|e| bad(path, 1, &e.to_string()))?;
@@ -227,7 +263,7 @@ fn field<T: std::str::FromStr>(
 
 fn read_section_points(dir: &Path) -> Result<BTreeMap<usize, Vec<SectionPoint>>, StudyError> {
     let path = dir.join("poincare.csv");
-    let mut r = csv::Reader::from_path(&path).map_err(|e| bad(&path, 0, &e.to_string()))?;
+    let mut r = csv_reader(&path)?;
     let cols = columns(&path, &mut r)?;
     let mut by_index: BTreeMap<usize, Vec<SectionPoint>> = BTreeMap::new();
     for (n, rec) in r.records().enumerate() {
@@ -265,7 +301,7 @@ fn parse_outcome(label: &str, message: &str) -> Option<SectionOutcome> {
 pub fn read_points(dir: &Path) -> Result<Vec<SweepPoint>, StudyError> {
     let mut sections = read_section_points(dir)?;
     let path = dir.join("sweep.csv");
-    let mut r = csv::Reader::from_path(&path).map_err(|e| bad(&path, 0, &e.to_string()))?;
+    let mut r = csv_reader(&path)?;
     let cols = columns(&path, &mut r)?;
     let mut out = vec![];
     for (n, rec) in r.records().enumerate() {
@@ -310,6 +346,45 @@ pub fn manifest_grid(m: &Manifest) -> (Vec<f64>, Vec<f64>) {
         _ => vec![],
     };
     (linspace(m.range[0], m.range[1], m.steps), v2)
+}
+
+/// The points read back from `dir` must be the ones its manifest `m`
+/// describes: each value (and value2) that of its index on the manifest's
+/// grid, bit for bit, and an `ok` row's figures finite. A file edited by
+/// hand is refused rather than merged into a result that says complete.
+pub fn check_points(dir: &Path, m: &Manifest, pts: &[SweepPoint]) -> Result<(), StudyError> {
+    let (v1, v2) = manifest_grid(m);
+    let n2 = v2.len().max(1);
+    let wrong = |p: &SweepPoint, what: &str| {
+        StudyError::Input(format!(
+            "{}: sweep.csv's row of index {}: {what}; the files were changed by hand: run the shard again",
+            dir.display(),
+            p.index
+        ))
+    };
+    for p in pts {
+        let want = v1.get(p.index / n2).copied();
+        let want2 = if v2.is_empty() { None } else { Some(v2[p.index % n2]) };
+        if want.map(f64::to_bits) != Some(p.value.to_bits())
+            || want2.map(f64::to_bits) != p.value2.map(f64::to_bits)
+        {
+            return Err(wrong(p, "its value is not the manifest's grid value for that index"));
+        }
+        let s = &p.section;
+        let figures =
+            [s.avg_velocity_m_s, s.stick_fraction, s.stick_phases_per_period, s.min_normal_force_n];
+        let section_finite = s.points.iter().all(|q| {
+            [q.t_s, q.theta_rad, q.theta_dot_rad_s, q.x_m, q.x_dot_m_s]
+                .iter()
+                .all(|x| x.is_finite())
+        });
+        if s.outcome == SectionOutcome::Ok
+            && !(figures.iter().all(|x| x.is_finite()) && section_finite)
+        {
+            return Err(wrong(p, "an `ok` row with a number that is not finite"));
+        }
+    }
+    Ok(())
 }
 
 /// What `merge_shards` joined.
@@ -407,6 +482,7 @@ pub fn merge_shards(
                 pts.len()
             )));
         }
+        check_points(d, m, &pts)?;
         if let Some(p) = pts.iter().find(|p| p.index < m.points[0] || p.index >= m.points[1]) {
             return Err(input(format!(
                 "{}: point {} is outside its shard's {}..{}",

@@ -1,6 +1,6 @@
 //! The CLI's one error type and the one place where errors become exit
 //! codes: 0 ok, 1 the computation failed, 2 bad input or usage, 3 lift-off,
-//! 130 / 143 interrupted (SIGINT / SIGTERM).
+//! 130 / 143 interrupted (SIGINT / SIGTERM; 129 for SIGHUP).
 
 use std::process::ExitCode;
 

@@ -1,5 +1,6 @@
-//! SIGINT and SIGTERM during a run: the run's private temporary files are
-//! removed and the process exits 130 (SIGINT) or 143 (SIGTERM), so an
+//! SIGINT, SIGTERM and SIGHUP during a run: the run's private temporary
+//! files are removed and the process exits 130 (SIGINT), 143 (SIGTERM) or
+//! 129 (SIGHUP: the terminal closed), so an
 //! interrupted run leaves the previous complete output as it was. While
 //! results are being moved into place the handler waits for the move to end.
 
@@ -7,7 +8,7 @@ use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Mutex, MutexGuard, Once};
 
-use signal_hook::consts::{SIGINT, SIGTERM};
+use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
 
 /// Temporary paths to remove on a signal.
 static CLEANUP: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
@@ -29,7 +30,7 @@ pub fn defer_to_handler() {
 /// Start the handler thread (once per process).
 pub fn install() {
     INSTALL.call_once(|| {
-        let Ok(mut signals) = signal_hook::iterator::Signals::new([SIGINT, SIGTERM]) else {
+        let Ok(mut signals) = signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP]) else {
             return;
         };
         std::thread::spawn(move || {

@@ -195,6 +195,7 @@ fn plan(a: &SweepArgs, scene: &str) -> Result<Plan, CliError> {
     if let Some((q, ((f2, t2), n2))) = &second {
         spec = spec.with_second(q, linspace(*f2, *t2, *n2))?;
     }
+    spec.check_cost()?;
     let manifest = Manifest {
         capsim_version: env!("CARGO_PKG_VERSION").to_string(),
         scene: base.name().to_string(),
@@ -241,7 +242,9 @@ fn earlier_points(p: &Plan) -> Result<Vec<SweepPoint>, CliError> {
             dir.display()
         )));
     }
-    Ok(read_points(&dir)?)
+    let points = read_points(&dir)?;
+    capsim::analysis::sweep_store::check_points(&dir, &m, &points)?;
+    Ok(points)
 }
 
 /// Without `--resume`: refuse to start again over an unfinished run's points
@@ -271,13 +274,14 @@ fn refuse_unfinished(p: &Plan) -> Result<(), CliError> {
     Ok(())
 }
 
-/// Install SIGINT / SIGTERM flags: `cancel` is set by either, `code` says
-/// which (130 or 143).
+/// Install SIGINT / SIGTERM / SIGHUP flags (a closed terminal ends the
+/// sweep as SIGTERM does): `cancel` is set by any, `code` says which (130,
+/// 143 or 129).
 fn signals() -> (Arc<AtomicBool>, Arc<AtomicUsize>) {
-    use signal_hook::consts::{SIGINT, SIGTERM};
+    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
     let cancel = Arc::new(AtomicBool::new(false));
     let code = Arc::new(AtomicUsize::new(0));
-    for (sig, c) in [(SIGINT, 130), (SIGTERM, 143)] {
+    for (sig, c) in [(SIGINT, 130), (SIGTERM, 143), (SIGHUP, 129)] {
         let ok = signal_hook::flag::register_usize(sig, code.clone(), c)
             .and_then(|_| signal_hook::flag::register(sig, cancel.clone()));
         if let Err(e) = ok {
@@ -337,7 +341,7 @@ pub fn sweep_cmd(a: SweepArgs) -> Result<ExitCode, CliError> {
     let interrupted = match code.load(Ordering::Relaxed) {
         0 if cancel.load(Ordering::Relaxed) => Some(130u8),
         0 => None,
-        c => Some(if c == 143 { 143 } else { 130 }),
+        c => Some(if c == 143 || c == 129 { c as u8 } else { 130 }),
     };
 
     let located = if p.manifest.complete && !a.locate.is_empty() {

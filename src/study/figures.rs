@@ -30,10 +30,21 @@ pub fn scene_figures(
     engine: Engine,
     transient: Option<usize>,
 ) -> Result<SceneFigures, StudyError> {
+    // The trace is kept in memory for the plots.
+    crate::plan::check_in_memory(model, &[engine])?;
+    let periods = model.period_tau().map_or(0, |t| (model.duration_tau() / t).floor() as usize);
+    if let Some(t) = transient
+        && t >= periods
+        && periods > 0
+    {
+        return Err(StudyError::Input(format!(
+            "--transient {t}: the run has {periods} forcing periods; give fewer (the default is half: {})",
+            periods / 2
+        )));
+    }
     let trace = engine.run(model).map_err(|e| {
         StudyError::sim(format!("{} engine on `{}`", engine.name(), model.name()), e)
     })?;
-    let periods = model.period_tau().map_or(0, |t| (model.duration_tau() / t).floor() as usize);
     let transient = transient.unwrap_or(periods / 2).min(periods);
     let settings = SectionSettings {
         transient_periods: transient,

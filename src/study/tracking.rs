@@ -121,6 +121,8 @@ pub fn tracking(models: &[Model]) -> Result<TrackingStudy, StudyError> {
     let mut cases = vec![];
     for model in models {
         check_tracking_model(model)?;
+        // Both engines' traces are kept in memory for the report.
+        crate::plan::check_in_memory(model, &[Engine::Ode, Engine::Rapier])?;
         let constraints = check_constraints(model, CONSTRAINT_SAMPLES)
             .ok_or_else(|| StudyError::Input(format!("`{}`: no profile", model.name())))?;
         let run = |engine: Engine| {

@@ -57,11 +57,12 @@ impl RunDir {
         // From here on `Drop` removes the lock file and what this run made.
         let unit =
             RunDir { dir: dir.to_path_buf(), tmp, lock: Some(lock), created_dir, done: false };
-        // A run killed earlier under the same process id (ids repeat in
-        // containers and batch jobs) left this name behind: the lock says no
-        // live run owns it.
-        if unit.tmp.exists() {
-            fs::remove_dir_all(&unit.tmp).map_err(io(&unit.tmp))?;
+        // Runs killed earlier (SIGKILL, a node that went down) left their
+        // private directories behind, perhaps under this very name (process
+        // ids repeat in containers and batch jobs): every run takes the lock
+        // before it makes one, so with the lock held none is a live run's.
+        for stale in stale_private_dirs(dir) {
+            fs::remove_dir_all(&stale).map_err(io(&stale))?;
         }
         fs::create_dir(&unit.tmp).map_err(refused(dir))?;
         Ok(unit)
@@ -115,6 +116,23 @@ impl RunDir {
         }
         result
     }
+}
+
+/// The private directories of earlier runs in `dir` (`.run.PID.N.tmp`, as
+/// `private_sibling` names them).
+fn stale_private_dirs(dir: &Path) -> Vec<PathBuf> {
+    let Ok(entries) = fs::read_dir(dir) else { return vec![] };
+    entries
+        .filter_map(Result::ok)
+        .filter(|e| {
+            let name = e.file_name();
+            let name = name.to_string_lossy();
+            name.starts_with(".run.")
+                && name.ends_with(".tmp")
+                && e.file_type().is_ok_and(|t| t.is_dir())
+        })
+        .map(|e| e.path())
+        .collect()
 }
 
 impl Drop for RunDir {
