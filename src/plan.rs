@@ -23,10 +23,11 @@ pub const RIGID_STEPS_PER_S: f64 = 3e5;
 /// A run longer than this (estimated) prints its estimate first.
 pub const WARN_SECONDS: f64 = 60.0;
 /// Longest ODE integration one run or one study point may ask for, in τ =
-/// ω_n t (this machine solves ~2e5 τ/s at rtol 1e-10: about 1.5 hours).
+/// ω_n t (about 3 hours at [`ODE_TAU_PER_S`]).
 pub const MAX_ODE_TAU: f64 = 1e9;
-/// ODE solves per second of τ, for the estimate in messages.
-pub const ODE_TAU_PER_S: f64 = 2e5;
+/// τ the ODE engine solves per second on one core here, for estimates:
+/// 1.8e5 for `bench ode`'s run, 1e5 for a `paper-fig3` sweep point.
+pub const ODE_TAU_PER_S: f64 = 1e5;
 /// Most steps `ode.max_step` may force on one run (~1.2e6 steps/s: about
 /// half an hour).
 pub const MAX_ODE_STEPS: f64 = 2e9;
@@ -127,6 +128,31 @@ pub fn check_cost(model: &Model, engine: Engine) -> Result<(), StudyError> {
         )));
     }
     Ok(())
+}
+
+/// Estimated seconds of solving for `points` runs like `model` (its
+/// duration each) on `engine`, shared by `threads` cores: for the note a
+/// long study prints before it starts.
+pub fn study_seconds(model: &Model, engine: Engine, points: usize, threads: usize) -> f64 {
+    let one = match engine {
+        Engine::Ode => model.duration_tau() / ODE_TAU_PER_S,
+        Engine::Rapier => {
+            let s = model.engine();
+            (model.duration_s() / s.dt_s) * (s.substeps * s.solver_iterations) as f64
+                / RIGID_STEPS_PER_S
+        }
+    };
+    one * points as f64 / threads.max(1) as f64
+}
+
+/// The note a study of `seconds` (estimated) prints before it starts, if
+/// it is longer than [`WARN_SECONDS`].
+pub fn study_note(seconds: f64, what: &str) -> Option<String> {
+    (seconds > WARN_SECONDS).then(|| {
+        let t =
+            if seconds < 3600.0 { format!("{:.0} min", seconds / 60.0) } else { hours(seconds) };
+        format!("note: about {t} of solving ({what}; estimated, within a factor of 2)")
+    })
 }
 
 /// Check, before any work, that the traces of `model` on `engines` fit in

@@ -87,6 +87,10 @@ fn bad_flag_values_are_bad_input() {
         (vec!["optimize", "--torque-limit-nm", "-1"], "--torque-limit-nm -1"),
         (vec!["optimize", "--energy-limit-j", "nan"], "--energy-limit-j NaN"),
         (vec!["optimize", "--iters", "0"], "--iters 0"),
+        // A flag that would be ignored is refused.
+        (vec!["optimize", "--energy-limit-j", "5"], "--goal travel only"),
+        (vec!["bench", "ode", "--size", "5"], "`bench map` only"),
+        (vec!["bench", "run", "--record", "5"], "`bench map` only"),
         (vec!["optimize", "--torque-limit-nm", "1e308"], "--torque-limit-nm 1e308: must be"),
         (vec!["basins", "paper-fig6-rho0.9", "--transient", "abc"], "must be a whole number"),
         (vec!["optimize", "--energy-limit-j", "abc"], "must be a number"),

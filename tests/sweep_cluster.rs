@@ -297,3 +297,22 @@ fn a_tampered_shard_or_one_whose_files_are_not_files_does_not_merge() {
     refused(&merge(), "not a regular file");
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// A long sweep says how long before it starts (stopped at once here).
+#[cfg(unix)]
+#[test]
+fn a_long_sweep_prints_its_estimate_first() {
+    use std::io::{BufRead, BufReader};
+    let d = tmp("estimate");
+    let out = s(&d.join("out"));
+    let mut child = Command::new(BIN)
+        .args(["sweep", "paper-fig3", "--range", "0.1:5", "--steps", "1000000", "--out", &out])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut line = String::new();
+    BufReader::new(child.stderr.take().unwrap()).read_line(&mut line).unwrap();
+    let _ = signal(&mut child, "-TERM");
+    assert!(line.starts_with("note: about ") && line.contains("1000000 points"), "{line}");
+    let _ = std::fs::remove_dir_all(&d);
+}

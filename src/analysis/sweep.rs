@@ -126,6 +126,18 @@ impl SweepSpec {
         }
     }
 
+    /// Estimated seconds of solving for `points` points of this sweep on
+    /// `threads` cores (the first point's cost for each; `--transient auto`
+    /// counted at its cap, so at most that).
+    pub fn estimate_seconds(&self, points: usize, threads: usize) -> Option<f64> {
+        let (v, v2) = (!self.is_empty()).then(|| self.coords(0))?;
+        let m = self.model_at_point(v, v2).ok()?;
+        let s = &self.settings;
+        let m =
+            m.with_duration_tau(m.period_tau()? * (s.transient_periods + s.record_periods) as f64);
+        Some(crate::plan::study_seconds(&m, self.engine, points, threads))
+    }
+
     /// Number of points (values × values2 for a map).
     pub fn len(&self) -> usize {
         self.values.len() * self.second.as_ref().map_or(1, |a| a.values.len())

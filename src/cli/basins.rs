@@ -85,12 +85,24 @@ pub fn basins_cmd(a: BasinsArgs) -> Result<ExitCode, CliError> {
     if model.period_tau().is_none() {
         return Err(super::error::no_period(&a.scene, "the stroboscopic section", ""));
     }
-    let unit = super::output::begin(&a.out)?;
     let settings = SectionSettings {
         transient_periods: a.transient,
         record_periods: a.record,
         ..Default::default()
     };
+    let cells = theta.n * theta_dot.n;
+    let cores = if a.threads == 0 { rayon::current_num_threads() } else { a.threads };
+    if let Some(period) = model.period_tau() {
+        let m = model.with_duration_tau(period * (a.transient + a.record) as f64);
+        capsim::plan::check_cost(&m, capsim::engine::Engine::Ode)?;
+        let s = capsim::plan::study_seconds(&m, capsim::engine::Engine::Ode, cells, cores);
+        if let Some(note) =
+            capsim::plan::study_note(s, &format!("{cells} cells on {cores} threads"))
+        {
+            eprintln!("{note}");
+        }
+    }
+    let unit = super::output::begin(&a.out)?;
     let b = basins::basins(&model, theta, theta_dot, &settings, &Identify::default(), a.threads)
         .map_err(|e| CliError::Failed(format!("thread pool: {e}")))?;
     let files = rep::files(&a.scene, &b)?;

@@ -27,12 +27,12 @@ pub struct BenchArgs {
     /// for rapier and map, 3 for sweep, at least 5 for run).
     #[arg(long, default_value = "11")]
     pub repeats: String,
-    /// Grid size of `bench map` (N x N points, 2 to 1000).
-    #[arg(long, default_value = "100")]
-    pub size: String,
-    /// Recorded periods per point of `bench map` (1 to 1000).
-    #[arg(long, default_value = "20")]
-    pub record: String,
+    /// Grid size of `bench map` (N x N points, 2 to 1000; default 100).
+    #[arg(long)]
+    pub size: Option<String>,
+    /// Recorded periods per point of `bench map` (1 to 1000; default 20).
+    #[arg(long)]
+    pub record: Option<String>,
     /// Scene overrides for the measured scene of `bench ode` and `bench
     /// rapier` (e.g. engine.dt_s=1e-3); sweep, map and run measure fixed problems.
     #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
@@ -41,8 +41,17 @@ pub struct BenchArgs {
 
 pub fn bench(a: BenchArgs) -> Result<ExitCode, CliError> {
     let repeats = count("--repeats", &a.repeats, 1, 1000)?;
-    let size = count("--size", &a.size, 2, 1000)?;
-    let record = count("--record", &a.record, 1, 1000)?;
+    let size = count("--size", a.size.as_deref().unwrap_or("100"), 2, 1000)?;
+    let record = count("--record", a.record.as_deref().unwrap_or("20"), 1, 1000)?;
+    if a.what != What::Map
+        && let Some(flag) = [("--size", &a.size), ("--record", &a.record)]
+            .iter()
+            .find_map(|(f, v)| v.as_ref().map(|_| f))
+    {
+        return Err(CliError::usage(format!(
+            "{flag} sets the grid of `bench map` only; the other benches measure fixed problems"
+        )));
+    }
     if matches!(a.what, What::Sweep | What::Map | What::Run) && !a.set.is_empty() {
         return Err(CliError::usage(format!(
             "--set {}: only bench ode and bench rapier take overrides (sweep, map and run \

@@ -20,8 +20,8 @@ pub struct OptimizeArgs {
     pub goal: capsim::analysis::optimize::Goal,
     /// With --goal travel: the bound on ∫|Tθ̇| dt per cycle, J (default: the
     /// paper's 0.5525 J over five cycles).
-    #[arg(long, default_value_t = 0.5525 / 5.0, allow_negative_numbers = true, value_parser = super::error::number)]
-    pub energy_limit_j: f64,
+    #[arg(long, allow_negative_numbers = true, value_parser = super::error::number)]
+    pub energy_limit_j: Option<f64>,
     /// Nelder–Mead iterations.
     #[arg(long, default_value_t = 300, value_parser = super::error::whole_number::<u64>)]
     pub iters: u64,
@@ -34,10 +34,15 @@ pub fn optimize_cmd(a: OptimizeArgs) -> Result<ExitCode, CliError> {
     let settings = OptimizeSettings {
         torque_limit_nm: a.torque_limit_nm,
         goal: a.goal,
-        energy_limit_j: a.energy_limit_j,
+        energy_limit_j: a.energy_limit_j.unwrap_or(0.5525 / 5.0),
         iters: a.iters,
     };
     settings.validate()?;
+    if a.energy_limit_j.is_some() && a.goal != capsim::analysis::optimize::Goal::Travel {
+        return Err(CliError::usage(
+            "--energy-limit-j bounds the energy of --goal travel only; add --goal travel (the default goal, travel-per-energy, has no bound)",
+        ));
+    }
     if let Some(path) = &a.report {
         super::output::check_file("--report", path)?;
     }

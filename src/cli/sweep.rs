@@ -324,6 +324,13 @@ pub fn sweep_cmd(a: SweepArgs) -> Result<ExitCode, CliError> {
     let mut points = if a.resume { earlier_points(&p)? } else { vec![] };
     let have: std::collections::BTreeSet<usize> = points.iter().map(|q| q.index).collect();
     let todo: Vec<usize> = p.indices.clone().filter(|i| !have.contains(i)).collect();
+    let cores = if p.threads == 0 { rayon::current_num_threads() } else { p.threads };
+    let what = format!("{} points on {cores} threads", todo.len());
+    if let Some(note) =
+        p.spec.estimate_seconds(todo.len(), cores).and_then(|s| capsim::plan::study_note(s, &what))
+    {
+        eprintln!("{note}");
+    }
 
     let (cancel, code) = signals();
     let bar = indicatif::ProgressBar::new(todo.len() as u64);
