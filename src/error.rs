@@ -50,7 +50,7 @@ pub enum SceneError {
     },
     /// A value that parses but is not allowed; `at` is `file:line:column` or
     /// `--set key=value`.
-    #[error("{at}: `{key}`: {message}")]
+    #[error("{}", invalid_text(at, key, message))]
     Invalid {
         /// Where the value came from.
         at: String,
@@ -67,6 +67,16 @@ pub enum SceneError {
         /// Why it cannot be applied.
         message: String,
     },
+}
+
+/// `at: `key`: message`, without the key when `at` is the `--set` of that
+/// very key: the message names it once.
+fn invalid_text(at: &str, key: &str, message: &str) -> String {
+    let own_set = at
+        .strip_prefix("--set ")
+        .and_then(|a| a.split_once('='))
+        .is_some_and(|(k, _)| k.trim() == key);
+    if own_set { format!("{at}: {message}") } else { format!("{at}: `{key}`: {message}") }
 }
 
 /// Failures of a simulation run (lift-off is an outcome, not an error).

@@ -80,7 +80,7 @@ fn bad_input_exits_2_names_the_key_and_writes_nothing() {
     ]);
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("--set params.mu=-1: `params.mu`: -1 must be >= 0"), "{err}");
+    assert!(err.contains("--set params.mu=-1: -1 must be >= 0"), "{err}");
     assert!(!Path::new(&out).exists(), "nothing is written for bad input");
 }
 

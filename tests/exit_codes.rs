@@ -51,8 +51,10 @@ fn an_unknown_scene_is_bad_input_everywhere() {
 
 #[test]
 fn a_bad_override_value_is_bad_input_everywhere() {
-    check_all("paper-fig6-rho0.9", &["--set", "params.mu=-1"], "`params.mu`: -1 must be >= 0");
-    check_all("table1-tracking", &["--set", "params.mu=-1"], "`params.mu`: -1 must be >= 0");
+    check_all("paper-fig6-rho0.9", &["--set", "params.mu=-1"], "params.mu=-1: -1 must be >= 0");
+    check_all("table1-tracking", &["--set", "params.mu=-1"], "params.mu=-1: -1 must be >= 0");
+    // The key is named once, in the --set that gave it.
+    check_all("paper-fig6-rho0.9", &["--set", "params.mu=-1"], "params.mu");
 }
 
 #[test]
@@ -120,7 +122,7 @@ fn bad_flag_values_are_bad_input() {
             vec!["run", "paper-fig6-rho0.9", "--set", "run.output_interval_s=1e-12"],
             "rows of trace.csv",
         ),
-        (vec!["run", "paper-fig6-rho0.9", "--set", "name=../../x"], "`name`"),
+        (vec!["run", "paper-fig6-rho0.9", "--set", "name=../../x"], "--set name=../../x: "),
         // Runs that would not end in a bounded time, refused before work.
         (
             vec![

@@ -151,9 +151,9 @@ fn friction_keys_are_validated() {
     )
     .unwrap_err()
     .to_string();
-    assert!(e.contains("`params.mu_static`") && e.contains("below mu_kinetic"), "{e}");
+    assert!(e.contains("--set params.mu_static=0.05: ") && e.contains("below mu_kinetic"), "{e}");
     let e = capsim::scene::load("paper-fig6-rho0.9", &["params.mu_backward=-1".into()])
         .unwrap_err()
         .to_string();
-    assert!(e.contains("`params.mu_backward`") && e.contains(">= 0"), "{e}");
+    assert!(e.contains("--set params.mu_backward=-1: ") && e.contains(">= 0"), "{e}");
 }

@@ -180,7 +180,7 @@ fn messages_name_what_the_user_typed() {
         (vec!["run".into(), dir.to_string_lossy().to_string()], "is a directory"),
         (
             vec!["run".into(), "table1-si".into(), "--set".into(), "params.m_kg=1e-13".into()],
-            "`params.m_kg`: gives lambda",
+            "--set params.m_kg=1e-13: gives lambda",
         ),
         (
             vec![

@@ -103,7 +103,7 @@ fn mixing_si_and_dimensionless_is_an_error() {
 #[test]
 fn overrides_are_validated_like_the_file() {
     let e = err_of(OK, &["params.rho=-3"]);
-    assert_eq!(e, "--set params.rho=-3: `params.rho`: -3 must be >= 0");
+    assert_eq!(e, "--set params.rho=-3: -3 must be >= 0");
     let e = err_of(OK, &["params.rhoo=1"]);
     assert!(e.starts_with("--set params.rhoo=1: unknown field `rhoo`"), "{e}");
     let e = err_of(OK, &["model.normal_force=wrong"]);
@@ -150,7 +150,7 @@ fn numbers_beyond_the_computable_range_are_refused_where_set() {
     let e = err_of(OK, &["params.m_kg=1e13"]);
     assert!(e.starts_with("--set params.m_kg=1e13:"), "{e}");
     let e = err_of(OK, &["ode.atol=1e-320"]);
-    assert!(e.contains("`ode.atol`") && e.contains("at least 1e-300"), "{e}");
+    assert!(e.contains("--set ode.atol=1e-320: ") && e.contains("at least 1e-300"), "{e}");
     let e = err_of("name = \"t\"\n[initial]\nx_dot_m_s = -2e12\n", &[]);
     assert!(e.contains("`initial.x_dot_m_s`") && e.contains("-2e12"), "{e}");
     // The edges themselves, zero and negative values are computed with.

@@ -61,11 +61,11 @@ fn the_constraint_check_flags_a_violating_profile_and_passes_a_feasible_one() {
 #[test]
 fn a_tracking_scene_rejects_harmonic_keys_and_bad_timings() {
     let e = capsim::scene::load("table1-tracking", &["params.h=1".into()]).unwrap_err().to_string();
-    assert!(e.contains("`params.h`") && e.contains("tracking controller"), "{e}");
+    assert!(e.contains("--set params.h=1: ") && e.contains("tracking controller"), "{e}");
     let e = capsim::scene::load("table1-tracking", &["control.t_s=[0.1, 0.2]".into()])
         .unwrap_err()
         .to_string();
-    assert!(e.contains("`control.t_s`") && e.contains("7 phase end times"), "{e}");
+    assert!(e.contains("--set control.t_s=[0.1, 0.2]: ") && e.contains("7 phase end times"), "{e}");
 }
 
 #[test]
