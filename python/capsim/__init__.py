@@ -26,8 +26,9 @@ an error: ``run.summary["status"] == "liftoff"`` (exit 3 in the CLI).
 Long calls release the GIL. Ctrl-C interrupts a :func:`sweep` as it does the
 CLI: the points in progress finish, the ``KeyboardInterrupt`` is re-raised and
 carries the finished points as ``.sweep`` (a :class:`Sweep`). It interrupts a
-:func:`run` at the engine's next step. :func:`validate` and :func:`continue_`
-finish their work before the ``KeyboardInterrupt`` is raised.
+:func:`run` at the engine's next step and a :func:`continue_` at its next
+branch point. :func:`validate` finishes its work before the
+``KeyboardInterrupt`` is raised.
 """
 
 from __future__ import annotations

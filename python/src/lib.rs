@@ -707,7 +707,13 @@ fn continue_branch<'py>(
     cont::check_ends(&pr, [("from_", from), ("to", to)]).map_err(|e| study_error(py, &e))?;
     pr.check_start(from, transient).map_err(|e| study_error(py, &StudyError::from(e)))?;
     let settings = Settings { transient, ..Settings::for_range(from, to) };
-    let branch = py.detach(|| pr.continue_branch(from, to, &settings)).map_err(|e| {
+    let cancel = AtomicBool::new(false);
+    let (branch, interrupt) =
+        interruptible(py, &cancel, || pr.continue_branch_until(from, to, &settings, &cancel))?;
+    if let Some(e) = interrupt {
+        return Err(e);
+    }
+    let branch = branch.map_err(|e| {
         match StudyError::from(e) {
             // A value the range makes invalid stays bad input (the CLI's exit 2).
             StudyError::Numerics(m) => {

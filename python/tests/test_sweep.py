@@ -105,3 +105,27 @@ def test_ctrl_c_interrupts_a_run(engine, periods):
     assert r.returncode == 130, r.stdout + r.stderr
     word, seconds = r.stdout.split()
     assert word == "interrupted" and float(seconds) < 30, r.stdout
+
+
+def test_ctrl_c_interrupts_a_continuation():
+    """SIGINT inside a long continuation: it ends at its next branch point
+    and KeyboardInterrupt is raised."""
+    script = textwrap.dedent(
+        """
+        import os, signal, sys, threading, time, capsim
+        threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+        t0 = time.monotonic()
+        try:
+            # The period-2 branch of docs/continuation.md: 1061 points, 2.5 s here.
+            capsim.continue_("paper-fig3", "params.v", 0.37, 0.41, period=2,
+                             set={"params.rho": 0.5081632653061224})
+        except KeyboardInterrupt:
+            print("interrupted", time.monotonic() - t0)
+            sys.exit(130)
+        print("finished", time.monotonic() - t0)
+        """
+    )
+    r = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=600, cwd=REPO)
+    assert r.returncode == 130, r.stdout + r.stderr
+    word, seconds = r.stdout.split()
+    assert word == "interrupted" and float(seconds) < 30, r.stdout

@@ -424,6 +424,18 @@ impl Problem {
     /// Continue from `from` to `to` (the branch may turn at folds; it ends
     /// where it leaves the range, or at `to` exactly).
     pub fn continue_branch(&self, from: f64, to: f64, s: &Settings) -> Result<Branch, ContError> {
+        self.continue_branch_until(from, to, s, &std::sync::atomic::AtomicBool::new(false))
+    }
+
+    /// [`Problem::continue_branch`], ending at the next branch point once
+    /// `cancel` is set (Python's Ctrl-C): the branch so far, `stopped` says so.
+    pub fn continue_branch_until(
+        &self,
+        from: f64,
+        to: f64,
+        s: &Settings,
+        cancel: &std::sync::atomic::AtomicBool,
+    ) -> Result<Branch, ContError> {
         let (lo, hi) = (from.min(to), from.max(to));
         let mut cur = self.start(from, to, s)?;
         let mut points = vec![self.branch_point(&cur, None)?];
@@ -431,6 +443,10 @@ impl Problem {
         let mut ds = s.ds_max / 4.0;
         let mut stopped = None;
         while points.len() < s.max_points {
+            if cancel.load(std::sync::atomic::Ordering::Relaxed) {
+                stopped = Some("interrupted".to_string());
+                break;
+            }
             let next = match self.at_step(&cur, ds) {
                 Ok(p) => p,
                 Err(e) => {
