@@ -316,3 +316,18 @@ fn a_long_sweep_prints_its_estimate_first() {
     assert!(line.starts_with("note: about ") && line.contains("1000000 points"), "{line}");
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// A file of the user's in `OUT.partial` is not removed with it: refused.
+#[test]
+fn a_foreign_file_in_the_partial_directory_is_refused_not_removed() {
+    let d = tmp("partial-foreign");
+    let out = d.join("out");
+    let partial = d.join("out.partial");
+    std::fs::create_dir_all(&partial).unwrap();
+    std::fs::write(partial.join("notes.txt"), "mine").unwrap();
+    let args = ["sweep", "paper-fig3", "--range", "0.5:1", "--steps", "2", "--transient", "2"];
+    let o = capsim(&[&args[..], &["--record", "2", "--resume", "--out", &s(&out)]].concat());
+    refused(&o, "holds notes.txt, which a sweep does not write");
+    assert_eq!(std::fs::read_to_string(partial.join("notes.txt")).unwrap(), "mine");
+    let _ = std::fs::remove_dir_all(&d);
+}

@@ -73,13 +73,18 @@ impl Staging {
                 out.display()
             )));
         }
-        if out.is_dir() {
-            let foreign = foreign_entries(out)?;
+        // `--out` and its `.partial` beside it are each replaced whole.
+        for dir in [out.to_path_buf(), partial_path(out)] {
+            if !dir.is_dir() {
+                continue;
+            }
+            let foreign = foreign_entries(&dir)?;
             if !foreign.is_empty() {
                 return Err(StudyError::Input(format!(
-                    "--out {}: holds {}, which a sweep does not write, and a sweep replaces the \
+                    "--out {}: {}holds {}, which a sweep does not write, and a sweep replaces the \
                      whole directory: move {}, or give another --out",
                     out.display(),
+                    if dir == out { String::new() } else { format!("{} ", dir.display()) },
                     foreign.join(", "),
                     if foreign.len() == 1 { "it" } else { "them" }
                 )));
