@@ -34,6 +34,9 @@ pub const MAX_ODE_STEPS: f64 = 2e9;
 /// Most samples of a trace kept in memory (Python's `run`, the validation
 /// cross-check): about 3 GB at ~300 bytes a sample with its arrays.
 pub const MAX_MEMORY_ROWS: f64 = 1e7;
+/// Bytes a sample kept in memory takes, with its Python arrays (an upper
+/// estimate).
+pub const BYTES_PER_SAMPLE: f64 = 300.0;
 
 /// What a run will produce and cost.
 #[derive(Debug, Clone)]
@@ -160,19 +163,34 @@ pub fn study_note(seconds: f64, what: &str) -> Option<String> {
 pub fn check_in_memory(model: &Model, engines: &[Engine]) -> Result<(), StudyError> {
     for &e in engines {
         check_cost(model, e)?;
-        let r = trace_rows(model, e);
-        if r > MAX_MEMORY_ROWS {
-            let interval = model.scale().t_s(model.output_interval_tau());
-            return Err(input(format!(
-                "run.output_interval_s = {} s over {:.6} s gives {r:.3e} samples on {}, kept in memory (about {}); the limit is {MAX_MEMORY_ROWS:e} samples: raise run.output_interval_s or shorten the run (`capsim run` streams longer traces to trace.csv)",
-                q(interval),
-                model.duration_s(),
-                e.name(),
-                size_text(r * 300.0)
-            )));
-        }
+        let what = format!("samples on {}, kept in memory", e.name());
+        let hint = " (`capsim run` streams longer traces to trace.csv)";
+        bounded_rows(model, e, MAX_MEMORY_ROWS, BYTES_PER_SAMPLE, &what, hint)?;
     }
     Ok(())
+}
+
+/// The rows `engine` makes for `model` (`what`, of `bytes` each), refused
+/// beyond `limit` with what would be valid (`hint` ends the message).
+fn bounded_rows(
+    model: &Model,
+    engine: Engine,
+    limit: f64,
+    bytes: f64,
+    what: &str,
+    hint: &str,
+) -> Result<f64, StudyError> {
+    let r = trace_rows(model, engine);
+    if r > limit {
+        let interval = model.scale().t_s(model.output_interval_tau());
+        return Err(input(format!(
+            "run.output_interval_s = {} s over {:.6} s gives {r:.3e} {what} (about {}); the limit is {limit:e}: raise run.output_interval_s or shorten the run{hint}",
+            q(interval),
+            model.duration_s(),
+            size_text(r * bytes)
+        )));
+    }
+    Ok(r)
 }
 
 /// The rows an engine writes for `model`.
@@ -223,16 +241,7 @@ pub fn plan(model: &Model, engines: &[Engine], out: &Path) -> Result<RunPlan, St
         } else {
             check_cost(model, e)?;
         }
-        let r = trace_rows(model, e);
-        if r > MAX_TRACE_ROWS {
-            let interval = model.scale().t_s(model.output_interval_tau());
-            return Err(input(format!(
-                "run.output_interval_s = {} s over {:.6} s gives {r:.3e} rows of trace.csv ({}); the limit is {MAX_TRACE_ROWS:e} rows: raise run.output_interval_s or shorten the run",
-                q(interval),
-                model.duration_s(),
-                size_text(r * BYTES_PER_ROW)
-            )));
-        }
+        let r = bounded_rows(model, e, MAX_TRACE_ROWS, BYTES_PER_ROW, "rows of trace.csv", "")?;
         rows.push((e, r));
     }
     let bytes: f64 = rows.iter().map(|r| r.1 * BYTES_PER_ROW).sum();

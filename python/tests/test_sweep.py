@@ -83,18 +83,16 @@ def test_ctrl_c_interrupts_a_sweep():
     assert word == "interrupted" and int(n) < 2000 and flag == "True" and ordered == "True"
 
 
-@pytest.mark.parametrize("engine, periods", [("ode", 300000), ("rapier", 3000)])
-def test_ctrl_c_interrupts_a_run(engine, periods):
-    """SIGINT inside a long run: the engine stops at its next step and
-    KeyboardInterrupt is raised (a run of about a minute ends in a second)."""
+def seconds_to_interrupt(call: str, after_s: float) -> float:
+    """Run `call` (Python source) in a fresh process, SIGINT it `after_s` in,
+    and return how long the call took to raise KeyboardInterrupt."""
     script = textwrap.dedent(
         f"""
         import os, signal, sys, threading, time, capsim
-        threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+        threading.Timer({after_s}, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
         t0 = time.monotonic()
         try:
-            capsim.run("paper-fig6-rho0.9", engine="{engine}",
-                       set={{"run.duration_periods": {periods}, "run.output_interval_s": 1.0}})
+            {call}
         except KeyboardInterrupt:
             print("interrupted", time.monotonic() - t0)
             sys.exit(130)
@@ -104,28 +102,23 @@ def test_ctrl_c_interrupts_a_run(engine, periods):
     r = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=600, cwd=REPO)
     assert r.returncode == 130, r.stdout + r.stderr
     word, seconds = r.stdout.split()
-    assert word == "interrupted" and float(seconds) < 30, r.stdout
+    assert word == "interrupted", r.stdout
+    return float(seconds)
+
+
+@pytest.mark.parametrize("engine, periods", [("ode", 300000), ("rapier", 3000)])
+def test_ctrl_c_interrupts_a_run(engine, periods):
+    """SIGINT inside a long run (about a minute): the engine stops at its
+    next step and KeyboardInterrupt is raised."""
+    call = (f'capsim.run("paper-fig6-rho0.9", engine="{engine}", '
+            f'set={{"run.duration_periods": {periods}, "run.output_interval_s": 1.0}})')
+    assert seconds_to_interrupt(call, 1.0) < 30
 
 
 def test_ctrl_c_interrupts_a_continuation():
-    """SIGINT inside a long continuation: it ends at its next branch point
-    and KeyboardInterrupt is raised."""
-    script = textwrap.dedent(
-        """
-        import os, signal, sys, threading, time, capsim
-        threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
-        t0 = time.monotonic()
-        try:
-            # The period-2 branch of docs/continuation.md: 1061 points, 2.5 s here.
-            capsim.continue_("paper-fig3", "params.v", 0.37, 0.41, period=2,
-                             set={"params.rho": 0.5081632653061224})
-        except KeyboardInterrupt:
-            print("interrupted", time.monotonic() - t0)
-            sys.exit(130)
-        print("finished", time.monotonic() - t0)
-        """
-    )
-    r = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=600, cwd=REPO)
-    assert r.returncode == 130, r.stdout + r.stderr
-    word, seconds = r.stdout.split()
-    assert word == "interrupted" and float(seconds) < 30, r.stdout
+    """SIGINT inside a long continuation (the period-2 branch of
+    docs/continuation.md: 1061 points, 2.5 s here): it ends at its next
+    branch point and KeyboardInterrupt is raised."""
+    call = ('capsim.continue_("paper-fig3", "params.v", 0.37, 0.41, period=2, '
+            'set={"params.rho": 0.5081632653061224})')
+    assert seconds_to_interrupt(call, 0.3) < 2.0

@@ -161,12 +161,18 @@ fn summarise(
     }
 }
 
+/// The run a section of `model` integrates: transient and recorded periods
+/// (None without a period). Its cost is what studies check before work.
+pub fn section_run(model: &Model, s: &SectionSettings) -> Option<Model> {
+    let period_tau = model.period_tau()?;
+    Some(model.with_duration_tau(period_tau * (s.transient_periods + s.record_periods) as f64))
+}
+
 /// The section of `model` on `engine`.
 pub fn section(model: &Model, engine: Engine, s: &SectionSettings) -> Section {
-    let Some(period_tau) = model.period_tau() else {
+    let (Some(period_tau), Some(m)) = (model.period_tau(), section_run(model, s)) else {
         return Section::failed("the input has no period (omega = 0)");
     };
-    let m = model.with_duration_tau(period_tau * (s.transient_periods + s.record_periods) as f64);
     // A point that would not end in a bounded time (a tiny forcing
     // frequency, a tiny ode.max_step) is an error row, not a hang.
     if let Err(e) = crate::plan::check_cost(&m, engine) {

@@ -107,11 +107,8 @@ impl SweepSpec {
         }
         let at = |i: usize| -> Result<(), StudyError> {
             let (v, v2) = self.coords(i);
-            let Ok(m) = self.model_at_point(v, v2) else { return Ok(()) };
-            let Some(period_tau) = m.period_tau() else { return Ok(()) };
-            let s = &self.settings;
-            let m =
-                m.with_duration_tau(period_tau * (s.transient_periods + s.record_periods) as f64);
+            // A point that does not compile is an error row of its own.
+            let Some(m) = self.point_run(i) else { return Ok(()) };
             crate::plan::check_cost(&m, self.engine).map_err(|e| {
                 let mut at = format!("{} = {}", self.param, crate::error::num(v));
                 if let (Some(a), Some(v2)) = (&self.second, v2) {
@@ -130,12 +127,15 @@ impl SweepSpec {
     /// `threads` cores (the first point's cost for each; `--transient auto`
     /// counted at its cap, so at most that).
     pub fn estimate_seconds(&self, points: usize, threads: usize) -> Option<f64> {
-        let (v, v2) = (!self.is_empty()).then(|| self.coords(0))?;
-        let m = self.model_at_point(v, v2).ok()?;
-        let s = &self.settings;
-        let m =
-            m.with_duration_tau(m.period_tau()? * (s.transient_periods + s.record_periods) as f64);
+        let m = (!self.is_empty()).then(|| self.point_run(0))??;
         Some(crate::plan::study_seconds(&m, self.engine, points, threads))
+    }
+
+    /// The run point `i` integrates (None if its values do not compile or
+    /// the input has no period).
+    fn point_run(&self, i: usize) -> Option<crate::model::Model> {
+        let (v, v2) = self.coords(i);
+        super::poincare::section_run(&self.model_at_point(v, v2).ok()?, &self.settings)
     }
 
     /// Number of points (values × values2 for a map).

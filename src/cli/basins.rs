@@ -92,8 +92,7 @@ pub fn basins_cmd(a: BasinsArgs) -> Result<ExitCode, CliError> {
     };
     let cells = theta.n * theta_dot.n;
     let cores = if a.threads == 0 { rayon::current_num_threads() } else { a.threads };
-    if let Some(period) = model.period_tau() {
-        let m = model.with_duration_tau(period * (a.transient + a.record) as f64);
+    if let Some(m) = capsim::analysis::poincare::section_run(&model, &settings) {
         capsim::plan::check_cost(&m, capsim::engine::Engine::Ode)?;
         let s = capsim::plan::study_seconds(&m, capsim::engine::Engine::Ode, cells, cores);
         if let Some(note) =

@@ -20,6 +20,17 @@ fn median(v: &mut [f64]) -> f64 {
     v[v.len() / 2]
 }
 
+/// `cmd` (of the binary `exe`, doing `what`) run to its end, timed (s).
+fn timed(exe: &Path, mut cmd: Command, what: &str) -> Result<f64, CliError> {
+    let t = Instant::now();
+    let status = cmd.status().map_err(|source| OutputError::Io { path: exe.into(), source })?;
+    let dt = t.elapsed().as_secs_f64();
+    if !status.success() {
+        return Err(CliError::Failed(format!("`{} {what}` failed: {status}", exe.display())));
+    }
+    Ok(dt)
+}
+
 /// One `capsim run` of the benchmark problem into `out`, timed (s).
 fn one_process(exe: &Path, out: &Path) -> Result<f64, CliError> {
     let mut cmd = Command::new(exe);
@@ -27,29 +38,15 @@ fn one_process(exe: &Path, out: &Path) -> Result<f64, CliError> {
     for s in SETS {
         cmd.args(["--set", s]);
     }
-    let t = Instant::now();
-    let status = cmd.status().map_err(|source| OutputError::Io { path: exe.into(), source })?;
-    let dt = t.elapsed().as_secs_f64();
-    if !status.success() {
-        return Err(CliError::Failed(format!("`{} run {SCENE}` failed: {status}", exe.display())));
-    }
-    Ok(dt)
+    timed(exe, cmd, &format!("run {SCENE}"))
 }
 
 /// One `capsim --version` process, timed (s): what starting and ending this
 /// binary costs before any work.
 fn start_only(exe: &Path) -> Result<f64, CliError> {
-    let t = Instant::now();
-    let status = Command::new(exe)
-        .arg("--version")
-        .stdout(std::process::Stdio::null())
-        .status()
-        .map_err(|source| OutputError::Io { path: exe.into(), source })?;
-    let dt = t.elapsed().as_secs_f64();
-    if !status.success() {
-        return Err(CliError::Failed(format!("`{} --version` failed: {status}", exe.display())));
-    }
-    Ok(dt)
+    let mut cmd = Command::new(exe);
+    cmd.arg("--version").stdout(std::process::Stdio::null());
+    timed(exe, cmd, "--version")
 }
 
 /// `repeats` rounds, each a whole process, the binary's start alone, then

@@ -348,7 +348,8 @@ pub fn sweep_cmd(a: SweepArgs) -> Result<ExitCode, CliError> {
     let interrupted = match code.load(Ordering::Relaxed) {
         0 if cancel.load(Ordering::Relaxed) => Some(130u8),
         0 => None,
-        c => Some(if c == 143 || c == 129 { c as u8 } else { 130 }),
+        // One of the codes `signals` registers: 130, 143 or 129.
+        c => Some(c as u8),
     };
 
     let located = if p.manifest.complete && !a.locate.is_empty() {
