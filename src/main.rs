@@ -1,5 +1,15 @@
 use std::process::ExitCode;
 
+// The unwinder linked in statically (libgcc_eh.a, which gcc's own
+// `-static-libgcc` uses) rather than from libgcc_s.so: listed before the
+// standard library's `-lgcc_s`, it leaves that library unneeded, so it is
+// not loaded. Loading it ran its constructor, ~20 `cpuid` instructions, each
+// a trap to the hypervisor on a virtual machine: ~0.1 ms of every process
+// (`capsim bench run`).
+#[cfg(all(target_os = "linux", target_env = "gnu"))]
+#[link(name = "gcc_eh", kind = "static")]
+unsafe extern "C" {}
+
 fn main() -> ExitCode {
     capsim_cli::main()
 }

@@ -37,7 +37,10 @@ struct Cli {
     command: Command,
 }
 
+/// Each subcommand's arguments are built only when it is the one run
+/// (`defer`): building all thirteen was most of the time parsing took.
 #[derive(Subcommand)]
+#[command(defer = true)]
 enum Command {
     /// List the built-in scenes.
     List,
@@ -67,8 +70,8 @@ enum Command {
     Basins(basins::BasinsArgs),
 }
 
-/// The examples shown after each subcommand's help (`sweep merge` is the
-/// nested one), one command a line.
+/// The examples shown after each subcommand's help, one command a line
+/// (`sweep merge`'s are on its definition).
 const EXAMPLES: &[(&str, &[&str])] = &[
     ("list", &["capsim list"]),
     (
@@ -145,23 +148,13 @@ const EXAMPLES: &[(&str, &[&str])] = &[
             "capsim basins paper-fig3 --grid theta_rad=-1.5:1.5:30 --grid theta_dot_rad_s=-6:6:30 --out out/basins",
         ],
     ),
-    ("sweep merge", &["capsim sweep merge shards/* --out sweep-rho"]),
 ];
-
-/// `cmd` with `text` after the help of its subcommand at `path`.
-fn with_after_help(cmd: clap::Command, path: &[&str], text: String) -> clap::Command {
-    match path {
-        [] => cmd.after_help(text),
-        [first, rest @ ..] => cmd.mut_subcommand(*first, |c| with_after_help(c, rest, text)),
-    }
-}
 
 /// The clap definition of the whole CLI (parser, completions and man pages),
 /// with every subcommand's examples.
 fn command() -> clap::Command {
-    EXAMPLES.iter().fold(Cli::command(), |cmd, (path, lines)| {
-        let path: Vec<&str> = path.split(' ').collect();
-        with_after_help(cmd, &path, format!("Examples:\n  {}", lines.join("\n  ")))
+    EXAMPLES.iter().fold(Cli::command(), |cmd, (name, lines)| {
+        cmd.mut_subcommand(*name, |c| c.after_help(format!("Examples:\n  {}", lines.join("\n  "))))
     })
 }
 
@@ -170,7 +163,9 @@ pub fn main() -> ExitCode {
     // The examples are for the help text only: a request for help parses
     // again with them (adding them to every parse was a third of its time).
     let parsed = match Cli::command().try_get_matches() {
-        Err(e) if error::is_help(&e) => command().try_get_matches(),
+        Err(e) if error::is_help(&e) && e.kind() != clap::error::ErrorKind::DisplayVersion => {
+            command().try_get_matches()
+        }
         parsed => parsed,
     };
     let parsed = parsed.and_then(|m| Cli::from_arg_matches(&m));

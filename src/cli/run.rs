@@ -29,8 +29,9 @@ impl EngineChoice {
     }
 }
 
-/// Which scene, with what overrides, on which engines, written where: shared
-/// by `run` and `plot`.
+// Which scene, with what overrides, on which engines, written where: shared
+// by `run` and `plot`. (A `///` comment here would become the about text of
+// both once clap builds them deferred.)
 #[derive(Args)]
 pub struct SceneArgs {
     /// A built-in scene name (see `capsim list`) or a path to a scene file.

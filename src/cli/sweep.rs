@@ -22,6 +22,9 @@ use capsim::trace::csv::write_atomic;
 #[derive(Subcommand)]
 pub enum SweepCommand {
     /// Join the shards of one sweep (checked by their manifest.json) into one.
+    // Its examples sit here, not in `EXAMPLES`: `sweep`'s subcommands exist
+    // only once its deferred arguments are built.
+    #[command(after_help = "Examples:\n  capsim sweep merge shards/* --out sweep-rho")]
     Merge {
         /// Shard output directories.
         dirs: Vec<PathBuf>,

@@ -20,8 +20,10 @@ use super::Sample;
 use super::csv::{header_row, io, sample_row};
 use crate::error::OutputError;
 
-/// Samples per batch (about 40 kB of samples, 90 kB of text).
-const BATCH: usize = 256;
+/// Samples per batch (about 10 kB of samples, 22 kB of text): small, so
+/// that the run's end waits for little; the writer thread takes them
+/// without being woken (see [`next_batch`]).
+const BATCH: usize = 64;
 /// Bytes of text a batch takes, with room to spare.
 const BATCH_TEXT: usize = BATCH * 400;
 /// Batches in flight at most: memory stays flat however long the run.
@@ -177,7 +179,8 @@ fn write_batches(
     f.write_all(header.as_bytes())?;
     let (mut written, mut synced) = (header.len() as u64, 0);
     let mut text = Vec::with_capacity(BATCH_TEXT);
-    for batch in rx {
+    let mut quick = true;
+    while let Some(batch) = next_batch(&rx, &mut quick) {
         waiting.fetch_sub(1, Ordering::AcqRel);
         // The engine may be done already: then a spare is freed here.
         let len = match batch {
@@ -206,6 +209,34 @@ fn write_batches(
     }
     f.sync_data()?;
     Ok(crate::cpu_time::thread_cpu_s())
+}
+
+/// How long the writer thread stays awake for the next batch before it
+/// sleeps until one is sent.
+const AWAKE: std::time::Duration = std::time::Duration::from_micros(500);
+
+/// The next batch, or `None` once the engine's thread has hung up.
+///
+/// While batches come `quick`ly (the last wait was shorter than [`AWAKE`])
+/// this thread looks for the next one, yielding the processor in between,
+/// rather than sleeping: waking a sleeping thread cost the engine's thread
+/// ~15 µs a batch on a virtual machine (a 100-period run made 1.4 ms slower
+/// by 26 wake-ups, `capsim run --timings`). An engine slower than that (the
+/// rigid-body one) finds it asleep after the first long wait, and pays one
+/// wake-up per batch, which is then little next to the batch's own time.
+fn next_batch(rx: &Receiver<Batch>, quick: &mut bool) -> Option<Batch> {
+    use std::sync::mpsc::TryRecvError;
+    let since = std::time::Instant::now();
+    while *quick && since.elapsed() < AWAKE {
+        match rx.try_recv() {
+            Ok(b) => return Some(b),
+            Err(TryRecvError::Disconnected) => return None,
+            Err(TryRecvError::Empty) => std::thread::yield_now(),
+        }
+    }
+    let batch = rx.recv().ok();
+    *quick = since.elapsed() < AWAKE;
+    batch
 }
 
 /// Ask the kernel to start writing bytes `from..to` of `f` to disk without
