@@ -44,10 +44,32 @@ fn unknown_key_names_file_line_column_and_key() {
 }
 
 #[test]
-fn wrong_type_is_located() {
+fn wrong_type_is_located_and_says_what_the_key_takes() {
     let e = err_of("name = \"t\"\n[params]\nrho = \"stiff\"\n", &[]);
-    assert!(e.starts_with("FILE:3:7:"), "{e}");
-    assert!(e.contains("invalid type"), "{e}");
+    assert_eq!(e, "FILE:3:7: `params.rho`: must be a number, not string \"stiff\"");
+    // An enum given a number: its names, found from the schema.
+    let e = err_of("name = \"t\"\n[model]\nnormal_force = 1\n", &[]);
+    assert_eq!(e, "FILE:3:16: `model.normal_force`: must be `rigid` or `paper`");
+    let e = err_of(OK, &["model.normal_force=1"]);
+    assert_eq!(e, "--set model.normal_force=1: must be `rigid` or `paper`");
+}
+
+#[test]
+fn a_sweep_table_is_checked_with_the_file() {
+    let sweep = |steps: &str| {
+        format!("{OK}[sweep]\nparam = \"params.rho\"\nfrom = 0.5\nto = 1.5\nsteps = {steps}\n")
+    };
+    let e = err_of(&sweep("0"), &[]);
+    assert!(e.ends_with("`sweep.steps`: 0 must be a whole number from 1 to 1000000"), "{e}");
+    assert!(e.starts_with("FILE:"), "the file's line, not a --steps never given: {e}");
+    let e = err_of(&sweep("-1"), &[]);
+    assert!(
+        e.ends_with("`sweep.steps`: must be a whole number (0 or more), not integer `-1`"),
+        "{e}"
+    );
+    assert!(
+        err_of(&sweep("3"), &["sweep.steps=2000000"]).starts_with("--set sweep.steps=2000000:")
+    );
 }
 
 #[test]
@@ -107,10 +129,7 @@ fn overrides_are_validated_like_the_file() {
     let e = err_of(OK, &["params.rhoo=1"]);
     assert!(e.starts_with("--set params.rhoo=1: unknown field `rhoo`"), "{e}");
     let e = err_of(OK, &["model.normal_force=wrong"]);
-    assert!(
-        e.contains("--set model.normal_force=wrong") && e.contains("unknown variant `wrong`"),
-        "{e}"
-    );
+    assert_eq!(e, "--set model.normal_force=wrong: must be `rigid` or `paper`, not `wrong`");
     let e = err_of(OK, &["rho"]);
     assert!(e.contains("expected section.key=value"), "{e}");
 }

@@ -221,7 +221,7 @@ pub struct SweepPoint {
 /// Most worker threads `run_indices` accepts.
 pub const MAX_THREADS: usize = 1024;
 /// Most values per swept axis (`--steps`, `--steps2`).
-pub const MAX_STEPS: usize = 1_000_000;
+pub const MAX_STEPS: usize = crate::scene::load::MAX_SWEEP_STEPS;
 /// Most points of a regime map (`--steps` × `--steps2`).
 pub const MAX_MAP_POINTS: usize = 10_000_000;
 /// Most transient periods (`--transient N` or `auto:N`).

@@ -21,6 +21,8 @@ pub const DEFAULT_PERIODS: f64 = 100.0;
 pub const DEFAULT_OUTPUT_INTERVAL_S: f64 = 0.01;
 /// μ when a scene gives none (Table 1).
 pub const DEFAULT_MU: f64 = 0.01;
+/// Most values a sweep takes on one axis (`[sweep] steps`, `--steps`).
+pub const MAX_SWEEP_STEPS: usize = 1_000_000;
 
 /// A scene's text and where it came from.
 #[derive(Debug, Clone)]
@@ -134,7 +136,8 @@ pub fn compile_source(src: &Source, overrides: &[Override]) -> Result<Model, Sce
     for o in overrides {
         o.apply(&mut table);
         file = SceneFile::deserialize(toml::Value::Table(table.clone())).map_err(|e| {
-            SceneError::Override { arg: o.arg.clone(), message: short_numbers(e.message()) }
+            let message = super::wrong_type::explain(e.message(), &src.text, &o.dotted());
+            SceneError::Override { arg: o.arg.clone(), message: short_numbers(&message) }
         })?;
     }
     compile_file(&file, src, overrides)
@@ -220,6 +223,10 @@ fn short_numbers(message: &str) -> String {
 fn syntax(origin: &str, text: &str, e: &toml::de::Error) -> SceneError {
     let (line, column) = e.span().map_or((1, 1), |s| line_col(text, s.start));
     let mut message = short_numbers(e.message().trim());
+    // A value of the wrong type: name its key and what the key takes.
+    if let Some(key) = e.span().and_then(|s| super::wrong_type::key_at(text, s.start)) {
+        message = format!("`{key}`: {}", super::wrong_type::explain(&message, text, &key));
+    }
     // Name the key of a duplicate (the span covers it).
     if message == "duplicate key"
         && let Some(key) = e.span().and_then(|s| text.get(s)).map(str::trim)
@@ -484,6 +491,23 @@ pub fn compile(f: &SceneFile) -> Result<Model, Invalid> {
     let dt_out = r.output_interval_s.unwrap_or(DEFAULT_OUTPUT_INTERVAL_S);
     check("run.output_interval_s", dt_out, dt_out > 0.0, "must be > 0")?;
 
+    let sweep = match &f.sweep {
+        Some(w) if !(1..=MAX_SWEEP_STEPS).contains(&w.steps) => {
+            let rule = format!("must be a whole number from 1 to {MAX_SWEEP_STEPS}");
+            return Err(("sweep.steps".into(), format!("{} {rule}", w.steps)));
+        }
+        Some(w) if w.param.trim().is_empty() => {
+            return Err((
+                "sweep.param".into(),
+                "must name a scene key, e.g. \"params.rho\"".into(),
+            ));
+        }
+        Some(w) => {
+            Some(SweepDefaults { param: w.param.clone(), from: w.from, to: w.to, steps: w.steps })
+        }
+        None => None,
+    };
+
     let ode = f.ode;
     ode.validate().map_err(|(k, m)| (format!("ode.{k}"), m))?;
     let engine = f.engine;
@@ -502,11 +526,6 @@ pub fn compile(f: &SceneFile) -> Result<Model, Invalid> {
         output_interval_tau: scale.tau(dt_out),
         ode,
         engine,
-        sweep: f.sweep.as_ref().map(|w| SweepDefaults {
-            param: w.param.clone(),
-            from: w.from,
-            to: w.to,
-            steps: w.steps,
-        }),
+        sweep,
     }))
 }

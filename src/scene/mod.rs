@@ -5,6 +5,7 @@ pub mod catalog;
 pub mod load;
 pub mod overrides;
 pub mod schema;
+mod wrong_type;
 
 pub use load::{Source, compile_source, load, resolve, resolve_with};
 pub use overrides::Override;

@@ -1,0 +1,115 @@
+//! A value of the wrong type in a scene, said as a user reads it: the key
+//! it is under and what that key takes. serde says `invalid type: string
+//! "x", expected f64` at a byte offset; this says `` `params.mu`: must be a
+//! number, not string "x" ``.
+
+use serde::Deserialize;
+use toml::de::{DeTable, DeValue};
+
+use super::schema::SceneFile;
+
+/// The dotted key (`params.mu`) whose value covers byte `offset` of `text`.
+pub fn key_at(text: &str, offset: usize) -> Option<String> {
+    let doc = DeTable::parse(text).ok()?;
+    find(doc.get_ref(), offset)
+}
+
+/// The key under `table` whose value covers `offset`: leaves by their
+/// spans, tables searched whole (a `[table]`'s own span is its header's).
+fn find(table: &DeTable, offset: usize) -> Option<String> {
+    table.iter().find_map(|(k, v)| {
+        let key = k.get_ref().as_ref();
+        match v.get_ref() {
+            DeValue::Table(t) => find(t, offset).map(|rest| format!("{key}.{rest}")),
+            _ => v.span().contains(&offset).then(|| key.to_string()),
+        }
+    })
+}
+
+/// The names the enum at `key` takes, as serde lists them (`` `rigid` or
+/// `paper` ``), learnt by putting a name it cannot know there; `None` if
+/// `key` is not an enum.
+fn names_of(text: &str, key: &str) -> Option<String> {
+    let mut doc: toml::Table = toml::from_str(text).ok()?;
+    let parts: Vec<&str> = key.split('.').collect();
+    let (last, tables) = parts.split_last()?;
+    let mut table = &mut doc;
+    for t in tables {
+        let entry = table.entry(t.to_string()).or_insert(toml::Table::new().into());
+        table = entry.as_table_mut()?;
+    }
+    table.insert(last.to_string(), toml::Value::String("\u{1}".into()));
+    let err = SceneFile::deserialize(toml::Value::Table(doc)).err()?;
+    let names = err.message().strip_prefix("unknown variant `\u{1}`, expected ")?;
+    Some(names.trim().to_string())
+}
+
+/// What the value of `key` must be, for serde's `message` about it (the
+/// message itself when it is not about a type). `text` is the scene's.
+pub fn explain(message: &str, text: &str, key: &str) -> String {
+    // An enum given a number, a boolean or an array ("wanted string or
+    // table" from a file, "invalid type: unit variant" from `--set`).
+    if message == "wanted string or table" || message.contains("variant, expected") {
+        return names_of(text, key).map_or(message.to_string(), |n| format!("must be {n}"));
+    }
+    if let Some((got, names)) =
+        message.strip_prefix("unknown variant ").and_then(|m| m.split_once(", expected "))
+    {
+        return format!("must be {names}, not {got}");
+    }
+    let Some((got, want)) = ["invalid type: ", "invalid value: "]
+        .iter()
+        .find_map(|p| message.strip_prefix(p))
+        .and_then(|m| m.split_once(", expected "))
+    else {
+        return message.to_string();
+    };
+    let want = match want {
+        "f64" | "f32" => "a number",
+        "usize" | "u64" | "u32" | "u16" | "u8" => "a whole number (0 or more)",
+        "i64" | "i32" | "isize" => "a whole number",
+        "a boolean" => "true or false",
+        "a string" => "a string (in quotes)",
+        other => other,
+    };
+    format!("must be {want}, not {got}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{explain, key_at};
+
+    const TEXT: &str = "name = \"t\"\n[params]\nmu = \"x\"\n[model]\nnormal_force = 1\n";
+
+    #[test]
+    fn the_key_at_a_value_is_found_in_its_table() {
+        let at = |needle: &str| key_at(TEXT, TEXT.find(needle).unwrap());
+        assert_eq!(at("\"x\"").as_deref(), Some("params.mu"));
+        assert_eq!(at("1\n").as_deref(), Some("model.normal_force"));
+        assert_eq!(at("\"t\"").as_deref(), Some("name"));
+        assert_eq!(at("[params]"), None);
+    }
+
+    #[test]
+    fn a_wrong_type_says_what_the_key_takes() {
+        let m = |msg: &str, key: &str| explain(msg, TEXT, key);
+        assert_eq!(
+            m("invalid type: string \"x\", expected f64", "params.mu"),
+            "must be a number, not string \"x\""
+        );
+        assert_eq!(m("wanted string or table", "model.normal_force"), "must be `rigid` or `paper`");
+        assert_eq!(
+            m("invalid type: unit variant, expected string only", "model.normal_force"),
+            "must be `rigid` or `paper`"
+        );
+        assert_eq!(
+            m("unknown variant `x`, expected `rigid` or `paper`", "model.normal_force"),
+            "must be `rigid` or `paper`, not `x`"
+        );
+        assert_eq!(
+            m("invalid value: integer `-1`, expected usize", "sweep.steps"),
+            "must be a whole number (0 or more), not integer `-1`"
+        );
+        assert_eq!(m("duplicate key", "params.mu"), "duplicate key");
+    }
+}
