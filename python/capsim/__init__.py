@@ -26,9 +26,8 @@ an error: ``run.summary["status"] == "liftoff"`` (exit 3 in the CLI).
 Long calls release the GIL. Ctrl-C interrupts a :func:`sweep` as it does the
 CLI: the points in progress finish, the ``KeyboardInterrupt`` is re-raised and
 carries the finished points as ``.sweep`` (a :class:`Sweep`). It interrupts a
-:func:`run` at the engine's next step and a :func:`continue_` at its next
-branch point. :func:`validate` finishes its work before the
-``KeyboardInterrupt`` is raised.
+:func:`run` and a :func:`validate` at the engine's next step, and a
+:func:`continue_` at its next branch point.
 """
 
 from __future__ import annotations
@@ -396,6 +395,6 @@ def validate(case_or_scene: str, set: SetArg = None) -> Dict[str, Any]:
     tolerances; any other scene (or a case with ``set=``) is an ad-hoc run
     with none. Returns the case's ``metrics.json`` content: ``vs_rigid`` /
     ``vs_paper`` metrics, the three summaries and ``failures`` (empty when it
-    passed).
+    passed). Ctrl-C stops it at the running engine's next step.
     """
     return json.loads(_capsim.validate_case(case_or_scene, _sets(set)))

@@ -676,7 +676,12 @@ fn validate_case(py: Python<'_>, name: &str, sets: Vec<String>) -> PyResult<Stri
         Default::default(),
         Default::default(),
     );
-    let result = py.detach(|| validate::run_case(&case).map(|(r, _)| r));
+    let cancel = AtomicBool::new(false);
+    let (result, interrupt) =
+        interruptible(py, &cancel, || validate::run_case_until(&case, &cancel).map(|(r, _)| r))?;
+    if let Some(e) = interrupt {
+        return Err(e);
+    }
     json_text(&result.map_err(|e| study_error(py, &e))?)
 }
 

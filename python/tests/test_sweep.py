@@ -115,6 +115,13 @@ def test_ctrl_c_interrupts_a_run(engine, periods):
     assert seconds_to_interrupt(call, 1.0) < 30
 
 
+def test_ctrl_c_interrupts_a_validation():
+    """SIGINT inside a long cross-check (rapier then the ODE twice, about a
+    minute): the running engine stops at its next step."""
+    call = 'capsim.validate("paper-fig6-rho0.9", set={"run.duration_periods": 3000})'
+    assert seconds_to_interrupt(call, 1.0) < 30
+
+
 def test_ctrl_c_interrupts_a_continuation():
     """SIGINT inside a long continuation (the period-2 branch of
     docs/continuation.md: 1061 points, 2.5 s here): it ends at its next

@@ -2,10 +2,14 @@
 //! the trace schema out (streamed to an observer, or collected into a
 //! [`Trace`]).
 
+use std::sync::atomic::AtomicBool;
+
 use super::stick_slip::{self, Monitor, Observer, Outcome, OutputGrid, Point, Switch};
 use crate::error::SimError;
 use crate::model::{Equations, Model, Scale};
-use crate::trace::{ExactFigures, ModeSwitch, RunMeta, Sample, Status, Trace, TraceObserver};
+use crate::trace::{
+    ExactFigures, ModeSwitch, RunMeta, Sample, Status, Trace, TraceObserver, Until,
+};
 
 /// Convert one dimensionless solution point to the SI sample of the trace.
 pub fn to_sample(s: &Scale, eq: &Equations, p: &Point) -> Sample {
@@ -42,11 +46,21 @@ pub fn run(model: &Model) -> Result<Trace, SimError> {
 
 /// Run sampled every `step_tau` (e.g. at another engine's sample instants).
 pub fn run_on_grid(model: &Model, step_tau: f64) -> Result<Trace, SimError> {
+    run_on_grid_until(model, step_tau, &AtomicBool::new(false))
+}
+
+/// [`run_on_grid`], stopped with [`SimError::Interrupted`] once `cancel` is
+/// set (from another thread).
+pub fn run_on_grid_until(
+    model: &Model,
+    step_tau: f64,
+    cancel: &AtomicBool,
+) -> Result<Trace, SimError> {
     // The samples of this grid (as `plan::trace_rows` counts the output's).
     let rows = (model.duration_tau() / step_tau).floor() + 2.0;
-    let mut t = Trace::collect_with_room(model.name(), "ode", rows);
+    let mut t = Until { inner: Trace::collect_with_room(model.name(), "ode", rows), cancel };
     let meta = run_streaming(model, step_tau, &mut t)?;
-    Ok(t.finish(meta))
+    Ok(t.inner.finish(meta))
 }
 
 /// Adapts the driver's points and switches to the trace schema.

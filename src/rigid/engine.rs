@@ -5,7 +5,9 @@ use super::state::RigidState;
 use super::world::Variant;
 use crate::error::SimError;
 use crate::model::Model;
-use crate::trace::{ExactFigures, RunMeta, Status, Trace, TraceObserver};
+use std::sync::atomic::AtomicBool;
+
+use crate::trace::{ExactFigures, RunMeta, Status, Trace, TraceObserver, Until};
 
 /// The instants the rapier engine samples: every `k` steps over `n` steps.
 pub fn sampling(model: &Model) -> (f64, u64, u64) {
@@ -18,6 +20,15 @@ pub fn sampling(model: &Model) -> (f64, u64, u64) {
 /// Run `model` on the rigid-body engine.
 pub fn run(model: &Model) -> Result<Trace, SimError> {
     run_variant(model, Variant::default(), 0.0)
+}
+
+/// [`run`], stopped with [`SimError::Interrupted`] once `cancel` is set
+/// (from another thread).
+pub fn run_until(model: &Model, cancel: &AtomicBool) -> Result<Trace, SimError> {
+    let rows = crate::plan::trace_rows(model, crate::engine::Engine::Rapier);
+    let mut t = Until { inner: Trace::collect_with_room(model.name(), "rapier", rows), cancel };
+    let meta = run_streaming(model, &mut t)?;
+    Ok(t.inner.finish(meta))
 }
 
 /// Run a variation of the robot (see [`Variant`]) with a constant horizontal

@@ -12,7 +12,7 @@ mod start;
 pub mod state;
 pub mod world;
 
-pub use engine::{run, run_streaming, run_variant, sampling};
+pub use engine::{run, run_streaming, run_until, run_variant, sampling};
 pub use settings::{EngineSettings, JointKind, SpringModel, TorqueEval};
 pub use state::{ContactForce, Energies, Kinematics, RigidState};
 pub use world::Variant;

@@ -261,6 +261,28 @@ impl TraceObserver for Trace {
     }
 }
 
+/// An observer whose engine stops (with
+/// [`crate::error::SimError::Interrupted`]) once `cancel` is set: a caller's
+/// Ctrl-C, from another thread.
+pub struct Until<'a, O> {
+    /// Where the samples go.
+    pub inner: O,
+    /// Set to stop the run.
+    pub cancel: &'a std::sync::atomic::AtomicBool,
+}
+
+impl<O: TraceObserver> TraceObserver for Until<'_, O> {
+    fn sample(&mut self, s: &Sample) {
+        self.inner.sample(s);
+    }
+    fn switch(&mut self, s: &ModeSwitch) {
+        self.inner.switch(s);
+    }
+    fn stop(&self) -> bool {
+        self.cancel.load(std::sync::atomic::Ordering::Relaxed) || self.inner.stop()
+    }
+}
+
 #[cfg(test)]
 mod room_tests {
     #[test]

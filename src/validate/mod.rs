@@ -7,6 +7,8 @@ pub mod convergence;
 pub mod friction;
 pub mod metrics;
 
+use std::sync::atomic::AtomicBool;
+
 use serde::Serialize;
 
 use crate::engine::Engine;
@@ -56,12 +58,18 @@ pub struct CrossCheck {
 
 /// Run `model` on rapier and on the ODE (both variants) at rapier's sample instants.
 pub fn cross_check(model: &Model) -> Result<CrossCheck, SimError> {
-    let rapier = crate::rigid::run(model)?;
+    cross_check_until(model, &AtomicBool::new(false))
+}
+
+/// [`cross_check`], stopped with [`SimError::Interrupted`] once `cancel` is
+/// set (Python's Ctrl-C).
+pub fn cross_check_until(model: &Model, cancel: &AtomicBool) -> Result<CrossCheck, SimError> {
+    let rapier = crate::rigid::run_until(model, cancel)?;
     let (dt, every, n_steps) = crate::rigid::sampling(model);
     let m = model.with_duration_tau(model.scale().tau(n_steps as f64 * dt));
     let step = model.scale().tau(every as f64 * dt);
-    let rigid = crate::ode::run_on_grid(&m.with_normal_force(NormalForce::Rigid), step)?;
-    let paper = crate::ode::run_on_grid(&m.with_normal_force(NormalForce::Paper), step)?;
+    let ode = |n| crate::ode::run::run_on_grid_until(&m.with_normal_force(n), step, cancel);
+    let (rigid, paper) = (ode(NormalForce::Rigid)?, ode(NormalForce::Paper)?);
     Ok(CrossCheck { card: model.card(), rapier, rigid, paper })
 }
 
@@ -112,10 +120,19 @@ impl CaseResult {
 
 /// Run one case; the traces are returned for plotting.
 pub fn run_case(case: &Case) -> Result<(CaseResult, CrossCheck), StudyError> {
+    run_case_until(case, &AtomicBool::new(false))
+}
+
+/// [`run_case`], stopped once `cancel` is set (Python's Ctrl-C): the
+/// engine's [`SimError::Interrupted`].
+pub fn run_case_until(
+    case: &Case,
+    cancel: &AtomicBool,
+) -> Result<(CaseResult, CrossCheck), StudyError> {
     let model = load(&case.scene, &case.set)?;
     // The cross-check keeps its three traces in memory.
     crate::plan::check_in_memory(&model, &[Engine::Ode, Engine::Rapier])?;
-    let cc = cross_check(&model)
+    let cc = cross_check_until(&model, cancel)
         .map_err(|source| StudyError::sim(format!("case `{}`", case.name), source))?;
     let vs_rigid = compare(&cc.rigid, &cc.rapier, MATCH_WINDOW_S);
     let vs_paper = compare(&cc.paper, &cc.rapier, MATCH_WINDOW_S);
