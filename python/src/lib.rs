@@ -374,7 +374,7 @@ fn trace_dict<'py>(
     run: WithCodes,
     summary: &Summary,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let WithCodes { trace, codes, .. } = run;
+    let WithCodes { trace, codes } = run;
     let d = PyDict::new(py);
     // As a dict made in Rust (the text of summary.json, parsed again by
     // Python's json, cost as much as the rest of the call outside the
@@ -407,24 +407,19 @@ fn trace_dict<'py>(
 }
 
 /// A run collected in memory, with the mode column as codes made as the
-/// samples pass (a second pass over the samples touches a megabyte again);
-/// the engine stops when `cancel` is set (Ctrl-C).
-struct WithCodes<'a> {
+/// samples pass (a second pass over the samples touches a megabyte again).
+struct WithCodes {
     trace: Trace,
     codes: Vec<i8>,
-    cancel: &'a AtomicBool,
 }
 
-impl TraceObserver for WithCodes<'_> {
+impl TraceObserver for WithCodes {
     fn sample(&mut self, s: &Sample) {
         self.trace.sample(s);
         self.codes.push(capsim::export::mode_code(s.mode));
     }
     fn switch(&mut self, s: &capsim::trace::ModeSwitch) {
         self.trace.switch(s);
-    }
-    fn stop(&self) -> bool {
-        self.cancel.load(Ordering::Relaxed)
     }
 }
 
@@ -457,10 +452,11 @@ fn run_engines<'py>(
             let inner = WithCodes {
                 trace: Trace::collect_with_room(model.name(), engine.name(), rows),
                 codes: Vec::with_capacity(capsim::trace::room(rows)),
-                cancel: &cancel,
             };
+            // The engine stops at its next step once `cancel` is set.
+            let inner = capsim::trace::Until { inner, cancel: &cancel };
             capsim::trace::recorder::run_observed(&model, engine, inner).map(
-                |(mut run, meta, mut s)| {
+                |(capsim::trace::Until { inner: mut run, .. }, meta, mut s)| {
                     s.provenance = Some(capsim::trace::summary::provenance(&model, &argv));
                     run.trace = run.trace.finish(meta);
                     (run, s)
