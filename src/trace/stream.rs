@@ -283,6 +283,30 @@ mod tests {
         assert!(streamed == super::super::csv::trace_csv(&trace).unwrap());
     }
 
+    /// An engine slower than the writer thread's wait (batches further apart
+    /// than `AWAKE`): the thread sleeps between them, is woken by each, and
+    /// the file is the same.
+    #[test]
+    fn batches_far_apart_reach_a_sleeping_writer_in_order() {
+        let model = crate::scene::load("paper-fig6-rho0.9", &[]).unwrap();
+        let mut trace = crate::ode::run(&model).unwrap();
+        trace.samples.truncate(4 * super::BATCH + 7);
+        let dir = std::env::temp_dir().join(format!("capsim-slow-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("trace.csv");
+        let mut w = TraceWriter::create(&path).unwrap();
+        for (i, s) in trace.samples.iter().enumerate() {
+            if i % super::BATCH == 0 {
+                std::thread::sleep(3 * super::AWAKE);
+            }
+            w.sample(s);
+        }
+        w.finish().unwrap();
+        let written = std::fs::read(&path).unwrap();
+        std::fs::remove_dir_all(&dir).unwrap();
+        assert!(written == super::super::csv::trace_csv(&trace).unwrap());
+    }
+
     /// A full disk (Linux's /dev/full fails every write with ENOSPC): the
     /// writer thread stops at its first error, later samples are dropped
     /// without blocking the engine, and `finish` names the file.
