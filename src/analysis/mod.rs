@@ -8,4 +8,5 @@ pub mod optimize;
 pub mod poincare;
 pub mod sweep;
 pub mod sweep_store;
+pub mod sweep_stream;
 pub mod tracking;

@@ -2,7 +2,9 @@
 //! and bit-identical for any thread count (each point is independent and
 //! results are kept in index order).
 
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::collections::BTreeMap;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::{Condvar, Mutex, mpsc};
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -279,30 +281,7 @@ pub fn run(
     }
 }
 
-/// Evaluate the points with these indices (each `< spec.len()`) on `threads`
-/// threads (0 = all cores, at most [`MAX_THREADS`]), in index order.
-pub fn run_indices(
-    spec: &SweepSpec,
-    indices: &[usize],
-    threads: usize,
-    cancel: &AtomicBool,
-    on_done: &(dyn Fn() + Sync),
-) -> Result<Vec<SweepPoint>, StudyError> {
-    if threads > MAX_THREADS {
-        return Err(StudyError::Input(format!(
-            "--threads {threads}: at most {MAX_THREADS} (0 = all cores)"
-        )));
-    }
-    if let Some(&i) = indices.iter().find(|&&i| i >= spec.len()) {
-        return Err(StudyError::Input(format!("point {i} is outside the sweep's {}", spec.len())));
-    }
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| StudyError::Numerics(format!("cannot start {threads} worker threads: {e}")))?;
-    Ok(pool.install(|| eval_all(spec, indices, cancel, on_done)))
-}
-
+/// Every point on the current (rayon's global) pool, in index order.
 fn eval_all(
     spec: &SweepSpec,
     indices: &[usize],
@@ -321,6 +300,190 @@ fn eval_all(
             Some(SweepPoint { index: i, value, value2, section })
         })
         .collect()
+}
+
+/// Evaluate the points with these indices (each `< spec.len()`) on `threads`
+/// threads (0 = all cores, at most [`MAX_THREADS`]), in index order.
+pub fn run_indices(
+    spec: &SweepSpec,
+    indices: &[usize],
+    threads: usize,
+    cancel: &AtomicBool,
+    on_done: &(dyn Fn() + Sync),
+) -> Result<Vec<SweepPoint>, StudyError> {
+    let mut points = Vec::with_capacity(indices.len());
+    run_ordered(spec, indices, threads, cancel, on_done, &mut |p| {
+        points.push(p);
+        Ok(())
+    })?;
+    Ok(points)
+}
+
+/// Bytes of section points a sweep lets wait for their turn in
+/// [`run_ordered`] (within the bounds of [`reorder_window`]).
+const REORDER_BYTES: usize = 32 << 20;
+
+/// How many points past the oldest unfinished one the workers may start:
+/// enough to keep every thread busy past a slow point, few enough that the
+/// points waiting for their turn stay small (64 per thread at the default
+/// record of 50 periods, down to 2 per thread at the longest records).
+fn reorder_window(spec: &SweepSpec, threads: usize) -> usize {
+    let per_point =
+        (spec.settings.record_periods + 1) * std::mem::size_of::<super::poincare::SectionPoint>();
+    (REORDER_BYTES / per_point.max(1)).clamp(2 * threads, 64 * threads)
+}
+
+/// Evaluate the points with these indices (each `< spec.len()`) on `threads`
+/// threads (0 = all cores, at most [`MAX_THREADS`]) and hand each to `sink`
+/// on the calling thread in the order of `indices`, as soon as it and all
+/// before it are done: a writer streams them while the rest are computed.
+/// Workers take the indices in order and start at most a window of points
+/// ahead of the oldest unfinished one, so few points wait. Points not
+/// started when `cancel` is set are left out; after `sink` fails no point is
+/// started and its error is returned.
+pub fn run_ordered(
+    spec: &SweepSpec,
+    indices: &[usize],
+    threads: usize,
+    cancel: &AtomicBool,
+    on_done: &(dyn Fn() + Sync),
+    sink: &mut dyn FnMut(SweepPoint) -> Result<(), StudyError>,
+) -> Result<(), StudyError> {
+    if threads > MAX_THREADS {
+        return Err(StudyError::Input(format!(
+            "--threads {threads}: at most {MAX_THREADS} (0 = all cores)"
+        )));
+    }
+    if let Some(&i) = indices.iter().find(|&&i| i >= spec.len()) {
+        return Err(StudyError::Input(format!("point {i} is outside the sweep's {}", spec.len())));
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| StudyError::Numerics(format!("cannot start {threads} worker threads: {e}")))?;
+    let workers = pool.current_num_threads();
+    let order = Order {
+        next: AtomicUsize::new(0),
+        written: Mutex::new(0),
+        turn: Condvar::new(),
+        stop: AtomicBool::new(false),
+        window: reorder_window(spec, workers),
+    };
+    let (tx, rx) = mpsc::channel::<(usize, Option<SweepPoint>)>();
+    pool.in_place_scope(|s| {
+        for _ in 0..workers {
+            let tx = tx.clone();
+            let order = &order;
+            s.spawn(move |_| {
+                let _stop_on_panic = StopOnPanic(order);
+                loop {
+                    if cancel.load(Ordering::Relaxed) || order.stopped() {
+                        return;
+                    }
+                    let pos = order.next.fetch_add(1, Ordering::Relaxed);
+                    let Some(&i) = indices.get(pos) else { return };
+                    order.wait_turn(pos);
+                    // Every position taken is reported, computed or not, so
+                    // that the writer never waits for one that will not come.
+                    let point = (!cancel.load(Ordering::Relaxed) && !order.stopped()).then(|| {
+                        let (value, value2) = spec.coords(i);
+                        let section = spec.eval_point(value, value2);
+                        on_done();
+                        SweepPoint { index: i, value, value2, section }
+                    });
+                    if tx.send((pos, point)).is_err() {
+                        return;
+                    }
+                }
+            });
+        }
+        drop(tx);
+        order.write_in_order(rx, sink)
+    })
+}
+
+/// What the workers of [`run_ordered`] share with its writer.
+struct Order {
+    /// The next position of `indices` to take.
+    next: AtomicUsize,
+    /// Positions handed to the sink (or skipped) so far.
+    written: Mutex<usize>,
+    /// Signalled when `written` grows or `stop` is set.
+    turn: Condvar,
+    /// The sink failed or a worker panicked: start nothing more.
+    stop: AtomicBool,
+    /// Positions a worker may be ahead of `written`.
+    window: usize,
+}
+
+impl Order {
+    fn stopped(&self) -> bool {
+        self.stop.load(Ordering::Relaxed)
+    }
+
+    fn halt(&self) {
+        self.stop.store(true, Ordering::Relaxed);
+        let _guard = self.written.lock();
+        self.turn.notify_all();
+    }
+
+    /// Block until position `pos` is within the window (or the run stops).
+    fn wait_turn(&self, pos: usize) {
+        let mut w = self.written.lock().unwrap_or_else(|e| e.into_inner());
+        while pos >= *w + self.window && !self.stopped() {
+            w = self.turn.wait(w).unwrap_or_else(|e| e.into_inner());
+        }
+    }
+
+    /// Hand the points to `sink` by position as they come (a point done
+    /// early waits in `early`), then what is left once the workers end.
+    fn write_in_order(
+        &self,
+        rx: mpsc::Receiver<(usize, Option<SweepPoint>)>,
+        sink: &mut dyn FnMut(SweepPoint) -> Result<(), StudyError>,
+    ) -> Result<(), StudyError> {
+        let mut early: BTreeMap<usize, Option<SweepPoint>> = BTreeMap::new();
+        let mut expected = 0;
+        let mut result = Ok(());
+        for (pos, point) in rx {
+            if result.is_err() {
+                continue;
+            }
+            early.insert(pos, point);
+            while let Some(point) = early.remove(&expected) {
+                expected += 1;
+                if let Some(p) = point
+                    && let Err(e) = sink(p)
+                {
+                    result = Err(e);
+                    self.halt();
+                    break;
+                }
+            }
+            *self.written.lock().unwrap_or_else(|e| e.into_inner()) = expected;
+            self.turn.notify_all();
+        }
+        // Only a panicking worker leaves a gap: its panic is raised by the
+        // scope after this returns.
+        if result.is_ok() && !self.stopped() {
+            for p in early.into_values().flatten() {
+                sink(p)?;
+            }
+        }
+        result
+    }
+}
+
+/// Stops the run when a worker unwinds, so that no other worker waits for
+/// the position it held.
+struct StopOnPanic<'a>(&'a Order);
+
+impl Drop for StopOnPanic<'_> {
+    fn drop(&mut self) {
+        if std::thread::panicking() {
+            self.0.halt();
+        }
+    }
 }
 
 /// The columns of `sweep.csv`; a map adds [`SWEEP_MAP_COLUMNS`] after them.
@@ -380,6 +543,77 @@ fn steady_cells(s: &Section) -> [String; 5] {
     ]
 }
 
+/// `sweep.csv`'s header: [`SWEEP_COLUMNS`], and [`SWEEP_MAP_COLUMNS`] for a
+/// map (`param2` given).
+pub fn sweep_header(param2: Option<&str>) -> Vec<&'static str> {
+    let mut header: Vec<&str> = SWEEP_COLUMNS.to_vec();
+    if param2.is_some() {
+        header.extend(SWEEP_MAP_COLUMNS);
+    }
+    header
+}
+
+/// One point's `sweep.csv` row (its section points counted, not written).
+pub fn sweep_row(p: &SweepPoint, param: &str, param2: Option<&str>) -> Vec<String> {
+    let s = &p.section;
+    let mut rec = vec![
+        p.index.to_string(),
+        param.to_string(),
+        p.value.to_string(),
+        s.outcome.label().to_string(),
+    ];
+    rec.extend(steady_cells(s));
+    rec.extend([
+        s.points.len().to_string(),
+        outcome_message(&s.outcome),
+        s.transient_periods.to_string(),
+    ]);
+    if let Some(q) = param2 {
+        rec.push(q.to_string());
+        rec.push(p.value2.map_or(String::new(), |v| v.to_string()));
+    }
+    rec
+}
+
+/// One point's `map.csv` row, columns [`MAP_COLUMNS`].
+pub fn map_row(p: &SweepPoint) -> Vec<String> {
+    let s = &p.section;
+    let mut rec = vec![p.value.to_string(), p.value2.map_or(String::new(), |v| v.to_string())];
+    rec.extend(steady_cells(s));
+    rec.push(s.outcome.label().to_string());
+    rec
+}
+
+/// `poincare.csv`'s header; `map`: the points carry a `value2` (last column).
+pub fn poincare_header(map: bool) -> Vec<&'static str> {
+    let mut header =
+        vec!["index", "value", "k", "t_s", "theta_rad", "theta_dot_rad_s", "x_m", "x_dot_m_s"];
+    if map {
+        header.push("value2");
+    }
+    header
+}
+
+/// One point's `poincare.csv` rows, one per section point.
+pub fn poincare_rows(p: &SweepPoint, map: bool) -> impl Iterator<Item = Vec<String>> + '_ {
+    p.section.points.iter().map(move |q| {
+        let mut rec = vec![
+            p.index.to_string(),
+            p.value.to_string(),
+            q.k.to_string(),
+            q.t_s.to_string(),
+            q.theta_rad.to_string(),
+            q.theta_dot_rad_s.to_string(),
+            q.x_m.to_string(),
+            q.x_dot_m_s.to_string(),
+        ];
+        if map {
+            rec.push(p.value2.map_or(String::new(), |v| v.to_string()));
+        }
+        rec
+    })
+}
+
 /// `sweep.csv`: one row per value.
 pub fn sweep_csv(points: &[SweepPoint], param: &str) -> Result<Vec<u8>, csv::Error> {
     sweep_csv_with(points, param, None)
@@ -393,30 +627,9 @@ pub fn sweep_csv_with(
     param2: Option<&str>,
 ) -> Result<Vec<u8>, csv::Error> {
     let mut w = csv::Writer::from_writer(vec![]);
-    let mut header: Vec<&str> = SWEEP_COLUMNS.to_vec();
-    if param2.is_some() {
-        header.extend(SWEEP_MAP_COLUMNS);
-    }
-    w.write_record(&header)?;
+    w.write_record(sweep_header(param2))?;
     for p in points {
-        let s = &p.section;
-        let mut rec = vec![
-            p.index.to_string(),
-            param.to_string(),
-            p.value.to_string(),
-            s.outcome.label().to_string(),
-        ];
-        rec.extend(steady_cells(s));
-        rec.extend([
-            s.points.len().to_string(),
-            outcome_message(&s.outcome),
-            s.transient_periods.to_string(),
-        ]);
-        if let Some(q) = param2 {
-            rec.push(q.to_string());
-            rec.push(p.value2.map_or(String::new(), |v| v.to_string()));
-        }
-        w.write_record(&rec)?;
+        w.write_record(sweep_row(p, param, param2))?;
     }
     w.into_inner().map_err(|e| e.into_error().into())
 }
@@ -426,11 +639,7 @@ pub fn map_csv(points: &[SweepPoint]) -> Result<Vec<u8>, csv::Error> {
     let mut w = csv::Writer::from_writer(vec![]);
     w.write_record(MAP_COLUMNS)?;
     for p in points {
-        let s = &p.section;
-        let mut rec = vec![p.value.to_string(), p.value2.map_or(String::new(), |v| v.to_string())];
-        rec.extend(steady_cells(s));
-        rec.push(s.outcome.label().to_string());
-        w.write_record(&rec)?;
+        w.write_record(map_row(p))?;
     }
     w.into_inner().map_err(|e| e.into_error().into())
 }
@@ -439,28 +648,10 @@ pub fn map_csv(points: &[SweepPoint]) -> Result<Vec<u8>, csv::Error> {
 pub fn poincare_csv(points: &[SweepPoint]) -> Result<Vec<u8>, csv::Error> {
     let map = points.iter().any(|p| p.value2.is_some());
     let mut w = csv::Writer::from_writer(vec![]);
-    let mut header =
-        vec!["index", "value", "k", "t_s", "theta_rad", "theta_dot_rad_s", "x_m", "x_dot_m_s"];
-    if map {
-        header.push("value2");
-    }
-    w.write_record(&header)?;
+    w.write_record(poincare_header(map))?;
     for p in points {
-        for q in &p.section.points {
-            let mut rec = vec![
-                p.index.to_string(),
-                p.value.to_string(),
-                q.k.to_string(),
-                q.t_s.to_string(),
-                q.theta_rad.to_string(),
-                q.theta_dot_rad_s.to_string(),
-                q.x_m.to_string(),
-                q.x_dot_m_s.to_string(),
-            ];
-            if map {
-                rec.push(p.value2.map_or(String::new(), |v| v.to_string()));
-            }
-            w.write_record(&rec)?;
+        for rec in poincare_rows(p, map) {
+            w.write_record(rec)?;
         }
     }
     w.into_inner().map_err(|e| e.into_error().into())

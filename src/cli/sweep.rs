@@ -11,9 +11,10 @@ use capsim::analysis::sweep::{self, Manifest, SweepPoint, SweepSpec, linspace};
 use capsim::analysis::sweep_store::{
     Staging, manifest_grid, partial_path, read_manifest, read_points,
 };
+use capsim::analysis::sweep_stream::{SectionDots, SweepWriter, Written};
 use capsim::engine::Engine;
 use capsim::error::OutputError;
-use capsim::report::sweep::SweepOutput;
+use capsim::report::sweep::{SweepOutput, bifurcation_stride};
 
 use super::CliError;
 use super::sweep_check as check;
@@ -299,13 +300,30 @@ fn merge_cmd(dirs: &[PathBuf], out: &Path, allow_gaps: bool) -> Result<ExitCode,
     let (v1, v2) = manifest_grid(&merged);
     let grid = merged.param2.as_ref().map(|_| (v1.as_slice(), v2.as_slice()));
     let staging = Staging::begin(out)?;
-    let files = SweepOutput { manifest: &merged, points: &points, grid }.files()?;
-    capsim::trace::csv::write_files(staging.dir(), &files)?;
+    let mut writer = SweepWriter::create(staging.dir(), &merged, grid.is_some())?;
+    for q in points {
+        writer.push(q)?;
+    }
+    let written = writer.finish()?;
+    close(&staging, SweepOutput { manifest: &merged, points: &written.points, grid }, &written)?;
     staging.commit(out)?;
     let gaps =
         if m.missing > 0 { format!(", {} points missing", m.missing) } else { String::new() };
     println!("merged {} shards ({} points{gaps}) -> {}", m.shards, m.points, out.display());
     Ok(ExitCode::SUCCESS)
+}
+
+/// Add to a staging directory whose CSVs are written its manifest and (a
+/// complete sweep) plots, the bifurcation diagram's dots read back from its
+/// `poincare.csv`.
+fn close(staging: &Staging, out: SweepOutput, written: &Written) -> Result<(), CliError> {
+    let dots = if out.draws_bifurcation() {
+        SectionDots::read(staging.dir(), bifurcation_stride(written.section_rows))?
+    } else {
+        SectionDots::default()
+    };
+    capsim::trace::csv::write_files(staging.dir(), &out.closing(&dots)?)?;
+    Ok(())
 }
 
 pub fn sweep_cmd(a: SweepArgs) -> Result<ExitCode, CliError> {
@@ -324,8 +342,9 @@ pub fn sweep_cmd(a: SweepArgs) -> Result<ExitCode, CliError> {
         refuse_unfinished(&p)?;
     }
     let staging = Staging::begin(&p.out)?;
-    let mut points = if a.resume { earlier_points(&p)? } else { vec![] };
-    let have: std::collections::BTreeSet<usize> = points.iter().map(|q| q.index).collect();
+    let mut earlier = if a.resume { earlier_points(&p)? } else { vec![] };
+    earlier.sort_by_key(|q| q.index);
+    let have: std::collections::BTreeSet<usize> = earlier.iter().map(|q| q.index).collect();
     let todo: Vec<usize> = p.indices.clone().filter(|i| !have.contains(i)).collect();
     let cores = if p.threads == 0 { rayon::current_num_threads() } else { p.threads };
     let what = format!("{} points on {cores} threads", todo.len());
@@ -341,10 +360,24 @@ pub fn sweep_cmd(a: SweepArgs) -> Result<ExitCode, CliError> {
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} points  {elapsed} < {eta}")
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
-    let new = sweep::run_indices(&p.spec, &todo, p.threads, &cancel, &|| bar.inc(1))?;
+    let grid = p.spec.second.as_ref().map(|s| (p.spec.values.as_slice(), s.values.as_slice()));
+    // Each point's rows go to the staging directory as soon as it and the
+    // ones before it are done, the earlier run's points (`--resume`) among
+    // them in index order.
+    let mut writer = SweepWriter::create(staging.dir(), &p.manifest, grid.is_some())?;
+    let mut earlier = earlier.into_iter().peekable();
+    sweep::run_ordered(&p.spec, &todo, p.threads, &cancel, &|| bar.inc(1), &mut |q| {
+        while let Some(e) = earlier.next_if(|e| e.index < q.index) {
+            writer.push(e)?;
+        }
+        writer.push(q)
+    })?;
     bar.finish_and_clear();
-    points.extend(new);
-    points.sort_by_key(|q| q.index);
+    for e in earlier {
+        writer.push(e)?;
+    }
+    let written = writer.finish()?;
+    let points = &written.points;
     let n_wanted = p.indices.len();
     p.manifest.done = points.len();
     p.manifest.complete = points.len() == n_wanted;
@@ -356,13 +389,11 @@ pub fn sweep_cmd(a: SweepArgs) -> Result<ExitCode, CliError> {
     };
 
     let located = if p.manifest.complete && !a.locate.is_empty() {
-        Some(located_csv(&p.spec, &points, &a.locate, &p.manifest.param)?)
+        Some(located_csv(&p.spec, points, &a.locate, &p.manifest.param)?)
     } else {
         None
     };
-    let grid = p.spec.second.as_ref().map(|s| (p.spec.values.as_slice(), s.values.as_slice()));
-    let files = SweepOutput { manifest: &p.manifest, points: &points, grid }.files()?;
-    capsim::trace::csv::write_files(staging.dir(), &files)?;
+    close(&staging, SweepOutput { manifest: &p.manifest, points, grid }, &written)?;
     if let Some(bytes) = &located {
         write_atomic(&staging.dir().join("located.csv"), bytes)?;
     }

@@ -84,8 +84,14 @@ pub const PALETTE: [RGBColor; 5] = [BLUE_, ORANGE_, GREEN_, RED_, PURPLE_];
 
 const MAX_POINTS: usize = 1500;
 
+/// Every how many of `n` points a chart draws one (at most 1500
+/// drawn per series).
+pub fn thin_stride(n: usize) -> usize {
+    n.div_ceil(MAX_POINTS).max(1)
+}
+
 fn thin(points: &[(f64, f64)], log_y: bool) -> Vec<(f64, f64)> {
-    let step = points.len().div_ceil(MAX_POINTS).max(1);
+    let step = thin_stride(points.len());
     points
         .iter()
         .step_by(step)

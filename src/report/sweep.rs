@@ -5,33 +5,39 @@
 use plotters::prelude::*;
 use plotters::style::colors::colormaps::ViridisRGB;
 
-use crate::analysis::poincare::{Section, SectionPoint};
+use crate::analysis::poincare::Section;
 use crate::analysis::sweep::{Manifest, SweepPoint, map_csv, poincare_csv, sweep_csv_with};
+use crate::analysis::sweep_stream::SectionDots;
 use crate::error::OutputError;
 use crate::report::files::Files;
 use crate::report::plot::{self, Panel, Series};
 
-/// `bifurcation.svg` (θ and ẋ section points against the parameter) and
-/// `avg_velocity.svg`, added to `files`.
+/// Every how many section points the bifurcation diagram of `rows` section
+/// points draws one (as the plot thins any series).
+pub fn bifurcation_stride(rows: usize) -> usize {
+    plot::thin_stride(rows)
+}
+
+/// `bifurcation.svg` (θ and ẋ section points against the parameter, from
+/// `dots`: every [`bifurcation_stride`]-th of the points' section points, or
+/// all of them) and `avg_velocity.svg`, added to `files`.
 pub fn sweep_plots(
     files: &mut Files,
     points: &[SweepPoint],
+    dots: &SectionDots,
     param: &str,
 ) -> Result<(), OutputError> {
     let name = param.rsplit('.').next().unwrap_or(param);
-    let dots = |f: fn(&SectionPoint) -> f64| -> Vec<(f64, f64)> {
-        points.iter().flat_map(|p| p.section.points.iter().map(move |q| (p.value, f(q)))).collect()
-    };
     let panel = |what: &str, y_label: &str, series: Series<'static>| {
         let title = format!("Poincaré section: {what} against {name}");
         Panel::lines(title, name, y_label, vec![series]).dots()
     };
     let bif = [
-        panel("theta", "theta [rad]", Series::new("theta", dots(|q| q.theta_rad), plot::BLUE_)),
+        panel("theta", "theta [rad]", Series::new("theta", dots.theta.clone(), plot::BLUE_)),
         panel(
             "capsule velocity",
             "x_dot [m/s]",
-            Series::new("x_dot", dots(|q| q.x_dot_m_s), plot::ORANGE_),
+            Series::new("x_dot", dots.x_dot.clone(), plot::ORANGE_),
         ),
     ];
     files.add("bifurcation.svg", plot::panels("bifurcation.svg", &bif, 900)?);
@@ -133,19 +139,19 @@ fn heat_map(
 pub struct SweepOutput<'a> {
     /// What produced it.
     pub manifest: &'a Manifest,
-    /// The points finished, in index order.
+    /// The points finished, in index order (for [`SweepOutput::closing`],
+    /// without their section points: `dots` has what is drawn of them).
     pub points: &'a [SweepPoint],
     /// The map's value grids (None for a 1-D sweep).
     pub grid: Option<(&'a [f64], &'a [f64])>,
 }
 
 impl SweepOutput<'_> {
-    /// Every file of the directory, rendered.
+    /// Every file of the directory, rendered from points held in full.
     pub fn files(&self) -> Result<Files, OutputError> {
         let m = self.manifest;
         let mut files = Files::new();
-        let json = serde_json::to_vec_pretty(m).map_err(OutputError::encode("manifest.json"))?;
-        files.add("manifest.json", json);
+        self.add_manifest(&mut files)?;
         let sweep = sweep_csv_with(self.points, &m.param, m.param2.as_deref())
             .map_err(OutputError::encode("sweep.csv"))?;
         files.add("sweep.csv", sweep);
@@ -153,29 +159,73 @@ impl SweepOutput<'_> {
             "poincare.csv",
             poincare_csv(self.points).map_err(OutputError::encode("poincare.csv"))?,
         );
-        if let (Some(q), Some(grid)) = (&m.param2, self.grid) {
+        if self.is_map() {
             files.add("map.csv", map_csv(self.points).map_err(OutputError::encode("map.csv"))?);
+        }
+        let dots = match self.draws_bifurcation() {
+            true => {
+                let rows = self.points.iter().map(|p| p.section.points.len()).sum();
+                SectionDots::of(self.points, bifurcation_stride(rows))
+            }
+            false => SectionDots::default(),
+        };
+        self.add_plots(&mut files, &dots)?;
+        Ok(files)
+    }
+
+    /// What a directory whose CSVs were streamed
+    /// ([`crate::analysis::sweep_stream::SweepWriter`]) adds at the end:
+    /// `manifest.json` and, complete, the plots and `index.html`. `dots`
+    /// matters only when [`SweepOutput::draws_bifurcation`].
+    pub fn closing(&self, dots: &SectionDots) -> Result<Files, OutputError> {
+        let mut files = Files::new();
+        self.add_manifest(&mut files)?;
+        self.add_plots(&mut files, dots)?;
+        Ok(files)
+    }
+
+    /// A regime map (`map.csv` and heat maps), not a 1-D sweep.
+    pub fn is_map(&self) -> bool {
+        self.manifest.param2.is_some() && self.grid.is_some()
+    }
+
+    /// Whether the files include `bifurcation.svg` (a complete 1-D sweep).
+    pub fn draws_bifurcation(&self) -> bool {
+        self.manifest.complete && !self.is_map()
+    }
+
+    fn add_manifest(&self, files: &mut Files) -> Result<(), OutputError> {
+        let json = serde_json::to_vec_pretty(self.manifest)
+            .map_err(OutputError::encode("manifest.json"))?;
+        files.add("manifest.json", json);
+        Ok(())
+    }
+
+    /// The plots and `index.html` of a complete sweep or map.
+    fn add_plots(&self, files: &mut Files, dots: &SectionDots) -> Result<(), OutputError> {
+        let m = self.manifest;
+        if let (Some(q), Some(grid)) = (&m.param2, self.grid) {
             if m.complete {
-                map_plots(&mut files, self.points, (&m.param, q), grid)?;
+                map_plots(files, self.points, (&m.param, q), grid)?;
                 let figs = [
                     ("average velocity", "map_avg_velocity.svg"),
                     ("stick fraction", "map_stick_fraction.svg"),
                     ("period", "map_period.svg"),
                 ];
                 let title = format!("capsim regime map: {} × {q} ({})", m.param, m.scene);
-                let page = crate::report::html::figures_index(&title, &figs, &files, &[])?;
+                let page = crate::report::html::figures_index(&title, &figs, files, &[])?;
                 files.add("index.html", page);
             }
         } else if m.complete {
-            sweep_plots(&mut files, self.points, &m.param)?;
+            sweep_plots(files, self.points, dots, &m.param)?;
             let figs = [
                 ("Poincaré section against the parameter", "bifurcation.svg"),
                 ("average velocity", "avg_velocity.svg"),
             ];
             let title = format!("capsim sweep: {} ({})", m.param, m.scene);
-            let page = crate::report::html::figures_index(&title, &figs, &files, &[])?;
+            let page = crate::report::html::figures_index(&title, &figs, files, &[])?;
             files.add("index.html", page);
         }
-        Ok(files)
+        Ok(())
     }
 }
