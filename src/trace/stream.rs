@@ -58,7 +58,10 @@ pub struct TraceWriter {
     /// Batches sent that the writer thread has not yet taken: more than
     /// none means it is behind.
     waiting: Arc<AtomicUsize>,
-    writer: Option<std::thread::JoinHandle<std::io::Result<Option<f64>>>>,
+    writer: Option<std::thread::JoinHandle<()>>,
+    /// What the writer thread ended with, sent once trace.csv is synced and
+    /// closed (before the thread itself ends).
+    done: Receiver<std::io::Result<Option<f64>>>,
 }
 
 impl TraceWriter {
@@ -70,9 +73,12 @@ impl TraceWriter {
         let (rows_back, rows) = std::sync::mpsc::channel();
         let waiting = Arc::new(AtomicUsize::new(0));
         let writer_waiting = Arc::clone(&waiting);
+        let (done_tx, done) = std::sync::mpsc::channel();
         let writer = std::thread::Builder::new()
             .name("trace.csv".into())
-            .spawn(move || write_batches(f, rx, writer_waiting, samples_back, rows_back))
+            .spawn(move || {
+                let _ = done_tx.send(write_batches(f, rx, writer_waiting, samples_back, rows_back));
+            })
             .map_err(io(path))?;
         Ok(TraceWriter {
             path: path.to_path_buf(),
@@ -81,6 +87,7 @@ impl TraceWriter {
             spares: Spares { samples, rows },
             waiting,
             writer: Some(writer),
+            done,
         })
     }
 
@@ -130,12 +137,15 @@ impl TraceWriter {
             self.send(true);
         }
         self.to_writer = None;
-        let done = self.writer.take().map(|w| w.join());
-        match done {
-            Some(Ok(Ok(cpu))) => Ok(cpu),
-            None => Ok(None),
-            Some(Ok(Err(source))) => Err(OutputError::Io { path: self.path.clone(), source }),
-            Some(Err(_)) => Err(OutputError::Io {
+        match self.done.recv() {
+            Ok(result) => {
+                // The file is synced and closed: the thread's own end (its
+                // stacks unmapped) need not hold up the run's (~30 µs).
+                drop(self.writer.take());
+                result.map_err(|source| OutputError::Io { path: self.path.clone(), source })
+            }
+            // It panicked before it could say (Drop joins it).
+            Err(_) => Err(OutputError::Io {
                 path: self.path.clone(),
                 source: std::io::Error::other("the trace writer thread stopped"),
             }),
