@@ -5,7 +5,7 @@ use std::process::ExitCode;
 // standard library's `-lgcc_s`, it leaves that library unneeded, so it is
 // not loaded. Loading it ran its constructor, ~20 `cpuid` instructions, each
 // a trap to the hypervisor on a virtual machine: ~0.1 ms of every process
-// (`capsim bench run`).
+// (`hyperfine -N -r 1000 'capsim --version'`: 1.12 -> 1.03 ms, median).
 #[cfg(all(target_os = "linux", target_env = "gnu"))]
 #[link(name = "gcc_eh", kind = "static")]
 unsafe extern "C" {}

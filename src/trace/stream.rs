@@ -229,9 +229,10 @@ const AWAKE: std::time::Duration = std::time::Duration::from_micros(500);
 ///
 /// While batches come `quick`ly (the last wait was shorter than [`AWAKE`])
 /// this thread looks for the next one, yielding the processor in between,
-/// rather than sleeping: waking a sleeping thread cost the engine's thread
-/// ~15 µs a batch on a virtual machine (a 100-period run made 1.4 ms slower
-/// by 26 wake-ups, `capsim run --timings`). An engine slower than that (the
+/// rather than sleeping: on a virtual machine, waking a sleeping thread for
+/// each batch held up the engine's thread (the solve stage of a 100-period
+/// run, `capsim run --timings`, 5.8 ms with it, 4.4 ms without, alternating
+/// runs on the project's 2-core machine). An engine slower than that (the
 /// rigid-body one) finds it asleep after the first long wait, and pays one
 /// wake-up per batch, which is then little next to the batch's own time.
 fn next_batch(rx: &Receiver<Batch>, quick: &mut bool) -> Option<Batch> {
