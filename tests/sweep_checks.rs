@@ -92,6 +92,9 @@ fn bench_counts_are_checked() {
         (&["bench", "sweep", "--repeats", "0"][..], "--repeats 0"),
         (&["bench", "map", "--repeats", "100000"][..], "--repeats 100000"),
         (&["bench", "ode", "--set", "params.rho=-1"][..], "rho"),
+        // A named bench's own range: refused, not clamped to it.
+        (&["bench", "rapier", "--repeats", "50"][..], "bench rapier takes 1 to 5"),
+        (&["bench", "run", "--repeats", "3"][..], "bench run takes 5 to 1000"),
     ] {
         let o = Command::new(BIN).args(args).output().unwrap();
         let err = String::from_utf8_lossy(&o.stderr);

@@ -23,10 +23,11 @@ pub enum What {
 pub struct BenchArgs {
     #[arg(value_enum, default_value = "all")]
     pub what: What,
-    /// Repeats per measurement (the median is reported; 1 to 1000; at most 5
-    /// for rapier and map, 3 for sweep, at least 5 for run).
-    #[arg(long, default_value = "11")]
-    pub repeats: String,
+    /// Repeats per measurement, the median reported: 1 to 1000 (default 11);
+    /// bench rapier and map take 1 to 5 (default 5), sweep 1 to 3 (default
+    /// 3), run 5 to 1000; `all` uses the nearest of those for each.
+    #[arg(long)]
+    pub repeats: Option<String>,
     /// Grid size of `bench map` (N x N points, 2 to 1000; default 100).
     #[arg(long)]
     pub size: Option<String>,
@@ -40,7 +41,7 @@ pub struct BenchArgs {
 }
 
 pub fn bench(a: BenchArgs) -> Result<ExitCode, CliError> {
-    let repeats = count("--repeats", &a.repeats, 1, 1000)?;
+    let repeats = count("--repeats", a.repeats.as_deref().unwrap_or("11"), 1, 1000)?;
     let size = count("--size", a.size.as_deref().unwrap_or("100"), 2, 1000)?;
     let record = count("--record", a.record.as_deref().unwrap_or("20"), 1, 1000)?;
     if a.what != What::Map
@@ -50,6 +51,23 @@ pub fn bench(a: BenchArgs) -> Result<ExitCode, CliError> {
     {
         return Err(CliError::usage(format!(
             "{flag} sets the grid of `bench map` only; the other benches measure fixed problems"
+        )));
+    }
+    // One bench named: its own range, refused outside it (`all` takes each
+    // bench's nearest count, as `--help` says).
+    let range = match a.what {
+        What::Rapier | What::Map => Some((1, 5)),
+        What::Sweep => Some((1, 3)),
+        What::Run => Some((5, 1000)),
+        What::Ode | What::All => None,
+    };
+    if let Some((lo, hi)) = range
+        && a.repeats.is_some()
+        && !(lo..=hi).contains(&repeats)
+    {
+        return Err(CliError::usage(format!(
+            "--repeats {repeats}: bench {} takes {lo} to {hi}",
+            a.what.to_possible_value().map_or("?".into(), |v| v.get_name().to_string())
         )));
     }
     if matches!(a.what, What::Sweep | What::Map | What::Run) && !a.set.is_empty() {
