@@ -7,6 +7,7 @@ pub mod locate;
 pub mod optimize;
 pub mod poincare;
 pub mod sweep;
+pub mod sweep_read;
 pub mod sweep_store;
 pub mod sweep_stream;
 pub mod tracking;

@@ -1,14 +1,17 @@
 //! A sweep's directory on disk: staging it as one unit (a private temporary
-//! directory beside `--out` under an advisory lock), reading its points back
-//! for `--resume`, and checking and joining shards for `sweep merge`. The
-//! files themselves are rendered by `report::sweep`.
+//! directory beside `--out` under an advisory lock), its manifest, and
+//! checking and joining shards for `sweep merge`. Its points are read back
+//! by `sweep_read`; the files themselves are rendered by `report::sweep`
+//! and written by `sweep_stream`.
 
-use std::collections::BTreeMap;
 use std::fs;
 use std::path::{Path, PathBuf};
 
-use crate::analysis::poincare::{Section, SectionOutcome, SectionPoint};
-use crate::analysis::sweep::{Manifest, SweepPoint, linspace};
+use crate::analysis::sweep::Manifest;
+use crate::analysis::sweep_read::{CheckedPoints, open_regular, scan};
+pub use crate::analysis::sweep_read::{
+    check_earlier, check_points, manifest_grid, read_points, read_points_any_order,
+};
 use crate::error::OutputError;
 use crate::study::StudyError;
 
@@ -198,22 +201,6 @@ impl Drop for Staging {
 /// Largest manifest.json read (it holds the scene's text, at most 1 MiB).
 const MAX_MANIFEST_BYTES: u64 = 16 << 20;
 
-/// `path`, opened if it is a regular file (a FIFO would block the read
-/// forever, `/dev/zero` fill memory): bad input otherwise.
-fn open_regular(path: &Path) -> Result<fs::File, StudyError> {
-    match fs::metadata(path) {
-        Ok(m) if m.is_file() => fs::File::open(path).map_err(io(path)),
-        Ok(_) => Err(StudyError::Input(format!(
-            "{}: not a regular file (a directory, FIFO or device); a sweep directory holds the files capsim wrote",
-            path.display()
-        ))),
-        Err(e) => Err(StudyError::Input(format!(
-            "{}: {e}; a sweep directory holds manifest.json, sweep.csv and poincare.csv",
-            path.display()
-        ))),
-    }
-}
-
 /// The manifest in `dir`, or None when there is none.
 pub fn read_manifest(dir: &Path) -> Result<Option<Manifest>, StudyError> {
     use std::io::Read;
@@ -236,160 +223,6 @@ pub fn read_manifest(dir: &Path) -> Result<Option<Manifest>, StudyError> {
     serde_json::from_str(&text)
         .map(Some)
         .map_err(|e| StudyError::Input(format!("{}: not a capsim manifest: {e}", path.display())))
-}
-
-fn bad(path: &Path, line: usize, what: &str) -> StudyError {
-    StudyError::Input(format!("{}:{line}: {what}", path.display()))
-}
-
-type Columns = BTreeMap<String, usize>;
-
-/// A CSV file of a sweep directory, opened (a regular file only).
-fn csv_reader(path: &Path) -> Result<csv::Reader<fs::File>, StudyError> {
-    Ok(csv::Reader::from_reader(open_regular(path)?))
-}
-
-fn columns(path: &Path, r: &mut csv::Reader<fs::File>) -> Result<Columns, StudyError> {
-    let h = r.headers().map_err(|e| bad(path, 1, &e.to_string()))?;
-    Ok(h.iter().enumerate().map(|(i, c)| (c.to_string(), i)).collect())
-}
-
-fn field<T: std::str::FromStr>(
-    path: &Path,
-    line: usize,
-    cols: &Columns,
-    rec: &csv::StringRecord,
-    name: &str,
-) -> Result<T, StudyError> {
-    let text = cols.get(name).and_then(|&i| rec.get(i));
-    text.and_then(|t| t.parse().ok())
-        .ok_or_else(|| bad(path, line, &format!("column {name}: `{}`", text.unwrap_or(""))))
-}
-
-fn read_section_points(dir: &Path) -> Result<BTreeMap<usize, Vec<SectionPoint>>, StudyError> {
-    let path = dir.join("poincare.csv");
-    let mut r = csv_reader(&path)?;
-    let cols = columns(&path, &mut r)?;
-    let mut by_index: BTreeMap<usize, Vec<SectionPoint>> = BTreeMap::new();
-    for (n, rec) in r.records().enumerate() {
-        let line = n + 2;
-        let rec = rec.map_err(|e| bad(&path, line, &e.to_string()))?;
-        let f = |name: &str| field::<f64>(&path, line, &cols, &rec, name);
-        let q = SectionPoint {
-            k: field(&path, line, &cols, &rec, "k")?,
-            t_s: f("t_s")?,
-            theta_rad: f("theta_rad")?,
-            theta_dot_rad_s: f("theta_dot_rad_s")?,
-            x_m: f("x_m")?,
-            x_dot_m_s: f("x_dot_m_s")?,
-        };
-        by_index.entry(field(&path, line, &cols, &rec, "index")?).or_default().push(q);
-    }
-    Ok(by_index)
-}
-
-fn parse_outcome(label: &str, message: &str) -> Option<SectionOutcome> {
-    match label {
-        "ok" => Some(SectionOutcome::Ok),
-        "liftoff" => message
-            .strip_prefix("lift-off at t = ")
-            .and_then(|t| t.strip_suffix(" s"))
-            .and_then(|t| t.parse().ok())
-            .map(SectionOutcome::Liftoff),
-        "error" => Some(SectionOutcome::Error(message.to_string())),
-        _ => None,
-    }
-}
-
-/// The points of a sweep directory, exactly as written (numbers are written
-/// in Rust's shortest round-trip form, so they read back bit for bit).
-pub fn read_points(dir: &Path) -> Result<Vec<SweepPoint>, StudyError> {
-    let mut sections = read_section_points(dir)?;
-    let path = dir.join("sweep.csv");
-    let mut r = csv_reader(&path)?;
-    let cols = columns(&path, &mut r)?;
-    let mut out = vec![];
-    for (n, rec) in r.records().enumerate() {
-        let line = n + 2;
-        let rec = rec.map_err(|e| bad(&path, line, &e.to_string()))?;
-        let f = |name: &str| field::<f64>(&path, line, &cols, &rec, name);
-        let text = |name: &str| cols.get(name).and_then(|&i| rec.get(i)).unwrap_or("");
-        let index: usize = field(&path, line, &cols, &rec, "index")?;
-        let outcome = parse_outcome(text("outcome"), text("message"))
-            .ok_or_else(|| bad(&path, line, &format!("outcome `{}`", text("outcome"))))?;
-        let period = match text("period") {
-            "none" => None,
-            _ => Some(field(&path, line, &cols, &rec, "period")?),
-        };
-        let value2 = match text("value2") {
-            "" => None,
-            _ => Some(f("value2")?),
-        };
-        let section = Section {
-            outcome,
-            points: sections.remove(&index).unwrap_or_default(),
-            period,
-            avg_velocity_m_s: f("avg_velocity_m_s")?,
-            stick_fraction: f("stick_fraction")?,
-            stick_phases_per_period: f("stick_phases_per_period")?,
-            min_normal_force_n: f("min_normal_force_n")?,
-            transient_periods: field(&path, line, &cols, &rec, "transient_periods")?,
-        };
-        let n_points: usize = field(&path, line, &cols, &rec, "n_points")?;
-        if n_points != section.points.len() {
-            return Err(bad(&path, line, "n_points disagrees with poincare.csv"));
-        }
-        out.push(SweepPoint { index, value: f("value")?, value2, section });
-    }
-    Ok(out)
-}
-
-/// The value grids a manifest describes (the second empty for a sweep).
-pub fn manifest_grid(m: &Manifest) -> (Vec<f64>, Vec<f64>) {
-    let v2 = match (m.range2, m.steps2) {
-        (Some([a, b]), Some(n)) => linspace(a, b, n),
-        _ => vec![],
-    };
-    (linspace(m.range[0], m.range[1], m.steps), v2)
-}
-
-/// The points read back from `dir` must be the ones its manifest `m`
-/// describes: each value (and value2) that of its index on the manifest's
-/// grid, bit for bit, and an `ok` row's figures finite. A file edited by
-/// hand is refused rather than merged into a result that says complete.
-pub fn check_points(dir: &Path, m: &Manifest, pts: &[SweepPoint]) -> Result<(), StudyError> {
-    let (v1, v2) = manifest_grid(m);
-    let n2 = v2.len().max(1);
-    let wrong = |p: &SweepPoint, what: &str| {
-        StudyError::Input(format!(
-            "{}: sweep.csv's row of index {}: {what}; the files were changed by hand: run the shard again",
-            dir.display(),
-            p.index
-        ))
-    };
-    for p in pts {
-        let want = v1.get(p.index / n2).copied();
-        let want2 = if v2.is_empty() { None } else { Some(v2[p.index % n2]) };
-        if want.map(f64::to_bits) != Some(p.value.to_bits())
-            || want2.map(f64::to_bits) != p.value2.map(f64::to_bits)
-        {
-            return Err(wrong(p, "its value is not the manifest's grid value for that index"));
-        }
-        let s = &p.section;
-        let figures =
-            [s.avg_velocity_m_s, s.stick_fraction, s.stick_phases_per_period, s.min_normal_force_n];
-        let section_finite = s.points.iter().all(|q| {
-            [q.t_s, q.theta_rad, q.theta_dot_rad_s, q.x_m, q.x_dot_m_s]
-                .iter()
-                .all(|x| x.is_finite())
-        });
-        if s.outcome == SectionOutcome::Ok
-            && !(figures.iter().all(|x| x.is_finite()) && section_finite)
-        {
-            return Err(wrong(p, "an `ok` row with a number that is not finite"));
-        }
-    }
-    Ok(())
 }
 
 /// What `merge_shards` joined.
@@ -436,13 +269,15 @@ fn shard_manifests(dirs: &[PathBuf]) -> Result<Vec<(PathBuf, Manifest)>, StudyEr
 
 /// Join shard directories of one sweep: every shard must carry a manifest of
 /// the same sweep, each shard 0..N exactly once and complete, unless
-/// `allow_gaps`. Returns the merged manifest and points (the caller renders
-/// them into `out`; nothing is written here).
+/// `allow_gaps`. Returns the merged manifest and its points, checked in a
+/// first pass that keeps only their indices, to be read again in index
+/// order with [`CheckedPoints::stream`] (the caller renders them into
+/// `out`; nothing is written here).
 pub fn merge_shards(
     dirs: &[PathBuf],
     out: &Path,
     allow_gaps: bool,
-) -> Result<(Manifest, Vec<SweepPoint>, Merged), StudyError> {
+) -> Result<(Manifest, CheckedPoints, Merged), StudyError> {
     let input = |m: String| StudyError::Input(format!("sweep merge: {m}"));
     if dirs.is_empty() {
         return Err(input("give the shard directories".into()));
@@ -476,32 +311,43 @@ pub fn merge_shards(
             incomplete.join(", ")
         )));
     }
-    let mut points: Vec<SweepPoint> = vec![];
+    let mut shards: Vec<CheckedPoints> = vec![];
     for (d, m) in &manifests {
-        let pts = read_points(d)?;
-        if pts.len() != m.done {
+        let mut s = scan(d, m)?;
+        if s.indices.len() != m.done {
             return Err(input(format!(
                 "{}: manifest.json says {} points are done, sweep.csv holds {}: the shard was changed or cut short; run it again with --resume",
                 d.display(),
                 m.done,
-                pts.len()
+                s.indices.len()
             )));
         }
-        check_points(d, m, &pts)?;
-        if let Some(p) = pts.iter().find(|p| p.index < m.points[0] || p.index >= m.points[1]) {
+        if let Some(e) = s.wrong.take() {
+            return Err(e);
+        }
+        if let Some(i) = s.indices.iter().find(|&&i| i < m.points[0] || i >= m.points[1]) {
             return Err(input(format!(
-                "{}: point {} is outside its shard's {}..{}",
+                "{}: point {i} is outside its shard's {}..{}",
                 d.display(),
-                p.index,
                 m.points[0],
                 m.points[1]
             )));
         }
-        points.extend(pts);
+        shards.push(CheckedPoints::of_scan(d, m, s));
     }
-    points.sort_by_key(|p| p.index);
-    if let Some(w) = points.windows(2).find(|w| w[0].index == w[1].index) {
-        return Err(input(format!("index {} appears twice", w[0].index)));
+    let mut all: Vec<usize> = shards.iter().flat_map(|s| s.indices().iter().copied()).collect();
+    all.sort_unstable();
+    if let Some(w) = all.windows(2).find(|w| w[0] == w[1]) {
+        return Err(input(format!("index {} appears twice", w[0])));
+    }
+    drop(all);
+    // Shard after shard by their first index: in index order, as the shards
+    // cover disjoint ranges. Manifests edited so that their points
+    // interleave are joined in memory, as before streaming.
+    shards.sort_by_key(|s| s.indices().first().copied());
+    let mut points = shards.into_iter().fold(CheckedPoints::default(), CheckedPoints::then);
+    if !points.strictly_ascending() {
+        points = points.into_memory()?;
     }
     let total = m0.steps * m0.steps2.unwrap_or(1);
     let merged = Manifest {

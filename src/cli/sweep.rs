@@ -8,8 +8,9 @@ use clap::{Args, Subcommand};
 use capsim::analysis::locate::{Feature, locate};
 use capsim::analysis::poincare::SectionSettings;
 use capsim::analysis::sweep::{self, Manifest, SweepPoint, SweepSpec, linspace};
+use capsim::analysis::sweep_read::CheckedPoints;
 use capsim::analysis::sweep_store::{
-    Staging, manifest_grid, partial_path, read_manifest, read_points,
+    Staging, check_earlier, manifest_grid, partial_path, read_manifest,
 };
 use capsim::analysis::sweep_stream::{SectionDots, SweepWriter, Written};
 use capsim::engine::Engine;
@@ -227,8 +228,10 @@ fn plan(a: &SweepArgs, scene: &str) -> Result<Plan, CliError> {
 }
 
 /// The points an earlier run of the same sweep (and shard) left in `--out`
-/// (or `--out.partial`): what `--resume` does not recompute.
-fn earlier_points(p: &Plan) -> Result<Vec<SweepPoint>, CliError> {
+/// (or `--out.partial`): what `--resume` does not recompute. They are read
+/// and checked here, keeping their indices only, and read again as the
+/// sweep writes its result.
+fn earlier_points(p: &Plan) -> Result<CheckedPoints, CliError> {
     let partial = partial_path(&p.out);
     let dir = if partial.is_dir() { partial } else { p.out.clone() };
     let Some(m) = read_manifest(&dir)? else {
@@ -238,7 +241,7 @@ fn earlier_points(p: &Plan) -> Result<Vec<SweepPoint>, CliError> {
                 dir.display()
             )));
         }
-        return Ok(vec![]);
+        return Ok(CheckedPoints::default());
     };
     if let Some(why) = p.manifest.mismatch(&m, true) {
         return Err(CliError::usage(format!(
@@ -246,9 +249,7 @@ fn earlier_points(p: &Plan) -> Result<Vec<SweepPoint>, CliError> {
             dir.display()
         )));
     }
-    let points = read_points(&dir)?;
-    capsim::analysis::sweep_store::check_points(&dir, &m, &points)?;
-    Ok(points)
+    Ok(check_earlier(&dir, &m)?)
 }
 
 /// Without `--resume`: refuse to start again over an unfinished run's points
@@ -301,9 +302,11 @@ fn merge_cmd(dirs: &[PathBuf], out: &Path, allow_gaps: bool) -> Result<ExitCode,
     let grid = merged.param2.as_ref().map(|_| (v1.as_slice(), v2.as_slice()));
     let staging = Staging::begin(out)?;
     let mut writer = SweepWriter::create(staging.dir(), &merged, grid.is_some())?;
-    for q in points {
+    let mut points = points.stream();
+    while let Some(q) = points.next_before(None)? {
         writer.push(q)?;
     }
+    drop(points);
     let written = writer.finish()?;
     close(&staging, SweepOutput { manifest: &merged, points: &written.points, grid }, &written)?;
     staging.commit(out)?;
@@ -342,10 +345,8 @@ pub fn sweep_cmd(a: SweepArgs) -> Result<ExitCode, CliError> {
         refuse_unfinished(&p)?;
     }
     let staging = Staging::begin(&p.out)?;
-    let mut earlier = if a.resume { earlier_points(&p)? } else { vec![] };
-    earlier.sort_by_key(|q| q.index);
-    let have: std::collections::BTreeSet<usize> = earlier.iter().map(|q| q.index).collect();
-    let todo: Vec<usize> = p.indices.clone().filter(|i| !have.contains(i)).collect();
+    let earlier = if a.resume { earlier_points(&p)? } else { CheckedPoints::default() };
+    let todo: Vec<usize> = p.indices.clone().filter(|&i| !earlier.contains(i)).collect();
     let cores = if p.threads == 0 { rayon::current_num_threads() } else { p.threads };
     let what = format!("{} points on {cores} threads", todo.len());
     if let Some(note) =
@@ -365,17 +366,18 @@ pub fn sweep_cmd(a: SweepArgs) -> Result<ExitCode, CliError> {
     // ones before it are done, the earlier run's points (`--resume`) among
     // them in index order.
     let mut writer = SweepWriter::create(staging.dir(), &p.manifest, grid.is_some())?;
-    let mut earlier = earlier.into_iter().peekable();
+    let mut earlier = earlier.stream();
     sweep::run_ordered(&p.spec, &todo, p.threads, &cancel, &|| bar.inc(1), &mut |q| {
-        while let Some(e) = earlier.next_if(|e| e.index < q.index) {
+        while let Some(e) = earlier.next_before(Some(q.index))? {
             writer.push(e)?;
         }
         writer.push(q)
     })?;
     bar.finish_and_clear();
-    for e in earlier {
+    while let Some(e) = earlier.next_before(None)? {
         writer.push(e)?;
     }
+    drop(earlier);
     let written = writer.finish()?;
     let points = &written.points;
     let n_wanted = p.indices.len();
