@@ -4,6 +4,9 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+mod common;
+use common::sweep::{SMALL, files, ok, s};
+
 const BIN: &str = env!("CARGO_BIN_EXE_capsim");
 
 fn tmp(name: &str) -> PathBuf {
@@ -17,46 +20,11 @@ fn capsim(args: &[&str]) -> Output {
     Command::new(BIN).args(args).output().unwrap()
 }
 
-fn ok(o: &Output) {
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-}
-
 fn refused(o: &Output, needle: &str) {
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains(needle), "`{needle}` not in: {err}");
 }
-
-fn s(p: &Path) -> String {
-    p.to_str().unwrap().to_string()
-}
-
-/// Every file of a directory, by name.
-fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
-    let mut v: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| {
-            let e = e.unwrap();
-            (e.file_name().to_string_lossy().to_string(), std::fs::read(e.path()).unwrap())
-        })
-        .collect();
-    v.sort();
-    v
-}
-
-/// A small sweep: 12 points of paper-fig3.
-const SMALL: [&str; 10] = [
-    "sweep",
-    "paper-fig3",
-    "--range",
-    "0.5:2.0",
-    "--steps",
-    "12",
-    "--transient",
-    "20",
-    "--record",
-    "5",
-];
 
 /// 160 points slow enough (800 transient periods each) to be signalled
 /// part-way on one thread.

@@ -15,6 +15,9 @@ use capsim::analysis::sweep_read::{
 use capsim::analysis::sweep_stream::SweepWriter;
 use capsim::engine::Engine;
 
+mod common;
+use common::sweep::{SMALL, files, manifest, ok, s};
+
 const BIN: &str = env!("CARGO_BIN_EXE_capsim");
 
 fn tmp(name: &str) -> PathBuf {
@@ -22,29 +25,6 @@ fn tmp(name: &str) -> PathBuf {
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
     d
-}
-
-fn manifest(spec: &SweepSpec, done: usize) -> Manifest {
-    let second = spec.second.as_ref();
-    Manifest {
-        capsim_version: "test".into(),
-        scene: "paper-fig3".into(),
-        params_hash: "0".into(),
-        param: spec.param.clone(),
-        range: [spec.values[0], spec.values[spec.values.len() - 1]],
-        steps: spec.values.len(),
-        param2: second.map(|a| a.param.clone()),
-        range2: second.map(|a| [a.values[0], a.values[a.values.len() - 1]]),
-        steps2: second.map(|a| a.values.len()),
-        engine: "ode".into(),
-        transient: "20".into(),
-        record: spec.settings.record_periods,
-        period_tol: 1e-6,
-        shard: [0, 1],
-        points: [0, spec.len()],
-        done,
-        complete: done == spec.len(),
-    }
 }
 
 /// `points` written into `dir` as `capsim sweep` writes them, with a
@@ -290,39 +270,6 @@ fn files_changed_after_the_first_pass_are_refused() {
 fn capsim(args: &[&str]) -> Output {
     Command::new(BIN).args(args).output().unwrap()
 }
-
-fn ok(o: &Output) {
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-}
-
-fn s(p: &Path) -> String {
-    p.to_str().unwrap().to_string()
-}
-
-fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
-    let mut v: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| {
-            let e = e.unwrap();
-            (e.file_name().to_string_lossy().to_string(), std::fs::read(e.path()).unwrap())
-        })
-        .collect();
-    v.sort();
-    v
-}
-
-const SMALL: [&str; 10] = [
-    "sweep",
-    "paper-fig3",
-    "--range",
-    "0.5:2.0",
-    "--steps",
-    "12",
-    "--transient",
-    "20",
-    "--record",
-    "5",
-];
 
 /// `capsim sweep --resume` over an unfinished run whose rows were put out
 /// of index order by hand, and `sweep merge` of such a shard: the same

@@ -7,10 +7,13 @@ use std::process::Command;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use capsim::analysis::poincare::SectionSettings;
-use capsim::analysis::sweep::{Manifest, SweepPoint, SweepSpec, linspace, run, run_ordered};
+use capsim::analysis::sweep::{SweepPoint, SweepSpec, linspace, run, run_ordered};
 use capsim::analysis::sweep_stream::{SectionDots, SweepWriter};
 use capsim::engine::Engine;
 use capsim::report::sweep::{SweepOutput, bifurcation_stride};
+
+mod common;
+use common::sweep::manifest;
 
 const BIN: &str = env!("CARGO_BIN_EXE_capsim");
 
@@ -23,29 +26,6 @@ fn tmp(name: &str) -> PathBuf {
 
 fn settings(record: usize) -> SectionSettings {
     SectionSettings { transient_periods: 20, record_periods: record, ..Default::default() }
-}
-
-fn manifest(spec: &SweepSpec, done: usize) -> Manifest {
-    let second = spec.second.as_ref();
-    Manifest {
-        capsim_version: "test".into(),
-        scene: "paper-fig3".into(),
-        params_hash: "0".into(),
-        param: spec.param.clone(),
-        range: [spec.values[0], spec.values[spec.values.len() - 1]],
-        steps: spec.values.len(),
-        param2: second.map(|a| a.param.clone()),
-        range2: second.map(|a| [a.values[0], a.values[a.values.len() - 1]]),
-        steps2: second.map(|a| a.values.len()),
-        engine: "ode".into(),
-        transient: "20".into(),
-        record: spec.settings.record_periods,
-        period_tol: 1e-6,
-        shard: [0, 1],
-        points: [0, spec.len()],
-        done,
-        complete: done == spec.len(),
-    }
 }
 
 /// The files of `points` streamed through a `SweepWriter` into `dir`, and

@@ -1,5 +1,7 @@
 #![allow(dead_code)]
 
+pub mod sweep;
+
 use capsim::model::Model;
 use capsim::trace::{Summary, Trace};
 
