@@ -6,11 +6,20 @@ use std::process::ExitCode;
 // not loaded. Loading it ran its constructor, ~20 `cpuid` instructions, each
 // a trap to the hypervisor on a virtual machine: ~0.1 ms of every process
 // (`hyperfine -N -r 1000 'capsim --version'`: 1.12 -> 1.03 ms, median).
-#[cfg(all(target_os = "linux", target_env = "gnu"))]
+// A toolchain without libgcc_eh.a builds with `--no-default-features`.
+#[cfg(all(target_os = "linux", target_env = "gnu", feature = "static-unwinder"))]
 #[link(name = "gcc_eh", kind = "static")]
 unsafe extern "C" {}
 
 fn main() -> ExitCode {
+    // A reader that stops early (`capsim list | head -1`) ends the process
+    // as it ends any Unix tool, by SIGPIPE, not with a panic in `println!`
+    // (Rust ignores SIGPIPE, so the write fails and `println!` panics).
+    #[cfg(unix)]
+    // SAFETY: before any thread starts; restores the default disposition.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     capsim_cli::main()
 }
 

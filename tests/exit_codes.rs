@@ -236,3 +236,25 @@ fn a_solver_failure_is_exit_1_and_liftoff_is_exit_3() {
         assert_eq!(code, Some(3), "{cmd}: {err}");
     }
 }
+
+/// Output read by a reader that is gone (`capsim list | head -1`): the
+/// process ends by SIGPIPE, as Unix tools do, not with a panic (exit 101).
+#[cfg(unix)]
+#[test]
+fn a_closed_output_pipe_ends_the_process_without_a_panic() {
+    use std::os::unix::process::ExitStatusExt;
+    for args in [&["list"][..], &["man"][..]] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_capsim"))
+            .args(args)
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        // The reading end closed before the first write.
+        drop(child.stdout.take());
+        let out = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        assert_eq!(out.status.signal(), Some(libc::SIGPIPE), "{args:?}: {:?} {err}", out.status);
+    }
+}

@@ -63,10 +63,10 @@ fn a_sweep_table_is_checked_with_the_file() {
     assert!(e.ends_with("`sweep.steps`: 0 must be a whole number from 1 to 1000000"), "{e}");
     assert!(e.starts_with("FILE:"), "the file's line, not a --steps never given: {e}");
     let e = err_of(&sweep("-1"), &[]);
-    assert!(
-        e.ends_with("`sweep.steps`: must be a whole number (0 or more), not integer `-1`"),
-        "{e}"
-    );
+    assert!(e.ends_with("`sweep.steps`: must be a whole number, not integer `-1`"), "{e}");
+    // An array of tables where a table belongs.
+    let e = err_of(&format!("{OK}[[sweep]]\nparam = \"params.rho\"\n"), &[]);
+    assert!(e.ends_with("`sweep`: must be one table ([sweep]), not an array of tables"), "{e}");
     assert!(
         err_of(&sweep("3"), &["sweep.steps=2000000"]).starts_with("--set sweep.steps=2000000:")
     );

@@ -224,8 +224,12 @@ fn syntax(origin: &str, text: &str, e: &toml::de::Error) -> SceneError {
     let (line, column) = e.span().map_or((1, 1), |s| line_col(text, s.start));
     let mut message = short_numbers(e.message().trim());
     // A value of the wrong type: name its key and what the key takes.
-    if let Some(key) = e.span().and_then(|s| super::wrong_type::key_at(text, s.start)) {
-        message = format!("`{key}`: {}", super::wrong_type::explain(&message, text, &key));
+    if let Some((key, found)) = e.span().and_then(|s| super::wrong_type::key_at(text, s.start)) {
+        let why = match found {
+            super::wrong_type::Found::TableArray => super::wrong_type::table_array(&key),
+            super::wrong_type::Found::Value => super::wrong_type::explain(&message, text, &key),
+        };
+        message = format!("`{key}`: {why}");
     }
     // Name the key of a duplicate (the span covers it).
     if message == "duplicate key"

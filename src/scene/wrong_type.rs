@@ -8,22 +8,59 @@ use toml::de::{DeTable, DeValue};
 
 use super::schema::SceneFile;
 
+/// The value under a key, as far as a message about it needs.
+#[derive(Debug, PartialEq)]
+pub enum Found {
+    /// A single value or an array of values.
+    Value,
+    /// An array of tables (`[[sweep]]`, `params = [{…}]`): no key of a
+    /// scene takes one, each is a table.
+    TableArray,
+}
+
 /// The dotted key (`params.mu`) whose value covers byte `offset` of `text`.
-pub fn key_at(text: &str, offset: usize) -> Option<String> {
+pub fn key_at(text: &str, offset: usize) -> Option<(String, Found)> {
     let doc = DeTable::parse(text).ok()?;
     find(doc.get_ref(), offset)
 }
 
 /// The key under `table` whose value covers `offset`: leaves by their
-/// spans, tables searched whole (a `[table]`'s own span is its header's).
-fn find(table: &DeTable, offset: usize) -> Option<String> {
+/// spans, tables searched whole (a `[table]`'s own span is its header's),
+/// an array by its own span or its elements'.
+fn find(table: &DeTable, offset: usize) -> Option<(String, Found)> {
     table.iter().find_map(|(k, v)| {
         let key = k.get_ref().as_ref();
         match v.get_ref() {
-            DeValue::Table(t) => find(t, offset).map(|rest| format!("{key}.{rest}")),
-            _ => v.span().contains(&offset).then(|| key.to_string()),
+            DeValue::Table(t) => find(t, offset).map(|(rest, f)| (format!("{key}.{rest}"), f)),
+            DeValue::Array(a) => {
+                let inside = v.span().contains(&offset)
+                    || a.iter().any(|e| {
+                        e.span().contains(&offset)
+                            || as_table(e).is_some_and(|t| find(t, offset).is_some())
+                    });
+                let found = if a.iter().any(|e| as_table(e).is_some()) {
+                    Found::TableArray
+                } else {
+                    Found::Value
+                };
+                inside.then(|| (key.to_string(), found))
+            }
+            _ => v.span().contains(&offset).then(|| (key.to_string(), Found::Value)),
         }
     })
+}
+
+/// `e` if it is a table.
+fn as_table<'a, 'i>(e: &'a toml::Spanned<DeValue<'i>>) -> Option<&'a DeTable<'i>> {
+    match e.get_ref() {
+        DeValue::Table(t) => Some(t),
+        _ => None,
+    }
+}
+
+/// The message for a key given an array of tables.
+pub fn table_array(key: &str) -> String {
+    format!("must be one table ([{key}]), not an array of tables")
 }
 
 /// The names the enum at `key` takes, as serde lists them (`` `rigid` or
@@ -64,13 +101,22 @@ pub fn explain(message: &str, text: &str, key: &str) -> String {
     else {
         return message.to_string();
     };
+    // serde's and Rust's words for TOML's (a key's own range, where it has
+    // one, is checked after this and said then).
     let want = match want {
         "f64" | "f32" => "a number",
-        "usize" | "u64" | "u32" | "u16" | "u8" => "a whole number (0 or more)",
-        "i64" | "i32" | "isize" => "a whole number",
+        "usize" | "u64" | "u32" | "u16" | "u8" | "i64" | "i32" | "isize" => "a whole number",
         "a boolean" => "true or false",
         "a string" => "a string (in quotes)",
+        "a sequence" => "an array",
+        w if w.starts_with("struct ") || w == "a map" => "a table",
         other => other,
+    };
+    let got = got.split(" as ").next().unwrap_or(got);
+    let got = match got {
+        "sequence" => "an array",
+        "map" => "a table",
+        g => g,
     };
     format!("must be {want}, not {got}")
 }
@@ -83,11 +129,14 @@ mod tests {
 
     #[test]
     fn the_key_at_a_value_is_found_in_its_table() {
-        let at = |needle: &str| key_at(TEXT, TEXT.find(needle).unwrap());
+        let at = |needle: &str| key_at(TEXT, TEXT.find(needle).unwrap()).map(|(k, _)| k);
         assert_eq!(at("\"x\"").as_deref(), Some("params.mu"));
         assert_eq!(at("1\n").as_deref(), Some("model.normal_force"));
         assert_eq!(at("\"t\"").as_deref(), Some("name"));
         assert_eq!(at("[params]"), None);
+        let text = "[[sweep]]\nparam = \"params.rho\"\n";
+        let found = key_at(text, text.find("\"params").unwrap());
+        assert_eq!(found, Some(("sweep".to_string(), super::Found::TableArray)));
     }
 
     #[test]
@@ -108,7 +157,19 @@ mod tests {
         );
         assert_eq!(
             m("invalid value: integer `-1`, expected usize", "sweep.steps"),
-            "must be a whole number (0 or more), not integer `-1`"
+            "must be a whole number, not integer `-1`"
+        );
+        assert_eq!(
+            m("invalid value: integer `18446744073709551616` as i128, expected usize", "x"),
+            "must be a whole number, not integer `18446744073709551616`"
+        );
+        assert_eq!(
+            m("invalid type: integer `3`, expected struct ParamsTable", "params"),
+            "must be a table, not integer `3`"
+        );
+        assert_eq!(
+            m("invalid type: string \"x\", expected a sequence", "control.t_s"),
+            "must be an array, not string \"x\""
         );
         assert_eq!(m("duplicate key", "params.mu"), "duplicate key");
     }
