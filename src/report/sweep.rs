@@ -97,6 +97,16 @@ fn cell_edges(v: &[f64]) -> Vec<f64> {
     (0..=v.len()).map(|i| v.first().copied().unwrap_or(0.0) + (i as f64 - 0.5) * d).collect()
 }
 
+/// Most cells a heat map draws along an axis: a finer grid draws every
+/// k-th value (the cell spanning the ones skipped), so that a figure of a
+/// million-point map stays a few MB of SVG (86 bytes a cell), not 86 MB.
+pub const MAX_CELLS_PER_AXIS: usize = 400;
+
+/// The stride of an axis of `n` values: 1 up to [`MAX_CELLS_PER_AXIS`].
+fn cell_stride(n: usize) -> usize {
+    n.div_ceil(MAX_CELLS_PER_AXIS).max(1)
+}
+
 fn heat_map(
     root: &DrawingArea<SVGBackend, plotters::coord::Shift>,
     points: &[SweepPoint],
@@ -105,6 +115,7 @@ fn heat_map(
     (values, values2): (&[f64], &[f64]),
 ) -> plot::DrawResult {
     let (e1, e2) = (cell_edges(values), cell_edges(values2));
+    let (s1, s2) = (cell_stride(values.len()), cell_stride(values2.len()));
     let vals: Vec<f64> = points.iter().map(|p| (h.f)(&p.section)).collect();
     let (lo, hi) = vals
         .iter()
@@ -113,23 +124,32 @@ fn heat_map(
     let (x0, x1) = (e1[0].min(e1[e1.len() - 1]), e1[0].max(e1[e1.len() - 1]));
     let (y0, y1) = (e2[0].min(e2[e2.len() - 1]), e2[0].max(e2[e2.len() - 1]));
     root.fill(&WHITE)?;
-    let caption = if lo.is_finite() {
+    let mut caption = if lo.is_finite() {
         format!("{}: {lo:.4e} (dark) to {hi:.4e} (yellow); grey = none", h.title)
     } else {
         format!("{}: no finite values", h.title)
     };
+    if s1 > 1 || s2 > 1 {
+        caption.push_str(&format!(" (every {s1} x {s2} values drawn)"));
+    }
     let mut chart = plot::frame(root, (&caption, 16), (10, 40, 60), x0..x1, y0..y1)?;
     chart.configure_mesh().x_desc(param).y_desc(param2).disable_mesh().draw()?;
     let n2 = values2.len().max(1);
-    chart.draw_series(points.iter().zip(&vals).map(|(p, &v)| {
-        let (i, j) = (p.index / n2, p.index % n2);
+    let cell = |p: &SweepPoint| (p.index / n2, p.index % n2);
+    let drawn = points.iter().zip(&vals).filter(|(p, _)| {
+        let (i, j) = cell(p);
+        i % s1 == 0 && j % s2 == 0
+    });
+    chart.draw_series(drawn.map(|(p, &v)| {
+        let (i, j) = cell(p);
         let color = if v.is_finite() {
             let t = if hi > lo { (v - lo) / (hi - lo) } else { 0.5 };
             ViridisRGB::get_color_normalized(t, 0.0, 1.0)
         } else {
             RGBColor(190, 190, 190)
         };
-        Rectangle::new([(e1[i], e2[j]), (e1[i + 1], e2[j + 1])], color.filled())
+        let (i1, j1) = ((i + s1).min(e1.len() - 1), (j + s2).min(e2.len() - 1));
+        Rectangle::new([(e1[i], e2[j]), (e1[i1], e2[j1])], color.filled())
     }))?;
     Ok(())
 }
@@ -227,5 +247,45 @@ impl SweepOutput<'_> {
             files.add("index.html", page);
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{MAX_CELLS_PER_AXIS, map_plots};
+    use crate::analysis::poincare::Section;
+    use crate::analysis::sweep::SweepPoint;
+    use crate::report::files::Files;
+
+    /// The heat maps of an `n1` x `n2` grid (every point a failed section:
+    /// grey cells), as SVG text.
+    fn svgs(n1: usize, n2: usize) -> Vec<String> {
+        let v1: Vec<f64> = (0..n1).map(|i| i as f64).collect();
+        let v2: Vec<f64> = (0..n2).map(|j| j as f64).collect();
+        let points: Vec<SweepPoint> = (0..n1 * n2)
+            .map(|k| SweepPoint {
+                index: k,
+                value: v1[k / n2],
+                value2: Some(v2[k % n2]),
+                section: Section::failed("x"),
+            })
+            .collect();
+        let mut files = Files::new();
+        map_plots(&mut files, &points, ("a", "b"), (&v1, &v2)).unwrap();
+        files.iter().map(|(_, b)| String::from_utf8(b.to_vec()).unwrap()).collect()
+    }
+
+    #[test]
+    fn a_grid_finer_than_the_cap_draws_every_kth_cell_and_says_so() {
+        let grey = "fill=\"#BEBEBE\"";
+        let fine = svgs(2 * MAX_CELLS_PER_AXIS + 1, 2);
+        let coarse = svgs(MAX_CELLS_PER_AXIS, 2);
+        for (f, c) in fine.iter().zip(&coarse) {
+            // 801 values along the first axis: every 3rd drawn, 267 x 2 cells.
+            assert_eq!(f.matches(grey).count(), 267 * 2);
+            assert!(f.contains("(every 3 x 1 values drawn)"));
+            assert_eq!(c.matches(grey).count(), MAX_CELLS_PER_AXIS * 2);
+            assert!(!c.contains("values drawn"));
+        }
     }
 }
