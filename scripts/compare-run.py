@@ -11,7 +11,9 @@ ratios NEW/OLD: on a shared machine the load drifts by tens of per cent over
 a minute, and the per-pair ratio is what survives it. A measurement, not a
 test. `--set` adds an override to the problem (e.g. `--set
 run.output_interval_s=0.001`: a trace ten times denser, where the writer
-rather than the solve sets the pace).
+rather than the solve sets the pace). `--timings` also passes `--timings`
+to each run and prints both binaries' median of every stage it reports
+(both must know the flag), side by side.
 """
 
 from __future__ import annotations
@@ -28,14 +30,21 @@ PROBLEM = ["run", "paper-fig6-rho0.9", "-q", "--set", "ode.rtol=1e-10",
            "--set", "run.duration_periods=100"]
 
 
-def one(binary: str, out: pathlib.Path, sets: list[str]) -> float:
-    """Wall time of one whole process into `out` (s), the directory removed after."""
-    extra = [arg for s in sets for arg in ("--set", s)]
+def one(binary: str, out: pathlib.Path, sets: list[str], timings: bool = False):
+    """Wall time of one whole process into `out` (s), the directory removed
+    after, and with `timings` its stages: {stage: ms} from `--timings`."""
+    extra = [arg for s in sets for arg in ("--set", s)] + (["--timings"] if timings else [])
     start = time.perf_counter()
-    subprocess.run([binary, *PROBLEM, *extra, "--out", str(out)], check=True)
+    r = subprocess.run([binary, *PROBLEM, *extra, "--out", str(out)], check=True,
+                       stderr=subprocess.PIPE, text=True)
     elapsed = time.perf_counter() - start
     shutil.rmtree(out)
-    return elapsed
+    stages = {}
+    for line in r.stderr.splitlines():
+        ms, sep, what = line.strip().partition(" ms  ")
+        if sep:
+            stages[what] = float(ms)
+    return elapsed, stages
 
 
 def main() -> int:
@@ -45,6 +54,7 @@ def main() -> int:
     ap.add_argument("--pairs", type=int, default=100)
     ap.add_argument("--dir", default="/dev/shm/capsim-compare")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+    ap.add_argument("--timings", action="store_true")
     a = ap.parse_args()
     if a.pairs < 1:
         ap.error("--pairs must be at least 1")
@@ -54,14 +64,23 @@ def main() -> int:
     for b in binaries:  # warm-up: both binaries in the page cache
         one(b, root / "warm", a.set)
     times: dict[str, list[float]] = {b: [] for b in binaries}
+    stages: dict[str, dict[str, list[float]]] = {}
     for i in range(a.pairs):
         order = binaries if i % 2 == 0 else binaries[::-1]
         for b in order:
-            times[b].append(one(b, root / f"pair{i}-{binaries.index(b)}", a.set))
+            t, st = one(b, root / f"pair{i}-{binaries.index(b)}", a.set, a.timings)
+            times[b].append(t)
+            for what, ms in st.items():
+                stages.setdefault(what, {o: [] for o in binaries})[b].append(ms)
     for b in binaries:
         print(f"{statistics.median(times[b]) * 1e3:8.3f} ms  {b}")
     ratios = [n / o for o, n in zip(times[a.old], times[a.new])]
     print(f"median per-pair ratio new/old over {a.pairs} pairs: {statistics.median(ratios):.3f}")
+    if stages:
+        print("median ms of each --timings stage:      old       new")
+        for what, by in stages.items():
+            cells = [f"{statistics.median(by[b]):9.3f}" if by[b] else "        -" for b in binaries]
+            print(f"  {what[:38]:38s} {cells[0]} {cells[1]}")
     return 0
 
 

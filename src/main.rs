@@ -3,9 +3,9 @@ use std::process::ExitCode;
 // The unwinder linked in statically (libgcc_eh.a, which gcc's own
 // `-static-libgcc` uses) rather than from libgcc_s.so: listed before the
 // standard library's `-lgcc_s`, it leaves that library unneeded, so it is
-// not loaded. Loading it ran its constructor, ~20 `cpuid` instructions, each
-// a trap to the hypervisor on a virtual machine: ~0.1 ms of every process
-// (`hyperfine -N -r 1000 'capsim --version'`: 1.12 -> 1.03 ms, median).
+// not loaded. Loading it ran its constructor, which runs `cpuid` (13 in its
+// code), each a trap to the hypervisor on a virtual machine: ~0.1 ms of
+// every process (`hyperfine -N -r 1000 'capsim --version'`: 1.12 -> 1.03 ms, median).
 // A toolchain without libgcc_eh.a builds with `--no-default-features`.
 #[cfg(all(target_os = "linux", target_env = "gnu", feature = "static-unwinder"))]
 #[link(name = "gcc_eh", kind = "static")]

@@ -40,6 +40,16 @@ pub struct BenchArgs {
     pub set: Vec<String>,
 }
 
+/// The repeats a bench takes (what `--repeats` may be for it alone).
+fn repeats_range(what: What) -> (usize, usize) {
+    match what {
+        What::Rapier | What::Map => (1, 5),
+        What::Sweep => (1, 3),
+        What::Run => (5, 1000),
+        What::Ode | What::All => (1, 1000),
+    }
+}
+
 pub fn bench(a: BenchArgs) -> Result<ExitCode, CliError> {
     let repeats = count("--repeats", a.repeats.as_deref().unwrap_or("11"), 1, 1000)?;
     let size = count("--size", a.size.as_deref().unwrap_or("100"), 2, 1000)?;
@@ -55,14 +65,9 @@ pub fn bench(a: BenchArgs) -> Result<ExitCode, CliError> {
     }
     // One bench named: its own range, refused outside it (`all` takes each
     // bench's nearest count, as `--help` says).
-    let range = match a.what {
-        What::Rapier | What::Map => Some((1, 5)),
-        What::Sweep => Some((1, 3)),
-        What::Run => Some((5, 1000)),
-        What::Ode | What::All => None,
-    };
-    if let Some((lo, hi)) = range
+    if a.what != What::All
         && a.repeats.is_some()
+        && let (lo, hi) = repeats_range(a.what)
         && !(lo..=hi).contains(&repeats)
     {
         return Err(CliError::usage(format!(
@@ -70,6 +75,10 @@ pub fn bench(a: BenchArgs) -> Result<ExitCode, CliError> {
             a.what.to_possible_value().map_or("?".into(), |v| v.get_name().to_string())
         )));
     }
+    let n = |what| {
+        let (lo, hi) = repeats_range(what);
+        repeats.clamp(lo, hi)
+    };
     if matches!(a.what, What::Sweep | What::Map | What::Run) && !a.set.is_empty() {
         return Err(CliError::usage(format!(
             "--set {}: only bench ode and bench rapier take overrides (sweep, map and run \
@@ -78,19 +87,19 @@ pub fn bench(a: BenchArgs) -> Result<ExitCode, CliError> {
         )));
     }
     if matches!(a.what, What::Ode | What::All) {
-        print!("{}", capsim::bench::ode_solver(repeats, &a.set)?);
+        print!("{}", capsim::bench::ode_solver(n(What::Ode), &a.set)?);
     }
     if matches!(a.what, What::Rapier | What::All) {
-        print!("{}", capsim::bench::rapier_steps(repeats.min(5), &a.set)?);
+        print!("{}", capsim::bench::rapier_steps(n(What::Rapier), &a.set)?);
     }
     if matches!(a.what, What::Sweep | What::All) {
-        print!("{}", capsim::bench::sweep(repeats.min(3), 4)?);
+        print!("{}", capsim::bench::sweep(n(What::Sweep), 4)?);
     }
     if matches!(a.what, What::Run | What::All) {
-        print!("{}", super::bench_run::process_vs_solve(repeats.max(5))?);
+        print!("{}", super::bench_run::process_vs_solve(n(What::Run))?);
     }
     if matches!(a.what, What::Map) {
-        print!("{}", capsim::bench::map(repeats.min(5), size, record)?);
+        print!("{}", capsim::bench::map(n(What::Map), size, record)?);
     }
     Ok(ExitCode::SUCCESS)
 }

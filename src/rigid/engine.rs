@@ -19,25 +19,32 @@ pub fn sampling(model: &Model) -> (f64, u64, u64) {
 
 /// Run `model` on the rigid-body engine.
 pub fn run(model: &Model) -> Result<Trace, SimError> {
-    run_variant(model, Variant::default(), 0.0)
+    run_until(model, &AtomicBool::new(false))
 }
 
 /// [`run`], stopped with [`SimError::Interrupted`] once `cancel` is set
 /// (from another thread).
 pub fn run_until(model: &Model, cancel: &AtomicBool) -> Result<Trace, SimError> {
-    let rows = crate::plan::trace_rows(model, crate::engine::Engine::Rapier);
-    let mut t = Until { inner: Trace::collect_with_room(model.name(), "rapier", rows), cancel };
-    let meta = run_streaming(model, &mut t)?;
-    Ok(t.inner.finish(meta))
+    collect(model, Variant::default(), 0.0, cancel)
 }
 
 /// Run a variation of the robot (see [`Variant`]) with a constant horizontal
 /// force `push_n` on the shell; used by the engine's tests.
 pub fn run_variant(model: &Model, variant: Variant, push_n: f64) -> Result<Trace, SimError> {
+    collect(model, variant, push_n, &AtomicBool::new(false))
+}
+
+/// The run's trace collected in memory (room made for its rows at once).
+fn collect(
+    model: &Model,
+    variant: Variant,
+    push_n: f64,
+    cancel: &AtomicBool,
+) -> Result<Trace, SimError> {
     let rows = crate::plan::trace_rows(model, crate::engine::Engine::Rapier);
-    let mut t = Trace::collect_with_room(model.name(), "rapier", rows);
+    let mut t = Until { inner: Trace::collect_with_room(model.name(), "rapier", rows), cancel };
     let meta = stream_variant(model, variant, push_n, &mut t)?;
-    Ok(t.finish(meta))
+    Ok(t.inner.finish(meta))
 }
 
 /// Run `model`, streaming samples and switches to `out` (memory flat in the

@@ -229,10 +229,11 @@ const AWAKE: std::time::Duration = std::time::Duration::from_micros(500);
 ///
 /// While batches come `quick`ly (the last wait was shorter than [`AWAKE`])
 /// this thread looks for the next one, yielding the processor in between,
-/// rather than sleeping: on a virtual machine, waking a sleeping thread for
-/// each batch held up the engine's thread (the solve stage of a 100-period
-/// run, `capsim run --timings`, 5.8 ms with it, 4.4 ms without, alternating
-/// runs on the project's 2-core machine). An engine slower than that (the
+/// rather than sleeping: the engine's thread then sends the many small
+/// batches (64 samples, so that the run's end waits for little) without
+/// waking anyone, a system call and an interrupt of the other processor
+/// each (`scripts/compare-run.py OLD NEW --timings` shows the stages). An
+/// engine slower than that (the
 /// rigid-body one) finds it asleep after the first long wait, and pays one
 /// wake-up per batch, which is then little next to the batch's own time.
 fn next_batch(rx: &Receiver<Batch>, quick: &mut bool) -> Option<Batch> {
