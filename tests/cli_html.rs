@@ -68,6 +68,15 @@ fn completions_and_man_pages_are_generated() {
         let text = String::from_utf8_lossy(&o.stdout);
         assert!(o.status.success() && text.contains("validate"), "{shell}");
     }
+    // `capsim help sweep <TAB>` offers merge, as `capsim sweep <TAB>` does
+    // (clap copies help's tree before it builds the deferred subcommands).
+    let fish = String::from_utf8_lossy(&capsim(&["completions", "fish"]).stdout).into_owned();
+    let offers = |cond: &str| fish.lines().any(|l| l.contains(cond) && l.contains("-a \"merge\""));
+    assert!(offers("__fish_capsim_using_subcommand sweep;"), "sweep <TAB>");
+    assert!(
+        offers("__fish_capsim_using_subcommand help; and __fish_seen_subcommand_from sweep\""),
+        "help sweep <TAB>"
+    );
     let o = capsim(&["completions", "tcsh"]);
     assert_eq!(o.status.code(), Some(2), "an unknown shell is a usage error");
     let dir = tmp("man");

@@ -25,9 +25,46 @@ pub struct ManArgs {
     pub out: Option<PathBuf>,
 }
 
+/// The whole CLI built, its `help` subcommand's tree complete. clap copies
+/// that tree (names, about texts) from the subcommands before it builds
+/// them, and ours are built only when run (`defer`), so the copy lacks their
+/// own subcommands (`capsim help sweep merge`): they are added to it here,
+/// as clap makes its copies.
+fn built() -> clap::Command {
+    fn complete(help: clap::Command, real: &clap::Command) -> clap::Command {
+        let bin = help.get_bin_name().unwrap_or(help.get_name()).to_string();
+        let mut help = help;
+        for sub in real.get_subcommands().filter(|s| s.get_name() != "help") {
+            let name = sub.get_name().to_string();
+            if help.find_subcommand(&name).is_none() {
+                // (clap takes names as `&'static str`; this process prints
+                // one script and ends.)
+                let mut copy = clap::Command::new(name.clone().leak() as &str)
+                    .bin_name(format!("{bin} {name}"))
+                    .hide(sub.is_hide_set())
+                    .disable_help_flag(true)
+                    .disable_version_flag(true);
+                if let Some(about) = sub.get_about() {
+                    copy = copy.about(about.clone());
+                }
+                help = help.subcommand(copy);
+            }
+        }
+        // (`mut_subcommands` keeps their order; `mut_subcommand` moves one last.)
+        help.mut_subcommands(|h| match real.find_subcommand(h.get_name()) {
+            Some(sub) if h.get_name() != "help" => complete(h, sub),
+            _ => h,
+        })
+    }
+    let mut cmd = super::command();
+    cmd.build();
+    let real = cmd.clone();
+    cmd.mut_subcommand("help", |h| complete(h, &real))
+}
+
 /// Print the completion script for `a.shell` to standard output.
 pub fn completions(a: CompletionsArgs) -> Result<ExitCode, CliError> {
-    let mut cmd = super::command();
+    let mut cmd = built();
     clap_complete::generate(a.shell, &mut cmd, "capsim", &mut std::io::stdout());
     Ok(ExitCode::SUCCESS)
 }
