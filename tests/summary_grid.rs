@@ -19,7 +19,8 @@ fn summary(engine: Engine, interval: &str, extra: &[&str]) -> Summary {
     let none = |_: f64| {};
     let mut rec = Recorder::create(&m, &dir, &none).unwrap();
     let meta = engine.run_streaming(&m, &mut rec).unwrap();
-    let (s, _) = rec.finish(m.name(), &meta).unwrap();
+    let (s, closing) = rec.finish(m.name(), &meta);
+    closing.wait().unwrap();
     // The in-memory path gives the same summary.
     let t = engine.run(&m).unwrap();
     let again = Summary::of(&t);

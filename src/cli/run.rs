@@ -155,15 +155,17 @@ fn run_engine(
         engine.name()
     ));
     bar.finish_and_clear();
-    let (mut summary, writer_cpu_s) = rec.finish(model.name(), &meta)?;
-    stages.mark(&format!("{}: trace.csv's last rows formatted, written, synced", engine.name()));
-    stages.cpu(&format!("{}: trace.csv's writer thread", engine.name()), writer_cpu_s);
+    // summary.json is written while the writer thread ends trace.csv.
+    let (mut summary, closing) = rec.finish(model.name(), &meta);
     let argv: Vec<String> = std::env::args().collect();
     summary.provenance = Some(capsim::trace::summary::provenance(model, &argv));
     let json = serde_json::to_vec_pretty(&summary)
         .map_err(capsim::error::OutputError::encode("summary.json"))?;
     write_atomic_in(&dir.join("summary.json"), &json)?;
     stages.mark(&format!("{}: summary.json written and synced", engine.name()));
+    let writer_cpu_s = closing.wait()?;
+    stages.mark(&format!("{}: trace.csv's last rows formatted, written, synced", engine.name()));
+    stages.cpu(&format!("{}: trace.csv's writer thread", engine.name()), writer_cpu_s);
     Ok(summary)
 }
 

@@ -74,16 +74,27 @@ impl<'a> Recorder<'a> {
         Ok(Recorder(Summarizing::new(model, writer, progress)))
     }
 
-    /// Close trace.csv and give the summary of the run, with the CPU time
-    /// its writer thread took (s; `None` where the system does not say).
-    pub fn finish(
-        self,
-        scene: &str,
-        meta: &RunMeta,
-    ) -> Result<(Summary, Option<f64>), OutputError> {
-        let (writer, summary) = self.0.finish(scene, meta);
-        let writer_cpu_s = writer.finish()?;
-        Ok((summary, writer_cpu_s))
+    /// The summary of the run, with trace.csv's last rows handed over: its
+    /// writer thread formats, writes and syncs them while the caller writes
+    /// the summary; [`Closing::wait`] then waits for trace.csv.
+    pub fn finish(self, scene: &str, meta: &RunMeta) -> (Summary, Closing) {
+        let (mut writer, summary) = self.0.finish(scene, meta);
+        writer.hang_up();
+        (summary, Closing(writer))
+    }
+}
+
+/// A trace.csv whose last rows are being written (see [`Recorder::finish`]).
+/// Dropped without [`Closing::wait`] (the caller failed), it still waits
+/// for the writer thread, so nothing writes into a directory being removed.
+pub struct Closing(TraceWriter);
+
+impl Closing {
+    /// trace.csv synced and closed: the first error of the run, if any, or
+    /// the CPU time its writer thread took (s; `None` where the system does
+    /// not say).
+    pub fn wait(self) -> Result<Option<f64>, OutputError> {
+        self.0.finish()
     }
 }
 

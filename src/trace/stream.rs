@@ -29,8 +29,13 @@ const BATCH_TEXT: usize = BATCH * 400;
 /// Batches in flight at most: memory stays flat however long the run.
 const IN_FLIGHT: usize = 8;
 /// Batches waiting for the writer thread at which the engine's thread
-/// formats the next one itself: as soon as one waits.
-const BEHIND: usize = 1;
+/// formats the next one itself. Not at the first: the queue then absorbs
+/// the writer's hiccups (a slow `write`) instead of the engine taking a
+/// batch the writer was about to take, and a trace the writer cannot keep
+/// up with (ten times denser) is written 10 % sooner (`python3
+/// scripts/compare-run.py OLD NEW --set run.output_interval_s=0.001`); the
+/// run's end waits for at most four batches (~0.2 ms).
+const BEHIND: usize = 4;
 
 /// What the engine's thread hands the writer thread, in row order.
 enum Batch {
@@ -130,13 +135,20 @@ impl TraceWriter {
         }
     }
 
-    /// Flush and sync; the first error of the run, if any, or the CPU time
-    /// the writer thread took (s; `None` where the system does not say).
-    pub fn finish(mut self) -> Result<Option<f64>, OutputError> {
+    /// Hand over the last rows and hang up: the writer thread formats,
+    /// writes and syncs what it still has while the caller goes on (with
+    /// summary.json); [`TraceWriter::finish`] then waits for it.
+    pub fn hang_up(&mut self) {
         if !self.batch.is_empty() {
             self.send(true);
         }
         self.to_writer = None;
+    }
+
+    /// Flush and sync; the first error of the run, if any, or the CPU time
+    /// the writer thread took (s; `None` where the system does not say).
+    pub fn finish(mut self) -> Result<Option<f64>, OutputError> {
+        self.hang_up();
         match self.done.recv() {
             Ok(result) => {
                 // The file is synced and closed: the thread's own end (its
