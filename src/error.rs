@@ -173,6 +173,18 @@ pub enum OutputError {
         /// The locked output directory.
         path: PathBuf,
     },
+    /// Something in the output directory that a commit would replace is
+    /// not an earlier output of capsim's (a user's own `ode/`, say): it is
+    /// refused before any work, so nothing of the user's is removed.
+    #[error(
+        "{path}: would be replaced by this run's output, but {found}; move it away or give another --out"
+    )]
+    NotOurs {
+        /// The entry that would be replaced.
+        path: PathBuf,
+        /// What is there that capsim does not write.
+        found: String,
+    },
     /// An output larger than allowed (checked before any work).
     #[error("{0}")]
     TooLarge(String),
@@ -220,6 +232,7 @@ impl OutputError {
             OutputError::NotADirectory { .. }
                 | OutputError::OutDir { .. }
                 | OutputError::Busy { .. }
+                | OutputError::NotOurs { .. }
                 | OutputError::TooLarge(_)
         )
     }

@@ -83,6 +83,43 @@ fn summary_json_records_what_produced_it() {
     assert!(r["engine"]["dt_s"].is_number() && r["ode"]["rtol"].is_number());
 }
 
+/// A directory the user made inside `--out` under an engine's name (or a
+/// file where report.html goes) is not an earlier output: the run refuses
+/// before any work and removes nothing; a capsim output there is replaced.
+#[test]
+fn what_the_user_keeps_under_an_outputs_name_is_refused_not_replaced() {
+    let out = tmp("theirs");
+    std::fs::create_dir_all(out.join("ode")).unwrap();
+    std::fs::write(out.join("ode/thesis.tex"), "mine").unwrap();
+    let run = |extra: &[&str]| {
+        let mut args = vec!["run", "paper-fig6-rho0.9", "-q", "--out", out.to_str().unwrap()];
+        args.extend_from_slice(&["--set", "run.duration_periods=1"]);
+        args.extend_from_slice(extra);
+        capsim(&args)
+    };
+    let o = run(&[]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("ode") && err.contains("`thesis.tex`") && err.contains("--out"), "{err}");
+    assert_eq!(std::fs::read_to_string(out.join("ode/thesis.tex")).unwrap(), "mine");
+    assert!(!out.join("ode/trace.csv").exists(), "no work was done");
+    // A file where the directory goes, and a directory where report.html goes.
+    std::fs::remove_dir_all(out.join("ode")).unwrap();
+    std::fs::write(out.join("ode"), "mine").unwrap();
+    assert_eq!(run(&[]).status.code(), Some(2));
+    std::fs::remove_file(out.join("ode")).unwrap();
+    std::fs::create_dir_all(out.join("report.html")).unwrap();
+    assert_eq!(run(&["--html"]).status.code(), Some(2));
+    std::fs::remove_dir(out.join("report.html")).unwrap();
+    // capsim's own output of before is replaced, as always.
+    for _ in 0..2 {
+        let o = run(&["--html"]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    assert!(out.join("ode/trace.csv").exists() && out.join("report.html").is_file());
+    let _ = std::fs::remove_dir_all(&out);
+}
+
 #[test]
 fn a_failed_run_leaves_the_previous_output_byte_identical() {
     let out = tmp("failed");

@@ -9,6 +9,7 @@ use capsim::engine::Engine;
 use capsim::model::Model;
 use capsim::scene::load;
 use capsim::trace::recorder::Recorder;
+use capsim::trace::run_dir::{Part, check_replaceable};
 use capsim::trace::{Status, Summary, csv::write_atomic_in};
 
 /// `--engine`: one engine, or both on the same scene.
@@ -181,6 +182,12 @@ pub fn run(a: RunArgs) -> Result<ExitCode, CliError> {
         for w in &plan.warnings {
             eprintln!("{w}");
         }
+    }
+    for &engine in &engines {
+        check_replaceable(&out, engine.name(), Part::Dir(&["trace.csv", "summary.json"]))?;
+    }
+    if a_html {
+        check_replaceable(&out, "report.html", Part::File)?;
     }
     interrupt::install();
     stages.mark("run planned, signal handler installed");

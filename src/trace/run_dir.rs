@@ -85,6 +85,13 @@ impl RunDir {
     /// Move the parts into place: each replaces the previous one of the same
     /// name. If a move fails, the parts already moved are put back.
     pub fn commit(mut self, parts: &[&str]) -> Result<(), OutputError> {
+        // Nothing moves if one would replace what is not of its kind (a
+        // user's directory where a file goes, a link): it would be removed.
+        for &p in parts {
+            let new = self.tmp.join(p);
+            let part = if new.is_dir() { Part::Dir(&[]) } else { Part::File };
+            check_kind(&self.dir, p, part)?;
+        }
         let old = self.tmp.join(".old");
         fs::create_dir_all(&old).map_err(io(&old))?;
         let mut moved: Vec<&str> = vec![];
@@ -118,6 +125,63 @@ impl RunDir {
     }
 }
 
+/// What one part of a run's output is: a directory holding only files of
+/// these names (an engine's `trace.csv` and `summary.json`), or one file.
+#[derive(Debug, Clone, Copy)]
+pub enum Part<'a> {
+    /// A directory of the files capsim writes in it.
+    Dir(&'a [&'a str]),
+    /// One file (`report.html`).
+    File,
+}
+
+/// Check, before any work, that `dir/name`, which the commit replaces, is
+/// absent or an earlier output of this kind. Anything else there (a
+/// directory holding a file capsim does not write, a file where a
+/// directory goes, a symbolic link) is the user's, and is refused rather
+/// than removed with the part it would be taken for.
+pub fn check_replaceable(dir: &Path, name: &str, part: Part) -> Result<(), OutputError> {
+    check_kind(dir, name, part)?;
+    let path = dir.join(name);
+    let refuse = |found: String| Err(OutputError::NotOurs { path: path.clone(), found });
+    match part {
+        Part::Dir(ours) if path.is_dir() => {
+            let entries = fs::read_dir(&path).map_err(io(&path))?;
+            for e in entries {
+                let e = e.map_err(io(&path))?;
+                let file = e.file_name();
+                let is_file = e.file_type().is_ok_and(|t| t.is_file());
+                if !is_file || !ours.iter().any(|o| file == **o) {
+                    return refuse(format!(
+                        "it holds `{}`, which capsim does not write (only {})",
+                        file.to_string_lossy(),
+                        ours.join(", ")
+                    ));
+                }
+            }
+            Ok(())
+        }
+        _ => Ok(()),
+    }
+}
+
+/// `dir/name` absent, or of `part`'s kind and not a symbolic link.
+fn check_kind(dir: &Path, name: &str, part: Part) -> Result<(), OutputError> {
+    let path = dir.join(name);
+    let Ok(meta) = fs::symlink_metadata(&path) else { return Ok(()) };
+    let kind = meta.file_type();
+    let found = if kind.is_symlink() {
+        "it is a symbolic link"
+    } else {
+        match part {
+            Part::File if !kind.is_file() => "it is not a file",
+            Part::Dir(_) if !kind.is_dir() => "it is not a directory",
+            _ => return Ok(()),
+        }
+    };
+    Err(OutputError::NotOurs { path, found: found.into() })
+}
+
 /// The private directories of earlier runs in `dir` (`.run.PID.N.tmp`, as
 /// `private_sibling` names them).
 fn stale_private_dirs(dir: &Path) -> Vec<PathBuf> {
@@ -146,5 +210,33 @@ impl Drop for RunDir {
             // Nothing was committed into a directory this run made.
             let _ = fs::remove_dir(&self.dir);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A commit that would replace a directory with a file (a user's
+    /// `branch.csv/`, say) moves nothing and removes nothing.
+    #[test]
+    fn a_commit_does_not_replace_what_is_not_of_its_kind() {
+        let dir = std::env::temp_dir().join(format!("capsim-kind-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        fs::create_dir_all(dir.join("branch.csv")).unwrap();
+        fs::write(dir.join("branch.csv/mine.txt"), "mine").unwrap();
+        let unit = RunDir::begin(&dir).unwrap();
+        fs::write(unit.tmp_path().join("branch.csv"), "value\n").unwrap();
+        fs::write(unit.tmp_path().join("events.csv"), "value\n").unwrap();
+        match unit.commit(&["events.csv", "branch.csv"]) {
+            Err(OutputError::NotOurs { path, found }) => {
+                assert_eq!(path, dir.join("branch.csv"));
+                assert!(found.contains("not a file"), "{found}");
+            }
+            other => panic!("expected NotOurs, got {other:?}"),
+        }
+        assert_eq!(fs::read_to_string(dir.join("branch.csv/mine.txt")).unwrap(), "mine");
+        assert!(!dir.join("events.csv").exists(), "nothing moved");
+        fs::remove_dir_all(&dir).unwrap();
     }
 }
