@@ -5,7 +5,7 @@
 //! solver error).
 //!
 //! CI runs a few dozen cases per property; the long run (≥ 10 minutes) is
-//! `CAPSIM_PROPTEST_CASES=20000 cargo test --release --test properties`
+//! `CAPSIM_PROPTEST_CASES=20000 cargo test --profile ci --test properties`
 //! (scripts/long-properties).
 
 use proptest::prelude::*;
