@@ -244,15 +244,16 @@ fn a_solver_failure_is_exit_1_and_liftoff_is_exit_3() {
 fn a_closed_output_pipe_ends_the_process_without_a_panic() {
     use std::os::unix::process::ExitStatusExt;
     for args in [&["list"][..], &["man"][..]] {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_capsim"))
+        // The reading end closed before the process starts, so that its first
+        // write finds no reader whatever the machine's load.
+        let (reader, writer) = std::io::pipe().unwrap();
+        drop(reader);
+        let out = Command::new(env!("CARGO_BIN_EXE_capsim"))
             .args(args)
-            .stdout(std::process::Stdio::piped())
+            .stdout(writer)
             .stderr(std::process::Stdio::piped())
-            .spawn()
+            .output()
             .unwrap();
-        // The reading end closed before the first write.
-        drop(child.stdout.take());
-        let out = child.wait_with_output().unwrap();
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(!err.contains("panicked"), "{args:?}: {err}");
         assert_eq!(out.status.signal(), Some(libc::SIGPIPE), "{args:?}: {:?} {err}", out.status);
