@@ -146,9 +146,10 @@ pub fn check_replaceable(dir: &Path, name: &str, part: Part) -> Result<(), Outpu
     let refuse = |found: String| Err(OutputError::NotOurs { path: path.clone(), found });
     match part {
         Part::Dir(ours) if path.is_dir() => {
-            let entries = fs::read_dir(&path).map_err(io(&path))?;
+            // (Unreadable: the user's choice of --out, as `out_dir` says.)
+            let entries = fs::read_dir(&path).map_err(OutputError::out_dir(&path))?;
             for e in entries {
-                let e = e.map_err(io(&path))?;
+                let e = e.map_err(OutputError::out_dir(&path))?;
                 let file = e.file_name();
                 let is_file = e.file_type().is_ok_and(|t| t.is_file());
                 if !is_file || !ours.iter().any(|o| file == **o) {
