@@ -111,12 +111,20 @@ fn what_the_user_keeps_under_an_outputs_name_is_refused_not_replaced() {
     std::fs::create_dir_all(out.join("report.html")).unwrap();
     assert_eq!(run(&["--html"]).status.code(), Some(2));
     std::fs::remove_dir(out.join("report.html")).unwrap();
-    // capsim's own output of before is replaced, as always.
+    // capsim's own output of before is replaced, as always: a run's, the
+    // figures `capsim plot` put beside it, what a killed write left.
     for _ in 0..2 {
         let o = run(&["--html"]);
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     }
     assert!(out.join("ode/trace.csv").exists() && out.join("report.html").is_file());
+    let o = capsim(&["plot", "paper-fig6-rho0.9", "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(out.join("ode/poincare.svg").exists());
+    std::fs::write(out.join("ode/.poincare.svg.99.0.partial"), "half").unwrap();
+    let o = run(&[]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(!out.join("ode/poincare.svg").exists(), "replaced with the run's directory");
     let _ = std::fs::remove_dir_all(&out);
 }
 

@@ -43,7 +43,8 @@ fn built() -> clap::Command {
                     .bin_name(format!("{bin} {name}"))
                     .hide(sub.is_hide_set())
                     .disable_help_flag(true)
-                    .disable_version_flag(true);
+                    .disable_version_flag(true)
+                    .disable_help_subcommand(true);
                 if let Some(about) = sub.get_about() {
                     copy = copy.about(about.clone());
                 }

@@ -7,7 +7,7 @@ use std::path::Path;
 use super::{CliError, interrupt};
 use capsim::error::OutputError;
 use capsim::trace::csv::write_atomic;
-use capsim::trace::run_dir::{LOCK_NAME, RunDir};
+use capsim::trace::run_dir::{LOCK_NAME, Part, RunDir};
 
 /// Take `out` for a result written as one unit, before any work: checked
 /// (a directory or nothing yet), locked against a second writer, a private
@@ -30,9 +30,9 @@ pub fn begin(out: &Path) -> Result<RunDir, CliError> {
 
 /// Move the files `names` of `unit` into place together (each replaces the
 /// one of the same name; other files in the directory stay).
-pub fn commit(unit: RunDir, names: &[&str]) -> Result<(), CliError> {
+pub fn commit(unit: RunDir, parts: &[(&str, Part)]) -> Result<(), CliError> {
     let mut held = interrupt::hold();
-    unit.commit(names)?;
+    unit.commit(parts)?;
     held.clear();
     Ok(())
 }
@@ -100,14 +100,22 @@ pub fn write_and_commit(
     files: &capsim::report::files::Files,
 ) -> Result<(), CliError> {
     capsim::trace::csv::write_files(unit.tmp_path(), files)?;
-    // What moves into place is each top-level entry (`sub/x` moves `sub`).
-    let mut names: Vec<&str> = vec![];
-    for top in files.names().map(|n| n.split('/').next().unwrap_or(n)) {
-        if !names.contains(&top) {
-            names.push(top);
+    // What moves into place is each top-level entry (`sub/x` moves `sub`,
+    // which may then hold only what the files put in it).
+    let mut tops: Vec<(&str, Vec<&str>)> = vec![];
+    for name in files.names() {
+        let (top, below) = name.split_once('/').map_or((name, None), |(t, b)| (t, Some(b)));
+        let below = below.map(|b| b.split('/').next().unwrap_or(b));
+        match tops.iter_mut().find(|(t, _)| *t == top) {
+            Some((_, inside)) => inside.extend(below),
+            None => tops.push((top, below.into_iter().collect())),
         }
     }
-    commit(unit, &names)
+    let parts: Vec<(&str, Part)> = tops
+        .iter()
+        .map(|(top, inside)| (*top, if inside.is_empty() { Part::File } else { Part::Dir(inside) }))
+        .collect();
+    commit(unit, &parts)
 }
 
 /// Write `text` to `path` (atomically) and say so, or print it.

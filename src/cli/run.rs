@@ -65,6 +65,14 @@ pub struct RunArgs {
     pub timings: bool,
 }
 
+/// What an engine's directory holds: the run's two files and the figures
+/// `capsim plot` puts beside them. A run replaces such a directory whole,
+/// and refuses one that holds anything else (the user's).
+const ENGINE_FILES: [&str; 6] = {
+    let f = capsim::report::figures::SCENE_FIGURES;
+    ["trace.csv", "summary.json", f[0], f[1], f[2], f[3]]
+};
+
 /// Most samples of a run kept in memory for the HTML page (the trace is
 /// thinned evenly to this; the page's animation takes 30 frames per second
 /// of robot time from it).
@@ -162,9 +170,11 @@ fn run_engine(
     summary.provenance = Some(capsim::trace::summary::provenance(model, &argv));
     let json = serde_json::to_vec_pretty(&summary)
         .map_err(capsim::error::OutputError::encode("summary.json"))?;
-    write_atomic_in(&dir.join("summary.json"), &json)?;
+    let written = write_atomic_in(&dir.join("summary.json"), &json);
     stages.mark(&format!("{}: summary.json written and synced", engine.name()));
+    // trace.csv's error first: a full disk fails its writer before this file.
     let writer_cpu_s = closing.wait()?;
+    written?;
     stages.mark(&format!("{}: trace.csv's last rows formatted, written, synced", engine.name()));
     stages.cpu(&format!("{}: trace.csv's writer thread", engine.name()), writer_cpu_s);
     Ok(summary)
@@ -183,11 +193,14 @@ pub fn run(a: RunArgs) -> Result<ExitCode, CliError> {
             eprintln!("{w}");
         }
     }
-    for &engine in &engines {
-        check_replaceable(&out, engine.name(), Part::Dir(&["trace.csv", "summary.json"]))?;
-    }
+    let mut parts: Vec<(&str, Part)> =
+        engines.iter().map(|e| (e.name(), Part::Dir(&ENGINE_FILES))).collect();
     if a_html {
-        check_replaceable(&out, "report.html", Part::File)?;
+        parts.push(("report.html", Part::File));
+    }
+    // Before any work; the commit checks again, under the lock.
+    for &(name, part) in &parts {
+        check_replaceable(&out, name, part)?;
     }
     interrupt::install();
     stages.mark("run planned, signal handler installed");
@@ -203,12 +216,10 @@ pub fn run(a: RunArgs) -> Result<ExitCode, CliError> {
         traces.push((engine.name(), kept, summary.clone()));
         summaries.push((engine, summary));
     }
-    let mut names: Vec<&str> = engines.iter().map(|e| e.name()).collect();
     if a_html {
         write_html(&unit.tmp_path().join("report.html"), &model, &traces)?;
-        names.push("report.html");
     }
-    super::output::commit(unit, &names)?;
+    super::output::commit(unit, &parts)?;
     stages.mark("results committed (moved into place together)");
     stages.cpu("the main thread (from the start of the process)", capsim::cpu_time::thread_cpu_s());
     stages.print();

@@ -8,6 +8,11 @@ use crate::report::files::Files;
 use crate::report::plot::{self, Panel, Series};
 use crate::trace::Trace;
 
+/// The files [`scene_figures`] makes (`capsim plot` writes them into an
+/// engine's directory beside its trace.csv and summary.json).
+pub const SCENE_FIGURES: [&str; 4] =
+    ["time_history.svg", "phase_pendulum.svg", "poincare.svg", "phase_capsule.svg"];
+
 /// The figures of `trace`: time histories, the pendulum's phase portrait
 /// with the section's points, the section alone, the capsule's (x, ẋ)
 /// portrait. `transient` is the number of forcing periods before the marked
@@ -64,4 +69,22 @@ pub fn scene_figures(
     let title = format!("{name}: capsule (x, x_dot)");
     put("phase_capsule.svg", &[Panel::lines(title, "x [m]", "x_dot [m/s]", capsule)], 700)?;
     Ok(files)
+}
+
+#[cfg(test)]
+mod tests {
+    /// `SCENE_FIGURES` names what `scene_figures` makes (a run's check of an
+    /// engine's directory reads it).
+    #[test]
+    fn scene_figures_makes_the_files_its_constant_names() {
+        let model =
+            crate::scene::load("paper-fig6-rho0.9", &["run.duration_periods=1".into()]).unwrap();
+        let trace = crate::ode::run(&model).unwrap();
+        let files = super::scene_figures("x", &trace, None, 0).unwrap();
+        let mut made: Vec<&str> = files.names().collect();
+        let mut named = super::SCENE_FIGURES.to_vec();
+        made.sort_unstable();
+        named.sort_unstable();
+        assert_eq!(made, named);
+    }
 }

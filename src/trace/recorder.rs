@@ -87,6 +87,7 @@ impl<'a> Recorder<'a> {
 /// A trace.csv whose last rows are being written (see [`Recorder::finish`]).
 /// Dropped without [`Closing::wait`] (the caller failed), it still waits
 /// for the writer thread, so nothing writes into a directory being removed.
+#[must_use = "`wait` says whether trace.csv was written"]
 pub struct Closing(TraceWriter);
 
 impl Closing {

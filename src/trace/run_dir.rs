@@ -83,20 +83,20 @@ impl RunDir {
     }
 
     /// Move the parts into place: each replaces the previous one of the same
-    /// name. If a move fails, the parts already moved are put back.
-    pub fn commit(mut self, parts: &[&str]) -> Result<(), OutputError> {
-        // Nothing moves if one would replace what is not of its kind (a
-        // user's directory where a file goes, a link): it would be removed.
-        for &p in parts {
-            let new = self.tmp.join(p);
-            let part = if new.is_dir() { Part::Dir(&[]) } else { Part::File };
-            check_kind(&self.dir, p, part)?;
+    /// name. If a move fails, the parts already moved are put back. Nothing
+    /// moves if one would replace what is not an earlier output of its
+    /// kind ([`check_replaceable`], again under the lock: the user may have
+    /// put a file there during the run).
+    pub fn commit(mut self, parts: &[(&str, Part)]) -> Result<(), OutputError> {
+        for &(p, part) in parts {
+            check_replaceable(&self.dir, p, part)?;
         }
+        let parts: Vec<&str> = parts.iter().map(|&(p, _)| p).collect();
         let old = self.tmp.join(".old");
         fs::create_dir_all(&old).map_err(io(&old))?;
         let mut moved: Vec<&str> = vec![];
         let mut result = Ok(());
-        for &p in parts {
+        for &p in &parts {
             let (new, dst, keep) = (self.tmp.join(p), self.dir.join(p), old.join(p));
             let step = (|| {
                 if dst.exists() {
@@ -126,7 +126,8 @@ impl RunDir {
 }
 
 /// What one part of a run's output is: a directory holding only files of
-/// these names (an engine's `trace.csv` and `summary.json`), or one file.
+/// these names (an engine's `trace.csv`, `summary.json` and the figures
+/// `capsim plot` puts beside them), or one file.
 #[derive(Debug, Clone, Copy)]
 pub enum Part<'a> {
     /// A directory of the files capsim writes in it.
@@ -152,7 +153,7 @@ pub fn check_replaceable(dir: &Path, name: &str, part: Part) -> Result<(), Outpu
                 let e = e.map_err(OutputError::out_dir(&path))?;
                 let file = e.file_name();
                 let is_file = e.file_type().is_ok_and(|t| t.is_file());
-                if !is_file || !ours.iter().any(|o| file == **o) {
+                if !is_file || !is_ours(&file.to_string_lossy(), ours) {
                     return refuse(format!(
                         "it holds `{}`, which capsim does not write (only {})",
                         file.to_string_lossy(),
@@ -164,6 +165,16 @@ pub fn check_replaceable(dir: &Path, name: &str, part: Part) -> Result<(), Outpu
         }
         _ => Ok(()),
     }
+}
+
+/// `name` is one of `ours`, or what a killed write of one left
+/// (`.NAME.PID.N.partial`, as `private_sibling` names it).
+fn is_ours(name: &str, ours: &[&str]) -> bool {
+    let leftover =
+        name.strip_prefix('.').and_then(|n| n.strip_suffix(".partial")).is_some_and(|n| {
+            ours.iter().any(|o| n.strip_prefix(o).is_some_and(|r| r.starts_with('.')))
+        });
+    leftover || ours.contains(&name)
 }
 
 /// `dir/name` absent, or of `part`'s kind and not a symbolic link.
@@ -229,7 +240,7 @@ mod tests {
         let unit = RunDir::begin(&dir).unwrap();
         fs::write(unit.tmp_path().join("branch.csv"), "value\n").unwrap();
         fs::write(unit.tmp_path().join("events.csv"), "value\n").unwrap();
-        match unit.commit(&["events.csv", "branch.csv"]) {
+        match unit.commit(&[("events.csv", Part::File), ("branch.csv", Part::File)]) {
             Err(OutputError::NotOurs { path, found }) => {
                 assert_eq!(path, dir.join("branch.csv"));
                 assert!(found.contains("not a file"), "{found}");

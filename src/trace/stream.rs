@@ -4,10 +4,10 @@
 //!
 //! Formatting 19 numbers a row costs about as much as the ODE solve that
 //! makes them, so the rows are formatted on a second thread while the
-//! engine goes on. When that thread falls behind (a batch already waiting
+//! engine goes on. When that thread falls behind (`BEHIND` batches waiting
 //! for it), the engine's thread formats the next batch itself and hands over
-//! text: neither thread waits for the other, and the run's end does not wait
-//! for a backlog of batches. Either thread writes the same bytes, in order.
+//! text: neither thread waits for the other, and the run's end waits for a
+//! few batches at most. Either thread writes the same bytes, in order.
 
 use std::fs;
 use std::io::Write;
@@ -60,8 +60,8 @@ pub struct TraceWriter {
     /// `None` once the writer thread has stopped (on an error) or at the end.
     to_writer: Option<SyncSender<Batch>>,
     spares: Spares,
-    /// Batches sent that the writer thread has not yet taken: more than
-    /// none means it is behind.
+    /// Batches sent that the writer thread has not yet taken: `BEHIND` of
+    /// them means it is behind.
     waiting: Arc<AtomicUsize>,
     writer: Option<std::thread::JoinHandle<()>>,
     /// What the writer thread ended with, sent once trace.csv is synced and
