@@ -100,7 +100,7 @@ fn what_the_user_keeps_under_an_outputs_name_is_refused_not_replaced() {
     let o = run(&[]);
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(err.contains("ode") && err.contains("`thesis.tex`") && err.contains("--out"), "{err}");
+    assert!(err.contains("ode") && err.contains("thesis.tex") && err.contains("--out"), "{err}");
     assert_eq!(std::fs::read_to_string(out.join("ode/thesis.tex")).unwrap(), "mine");
     assert!(!out.join("ode/trace.csv").exists(), "no work was done");
     // A file where the directory goes, and a directory where report.html goes.
@@ -120,7 +120,16 @@ fn what_the_user_keeps_under_an_outputs_name_is_refused_not_replaced() {
     assert!(out.join("ode/trace.csv").exists() && out.join("report.html").is_file());
     let o = capsim(&["plot", "paper-fig6-rho0.9", "--out", out.to_str().unwrap()]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    assert!(out.join("ode/poincare.svg").exists());
+    // What plot wrote there is what the run's check takes for capsim's.
+    let mut names: Vec<String> = std::fs::read_dir(out.join("ode"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    let mut ours = vec!["summary.json", "trace.csv"];
+    ours.extend(capsim::report::figures::SCENE_FIGURES);
+    ours.sort();
+    assert_eq!(names, ours);
     std::fs::write(out.join("ode/.poincare.svg.99.0.partial"), "half").unwrap();
     let o = run(&[]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));

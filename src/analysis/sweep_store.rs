@@ -81,7 +81,9 @@ impl Staging {
             if !dir.is_dir() {
                 continue;
             }
-            let foreign = foreign_entries(&dir)?;
+            let foreign =
+                crate::trace::run_dir::foreign_entries(&dir, |n| SWEEP_FILES.contains(&n))
+                    .map_err(io(&dir))?;
             if !foreign.is_empty() {
                 return Err(StudyError::Input(format!(
                     "--out {}: {}holds {}, which a sweep does not write, and a sweep replaces the \
@@ -170,23 +172,6 @@ const SWEEP_FILES: [&str; 11] = [
     "map_period.svg",
     "index.html",
 ];
-
-/// The entries of `dir` a sweep does not write (sorted; at most five named).
-fn foreign_entries(dir: &Path) -> Result<Vec<String>, StudyError> {
-    let mut names: Vec<String> = fs::read_dir(dir)
-        .map_err(io(dir))?
-        .filter_map(|e| e.ok())
-        .map(|e| e.file_name().to_string_lossy().to_string())
-        .filter(|n| !SWEEP_FILES.contains(&n.as_str()))
-        .collect();
-    names.sort();
-    if names.len() > 5 {
-        let more = names.len() - 5;
-        names.truncate(5);
-        names.push(format!("and {more} more"));
-    }
-    Ok(names)
-}
 
 impl Drop for Staging {
     fn drop(&mut self) {

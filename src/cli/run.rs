@@ -68,10 +68,17 @@ pub struct RunArgs {
 /// What an engine's directory holds: the run's two files and the figures
 /// `capsim plot` puts beside them. A run replaces such a directory whole,
 /// and refuses one that holds anything else (the user's).
-const ENGINE_FILES: [&str; 6] = {
-    let f = capsim::report::figures::SCENE_FIGURES;
-    ["trace.csv", "summary.json", f[0], f[1], f[2], f[3]]
+const ENGINE_FILES: [&str; 2 + FIGURES.len()] = {
+    let mut all = [""; 2 + FIGURES.len()];
+    (all[0], all[1]) = ("trace.csv", "summary.json");
+    let mut i = 0;
+    while i < FIGURES.len() {
+        all[2 + i] = FIGURES[i];
+        i += 1;
+    }
+    all
 };
+const FIGURES: &[&str] = &capsim::report::figures::SCENE_FIGURES;
 
 /// Most samples of a run kept in memory for the HTML page (the trace is
 /// thinned evenly to this; the page's animation takes 30 frames per second

@@ -70,21 +70,3 @@ pub fn scene_figures(
     put("phase_capsule.svg", &[Panel::lines(title, "x [m]", "x_dot [m/s]", capsule)], 700)?;
     Ok(files)
 }
-
-#[cfg(test)]
-mod tests {
-    /// `SCENE_FIGURES` names what `scene_figures` makes (a run's check of an
-    /// engine's directory reads it).
-    #[test]
-    fn scene_figures_makes_the_files_its_constant_names() {
-        let model =
-            crate::scene::load("paper-fig6-rho0.9", &["run.duration_periods=1".into()]).unwrap();
-        let trace = crate::ode::run(&model).unwrap();
-        let files = super::scene_figures("x", &trace, None, 0).unwrap();
-        let mut made: Vec<&str> = files.names().collect();
-        let mut named = super::SCENE_FIGURES.to_vec();
-        made.sort_unstable();
-        named.sort_unstable();
-        assert_eq!(made, named);
-    }
-}

@@ -148,23 +148,40 @@ pub fn check_replaceable(dir: &Path, name: &str, part: Part) -> Result<(), Outpu
     match part {
         Part::Dir(ours) if path.is_dir() => {
             // (Unreadable: the user's choice of --out, as `out_dir` says.)
-            let entries = fs::read_dir(&path).map_err(OutputError::out_dir(&path))?;
-            for e in entries {
-                let e = e.map_err(OutputError::out_dir(&path))?;
-                let file = e.file_name();
-                let is_file = e.file_type().is_ok_and(|t| t.is_file());
-                if !is_file || !is_ours(&file.to_string_lossy(), ours) {
-                    return refuse(format!(
-                        "it holds `{}`, which capsim does not write (only {})",
-                        file.to_string_lossy(),
-                        ours.join(", ")
-                    ));
-                }
+            let foreign = foreign_entries(&path, |n| is_ours(n, ours))
+                .map_err(OutputError::out_dir(&path))?;
+            if foreign.is_empty() {
+                return Ok(());
             }
-            Ok(())
+            refuse(format!(
+                "it holds {}, which capsim does not write (only {})",
+                foreign.join(", "),
+                ours.join(", ")
+            ))
         }
         _ => Ok(()),
     }
+}
+
+/// The entries of `dir` that are not a regular file of a name `ours` takes
+/// (sorted; five named at most, then how many more), for a message that
+/// refuses to replace `dir` whole (a run's part, a sweep's directory).
+pub fn foreign_entries(dir: &Path, ours: impl Fn(&str) -> bool) -> std::io::Result<Vec<String>> {
+    let mut names = vec![];
+    for e in fs::read_dir(dir)? {
+        let e = e?;
+        let name = e.file_name().to_string_lossy().into_owned();
+        if !e.file_type().is_ok_and(|t| t.is_file()) || !ours(&name) {
+            names.push(name);
+        }
+    }
+    names.sort();
+    if names.len() > 5 {
+        let more = names.len() - 5;
+        names.truncate(5);
+        names.push(format!("and {more} more"));
+    }
+    Ok(names)
 }
 
 /// `name` is one of `ours`, or what a killed write of one left
