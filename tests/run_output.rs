@@ -342,3 +342,36 @@ fn an_interrupted_plot_exits_with_the_signals_code_and_keeps_earlier_plots() {
     }
     let _ = std::fs::remove_dir_all(&out);
 }
+
+/// `plot`, `track` and `validate` add files to a directory without a run
+/// directory of their own: while a run holds the directory's lock (its
+/// commit would move `ode/` away under their writes) they are refused as
+/// busy and write nothing; once it is free they take the lock themselves
+/// and leave no lock file.
+#[test]
+fn commands_that_add_files_are_refused_while_a_run_writes_and_leave_no_lock() {
+    let out = tmp("plot-lock");
+    first_run(&out);
+    let before = snapshot(&out);
+    let o = out.to_str().unwrap();
+    let lock = std::fs::File::create(out.join(".capsim.lock")).unwrap();
+    lock.try_lock().unwrap();
+    let plot = ["plot", "paper-fig6-rho0.9", "--out", o, "--set", "run.duration_periods=2"];
+    let track = ["track", "table1-tracking", "--out", o];
+    let validate = ["validate", "paper-fig6-rho0.9", "--out", o];
+    for args in [&plot[..], &track, &validate] {
+        let r = capsim(args);
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert_eq!(r.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains("another capsim run is writing here"), "{args:?}: {err}");
+        assert!(err.contains(o), "{args:?}: {err}");
+    }
+    drop(lock);
+    std::fs::remove_file(out.join(".capsim.lock")).unwrap();
+    assert_unchanged(&snapshot(&out), &before, "refused while locked");
+    let r = capsim(&plot);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    assert!(out.join("ode/trace.csv").is_file() && out.join("ode/phase_pendulum.svg").is_file());
+    assert!(!out.join(".capsim.lock").exists());
+    let _ = std::fs::remove_dir_all(&out);
+}

@@ -280,3 +280,74 @@ fn a_refused_value_of_the_study_is_named_as_such() {
     assert_eq!(code, Some(2), "{err}");
     assert!(err.contains("params.rho = -1 (on the branch)") && !err.contains("--set"), "{err}");
 }
+
+/// A directory (holding the user's file) where a study's output file goes
+/// is refused before the work, naming it, and left as it was: `continue`
+/// on a scene that lifts off would exit 3 once it worked, so exit 2 shows
+/// the refusal came first; a `basins` grid of hours is refused at once.
+#[test]
+fn a_studys_output_name_the_user_holds_is_refused_before_the_work() {
+    let d = tmp("not-ours");
+    for (name, study) in [("branch.csv", "continue"), ("basins.svg", "basins")] {
+        let out = d.join(study);
+        let held = out.join(name);
+        std::fs::create_dir_all(&held).unwrap();
+        std::fs::write(held.join("mine.txt"), "mine").unwrap();
+        let (code, err) = if study == "continue" {
+            cont("liftoff-demo", "params.rho", "5", "5.1", &out)
+        } else {
+            let grid = ["--grid", "theta_rad=-1:1:300", "--grid", "theta_dot_rad_s=-1:1:300"];
+            let mut child = Command::new(env!("CARGO_BIN_EXE_capsim"))
+                .args(["basins", "paper-fig3", "--transient", "2000", "--record", "100"])
+                .args(grid)
+                .args(["--out", s(&out)])
+                .stderr(std::process::Stdio::piped())
+                .spawn()
+                .unwrap();
+            // 90,000 cells of 2,100 periods: hours of work, refused in
+            // milliseconds. A watchdog, not a speed check.
+            let start = std::time::Instant::now();
+            while child.try_wait().unwrap().is_none() {
+                if start.elapsed() > std::time::Duration::from_secs(120) {
+                    let _ = child.kill();
+                    panic!("basins worked before it checked {}", held.display());
+                }
+                std::thread::sleep(std::time::Duration::from_millis(20));
+            }
+            let o = child.wait_with_output().unwrap();
+            (o.status.code(), String::from_utf8_lossy(&o.stderr).to_string())
+        };
+        assert_eq!(code, Some(2), "{study}: {err}");
+        assert!(err.contains(s(&held)) && err.contains("not a file"), "{study}: {err}");
+        assert_eq!(std::fs::read_to_string(held.join("mine.txt")).unwrap(), "mine");
+        let left: Vec<_> =
+            std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().file_name()).collect();
+        assert_eq!(left, [std::ffi::OsString::from(name)], "{study}: nothing else written");
+    }
+}
+
+/// What `files` writes is what the commands check before their work.
+#[test]
+fn the_studies_write_the_files_they_check() {
+    let d = tmp("names");
+    let out = d.join("c");
+    let (code, err) = cont("paper-fig3", "params.rho", "0.9", "0.92", &out);
+    assert_eq!(code, Some(0), "{err}");
+    let out_b = d.join("b");
+    let grid = ["--grid", "theta_rad=-0.5:0.5:2", "--grid", "theta_dot_rad_s=-1:1:2"];
+    let args = ["basins", "paper-fig3", "--transient", "10", "--record", "4"];
+    let (code, err) = capsim(&[&args[..], &grid, &["--out", s(&out_b)]].concat());
+    assert_eq!(code, Some(0), "{err}");
+    for (dir, want) in
+        [(&out, capsim::report::continuation::FILES), (&out_b, capsim::report::basins::FILES)]
+    {
+        let mut names: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        let mut want: Vec<String> = want.iter().map(|w| w.to_string()).collect();
+        want.sort();
+        assert_eq!(names, want, "{}", dir.display());
+    }
+}

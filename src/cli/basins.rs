@@ -101,7 +101,7 @@ pub fn basins_cmd(a: BasinsArgs) -> Result<ExitCode, CliError> {
             eprintln!("{note}");
         }
     }
-    let unit = super::output::begin(&a.out)?;
+    let unit = super::output::begin(&a.out, &super::output::file_parts(&rep::FILES))?;
     let b = basins::basins(&model, theta, theta_dot, &settings, &Identify::default(), a.threads)
         .map_err(|e| CliError::Failed(format!("thread pool: {e}")))?;
     let files = rep::files(&a.scene, &b)?;

@@ -74,7 +74,7 @@ pub fn continue_cmd(a: ContinueArgs) -> Result<ExitCode, CliError> {
         }
     }
     pr.check_start(a.from, a.transient).map_err(StudyError::from)?;
-    let unit = super::output::begin(&a.out)?;
+    let unit = super::output::begin(&a.out, &super::output::file_parts(&rep::FILES))?;
     let settings = Settings { transient: a.transient, ..Settings::for_range(a.from, a.to) };
     let branch =
         pr.continue_branch(a.from, a.to, &settings).map_err(|e| match StudyError::from(e) {

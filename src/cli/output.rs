@@ -7,13 +7,18 @@ use std::path::Path;
 use super::{CliError, interrupt};
 use capsim::error::OutputError;
 use capsim::trace::csv::write_atomic;
-use capsim::trace::run_dir::{LOCK_NAME, Part, RunDir};
+use capsim::trace::run_dir::{DirLock, LOCK_NAME, Part, RunDir, check_replaceable};
 
 /// Take `out` for a result written as one unit, before any work: checked
-/// (a directory or nothing yet), locked against a second writer, a private
-/// directory made inside it and registered for removal if a signal comes.
-/// Write into [`RunDir::tmp_path`], then [`commit`].
-pub fn begin(out: &Path) -> Result<RunDir, CliError> {
+/// (a directory or nothing yet, and each of the `parts` the commit will
+/// replace absent or an earlier output of its kind), locked against a
+/// second writer, a private directory made inside it and registered for
+/// removal if a signal comes. Write into [`RunDir::tmp_path`], then
+/// [`commit`] (which checks the parts again, under the lock).
+pub fn begin(out: &Path, parts: &[(&str, Part)]) -> Result<RunDir, CliError> {
+    for &(name, part) in parts {
+        check_replaceable(out, name, part)?;
+    }
     interrupt::install();
     let existed = out.is_dir();
     // A signal that comes while the private directory is being made waits
@@ -26,6 +31,19 @@ pub fn begin(out: &Path) -> Result<RunDir, CliError> {
         held.push(out.to_path_buf());
     }
     Ok(unit)
+}
+
+/// Hold `out`'s lock (`out` made already, by [`check_dir`]) for a command
+/// that adds files there without a run directory (`plot`, `track`,
+/// `validate`): a run's commit cannot move a directory it writes into, nor
+/// a second such command mix its files in, meanwhile (either is refused as
+/// busy). The lock file goes when the guard is dropped or a signal comes.
+pub fn lock(out: &Path) -> Result<DirLock, CliError> {
+    interrupt::install();
+    let mut held = interrupt::hold();
+    let lock = DirLock::take(out)?;
+    held.push(lock.path().to_path_buf());
+    Ok(lock)
 }
 
 /// Move the files `names` of `unit` into place together (each replaces the
@@ -91,6 +109,12 @@ pub fn write_files(dir: &Path, files: &capsim::report::files::Files) -> Result<(
     let _held = interrupt::hold();
     capsim::trace::csv::write_files(dir, files)?;
     Ok(())
+}
+
+/// The parts of a directory of plain files `names` (a study's outputs), for
+/// [`begin`].
+pub fn file_parts<'a>(names: &[&'a str]) -> Vec<(&'a str, Part<'a>)> {
+    names.iter().map(|&n| (n, Part::File)).collect()
 }
 
 /// Write the rendered `files` into `unit`'s private directory and move them

@@ -22,6 +22,7 @@ pub fn plot_cmd(p: PlotArgs) -> Result<ExitCode, CliError> {
     let model = capsim::scene::load(&a.scene, &a.set)?;
     let out = super::run::out_dir(a.out.as_deref(), model.name());
     super::output::check_dir("--out", &out)?;
+    let _lock = super::output::lock(&out)?;
     let mut code = ExitCode::SUCCESS;
     for engine in a.engine.expand() {
         let figs = capsim::study::figures::scene_figures(&model, engine, transient_arg)?;

@@ -9,7 +9,7 @@ use capsim::engine::Engine;
 use capsim::model::Model;
 use capsim::scene::load;
 use capsim::trace::recorder::Recorder;
-use capsim::trace::run_dir::{Part, check_replaceable};
+use capsim::trace::run_dir::Part;
 use capsim::trace::{Status, Summary, csv::write_atomic_in};
 
 /// `--engine`: one engine, or both on the same scene.
@@ -205,13 +205,10 @@ pub fn run(a: RunArgs) -> Result<ExitCode, CliError> {
     if a_html {
         parts.push(("report.html", Part::File));
     }
-    // Before any work; the commit checks again, under the lock.
-    for &(name, part) in &parts {
-        check_replaceable(&out, name, part)?;
-    }
     interrupt::install();
     stages.mark("run planned, signal handler installed");
-    let unit = super::output::begin(&out)?;
+    // Checks the parts before any work; the commit checks again, under the lock.
+    let unit = super::output::begin(&out, &parts)?;
     stages.mark("output directory locked, private directory made");
     let mut summaries = vec![];
     let mut traces = vec![];

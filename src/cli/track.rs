@@ -45,6 +45,7 @@ pub fn track_cmd(a: TrackArgs) -> Result<ExitCode, CliError> {
     if let Some(path) = &a.report {
         super::output::check_file("--report", path)?;
     }
+    let _lock = super::output::lock(&out)?;
     let study = tracking(&models)?;
     super::output::write_files(&out, &capsim::report::tracking::files(&study)?)?;
     let md = capsim::report::tracking::markdown(&study);

@@ -101,6 +101,7 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
     if let Some(path) = &a.report {
         super::output::check_file("--report", path)?;
     }
+    let _lock = super::output::lock(&out)?;
 
     let results: Vec<CaseResult> = selected
         .par_iter()

@@ -8,19 +8,23 @@ use crate::error::OutputError;
 use crate::report::files::Files;
 use crate::report::plot::PALETTE;
 
-/// Every file of `capsim basins`'s directory for the basins `b` of `scene`.
+/// The files of `capsim basins`'s directory, which [`files`] makes.
+pub const FILES: [&str; 4] = ["basins.csv", "attractors.csv", "basins.svg", "index.html"];
+
+/// Every file of `capsim basins`'s directory ([`FILES`]) for the basins `b` of `scene`.
 pub fn files(scene: &str, b: &Basins) -> Result<Files, OutputError> {
     let mut files = Files::new();
-    files.add("basins.csv", basins_csv(b).map_err(OutputError::encode("basins.csv"))?);
-    files.add("attractors.csv", attractors_csv(b).map_err(OutputError::encode("attractors.csv"))?);
-    files.add("basins.svg", basins_svg(b)?);
+    let [cells, attractors, svg, index] = FILES;
+    files.add(cells, basins_csv(b).map_err(OutputError::encode(cells))?);
+    files.add(attractors, attractors_csv(b).map_err(OutputError::encode(attractors))?);
+    files.add(svg, basins_svg(b)?);
     let page = crate::report::html::figures_index(
         &format!("capsim basins {scene}"),
-        &[("which attractor each initial condition reaches", "basins.svg")],
+        &[("which attractor each initial condition reaches", svg)],
         &files,
         &[],
     )?;
-    files.add("index.html", page);
+    files.add(index, page);
     Ok(files)
 }
 

@@ -8,16 +8,20 @@ use crate::error::OutputError;
 use crate::report::files::Files;
 use crate::report::plot;
 
-/// Every file of `capsim continue`'s directory: the branch of `scene`
+/// The files of `capsim continue`'s directory, which [`files`] makes.
+pub const FILES: [&str; 4] = ["branch.csv", "events.csv", "bifurcation.svg", "index.html"];
+
+/// Every file of `capsim continue`'s directory ([`FILES`]): the branch of `scene`
 /// continued in its `param`, over the brute-force sweep's section points
 /// `dots` (value, θ).
 pub fn files(scene: &str, b: &Branch, dots: &[(f64, f64)]) -> Result<Files, OutputError> {
     let mut files = Files::new();
-    files.add("branch.csv", branch_csv(b).map_err(OutputError::encode("branch.csv"))?);
-    files.add("events.csv", events_csv(b).map_err(OutputError::encode("events.csv"))?);
-    files.add("bifurcation.svg", bifurcation_svg(b, dots)?);
-    let events = crate::report::html::Table {
-        caption: "events (events.csv)".into(),
+    let [branch, events, svg, index] = FILES;
+    files.add(branch, branch_csv(b).map_err(OutputError::encode(branch))?);
+    files.add(events, events_csv(b).map_err(OutputError::encode(events))?);
+    files.add(svg, bifurcation_svg(b, dots)?);
+    let table = crate::report::html::Table {
+        caption: format!("events ({events})"),
         header: vec!["value".into(), "kind".into(), "detail".into()],
         rows: b
             .events
@@ -27,14 +31,11 @@ pub fn files(scene: &str, b: &Branch, dots: &[(f64, f64)]) -> Result<Files, Outp
     };
     let page = crate::report::html::figures_index(
         &format!("capsim continue {scene} in {}", b.param),
-        &[(
-            "the branch over the brute-force sweep (stable solid, unstable dashed)",
-            "bifurcation.svg",
-        )],
+        &[("the branch over the brute-force sweep (stable solid, unstable dashed)", svg)],
         &files,
-        &[events],
+        &[table],
     )?;
-    files.add("index.html", page);
+    files.add(index, page);
     Ok(files)
 }
 

@@ -17,9 +17,50 @@ pub const LOCK_NAME: &str = ".capsim.lock";
 pub struct RunDir {
     dir: PathBuf,
     tmp: PathBuf,
-    lock: Option<fs::File>,
+    lock: Option<DirLock>,
     created_dir: bool,
     done: bool,
+}
+
+/// The advisory lock of an output directory (its [`LOCK_NAME`] file),
+/// held while a command writes there: by a [`RunDir`] for its whole run,
+/// and by the commands that add files without one (`capsim plot` beside a
+/// run's trace), so that no commit moves a directory while another command
+/// writes into it. Dropped, it removes its file and unlocks.
+#[derive(Debug)]
+pub struct DirLock {
+    path: PathBuf,
+    file: fs::File,
+}
+
+impl DirLock {
+    /// Lock `dir` (which must exist): [`OutputError::Busy`] if another
+    /// process holds it.
+    pub fn take(dir: &Path) -> Result<DirLock, OutputError> {
+        let path = dir.join(LOCK_NAME);
+        let file = fs::OpenOptions::new()
+            .create(true)
+            .truncate(false)
+            .write(true)
+            .open(&path)
+            .map_err(OutputError::out_dir(dir))?;
+        if file.try_lock().is_err() {
+            return Err(OutputError::Busy { path: dir.to_path_buf() });
+        }
+        Ok(DirLock { path, file })
+    }
+
+    /// The lock file (for a signal handler to remove).
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+}
+
+impl Drop for DirLock {
+    fn drop(&mut self) {
+        let _ = fs::remove_file(&self.path);
+        let _ = self.file.unlock();
+    }
 }
 
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
@@ -43,16 +84,7 @@ impl RunDir {
             }
             e
         };
-        let lock_path = dir.join(LOCK_NAME);
-        let lock = fs::OpenOptions::new()
-            .create(true)
-            .truncate(false)
-            .write(true)
-            .open(&lock_path)
-            .map_err(|e| undo(refused(dir)(e)))?;
-        if lock.try_lock().is_err() {
-            return Err(undo(OutputError::Busy { path: dir.to_path_buf() }));
-        }
+        let lock = DirLock::take(dir).map_err(undo)?;
         let tmp = crate::trace::csv::private_sibling(&dir.join("run"), "tmp");
         // From here on `Drop` removes the lock file and what this run made.
         let unit =
@@ -231,10 +263,7 @@ fn stale_private_dirs(dir: &Path) -> Vec<PathBuf> {
 impl Drop for RunDir {
     fn drop(&mut self) {
         let _ = fs::remove_dir_all(&self.tmp);
-        let _ = fs::remove_file(self.dir.join(LOCK_NAME));
-        if let Some(l) = self.lock.take() {
-            let _ = l.unlock();
-        }
+        drop(self.lock.take());
         if self.created_dir && !self.done {
             // Nothing was committed into a directory this run made.
             let _ = fs::remove_dir(&self.dir);
