@@ -13,7 +13,8 @@ test. `--set` adds an override to the problem (e.g. `--set
 run.output_interval_s=0.001`: a trace ten times denser, where the writer
 rather than the solve sets the pace). `--timings` also passes `--timings`
 to each run and prints both binaries' median of every stage it reports
-(both must know the flag), side by side.
+(both must know the flag), side by side, with the number of trace.csv
+batches the engine's thread formatted itself (the writer thread behind).
 """
 
 from __future__ import annotations
@@ -44,6 +45,11 @@ def one(binary: str, out: pathlib.Path, sets: list[str], timings: bool = False):
         ms, sep, what = line.strip().partition(" ms  ")
         if sep:
             stages[what] = float(ms)
+        # "ode: N of trace.csv's M batches formatted on the engine's thread ..."
+        engine, sep, rest = line.partition(": ")
+        words = rest.split()
+        if sep and len(words) > 4 and words[1:3] == ["of", "trace.csv's"] and words[0].isdigit():
+            stages[f"{engine}: batches the engine formatted"] = float(words[0])
     return elapsed, stages
 
 

@@ -160,6 +160,17 @@ fn run_timings_name_every_stage_and_add_up() {
         }
     }
     assert!(cpu.iter().all(|(_, w)| w.starts_with("CPU time of")), "{err}");
+    // Last, how trace.csv's batches of 64 rows were shared: all of them
+    // counted, the engine's share among them.
+    let split = err.lines().find_map(|l| {
+        let w: Vec<&str> = l.strip_prefix("ode: ")?.split_whitespace().collect();
+        (w.get(1..3)? == ["of", "trace.csv's"])
+            .then(|| (w[0].parse::<usize>(), w[3].parse::<usize>()))
+    });
+    let Some((Ok(by_engine), Ok(batches))) = split else { panic!("no batch line in:\n{err}") };
+    let rows = std::fs::read_to_string(out.join("ode/trace.csv")).unwrap().lines().count() - 1;
+    assert_eq!(batches, rows.div_ceil(64), "{err}");
+    assert!((usize::from(rows % 64 != 0)..=batches).contains(&by_engine), "{err}");
     // Without the flag, nothing on stderr.
     let quiet = run_paper(&out, &["-q", "--set", "run.duration_s=0.5"]);
     assert!(quiet.status.success() && quiet.stderr.is_empty());

@@ -179,11 +179,20 @@ fn run_engine(
         .map_err(capsim::error::OutputError::encode("summary.json"))?;
     let written = write_atomic_in(&dir.join("summary.json"), &json);
     stages.mark(&format!("{}: summary.json written and synced", engine.name()));
+    let split = closing.split();
     // trace.csv's error first: a full disk fails its writer before this file.
     let writer_cpu_s = closing.wait()?;
     written?;
     stages.mark(&format!("{}: trace.csv's last rows formatted, written, synced", engine.name()));
     stages.cpu(&format!("{}: trace.csv's writer thread", engine.name()), writer_cpu_s);
+    stages.note(|| {
+        format!(
+            "{}: {} of trace.csv's {} batches formatted on the engine's thread (the writer thread behind, or the last)",
+            engine.name(),
+            split.by_engine,
+            split.batches
+        )
+    });
     Ok(summary)
 }
 

@@ -21,12 +21,14 @@ pub struct Stages {
     rows: Vec<(String, f64)>,
     /// CPU times (ms) shown after the table, not part of the wall total.
     cpu: Vec<(String, f64)>,
+    /// Counts shown last (how the work was shared).
+    notes: Vec<String>,
 }
 
 impl Stages {
     /// Stages timed from here on if `on` (the first is argument parsing).
     pub fn new(on: bool) -> Stages {
-        let mut s = Stages { on, last_s: 0.0, rows: vec![], cpu: vec![] };
+        let mut s = Stages { on, last_s: 0.0, rows: vec![], cpu: vec![], notes: vec![] };
         s.mark("arguments parsed (from the start of main)");
         s
     }
@@ -48,6 +50,13 @@ impl Stages {
         }
     }
 
+    /// A line after the CPU times (built only when on).
+    pub fn note(&mut self, line: impl FnOnce() -> String) {
+        if self.on {
+            self.notes.push(line());
+        }
+    }
+
     /// The table on stderr (nothing when off).
     pub fn print(&self) {
         if !self.on {
@@ -59,6 +68,9 @@ impl Stages {
         eprintln!("{:9.3} ms  total from the start of main", self.last_s * 1e3);
         for (what, ms) in &self.cpu {
             eprintln!("{ms:9.3} ms  CPU time of {what}");
+        }
+        for line in &self.notes {
+            eprintln!("{line}");
         }
     }
 }

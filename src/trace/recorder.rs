@@ -91,6 +91,11 @@ impl<'a> Recorder<'a> {
 pub struct Closing(TraceWriter);
 
 impl Closing {
+    /// How trace.csv's rows were shared between the two threads.
+    pub fn split(&self) -> super::stream::BatchSplit {
+        self.0.split()
+    }
+
     /// trace.csv synced and closed: the first error of the run, if any, or
     /// the CPU time its writer thread took (s; `None` where the system does
     /// not say).

@@ -45,6 +45,18 @@ enum Batch {
     Rows(Vec<u8>),
 }
 
+/// How the rows of a trace.csv were shared: batches in all and those the
+/// engine's thread formatted itself (the writer thread behind, or the last
+/// one). `capsim run --timings` prints it: at the default density a few in
+/// a hundred, which is what the solve stage loses to the writer.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct BatchSplit {
+    /// Batches of rows handed to the writer thread.
+    pub batches: usize,
+    /// Of those, the ones the engine's thread formatted.
+    pub by_engine: usize,
+}
+
 /// Buffers the writer thread is done with, for the engine's thread to fill
 /// again: neither thread allocates one per batch for the other to free.
 struct Spares {
@@ -64,6 +76,8 @@ pub struct TraceWriter {
     /// them means it is behind.
     waiting: Arc<AtomicUsize>,
     writer: Option<std::thread::JoinHandle<()>>,
+    /// Batches handed over, and how many of them this thread formatted.
+    split: BatchSplit,
     /// What the writer thread ended with, sent once trace.csv is synced and
     /// closed (before the thread itself ends).
     done: Receiver<std::io::Result<Option<f64>>>,
@@ -92,6 +106,7 @@ impl TraceWriter {
             spares: Spares { samples, rows },
             waiting,
             writer: Some(writer),
+            split: BatchSplit::default(),
             done,
         })
     }
@@ -115,6 +130,8 @@ impl TraceWriter {
             return;
         };
         let behind = self.waiting.load(Ordering::Acquire) >= BEHIND;
+        self.split.batches += 1;
+        self.split.by_engine += usize::from(behind || last);
         let batch = if behind || last {
             let mut rows =
                 self.spares.rows.try_recv().unwrap_or_else(|_| Vec::with_capacity(BATCH_TEXT));
@@ -143,6 +160,11 @@ impl TraceWriter {
             self.send(true);
         }
         self.to_writer = None;
+    }
+
+    /// How the batches handed over so far were shared.
+    pub fn split(&self) -> BatchSplit {
+        self.split
     }
 
     /// Flush and sync; the first error of the run, if any, or the CPU time
