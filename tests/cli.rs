@@ -170,7 +170,7 @@ fn run_timings_name_every_stage_and_add_up() {
     let Some((Ok(by_engine), Ok(batches))) = split else { panic!("no batch line in:\n{err}") };
     let rows = std::fs::read_to_string(out.join("ode/trace.csv")).unwrap().lines().count() - 1;
     assert_eq!(batches, rows.div_ceil(64), "{err}");
-    assert!((usize::from(rows % 64 != 0)..=batches).contains(&by_engine), "{err}");
+    assert!((usize::from(!rows.is_multiple_of(64))..=batches).contains(&by_engine), "{err}");
     // Without the flag, nothing on stderr.
     let quiet = run_paper(&out, &["-q", "--set", "run.duration_s=0.5"]);
     assert!(quiet.status.success() && quiet.stderr.is_empty());
