@@ -10,7 +10,7 @@ use capsim::analysis::poincare::SectionSettings;
 use capsim::analysis::sweep::{SweepPoint, SweepSpec, linspace, run, run_ordered};
 use capsim::analysis::sweep_stream::{SectionDots, SweepWriter};
 use capsim::engine::Engine;
-use capsim::report::sweep::{SweepOutput, bifurcation_stride};
+use capsim::report::sweep::{MapCells, SweepOutput, bifurcation_stride};
 
 mod common;
 use common::sweep::manifest;
@@ -37,17 +37,27 @@ fn assert_streamed_as_rendered(dir: &Path, spec: &SweepSpec, points: &[SweepPoin
     let want = SweepOutput { manifest: &m, points, grid }.files().unwrap();
 
     let mut w = SweepWriter::create(dir, &m, grid.is_some()).unwrap();
+    // What `capsim sweep` keeps: every point of a sweep, a map's drawn cells.
+    let mut kept = vec![];
+    let mut cells = grid.map(|(v1, v2)| MapCells::new((v1.len(), v2.len())));
     for p in points {
-        w.push(p.clone()).unwrap();
+        let back = w.push(p.clone()).unwrap();
+        assert!(back.section.points.is_empty(), "section points kept");
+        match &mut cells {
+            Some(c) => c.add(back),
+            None => kept.push(back),
+        }
     }
     let written = w.finish().unwrap();
-    assert!(written.points.iter().all(|p| p.section.points.is_empty()), "section points kept");
-    let out = SweepOutput { manifest: &m, points: &written.points, grid };
+    assert_eq!(written.points, points.len());
+    let ok = points.iter().filter(|p| p.section.outcome.label() == "ok").count();
+    assert_eq!(written.ok, ok);
+    let out = SweepOutput { manifest: &m, points: &kept, grid };
     let dots = match out.draws_bifurcation() {
         true => SectionDots::read(dir, bifurcation_stride(written.section_rows)).unwrap(),
         false => SectionDots::default(),
     };
-    capsim::trace::csv::write_files(dir, &out.closing(&dots).unwrap()).unwrap();
+    capsim::trace::csv::write_files(dir, &out.closing(&dots, cells.as_ref()).unwrap()).unwrap();
 
     let mut names: Vec<String> = std::fs::read_dir(dir)
         .unwrap()

@@ -1,9 +1,10 @@
 //! A sweep directory's CSVs written as its points finish: each point's rows
 //! go to `sweep.csv`, `poincare.csv` (and `map.csv`) in the staging
-//! directory in index order, and only the point without its section points
-//! stays in memory (what the closing plots, `--locate` and the summary
-//! line need). The bifurcation diagram's dots are read back from
-//! `poincare.csv` at the end, only the ones it draws.
+//! directory in index order, and the point comes back without its section
+//! points, for the caller to keep what the closing plots, `--locate` and
+//! the summary line need (a regime map: only the cells its heat maps draw,
+//! `report::sweep::MapCells`). The bifurcation diagram's dots are read back
+//! from `poincare.csv` at the end, only the ones it draws.
 
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -78,15 +79,16 @@ pub struct SweepWriter {
     /// written (at the first point: the points of one sweep agree).
     poincare_map: Option<bool>,
     map: Option<CsvFile>,
-    points: Vec<SweepPoint>,
-    section_rows: usize,
+    written: Written,
 }
 
 /// What a [`SweepWriter`] wrote.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct Written {
-    /// The points, in the order pushed, each without its section points
-    /// (`n_points` of sweep.csv counted them).
-    pub points: Vec<SweepPoint>,
+    /// Points (rows of sweep.csv), header aside.
+    pub points: usize,
+    /// Of those, the ones whose outcome is `ok`.
+    pub ok: usize,
     /// Rows of `poincare.csv` (section points), header aside.
     pub section_rows: usize,
 }
@@ -113,13 +115,13 @@ impl SweepWriter {
             poincare,
             poincare_map: None,
             map,
-            points: vec![],
-            section_rows: 0,
+            written: Written::default(),
         })
     }
 
-    /// Append the rows of the next point (by index).
-    pub fn push(&mut self, mut p: SweepPoint) -> Result<(), StudyError> {
+    /// Append the rows of the next point (by index); the point back without
+    /// its section points (`n_points` of sweep.csv counted them).
+    pub fn push(&mut self, mut p: SweepPoint) -> Result<SweepPoint, StudyError> {
         self.sweep.row(sweep_row(&p, &self.param, self.param2.as_deref()))?;
         if let Some(f) = &mut self.map {
             f.row(map_row(&p))?;
@@ -136,10 +138,11 @@ impl SweepWriter {
         for rec in poincare_rows(&p, map) {
             self.poincare.row(rec)?;
         }
-        self.section_rows += p.section.points.len();
+        self.written.points += 1;
+        self.written.ok += usize::from(p.section.outcome.label() == "ok");
+        self.written.section_rows += p.section.points.len();
         p.section.points = Vec::new();
-        self.points.push(p);
-        Ok(())
+        Ok(p)
     }
 
     /// Finish the files (flushed and synced).
@@ -152,7 +155,7 @@ impl SweepWriter {
         if let Some(f) = self.map {
             f.finish()?;
         }
-        Ok(Written { points: self.points, section_rows: self.section_rows })
+        Ok(self.written)
     }
 }
 

@@ -15,7 +15,7 @@ use capsim::analysis::sweep_store::{
 use capsim::analysis::sweep_stream::{SectionDots, SweepWriter, Written};
 use capsim::engine::Engine;
 use capsim::error::OutputError;
-use capsim::report::sweep::{SweepOutput, bifurcation_stride};
+use capsim::report::sweep::{MapCells, SweepOutput, bifurcation_stride};
 
 use super::CliError;
 use super::sweep_check as check;
@@ -302,13 +302,19 @@ fn merge_cmd(dirs: &[PathBuf], out: &Path, allow_gaps: bool) -> Result<ExitCode,
     let grid = merged.param2.as_ref().map(|_| (v1.as_slice(), v2.as_slice()));
     let staging = Staging::begin(out)?;
     let mut writer = SweepWriter::create(staging.dir(), &merged, grid.is_some())?;
+    let mut kept = Kept::new(grid);
     let mut points = points.stream();
     while let Some(q) = points.next_before(None)? {
-        writer.push(q)?;
+        kept.add(writer.push(q)?);
     }
     drop(points);
     let written = writer.finish()?;
-    close(&staging, SweepOutput { manifest: &merged, points: &written.points, grid }, &written)?;
+    close(
+        &staging,
+        SweepOutput { manifest: &merged, points: &kept.points, grid },
+        &written,
+        &kept,
+    )?;
     staging.commit(out)?;
     let gaps =
         if m.missing > 0 { format!(", {} points missing", m.missing) } else { String::new() };
@@ -319,14 +325,40 @@ fn merge_cmd(dirs: &[PathBuf], out: &Path, allow_gaps: bool) -> Result<ExitCode,
 /// Add to a staging directory whose CSVs are written its manifest and (a
 /// complete sweep) plots, the bifurcation diagram's dots read back from its
 /// `poincare.csv`.
-fn close(staging: &Staging, out: SweepOutput, written: &Written) -> Result<(), CliError> {
+fn close(
+    staging: &Staging,
+    out: SweepOutput,
+    written: &Written,
+    kept: &Kept,
+) -> Result<(), CliError> {
     let dots = if out.draws_bifurcation() {
         SectionDots::read(staging.dir(), bifurcation_stride(written.section_rows))?
     } else {
         SectionDots::default()
     };
-    capsim::trace::csv::write_files(staging.dir(), &out.closing(&dots)?)?;
+    capsim::trace::csv::write_files(staging.dir(), &out.closing(&dots, kept.cells.as_ref())?)?;
     Ok(())
+}
+
+/// What a sweep keeps of its points once their rows are written: every
+/// point of a 1-D sweep (its plots and `--locate` use them), of a regime map
+/// only the cells its heat maps draw (memory flat in the number of points).
+struct Kept {
+    points: Vec<SweepPoint>,
+    cells: Option<MapCells>,
+}
+
+impl Kept {
+    fn new(grid: Option<(&[f64], &[f64])>) -> Kept {
+        Kept { points: vec![], cells: grid.map(|(v1, v2)| MapCells::new((v1.len(), v2.len()))) }
+    }
+
+    fn add(&mut self, p: SweepPoint) {
+        match &mut self.cells {
+            Some(cells) => cells.add(p),
+            None => self.points.push(p),
+        }
+    }
 }
 
 pub fn sweep_cmd(a: SweepArgs) -> Result<ExitCode, CliError> {
@@ -366,23 +398,25 @@ pub fn sweep_cmd(a: SweepArgs) -> Result<ExitCode, CliError> {
     // ones before it are done, the earlier run's points (`--resume`) among
     // them in index order.
     let mut writer = SweepWriter::create(staging.dir(), &p.manifest, grid.is_some())?;
+    let mut kept = Kept::new(grid);
     let mut earlier = earlier.stream();
     sweep::run_ordered(&p.spec, &todo, p.threads, &cancel, &|| bar.inc(1), &mut |q| {
         while let Some(e) = earlier.next_before(Some(q.index))? {
-            writer.push(e)?;
+            kept.add(writer.push(e)?);
         }
-        writer.push(q)
+        kept.add(writer.push(q)?);
+        Ok(())
     })?;
     bar.finish_and_clear();
     while let Some(e) = earlier.next_before(None)? {
-        writer.push(e)?;
+        kept.add(writer.push(e)?);
     }
     drop(earlier);
     let written = writer.finish()?;
-    let points = &written.points;
+    let points = &kept.points;
     let n_wanted = p.indices.len();
-    p.manifest.done = points.len();
-    p.manifest.complete = points.len() == n_wanted;
+    p.manifest.done = written.points;
+    p.manifest.complete = written.points == n_wanted;
     let interrupted = match code.load(Ordering::Relaxed) {
         0 if cancel.load(Ordering::Relaxed) => Some(130u8),
         0 => None,
@@ -395,7 +429,7 @@ pub fn sweep_cmd(a: SweepArgs) -> Result<ExitCode, CliError> {
     } else {
         None
     };
-    close(&staging, SweepOutput { manifest: &p.manifest, points, grid }, &written)?;
+    close(&staging, SweepOutput { manifest: &p.manifest, points, grid }, &written, &kept)?;
     if let Some(bytes) = &located {
         write_atomic(&staging.dir().join("located.csv"), bytes)?;
     }
@@ -411,13 +445,12 @@ pub fn sweep_cmd(a: SweepArgs) -> Result<ExitCode, CliError> {
     if let Some(c) = interrupted.filter(|_| !p.manifest.complete) {
         eprintln!(
             "interrupted: {} of {n_wanted} points written to {}; continue with --resume",
-            points.len(),
+            written.points,
             dest.display()
         );
         return Ok(ExitCode::from(c));
     }
-    let ok = points.iter().filter(|q| q.section.outcome.label() == "ok").count();
-    println!("{} points ({ok} ok) -> {}", points.len(), p.out.display());
+    println!("{} points ({} ok) -> {}", written.points, written.ok, p.out.display());
     Ok(ExitCode::SUCCESS)
 }
 

@@ -60,31 +60,101 @@ struct Heat<'a> {
     f: fn(&Section) -> f64,
 }
 
+/// The regime map's heat maps, in the order they are written.
+const HEATS: [Heat<'static>; 3] = [
+    Heat {
+        file: "map_avg_velocity.svg",
+        title: "average velocity [m/s]",
+        f: |s| s.avg_velocity_m_s,
+    },
+    Heat { file: "map_stick_fraction.svg", title: "stick fraction", f: |s| s.stick_fraction },
+    Heat {
+        file: "map_period.svg",
+        title: "period [forcing periods]",
+        f: |s| s.period.map_or(f64::NAN, |p| p as f64),
+    },
+];
+
+/// What the heat maps of a regime map need of its points, gathered one
+/// point at a time (in index order): the points on the drawn sub-grid
+/// (every k-th value of each axis, see [`MAX_CELLS_PER_AXIS`]) without
+/// their section points, and each heat map's range over all points. A map
+/// of ten million points keeps at most 400 × 400 of them, a few MB, rather
+/// than every point (~115 B each).
+#[derive(Debug, Clone)]
+pub struct MapCells {
+    n2: usize,
+    strides: (usize, usize),
+    drawn: Vec<SweepPoint>,
+    /// (lowest, highest) finite value of each of [`HEATS`].
+    ranges: [(f64, f64); 3],
+}
+
+impl MapCells {
+    /// Nothing gathered yet, for a grid of `n1` × `n2` values.
+    pub fn new((n1, n2): (usize, usize)) -> MapCells {
+        MapCells {
+            n2: n2.max(1),
+            strides: (cell_stride(n1), cell_stride(n2)),
+            drawn: vec![],
+            ranges: [(f64::INFINITY, f64::NEG_INFINITY); 3],
+        }
+    }
+
+    /// The cells of `points` (all of a map's, or those done), in order.
+    pub fn of(points: &[SweepPoint], dims: (usize, usize)) -> MapCells {
+        let mut cells = MapCells::new(dims);
+        for p in points {
+            cells.range(p);
+            if cells.is_drawn(p.index) {
+                cells.keep(p.clone());
+            }
+        }
+        cells
+    }
+
+    /// Gather the next point.
+    pub fn add(&mut self, p: SweepPoint) {
+        self.range(&p);
+        if self.is_drawn(p.index) {
+            self.keep(p);
+        }
+    }
+
+    fn range(&mut self, p: &SweepPoint) {
+        for (h, (lo, hi)) in HEATS.iter().zip(&mut self.ranges) {
+            let v = (h.f)(&p.section);
+            if v.is_finite() {
+                (*lo, *hi) = (lo.min(v), hi.max(v));
+            }
+        }
+    }
+
+    fn keep(&mut self, mut p: SweepPoint) {
+        p.section.points = Vec::new();
+        self.drawn.push(p);
+    }
+
+    /// The point `index` is on the drawn sub-grid.
+    fn is_drawn(&self, index: usize) -> bool {
+        let (i, j) = (index / self.n2, index % self.n2);
+        i % self.strides.0 == 0 && j % self.strides.1 == 0
+    }
+}
+
 /// The regime map's heat maps: `map_avg_velocity.svg`, `map_stick_fraction.svg`
 /// and `map_period.svg` (period; grey = no period up to the longest looked
-/// for), added to `files`.
+/// for), added to `files`, from `cells` gathered over the grid `values` ×
+/// `values2`.
 pub fn map_plots(
     files: &mut Files,
-    points: &[SweepPoint],
+    cells: &MapCells,
     (param, param2): (&str, &str),
     (values, values2): (&[f64], &[f64]),
 ) -> Result<(), OutputError> {
-    let heats = [
-        Heat {
-            file: "map_avg_velocity.svg",
-            title: "average velocity [m/s]",
-            f: |s| s.avg_velocity_m_s,
-        },
-        Heat { file: "map_stick_fraction.svg", title: "stick fraction", f: |s| s.stick_fraction },
-        Heat {
-            file: "map_period.svg",
-            title: "period [forcing periods]",
-            f: |s| s.period.map_or(f64::NAN, |p| p as f64),
-        },
-    ];
-    for h in &heats {
+    for (h, &range) in HEATS.iter().zip(&cells.ranges) {
         let svg = plot::svg_text(h.file, (800, 700), |root| {
-            heat_map(root, points, h, (param, param2), (values, values2))
+            heat_map(root, cells, (h, range), (param, param2), (values, values2))
         })?;
         files.add(h.file, svg);
     }
@@ -109,18 +179,13 @@ fn cell_stride(n: usize) -> usize {
 
 fn heat_map(
     root: &DrawingArea<SVGBackend, plotters::coord::Shift>,
-    points: &[SweepPoint],
-    h: &Heat,
+    cells: &MapCells,
+    (h, (lo, hi)): (&Heat, (f64, f64)),
     (param, param2): (&str, &str),
     (values, values2): (&[f64], &[f64]),
 ) -> plot::DrawResult {
     let (e1, e2) = (cell_edges(values), cell_edges(values2));
-    let (s1, s2) = (cell_stride(values.len()), cell_stride(values2.len()));
-    let vals: Vec<f64> = points.iter().map(|p| (h.f)(&p.section)).collect();
-    let (lo, hi) = vals
-        .iter()
-        .filter(|v| v.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+    let (s1, s2) = cells.strides;
     let (x0, x1) = (e1[0].min(e1[e1.len() - 1]), e1[0].max(e1[e1.len() - 1]));
     let (y0, y1) = (e2[0].min(e2[e2.len() - 1]), e2[0].max(e2[e2.len() - 1]));
     root.fill(&WHITE)?;
@@ -134,14 +199,9 @@ fn heat_map(
     }
     let mut chart = plot::frame(root, (&caption, 16), (10, 40, 60), x0..x1, y0..y1)?;
     chart.configure_mesh().x_desc(param).y_desc(param2).disable_mesh().draw()?;
-    let n2 = values2.len().max(1);
-    let cell = |p: &SweepPoint| (p.index / n2, p.index % n2);
-    let drawn = points.iter().zip(&vals).filter(|(p, _)| {
-        let (i, j) = cell(p);
-        i % s1 == 0 && j % s2 == 0
-    });
-    chart.draw_series(drawn.map(|(p, &v)| {
-        let (i, j) = cell(p);
+    chart.draw_series(cells.drawn.iter().map(|p| {
+        let (i, j) = (p.index / cells.n2, p.index % cells.n2);
+        let v = (h.f)(&p.section);
         let color = if v.is_finite() {
             let t = if hi > lo { (v - lo) / (hi - lo) } else { 0.5 };
             ViridisRGB::get_color_normalized(t, 0.0, 1.0)
@@ -159,8 +219,9 @@ fn heat_map(
 pub struct SweepOutput<'a> {
     /// What produced it.
     pub manifest: &'a Manifest,
-    /// The points finished, in index order (for [`SweepOutput::closing`],
-    /// without their section points: `dots` has what is drawn of them).
+    /// The points finished, in index order (for [`SweepOutput::closing`]
+    /// without their section points, `dots` having what is drawn of them,
+    /// and of a regime map none: its [`MapCells`] are what is drawn).
     pub points: &'a [SweepPoint],
     /// The map's value grids (None for a 1-D sweep).
     pub grid: Option<(&'a [f64], &'a [f64])>,
@@ -189,18 +250,23 @@ impl SweepOutput<'_> {
             }
             false => SectionDots::default(),
         };
-        self.add_plots(&mut files, &dots)?;
+        self.add_plots(&mut files, &dots, None)?;
         Ok(files)
     }
 
     /// What a directory whose CSVs were streamed
     /// ([`crate::analysis::sweep_stream::SweepWriter`]) adds at the end:
     /// `manifest.json` and, complete, the plots and `index.html`. `dots`
-    /// matters only when [`SweepOutput::draws_bifurcation`].
-    pub fn closing(&self, dots: &SectionDots) -> Result<Files, OutputError> {
+    /// matters only when [`SweepOutput::draws_bifurcation`], `cells` (the
+    /// map's, gathered as its points were written) only for a regime map.
+    pub fn closing(
+        &self,
+        dots: &SectionDots,
+        cells: Option<&MapCells>,
+    ) -> Result<Files, OutputError> {
         let mut files = Files::new();
         self.add_manifest(&mut files)?;
-        self.add_plots(&mut files, dots)?;
+        self.add_plots(&mut files, dots, cells)?;
         Ok(files)
     }
 
@@ -222,11 +288,25 @@ impl SweepOutput<'_> {
     }
 
     /// The plots and `index.html` of a complete sweep or map.
-    fn add_plots(&self, files: &mut Files, dots: &SectionDots) -> Result<(), OutputError> {
+    fn add_plots(
+        &self,
+        files: &mut Files,
+        dots: &SectionDots,
+        cells: Option<&MapCells>,
+    ) -> Result<(), OutputError> {
         let m = self.manifest;
         if let (Some(q), Some(grid)) = (&m.param2, self.grid) {
             if m.complete {
-                map_plots(files, self.points, (&m.param, q), grid)?;
+                // Without gathered cells, from the points held in full.
+                let of_points;
+                let cells = match cells {
+                    Some(c) => c,
+                    None => {
+                        of_points = MapCells::of(self.points, (grid.0.len(), grid.1.len()));
+                        &of_points
+                    }
+                };
+                map_plots(files, cells, (&m.param, q), grid)?;
                 let figs = [
                     ("average velocity", "map_avg_velocity.svg"),
                     ("stick fraction", "map_stick_fraction.svg"),
@@ -252,7 +332,7 @@ impl SweepOutput<'_> {
 
 #[cfg(test)]
 mod tests {
-    use super::{MAX_CELLS_PER_AXIS, map_plots};
+    use super::{MAX_CELLS_PER_AXIS, MapCells, map_plots};
     use crate::analysis::poincare::Section;
     use crate::analysis::sweep::SweepPoint;
     use crate::report::files::Files;
@@ -271,7 +351,8 @@ mod tests {
             })
             .collect();
         let mut files = Files::new();
-        map_plots(&mut files, &points, ("a", "b"), (&v1, &v2)).unwrap();
+        let cells = MapCells::of(&points, (n1, n2));
+        map_plots(&mut files, &cells, ("a", "b"), (&v1, &v2)).unwrap();
         files.iter().map(|(_, b)| String::from_utf8(b.to_vec()).unwrap()).collect()
     }
 
@@ -287,5 +368,43 @@ mod tests {
             assert_eq!(c.matches(grey).count(), MAX_CELLS_PER_AXIS * 2);
             assert!(!c.contains("values drawn"));
         }
+    }
+
+    /// Gathered one point at a time, a fine map keeps only the cells it
+    /// draws, yet its colour scale spans every point's value, drawn or not,
+    /// and its figures are those of all points held at once.
+    #[test]
+    fn gathered_cells_keep_the_drawn_ones_and_the_range_of_all() {
+        let (n1, n2) = (2 * MAX_CELLS_PER_AXIS + 1, 2);
+        let v1: Vec<f64> = (0..n1).map(|i| i as f64).collect();
+        let v2 = [0.0, 1.0];
+        let points: Vec<SweepPoint> = (0..n1 * n2)
+            .map(|k| {
+                let mut section = Section::failed("x");
+                // The extremes at indices 2 and 4: i = 1 and 2, which the
+                // stride of 3 along the first axis does not draw.
+                section.avg_velocity_m_s = match k {
+                    2 => -7.0,
+                    4 => 9.0,
+                    _ => (k % 5) as f64 * 0.1,
+                };
+                SweepPoint { index: k, value: v1[k / n2], value2: Some(v2[k % n2]), section }
+            })
+            .collect();
+        let mut gathered = MapCells::new((n1, n2));
+        for p in &points {
+            gathered.add(p.clone());
+        }
+        assert_eq!(gathered.drawn.len(), 267 * 2);
+        assert_eq!(gathered.ranges[0], (-7.0, 9.0));
+        let render = |cells: &MapCells| {
+            let mut files = Files::new();
+            map_plots(&mut files, cells, ("a", "b"), (&v1, &v2)).unwrap();
+            files.iter().map(|(n, b)| (n.to_string(), b.to_vec())).collect::<Vec<_>>()
+        };
+        let svg = render(&gathered);
+        let text = String::from_utf8(svg[0].1.clone()).unwrap();
+        assert!(text.contains("-7.0000e0 (dark) to 9.0000e0 (yellow)"), "{}", &text[..400]);
+        assert!(svg == render(&MapCells::of(&points, (n1, n2))));
     }
 }
