@@ -149,6 +149,33 @@ fn points_reach_the_sink_in_index_order_before_the_sweep_ends() {
     assert_eq!(computed.load(Ordering::Relaxed), got.len(), "a computed point was dropped");
 }
 
+/// A sink that panics (a bug, not an error) ends the sweep with its panic
+/// instead of leaving the workers waiting for their turn: the run returns
+/// within the watchdog's minute (it hung before).
+#[test]
+fn a_sink_that_panics_does_not_leave_the_workers_waiting() {
+    let (done, finished) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let spec = SweepSpec::new(
+            "paper-fig3",
+            &[],
+            "params.rho",
+            linspace(0.5, 2.0, 400),
+            Engine::Ode,
+            SectionSettings { transient_periods: 2, record_periods: 2, ..Default::default() },
+        )
+        .unwrap();
+        let idx: Vec<usize> = (0..400).collect();
+        let never = AtomicBool::new(false);
+        let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            run_ordered(&spec, &idx, 2, &never, &|| {}, &mut |_| panic!("the sink's own bug"))
+        }));
+        let _ = done.send(outcome.is_err());
+    });
+    let panicked = finished.recv_timeout(std::time::Duration::from_secs(60));
+    assert_eq!(panicked, Ok(true), "run_ordered did not end with the sink's panic");
+}
+
 /// `capsim sweep`: section rows are on disk in the staging directory while
 /// the sweep runs (they were rendered in memory at the end before); a
 /// SIGINT then commits the finished points, an unfinished sweep.

@@ -442,6 +442,9 @@ impl Order {
         rx: mpsc::Receiver<(usize, Option<SweepPoint>)>,
         sink: &mut dyn FnMut(SweepPoint) -> Result<(), StudyError>,
     ) -> Result<(), StudyError> {
+        // A sink that panics stops the workers too: none waits for a turn
+        // that would never come (the scope then raises the panic).
+        let _stop_on_panic = StopOnPanic(self);
         let mut early: BTreeMap<usize, Option<SweepPoint>> = BTreeMap::new();
         let mut expected = 0;
         let mut result = Ok(());
@@ -474,8 +477,8 @@ impl Order {
     }
 }
 
-/// Stops the run when a worker unwinds, so that no other worker waits for
-/// the position it held.
+/// Stops the run when a worker (or the writer) unwinds, so that no other
+/// worker waits for the position it held.
 struct StopOnPanic<'a>(&'a Order);
 
 impl Drop for StopOnPanic<'_> {
