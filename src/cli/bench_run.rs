@@ -89,13 +89,16 @@ pub fn process_vs_solve(repeats: usize) -> Result<String, CliError> {
     let cpu = capsim::cpu_time::children_cpu_seconds()
         .zip(cpu0)
         .map(|(b, a0)| (b - a0 - start_cpu) / runs);
+    let fs_kind = file_system(&scratch);
     let _ = std::fs::remove_dir_all(&scratch);
     result?;
     let (p, r, s, a) = (median(&mut p), median(&mut r), median(&mut s), median(&mut a));
     let v = median(&mut v);
     let mut text = format!(
-        "capsim run {SCENE} (100 periods, rtol 1e-10; trace.csv written and synced), medians of {} alternating rounds:\n",
-        repeats.max(1)
+        "capsim run {SCENE} (100 periods, rtol 1e-10; trace.csv written and synced), medians of {} alternating rounds,\n  into {} ({}; TMPDIR chooses another place):\n",
+        repeats.max(1),
+        std::env::temp_dir().display(),
+        fs_kind
     );
     let _ = writeln!(text, "  whole process, into a new directory: {:.3} ms", p * 1e3);
     let _ = writeln!(
@@ -125,4 +128,38 @@ pub fn process_vs_solve(repeats: usize) -> Result<String, CliError> {
         (p - v) / s
     );
     Ok(text)
+}
+
+/// What kind of file system `dir` is on, for the reader of the figures: on
+/// a disk (ext4, xfs) the syncs that make a commit durable wait for the
+/// device, ~0.7 ms here, that a memory file system (tmpfs) does not have.
+#[cfg(target_os = "linux")]
+fn file_system(dir: &Path) -> String {
+    use std::os::unix::ffi::OsStrExt;
+    let Ok(path) = std::ffi::CString::new(dir.as_os_str().as_bytes()) else {
+        return "file system unknown".into();
+    };
+    // SAFETY: `statfs` writes only into the zeroed struct it is given and
+    // reads the NUL-terminated path, both alive for the call.
+    let mut st: libc::statfs = unsafe { std::mem::zeroed() };
+    if unsafe { libc::statfs(path.as_ptr(), &mut st) } != 0 {
+        return "file system unknown".into();
+    }
+    let known = [
+        (libc::TMPFS_MAGIC, "tmpfs, in memory"),
+        (libc::EXT4_SUPER_MAGIC, "ext4, on disk"),
+        (libc::XFS_SUPER_MAGIC, "xfs, on disk"),
+        (libc::BTRFS_SUPER_MAGIC, "btrfs, on disk"),
+        (libc::NFS_SUPER_MAGIC, "nfs, over the network"),
+        (libc::OVERLAYFS_SUPER_MAGIC, "overlayfs"),
+    ];
+    match known.iter().find(|(magic, _)| *magic == st.f_type) {
+        Some((_, name)) => (*name).into(),
+        None => format!("file system type {:#x}", st.f_type),
+    }
+}
+
+#[cfg(not(target_os = "linux"))]
+fn file_system(_: &Path) -> String {
+    "file system unknown".into()
 }
