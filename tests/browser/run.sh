@@ -8,10 +8,16 @@ cd "$(dirname "$0")/../.."
 root=$PWD
 
 as_root() { if [ "$(id -u)" = 0 ]; then "$@"; else sudo "$@"; fi; }
-if ! [ -x /usr/bin/chromium ] || ! command -v npm >/dev/null; then
-  echo "browser check: installing chromium and npm (apt-get)"
+# Only what is missing: a machine's own Node.js (NodeSource's, say) comes
+# with npm and conflicts with Debian's npm package.
+missing=()
+[ -x /usr/bin/chromium ] || missing+=(chromium)
+command -v node >/dev/null || missing+=(nodejs)
+command -v npm >/dev/null || missing+=(npm)
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "browser check: installing ${missing[*]} (apt-get)"
   as_root apt-get update -q
-  DEBIAN_FRONTEND=noninteractive as_root apt-get install -y -q chromium nodejs npm
+  DEBIAN_FRONTEND=noninteractive as_root apt-get install -y -q "${missing[@]}"
 fi
 if ! [ -d tests/browser/node_modules/playwright-core ]; then
   echo "browser check: installing playwright-core (npm)"
