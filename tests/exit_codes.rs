@@ -11,7 +11,12 @@ fn capsim(args: &[&str]) -> (Option<i32>, String) {
 /// (subcommand and its fixed arguments, where the scene goes).
 fn commands(scene: &str) -> Vec<Vec<String>> {
     let s = scene.to_string();
-    let out = std::env::temp_dir().join(format!("capsim-exit-{}", std::process::id()));
+    // One directory per call: the tests run at once, and a command that got
+    // as far as the output would find another's lock there.
+    static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let call = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let name = format!("capsim-exit-{}-{call}", std::process::id());
+    let out = std::env::temp_dir().join(name);
     let out = out.to_string_lossy().to_string();
     vec![
         vec!["run".into(), s.clone(), "--out".into(), out.clone()],
@@ -41,6 +46,15 @@ fn check_all(scene: &str, extra: &[&str], needle: &str) {
         assert_eq!(code, Some(2), "`capsim {}` exited {code:?}: {err}", args.join(" "));
         assert!(err.contains(needle), "`capsim {}`: {err}", args.join(" "));
         assert_eq!(err.matches(needle).count(), 1, "named once: {err}");
+        if let Some(i) = cmd.iter().position(|a| a == "--out") {
+            let out = std::path::Path::new(&cmd[i + 1]);
+            assert!(
+                !out.exists(),
+                "`capsim {}` made {} for bad input",
+                args.join(" "),
+                out.display()
+            );
+        }
     }
 }
 

@@ -365,6 +365,13 @@ fn commands_that_add_files_are_refused_while_a_run_writes_and_leave_no_lock() {
         assert_eq!(r.status.code(), Some(2), "{args:?}: {err}");
         assert!(err.contains("another capsim run is writing here"), "{args:?}: {err}");
         assert!(err.contains(o), "{args:?}: {err}");
+        // A bad number is the user's to fix first: it is checked before the lock.
+        let bad: Vec<&str> = args.iter().copied().chain(["--set", "params.mu=-1"]).collect();
+        let r = capsim(&bad);
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert_eq!(r.status.code(), Some(2), "{bad:?}: {err}");
+        assert!(err.contains("params.mu=-1: -1 must be >= 0"), "{bad:?}: {err}");
+        assert!(!err.contains("another capsim run"), "{bad:?}: {err}");
     }
     drop(lock);
     std::fs::remove_file(out.join(".capsim.lock")).unwrap();

@@ -51,6 +51,17 @@ pub struct ValidateArgs {
     pub update_golden: bool,
 }
 
+/// A case's error as the CLI says it: with `--all --set`, an override may
+/// not fit every case, so a scene error names the case.
+fn in_case(c: &Case, all: bool) -> impl Fn(capsim::study::StudyError) -> CliError + '_ {
+    move |e| match e {
+        capsim::study::StudyError::Scene(s) if all => {
+            CliError::usage(format!("case `{}`: {s}", c.name))
+        }
+        other => other.into(),
+    }
+}
+
 pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
     if a.update_golden {
         let rows = friction::grid()?;
@@ -97,6 +108,10 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
             "a duration in seconds > 0 (at most 1e12)",
         )?;
     }
+    // Every case's overrides checked before the output is touched.
+    for c in &selected {
+        validate::load_case(c).map_err(in_case(c, a.all))?;
+    }
     super::output::check_dir("--out", &out)?;
     if let Some(path) = &a.report {
         super::output::check_file("--report", path)?;
@@ -107,12 +122,7 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
         .par_iter()
         .map(|c| -> Result<CaseResult, CliError> {
             // With --all --set, an override may not fit every case: say which.
-            let (r, cc) = validate::run_case(c).map_err(|e| match e {
-                capsim::study::StudyError::Scene(s) if a.all => {
-                    CliError::usage(format!("case `{}`: {s}", c.name))
-                }
-                other => other.into(),
-            })?;
+            let (r, cc) = validate::run_case(c).map_err(in_case(c, a.all))?;
             super::output::write_files(&out.join(&c.name), &out::case_files(&r, &cc)?)?;
             Ok(r)
         })

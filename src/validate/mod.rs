@@ -118,6 +118,15 @@ impl CaseResult {
     }
 }
 
+/// The case's scene with its overrides, checked as its run needs it (the
+/// cross-check keeps its three traces in memory): what a caller checks of
+/// every case before any work or lock.
+pub fn load_case(case: &Case) -> Result<Model, StudyError> {
+    let model = load(&case.scene, &case.set)?;
+    crate::plan::check_in_memory(&model, &[Engine::Ode, Engine::Rapier])?;
+    Ok(model)
+}
+
 /// Run one case; the traces are returned for plotting.
 pub fn run_case(case: &Case) -> Result<(CaseResult, CrossCheck), StudyError> {
     run_case_until(case, &AtomicBool::new(false))
@@ -129,9 +138,7 @@ pub fn run_case_until(
     case: &Case,
     cancel: &AtomicBool,
 ) -> Result<(CaseResult, CrossCheck), StudyError> {
-    let model = load(&case.scene, &case.set)?;
-    // The cross-check keeps its three traces in memory.
-    crate::plan::check_in_memory(&model, &[Engine::Ode, Engine::Rapier])?;
+    let model = load_case(case)?;
     let cc = cross_check_until(&model, cancel)
         .map_err(|source| StudyError::sim(format!("case `{}`", case.name), source))?;
     let vs_rigid = compare(&cc.rigid, &cc.rapier, MATCH_WINDOW_S);
