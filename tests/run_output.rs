@@ -382,3 +382,25 @@ fn commands_that_add_files_are_refused_while_a_run_writes_and_leave_no_lock() {
     assert!(!out.join(".capsim.lock").exists());
     let _ = std::fs::remove_dir_all(&out);
 }
+
+/// A path that is not UTF-8 is a valid --out on Unix: the run writes there
+/// (summary.json records it as near as a string can) instead of panicking.
+#[cfg(unix)]
+#[test]
+fn an_output_path_that_is_not_utf8_is_written_to() {
+    use std::os::unix::ffi::OsStrExt;
+    let base = tmp("not-utf8");
+    std::fs::create_dir_all(&base).unwrap();
+    let out = base.join(std::ffi::OsStr::from_bytes(b"q\xfe"));
+    let r = Command::new(env!("CARGO_BIN_EXE_capsim"))
+        .args(["run", "paper-fig6-rho0.9", "-q", "--set", "run.duration_periods=2", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert_eq!(r.status.code(), Some(0), "{err}");
+    assert!(out.join("ode/trace.csv").is_file() && out.join("ode/summary.json").is_file());
+    let names: Vec<_> = std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(names, ["ode"], "nothing but the results");
+    let _ = std::fs::remove_dir_all(&base);
+}

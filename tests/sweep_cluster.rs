@@ -299,3 +299,29 @@ fn a_foreign_file_in_the_partial_directory_is_refused_not_removed() {
     assert_eq!(std::fs::read_to_string(partial.join("notes.txt")).unwrap(), "mine");
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// A signal during a long point ends the sweep at once, the point left out
+/// for `--resume` (not computed to its end, nor written as an error row).
+#[test]
+fn a_signal_stops_the_point_in_progress() {
+    let d = tmp("sigpoint");
+    let out = d.join("out");
+    // One point of a million transient periods: tens of seconds of solving.
+    let args = ["--range", "0.9:0.9", "--steps", "1", "--transient", "1000000", "--record", "10"];
+    let start = std::time::Instant::now();
+    let mut child = Command::new(BIN)
+        .args(["sweep", "paper-fig3"])
+        .args(args)
+        .args(["--out", &s(&out)])
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    assert_eq!(signal(&mut child, "-TERM"), Some(143));
+    let took = start.elapsed();
+    assert!(took < std::time::Duration::from_secs(10), "ended {took:?} after its start");
+    let manifest = std::fs::read_to_string(out.join("manifest.json")).unwrap();
+    assert!(manifest.contains("\"complete\": false"), "{manifest}");
+    let mut r = csv::Reader::from_path(out.join("sweep.csv")).unwrap();
+    assert_eq!(r.records().count(), 0, "the cut-short point was written");
+    let _ = std::fs::remove_dir_all(&d);
+}

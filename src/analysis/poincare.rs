@@ -5,7 +5,9 @@ use serde::Serialize;
 
 use crate::engine::Engine;
 use crate::model::{Mode, Model};
-use crate::ode::{Outcome as OdeOutcome, OutputGrid, simulate};
+use std::sync::atomic::AtomicBool;
+
+use crate::ode::{Outcome as OdeOutcome, OutputGrid, simulate_until};
 use crate::trace::{Status, Trace};
 
 /// What a section records: transient, record, period detection.
@@ -170,6 +172,17 @@ pub fn section_run(model: &Model, s: &SectionSettings) -> Option<Model> {
 
 /// The section of `model` on `engine`.
 pub fn section(model: &Model, engine: Engine, s: &SectionSettings) -> Section {
+    section_until(model, engine, s, &AtomicBool::new(false))
+}
+
+/// [`section`], stopped once `cancel` is set (a sweep's signal): the result
+/// is then an error row that the caller must not keep.
+pub fn section_until(
+    model: &Model,
+    engine: Engine,
+    s: &SectionSettings,
+    cancel: &AtomicBool,
+) -> Section {
     let (Some(period_tau), Some(m)) = (model.period_tau(), section_run(model, s)) else {
         return Section::failed("the input has no period (omega = 0)");
     };
@@ -179,9 +192,9 @@ pub fn section(model: &Model, engine: Engine, s: &SectionSettings) -> Section {
         return Section::failed(&e.to_string());
     }
     match engine {
-        Engine::Ode if s.auto_transient => auto_section(&m, period_tau, s),
-        Engine::Ode => ode_section(&m, period_tau, s),
-        Engine::Rapier => rapier_section(&m, period_tau, s),
+        Engine::Ode if s.auto_transient => auto_section(&m, period_tau, s, cancel),
+        Engine::Ode => ode_section_from(&m, period_tau, s, false, f64::INFINITY, cancel),
+        Engine::Rapier => rapier_section(&m, period_tau, s, cancel),
     }
 }
 
@@ -201,10 +214,6 @@ impl Section {
     }
 }
 
-fn ode_section(m: &Model, period_tau: f64, s: &SectionSettings) -> Section {
-    ode_section_from(m, period_tau, s, false, f64::INFINITY)
-}
-
 /// The section of a run from `m`'s initial state; `sticking` says that state
 /// is inside a stick phase that began before the run (it is not counted as
 /// a new one), `min_normal` is the smallest normal force before it.
@@ -214,13 +223,14 @@ fn ode_section_from(
     s: &SectionSettings,
     sticking: bool,
     min_normal: f64,
+    cancel: &AtomicBool,
 ) -> Section {
     let sc = m.scale();
     let start = period_tau * s.transient_periods as f64;
     let grid = OutputGrid { start, step: period_tau, include_final: false };
     let mut points = Vec::with_capacity(s.record_periods + 1);
     let mut k = s.transient_periods;
-    let info = simulate(m, m.duration_tau(), grid, &mut |p| {
+    let info = simulate_until(m, m.duration_tau(), grid, cancel, &mut |p| {
         let ts = crate::ode::run::to_sample(sc, &m.equations(), p);
         points.push(SectionPoint {
             k,
@@ -288,11 +298,17 @@ enum Step {
     Stopped(Section),
 }
 
-fn one_period(one: &Model, state: crate::model::Initial, period_tau: f64, min_n: &mut f64) -> Step {
+fn one_period(
+    one: &Model,
+    state: crate::model::Initial,
+    period_tau: f64,
+    min_n: &mut f64,
+    cancel: &AtomicBool,
+) -> Step {
     let mut last = None;
     let grid = OutputGrid { start: period_tau, step: period_tau, include_final: true };
-    let info = match simulate(&one.with_initial(state), period_tau, grid, &mut |p| last = Some(*p))
-    {
+    let m = one.with_initial(state);
+    let info = match simulate_until(&m, period_tau, grid, cancel, &mut |p| last = Some(*p)) {
         Ok(i) => i,
         Err(e) => return Step::Stopped(Section::failed(&e.to_string())),
     };
@@ -342,7 +358,7 @@ fn extrapolate(p: &[[f64; 3]]) -> Option<[f64; 3]> {
 /// five section points and the run jumps there; a jump that does not
 /// converge faster is undone and not tried again. The record is the steady
 /// state a long fixed transient reaches (to the tolerance).
-fn auto_section(m: &Model, period_tau: f64, s: &SectionSettings) -> Section {
+fn auto_section(m: &Model, period_tau: f64, s: &SectionSettings, cancel: &AtomicBool) -> Section {
     let sc = m.scale();
     let one = m.with_duration_tau(period_tau);
     let ini = *m.initial();
@@ -353,7 +369,7 @@ fn auto_section(m: &Model, period_tau: f64, s: &SectionSettings) -> Section {
     let mut undo: Option<(crate::model::Initial, Vec<[f64; 3]>, f64)> = None;
     let mut jumps_allowed = true;
     while k0 < s.transient_periods && !settled(&hist, s.period_tol, s.max_period) {
-        match one_period(&one, state, period_tau, &mut min_n) {
+        match one_period(&one, state, period_tau, &mut min_n, cancel) {
             Step::Stopped(mut sec) => {
                 if let SectionOutcome::Liftoff(t) = &mut sec.outcome {
                     *t += sc.t_s(period_tau * k0 as f64);
@@ -391,7 +407,7 @@ fn auto_section(m: &Model, period_tau: f64, s: &SectionSettings) -> Section {
     }
     let rec = SectionSettings { transient_periods: 0, ..*s };
     let m_rec = m.with_initial(state).with_duration_tau(period_tau * s.record_periods as f64);
-    let mut sec = ode_section_from(&m_rec, period_tau, &rec, sticking, min_n);
+    let mut sec = ode_section_from(&m_rec, period_tau, &rec, sticking, min_n, cancel);
     let dt = sc.t_s(period_tau * k0 as f64);
     for q in &mut sec.points {
         q.k += k0;
@@ -408,9 +424,9 @@ fn auto_section(m: &Model, period_tau: f64, s: &SectionSettings) -> Section {
 /// linearly between samples (error ~ θ̈ h²/8, about 1e-6 rad at 1 ms).
 pub const RAPIER_SAMPLE_S: f64 = 1e-3;
 
-fn rapier_section(m: &Model, period_tau: f64, s: &SectionSettings) -> Section {
+fn rapier_section(m: &Model, period_tau: f64, s: &SectionSettings, cancel: &AtomicBool) -> Section {
     let m = m.with_output_interval_tau(m.scale().tau(RAPIER_SAMPLE_S.max(m.engine().dt_s)));
-    let trace = match crate::rigid::run(&m) {
+    let trace = match crate::rigid::run_until(&m, cancel) {
         Ok(t) => t,
         Err(e) => return Section::failed(&e.to_string()),
     };

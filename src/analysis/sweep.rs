@@ -9,7 +9,7 @@ use std::sync::{Condvar, Mutex, mpsc};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::poincare::{Section, SectionOutcome, SectionSettings, section};
+use super::poincare::{Section, SectionOutcome, SectionSettings, section_until};
 use crate::engine::Engine;
 use crate::error::SceneError;
 use crate::scene::{Override, Source, compile_source, resolve_with};
@@ -191,8 +191,19 @@ impl SweepSpec {
 
     /// The section at one grid point; invalid values become an error outcome.
     pub fn eval_point(&self, value: f64, value2: Option<f64>) -> Section {
+        self.eval_point_until(value, value2, &AtomicBool::new(false))
+    }
+
+    /// [`SweepSpec::eval_point`], stopped once `cancel` is set: the result
+    /// is then not the point's, and is not to be kept.
+    pub fn eval_point_until(
+        &self,
+        value: f64,
+        value2: Option<f64>,
+        cancel: &AtomicBool,
+    ) -> Section {
         match self.model_at_point(value, value2) {
-            Ok(m) => section(&m, self.engine, &self.settings),
+            Ok(m) => section_until(&m, self.engine, &self.settings, cancel),
             Err(e) => Section::failed(&e.to_string()),
         }
     }
@@ -387,10 +398,15 @@ pub fn run_ordered(
                     // that the writer never waits for one that will not come.
                     let point = (!cancel.load(Ordering::Relaxed) && !order.stopped()).then(|| {
                         let (value, value2) = spec.coords(i);
-                        let section = spec.eval_point(value, value2);
-                        on_done();
+                        let section = spec.eval_point_until(value, value2, cancel);
                         SweepPoint { index: i, value, value2, section }
                     });
+                    // A point the signal cut short is left out, as one not
+                    // started: `--resume` computes it.
+                    let point = point.filter(|_| !cancel.load(Ordering::Relaxed));
+                    if point.is_some() {
+                        on_done();
+                    }
                     if tx.send((pos, point)).is_err() {
                         return;
                     }

@@ -173,7 +173,9 @@ fn run_engine(
     bar.finish_and_clear();
     // summary.json is written while the writer thread ends trace.csv.
     let (mut summary, closing) = rec.finish(model.name(), &meta);
-    let argv: Vec<String> = std::env::args().collect();
+    // `args_os`: an --out that is not UTF-8 is a valid path, kept as near as
+    // a string can (`args` would panic on it).
+    let argv: Vec<String> = std::env::args_os().map(|a| a.to_string_lossy().into_owned()).collect();
     summary.provenance = Some(capsim::trace::summary::provenance(model, &argv));
     let json = serde_json::to_vec_pretty(&summary)
         .map_err(capsim::error::OutputError::encode("summary.json"))?;

@@ -424,7 +424,8 @@ pub fn sweep_cmd(a: SweepArgs) -> Result<ExitCode, CliError> {
         c => Some(c as u8),
     };
 
-    let located = if p.manifest.complete && !a.locate.is_empty() {
+    // --locate computes more points: not after a signal.
+    let located = if p.manifest.complete && interrupted.is_none() && !a.locate.is_empty() {
         Some(located_csv(&p.spec, points, &a.locate, &p.manifest.param)?)
     } else {
         None
@@ -442,12 +443,22 @@ pub fn sweep_cmd(a: SweepArgs) -> Result<ExitCode, CliError> {
         std::fs::remove_dir_all(&partial)
             .map_err(|source| OutputError::Io { path: partial.clone(), source })?;
     }
-    if let Some(c) = interrupted.filter(|_| !p.manifest.complete) {
-        eprintln!(
-            "interrupted: {} of {n_wanted} points written to {}; continue with --resume",
-            written.points,
-            dest.display()
-        );
+    // A signal ends the process with its code even when the last point was
+    // done before it came (the results are then complete, and say so).
+    if let Some(c) = interrupted {
+        if p.manifest.complete {
+            let skipped = if a.locate.is_empty() { "" } else { " (--locate not run)" };
+            eprintln!(
+                "interrupted after the last point: all {n_wanted} points are in {}{skipped}",
+                dest.display()
+            );
+        } else {
+            eprintln!(
+                "interrupted: {} of {n_wanted} points written to {}; continue with --resume",
+                written.points,
+                dest.display()
+            );
+        }
         return Ok(ExitCode::from(c));
     }
     println!("{} points ({} ok) -> {}", written.points, written.ok, p.out.display());

@@ -7,4 +7,4 @@ pub mod run;
 pub mod stick_slip;
 
 pub use run::{run, run_on_grid};
-pub use stick_slip::{Outcome, OutputGrid, Point, RunInfo, Switch, simulate};
+pub use stick_slip::{Outcome, OutputGrid, Point, RunInfo, Switch, simulate, simulate_until};

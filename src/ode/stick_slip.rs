@@ -14,6 +14,8 @@
 //! interpolant (more densely on the first step after a switch) and refines
 //! any interior local minimum that comes close to zero.
 
+use std::sync::atomic::AtomicBool;
+
 use super::dop853::{Dop853, Stats, Tolerances};
 use super::events::{locate_crossing, minimize};
 use crate::control::{Input, InputState};
@@ -478,10 +480,11 @@ pub fn drive(
     }
 }
 
-/// Collects switches for [`simulate`].
+/// Collects switches for [`simulate`]; stops once `cancel` is set.
 struct Collect<'a> {
     sink: &'a mut dyn FnMut(&Point),
     switches: Vec<Switch>,
+    cancel: &'a AtomicBool,
 }
 
 impl Observer for Collect<'_> {
@@ -491,7 +494,13 @@ impl Observer for Collect<'_> {
     fn switch(&mut self, s: &Switch) {
         self.switches.push(*s);
     }
+    fn stop(&self) -> bool {
+        self.cancel.load(std::sync::atomic::Ordering::Relaxed)
+    }
 }
+
+/// A flag nothing sets: [`simulate`] without a way to stop it.
+static NEVER: AtomicBool = AtomicBool::new(false);
 
 /// Run `model` from τ = 0 to `tau_end`, calling `sink` at every grid point;
 /// the switches come back in the [`RunInfo`].
@@ -501,7 +510,19 @@ pub fn simulate(
     grid: OutputGrid,
     sink: &mut dyn FnMut(&Point),
 ) -> Result<RunInfo, SimError> {
-    let mut c = Collect { sink, switches: vec![] };
+    simulate_until(model, tau_end, grid, &NEVER, sink)
+}
+
+/// [`simulate`], stopped with [`SimError::Interrupted`] once `cancel` is set
+/// (from another thread: a sweep's signal handler).
+pub fn simulate_until(
+    model: &Model,
+    tau_end: f64,
+    grid: OutputGrid,
+    cancel: &AtomicBool,
+    sink: &mut dyn FnMut(&Point),
+) -> Result<RunInfo, SimError> {
+    let mut c = Collect { sink, switches: vec![], cancel };
     let e = drive(model, tau_end, grid, &[], None, &mut c)?;
     Ok(RunInfo {
         outcome: e.outcome,
