@@ -30,6 +30,10 @@ pub fn ode_solver(repeats: usize, sets: &[String]) -> Result<String, StudyError>
     let mut all = vec!["ode.rtol=1e-10".to_string(), "run.duration_periods=100".to_string()];
     all.extend_from_slice(sets);
     let model = load("paper-fig6-rho0.9", &all)?;
+    // As `run` checks it: --set may ask for a run that would not end, or a
+    // sampled trace (kept in memory here) that would not fit.
+    crate::plan::check_in_memory(&model, &[crate::engine::Engine::Ode])?;
+    let periods = model.period_tau().map_or(f64::NAN, |p| model.duration_tau() / p);
     let mut out = String::new();
     let none = OutputGrid { start: 0.0, step: f64::INFINITY, include_final: true };
     let info = simulate(&model, model.duration_tau(), none, &mut |_| {})
@@ -40,7 +44,8 @@ pub fn ode_solver(repeats: usize, sets: &[String]) -> Result<String, StudyError>
     let evals = info.stats.rhs_evals as f64;
     let _ = writeln!(
         out,
-        "ode solver, paper-fig6-rho0.9, 100 periods, rtol 1e-10 (median of {repeats}):\n  {:.3} ms (min {:.3}, max {:.3}); {} RHS evals, {} steps, {} switches; {:.1} M RHS evals/s",
+        "ode solver, paper-fig6-rho0.9, {periods} periods, rtol {:e} (median of {repeats}):\n  {:.3} ms (min {:.3}, max {:.3}); {} RHS evals, {} steps, {} switches; {:.1} M RHS evals/s",
+        model.ode().rtol,
         med * 1e3,
         lo * 1e3,
         hi * 1e3,
@@ -67,20 +72,22 @@ pub fn rapier_steps(repeats: usize, sets: &[String]) -> Result<String, StudyErro
     let mut all = vec!["run.duration_s=10".to_string()];
     all.extend_from_slice(sets);
     let model = load("paper-fig6-rho0.9", &all)?;
-    let steps = (model.scale().t_s(model.duration_tau()) / model.engine().dt_s).round();
+    crate::plan::check_in_memory(&model, &[crate::engine::Engine::Rapier])?;
+    let duration_s = model.scale().t_s(model.duration_tau());
+    let steps = (duration_s / model.engine().dt_s).round();
     crate::rigid::run(&model).map_err(|e| StudyError::sim("paper-fig6-rho0.9 on rapier", e))?;
     let (med, lo, hi) = time_median(repeats, || {
         let _ = crate::rigid::run(&model);
     });
     Ok(format!(
-        "rapier, paper-fig6-rho0.9, 10 s at dt = {:e} s, {} substep(s) (median of {repeats}):\n  {:.3} s (min {:.3}, max {:.3}); {:.0} steps/s; real-time factor {:.1}\n",
+        "rapier, paper-fig6-rho0.9, {duration_s} s at dt = {:e} s, {} substep(s) (median of {repeats}):\n  {:.3} s (min {:.3}, max {:.3}); {:.0} steps/s; real-time factor {:.1}\n",
         model.engine().dt_s,
         model.engine().substeps,
         med,
         lo,
         hi,
         steps / med,
-        10.0 / med
+        duration_s / med
     ))
 }
 

@@ -404,3 +404,30 @@ fn an_output_path_that_is_not_utf8_is_written_to() {
     assert_eq!(names, ["ode"], "nothing but the results");
     let _ = std::fs::remove_dir_all(&base);
 }
+
+/// plot, track and validate make their --out only to write into it: bad
+/// input found by the study, or a failed computation, leaves no empty
+/// directory behind (an existing one stays).
+#[test]
+fn a_refused_or_failed_plot_leaves_no_directory_it_made() {
+    let base = tmp("plot-made");
+    std::fs::create_dir_all(&base).unwrap();
+    let out = base.join("new");
+    let o = out.to_str().unwrap();
+    let short = ["--set", "run.duration_periods=2"];
+    for (extra, code) in [(&["--transient", "5"][..], 2), (&["--set", "ode.atol=1e-300"][..], 1)] {
+        let args: Vec<&str> = ["plot", "paper-fig3", "--out", o]
+            .into_iter()
+            .chain(short)
+            .chain(extra.iter().copied())
+            .collect();
+        let r = capsim(&args);
+        assert_eq!(r.status.code(), Some(code), "{args:?}: {}", String::from_utf8_lossy(&r.stderr));
+        assert!(!out.exists(), "{args:?} left {o}");
+    }
+    std::fs::create_dir_all(&out).unwrap();
+    let r = capsim(&["plot", "paper-fig3", "--out", o, "--set", "ode.atol=1e-300"]);
+    assert_eq!(r.status.code(), Some(1));
+    assert!(out.is_dir(), "the user's directory was removed");
+    let _ = std::fs::remove_dir_all(&base);
+}

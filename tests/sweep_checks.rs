@@ -95,6 +95,9 @@ fn bench_counts_are_checked() {
         // A named bench's own range: refused, not clamped to it.
         (&["bench", "rapier", "--repeats", "50"][..], "bench rapier takes 1 to 5"),
         (&["bench", "run", "--repeats", "3"][..], "bench run takes 5 to 1000"),
+        // A run that would not end, refused as `run` refuses it.
+        (&["bench", "ode", "--set", "run.duration_periods=1e12"][..], "the limit is 1e9"),
+        (&["bench", "rapier", "--set", "engine.dt_s=1e-300"][..], "the limit is 2e9 steps"),
     ] {
         let o = Command::new(BIN).args(args).output().unwrap();
         let err = String::from_utf8_lossy(&o.stderr);

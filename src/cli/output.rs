@@ -46,6 +46,35 @@ pub fn lock(out: &Path) -> Result<DirLock, CliError> {
     Ok(lock)
 }
 
+/// The output directory of a command that adds files to it (plot, track,
+/// validate), checked and locked before the work; made here if missing, and
+/// then removed again if the command ends with nothing written in it (bad
+/// input found later, a failed computation).
+pub struct Output {
+    lock: Option<DirLock>,
+    made: Option<std::path::PathBuf>,
+}
+
+/// [`check_dir`] then [`lock`]: `out` (the value of `flag`) ready to take
+/// files, held until the [`Output`] is dropped.
+pub fn prepare(flag: &str, out: &Path) -> Result<Output, CliError> {
+    let made = (!out.exists()).then(|| out.to_path_buf());
+    let mut guard = Output { lock: None, made };
+    check_dir(flag, out)?;
+    guard.lock = Some(lock(out)?);
+    Ok(guard)
+}
+
+impl Drop for Output {
+    fn drop(&mut self) {
+        // The lock file goes first; then the directory, only if empty.
+        drop(self.lock.take());
+        if let Some(dir) = &self.made {
+            let _ = std::fs::remove_dir(dir);
+        }
+    }
+}
+
 /// Move the files `names` of `unit` into place together (each replaces the
 /// one of the same name; other files in the directory stay).
 pub fn commit(unit: RunDir, parts: &[(&str, Part)]) -> Result<(), CliError> {

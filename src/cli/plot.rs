@@ -21,8 +21,10 @@ pub fn plot_cmd(p: PlotArgs) -> Result<ExitCode, CliError> {
     let (transient_arg, a) = (p.transient, p.scene);
     let model = capsim::scene::load(&a.scene, &a.set)?;
     let out = super::run::out_dir(a.out.as_deref(), model.name());
-    super::output::check_dir("--out", &out)?;
-    let _lock = super::output::lock(&out)?;
+    for engine in a.engine.expand() {
+        capsim::study::figures::check(&model, engine, transient_arg)?;
+    }
+    let _out = super::output::prepare("--out", &out)?;
     let mut code = ExitCode::SUCCESS;
     for engine in a.engine.expand() {
         let figs = capsim::study::figures::scene_figures(&model, engine, transient_arg)?;

@@ -41,11 +41,10 @@ pub fn track_cmd(a: TrackArgs) -> Result<ExitCode, CliError> {
         }
     }
     let out = a.out.clone().unwrap_or_else(|| PathBuf::from("out/tracking"));
-    super::output::check_dir("--out", &out)?;
     if let Some(path) = &a.report {
         super::output::check_file("--report", path)?;
     }
-    let _lock = super::output::lock(&out)?;
+    let _out = super::output::prepare("--out", &out)?;
     let study = tracking(&models)?;
     super::output::write_files(&out, &capsim::report::tracking::files(&study)?)?;
     let md = capsim::report::tracking::markdown(&study);

@@ -112,11 +112,10 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
     for c in &selected {
         validate::load_case(c).map_err(in_case(c, a.all))?;
     }
-    super::output::check_dir("--out", &out)?;
     if let Some(path) = &a.report {
         super::output::check_file("--report", path)?;
     }
-    let _lock = super::output::lock(&out)?;
+    let _out = super::output::prepare("--out", &out)?;
 
     let results: Vec<CaseResult> = selected
         .par_iter()

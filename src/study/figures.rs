@@ -21,15 +21,10 @@ pub struct SceneFigures {
     pub transient: usize,
 }
 
-/// Run `model` on `engine` and take the section after `transient` periods
-/// (default: half the run). The ODE's section comes from its dense output;
-/// rapier's from a run sampled every 1 ms (the output grid beats with the
-/// forcing period and would scatter interpolated points).
-pub fn scene_figures(
-    model: &Model,
-    engine: Engine,
-    transient: Option<usize>,
-) -> Result<SceneFigures, StudyError> {
+/// What [`scene_figures`] checks before its work (the caller may check it
+/// before touching the output): the run's cost, its trace in memory, and
+/// `transient` below the run's forcing periods, whose number it returns.
+pub fn check(model: &Model, engine: Engine, transient: Option<usize>) -> Result<usize, StudyError> {
     // The trace is kept in memory for the plots.
     crate::plan::check_in_memory(model, &[engine])?;
     let periods = model.period_tau().map_or(0, |t| (model.duration_tau() / t).floor() as usize);
@@ -42,6 +37,19 @@ pub fn scene_figures(
             periods / 2
         )));
     }
+    Ok(periods)
+}
+
+/// Run `model` on `engine` and take the section after `transient` periods
+/// (default: half the run). The ODE's section comes from its dense output;
+/// rapier's from a run sampled every 1 ms (the output grid beats with the
+/// forcing period and would scatter interpolated points).
+pub fn scene_figures(
+    model: &Model,
+    engine: Engine,
+    transient: Option<usize>,
+) -> Result<SceneFigures, StudyError> {
+    let periods = check(model, engine, transient)?;
     let trace = engine.run(model).map_err(|e| {
         StudyError::sim(format!("{} engine on `{}`", engine.name(), model.name()), e)
     })?;
