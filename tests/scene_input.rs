@@ -202,3 +202,27 @@ fn huge_numbers_in_messages_are_written_short() {
     let e = err_of(OK, &["engine.substeps=1e308"]);
     assert!(e.contains("1e308") && e.len() < 200, "{e}");
 }
+
+/// Each [control] key's error names that key and its line, not t_s's.
+#[test]
+fn control_errors_name_their_own_key() {
+    let scene = |theta0: &str, r: &str, t: &str| {
+        format!(
+            "name = \"t\"\n[params]\nrho = 0.9\n[control]\nt_s = [{t}]\ntheta0_rad = {theta0}\np2_over_p1 = {r}\n"
+        )
+    };
+    let t = "0.133, 0.195, 0.275, 0.9, 1.7, 5.8, 6.6";
+    for theta0 in ["0", "-1", "nan"] {
+        let e = err_of(&scene(theta0, "0.3", t), &[]);
+        assert!(e.starts_with("FILE:6:1:") && e.contains("`control.theta0_rad`"), "{e}");
+    }
+    let e = err_of(&scene("0.59", "2", t), &[]);
+    assert!(
+        e.starts_with("FILE:7:1:") && e.contains("`control.p2_over_p1`: 2 must be in [0, 1]"),
+        "{e}"
+    );
+    // Phases too short for the swing: refused here, not a NaN state at τ = 0.
+    let tiny = "1e-300, 2e-300, 3e-300, 4e-300, 5e-300, 6e-300, 7e-300";
+    let e = err_of(&scene("0.59", "0.3", tiny), &[]);
+    assert!(e.starts_with("FILE:5:1:") && e.contains("too short"), "{e}");
+}

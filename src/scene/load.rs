@@ -298,9 +298,14 @@ fn tracking(
             ),
         ));
     }
+    let theta0 = check("control.theta0_rad", c.theta0_rad, c.theta0_rad > 0.0, "must be > 0")?;
+    let r = c.p2_over_p1.unwrap_or(0.3);
+    check("control.p2_over_p1", r, (0.0..=1.0).contains(&r), "must be in [0, 1]")?;
     let wn = scale.omega_n();
     let t_tau = t.map(|x| x * wn);
-    let profile = crate::control::Profile::new(t_tau, c.theta0_rad, c.p2_over_p1.unwrap_or(0.3))
+    // What is left for the profile to refuse is its accelerations: phases
+    // too short for the swing.
+    let profile = crate::control::Profile::new(t_tau, theta0, r)
         .map_err(|m| ("control.t_s".to_string(), m))?;
     let kp = c.kp_per_s2.unwrap_or(400.0);
     let kd = c.kd_per_s.unwrap_or(40.0);
