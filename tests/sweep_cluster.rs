@@ -325,3 +325,39 @@ fn a_signal_stops_the_point_in_progress() {
     assert_eq!(r.records().count(), 0, "the cut-short point was written");
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// A `capsim run` into a sweep's --out while the sweep runs: the sweep's
+/// commit finds the run's results there and replaces nothing; its own
+/// results are set aside beside --out, complete, and it says where.
+#[test]
+fn a_sweep_does_not_replace_what_a_run_wrote_into_its_out_meanwhile() {
+    let d = tmp("sweep-vs-run");
+    let out = d.join("out");
+    let mut sweep = Command::new(BIN)
+        .args(SLOW)
+        .args(["--threads", "1", "--out", &s(&out)])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1000));
+    let run = ["run", "paper-fig6-rho0.9", "-q", "--set", "run.duration_periods=2", "--out"];
+    ok(&capsim(&[&run[..], &[&s(&out)]].concat()));
+    let trace = std::fs::read(out.join("ode/trace.csv")).unwrap();
+    let o = sweep.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("nothing there was replaced"), "{err}");
+    assert_eq!(std::fs::read(out.join("ode/trace.csv")).unwrap(), trace, "the run's results");
+    assert!(!out.join("manifest.json").exists());
+    let aside = d.join(format!("out.sweep-{}", sweep_pid(&err)));
+    assert!(err.contains(&s(&aside)), "{err}");
+    let manifest = std::fs::read_to_string(aside.join("manifest.json")).unwrap();
+    assert!(manifest.contains("\"complete\": true"), "{manifest}");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// The process id in the `.sweep-PID` name the message gives.
+fn sweep_pid(err: &str) -> String {
+    let at = err.find(".sweep-").expect("the set-aside directory is named") + ".sweep-".len();
+    err[at..].chars().take_while(char::is_ascii_digit).collect()
+}

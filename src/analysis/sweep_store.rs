@@ -141,20 +141,52 @@ impl Staging {
         &self.tmp
     }
 
-    /// Move the staging directory to `to`, replacing what was there.
+    /// Move the staging directory to `to`, replacing what was there: only
+    /// an earlier sweep's files. Another capsim command (`run`, `plot`) may
+    /// have written into `to` while the sweep ran: under that directory's
+    /// own lock, as those commands take it, `to` is looked at again, and if
+    /// it is busy or holds what a sweep does not write, nothing there is
+    /// replaced and the results are set aside beside it (the error says
+    /// where).
     pub fn commit(self, to: &Path) -> Result<(), StudyError> {
-        if to.exists() {
-            let old = sibling(to, &format!("old-{}", std::process::id()))?;
-            if old.exists() {
-                fs::remove_dir_all(&old).map_err(io(&old))?;
-            }
-            fs::rename(to, &old).map_err(io(to))?;
-            fs::rename(&self.tmp, to).map_err(io(to))?;
-            fs::remove_dir_all(&old).map_err(io(&old))?;
-        } else {
-            fs::rename(&self.tmp, to).map_err(io(to))?;
+        if !to.exists() {
+            return fs::rename(&self.tmp, to).map_err(io(to));
         }
+        let _held = match crate::trace::run_dir::DirLock::take(to) {
+            Ok(lock) => lock,
+            Err(OutputError::Busy { .. }) => {
+                return self.set_aside(to, "another capsim command is writing in it".into());
+            }
+            Err(e) => return Err(e.into()),
+        };
+        let ours = |n: &str| SWEEP_FILES.contains(&n) || n == crate::trace::run_dir::LOCK_NAME;
+        let foreign = crate::trace::run_dir::foreign_entries(to, ours).map_err(io(to))?;
+        if !foreign.is_empty() {
+            let what = format!("it now holds {}, which a sweep does not write", foreign.join(", "));
+            return self.set_aside(to, what);
+        }
+        let old = sibling(to, &format!("old-{}", std::process::id()))?;
+        if old.exists() {
+            fs::remove_dir_all(&old).map_err(io(&old))?;
+        }
+        fs::rename(to, &old).map_err(io(to))?;
+        fs::rename(&self.tmp, to).map_err(io(to))?;
+        fs::remove_dir_all(&old).map_err(io(&old))?;
         Ok(())
+    }
+
+    /// The results moved to `TO.sweep-PID` instead of `to` (`why` says what
+    /// was found there), as an error.
+    fn set_aside(self, to: &Path, why: String) -> Result<(), StudyError> {
+        let mut aside = to.as_os_str().to_owned();
+        aside.push(format!(".sweep-{}", std::process::id()));
+        let aside = PathBuf::from(aside);
+        fs::rename(&self.tmp, &aside).map_err(io(&aside))?;
+        Err(StudyError::Input(format!(
+            "--out {}: {why} (written while the sweep ran); nothing there was replaced, and the sweep's results are in {}: move them where you want them",
+            to.display(),
+            aside.display()
+        )))
     }
 }
 
