@@ -333,7 +333,7 @@ fn a_signal_stops_the_point_in_progress() {
 fn a_sweep_does_not_replace_what_a_run_wrote_into_its_out_meanwhile() {
     let d = tmp("sweep-vs-run");
     let out = d.join("out");
-    let mut sweep = Command::new(BIN)
+    let sweep = Command::new(BIN)
         .args(SLOW)
         .args(["--threads", "1", "--out", &s(&out)])
         .stderr(std::process::Stdio::piped())
