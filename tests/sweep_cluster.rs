@@ -200,6 +200,16 @@ fn shards_of_different_sweeps_or_with_gaps_do_not_merge() {
     refused(&m(&[&f3, &three], &[]), "shard");
     refused(&m(&[&f3, &f3], &[]), "both shard 0/2");
     refused(&m(&[&f3], &[]), "missing shard(s) 1/2");
+    // --out one of the shards: refused, the shard kept.
+    let before = files(&f3);
+    let into_shard = ["sweep", "merge", &s(&f3), &s(&f3b), "--out", &s(&f3)];
+    refused(&capsim(&into_shard), "is the shard");
+    assert_eq!(files(&f3), before, "the shard was replaced");
+    // A manifest that is not text is not a capsim manifest: bad input.
+    let garbled = d.join("garbled-1");
+    std::fs::create_dir_all(&garbled).unwrap();
+    std::fs::write(garbled.join("manifest.json"), b"{\"x\": \"\xfe\"}").unwrap();
+    refused(&m(&[&f3, &garbled], &[]), "not UTF-8");
     // A shard whose manifest does not match its rows (edited, cut short).
     let cut = d.join("cut-1");
     std::fs::create_dir_all(&cut).unwrap();

@@ -226,10 +226,17 @@ pub fn read_manifest(dir: &Path) -> Result<Option<Manifest>, StudyError> {
         return Ok(None);
     }
     let mut text = String::new();
-    open_regular(&path)?
-        .take(MAX_MANIFEST_BYTES + 1)
-        .read_to_string(&mut text)
-        .map_err(io(&path))?;
+    let read = open_regular(&path)?.take(MAX_MANIFEST_BYTES + 1).read_to_string(&mut text);
+    match read {
+        // Bytes that are not text: not a manifest capsim wrote.
+        Err(e) if e.kind() == std::io::ErrorKind::InvalidData => {
+            return Err(StudyError::Input(format!(
+                "{}: not a capsim manifest (not UTF-8 text); remove it, or give the directory a sweep wrote",
+                path.display()
+            )));
+        }
+        r => r.map_err(io(&path))?,
+    };
     if text.len() as u64 > MAX_MANIFEST_BYTES {
         return Err(StudyError::Input(format!(
             "{}: larger than {} MiB, not a capsim manifest",
@@ -301,6 +308,16 @@ pub fn merge_shards(
     }
     if out.exists() && !out.is_dir() {
         return Err(input(format!("--out {}: is a file; give a directory", out.display())));
+    }
+    // The merge replaces --out whole: not one of the shards it reads.
+    if let Ok(o) = fs::canonicalize(out)
+        && let Some(d) = dirs.iter().find(|d| fs::canonicalize(d).is_ok_and(|d| d == o))
+    {
+        return Err(input(format!(
+            "--out {}: is the shard {} it reads, which the merge would replace; give another --out",
+            out.display(),
+            d.display()
+        )));
     }
     let manifests = shard_manifests(dirs)?;
     let m0 = manifests[0].1.clone();

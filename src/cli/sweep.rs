@@ -318,7 +318,8 @@ fn merge_cmd(dirs: &[PathBuf], out: &Path, allow_gaps: bool) -> Result<ExitCode,
     staging.commit(out)?;
     let gaps =
         if m.missing > 0 { format!(", {} points missing", m.missing) } else { String::new() };
-    println!("merged {} shards ({} points{gaps}) -> {}", m.shards, m.points, out.display());
+    let shards = if m.shards == 1 { "shard" } else { "shards" };
+    println!("merged {} {shards} ({} points{gaps}) -> {}", m.shards, m.points, out.display());
     Ok(ExitCode::SUCCESS)
 }
 
