@@ -68,6 +68,16 @@ fn basins_cli_validates_and_writes() {
         assert_eq!(r.status.code(), Some(2), "{a:?}");
         assert!(String::from_utf8_lossy(&r.stderr).contains("--grid"), "{a:?}");
     }
+    // An override of what the grid sets at every cell would be lost: refused.
+    let grid = ["--grid", "theta_rad=0:1:2", "--grid", "theta_dot_rad_s=0:1:2"];
+    for set in ["initial.theta_rad=5", "initial.theta_dot_rad_s=1"] {
+        let mut a = vec!["basins", "paper-fig3", "--out", o, "--set", set];
+        a.extend(grid);
+        let r = capsim(&a);
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert_eq!(r.status.code(), Some(2), "{a:?}: {err}");
+        assert!(err.contains(&format!("--set {set}: the grid sets")), "{err}");
+    }
     let r = capsim(&[
         "basins",
         "paper-fig3",

@@ -593,7 +593,7 @@ fn run_sweep<'py>(
                 return Err(input_error(
                     py,
                     format!(
-                        "period_tol = {}: must be a number > 0 and <= 1 (e.g. 1e-6)",
+                        "period_tol = {}: must be a number from 1e-300 to 1 (e.g. 1e-6)",
                         shown(&t)
                     ),
                 ));

@@ -258,9 +258,10 @@ pub fn bounded(v: f64) -> bool {
 /// What [`bounded`] asks for, for messages.
 pub const BOUNDED: &str = "within ±1e12 (finite) and, unless 0, at least 1e-300 in size";
 
-/// Whether a period tolerance is valid: a number in (0, 1].
+/// Whether a period tolerance is valid: a number in [1e-300, 1] (as every
+/// number of a scene: a subnormal one carries a few bits).
 pub fn valid_period_tol(x: f64) -> bool {
-    x.is_finite() && x > 0.0 && x <= 1.0
+    (crate::scene::load::MIN_MAGNITUDE..=1.0).contains(&x)
 }
 
 /// The linear point indices of shard `i` of `n` over `points` points (the

@@ -78,6 +78,15 @@ pub fn basins_cmd(a: BasinsArgs) -> Result<ExitCode, CliError> {
             "give --grid theta_rad=FROM:TO:N and --grid theta_dot_rad_s=FROM:TO:M",
         ));
     };
+    // The grid sets both at every cell: an override of either would be lost.
+    for s in &a.set {
+        let key = s.split_once('=').map_or(s.as_str(), |(k, _)| k).trim();
+        if let Some(k) = KEYS.iter().find(|k| key == format!("initial.{k}")) {
+            return Err(CliError::usage(format!(
+                "--set {s}: the grid sets initial.{k} at every cell (--grid {k}=FROM:TO:N); drop this --set"
+            )));
+        }
+    }
     require((1..=100_000).contains(&a.transient), "--transient", a.transient, "1 to 100000")?;
     require((2..=10_000).contains(&a.record), "--record", a.record, "2 to 10000")?;
     require(a.threads <= 1024, "--threads", a.threads, "0 (all cores) to 1024")?;

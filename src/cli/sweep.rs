@@ -137,6 +137,24 @@ fn plan(a: &SweepArgs, scene: &str) -> Result<Plan, CliError> {
         .ok_or_else(|| CliError::usage("give --param (the scene has no [sweep] table)"))?;
     let d = defaults.as_ref().map(|d| ((d.from, d.to), d.steps));
     let ((from, to), steps) = axis(("--range", "--steps"), a.range.as_ref(), a.steps.as_ref(), d)?;
+    let first = if a.param.is_some() { "--param" } else { "the scene's [sweep] param" };
+    let swept = [(first, Some(param.as_str())), ("--param2", a.param2.as_deref())];
+    for (flag, key) in swept.iter().filter_map(|(f, k)| k.map(|k| (*f, k))) {
+        let parts: Vec<&str> = key.trim().split('.').collect();
+        if parts.len() != 2 || parts.iter().any(|p| p.is_empty()) {
+            return Err(CliError::usage(format!(
+                "{flag} {key:?}: give the swept key as SECTION.KEY, e.g. params.rho"
+            )));
+        }
+        // The sweep sets it at every point: an override would be lost.
+        let set =
+            a.set.iter().find(|s| s.split_once('=').is_some_and(|(k, _)| k.trim() == key.trim()));
+        if let Some(s) = set {
+            return Err(CliError::usage(format!(
+                "--set {s}: {flag} {key} sets it at every point; drop this --set"
+            )));
+        }
+    }
     if a.param2.as_deref().is_some_and(|q| q.trim() == param.trim()) {
         return Err(CliError::usage(format!(
             "--param2 {param}: the same key as --param; give a second, different key"

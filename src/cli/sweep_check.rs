@@ -46,12 +46,12 @@ pub fn range(flag: &str, s: &str) -> Result<(f64, f64), CliError> {
     Ok((a, b))
 }
 
-/// A finite number in (0, 1].
+/// A finite number in [1e-300, 1].
 pub fn period_tol(text: &str) -> Result<f64, CliError> {
     match text.trim().parse::<f64>() {
         Ok(x) if capsim::analysis::sweep::valid_period_tol(x) => Ok(x),
         _ => Err(CliError::usage(format!(
-            "--period-tol {text}: must be a number > 0 and <= 1 (dimensionless, e.g. 1e-6)"
+            "--period-tol {text}: must be a number from 1e-300 to 1 (dimensionless, e.g. 1e-6)"
         ))),
     }
 }
