@@ -226,3 +226,21 @@ fn control_errors_name_their_own_key() {
     let e = err_of(&scene("0.59", "0.3", tiny), &[]);
     assert!(e.starts_with("FILE:5:1:") && e.contains("too short"), "{e}");
 }
+
+/// A [sweep] table's range is checked with the file, where it is written.
+#[test]
+fn a_sweep_range_that_is_not_finite_is_refused_with_its_line() {
+    for (k, v) in [("to", "inf"), ("from", "nan"), ("to", "-inf")] {
+        let (from, to) = if k == "from" { (v, "1.0") } else { ("0.5", v) };
+        let body = format!(
+            "name = \"t\"\n[params]\nrho = 0.9\n[sweep]\nparam = \"params.rho\"\nfrom = {from}\nto = {to}\nsteps = 3\n"
+        );
+        let e = err_of(&body, &[]);
+        let line = if k == "from" { 6 } else { 7 };
+        assert!(e.starts_with(&format!("FILE:{line}:1:")), "{e}");
+        assert!(
+            e.contains(&format!("`sweep.{k}`")) && e.contains("must be a finite number"),
+            "{e}"
+        );
+    }
+}

@@ -512,6 +512,8 @@ pub fn compile(f: &SceneFile) -> Result<Model, Invalid> {
             ));
         }
         Some(w) => {
+            check("sweep.from", w.from, true, "must be a finite number")?;
+            check("sweep.to", w.to, true, "must be a finite number")?;
             Some(SweepDefaults { param: w.param.clone(), from: w.from, to: w.to, steps: w.steps })
         }
         None => None,
