@@ -116,8 +116,12 @@ pub fn check_cost(model: &Model, engine: Engine) -> Result<(), StudyError> {
     }
     let tau = model.duration_tau();
     if tau > MAX_ODE_TAU {
+        let period = match model.input() {
+            crate::control::Input::Harmonic => "raise params.omega",
+            crate::control::Input::Tracking(_) => "shorten control.t_s (t7 is the period)",
+        };
         return Err(input(format!(
-            "{:.6e} s of robot time is {tau:.3e} τ (ω_n t) of integration (about {}); the limit is {MAX_ODE_TAU:e} τ: shorten the run (run.duration_s, run.duration_periods or a study's periods), or raise params.omega if the forcing period is what makes it long",
+            "{:.6e} s of robot time is {tau:.3e} τ (ω_n t) of integration (about {}); the limit is {MAX_ODE_TAU:e} τ: shorten the run (run.duration_s, run.duration_periods or a study's periods), or {period} if the forcing period is what makes it long",
             model.duration_s(),
             hours(tau / ODE_TAU_PER_S)
         )));

@@ -481,6 +481,13 @@ pub fn sweep_cmd(a: SweepArgs) -> Result<ExitCode, CliError> {
         return Ok(ExitCode::from(c));
     }
     println!("{} points ({} ok) -> {}", written.points, written.ok, p.out.display());
+    if written.ok == 0 && written.points > 0 {
+        // Data, not a failure (a region of lift-off is a result), but worth
+        // saying: the figures have nothing to draw.
+        eprintln!(
+            "warning: no point reached a steady state; the outcome column of sweep.csv says why (lift-off or error)"
+        );
+    }
     Ok(ExitCode::SUCCESS)
 }
 
