@@ -29,7 +29,7 @@ pub enum ContError {
     #[error("the input has no period (omega = 0): there is no stroboscopic map")]
     NoPeriod,
     /// The map failed at this parameter value.
-    #[error("at {value}: {source}")]
+    #[error("at the parameter value {}: {source}", crate::error::num(*value))]
     Flow {
         /// Parameter value.
         value: f64,
@@ -38,7 +38,7 @@ pub enum ContError {
     },
     /// The integration asked for would not end in a bounded time
     /// ([`crate::plan::check_cost`]: a tiny forcing frequency, a long transient).
-    #[error("at {}: {message}", crate::error::num(*value))]
+    #[error("at the parameter value {}: {message}", crate::error::num(*value))]
     TooLong {
         /// Parameter value.
         value: f64,
@@ -46,13 +46,13 @@ pub enum ContError {
         message: String,
     },
     /// Newton did not converge.
-    #[error("Newton did not converge at {value}")]
+    #[error("Newton did not converge at the parameter value {}", crate::error::num(*value))]
     NoConvergence {
         /// Parameter value.
         value: f64,
     },
     /// A singular Newton matrix (a multiplier at +1 without a fold).
-    #[error("singular Newton matrix at {value}")]
+    #[error("singular Newton matrix at the parameter value {}", crate::error::num(*value))]
     Singular {
         /// Parameter value.
         value: f64,
