@@ -50,10 +50,14 @@ fn parse_grid(s: &str) -> Result<(usize, Axis), CliError> {
         return Err(usage("takes KEY=FROM:TO:N"));
     };
     use super::sweep_check::{BOUNDED, bounded};
-    let num = |v: &str| v.trim().parse::<f64>().ok().filter(|x| bounded(*x));
-    let (Some(a), Some(b)) = (num(a), num(b)) else {
-        return Err(usage(&format!("FROM and TO must be {BOUNDED}")));
+    let num = |v: &str| match v.trim().parse::<f64>() {
+        Ok(x) if bounded(x) => Ok(x),
+        Ok(_) => Err(usage(&format!("FROM and TO must be {BOUNDED}"))),
+        Err(_) => {
+            Err(usage(&format!("`{}` is not a number (FROM:TO:N, e.g. -1.5:1.5:40)", v.trim())))
+        }
     };
+    let (a, b) = (num(a)?, num(b)?);
     let n: usize =
         n.trim().parse().map_err(|_| usage("N must be a whole number from 1 to 1000"))?;
     if !(1..=1000).contains(&n) {
