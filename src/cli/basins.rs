@@ -53,6 +53,7 @@ fn parse_grid(s: &str) -> Result<(usize, Axis), CliError> {
     let num = |v: &str| match v.trim().parse::<f64>() {
         Ok(x) if bounded(x) => Ok(x),
         Ok(_) => Err(usage(&format!("FROM and TO must be {BOUNDED}"))),
+        Err(_) if v.trim().is_empty() => Err(usage("FROM and TO must be numbers, not empty")),
         Err(_) => {
             Err(usage(&format!("`{}` is not a number (FROM:TO:N, e.g. -1.5:1.5:40)", v.trim())))
         }
