@@ -44,7 +44,9 @@ pub fn ode_solver(repeats: usize, sets: &[String]) -> Result<String, StudyError>
     let evals = info.stats.rhs_evals as f64;
     let _ = writeln!(
         out,
-        "ode solver, paper-fig6-rho0.9, {periods} periods, rtol {:e} (median of {repeats}):\n  {:.3} ms (min {:.3}, max {:.3}); {} RHS evals, {} steps, {} switches; {:.1} M RHS evals/s",
+        "ode solver, paper-fig6-rho0.9, {} periods, rtol {:e} (median of {repeats}):\n  {:.3} ms (min {:.3}, max {:.3}); {} RHS evals, {} steps, {} switches; {:.1} M RHS evals/s",
+        // Six decimals at most: 100, or 0.572459 for a run of 0.37 s.
+        crate::error::num((periods * 1e6).round() / 1e6),
         model.ode().rtol,
         med * 1e3,
         lo * 1e3,
@@ -80,7 +82,8 @@ pub fn rapier_steps(repeats: usize, sets: &[String]) -> Result<String, StudyErro
         let _ = crate::rigid::run(&model);
     });
     Ok(format!(
-        "rapier, paper-fig6-rho0.9, {duration_s} s at dt = {:e} s, {} substep(s) (median of {repeats}):\n  {:.3} s (min {:.3}, max {:.3}); {:.0} steps/s; real-time factor {:.1}\n",
+        "rapier, paper-fig6-rho0.9, {} s at dt = {:e} s, {} substep(s) (median of {repeats}):\n  {:.3} s (min {:.3}, max {:.3}); {:.0} steps/s; real-time factor {:.1}\n",
+        crate::error::num((duration_s * 1e6).round() / 1e6),
         model.engine().dt_s,
         model.engine().substeps,
         med,

@@ -349,7 +349,17 @@ fn a_sweep_does_not_replace_what_a_run_wrote_into_its_out_meanwhile() {
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
-    std::thread::sleep(std::time::Duration::from_millis(1000));
+    // Once the sweep has staged (its lock taken, its checks of --out done).
+    let staged = || {
+        std::fs::read_dir(&d)
+            .unwrap()
+            .any(|e| e.unwrap().file_name().to_string_lossy().starts_with(".out.tmp-"))
+    };
+    let start = std::time::Instant::now();
+    while !staged() {
+        assert!(start.elapsed().as_secs() < 60, "the sweep did not start");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
     let run = ["run", "paper-fig6-rho0.9", "-q", "--set", "run.duration_periods=2", "--out"];
     ok(&capsim(&[&run[..], &[&s(&out)]].concat()));
     let trace = std::fs::read(out.join("ode/trace.csv")).unwrap();
@@ -370,4 +380,22 @@ fn a_sweep_does_not_replace_what_a_run_wrote_into_its_out_meanwhile() {
 fn sweep_pid(err: &str) -> String {
     let at = err.find(".sweep-").expect("the set-aside directory is named") + ".sweep-".len();
     err[at..].chars().take_while(char::is_ascii_digit).collect()
+}
+
+/// A sweep into a directory whose lock another command holds is refused as
+/// busy (not "holds .capsim.lock"); a lock file a killed command left is
+/// taken over, and the sweep replaces the directory.
+#[test]
+fn a_sweep_respects_a_live_directory_lock_and_takes_over_a_dead_one() {
+    let d = tmp("sweep-lock");
+    let out = d.join("out");
+    ok(&capsim(&[&SMALL[..], &["--out", &s(&out)]].concat()));
+    let lock = std::fs::File::create(out.join(".capsim.lock")).unwrap();
+    lock.try_lock().unwrap();
+    let o = capsim(&[&SMALL[..], &["--out", &s(&out)]].concat());
+    refused(&o, "another capsim run is writing here");
+    drop(lock);
+    ok(&capsim(&[&SMALL[..], &["--out", &s(&out)]].concat()));
+    assert!(!out.join(".capsim.lock").exists(), "the dead lock file stayed");
+    let _ = std::fs::remove_dir_all(&d);
 }

@@ -50,8 +50,24 @@ pub struct Located {
 
 /// Bisect every change of `feature` between neighbours to `tol` in the parameter.
 pub fn locate(spec: &SweepSpec, points: &[SweepPoint], feature: Feature, tol: f64) -> Vec<Located> {
+    locate_until(spec, points, feature, tol, &std::sync::atomic::AtomicBool::new(false))
+}
+
+/// [`locate`], stopped once `cancel` is set (a signal): what it returns
+/// then is incomplete, and the caller drops it.
+pub fn locate_until(
+    spec: &SweepSpec,
+    points: &[SweepPoint],
+    feature: Feature,
+    tol: f64,
+    cancel: &std::sync::atomic::AtomicBool,
+) -> Vec<Located> {
+    let stopped = || cancel.load(std::sync::atomic::Ordering::Relaxed);
     let mut out = vec![];
     for w in points.windows(2) {
+        if stopped() {
+            break;
+        }
         if w[1].index != w[0].index + 1 {
             continue;
         }
@@ -64,10 +80,10 @@ pub fn locate(spec: &SweepSpec, points: &[SweepPoint], feature: Feature, tol: f6
         }
         let (mut lo, mut hi) = (w[0].value, w[1].value);
         let mut n = 0;
-        while (hi - lo).abs() > tol && n < 60 {
+        while (hi - lo).abs() > tol && n < 60 && !stopped() {
             let mid = 0.5 * (lo + hi);
             n += 1;
-            match state(feature, &spec.eval(mid)) {
+            match state(feature, &spec.eval_point_until(mid, None, cancel)) {
                 Some(s) if s == sa => lo = mid,
                 _ => hi = mid,
             }

@@ -307,7 +307,11 @@ fn eval_all(
                 return None;
             }
             let (value, value2) = spec.coords(i);
-            let section = spec.eval_point(value, value2);
+            let section = spec.eval_point_until(value, value2, cancel);
+            // Cut short by the signal: left out, as in `run_ordered`.
+            if cancel.load(Ordering::Relaxed) {
+                return None;
+            }
             on_done();
             Some(SweepPoint { index: i, value, value2, section })
         })

@@ -81,9 +81,14 @@ impl Staging {
             if !dir.is_dir() {
                 continue;
             }
-            let foreign =
-                crate::trace::run_dir::foreign_entries(&dir, |n| SWEEP_FILES.contains(&n))
-                    .map_err(io(&dir))?;
+            // A lock file is no one's data: a live one means another command
+            // writes there now (a dead one is taken over at the commit).
+            let lock = crate::trace::run_dir::LOCK_NAME;
+            if dir.join(lock).is_file() {
+                drop(crate::trace::run_dir::DirLock::take(&dir).map_err(StudyError::Output)?);
+            }
+            let ours = |n: &str| SWEEP_FILES.contains(&n) || n == lock;
+            let foreign = crate::trace::run_dir::foreign_entries(&dir, ours).map_err(io(&dir))?;
             if !foreign.is_empty() {
                 return Err(StudyError::Input(format!(
                     "--out {}: {}holds {}, which a sweep does not write, and a sweep replaces the \
@@ -144,48 +149,89 @@ impl Staging {
     /// Move the staging directory to `to`, replacing what was there: only
     /// an earlier sweep's files. Another capsim command (`run`, `plot`) may
     /// have written into `to` while the sweep ran: under that directory's
-    /// own lock, as those commands take it, `to` is looked at again, and if
-    /// it is busy or holds what a sweep does not write, nothing there is
-    /// replaced and the results are set aside beside it (the error says
-    /// where).
+    /// own lock, as those commands take it, `to` is looked at again. If it
+    /// is busy or holds what a sweep does not write, or the move fails,
+    /// nothing there is replaced and the results are set aside beside it
+    /// (the error says where): a commit never loses the computed points.
     pub fn commit(self, to: &Path) -> Result<(), StudyError> {
+        use crate::trace::run_dir::{DirLock, LOCK_NAME, foreign_entries};
         if !to.exists() {
-            return fs::rename(&self.tmp, to).map_err(io(to));
+            return match fs::rename(&self.tmp, to) {
+                Ok(()) => Ok(()),
+                Err(e) => self.set_aside(to, format!("the results cannot be moved there ({e})")),
+            };
         }
-        let _held = match crate::trace::run_dir::DirLock::take(to) {
+        let held = match DirLock::take(to) {
             Ok(lock) => lock,
             Err(OutputError::Busy { .. }) => {
                 return self.set_aside(to, "another capsim command is writing in it".into());
             }
-            Err(e) => return Err(e.into()),
+            Err(e) => return self.set_aside(to, format!("its lock cannot be taken ({e})")),
         };
-        let ours = |n: &str| SWEEP_FILES.contains(&n) || n == crate::trace::run_dir::LOCK_NAME;
-        let foreign = crate::trace::run_dir::foreign_entries(to, ours).map_err(io(to))?;
-        if !foreign.is_empty() {
-            let what = format!("it now holds {}, which a sweep does not write", foreign.join(", "));
-            return self.set_aside(to, what);
+        let ours = |n: &str| SWEEP_FILES.contains(&n) || n == LOCK_NAME;
+        match foreign_entries(to, ours) {
+            Ok(f) if f.is_empty() => {}
+            Ok(f) => {
+                drop(held);
+                let what = format!("it now holds {}, which a sweep does not write", f.join(", "));
+                return self.set_aside(to, what);
+            }
+            Err(e) => {
+                drop(held);
+                return self.set_aside(to, format!("it cannot be read ({e})"));
+            }
         }
         let old = sibling(to, &format!("old-{}", std::process::id()))?;
         if old.exists() {
             fs::remove_dir_all(&old).map_err(io(&old))?;
         }
-        fs::rename(to, &old).map_err(io(to))?;
-        fs::rename(&self.tmp, to).map_err(io(to))?;
+        if let Err(e) = fs::rename(to, &old) {
+            drop(held);
+            return self.set_aside(to, format!("it cannot be moved aside ({e})"));
+        }
+        if let Err(e) = fs::rename(&self.tmp, to) {
+            // The earlier results go back where they were.
+            let back = fs::rename(&old, to);
+            drop(held);
+            let why = match back {
+                Ok(()) => format!("the results cannot be moved there ({e})"),
+                Err(b) => format!(
+                    "the results cannot be moved there ({e}), and the earlier ones are in {} ({b})",
+                    old.display()
+                ),
+            };
+            return self.set_aside(to, why);
+        }
+        // The lock file went with the earlier directory, which goes now.
+        held.moved();
         fs::remove_dir_all(&old).map_err(io(&old))?;
         Ok(())
     }
 
-    /// The results moved to `TO.sweep-PID` instead of `to` (`why` says what
-    /// was found there), as an error.
-    fn set_aside(self, to: &Path, why: String) -> Result<(), StudyError> {
-        let mut aside = to.as_os_str().to_owned();
-        aside.push(format!(".sweep-{}", std::process::id()));
-        let aside = PathBuf::from(aside);
-        fs::rename(&self.tmp, &aside).map_err(io(&aside))?;
+    /// The results moved to `TO.sweep-PID` (or `TO.sweep-PID.N`, the first
+    /// that is free) instead of `to` (`why` says what was found there), as
+    /// an error; if even that fails, they stay where they were staged.
+    fn set_aside(mut self, to: &Path, why: String) -> Result<(), StudyError> {
+        let named = |n: usize| {
+            let mut aside = to.as_os_str().to_owned();
+            aside.push(format!(".sweep-{}", std::process::id()));
+            if n > 0 {
+                aside.push(format!(".{n}"));
+            }
+            PathBuf::from(aside)
+        };
+        let aside = (0..1000).map(named).find(|p| !p.exists()).unwrap_or_else(|| named(0));
+        let kept = match fs::rename(&self.tmp, &aside) {
+            Ok(()) => aside,
+            Err(_) => {
+                // Not removed on drop: the points are worth more than the mess.
+                std::mem::take(&mut self.tmp)
+            }
+        };
         Err(StudyError::Input(format!(
-            "--out {}: {why} (written while the sweep ran); nothing there was replaced, and the sweep's results are in {}: move them where you want them",
+            "--out {}: {why}; nothing there was replaced, and the sweep's results are in {}: move them where you want them",
             to.display(),
-            aside.display()
+            kept.display()
         )))
     }
 }

@@ -62,6 +62,11 @@ pub fn prepare(flag: &str, out: &Path) -> Result<Output, CliError> {
     let mut guard = Output { lock: None, made };
     check_dir(flag, out)?;
     guard.lock = Some(lock(out)?);
+    if let Some(dir) = &guard.made {
+        // After the lock file: a signal removes that, then the directory if
+        // it is still empty.
+        interrupt::hold().push(dir.clone());
+    }
     Ok(guard)
 }
 

@@ -5,7 +5,7 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use clap::{Args, Subcommand};
 
-use capsim::analysis::locate::{Feature, locate};
+use capsim::analysis::locate::{Feature, locate_until};
 use capsim::analysis::poincare::SectionSettings;
 use capsim::analysis::sweep::{self, Manifest, SweepPoint, SweepSpec, linspace};
 use capsim::analysis::sweep_read::CheckedPoints;
@@ -127,6 +127,12 @@ fn axis(
     Ok((r, n))
 }
 
+/// A dotted key as `--set` reads it (each part trimmed): `params . rho`
+/// is `params.rho`.
+pub(super) fn dotted(key: &str) -> String {
+    key.split('.').map(str::trim).collect::<Vec<_>>().join(".")
+}
+
 fn plan(a: &SweepArgs, scene: &str) -> Result<Plan, CliError> {
     let base = capsim::scene::load(scene, &a.set)?;
     let defaults = base.sweep();
@@ -148,7 +154,7 @@ fn plan(a: &SweepArgs, scene: &str) -> Result<Plan, CliError> {
         }
         // The sweep sets it at every point: an override would be lost.
         let set =
-            a.set.iter().find(|s| s.split_once('=').is_some_and(|(k, _)| k.trim() == key.trim()));
+            a.set.iter().find(|s| s.split_once('=').is_some_and(|(k, _)| dotted(k) == dotted(key)));
         if let Some(s) = set {
             return Err(CliError::usage(format!(
                 "--set {s}: {flag} {key} sets it at every point; drop this --set"
@@ -436,16 +442,19 @@ pub fn sweep_cmd(a: SweepArgs) -> Result<ExitCode, CliError> {
     let n_wanted = p.indices.len();
     p.manifest.done = written.points;
     p.manifest.complete = written.points == n_wanted;
-    let interrupted = match code.load(Ordering::Relaxed) {
+    // Read again at each step below: a signal may come at any of them.
+    let signalled = || match code.load(Ordering::Relaxed) {
         0 if cancel.load(Ordering::Relaxed) => Some(130u8),
         0 => None,
         // One of the codes `signals` registers: 130, 143 or 129.
         c => Some(c as u8),
     };
 
-    // --locate computes more points: not after a signal.
-    let located = if p.manifest.complete && interrupted.is_none() && !a.locate.is_empty() {
-        Some(located_csv(&p.spec, points, &a.locate, &p.manifest.param)?)
+    // --locate computes more points: not after a signal, and what a signal
+    // cut short is dropped.
+    let located = if p.manifest.complete && signalled().is_none() && !a.locate.is_empty() {
+        let l = located_csv(&p.spec, points, &a.locate, &p.manifest.param, &cancel)?;
+        signalled().is_none().then_some(l)
     } else {
         None
     };
@@ -457,7 +466,14 @@ pub fn sweep_cmd(a: SweepArgs) -> Result<ExitCode, CliError> {
     let partial = partial_path(&p.out);
     let dest =
         if !p.manifest.complete && earlier_complete { partial.clone() } else { p.out.clone() };
-    staging.commit(&dest)?;
+    let committed = staging.commit(&dest);
+    let interrupted = signalled();
+    if let (Err(e), Some(c)) = (&committed, interrupted) {
+        // Set aside (the error says where): the signal's code still ends it.
+        eprintln!("error: {e}");
+        return Ok(ExitCode::from(c));
+    }
+    committed?;
     if dest == p.out && partial.is_dir() {
         std::fs::remove_dir_all(&partial)
             .map_err(|source| OutputError::Io { path: partial.clone(), source })?;
@@ -466,7 +482,8 @@ pub fn sweep_cmd(a: SweepArgs) -> Result<ExitCode, CliError> {
     // done before it came (the results are then complete, and say so).
     if let Some(c) = interrupted {
         if p.manifest.complete {
-            let skipped = if a.locate.is_empty() { "" } else { " (--locate not run)" };
+            let skipped =
+                if located.is_none() && !a.locate.is_empty() { " (--locate not run)" } else { "" };
             eprintln!(
                 "interrupted after the last point: all {n_wanted} points are in {}{skipped}",
                 dest.display()
@@ -485,7 +502,7 @@ pub fn sweep_cmd(a: SweepArgs) -> Result<ExitCode, CliError> {
         // Data, not a failure (a region of lift-off is a result), but worth
         // saying: the figures have nothing to draw.
         eprintln!(
-            "warning: no point reached a steady state; the outcome column of sweep.csv says why (lift-off or error)"
+            "warning: no point ran to its end; the outcome column of sweep.csv says why (lift-off or error)"
         );
     }
     Ok(ExitCode::SUCCESS)
@@ -496,12 +513,13 @@ fn located_csv(
     points: &[SweepPoint],
     features: &[Feature],
     param: &str,
+    cancel: &AtomicBool,
 ) -> Result<Vec<u8>, CliError> {
     let mut w = csv::Writer::from_writer(vec![]);
     let enc = |e: csv::Error| OutputError::encode("located.csv")(e);
     w.write_record(["feature", "value", "lo", "hi", "from", "to", "evaluations"]).map_err(enc)?;
     for f in features {
-        for l in locate(spec, points, *f, 1e-4) {
+        for l in locate_until(spec, points, *f, 1e-4, cancel) {
             println!(
                 "{:?}: {param} = {:.5} ({} -> {}), bracket [{:.6}, {:.6}]",
                 l.feature, l.value, l.from, l.to, l.lo, l.hi

@@ -108,9 +108,13 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
             "a duration in seconds > 0 (at most 1e12)",
         )?;
     }
-    // Every case's overrides checked before the output is touched.
+    // Every case's overrides, and the convergence study's scene, checked
+    // before the output is touched.
     for c in &selected {
         validate::load_case(c).map_err(in_case(c, a.all))?;
+    }
+    if let Some(name) = &a.convergence {
+        capsim::scene::load(name, &[format!("run.duration_s={}", a.convergence_duration_s)])?;
     }
     if let Some(path) = &a.report {
         super::output::check_file("--report", path)?;

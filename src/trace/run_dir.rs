@@ -31,6 +31,9 @@ pub struct RunDir {
 pub struct DirLock {
     path: PathBuf,
     file: fs::File,
+    /// Whether dropping it removes its file (not once the file has moved
+    /// with its directory, see [`DirLock::moved`]).
+    remove: bool,
 }
 
 impl DirLock {
@@ -47,7 +50,14 @@ impl DirLock {
         if file.try_lock().is_err() {
             return Err(OutputError::Busy { path: dir.to_path_buf() });
         }
-        Ok(DirLock { path, file })
+        Ok(DirLock { path, file, remove: true })
+    }
+
+    /// The locked directory was renamed (its lock file with it): dropped,
+    /// the lock only unlocks, so that it does not remove the lock file of
+    /// whatever is at the old path now.
+    pub fn moved(mut self) {
+        self.remove = false;
     }
 
     /// The lock file (for a signal handler to remove).
@@ -58,7 +68,9 @@ impl DirLock {
 
 impl Drop for DirLock {
     fn drop(&mut self) {
-        let _ = fs::remove_file(&self.path);
+        if self.remove {
+            let _ = fs::remove_file(&self.path);
+        }
         let _ = self.file.unlock();
     }
 }
