@@ -58,6 +58,9 @@ fn in_case(c: &Case, all: bool) -> impl Fn(capsim::study::StudyError) -> CliErro
         capsim::study::StudyError::Scene(s) if all => {
             CliError::usage(format!("case `{}`: {s}", c.name))
         }
+        capsim::study::StudyError::Input(s) if all => {
+            CliError::usage(format!("case `{}`: {s}", c.name))
+        }
         other => other.into(),
     }
 }
