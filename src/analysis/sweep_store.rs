@@ -236,6 +236,13 @@ impl Staging {
     }
 }
 
+/// What `dir` holds that a sweep does not write (a lock file aside): the
+/// names, as `foreign_entries` gives them.
+pub fn foreign_to_a_sweep(dir: &Path) -> std::io::Result<Vec<String>> {
+    let lock = crate::trace::run_dir::LOCK_NAME;
+    crate::trace::run_dir::foreign_entries(dir, |n| SWEEP_FILES.contains(&n) || n == lock)
+}
+
 /// Every file a sweep's directory can hold (`report::sweep`, `located.csv`).
 const SWEEP_FILES: [&str; 11] = [
     "manifest.json",

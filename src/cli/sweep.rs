@@ -475,8 +475,19 @@ pub fn sweep_cmd(a: SweepArgs) -> Result<ExitCode, CliError> {
     }
     committed?;
     if dest == p.out && partial.is_dir() {
-        std::fs::remove_dir_all(&partial)
-            .map_err(|source| OutputError::Io { path: partial.clone(), source })?;
+        // The points it held are in --out now; anything else in it is not
+        // ours to remove.
+        match capsim::analysis::sweep_store::foreign_to_a_sweep(&partial) {
+            Ok(f) if f.is_empty() => std::fs::remove_dir_all(&partial)
+                .map_err(|source| OutputError::Io { path: partial.clone(), source })?,
+            Ok(f) => eprintln!(
+                "warning: kept {}: it holds {}, which a sweep does not write (its points are in {})",
+                partial.display(),
+                f.join(", "),
+                p.out.display()
+            ),
+            Err(source) => return Err(OutputError::Io { path: partial.clone(), source }.into()),
+        }
     }
     // A signal ends the process with its code even when the last point was
     // done before it came (the results are then complete, and say so).
