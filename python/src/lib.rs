@@ -624,6 +624,17 @@ fn run_sweep<'py>(
     let param = param
         .or(defaults.map(|d| d.param.clone()))
         .ok_or_else(|| input_error(py, "give param= (the scene has no [sweep] table)".into()))?;
+    // The sweep sets it at every point: an override of it would be lost (as
+    // `capsim sweep` refuses it).
+    let dotted = |k: &str| k.split('.').map(str::trim).collect::<Vec<_>>().join(".");
+    if let Some(s) =
+        sets.iter().find(|s| s.split_once('=').is_some_and(|(k, _)| dotted(k) == dotted(&param)))
+    {
+        return Err(input_error(
+            py,
+            format!("set {s}: the sweep sets {param} at every point; drop it from set="),
+        ));
+    }
     let (from, to) = match range {
         Some(r) => r,
         None => defaults.map(|d| (d.from, d.to)).ok_or_else(|| {

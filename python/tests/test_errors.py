@@ -171,6 +171,7 @@ def test_costly_runs_are_refused_before_work_with_the_cli_message(cli, tmp_path)
         (dict(shard=(2**62, 2**62 + 1)), "need 0 <= I < N <= 4"),
         (dict(shard=(1, 100)), "need 0 <= I < N <= 4"),
         (dict(engine="both"), 'engine `both`: must be "ode" or "rapier"'),
+        (dict(set={"params.rho": 2}), "the sweep sets params.rho at every point"),
     ],
 )
 def test_sweep_arguments_are_checked_before_work(kwargs, needle):
