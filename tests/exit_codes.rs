@@ -273,3 +273,48 @@ fn a_closed_output_pipe_ends_the_process_without_a_panic() {
         assert_eq!(out.status.signal(), Some(libc::SIGPIPE), "{args:?}: {:?} {err}", out.status);
     }
 }
+
+/// A negative count is a value, refused by the flag's own check (not taken
+/// for an unknown flag).
+#[test]
+fn negative_counts_are_refused_as_values() {
+    for (args, needle) in [
+        (
+            &[
+                "continue",
+                "paper-fig3",
+                "--param",
+                "params.rho",
+                "--from",
+                "0.5",
+                "--to",
+                "0.6",
+                "--period",
+                "-1",
+                "--out",
+                "x",
+            ][..],
+            "invalid value '-1' for '--period",
+        ),
+        (
+            &[
+                "basins",
+                "paper-fig3",
+                "--grid",
+                "theta_rad=0:1:2",
+                "--grid",
+                "theta_dot_rad_s=0:1:2",
+                "--transient",
+                "-1",
+                "--out",
+                "x",
+            ],
+            "invalid value '-1' for '--transient",
+        ),
+        (&["sweep", "paper-fig3", "--shard", "-1/2", "--out", "x"], "--shard -1/2: I must be"),
+    ] {
+        let (code, err) = capsim(args);
+        assert_eq!(code, Some(2), "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+}

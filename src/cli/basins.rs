@@ -20,13 +20,13 @@ pub struct BasinsArgs {
     #[arg(long, value_name = "KEY=FROM:TO:N")]
     pub grid: Vec<String>,
     /// Forcing periods dropped before recording.
-    #[arg(long, default_value_t = 100, value_parser = super::error::whole_number::<usize>)]
+    #[arg(long, default_value_t = 100, allow_negative_numbers = true, value_parser = super::error::whole_number::<usize>)]
     pub transient: usize,
     /// Forcing periods recorded on the section.
-    #[arg(long, default_value_t = 32, value_parser = super::error::whole_number::<usize>)]
+    #[arg(long, default_value_t = 32, allow_negative_numbers = true, value_parser = super::error::whole_number::<usize>)]
     pub record: usize,
     /// Worker threads (0 = all cores); the result does not depend on it.
-    #[arg(long, default_value_t = 0, value_parser = super::error::whole_number::<usize>)]
+    #[arg(long, default_value_t = 0, allow_negative_numbers = true, value_parser = super::error::whole_number::<usize>)]
     pub threads: usize,
     #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
     pub set: Vec<String>,

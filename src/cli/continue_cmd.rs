@@ -31,13 +31,13 @@ pub struct ContinueArgs {
     #[arg(long, allow_negative_numbers = true, value_parser = super::error::number)]
     pub to: f64,
     /// Forcing periods per orbit (2 continues a period-doubled orbit).
-    #[arg(long, default_value_t = 1, value_parser = super::error::whole_number::<usize>)]
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true, value_parser = super::error::whole_number::<usize>)]
     pub period: usize,
     /// Forcing periods run from the scene's initial state before Newton (0: start Newton there).
-    #[arg(long, default_value_t = 300, value_parser = super::error::whole_number::<usize>)]
+    #[arg(long, default_value_t = 300, allow_negative_numbers = true, value_parser = super::error::whole_number::<usize>)]
     pub transient: usize,
     /// Brute-force sweep points drawn under the branch (0: none).
-    #[arg(long, default_value_t = 101, value_parser = super::error::whole_number::<usize>)]
+    #[arg(long, default_value_t = 101, allow_negative_numbers = true, value_parser = super::error::whole_number::<usize>)]
     pub sweep_steps: usize,
     #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
     pub set: Vec<String>,

@@ -76,9 +76,7 @@ pub fn no_period(scene: &str, needs: &str, alt: &str) -> CliError {
 /// A whole-number flag's value, with a message that says so ("abc" is not
 /// "an invalid digit"); each command checks the range it takes.
 pub fn whole_number<T: std::str::FromStr>(s: &str) -> Result<T, String> {
-    s.trim()
-        .parse::<T>()
-        .map_err(|_| "must be a whole number, digits only (`--help` gives its range)".to_string())
+    s.trim().parse::<T>().map_err(|_| "must be a whole number (digits only)".to_string())
 }
 
 /// A number flag's value (`nan` and `inf` pass here; each command says what

@@ -11,7 +11,7 @@ pub struct PlotArgs {
     #[command(flatten)]
     pub scene: SceneArgs,
     /// Forcing periods before the Poincaré points are marked (default: half the run).
-    #[arg(long, value_parser = super::error::whole_number::<usize>)]
+    #[arg(long, allow_negative_numbers = true, value_parser = super::error::whole_number::<usize>)]
     pub transient: Option<usize>,
 }
 

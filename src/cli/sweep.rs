@@ -85,7 +85,7 @@ pub struct SweepArgs {
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Run only slice I of N (0-based), e.g. 3/10, for job arrays.
-    #[arg(long, value_name = "I/N")]
+    #[arg(long, value_name = "I/N", allow_hyphen_values = true)]
     pub shard: Option<String>,
     /// Continue the sweep in --out: compute only the points it is missing.
     #[arg(long)]
