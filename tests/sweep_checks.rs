@@ -23,6 +23,8 @@ const BAD: &[(&[&str], &[&str])] = &[
     (&["--param", "a.b.c"], &["--param \"a.b.c\"", "SECTION.KEY"]),
     (&["--set", "params.rho=5"], &["--set params.rho=5", "[sweep] param params.rho sets it"]),
     (&["--param", "params.v", "--set", "params.v=1"], &["--set params.v=1", "--param params.v"]),
+    // Matched as --set reads the key (its parts trimmed).
+    (&["--set", "params . rho=5"], &["--set params . rho=5", "sets it at every point"]),
     (&["--period-tol", "nan"], &["--period-tol nan"]),
     (&["--period-tol", "0"], &["--period-tol 0"]),
     (&["--record", "0"], &["--record 0", "from 1 to 100000"]),

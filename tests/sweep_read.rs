@@ -7,16 +7,14 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::sync::atomic::AtomicBool;
 
-use capsim::analysis::poincare::SectionSettings;
 use capsim::analysis::sweep::{Manifest, SweepPoint, SweepSpec, linspace, run};
 use capsim::analysis::sweep_read::{
     PointReader, ReadError, check_earlier, read_points, read_points_any_order,
 };
 use capsim::analysis::sweep_stream::SweepWriter;
-use capsim::engine::Engine;
 
 mod common;
-use common::sweep::{SMALL, files, manifest, ok, s};
+use common::sweep::{SMALL, fig3_rho, files, manifest, ok, s};
 
 const BIN: &str = env!("CARGO_BIN_EXE_capsim");
 
@@ -51,10 +49,7 @@ fn streamed(dir: &Path) -> Result<Vec<SweepPoint>, String> {
 }
 
 fn sweep_spec(record: usize) -> SweepSpec {
-    let settings =
-        SectionSettings { transient_periods: 20, record_periods: record, ..Default::default() };
-    SweepSpec::new("paper-fig3", &[], "params.rho", linspace(-0.5, 3.0, 24), Engine::Ode, settings)
-        .unwrap()
+    fig3_rho(-0.5, 3.0, 24, 20, record)
 }
 
 /// A sweep with error rows (rho < 0) and `ok` rows of many section
@@ -72,17 +67,7 @@ fn the_streaming_reader_yields_the_whole_reads_points_in_order() {
     let mut some = points.clone();
     some.retain(|p| p.index % 3 != 1);
 
-    let map = SweepSpec::new(
-        "paper-fig3",
-        &[],
-        "params.rho",
-        linspace(0.5, 1.5, 3),
-        Engine::Ode,
-        SectionSettings { transient_periods: 20, record_periods: 4, ..Default::default() },
-    )
-    .unwrap()
-    .with_second("params.v", linspace(0.2, 2.0, 3))
-    .unwrap();
+    let map = fig3_rho(0.5, 1.5, 3, 20, 4).with_second("params.v", linspace(0.2, 2.0, 3)).unwrap();
     let map_points = run(&map, 0..9, 2, &never, &|| {});
 
     for (name, spec, pts) in

@@ -6,14 +6,12 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
-use capsim::analysis::poincare::SectionSettings;
 use capsim::analysis::sweep::{SweepPoint, SweepSpec, linspace, run, run_ordered};
 use capsim::analysis::sweep_stream::{SectionDots, SweepWriter};
-use capsim::engine::Engine;
 use capsim::report::sweep::{MapCells, SweepOutput, bifurcation_stride};
 
 mod common;
-use common::sweep::manifest;
+use common::sweep::{fig3_rho, manifest};
 
 const BIN: &str = env!("CARGO_BIN_EXE_capsim");
 
@@ -22,10 +20,6 @@ fn tmp(name: &str) -> PathBuf {
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
     d
-}
-
-fn settings(record: usize) -> SectionSettings {
-    SectionSettings { transient_periods: 20, record_periods: record, ..Default::default() }
 }
 
 /// The files of `points` streamed through a `SweepWriter` into `dir`, and
@@ -80,15 +74,7 @@ fn assert_streamed_as_rendered(dir: &Path, spec: &SweepSpec, points: &[SweepPoin
 fn streamed_files_are_the_in_memory_files_byte_for_byte() {
     let never = AtomicBool::new(false);
     let d = tmp("bytes");
-    let spec = SweepSpec::new(
-        "paper-fig3",
-        &[],
-        "params.rho",
-        linspace(-0.5, 3.0, 40),
-        Engine::Ode,
-        settings(60),
-    )
-    .unwrap();
+    let spec = fig3_rho(-0.5, 3.0, 40, 20, 60);
     let points = run(&spec, 0..40, 2, &never, &|| {});
     let rows: usize = points.iter().map(|p| p.section.points.len()).sum();
     assert!(bifurcation_stride(rows) > 1, "{rows} section points are all drawn");
@@ -99,17 +85,7 @@ fn streamed_files_are_the_in_memory_files_byte_for_byte() {
     assert_streamed_as_rendered(&d.join("partial"), &spec, &some);
     assert_streamed_as_rendered(&d.join("none"), &spec, &[]);
 
-    let map = SweepSpec::new(
-        "paper-fig3",
-        &[],
-        "params.rho",
-        linspace(0.5, 1.5, 4),
-        Engine::Ode,
-        settings(5),
-    )
-    .unwrap()
-    .with_second("params.v", linspace(0.2, 2.0, 3))
-    .unwrap();
+    let map = fig3_rho(0.5, 1.5, 4, 20, 5).with_second("params.v", linspace(0.2, 2.0, 3)).unwrap();
     let points = run(&map, 0..12, 2, &never, &|| {});
     assert_streamed_as_rendered(&d.join("map"), &map, &points);
     let _ = std::fs::remove_dir_all(&d);
@@ -120,11 +96,7 @@ fn streamed_files_are_the_in_memory_files_byte_for_byte() {
 /// unstarted, and every point computed was handed over.
 #[test]
 fn points_reach_the_sink_in_index_order_before_the_sweep_ends() {
-    let spec =
-        SweepSpec::new("paper-fig3", &[], "params.rho", linspace(0.5, 2.0, 200), Engine::Ode, {
-            SectionSettings { transient_periods: 2, record_periods: 2, ..Default::default() }
-        })
-        .unwrap();
+    let spec = fig3_rho(0.5, 2.0, 200, 2, 2);
     let cancel = AtomicBool::new(false);
     let computed = AtomicUsize::new(0);
     let idx: Vec<usize> = (0..200).collect();
@@ -156,15 +128,7 @@ fn points_reach_the_sink_in_index_order_before_the_sweep_ends() {
 fn a_sink_that_panics_does_not_leave_the_workers_waiting() {
     let (done, finished) = std::sync::mpsc::channel();
     std::thread::spawn(move || {
-        let spec = SweepSpec::new(
-            "paper-fig3",
-            &[],
-            "params.rho",
-            linspace(0.5, 2.0, 400),
-            Engine::Ode,
-            SectionSettings { transient_periods: 2, record_periods: 2, ..Default::default() },
-        )
-        .unwrap();
+        let spec = fig3_rho(0.5, 2.0, 400, 2, 2);
         let idx: Vec<usize> = (0..400).collect();
         let never = AtomicBool::new(false);
         let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {

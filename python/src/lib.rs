@@ -626,10 +626,7 @@ fn run_sweep<'py>(
         .ok_or_else(|| input_error(py, "give param= (the scene has no [sweep] table)".into()))?;
     // The sweep sets it at every point: an override of it would be lost (as
     // `capsim sweep` refuses it).
-    let dotted = |k: &str| k.split('.').map(str::trim).collect::<Vec<_>>().join(".");
-    if let Some(s) =
-        sets.iter().find(|s| s.split_once('=').is_some_and(|(k, _)| dotted(k) == dotted(&param)))
-    {
+    if let Some(s) = capsim::scene::Override::first_setting(&sets, &param) {
         return Err(input_error(
             py,
             format!("set {s}: the sweep sets {param} at every point; drop it from set="),

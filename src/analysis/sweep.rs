@@ -293,6 +293,18 @@ pub fn run(
     }
 }
 
+/// Point `i` of `spec`, or `None` when `cancel` was set before it started
+/// or while it ran: a point the signal cut short is left out, as one not
+/// started (`--resume` computes it).
+fn computed(spec: &SweepSpec, i: usize, cancel: &AtomicBool) -> Option<SweepPoint> {
+    if cancel.load(Ordering::Relaxed) {
+        return None;
+    }
+    let (value, value2) = spec.coords(i);
+    let section = spec.eval_point_until(value, value2, cancel);
+    (!cancel.load(Ordering::Relaxed)).then_some(SweepPoint { index: i, value, value2, section })
+}
+
 /// Every point on the current (rayon's global) pool, in index order.
 fn eval_all(
     spec: &SweepSpec,
@@ -303,17 +315,11 @@ fn eval_all(
     indices
         .par_iter()
         .filter_map(|&i| {
-            if cancel.load(Ordering::Relaxed) {
-                return None;
+            let point = computed(spec, i, cancel);
+            if point.is_some() {
+                on_done();
             }
-            let (value, value2) = spec.coords(i);
-            let section = spec.eval_point_until(value, value2, cancel);
-            // Cut short by the signal: left out, as in `run_ordered`.
-            if cancel.load(Ordering::Relaxed) {
-                return None;
-            }
-            on_done();
-            Some(SweepPoint { index: i, value, value2, section })
+            point
         })
         .collect()
 }
@@ -401,14 +407,7 @@ pub fn run_ordered(
                     order.wait_turn(pos);
                     // Every position taken is reported, computed or not, so
                     // that the writer never waits for one that will not come.
-                    let point = (!cancel.load(Ordering::Relaxed) && !order.stopped()).then(|| {
-                        let (value, value2) = spec.coords(i);
-                        let section = spec.eval_point_until(value, value2, cancel);
-                        SweepPoint { index: i, value, value2, section }
-                    });
-                    // A point the signal cut short is left out, as one not
-                    // started: `--resume` computes it.
-                    let point = point.filter(|_| !cancel.load(Ordering::Relaxed));
+                    let point = if order.stopped() { None } else { computed(spec, i, cancel) };
                     if point.is_some() {
                         on_done();
                     }

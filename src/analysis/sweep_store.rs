@@ -82,13 +82,11 @@ impl Staging {
                 continue;
             }
             // A lock file is no one's data: a live one means another command
-            // writes there now (a dead one is taken over at the commit).
-            let lock = crate::trace::run_dir::LOCK_NAME;
-            if dir.join(lock).is_file() {
+            // writes there now (a dead one is taken over).
+            if dir.join(crate::trace::run_dir::LOCK_NAME).is_file() {
                 drop(crate::trace::run_dir::DirLock::take(&dir).map_err(StudyError::Output)?);
             }
-            let ours = |n: &str| SWEEP_FILES.contains(&n) || n == lock;
-            let foreign = crate::trace::run_dir::foreign_entries(&dir, ours).map_err(io(&dir))?;
+            let foreign = foreign_to_a_sweep(&dir).map_err(io(&dir))?;
             if !foreign.is_empty() {
                 return Err(StudyError::Input(format!(
                     "--out {}: {}holds {}, which a sweep does not write, and a sweep replaces the \
@@ -154,57 +152,59 @@ impl Staging {
     /// nothing there is replaced and the results are set aside beside it
     /// (the error says where): a commit never loses the computed points.
     pub fn commit(self, to: &Path) -> Result<(), StudyError> {
-        use crate::trace::run_dir::{DirLock, LOCK_NAME, foreign_entries};
+        match self.replace(to) {
+            Ok(()) => Ok(()),
+            Err(why) => self.set_aside(to, why),
+        }
+    }
+
+    /// The staged directory moved to `to`, or why it cannot be (what was at
+    /// `to` is then there still).
+    fn replace(&self, to: &Path) -> Result<(), String> {
+        use crate::trace::run_dir::DirLock;
+        let cannot_move = |e| format!("the results cannot be moved there ({e})");
         if !to.exists() {
-            return match fs::rename(&self.tmp, to) {
-                Ok(()) => Ok(()),
-                Err(e) => self.set_aside(to, format!("the results cannot be moved there ({e})")),
-            };
+            return fs::rename(&self.tmp, to).map_err(cannot_move);
         }
         let held = match DirLock::take(to) {
             Ok(lock) => lock,
             Err(OutputError::Busy { .. }) => {
-                return self.set_aside(to, "another capsim command is writing in it".into());
+                return Err("another capsim command is writing in it".into());
             }
-            Err(e) => return self.set_aside(to, format!("its lock cannot be taken ({e})")),
+            Err(e) => return Err(format!("its lock cannot be taken ({e})")),
         };
-        let ours = |n: &str| SWEEP_FILES.contains(&n) || n == LOCK_NAME;
-        match foreign_entries(to, ours) {
-            Ok(f) if f.is_empty() => {}
-            Ok(f) => {
-                drop(held);
-                let what = format!("it now holds {}, which a sweep does not write", f.join(", "));
-                return self.set_aside(to, what);
-            }
-            Err(e) => {
-                drop(held);
-                return self.set_aside(to, format!("it cannot be read ({e})"));
-            }
+        let foreign = foreign_to_a_sweep(to).map_err(|e| format!("it cannot be read ({e})"))?;
+        if !foreign.is_empty() {
+            return Err(format!(
+                "it now holds {}, which a sweep does not write",
+                foreign.join(", ")
+            ));
         }
-        let old = sibling(to, &format!("old-{}", std::process::id()))?;
+        let old = sibling(to, &format!("old-{}", std::process::id())).map_err(|e| e.to_string())?;
         if old.exists() {
-            fs::remove_dir_all(&old).map_err(io(&old))?;
+            fs::remove_dir_all(&old)
+                .map_err(|e| format!("{} cannot be removed ({e})", old.display()))?;
         }
-        if let Err(e) = fs::rename(to, &old) {
-            drop(held);
-            return self.set_aside(to, format!("it cannot be moved aside ({e})"));
-        }
+        fs::rename(to, &old).map_err(|e| format!("it cannot be moved aside ({e})"))?;
         if let Err(e) = fs::rename(&self.tmp, to) {
-            // The earlier results go back where they were.
-            let back = fs::rename(&old, to);
-            drop(held);
-            let why = match back {
-                Ok(()) => format!("the results cannot be moved there ({e})"),
-                Err(b) => format!(
-                    "the results cannot be moved there ({e}), and the earlier ones are in {} ({b})",
-                    old.display()
-                ),
-            };
-            return self.set_aside(to, why);
+            // The earlier results go back where they were (their lock file
+            // with them, which the lock then removes).
+            return Err(match fs::rename(&old, to) {
+                Ok(()) => cannot_move(e),
+                Err(b) => {
+                    held.moved();
+                    format!(
+                        "{}, and the earlier ones are in {} ({b})",
+                        cannot_move(e),
+                        old.display()
+                    )
+                }
+            });
         }
-        // The lock file went with the earlier directory, which goes now.
+        // The lock file went with the earlier directory, which goes now (if
+        // that fails, the next sweep into `to` removes it: `remove_stale`).
         held.moved();
-        fs::remove_dir_all(&old).map_err(io(&old))?;
+        let _ = fs::remove_dir_all(&old);
         Ok(())
     }
 

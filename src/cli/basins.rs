@@ -84,9 +84,8 @@ pub fn basins_cmd(a: BasinsArgs) -> Result<ExitCode, CliError> {
         ));
     };
     // The grid sets both at every cell: an override of either would be lost.
-    for s in &a.set {
-        let key = super::sweep::dotted(s.split_once('=').map_or(s.as_str(), |(k, _)| k));
-        if let Some(k) = KEYS.iter().find(|k| key == format!("initial.{k}")) {
+    for k in KEYS {
+        if let Some(s) = capsim::scene::Override::first_setting(&a.set, &format!("initial.{k}")) {
             return Err(CliError::usage(format!(
                 "--set {s}: the grid sets initial.{k} at every cell (--grid {k}=FROM:TO:N); drop this --set"
             )));

@@ -127,12 +127,6 @@ fn axis(
     Ok((r, n))
 }
 
-/// A dotted key as `--set` reads it (each part trimmed): `params . rho`
-/// is `params.rho`.
-pub(super) fn dotted(key: &str) -> String {
-    key.split('.').map(str::trim).collect::<Vec<_>>().join(".")
-}
-
 fn plan(a: &SweepArgs, scene: &str) -> Result<Plan, CliError> {
     let base = capsim::scene::load(scene, &a.set)?;
     let defaults = base.sweep();
@@ -153,9 +147,7 @@ fn plan(a: &SweepArgs, scene: &str) -> Result<Plan, CliError> {
             )));
         }
         // The sweep sets it at every point: an override would be lost.
-        let set =
-            a.set.iter().find(|s| s.split_once('=').is_some_and(|(k, _)| dotted(k) == dotted(key)));
-        if let Some(s) = set {
+        if let Some(s) = capsim::scene::Override::first_setting(&a.set, key) {
             return Err(CliError::usage(format!(
                 "--set {s}: {flag} {key} sets it at every point; drop this --set"
             )));

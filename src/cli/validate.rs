@@ -55,11 +55,8 @@ pub struct ValidateArgs {
 /// not fit every case, so a scene error names the case.
 fn in_case(c: &Case, all: bool) -> impl Fn(capsim::study::StudyError) -> CliError + '_ {
     move |e| match e {
-        capsim::study::StudyError::Scene(s) if all => {
-            CliError::usage(format!("case `{}`: {s}", c.name))
-        }
-        capsim::study::StudyError::Input(s) if all => {
-            CliError::usage(format!("case `{}`: {s}", c.name))
+        e @ (capsim::study::StudyError::Scene(_) | capsim::study::StudyError::Input(_)) if all => {
+            CliError::usage(format!("case `{}`: {e}", c.name))
         }
         other => other.into(),
     }

@@ -44,6 +44,16 @@ impl Override {
         Ok(Override { arg: arg.to_string(), path, value })
     }
 
+    /// The first of `sets` (`--set` arguments) that sets `key` (a dotted
+    /// key, compared as [`Override::parse`] reads both: parts trimmed), for
+    /// a study that sets `key` itself at every point and would lose it.
+    pub fn first_setting<'a>(sets: &'a [String], key: &str) -> Option<&'a str> {
+        let key = Override::parse(&format!("{key}=0")).ok()?.dotted();
+        sets.iter()
+            .find(|s| Override::parse(s).is_ok_and(|o| o.dotted() == key))
+            .map(String::as_str)
+    }
+
     /// The key path joined with dots, e.g. `params.rho`.
     pub fn dotted(&self) -> String {
         self.path.join(".")

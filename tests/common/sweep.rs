@@ -4,7 +4,9 @@
 use std::path::Path;
 use std::process::Output;
 
-use capsim::analysis::sweep::{Manifest, SweepSpec};
+use capsim::analysis::poincare::SectionSettings;
+use capsim::analysis::sweep::{Manifest, SweepSpec, linspace};
+use capsim::engine::Engine;
 
 /// The command succeeded (else its stderr).
 pub fn ok(o: &Output) {
@@ -66,4 +68,15 @@ pub fn manifest(spec: &SweepSpec, done: usize) -> Manifest {
         done,
         complete: done == spec.len(),
     }
+}
+
+/// A ρ sweep of `paper-fig3` on the ODE engine: `n` values from `a` to `b`,
+/// `transient` and `record` periods a point.
+pub fn fig3_rho(a: f64, b: f64, n: usize, transient: usize, record: usize) -> SweepSpec {
+    let s = SectionSettings {
+        transient_periods: transient,
+        record_periods: record,
+        ..Default::default()
+    };
+    SweepSpec::new("paper-fig3", &[], "params.rho", linspace(a, b, n), Engine::Ode, s).unwrap()
 }
