@@ -179,6 +179,21 @@ fn numbers_beyond_the_computable_range_are_refused_where_set() {
     }
 }
 
+/// A whole number beyond TOML's 64-bit integers is a number too large, not
+/// "a string" (`--set`) or "not a number" (a file).
+#[test]
+fn integers_beyond_64_bits_are_called_too_large() {
+    let e = err_of(OK, &["run.duration_periods=99999999999999999999999"]);
+    assert!(e.contains("1e23 is beyond what capsim computes with") && !e.contains("string"), "{e}");
+    let e = err_of(OK, &["params.rho=-1_000_000_000_000_000_000_000"]);
+    assert!(e.contains("-1e21 is beyond"), "{e}");
+    let e = err_of("name = \"t\"\n[run]\nduration_periods = 99999999999999999999999\n", &[]);
+    assert!(e.starts_with("FILE:3:20:") && e.contains("must be a number within ±1e12"), "{e}");
+    let sweep = "name = \"t\"\n[sweep]\nparam = \"params.rho\"\nfrom = 0.5\nto = 1.0\nsteps = ";
+    let e = err_of(&format!("{sweep}99999999999999999999999\n"), &[]);
+    assert!(e.contains("`sweep.steps`: must be a whole number of at most 64 bits"), "{e}");
+}
+
 /// A path that is not a regular file (a FIFO, a device) is refused without
 /// reading it, and a file over 1 MiB is refused by its size.
 #[cfg(unix)]

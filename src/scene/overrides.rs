@@ -35,11 +35,14 @@ impl Override {
         if path.iter().any(String::is_empty) || path.len() > 2 {
             return Err(err("expected section.key=value (e.g. params.rho=1.5)"));
         }
-        // A TOML value if it parses as one (1.5, true, "x"), else a bare string (paper).
+        // A TOML value if it parses as one (1.5, true, "x"); a whole number
+        // beyond TOML's 64-bit integers as the number it is (then refused by
+        // the key's own bounds, not called a string); else a bare string (paper).
         let raw = raw.trim();
         let value = toml::from_str::<toml::Table>(&format!("v = {raw}"))
             .ok()
             .and_then(|mut t| t.remove("v"))
+            .or_else(|| big_integer(raw).map(toml::Value::Float))
             .unwrap_or_else(|| toml::Value::String(raw.to_string()));
         Ok(Override { arg: arg.to_string(), path, value })
     }
@@ -90,4 +93,15 @@ impl Override {
             _ => unreachable!("checked in parse"),
         }
     }
+}
+
+/// `raw` as a number if it is a whole number in TOML's syntax (a sign,
+/// digits, `_` between them) too large for a TOML integer.
+fn big_integer(raw: &str) -> Option<f64> {
+    let digits = raw.strip_prefix(['+', '-']).unwrap_or(raw);
+    let whole = digits.starts_with(|c: char| c.is_ascii_digit())
+        && digits.ends_with(|c: char| c.is_ascii_digit())
+        && digits.chars().all(|c| c.is_ascii_digit() || c == '_')
+        && !digits.contains("__");
+    whole.then(|| raw.replace('_', "").parse().ok()).flatten()
 }

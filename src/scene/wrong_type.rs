@@ -112,11 +112,20 @@ pub fn explain(message: &str, text: &str, key: &str) -> String {
         w if w.starts_with("struct ") || w == "a map" => "a table",
         other => other,
     };
-    let got = got.split(" as ").next().unwrap_or(got);
+    // serde says `as i128` of an integer beyond TOML's 64 bits.
+    let (got, beyond_64_bits) = got.split_once(" as ").map_or((got, false), |(g, _)| (g, true));
     let got = match got {
         "sequence" => "an array",
         "map" => "a table",
         g => g,
+    };
+    let whole = want == "a whole number";
+    let want = match (want, beyond_64_bits) {
+        // Every such number is beyond the bounds every number is checked
+        // against (`scene::load::MAX_MAGNITUDE`).
+        ("a number", true) => "a number within ±1e12",
+        (_, true) if whole => "a whole number of at most 64 bits",
+        _ => want,
     };
     format!("must be {want}, not {got}")
 }
@@ -161,7 +170,11 @@ mod tests {
         );
         assert_eq!(
             m("invalid value: integer `18446744073709551616` as i128, expected usize", "x"),
-            "must be a whole number, not integer `18446744073709551616`"
+            "must be a whole number of at most 64 bits, not integer `18446744073709551616`"
+        );
+        assert_eq!(
+            m("invalid value: integer `99999999999999999999999` as i128, expected f64", "x"),
+            "must be a number within ±1e12, not integer `99999999999999999999999`"
         );
         assert_eq!(
             m("invalid type: integer `3`, expected struct ParamsTable", "params"),
