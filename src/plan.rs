@@ -45,7 +45,7 @@ pub struct RunPlan {
     pub rows: Vec<(Engine, f64)>,
     /// Estimated bytes written.
     pub bytes: f64,
-    /// Estimated wall time, s (rigid-body steps; the ODE is fast).
+    /// Estimated wall time of the solves, s.
     pub seconds: f64,
     /// Lines to print before starting (cost estimates).
     pub warnings: Vec<String>,
@@ -244,6 +244,7 @@ pub fn plan(model: &Model, engines: &[Engine], out: &Path) -> Result<RunPlan, St
             seconds += check_rigid_step(model)? / RIGID_STEPS_PER_S;
         } else {
             check_cost(model, e)?;
+            seconds += study_seconds(model, e, 1, 1);
         }
         let r = bounded_rows(model, e, MAX_TRACE_ROWS, BYTES_PER_ROW, "rows of trace.csv", "")?;
         rows.push((e, r));
@@ -260,14 +261,18 @@ pub fn plan(model: &Model, engines: &[Engine], out: &Path) -> Result<RunPlan, St
             size_text(free as f64)
         ))));
     }
-    let mut warnings = vec![];
-    if seconds > WARN_SECONDS {
-        warnings.push(format!(
-            "note: about {:.0} s of rigid-body stepping ({:.3e} steps at ~{RIGID_STEPS_PER_S:e} steps/s)",
-            seconds,
+    let what = match engines {
+        [Engine::Rapier] => format!(
+            "{:.3e} rigid-body steps at ~{RIGID_STEPS_PER_S:e} steps/s",
             seconds * RIGID_STEPS_PER_S
-        ));
-    }
+        ),
+        _ => format!(
+            "{:.3e} τ of ODE integration at ~{ODE_TAU_PER_S:e} τ/s{}",
+            model.duration_tau(),
+            if engines.contains(&Engine::Rapier) { ", and the rigid-body steps" } else { "" }
+        ),
+    };
+    let warnings = study_note(seconds, &what).into_iter().collect();
     Ok(RunPlan { rows, bytes, seconds, warnings })
 }
 
@@ -288,5 +293,25 @@ mod tests {
         for (b, want) in cases {
             assert_eq!(super::size_text(b), want, "{b}");
         }
+    }
+
+    /// An ODE run estimated to take more than a minute says so before it
+    /// starts (it said nothing however long it would take); a short one
+    /// does not.
+    #[test]
+    fn a_long_ode_run_prints_its_estimate_first() {
+        use crate::engine::Engine;
+        let load = |periods: &str| {
+            let sets =
+                [format!("run.duration_periods={periods}"), "run.output_interval_s=100".into()];
+            crate::scene::load("paper-fig6-rho0.9", &sets).unwrap()
+        };
+        let out = std::env::temp_dir();
+        let long = super::plan(&load("1e7"), &[Engine::Ode], &out).unwrap();
+        assert!(long.seconds > 60.0, "{}", long.seconds);
+        let [note] = long.warnings.as_slice() else { panic!("{:?}", long.warnings) };
+        assert!(note.contains("min of solving") && note.contains("τ of ODE integration"), "{note}");
+        let short = super::plan(&load("100"), &[Engine::Ode], &out).unwrap();
+        assert!(short.warnings.is_empty(), "{:?}", short.warnings);
     }
 }
