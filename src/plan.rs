@@ -155,10 +155,15 @@ pub fn study_seconds(model: &Model, engine: Engine, points: usize, threads: usiz
 /// The note a study of `seconds` (estimated) prints before it starts, if
 /// it is longer than [`WARN_SECONDS`].
 pub fn study_note(seconds: f64, what: &str) -> Option<String> {
+    study_note_within(seconds, what, 2)
+}
+
+/// [`study_note`] for an estimate good to within `factor`.
+pub fn study_note_within(seconds: f64, what: &str, factor: u32) -> Option<String> {
     (seconds > WARN_SECONDS).then(|| {
         let t =
             if seconds < 3600.0 { format!("{:.0} min", seconds / 60.0) } else { hours(seconds) };
-        format!("note: about {t} of solving ({what}; estimated, within a factor of 2)")
+        format!("note: about {t} of solving ({what}; estimated, within a factor of {factor})")
     })
 }
 

@@ -406,3 +406,20 @@ fn continue_writes_branch_events_and_svg() {
     assert!(std::fs::read_to_string(out.join("bifurcation.svg")).unwrap().contains("<svg"));
     let _ = std::fs::remove_dir_all(&out);
 }
+
+/// The estimate a continuation prints first is within its stated factor
+/// of the time measured for `paper-fig3` over ρ (0.46 s here), and grows
+/// with the period: a branch down to ω = 1e-4 is estimated at fifty times
+/// one that keeps its first point's period.
+#[test]
+fn a_continuations_estimate_follows_the_period_over_the_range() {
+    let rho = Problem::new("paper-fig3", &[], "params.rho", 1).unwrap();
+    let s = rho.estimate_seconds(0.5, 1.0, 300);
+    assert!((0.05..2.0).contains(&s), "{s}");
+    let omega = Problem::new("paper-fig3", &[], "params.omega", 1).unwrap();
+    let slow = omega.estimate_seconds(1.7, 1e-4, 0);
+    let near = omega.estimate_seconds(1.7, 1.69, 0);
+    assert!(slow > 50.0 * near && slow > 20.0, "{slow} against {near}");
+    let doubled = Problem::new("paper-fig3", &[], "params.omega", 2).unwrap();
+    assert!(doubled.estimate_seconds(1.7, 1e-4, 0) > 1.9 * slow);
+}

@@ -134,3 +134,21 @@ fn an_interrupted_sweep_leaves_a_valid_partial_csv() {
     // Finished points only, each a complete row.
     assert!(rows.iter().all(|row| row.len() == 12 && row.get(3) == Some("ok")));
 }
+
+/// A sweep's estimate is the sum of its points' own costs, which grow as
+/// 1/ω: a sweep of ω down to 1e-3 is not estimated at its first point's
+/// cost. A point refused as too long to integrate costs nothing (it is an
+/// error row at once).
+#[test]
+fn a_sweeps_estimate_sums_each_points_cost() {
+    let spec = small("params.omega", 1.7, 1e-3, 11);
+    let all: Vec<usize> = (0..11).collect();
+    let whole = spec.estimate_seconds(&all, 1).unwrap();
+    let each: f64 = all.iter().map(|&i| spec.estimate_seconds(&[i], 1).unwrap()).sum();
+    assert!((whole - each).abs() <= 1e-9 * each, "{whole} against {each}");
+    let first = spec.estimate_seconds(&[0], 1).unwrap();
+    assert!(whole > 100.0 * first, "{whole} against the first point's {first}");
+    assert!((spec.estimate_seconds(&all, 2).unwrap() - whole / 2.0).abs() <= 1e-9 * whole);
+    let refused = small("params.omega", 1.7, 1e-9, 2);
+    assert_eq!(refused.estimate_seconds(&[1], 1), Some(0.0));
+}

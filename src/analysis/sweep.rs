@@ -125,12 +125,28 @@ impl SweepSpec {
         }
     }
 
-    /// Estimated seconds of solving for `points` points of this sweep on
-    /// `threads` cores (the first point's cost for each; `--transient auto`
-    /// counted at its cap, so at most that).
-    pub fn estimate_seconds(&self, points: usize, threads: usize) -> Option<f64> {
-        let m = (!self.is_empty()).then(|| self.point_run(0))??;
-        Some(crate::plan::study_seconds(&m, self.engine, points, threads))
+    /// Estimated seconds of solving the points `indices` of this sweep on
+    /// `threads` cores (`--transient auto` counted at its cap, so at most
+    /// that). Each point's own cost, summed, since it changes over a range
+    /// (a period grows as 1/ω: a sweep of ω down to 1e-6 was estimated at
+    /// its first point's cost, seconds for hours); beyond
+    /// [`ESTIMATE_POINTS`] points, that many spread evenly (~10 µs each)
+    /// stand for the rest; a point refused as too long costs nothing. `None`
+    /// if no point compiles.
+    pub fn estimate_seconds(&self, indices: &[usize], threads: usize) -> Option<f64> {
+        let n = indices.len();
+        let k = n.min(ESTIMATE_POINTS);
+        let costs: Vec<f64> = (0..k)
+            .map(|j| indices[if k > 1 { j * (n - 1) / (k - 1) } else { 0 }])
+            .filter_map(|i| self.point_run(i))
+            // A point too long to integrate is an error row at once.
+            .map(|m| match crate::plan::check_cost(&m, self.engine) {
+                Ok(()) => crate::plan::study_seconds(&m, self.engine, 1, 1),
+                Err(_) => 0.0,
+            })
+            .collect();
+        let mean = costs.iter().sum::<f64>() / costs.len() as f64;
+        (!costs.is_empty()).then(|| mean * n as f64 / threads.max(1) as f64)
     }
 
     /// The run point `i` integrates (None if its values do not compile or
@@ -230,6 +246,9 @@ pub struct SweepPoint {
     /// The steady state there.
     pub section: Section,
 }
+
+/// Most points whose cost [`SweepSpec::estimate_seconds`] computes.
+pub const ESTIMATE_POINTS: usize = 2000;
 
 /// Most worker threads `run_indices` accepts.
 pub const MAX_THREADS: usize = 1024;

@@ -74,14 +74,7 @@ pub fn continue_cmd(a: ContinueArgs) -> Result<ExitCode, CliError> {
         }
     }
     pr.check_start(a.from, a.transient).map_err(StudyError::from)?;
-    let unit = super::output::begin(&a.out, &super::output::file_parts(&rep::FILES))?;
-    let settings = Settings { transient: a.transient, ..Settings::for_range(a.from, a.to) };
-    let branch =
-        pr.continue_branch(a.from, a.to, &settings).map_err(|e| match StudyError::from(e) {
-            // A scene the range makes invalid stays bad input (exit 2).
-            StudyError::Numerics(m) => StudyError::Numerics(format!("continuation failed: {m}")),
-            other => other,
-        })?;
+    // The brute-force sweep drawn under the branch, checked as `sweep` is.
     let spec = SweepSpec::new(
         &a.scene,
         &a.set,
@@ -90,6 +83,24 @@ pub fn continue_cmd(a: ContinueArgs) -> Result<ExitCode, CliError> {
         Engine::Ode,
         SectionSettings::default(),
     )?;
+    spec.check_cost()?;
+    let cores = rayon::current_num_threads();
+    let all: Vec<usize> = (0..a.sweep_steps).collect();
+    let seconds = pr.estimate_seconds(a.from, a.to, a.transient)
+        + spec.estimate_seconds(&all, cores).unwrap_or(0.0);
+    let what = format!("the branch, then the sweep's {} points on {cores} threads", a.sweep_steps);
+    let factor = capsim::analysis::continuation::ESTIMATE_FACTOR;
+    if let Some(note) = capsim::plan::study_note_within(seconds, &what, factor) {
+        eprintln!("{note}");
+    }
+    let unit = super::output::begin(&a.out, &super::output::file_parts(&rep::FILES))?;
+    let settings = Settings { transient: a.transient, ..Settings::for_range(a.from, a.to) };
+    let branch =
+        pr.continue_branch(a.from, a.to, &settings).map_err(|e| match StudyError::from(e) {
+            // A scene the range makes invalid stays bad input (exit 2).
+            StudyError::Numerics(m) => StudyError::Numerics(format!("continuation failed: {m}")),
+            other => other,
+        })?;
     let pts = sweep::run(&spec, 0..a.sweep_steps, 0, &AtomicBool::new(false), &|| {});
     let dots: Vec<(f64, f64)> = pts
         .iter()

@@ -399,7 +399,7 @@ pub fn sweep_cmd(a: SweepArgs) -> Result<ExitCode, CliError> {
     let cores = if p.threads == 0 { rayon::current_num_threads() } else { p.threads };
     let what = format!("{} points on {cores} threads", todo.len());
     if let Some(note) =
-        p.spec.estimate_seconds(todo.len(), cores).and_then(|s| capsim::plan::study_note(s, &what))
+        p.spec.estimate_seconds(&todo, cores).and_then(|s| capsim::plan::study_note(s, &what))
     {
         eprintln!("{note}");
     }

@@ -210,7 +210,36 @@ impl Problem {
     }
 }
 
+/// Branch points a continuation over a range typically makes, and forcing
+/// periods of integration each costs (at `plan::ODE_TAU_PER_S`): shooting's
+/// corrector solves with the variational equations, the multipliers and
+/// the located events. Measured on `paper-fig3`: 143 points at ~86
+/// periods each (params.rho 0.5 → 1.0, 0.46 s), 69 at ~38 (params.omega
+/// 1.7 → 0.5, 0.16 s): `time capsim continue paper-fig3 --param params.rho
+/// --from 0.5 --to 1.0 --sweep-steps 0 --out /tmp/c`.
+const TYPICAL_POINTS: f64 = 100.0;
+const PERIODS_PER_POINT: f64 = 60.0;
+/// How far [`Problem::estimate_seconds`] may be off (the two cases above
+/// take 2× and 0.43× its figure).
+pub const ESTIMATE_FACTOR: u32 = 3;
+
 impl Problem {
+    /// Estimated seconds of solving a branch from `from` to `to` after
+    /// `transient` periods at `from`: the typical branch's points spread
+    /// evenly over the range, each at its own period (which grows as 1/ω:
+    /// a branch down to ω = 1e-6 takes hours). Within [`ESTIMATE_FACTOR`].
+    pub fn estimate_seconds(&self, from: f64, to: f64, transient: usize) -> f64 {
+        let period_tau = |p: f64| self.model_at(p).ok().and_then(|m| m.period_tau()).unwrap_or(0.0);
+        let n = 101;
+        let branch: f64 =
+            (0..n).map(|j| period_tau(from + (to - from) * j as f64 / (n - 1) as f64)).sum::<f64>()
+                * TYPICAL_POINTS
+                / n as f64
+                * PERIODS_PER_POINT
+                * self.period as f64;
+        (transient as f64 * period_tau(from) + branch) / crate::plan::ODE_TAU_PER_S
+    }
+
     /// Before any work: the transient and one orbit at the start value `p`
     /// are integrations that end in a bounded time.
     pub fn check_start(&self, p: f64, transient: usize) -> Result<(), ContError> {
