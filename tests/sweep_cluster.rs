@@ -399,3 +399,29 @@ fn a_sweep_respects_a_live_directory_lock_and_takes_over_a_dead_one() {
     assert!(!out.join(".capsim.lock").exists(), "the dead lock file stayed");
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// A sweep in which no point ran to its end (all lift off) says so, and so
+/// does the merge of its shards (it said nothing); both still exit 0: the
+/// rows are data.
+#[test]
+fn a_sweep_and_a_merge_with_no_point_run_to_its_end_warn() {
+    let d = tmp("none-ran");
+    let warned = |o: &Output| {
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(0), "{err}");
+        assert!(err.contains("warning: no point ran to its end"), "{err}");
+    };
+    let mut shards = vec![];
+    for k in ["0/2", "1/2"] {
+        let out = s(&d.join(k.replace('/', "-")));
+        let range = ["--param", "params.h", "--range", "4:5", "--steps", "2"];
+        let lengths = ["--transient", "2", "--record", "2"];
+        let mut a = vec!["sweep", "liftoff-demo", "--shard", k, "--out", &out];
+        a.extend(range.iter().chain(&lengths));
+        warned(&capsim(&a));
+        shards.push(out);
+    }
+    let merged = s(&d.join("merged"));
+    warned(&capsim(&["sweep", "merge", &shards[0], &shards[1], "--out", &merged]));
+    std::fs::remove_dir_all(&d).unwrap();
+}

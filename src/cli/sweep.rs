@@ -336,7 +336,18 @@ fn merge_cmd(dirs: &[PathBuf], out: &Path, allow_gaps: bool) -> Result<ExitCode,
         if m.missing > 0 { format!(", {} points missing", m.missing) } else { String::new() };
     let shards = if m.shards == 1 { "shard" } else { "shards" };
     println!("merged {} {shards} ({} points{gaps}) -> {}", m.shards, m.points, out.display());
+    warn_if_none_ran(&written);
     Ok(ExitCode::SUCCESS)
+}
+
+/// Data, not a failure (a region of lift-off is a result), but worth
+/// saying, of a sweep or a merge: the figures have nothing to draw.
+fn warn_if_none_ran(written: &capsim::analysis::sweep_stream::Written) {
+    if written.ok == 0 && written.points > 0 {
+        eprintln!(
+            "warning: no point ran to its end; the outcome column of sweep.csv says why (lift-off or error)"
+        );
+    }
 }
 
 /// Add to a staging directory whose CSVs are written its manifest and (a
@@ -501,13 +512,7 @@ pub fn sweep_cmd(a: SweepArgs) -> Result<ExitCode, CliError> {
         return Ok(ExitCode::from(c));
     }
     println!("{} points ({} ok) -> {}", written.points, written.ok, p.out.display());
-    if written.ok == 0 && written.points > 0 {
-        // Data, not a failure (a region of lift-off is a result), but worth
-        // saying: the figures have nothing to draw.
-        eprintln!(
-            "warning: no point ran to its end; the outcome column of sweep.csv says why (lift-off or error)"
-        );
-    }
+    warn_if_none_ran(&written);
     Ok(ExitCode::SUCCESS)
 }
 
