@@ -318,3 +318,25 @@ fn negative_counts_are_refused_as_values() {
         assert!(err.contains(needle), "{args:?}: {err}");
     }
 }
+
+/// A run or a plot that fails (exit 1) into `--out a/b/c` removes the
+/// directories it made, `a` and `b` too, not only `c`; a directory that
+/// existed before stays.
+#[test]
+fn a_failed_command_removes_every_directory_it_made() {
+    let base = std::env::temp_dir().join(format!("capsim-exit-nested-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&base);
+    std::fs::create_dir_all(&base).unwrap();
+    for cmd in ["run", "plot"] {
+        let out = base.join(cmd).join("b").join("c");
+        let out = out.to_string_lossy().to_string();
+        let painleve = ["--set", "params.lambda=0.01", "--set", "params.mu=2"];
+        let mut args = vec![cmd, "paper-fig6-rho0.9", "--out", &out];
+        args.extend(painleve);
+        let (code, err) = capsim(&args);
+        assert_eq!(code, Some(1), "{cmd}: {err}");
+        assert!(!base.join(cmd).exists(), "{cmd} left {}", base.join(cmd).display());
+    }
+    assert!(base.is_dir());
+    std::fs::remove_dir_all(&base).unwrap();
+}

@@ -7,7 +7,9 @@ use std::path::Path;
 use super::{CliError, interrupt};
 use capsim::error::OutputError;
 use capsim::trace::csv::write_atomic;
-use capsim::trace::run_dir::{DirLock, LOCK_NAME, Part, RunDir, check_replaceable};
+use capsim::trace::run_dir::{
+    DirLock, LOCK_NAME, Part, RunDir, check_replaceable, missing_dirs, remove_made,
+};
 
 /// Take `out` for a result written as one unit, before any work: checked
 /// (a directory or nothing yet, and each of the `parts` the commit will
@@ -20,16 +22,15 @@ pub fn begin(out: &Path, parts: &[(&str, Part)]) -> Result<RunDir, CliError> {
         check_replaceable(out, name, part)?;
     }
     interrupt::install();
-    let existed = out.is_dir();
+    let made = missing_dirs(out);
     // A signal that comes while the private directory is being made waits
     // until it is registered for removal.
     let mut held = interrupt::hold();
     let unit = RunDir::begin(out)?;
     held.push(unit.tmp_path().to_path_buf());
     held.push(out.join(LOCK_NAME));
-    if !existed {
-        held.push(out.to_path_buf());
-    }
+    // Deepest first: each goes only if empty, as `remove_made` does.
+    held.extend(made);
     Ok(unit)
 }
 
@@ -52,31 +53,27 @@ pub fn lock(out: &Path) -> Result<DirLock, CliError> {
 /// input found later, a failed computation).
 pub struct Output {
     lock: Option<DirLock>,
-    made: Option<std::path::PathBuf>,
+    /// The directories `prepare` made (`missing_dirs`), deepest first.
+    made: Vec<std::path::PathBuf>,
 }
 
 /// [`check_dir`] then [`lock`]: `out` (the value of `flag`) ready to take
 /// files, held until the [`Output`] is dropped.
 pub fn prepare(flag: &str, out: &Path) -> Result<Output, CliError> {
-    let made = (!out.exists()).then(|| out.to_path_buf());
-    let mut guard = Output { lock: None, made };
+    let mut guard = Output { lock: None, made: missing_dirs(out) };
     check_dir(flag, out)?;
     guard.lock = Some(lock(out)?);
-    if let Some(dir) = &guard.made {
-        // After the lock file: a signal removes that, then the directory if
-        // it is still empty.
-        interrupt::hold().push(dir.clone());
-    }
+    // After the lock file: a signal removes that, then the directories if
+    // they are still empty, deepest first.
+    interrupt::hold().extend(guard.made.iter().cloned());
     Ok(guard)
 }
 
 impl Drop for Output {
     fn drop(&mut self) {
-        // The lock file goes first; then the directory, only if empty.
+        // The lock file goes first; then the directories, only if empty.
         drop(self.lock.take());
-        if let Some(dir) = &self.made {
-            let _ = std::fs::remove_dir(dir);
-        }
+        remove_made(&self.made);
     }
 }
 

@@ -18,7 +18,8 @@ pub struct RunDir {
     dir: PathBuf,
     tmp: PathBuf,
     lock: Option<DirLock>,
-    created_dir: bool,
+    /// The directories `begin` made (see [`missing_dirs`]).
+    created: Vec<PathBuf>,
     done: bool,
 }
 
@@ -86,21 +87,18 @@ impl RunDir {
         if dir.exists() && !dir.is_dir() {
             return Err(OutputError::NotADirectory { path: dir.to_path_buf() });
         }
-        let created_dir = !dir.exists();
+        let created = missing_dirs(dir);
         let refused = OutputError::out_dir;
         fs::create_dir_all(dir).map_err(refused(dir))?;
-        // A directory this call made goes again if the lock cannot be had.
+        // The directories this call made go again if the lock cannot be had.
         let undo = |e: OutputError| {
-            if created_dir {
-                let _ = fs::remove_dir(dir);
-            }
+            remove_made(&created);
             e
         };
         let lock = DirLock::take(dir).map_err(undo)?;
         let tmp = crate::trace::csv::private_sibling(&dir.join("run"), "tmp");
         // From here on `Drop` removes the lock file and what this run made.
-        let unit =
-            RunDir { dir: dir.to_path_buf(), tmp, lock: Some(lock), created_dir, done: false };
+        let unit = RunDir { dir: dir.to_path_buf(), tmp, lock: Some(lock), created, done: false };
         // Runs killed earlier (SIGKILL, a node that went down) left their
         // private directories behind, perhaps under this very name (process
         // ids repeat in containers and batch jobs): every run takes the lock
@@ -166,6 +164,28 @@ impl RunDir {
             self.done = true;
         }
         result
+    }
+}
+
+/// The directories that making `dir` with `create_dir_all` would make,
+/// `dir` first, then each missing parent: what a command that fails
+/// before it writes anything removes again, so that `--out a/b/c` leaves no
+/// empty `a/b` behind either.
+pub fn missing_dirs(dir: &Path) -> Vec<PathBuf> {
+    dir.ancestors()
+        .take_while(|d| !d.as_os_str().is_empty() && fs::symlink_metadata(d).is_err())
+        .map(Path::to_path_buf)
+        .collect()
+}
+
+/// Remove `made` ([`missing_dirs`]'s list, deepest first) while each is
+/// empty: one that holds anything now (another command's files) stays, and
+/// so do its parents.
+pub fn remove_made(made: &[PathBuf]) {
+    for d in made {
+        if fs::remove_dir(d).is_err() {
+            break;
+        }
     }
 }
 
@@ -276,9 +296,9 @@ impl Drop for RunDir {
     fn drop(&mut self) {
         let _ = fs::remove_dir_all(&self.tmp);
         drop(self.lock.take());
-        if self.created_dir && !self.done {
-            // Nothing was committed into a directory this run made.
-            let _ = fs::remove_dir(&self.dir);
+        if !self.done {
+            // Nothing was committed into the directories this run made.
+            remove_made(&self.created);
         }
     }
 }
