@@ -68,6 +68,13 @@ pub fn write_files(dir: &Path, files: &crate::report::files::Files) -> Result<()
 /// private directory: if an interrupt removed it, this fails rather than
 /// making it again).
 pub fn write_atomic_in(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
+    // A device or a pipe (`--out /dev/null`, `/dev/stdout`, a FIFO) is
+    // written into: the rename would put a regular file where its node was
+    // (run as root, in place of /dev/null itself).
+    if fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir()) {
+        let written = fs::OpenOptions::new().write(true).open(path);
+        return written.and_then(|mut f| f.write_all(bytes)).map_err(io(path));
+    }
     let tmp: PathBuf = private_sibling(path, "partial");
     let result = (|| {
         let mut f = fs::File::create(&tmp)?;
@@ -210,5 +217,34 @@ mod tests {
             proptest::prop_assert!(!t.contains('+'), "{}", t);
             proptest::prop_assert_eq!(t.parse::<f64>().unwrap().to_bits(), bits);
         }
+    }
+
+    /// A named pipe (as a device, `--out /dev/null` say) is written into,
+    /// not replaced by a regular file: run as root, the rename put a file
+    /// where /dev/null was.
+    #[cfg(unix)]
+    #[test]
+    fn a_pipe_or_device_is_written_into_not_replaced() {
+        use std::os::unix::fs::FileTypeExt;
+        let dir = std::env::temp_dir().join(format!("capsim-fifo-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let fifo = dir.join("pipe");
+        let c = std::ffi::CString::new(fifo.to_str().unwrap()).unwrap();
+        // SAFETY: a system call on a NUL-terminated path that outlives it.
+        assert_eq!(unsafe { libc::mkfifo(c.as_ptr(), 0o600) }, 0);
+        let reader = {
+            let fifo = fifo.clone();
+            std::thread::spawn(move || std::fs::read(fifo).unwrap())
+        };
+        super::write_atomic(&fifo, b"value\n1\n").unwrap();
+        // Before the reader is joined: replaced, the pipe would never get
+        // its writer and the reader would wait for ever.
+        assert!(std::fs::symlink_metadata(&fifo).unwrap().file_type().is_fifo());
+        assert_eq!(reader.join().unwrap(), b"value\n1\n");
+        let names: Vec<_> =
+            std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+        assert_eq!(names, ["pipe"], "no temporary sibling left");
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }
