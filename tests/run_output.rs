@@ -431,3 +431,40 @@ fn a_refused_or_failed_plot_leaves_no_directory_it_made() {
     assert!(out.is_dir(), "the user's directory was removed");
     let _ = std::fs::remove_dir_all(&base);
 }
+
+/// An interrupted run removes the directories it made for `--out` only if
+/// they are empty, whatever their names: ones called `*.tmp` (like a run's
+/// private directory) that another job wrote into meanwhile keep that
+/// job's files (they were removed whole).
+#[test]
+fn an_interrupted_run_keeps_what_others_put_in_the_directories_it_made() {
+    let base = tmp("signal-made");
+    let made = base.join("jobs.tmp");
+    let out = made.join("scratch.tmp");
+    let child = Command::new(env!("CARGO_BIN_EXE_capsim"))
+        .args(["run", "paper-fig6-rho0.9", "--engine", "both", "-q", "--out"])
+        .arg(&out)
+        .args(["--set", "run.duration_periods=400"])
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    wait_until("the run's private directory", || {
+        std::fs::read_dir(&out).is_ok_and(|mut d| {
+            d.any(|e| e.unwrap().file_name().to_string_lossy().starts_with(".run."))
+        })
+    });
+    for dir in [&made, &out] {
+        std::fs::write(dir.join("other-job.csv"), "value\n").unwrap();
+    }
+    let kill = Command::new("kill").args(["-INT", &child.id().to_string()]).status();
+    assert!(kill.unwrap().success());
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(130), "{}", String::from_utf8_lossy(&o.stderr));
+    for dir in [&made, &out] {
+        let kept = std::fs::read_to_string(dir.join("other-job.csv"));
+        assert_eq!(kept.ok().as_deref(), Some("value\n"), "{}", dir.display());
+    }
+    let left: Vec<_> = std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(left, ["other-job.csv"], "the run's own files are removed");
+    std::fs::remove_dir_all(&base).unwrap();
+}

@@ -10,8 +10,20 @@ use std::sync::{Mutex, MutexGuard, Once};
 
 use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
 
-/// Temporary paths to remove on a signal.
-static CLEANUP: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+/// A path to remove on a signal, by what it is: told, not guessed from its
+/// name (a parent directory the run made, `scratch.tmp`, is not a private
+/// tree to remove whole).
+pub enum Cleanup {
+    /// A run's private directory, removed with its contents.
+    Tree(PathBuf),
+    /// A lock file.
+    File(PathBuf),
+    /// A directory the command made, removed only if it is empty.
+    EmptyDir(PathBuf),
+}
+
+/// Temporary paths to remove on a signal, in order.
+static CLEANUP: Mutex<Vec<Cleanup>> = Mutex::new(Vec::new());
 static INSTALL: Once = Once::new();
 /// Set when a signal arrived: the handler thread owns the process's exit.
 static SIGNALLED: AtomicBool = AtomicBool::new(false);
@@ -37,23 +49,25 @@ pub fn install() {
             if let Some(sig) = signals.forever().next() {
                 SIGNALLED.store(true, Ordering::SeqCst);
                 let paths = CLEANUP.lock().unwrap_or_else(|e| e.into_inner());
-                for p in paths.iter() {
-                    // A private directory goes whole; a lock file alone; a
-                    // directory the run made only if nothing else is in it.
-                    if p.is_dir() && p.extension().is_some_and(|e| e == "tmp") {
+                for c in paths.iter() {
+                    match c {
                         // The main thread may still add a file while the
                         // tree is removed (it cannot make the directory
                         // again once it is gone): retry until it is.
-                        for _ in 0..1000 {
-                            if std::fs::remove_dir_all(p).is_ok() || !p.exists() {
-                                break;
+                        Cleanup::Tree(p) => {
+                            for _ in 0..1000 {
+                                if std::fs::remove_dir_all(p).is_ok() || !p.exists() {
+                                    break;
+                                }
+                                std::thread::sleep(std::time::Duration::from_millis(1));
                             }
-                            std::thread::sleep(std::time::Duration::from_millis(1));
                         }
-                    } else if p.is_dir() {
-                        let _ = std::fs::remove_dir(p);
-                    } else {
-                        let _ = std::fs::remove_file(p);
+                        Cleanup::File(p) => {
+                            let _ = std::fs::remove_file(p);
+                        }
+                        Cleanup::EmptyDir(p) => {
+                            let _ = std::fs::remove_dir(p);
+                        }
                     }
                 }
                 if paths.is_empty() {
@@ -73,8 +87,7 @@ pub fn install() {
 
 /// Hold off signals (while a run's private files are made and registered,
 /// and while results are moved into place); the guard is the list of paths a
-/// signal removes: a `*.tmp` directory with its contents, a file, or an
-/// empty directory.
-pub fn hold() -> MutexGuard<'static, Vec<PathBuf>> {
+/// signal removes.
+pub fn hold() -> MutexGuard<'static, Vec<Cleanup>> {
     CLEANUP.lock().unwrap_or_else(|e| e.into_inner())
 }

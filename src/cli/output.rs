@@ -4,7 +4,8 @@
 
 use std::path::Path;
 
-use super::{CliError, interrupt};
+use super::CliError;
+use super::interrupt::{self, Cleanup};
 use capsim::error::OutputError;
 use capsim::trace::csv::write_atomic;
 use capsim::trace::run_dir::{
@@ -27,10 +28,10 @@ pub fn begin(out: &Path, parts: &[(&str, Part)]) -> Result<RunDir, CliError> {
     // until it is registered for removal.
     let mut held = interrupt::hold();
     let unit = RunDir::begin(out)?;
-    held.push(unit.tmp_path().to_path_buf());
-    held.push(out.join(LOCK_NAME));
+    held.push(Cleanup::Tree(unit.tmp_path().to_path_buf()));
+    held.push(Cleanup::File(out.join(LOCK_NAME)));
     // Deepest first: each goes only if empty, as `remove_made` does.
-    held.extend(made);
+    held.extend(made.into_iter().map(Cleanup::EmptyDir));
     Ok(unit)
 }
 
@@ -43,7 +44,7 @@ pub fn lock(out: &Path) -> Result<DirLock, CliError> {
     interrupt::install();
     let mut held = interrupt::hold();
     let lock = DirLock::take(out)?;
-    held.push(lock.path().to_path_buf());
+    held.push(Cleanup::File(lock.path().to_path_buf()));
     Ok(lock)
 }
 
@@ -65,7 +66,7 @@ pub fn prepare(flag: &str, out: &Path) -> Result<Output, CliError> {
     guard.lock = Some(lock(out)?);
     // After the lock file: a signal removes that, then the directories if
     // they are still empty, deepest first.
-    interrupt::hold().extend(guard.made.iter().cloned());
+    interrupt::hold().extend(guard.made.iter().cloned().map(Cleanup::EmptyDir));
     Ok(guard)
 }
 
