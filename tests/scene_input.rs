@@ -187,11 +187,23 @@ fn integers_beyond_64_bits_are_called_too_large() {
     assert!(e.contains("1e23 is beyond what capsim computes with") && !e.contains("string"), "{e}");
     let e = err_of(OK, &["params.rho=-1_000_000_000_000_000_000_000"]);
     assert!(e.contains("-1e21 is beyond"), "{e}");
+    // Only numbers TOML refuses for their size: a leading zero is a string
+    // still (a scene name `007`), refused where a number goes.
+    let e = err_of(OK, &["params.rho=01"]);
+    assert!(e.contains("must be a number, not string \"01\""), "{e}");
+    let p = write_scene("zero.toml", OK);
+    let m = load(p.to_str().unwrap(), &["name=007".to_string()]).unwrap();
+    assert_eq!(m.name(), "007");
     let e = err_of("name = \"t\"\n[run]\nduration_periods = 99999999999999999999999\n", &[]);
     assert!(e.starts_with("FILE:3:20:") && e.contains("must be a number within ±1e12"), "{e}");
     let sweep = "name = \"t\"\n[sweep]\nparam = \"params.rho\"\nfrom = 0.5\nto = 1.0\nsteps = ";
     let e = err_of(&format!("{sweep}99999999999999999999999\n"), &[]);
-    assert!(e.contains("`sweep.steps`: must be a whole number of at most 64 bits"), "{e}");
+    assert!(
+        e.contains(
+            "`sweep.steps`: must be a whole number TOML can hold (at most 9223372036854775807)"
+        ),
+        "{e}"
+    );
 }
 
 /// A path that is not a regular file (a FIFO, a device) is refused without

@@ -37,7 +37,8 @@ impl Override {
         }
         // A TOML value if it parses as one (1.5, true, "x"); a whole number
         // beyond TOML's 64-bit integers as the number it is (then refused by
-        // the key's own bounds, not called a string); else a bare string (paper).
+        // the bounds on every number, or as not whole, not called a
+        // string); else a bare string (paper).
         let raw = raw.trim();
         let value = toml::from_str::<toml::Table>(&format!("v = {raw}"))
             .ok()
@@ -96,12 +97,15 @@ impl Override {
 }
 
 /// `raw` as a number if it is a whole number in TOML's syntax (a sign,
-/// digits, `_` between them) too large for a TOML integer.
+/// digits without a leading zero, `_` between them) beyond TOML's 64-bit
+/// integers: only what TOML refuses for its size (`007` stays the string
+/// it was, a valid scene name).
 fn big_integer(raw: &str) -> Option<f64> {
     let digits = raw.strip_prefix(['+', '-']).unwrap_or(raw);
-    let whole = digits.starts_with(|c: char| c.is_ascii_digit())
+    let whole = digits.starts_with(|c: char| c.is_ascii_digit() && c != '0')
         && digits.ends_with(|c: char| c.is_ascii_digit())
         && digits.chars().all(|c| c.is_ascii_digit() || c == '_')
         && !digits.contains("__");
-    whole.then(|| raw.replace('_', "").parse().ok()).flatten()
+    let v: f64 = raw.replace('_', "").parse().ok().filter(|_| whole)?;
+    (v.abs() > i64::MAX as f64).then_some(v)
 }

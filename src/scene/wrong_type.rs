@@ -122,10 +122,10 @@ pub fn explain(message: &str, text: &str, key: &str) -> String {
     let whole = want == "a whole number";
     let want = match (want, beyond_64_bits) {
         // Every such number is beyond the bounds every number is checked
-        // against (`scene::load::MAX_MAGNITUDE`).
-        ("a number", true) => "a number within ±1e12",
-        (_, true) if whole => "a whole number of at most 64 bits",
-        _ => want,
+        // against.
+        ("a number", true) => format!("a number within ±{:e}", super::load::MAX_MAGNITUDE),
+        (_, true) if whole => format!("a whole number TOML can hold (at most {})", i64::MAX),
+        _ => want.to_string(),
     };
     format!("must be {want}, not {got}")
 }
@@ -170,7 +170,7 @@ mod tests {
         );
         assert_eq!(
             m("invalid value: integer `18446744073709551616` as i128, expected usize", "x"),
-            "must be a whole number of at most 64 bits, not integer `18446744073709551616`"
+            "must be a whole number TOML can hold (at most 9223372036854775807), not integer `18446744073709551616`"
         );
         assert_eq!(
             m("invalid value: integer `99999999999999999999999` as i128, expected f64", "x"),
