@@ -1,3 +1,7 @@
+// The CLI prints through `outln!`/`errln!` (cli/console.rs), which do not
+// panic when the stream cannot be written.
+#![deny(clippy::print_stdout, clippy::print_stderr)]
+
 use std::process::ExitCode;
 
 // The unwinder linked in statically (libgcc_eh.a, which gcc's own

@@ -340,3 +340,26 @@ fn a_failed_command_removes_every_directory_it_made() {
     assert!(base.is_dir());
     std::fs::remove_dir_all(&base).unwrap();
 }
+
+/// Standard output on a full disk (Linux's /dev/full): the command does
+/// its work, then exits 1 saying what was lost (it panicked, exit 101); a
+/// full standard error does not change the exit code of bad input (2).
+#[cfg(target_os = "linux")]
+#[test]
+fn a_standard_output_that_cannot_be_written_is_exit_1_not_a_panic() {
+    let full = || std::fs::File::options().write(true).open("/dev/full").unwrap();
+    let out = std::env::temp_dir().join(format!("capsim-exit-full-{}", std::process::id()));
+    let out = out.to_string_lossy().to_string();
+    let bin = env!("CARGO_BIN_EXE_capsim");
+    let run = ["run", "paper-fig6-rho0.9", "--set", "run.duration_periods=2", "--out", &out];
+    for args in [&["list"][..], &["--help"], &["completions", "bash"], &run] {
+        let o = Command::new(bin).args(args).stdout(full()).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{args:?}: {err}");
+        assert!(err.contains("standard output cannot be written") && !err.contains("panicked"));
+    }
+    assert!(std::path::Path::new(&out).join("ode/summary.json").is_file(), "the run's results");
+    let o = Command::new(bin).args(["run", "nosuch"]).stderr(full()).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    std::fs::remove_dir_all(&out).unwrap();
+}

@@ -111,7 +111,7 @@ pub fn basins_cmd(a: BasinsArgs) -> Result<ExitCode, CliError> {
         if let Some(note) =
             capsim::plan::study_note(s, &format!("{cells} cells on {cores} threads"))
         {
-            eprintln!("{note}");
+            errln!("{note}");
         }
     }
     let unit = super::output::begin(&a.out, &super::output::file_parts(&rep::FILES))?;
@@ -120,7 +120,7 @@ pub fn basins_cmd(a: BasinsArgs) -> Result<ExitCode, CliError> {
     let files = rep::files(&a.scene, &b)?;
     super::output::write_and_commit(unit, &files)?;
     for at in &b.attractors {
-        println!(
+        outln!(
             "attractor {}: period {}, avg velocity {:.6e} m/s ({}), {} of {} cells",
             at.id,
             at.period,
@@ -131,7 +131,7 @@ pub fn basins_cmd(a: BasinsArgs) -> Result<ExitCode, CliError> {
         );
     }
     let unresolved = b.cells.iter().filter(|c| c.attractor.is_none()).count();
-    println!(
+    outln!(
         "{} cells, {} attractors, {unresolved} unresolved -> {}",
         b.cells.len(),
         b.attractors.len(),

@@ -87,19 +87,19 @@ pub fn bench(a: BenchArgs) -> Result<ExitCode, CliError> {
         )));
     }
     if matches!(a.what, What::Ode | What::All) {
-        print!("{}", capsim::bench::ode_solver(n(What::Ode), &a.set)?);
+        super::console::out_bytes(capsim::bench::ode_solver(n(What::Ode), &a.set)?.as_bytes());
     }
     if matches!(a.what, What::Rapier | What::All) {
-        print!("{}", capsim::bench::rapier_steps(n(What::Rapier), &a.set)?);
+        super::console::out_bytes(capsim::bench::rapier_steps(n(What::Rapier), &a.set)?.as_bytes());
     }
     if matches!(a.what, What::Sweep | What::All) {
-        print!("{}", capsim::bench::sweep(n(What::Sweep), 4)?);
+        super::console::out_bytes(capsim::bench::sweep(n(What::Sweep), 4)?.as_bytes());
     }
     if matches!(a.what, What::Run | What::All) {
-        print!("{}", super::bench_run::process_vs_solve(n(What::Run))?);
+        super::console::out_bytes(super::bench_run::process_vs_solve(n(What::Run))?.as_bytes());
     }
     if matches!(a.what, What::Map) {
-        print!("{}", capsim::bench::map(n(What::Map), size, record)?);
+        super::console::out_bytes(capsim::bench::map(n(What::Map), size, record)?.as_bytes());
     }
     Ok(ExitCode::SUCCESS)
 }

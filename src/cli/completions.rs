@@ -7,7 +7,6 @@ use std::process::ExitCode;
 use clap::Args;
 
 use super::CliError;
-use capsim::error::OutputError;
 use capsim::trace::csv::write_atomic;
 
 #[derive(Args)]
@@ -66,7 +65,10 @@ fn built() -> clap::Command {
 /// Print the completion script for `a.shell` to standard output.
 pub fn completions(a: CompletionsArgs) -> Result<ExitCode, CliError> {
     let mut cmd = built();
-    clap_complete::generate(a.shell, &mut cmd, "capsim", &mut std::io::stdout());
+    // Into memory first: clap_complete panics when its writer fails.
+    let mut script = vec![];
+    clap_complete::generate(a.shell, &mut cmd, "capsim", &mut script);
+    super::console::out_bytes(&script);
     Ok(ExitCode::SUCCESS)
 }
 
@@ -92,11 +94,7 @@ pub fn man(a: ManArgs) -> Result<ExitCode, CliError> {
     let mut cmd = super::command();
     cmd.build();
     let Some(dir) = a.out else {
-        use std::io::Write;
-        let bytes = render(&cmd);
-        std::io::stdout()
-            .write_all(&bytes)
-            .map_err(|source| OutputError::Io { path: "<stdout>".into(), source })?;
+        super::console::out_bytes(&render(&cmd));
         return Ok(ExitCode::SUCCESS);
     };
     super::output::check_dir("--out", &dir)?;
@@ -105,7 +103,7 @@ pub fn man(a: ManArgs) -> Result<ExitCode, CliError> {
     for (file, bytes) in &all {
         write_atomic(&dir.join(file), bytes)?;
     }
-    println!(
+    outln!(
         "wrote {} man pages to {} (try: man -l {}/capsim-run.1)",
         all.len(),
         dir.display(),

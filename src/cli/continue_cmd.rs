@@ -91,7 +91,7 @@ pub fn continue_cmd(a: ContinueArgs) -> Result<ExitCode, CliError> {
     let what = format!("the branch, then the sweep's {} points on {cores} threads", a.sweep_steps);
     let factor = capsim::analysis::continuation::ESTIMATE_FACTOR;
     if let Some(note) = capsim::plan::study_note_within(seconds, &what, factor) {
-        eprintln!("{note}");
+        errln!("{note}");
     }
     let unit = super::output::begin(&a.out, &super::output::file_parts(&rep::FILES))?;
     let settings = Settings { transient: a.transient, ..Settings::for_range(a.from, a.to) };
@@ -109,7 +109,7 @@ pub fn continue_cmd(a: ContinueArgs) -> Result<ExitCode, CliError> {
     let files = rep::files(&a.scene, &branch, &dots)?;
     super::output::write_and_commit(unit, &files)?;
     for e in &branch.events {
-        println!(
+        outln!(
             "{} at {} = {:.9} (bracket {:.1e}): {}",
             e.kind.as_str(),
             a.param,
@@ -119,9 +119,9 @@ pub fn continue_cmd(a: ContinueArgs) -> Result<ExitCode, CliError> {
         );
     }
     if let Some(why) = &branch.stopped {
-        eprintln!("continuation stopped early: {why}");
+        errln!("continuation stopped early: {why}");
     }
-    println!(
+    outln!(
         "{} branch points, {} events -> {}",
         branch.points.len(),
         branch.events.len(),

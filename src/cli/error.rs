@@ -102,7 +102,7 @@ pub fn report(result: Result<ExitCode, CliError>) -> ExitCode {
     match result {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("error: {}", one_line(&e.to_string()));
+            errln!("error: {}", one_line(&e.to_string()));
             ExitCode::from(e.exit_code())
         }
     }
@@ -129,7 +129,12 @@ pub fn is_help(e: &clap::Error) -> bool {
 /// other error on one line (without the usage block), exit code 2.
 pub fn usage_error(e: clap::Error) -> ExitCode {
     if is_help(&e) {
-        e.exit()
+        // Help and the version on standard output (clap's `exit` drops a
+        // failed write), the usage with exit 2 when no subcommand was given.
+        if let Err(err) = e.print() {
+            super::console::failed(err);
+        }
+        return ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(EXIT_BAD_INPUT));
     }
     let text = e.render().to_string();
     let mut parts = vec![];
@@ -148,6 +153,6 @@ pub fn usage_error(e: clap::Error) -> ExitCode {
         }
         parts.push(line.strip_prefix("error: ").unwrap_or(line));
     }
-    eprintln!("error: {}; see --help", one_line(&parts.join(" ")));
+    errln!("error: {}; see --help", one_line(&parts.join(" ")));
     ExitCode::from(EXIT_BAD_INPUT)
 }

@@ -73,11 +73,11 @@ pub fn install() {
                 if paths.is_empty() {
                     // A command without a run directory (plot, validate, …):
                     // its files are written whole, each, under `hold`.
-                    eprintln!(
+                    errln!(
                         "interrupted: stopped before the end; any file it had written is complete"
                     );
                 } else {
-                    eprintln!("interrupted: nothing written; earlier results are unchanged");
+                    errln!("interrupted: nothing written; earlier results are unchanged");
                 }
                 std::process::exit(128 + sig);
             }

@@ -6,7 +6,7 @@ use capsim::scene::{catalog, load};
 pub fn list() -> Result<ExitCode, CliError> {
     for (name, _) in catalog::BUILTIN {
         let model = load(name, &[])?;
-        println!("{name:<22} {}", model.description());
+        outln!("{name:<22} {}", model.description());
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -1,11 +1,23 @@
 //! Command-line interface: argument definitions and one module per
 //! subcommand. The work happens in the library.
 
+/// `println!` that does not panic when standard output cannot be written
+/// (see [`console`]).
+macro_rules! outln {
+    ($($t:tt)*) => { $crate::capsim_cli::console::out(format_args!($($t)*)) };
+}
+
+/// `eprintln!` that does not panic when standard error cannot be written.
+macro_rules! errln {
+    ($($t:tt)*) => { $crate::capsim_cli::console::err(format_args!($($t)*)) };
+}
+
 mod basins;
 mod bench;
 mod bench_run;
 mod claims;
 mod completions;
+mod console;
 mod continue_cmd;
 pub mod error;
 mod interrupt;
@@ -169,10 +181,25 @@ pub fn main() -> ExitCode {
         parsed => parsed,
     };
     let parsed = parsed.and_then(|m| Cli::from_arg_matches(&m));
-    let cli = match parsed {
-        Ok(cli) => cli,
-        Err(e) => return error::usage_error(e),
+    let code = match parsed {
+        Ok(cli) => run_command(cli),
+        Err(e) => error::usage_error(e),
     };
+    match console::stdout_failure() {
+        // The results are written (the command has ended); what it printed
+        // about them was lost: said here, exit 1 unless the command failed.
+        Some(e) => {
+            errln!(
+                "error: standard output cannot be written ({e}): what the command printed was lost"
+            );
+            if code == ExitCode::SUCCESS { ExitCode::FAILURE } else { code }
+        }
+        None => code,
+    }
+}
+
+/// The parsed command run, its exit code.
+fn run_command(cli: Cli) -> ExitCode {
     // The commands that write as they go or at the end, without a run
     // directory of their own (run, continue and basins install the handler
     // with it; sweep has its own): an interrupt exits 130/143 with a message.

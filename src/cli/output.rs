@@ -179,9 +179,9 @@ pub fn print_or_write(path: Option<&Path>, text: &str) -> Result<(), CliError> {
     match path {
         Some(p) => {
             write_atomic(p, text.as_bytes())?;
-            println!("wrote {}", p.display());
+            outln!("wrote {}", p.display());
         }
-        None => print!("{text}"),
+        None => super::console::out_bytes(text.as_bytes()),
     }
     Ok(())
 }

@@ -37,7 +37,7 @@ pub fn plot_cmd(p: PlotArgs) -> Result<ExitCode, CliError> {
         )?;
         super::output::write_files(&dir, &files)?;
         if let Some(s) = &figs.section {
-            println!(
+            outln!(
                 "{} [{}]: period {} on the section, avg velocity {:.6e} m/s after {} periods; plots in {}",
                 model.name(),
                 engine.name(),

@@ -208,7 +208,7 @@ pub fn run(a: RunArgs) -> Result<ExitCode, CliError> {
     let plan = capsim::plan::plan(&model, &engines, &out)?;
     if !quiet {
         for w in &plan.warnings {
-            eprintln!("{w}");
+            errln!("{w}");
         }
     }
     let mut parts: Vec<(&str, Part)> =
@@ -240,11 +240,11 @@ pub fn run(a: RunArgs) -> Result<ExitCode, CliError> {
     stages.print();
     let mut code = ExitCode::SUCCESS;
     if a_html && !quiet {
-        println!("wrote {}", out.join("report.html").display());
+        outln!("wrote {}", out.join("report.html").display());
     }
     for (engine, summary) in &summaries {
         if !quiet {
-            println!("{}\n  wrote {}", summary.human(), out.join(engine.name()).display());
+            outln!("{}\n  wrote {}", summary.human(), out.join(engine.name()).display());
         }
         if summary.status == Status::Liftoff {
             warn_liftoff(summary.liftoff_t_s);
@@ -262,7 +262,7 @@ pub fn out_dir(out: Option<&Path>, scene_name: &str) -> PathBuf {
 
 /// The lift-off message on stderr (exit status 3 follows).
 pub fn warn_liftoff(t_s: Option<f64>) {
-    eprintln!(
+    errln!(
         "lift-off: the normal force reached zero at t = {:.9} s; the model does not hold beyond it, the trace stops there",
         t_s.unwrap_or(f64::NAN)
     );

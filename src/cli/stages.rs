@@ -63,14 +63,14 @@ impl Stages {
             return;
         }
         for (what, ms) in &self.rows {
-            eprintln!("{ms:9.3} ms  {what}");
+            errln!("{ms:9.3} ms  {what}");
         }
-        eprintln!("{:9.3} ms  total from the start of main", self.last_s * 1e3);
+        errln!("{:9.3} ms  total from the start of main", self.last_s * 1e3);
         for (what, ms) in &self.cpu {
-            eprintln!("{ms:9.3} ms  CPU time of {what}");
+            errln!("{ms:9.3} ms  CPU time of {what}");
         }
         for line in &self.notes {
-            eprintln!("{line}");
+            errln!("{line}");
         }
     }
 }

@@ -306,7 +306,7 @@ fn signals() -> (Arc<AtomicBool>, Arc<AtomicUsize>) {
         let ok = signal_hook::flag::register_usize(sig, code.clone(), c)
             .and_then(|_| signal_hook::flag::register(sig, cancel.clone()));
         if let Err(e) = ok {
-            eprintln!("warning: cannot catch signal {sig} ({e}); it will end the sweep unsaved");
+            errln!("warning: cannot catch signal {sig} ({e}); it will end the sweep unsaved");
         }
     }
     (cancel, code)
@@ -335,7 +335,7 @@ fn merge_cmd(dirs: &[PathBuf], out: &Path, allow_gaps: bool) -> Result<ExitCode,
     let gaps =
         if m.missing > 0 { format!(", {} points missing", m.missing) } else { String::new() };
     let shards = if m.shards == 1 { "shard" } else { "shards" };
-    println!("merged {} {shards} ({} points{gaps}) -> {}", m.shards, m.points, out.display());
+    outln!("merged {} {shards} ({} points{gaps}) -> {}", m.shards, m.points, out.display());
     warn_if_none_ran(&written);
     Ok(ExitCode::SUCCESS)
 }
@@ -344,7 +344,7 @@ fn merge_cmd(dirs: &[PathBuf], out: &Path, allow_gaps: bool) -> Result<ExitCode,
 /// saying, of a sweep or a merge: the figures have nothing to draw.
 fn warn_if_none_ran(written: &capsim::analysis::sweep_stream::Written) {
     if written.ok == 0 && written.points > 0 {
-        eprintln!(
+        errln!(
             "warning: no point ran to its end; the outcome column of sweep.csv says why (lift-off or error)"
         );
     }
@@ -412,7 +412,7 @@ pub fn sweep_cmd(a: SweepArgs) -> Result<ExitCode, CliError> {
     if let Some(note) =
         p.spec.estimate_seconds(&todo, cores).and_then(|s| capsim::plan::study_note(s, &what))
     {
-        eprintln!("{note}");
+        errln!("{note}");
     }
 
     let (cancel, code) = signals();
@@ -473,7 +473,7 @@ pub fn sweep_cmd(a: SweepArgs) -> Result<ExitCode, CliError> {
     let interrupted = signalled();
     if let (Err(e), Some(c)) = (&committed, interrupted) {
         // Set aside (the error says where): the signal's code still ends it.
-        eprintln!("error: {e}");
+        errln!("error: {e}");
         return Ok(ExitCode::from(c));
     }
     committed?;
@@ -483,7 +483,7 @@ pub fn sweep_cmd(a: SweepArgs) -> Result<ExitCode, CliError> {
         match capsim::analysis::sweep_store::foreign_to_a_sweep(&partial) {
             Ok(f) if f.is_empty() => std::fs::remove_dir_all(&partial)
                 .map_err(|source| OutputError::Io { path: partial.clone(), source })?,
-            Ok(f) => eprintln!(
+            Ok(f) => errln!(
                 "warning: kept {}: it holds {}, which a sweep does not write (its points are in {})",
                 partial.display(),
                 f.join(", "),
@@ -498,12 +498,12 @@ pub fn sweep_cmd(a: SweepArgs) -> Result<ExitCode, CliError> {
         if p.manifest.complete {
             let skipped =
                 if located.is_none() && !a.locate.is_empty() { " (--locate not run)" } else { "" };
-            eprintln!(
+            errln!(
                 "interrupted after the last point: all {n_wanted} points are in {}{skipped}",
                 dest.display()
             );
         } else {
-            eprintln!(
+            errln!(
                 "interrupted: {} of {n_wanted} points written to {}; continue with --resume",
                 written.points,
                 dest.display()
@@ -511,7 +511,7 @@ pub fn sweep_cmd(a: SweepArgs) -> Result<ExitCode, CliError> {
         }
         return Ok(ExitCode::from(c));
     }
-    println!("{} points ({} ok) -> {}", written.points, written.ok, p.out.display());
+    outln!("{} points ({} ok) -> {}", written.points, written.ok, p.out.display());
     warn_if_none_ran(&written);
     Ok(ExitCode::SUCCESS)
 }
@@ -528,9 +528,14 @@ fn located_csv(
     w.write_record(["feature", "value", "lo", "hi", "from", "to", "evaluations"]).map_err(enc)?;
     for f in features {
         for l in locate_until(spec, points, *f, 1e-4, cancel) {
-            println!(
+            outln!(
                 "{:?}: {param} = {:.5} ({} -> {}), bracket [{:.6}, {:.6}]",
-                l.feature, l.value, l.from, l.to, l.lo, l.hi
+                l.feature,
+                l.value,
+                l.from,
+                l.to,
+                l.lo,
+                l.hi
             );
             w.write_record([
                 format!("{:?}", l.feature),

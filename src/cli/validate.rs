@@ -68,15 +68,15 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
         let old = friction::golden().unwrap_or_default();
         let moved = friction::moved(&old, &rows);
         if moved.is_empty() {
-            println!("friction grid: nothing moved ({} rows)", rows.len());
+            outln!("friction grid: nothing moved ({} rows)", rows.len());
         } else {
-            println!("| point | metric | golden | now | change |\n| --- | --- | --- | --- | --- |");
+            outln!("| point | metric | golden | now | change |\n| --- | --- | --- | --- | --- |");
             for m in &moved {
-                println!("{m}");
+                outln!("{m}");
             }
         }
         write_atomic(std::path::Path::new(friction::GOLDEN_PATH), &friction::to_csv(&rows))?;
-        println!("wrote {} (read `git diff` before committing it)", friction::GOLDEN_PATH);
+        outln!("wrote {} (read `git diff` before committing it)", friction::GOLDEN_PATH);
         return Ok(ExitCode::SUCCESS);
     }
     let out = a.out.clone().unwrap_or_else(|| PathBuf::from("out/validation"));
@@ -133,7 +133,7 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
     let mut failed = 0;
     for r in &results {
         let m = &r.vs_rigid;
-        println!(
+        outln!(
             "{:<24} {}  max|dtheta| {:.3e} rad  |dx(T)| {:.3e} m  modes {:.4}",
             r.case,
             r.status(),
@@ -142,16 +142,16 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
             m.mode_agreement
         );
         for f in &r.failures {
-            eprintln!("FAIL case `{}`: {f}", r.case);
+            errln!("FAIL case `{}`: {f}", r.case);
             failed += 1;
         }
     }
     if !results.is_empty() {
         write_atomic(&out.join("index.md"), markdown::index(&results, "").as_bytes())?;
-        println!("wrote {}", out.join("index.md").display());
+        outln!("wrote {}", out.join("index.md").display());
         let index = capsim::report::html::validation::suite_index(&results);
         write_atomic(&out.join("index.html"), index.as_bytes())?;
-        println!("wrote {}", out.join("index.html").display());
+        outln!("wrote {}", out.join("index.html").display());
     }
 
     let study = match &a.convergence {
@@ -159,7 +159,7 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
             let st = convergence::study(name, &[], a.convergence_duration_s)?;
             let dir = out.join("convergence");
             super::output::write_files(&dir, &out::convergence_files(&st)?)?;
-            println!(
+            outln!(
                 "convergence: order theta {:.2}, x {:.2}; wrote {}",
                 st.order_theta,
                 st.order_x,
@@ -177,7 +177,7 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
         super::output::write_files(&out, &friction_files)?;
         text.push_str(&friction_text);
         write_atomic(path, text.as_bytes())?;
-        println!("wrote {}", path.display());
+        outln!("wrote {}", path.display());
     }
     Ok(if failed > 0 { ExitCode::from(1) } else { ExitCode::SUCCESS })
 }
@@ -224,7 +224,7 @@ fn single_case(name: &str, suite: &[Case], a: &ValidateArgs) -> Result<Case, Cli
     let (max, at_least) = (limits("max", &a.max)?, limits("at-least", &a.at_least)?);
     let case = cases::select(name, suite, &a.set, max, at_least);
     if !case.checked {
-        eprintln!(
+        errln!(
             "note: `{name}` with these overrides has no tolerances: status `unchecked` (give --max METRIC=LIMIT to check it)"
         );
     }
