@@ -468,3 +468,64 @@ fn an_interrupted_run_keeps_what_others_put_in_the_directories_it_made() {
     assert_eq!(left, ["other-job.csv"], "the run's own files are removed");
     std::fs::remove_dir_all(&base).unwrap();
 }
+
+/// An interrupted `validate --all` leaves the earlier results as they were:
+/// it computes every case before it writes any (each case's files were
+/// written as it finished, and an interrupt left new cases beside an old
+/// index.md while saying "nothing written").
+#[cfg(unix)]
+#[test]
+fn an_interrupted_validate_all_leaves_the_earlier_results_unchanged() {
+    let out = tmp("validate-signal");
+    let validate = |periods: &str| {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_capsim"));
+        c.args(["validate", "--all", "--ci", "--out", out.to_str().unwrap(), "--set"]);
+        c.arg(format!("run.duration_periods={periods}"));
+        c.stdout(Stdio::null()).stderr(Stdio::piped());
+        c
+    };
+    let first = validate("2").output().unwrap();
+    assert!(
+        first.status.code().is_some_and(|c| c <= 1),
+        "{}",
+        String::from_utf8_lossy(&first.stderr)
+    );
+    let before = snapshot(&out);
+    // The results (not the lock file, not a file being written), read
+    // while they may change.
+    let results = || {
+        let mut all = vec![];
+        let mut stack = vec![out.clone()];
+        while let Some(d) = stack.pop() {
+            for e in std::fs::read_dir(&d).into_iter().flatten().flatten() {
+                let p = e.path();
+                if e.file_name().to_string_lossy().starts_with('.') {
+                    continue;
+                }
+                if p.is_dir() {
+                    stack.push(p);
+                } else if let Ok(bytes) = std::fs::read(&p) {
+                    all.push((p, bytes));
+                }
+            }
+        }
+        all.sort();
+        all
+    };
+    assert!(results() == before, "the first run left only its results");
+    // ~8 s here: signalled once a result changes (what the old code did as
+    // each case finished) or after 2 s.
+    let child = validate("40").spawn().unwrap();
+    let t0 = Instant::now();
+    while t0.elapsed() < Duration::from_secs(2) && results() == before {
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let kill = Command::new("kill").args(["-INT", &child.id().to_string()]).status();
+    assert!(kill.unwrap().success());
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(130), "ended before the signal? {err}");
+    assert!(err.contains("nothing written; earlier results are unchanged"), "{err}");
+    assert_unchanged(&snapshot(&out), &before, "SIGINT");
+    let _ = std::fs::remove_dir_all(&out);
+}

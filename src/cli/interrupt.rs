@@ -27,6 +27,15 @@ static CLEANUP: Mutex<Vec<Cleanup>> = Mutex::new(Vec::new());
 static INSTALL: Once = Once::new();
 /// Set when a signal arrived: the handler thread owns the process's exit.
 static SIGNALLED: AtomicBool = AtomicBool::new(false);
+/// Set once a command without a run directory has written its results
+/// (under [`hold`]): a signal after that says they are complete.
+static WRITTEN: AtomicBool = AtomicBool::new(false);
+
+/// The results are written: a signal from now on does not say "nothing
+/// written".
+pub fn mark_written() {
+    WRITTEN.store(true, Ordering::SeqCst);
+}
 
 /// If a signal arrived, wait for the handler to end the process (so that its
 /// exit code, 130 or 143, is the one the process returns, not the error a
@@ -70,7 +79,9 @@ pub fn install() {
                         }
                     }
                 }
-                if paths.is_empty() {
+                if WRITTEN.load(Ordering::SeqCst) {
+                    errln!("interrupted after the results were written: they are complete");
+                } else if paths.is_empty() {
                     // A command without a run directory (plot, validate, …):
                     // its files are written whole, each, under `hold`.
                     errln!(

@@ -8,8 +8,9 @@ use clap::Args;
 use super::CliError;
 use rayon::prelude::*;
 
+use capsim::report::files::Files;
 use capsim::report::{markdown, suite, validation as out};
-use capsim::trace::csv::write_atomic;
+use capsim::trace::csv::{write_atomic, write_files};
 use capsim::validate::{self, Case, CaseResult, cases, convergence, friction};
 
 #[derive(Args)]
@@ -121,15 +122,66 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
     }
     let _out = super::output::prepare("--out", &out)?;
 
-    let results: Vec<CaseResult> = selected
+    // Everything is computed before anything is written: an interrupt or a
+    // failed case meanwhile leaves the earlier results as they were (each
+    // case's files were written as it finished, and a stopped `--all`
+    // left a mix of new cases and an old index.md).
+    let cases: Vec<(CaseResult, Files)> = selected
         .par_iter()
-        .map(|c| -> Result<CaseResult, CliError> {
+        .map(|c| -> Result<(CaseResult, Files), CliError> {
             // With --all --set, an override may not fit every case: say which.
             let (r, cc) = validate::run_case(c).map_err(in_case(c, a.all))?;
-            super::output::write_files(&out.join(&c.name), &out::case_files(&r, &cc)?)?;
-            Ok(r)
+            let files = out::case_files(&r, &cc)?;
+            Ok((r, files))
         })
         .collect::<Result<_, _>>()?;
+    let (results, case_files): (Vec<CaseResult>, Vec<Files>) = cases.into_iter().unzip();
+    let study = match &a.convergence {
+        Some(name) => {
+            let st = convergence::study(name, &[], a.convergence_duration_s)?;
+            let files = out::convergence_files(&st)?;
+            Some((st, files))
+        }
+        None => None,
+    };
+    let report = match &a.report {
+        Some(path) => {
+            let st = study.as_ref().map(|(st, _)| st);
+            let mut text = suite::suite_report(&results, st, &out, &suite, a.ci);
+            let fr = friction::friction_study()?;
+            let (friction_text, friction_files) = suite::friction_section(&out, &fr)?;
+            text.push_str(&friction_text);
+            Some((path, text, friction_files))
+        }
+        None => None,
+    };
+
+    // All of it written with signals held off (a few ms): an interrupt
+    // leaves the earlier files or these, not a mix.
+    let mut wrote = vec![];
+    {
+        // (`capsim::trace::csv::write_files`: `output::write_files` would
+        // take the hold again.)
+        let _held = super::interrupt::hold();
+        for (r, files) in results.iter().zip(&case_files) {
+            write_files(&out.join(&r.case), files)?;
+        }
+        if !results.is_empty() {
+            write_atomic(&out.join("index.md"), markdown::index(&results, "").as_bytes())?;
+            let index = capsim::report::html::validation::suite_index(&results);
+            write_atomic(&out.join("index.html"), index.as_bytes())?;
+            wrote.extend([out.join("index.md"), out.join("index.html")]);
+        }
+        if let Some((_, files)) = &study {
+            write_files(&out.join("convergence"), files)?;
+        }
+        if let Some((path, text, friction_files)) = &report {
+            write_files(&out, friction_files)?;
+            write_atomic(path, text.as_bytes())?;
+        }
+        super::interrupt::mark_written();
+    }
+
     let mut failed = 0;
     for r in &results {
         let m = &r.vs_rigid;
@@ -146,37 +198,18 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
             failed += 1;
         }
     }
-    if !results.is_empty() {
-        write_atomic(&out.join("index.md"), markdown::index(&results, "").as_bytes())?;
-        outln!("wrote {}", out.join("index.md").display());
-        let index = capsim::report::html::validation::suite_index(&results);
-        write_atomic(&out.join("index.html"), index.as_bytes())?;
-        outln!("wrote {}", out.join("index.html").display());
+    for p in &wrote {
+        outln!("wrote {}", p.display());
     }
-
-    let study = match &a.convergence {
-        Some(name) => {
-            let st = convergence::study(name, &[], a.convergence_duration_s)?;
-            let dir = out.join("convergence");
-            super::output::write_files(&dir, &out::convergence_files(&st)?)?;
-            outln!(
-                "convergence: order theta {:.2}, x {:.2}; wrote {}",
-                st.order_theta,
-                st.order_x,
-                dir.display()
-            );
-            Some(st)
-        }
-        None => None,
-    };
-
-    if let Some(path) = &a.report {
-        let mut text = suite::suite_report(&results, study.as_ref(), &out, &suite, a.ci);
-        let fr = friction::friction_study()?;
-        let (friction_text, friction_files) = suite::friction_section(&out, &fr)?;
-        super::output::write_files(&out, &friction_files)?;
-        text.push_str(&friction_text);
-        write_atomic(path, text.as_bytes())?;
+    if let Some((st, _)) = &study {
+        outln!(
+            "convergence: order theta {:.2}, x {:.2}; wrote {}",
+            st.order_theta,
+            st.order_x,
+            out.join("convergence").display()
+        );
+    }
+    if let Some((path, _, _)) = &report {
         outln!("wrote {}", path.display());
     }
     Ok(if failed > 0 { ExitCode::from(1) } else { ExitCode::SUCCESS })
