@@ -337,6 +337,34 @@ fn a_failed_command_removes_every_directory_it_made() {
         assert_eq!(code, Some(1), "{cmd}: {err}");
         assert!(!base.join(cmd).exists(), "{cmd} left {}", base.join(cmd).display());
     }
+    // Made part of the way (the last name too long) or before a later
+    // refusal: what was made goes again, for every output flag.
+    let long = "L".repeat(300);
+    let under = |top: &str, rest: &str| base.join(top).join("b").join(rest).display().to_string();
+    let sweep = ["sweep", "paper-fig3", "--range", "0.5:1", "--steps", "2", "--out"];
+    let cases: Vec<Vec<String>> = vec![
+        vec!["run".into(), "paper-fig6-rho0.9".into(), "--out".into(), under("r", &long)],
+        vec!["plot".into(), "paper-fig6-rho0.9".into(), "--out".into(), under("p", &long)],
+        vec!["claims".into(), "--out".into(), under("c", &format!("{long}/c.md"))],
+        vec!["optimize".into(), "nosuch".into(), "--report".into(), under("o", "r.md")],
+        sweep.iter().map(|a| a.to_string()).chain([under("s", &long)]).collect(),
+    ];
+    for args in cases {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let (code, err) = capsim(&args);
+        assert_eq!(code, Some(2), "{}: {err}", args[0]);
+        let left: Vec<_> = std::fs::read_dir(&base).unwrap().map(|e| e.unwrap().path()).collect();
+        assert!(left.is_empty(), "{} left {left:?}", args[0]);
+    }
+    let missing = base.join("none").join("tmp");
+    let o = Command::new(env!("CARGO_BIN_EXE_capsim"))
+        .args(["bench", "run", "--repeats", "5"])
+        .env("TMPDIR", &missing)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("(TMPDIR)") && !base.join("none").exists(), "{err}");
     assert!(base.is_dir());
     std::fs::remove_dir_all(&base).unwrap();
 }

@@ -26,6 +26,8 @@ pub struct Staging {
     tmp: PathBuf,
     lock_path: PathBuf,
     _lock: fs::File,
+    /// The directories made for `--out`'s parent, removed last if empty.
+    _made: crate::trace::run_dir::MadeDirs,
 }
 
 /// `--out` with `.partial` appended: where an interrupted run's points go
@@ -113,9 +115,9 @@ impl Staging {
             }
         };
         let lock_path = sibling(out, "lock")?;
-        if let Some(parent) = lock_path.parent() {
-            fs::create_dir_all(parent).map_err(refused)?;
-        }
+        // Dropped on the way out of a failure here, it removes them again.
+        let made = crate::trace::run_dir::MadeDirs::before_making(parent);
+        fs::create_dir_all(parent).map_err(refused)?;
         let lock = fs::File::create(&lock_path).map_err(refused)?;
         match lock.try_lock() {
             Ok(()) => {}
@@ -136,7 +138,7 @@ impl Staging {
             fs::remove_dir_all(&tmp).map_err(io(&tmp))?;
         }
         fs::create_dir(&tmp).map_err(refused)?;
-        Ok(Staging { tmp, lock_path, _lock: lock })
+        Ok(Staging { tmp, lock_path, _lock: lock, _made: made })
     }
 
     /// The staging directory to write into.

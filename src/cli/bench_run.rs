@@ -57,7 +57,15 @@ pub fn process_vs_solve(repeats: usize) -> Result<String, CliError> {
         .map_err(|source| OutputError::Io { path: "capsim".into(), source })?;
     let sets: Vec<String> = SETS.iter().map(|s| s.to_string()).collect();
     let model = capsim::scene::load(SCENE, &sets)?;
-    let scratch = capsim::trace::csv::private_sibling(&std::env::temp_dir().join("bench"), "run");
+    let tmp = std::env::temp_dir();
+    let scratch = capsim::trace::csv::private_sibling(&tmp.join("bench"), "run");
+    // `create_dir`, not `_all`: a TMPDIR that is missing is refused, not made.
+    std::fs::create_dir(&scratch).map_err(|e| {
+        CliError::usage(format!(
+            "bench run writes its runs under the temporary directory {} (TMPDIR), and cannot write there ({e}); set TMPDIR to a directory you can write to",
+            tmp.display()
+        ))
+    })?;
     let out = scratch.join("out");
     let none = capsim::ode::OutputGrid { start: 0.0, step: f64::INFINITY, include_final: true };
     let solve = || capsim::ode::simulate(&model, model.duration_tau(), none, &mut |_| {});
@@ -97,7 +105,8 @@ pub fn process_vs_solve(repeats: usize) -> Result<String, CliError> {
     let mut text = format!(
         "capsim run {SCENE} (100 periods, rtol 1e-10; trace.csv written and synced), medians of {} alternating rounds,\n  into {} ({}; TMPDIR chooses another place):\n",
         repeats.max(1),
-        std::env::temp_dir().display(),
+        // An empty TMPDIR is the current directory.
+        if tmp.as_os_str().is_empty() { ".".into() } else { tmp.display().to_string() },
         fs_kind
     );
     let _ = writeln!(text, "  whole process, into a new directory: {:.3} ms", p * 1e3);

@@ -14,9 +14,7 @@ pub struct ClaimsArgs {
 }
 
 pub fn claims_cmd(a: ClaimsArgs) -> Result<ExitCode, CliError> {
-    if let Some(path) = &a.out {
-        super::output::check_file("--out", path)?;
-    }
+    let _made = a.out.as_deref().map(|p| super::output::check_file("--out", p)).transpose()?;
     let inputs = ClaimsInputs::load()?;
     let study = claims(&inputs)?;
     let text = capsim::report::claims::markdown(&study);

@@ -43,9 +43,8 @@ pub fn optimize_cmd(a: OptimizeArgs) -> Result<ExitCode, CliError> {
             "--energy-limit-j bounds the energy of --goal travel only; add --goal travel (the default goal, travel-per-energy, has no bound)",
         ));
     }
-    if let Some(path) = &a.report {
-        super::output::check_file("--report", path)?;
-    }
+    let _made =
+        a.report.as_deref().map(|p| super::output::check_file("--report", p)).transpose()?;
     let mut models = vec![];
     for scene in super::track::default_tracking_scenes(&a.scenes) {
         let m = capsim::scene::load(&scene, &a.set)?;

@@ -9,7 +9,7 @@ use super::interrupt::{self, Cleanup};
 use capsim::error::OutputError;
 use capsim::trace::csv::write_atomic;
 use capsim::trace::run_dir::{
-    DirLock, LOCK_NAME, Part, RunDir, check_replaceable, missing_dirs, remove_made,
+    DirLock, LOCK_NAME, MadeDirs, Part, RunDir, check_replaceable, missing_dirs,
 };
 
 /// Take `out` for a result written as one unit, before any work: checked
@@ -53,29 +53,34 @@ pub fn lock(out: &Path) -> Result<DirLock, CliError> {
 /// then removed again if the command ends with nothing written in it (bad
 /// input found later, a failed computation).
 pub struct Output {
-    lock: Option<DirLock>,
-    /// The directories `prepare` made (`missing_dirs`), deepest first.
-    made: Vec<std::path::PathBuf>,
+    /// Dropped first (fields drop in order): the lock file goes, then the
+    /// directories, only if empty.
+    _lock: DirLock,
+    /// The directories `prepare` made.
+    _made: Made,
+}
+
+/// The directories a command made for an output ([`MadeDirs`]: dropped,
+/// each goes again if it is empty), registered with the signal handler too.
+pub struct Made {
+    _dirs: MadeDirs,
+}
+
+impl Made {
+    /// What making `dir` will make, noted before it is made.
+    fn before_making(dir: &Path) -> Made {
+        let made = MadeDirs::before_making(dir);
+        interrupt::hold().extend(made.paths().iter().cloned().map(Cleanup::EmptyDir));
+        Made { _dirs: made }
+    }
 }
 
 /// [`check_dir`] then [`lock`]: `out` (the value of `flag`) ready to take
 /// files, held until the [`Output`] is dropped.
 pub fn prepare(flag: &str, out: &Path) -> Result<Output, CliError> {
-    let mut guard = Output { lock: None, made: missing_dirs(out) };
+    let made = Made::before_making(out);
     check_dir(flag, out)?;
-    guard.lock = Some(lock(out)?);
-    // After the lock file: a signal removes that, then the directories if
-    // they are still empty, deepest first.
-    interrupt::hold().extend(guard.made.iter().cloned().map(Cleanup::EmptyDir));
-    Ok(guard)
-}
-
-impl Drop for Output {
-    fn drop(&mut self) {
-        // The lock file goes first; then the directories, only if empty.
-        drop(self.lock.take());
-        remove_made(&self.made);
-    }
+    Ok(Output { _lock: lock(out)?, _made: made })
 }
 
 /// Move the files `names` of `unit` into place together (each replaces the
@@ -124,7 +129,10 @@ pub fn check_dir(flag: &str, dir: &Path) -> Result<(), CliError> {
 
 /// Check, before any work, that the file `path` (the value of `flag`) can
 /// be written: not a directory, its directory made and writable.
-pub fn check_file(flag: &str, path: &Path) -> Result<(), CliError> {
+/// The directories it made for the file go again, if still empty, when the
+/// guard returned is dropped: keep it for the command's length.
+#[must_use = "dropped, it removes the directories made for the file"]
+pub fn check_file(flag: &str, path: &Path) -> Result<Made, CliError> {
     if path.is_dir() {
         return Err(CliError::usage(format!(
             "{flag} {}: is a directory; give {flag} a file path",
@@ -132,7 +140,9 @@ pub fn check_file(flag: &str, path: &Path) -> Result<(), CliError> {
         )));
     }
     let parent = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    probe(flag, path, parent)
+    let made = Made::before_making(parent);
+    probe(flag, path, parent)?;
+    Ok(made)
 }
 
 /// Write the rendered `files` into `dir`, a signal waiting until they are

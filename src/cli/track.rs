@@ -41,9 +41,8 @@ pub fn track_cmd(a: TrackArgs) -> Result<ExitCode, CliError> {
         }
     }
     let out = a.out.clone().unwrap_or_else(|| PathBuf::from("out/tracking"));
-    if let Some(path) = &a.report {
-        super::output::check_file("--report", path)?;
-    }
+    let _made =
+        a.report.as_deref().map(|p| super::output::check_file("--report", p)).transpose()?;
     let _out = super::output::prepare("--out", &out)?;
     let study = tracking(&models)?;
     super::output::write_files(&out, &capsim::report::tracking::files(&study)?)?;

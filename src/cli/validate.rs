@@ -117,9 +117,8 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
     if let Some(name) = &a.convergence {
         capsim::scene::load(name, &[format!("run.duration_s={}", a.convergence_duration_s)])?;
     }
-    if let Some(path) = &a.report {
-        super::output::check_file("--report", path)?;
-    }
+    let _made =
+        a.report.as_deref().map(|p| super::output::check_file("--report", p)).transpose()?;
     let _out = super::output::prepare("--out", &out)?;
 
     // Everything is computed before anything is written: an interrupt or a

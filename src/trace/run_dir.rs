@@ -89,7 +89,11 @@ impl RunDir {
         }
         let created = missing_dirs(dir);
         let refused = OutputError::out_dir;
-        fs::create_dir_all(dir).map_err(refused(dir))?;
+        // Made part of the way (a name too long at the end): undone.
+        fs::create_dir_all(dir).map_err(|e| {
+            remove_made(&created);
+            refused(dir)(e)
+        })?;
         // The directories this call made go again if the lock cannot be had.
         let undo = |e: OutputError| {
             remove_made(&created);
@@ -174,18 +178,43 @@ impl RunDir {
 pub fn missing_dirs(dir: &Path) -> Vec<PathBuf> {
     dir.ancestors()
         .take_while(|d| !d.as_os_str().is_empty() && fs::symlink_metadata(d).is_err())
+        // `a/..` names no directory of its own (`a/../b` makes `a` and `b`).
+        .filter(|d| d.file_name().is_some())
         .map(Path::to_path_buf)
         .collect()
 }
 
-/// Remove `made` ([`missing_dirs`]'s list, deepest first) while each is
-/// empty: one that holds anything now (another command's files) stays, and
-/// so do its parents.
+/// The directories making `dir` is about to make ([`missing_dirs`]), noted
+/// before: dropped, each goes again if it is empty (nothing was written
+/// into it: the command failed before).
+#[derive(Debug)]
+pub struct MadeDirs(Vec<PathBuf>);
+
+impl MadeDirs {
+    /// Note what making `dir` will make.
+    pub fn before_making(dir: &Path) -> MadeDirs {
+        MadeDirs(missing_dirs(dir))
+    }
+
+    /// The directories, deepest first.
+    pub fn paths(&self) -> &[PathBuf] {
+        &self.0
+    }
+}
+
+impl Drop for MadeDirs {
+    fn drop(&mut self) {
+        remove_made(&self.0);
+    }
+}
+
+/// Remove `made` ([`missing_dirs`]'s list, deepest first), each only if it
+/// is empty (`remove_dir`): one that holds anything now (another command's
+/// files) stays, and so do its parents, which hold it. One never made (the
+/// making failed part of the way, a name too long) is passed over.
 pub fn remove_made(made: &[PathBuf]) {
     for d in made {
-        if fs::remove_dir(d).is_err() {
-            break;
-        }
+        let _ = fs::remove_dir(d);
     }
 }
 
