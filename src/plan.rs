@@ -28,9 +28,12 @@ pub const MAX_ODE_TAU: f64 = 1e9;
 /// τ the ODE engine solves per second on one core here, for estimates:
 /// 1.8e5 for `bench ode`'s run, 1e5 for a `paper-fig3` sweep point.
 pub const ODE_TAU_PER_S: f64 = 1e5;
-/// Most steps `ode.max_step` may force on one run (~1.2e6 steps/s: about
-/// half an hour).
+/// Most steps `ode.max_step` may force on one run (about half an hour at
+/// [`ODE_STEPS_PER_S`]).
 pub const MAX_ODE_STEPS: f64 = 2e9;
+/// Steps the ODE engine takes per second on one core, for estimates of a
+/// run whose `ode.max_step` sets the pace.
+pub const ODE_STEPS_PER_S: f64 = 1.2e6;
 /// Most samples of a trace kept in memory (Python's `run`, the validation
 /// cross-check): about 3 GB at ~300 bytes a sample with its arrays.
 pub const MAX_MEMORY_ROWS: f64 = 1e7;
@@ -142,7 +145,12 @@ pub fn check_cost(model: &Model, engine: Engine) -> Result<(), StudyError> {
 /// long study prints before it starts.
 pub fn study_seconds(model: &Model, engine: Engine, points: usize, threads: usize) -> f64 {
     let one = match engine {
-        Engine::Ode => model.duration_tau() / ODE_TAU_PER_S,
+        // The larger of the two paces: the dynamics', or the steps a small
+        // `ode.max_step` forces.
+        Engine::Ode => {
+            let tau = model.duration_tau();
+            (tau / ODE_TAU_PER_S).max(tau / model.ode().max_step / ODE_STEPS_PER_S)
+        }
         Engine::Rapier => {
             let s = model.engine();
             (model.duration_s() / s.dt_s) * (s.substeps * s.solver_iterations) as f64
@@ -245,12 +253,8 @@ pub fn plan(model: &Model, engines: &[Engine], out: &Path) -> Result<RunPlan, St
     let mut rows = vec![];
     let mut seconds = 0.0;
     for &e in engines {
-        if e == Engine::Rapier {
-            seconds += check_rigid_step(model)? / RIGID_STEPS_PER_S;
-        } else {
-            check_cost(model, e)?;
-            seconds += study_seconds(model, e, 1, 1);
-        }
+        check_cost(model, e)?;
+        seconds += study_seconds(model, e, 1, 1);
         let r = bounded_rows(model, e, MAX_TRACE_ROWS, BYTES_PER_ROW, "rows of trace.csv", "")?;
         rows.push((e, r));
     }
@@ -267,10 +271,11 @@ pub fn plan(model: &Model, engines: &[Engine], out: &Path) -> Result<RunPlan, St
         ))));
     }
     let what = match engines {
-        [Engine::Rapier] => format!(
-            "{:.3e} rigid-body steps at ~{RIGID_STEPS_PER_S:e} steps/s",
-            seconds * RIGID_STEPS_PER_S
-        ),
+        [Engine::Rapier] => {
+            let s = model.engine();
+            let steps = model.duration_s() / s.dt_s * (s.substeps * s.solver_iterations) as f64;
+            format!("{steps:.3e} rigid-body step-iterations at ~{RIGID_STEPS_PER_S:e}/s")
+        }
         _ => format!(
             "{:.3e} τ of ODE integration at ~{ODE_TAU_PER_S:e} τ/s{}",
             model.duration_tau(),
@@ -318,5 +323,10 @@ mod tests {
         assert!(note.contains("min of solving") && note.contains("τ of ODE integration"), "{note}");
         let short = super::plan(&load("100"), &[Engine::Ode], &out).unwrap();
         assert!(short.warnings.is_empty(), "{:?}", short.warnings);
+        // The steps a small ode.max_step forces set the pace then.
+        let sets = ["run.duration_periods=1e4".into(), "ode.max_step=1e-4".into()];
+        let forced = crate::scene::load("paper-fig6-rho0.9", &sets).unwrap();
+        let forced = super::plan(&forced, &[Engine::Ode], &out).unwrap();
+        assert!(forced.seconds > 60.0 && forced.warnings.len() == 1, "{}", forced.seconds);
     }
 }

@@ -152,3 +152,18 @@ fn a_sweeps_estimate_sums_each_points_cost() {
     let refused = small("params.omega", 1.7, 1e-9, 2);
     assert_eq!(refused.estimate_seconds(&[1], 1), Some(0.0));
 }
+
+/// A map too large to cost every point is sampled over both axes: a stride
+/// through its rows saw some columns only, and a map whose second axis is
+/// ω down to 1e-3 was estimated ~40 times too low.
+#[test]
+fn a_large_maps_estimate_samples_both_axes() {
+    let map = small("params.rho", 0.5, 1.5, 400)
+        .with_second("params.omega", linspace(1.7, 1e-3, 10))
+        .unwrap();
+    let all: Vec<usize> = (0..map.len()).collect();
+    assert!(all.len() > capsim::analysis::sweep::ESTIMATE_POINTS);
+    let sampled = map.estimate_seconds(&all, 1).unwrap();
+    let exact: f64 = all.iter().map(|&i| map.estimate_seconds(&[i], 1).unwrap()).sum();
+    assert!((0.5..2.0).contains(&(sampled / exact)), "{sampled} against {exact}");
+}

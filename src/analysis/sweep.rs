@@ -129,24 +129,39 @@ impl SweepSpec {
     /// `threads` cores (`--transient auto` counted at its cap, so at most
     /// that). Each point's own cost, summed, since it changes over a range
     /// (a period grows as 1/ω: a sweep of ω down to 1e-6 was estimated at
-    /// its first point's cost, seconds for hours); beyond
-    /// [`ESTIMATE_POINTS`] points, that many spread evenly (~10 µs each)
-    /// stand for the rest; a point refused as too long costs nothing. `None`
-    /// if no point compiles.
+    /// its first point's cost, seconds for hours). Beyond [`ESTIMATE_POINTS`]
+    /// points (~10 µs each), the mean of that many stands for the rest:
+    /// spread evenly over `indices` for a 1-D sweep, and over both axes of
+    /// a map (a stride through its rows would see some columns only). A
+    /// point refused as too long costs nothing (an error row at once), one
+    /// that does not compile is left out. `None` if no point compiles.
     pub fn estimate_seconds(&self, indices: &[usize], threads: usize) -> Option<f64> {
         let n = indices.len();
-        let k = n.min(ESTIMATE_POINTS);
-        let costs: Vec<f64> = (0..k)
-            .map(|j| indices[if k > 1 { j * (n - 1) / (k - 1) } else { 0 }])
+        let spread = |k: usize, len: usize| {
+            (0..k).map(move |j| if k > 1 { j * (len - 1) / (k - 1) } else { 0 })
+        };
+        let sample: Vec<usize> = match &self.second {
+            Some(axis) if n > ESTIMATE_POINTS => {
+                let (n1, n2) = (self.values.len(), axis.values.len());
+                let k1 = n1.min(ESTIMATE_POINTS.isqrt());
+                let k2 = n2.min(ESTIMATE_POINTS / k1.max(1));
+                spread(k1, n1).flat_map(|i| spread(k2, n2).map(move |j| i * n2 + j)).collect()
+            }
+            _ => spread(n.min(ESTIMATE_POINTS), n).map(|j| indices[j]).collect(),
+        };
+        let costs: Vec<f64> = sample
+            .into_iter()
             .filter_map(|i| self.point_run(i))
-            // A point too long to integrate is an error row at once.
             .map(|m| match crate::plan::check_cost(&m, self.engine) {
                 Ok(()) => crate::plan::study_seconds(&m, self.engine, 1, 1),
                 Err(_) => 0.0,
             })
             .collect();
+        if costs.is_empty() {
+            return None;
+        }
         let mean = costs.iter().sum::<f64>() / costs.len() as f64;
-        (!costs.is_empty()).then(|| mean * n as f64 / threads.max(1) as f64)
+        Some(mean * n as f64 / threads.max(1) as f64)
     }
 
     /// The run point `i` integrates (None if its values do not compile or

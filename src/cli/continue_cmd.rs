@@ -74,7 +74,8 @@ pub fn continue_cmd(a: ContinueArgs) -> Result<ExitCode, CliError> {
         }
     }
     pr.check_start(a.from, a.transient).map_err(StudyError::from)?;
-    // The brute-force sweep drawn under the branch, checked as `sweep` is.
+    // The brute-force sweep drawn under the branch (a point too long to
+    // integrate is an error row there, as it was).
     let spec = SweepSpec::new(
         &a.scene,
         &a.set,
@@ -83,12 +84,14 @@ pub fn continue_cmd(a: ContinueArgs) -> Result<ExitCode, CliError> {
         Engine::Ode,
         SectionSettings::default(),
     )?;
-    spec.check_cost()?;
     let cores = rayon::current_num_threads();
     let all: Vec<usize> = (0..a.sweep_steps).collect();
     let seconds = pr.estimate_seconds(a.from, a.to, a.transient)
         + spec.estimate_seconds(&all, cores).unwrap_or(0.0);
-    let what = format!("the branch, then the sweep's {} points on {cores} threads", a.sweep_steps);
+    let what = match a.sweep_steps {
+        0 => "the branch".to_string(),
+        n => format!("the branch, then the sweep's {n} points on {cores} threads"),
+    };
     let factor = capsim::analysis::continuation::ESTIMATE_FACTOR;
     if let Some(note) = capsim::plan::study_note_within(seconds, &what, factor) {
         errln!("{note}");
