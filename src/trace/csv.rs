@@ -75,12 +75,19 @@ pub fn write_atomic_in(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
         let written = fs::OpenOptions::new().write(true).open(path);
         return written.and_then(|mut f| f.write_all(bytes)).map_err(io(path));
     }
-    let tmp: PathBuf = private_sibling(path, "partial");
+    // A symbolic link to a file: the file it points to is replaced, as a
+    // redirection writes it, not the link (the errors name what was given).
+    let target = match fs::symlink_metadata(path) {
+        Ok(m) if m.file_type().is_symlink() => fs::canonicalize(path).ok(),
+        _ => None,
+    };
+    let real = target.as_deref().unwrap_or(path);
+    let tmp: PathBuf = private_sibling(real, "partial");
     let result = (|| {
         let mut f = fs::File::create(&tmp)?;
         f.write_all(bytes)?;
         f.sync_data()?;
-        fs::rename(&tmp, path)
+        fs::rename(&tmp, real)
     })();
     if result.is_err() {
         let _ = fs::remove_file(&tmp);
@@ -245,6 +252,23 @@ mod tests {
         let names: Vec<_> =
             std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
         assert_eq!(names, ["pipe"], "no temporary sibling left");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// A symbolic link to a file stays a link: the file it points to gets
+    /// the new bytes (the link was replaced by a file, the target left old).
+    #[cfg(unix)]
+    #[test]
+    fn a_symbolic_link_is_written_through() {
+        let dir = std::env::temp_dir().join(format!("capsim-link-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(dir.join("real")).unwrap();
+        std::fs::write(dir.join("real/report.md"), "old").unwrap();
+        std::os::unix::fs::symlink("real/report.md", dir.join("link.md")).unwrap();
+        super::write_atomic(&dir.join("link.md"), b"new").unwrap();
+        let link = std::fs::symlink_metadata(dir.join("link.md")).unwrap();
+        assert!(link.file_type().is_symlink());
+        assert_eq!(std::fs::read_to_string(dir.join("real/report.md")).unwrap(), "new");
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }
