@@ -351,3 +351,52 @@ fn the_studies_write_the_files_they_check() {
         assert_eq!(names, want, "{}", dir.display());
     }
 }
+
+/// Flags that were accepted and then ignored, or numbers let through that
+/// every other flag refuses, are refused before any work (exit 2), nothing
+/// made.
+#[test]
+fn flags_that_would_be_ignored_or_tiny_limits_are_refused() {
+    let d = tmp("ignored-flags");
+    let out = d.join("v");
+    let o = s(&out);
+    let cases: [(&[&str], &str); 7] = [
+        (&["optimize", "--torque-limit-nm=1e-320"], "from 1e-300 to 1e12"),
+        (&["optimize", "--energy-limit-j=1e-320", "--goal", "travel"], "from 1e-300 to 1e12"),
+        (
+            &["validate", "paper-fig6-rho0.9", "--convergence-duration-s", "nan", "--out", &o],
+            "--convergence",
+        ),
+        (&["validate", "paper-fig6-rho0.9", "--ci", "--out", &o], "--all"),
+        (&["validate", "--update-golden", "--all"], "cannot be used with"),
+        (
+            &[
+                "validate",
+                "paper-fig6-rho0.9",
+                "--max",
+                "final_x_rel=1",
+                "--max",
+                "final_x_rel=2",
+                "--out",
+                &o,
+            ],
+            "has a limit already",
+        ),
+        (&["track", "table1-tracking", "table1-tracking", "--out", &o], "is given twice"),
+    ];
+    for (args, needle) in cases {
+        let (code, err) = capsim(args);
+        assert_eq!(code, Some(2), "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: `{needle}` not in {err}");
+        assert!(!out.exists(), "{args:?} made {o}");
+    }
+    // Run from anywhere but the repository's top, it made validation/golden/ there.
+    let o = Command::new(env!("CARGO_BIN_EXE_capsim"))
+        .args(["validate", "--update-golden"])
+        .current_dir(&d)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(!d.join("validation").exists());
+    let _ = std::fs::remove_dir_all(&d);
+}

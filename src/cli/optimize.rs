@@ -46,7 +46,7 @@ pub fn optimize_cmd(a: OptimizeArgs) -> Result<ExitCode, CliError> {
     let _made =
         a.report.as_deref().map(|p| super::output::check_file("--report", p)).transpose()?;
     let mut models = vec![];
-    for scene in super::track::default_tracking_scenes(&a.scenes) {
+    for scene in super::track::default_tracking_scenes(&a.scenes)? {
         let m = capsim::scene::load(&scene, &a.set)?;
         capsim::study::tracking::check_tracking_model(&m)?;
         models.push(m);

@@ -21,17 +21,25 @@ pub struct TrackArgs {
 }
 
 /// The default tracking scenes: the paper's system and the PDC system.
-pub fn default_tracking_scenes(scenes: &[String]) -> Vec<String> {
-    if scenes.is_empty() {
+/// A scene named twice is refused: its rows would repeat in every table.
+pub fn default_tracking_scenes(scenes: &[String]) -> Result<Vec<String>, CliError> {
+    if let Some((i, s)) = scenes.iter().enumerate().find(|(i, s)| scenes[..*i].contains(s)) {
+        return Err(CliError::usage(format!(
+            "scene `{s}` is given twice (as scene {} and {}): give each scene once",
+            scenes.iter().position(|x| x == s).map_or(0, |p| p + 1),
+            i + 1
+        )));
+    }
+    Ok(if scenes.is_empty() {
         vec!["table1-tracking".to_string(), "pdc-tracking".to_string()]
     } else {
         scenes.to_vec()
-    }
+    })
 }
 
 pub fn track_cmd(a: TrackArgs) -> Result<ExitCode, CliError> {
     let mut models = vec![];
-    for scene in default_tracking_scenes(&a.scenes) {
+    for scene in default_tracking_scenes(&a.scenes)? {
         for nf in ["rigid", "paper"] {
             let mut sets = a.set.clone();
             sets.push(format!("model.normal_force={nf}"));

@@ -22,7 +22,7 @@ pub struct ValidateArgs {
     #[arg(long)]
     pub all: bool,
     /// With --all: only the cases marked for CI.
-    #[arg(long)]
+    #[arg(long, requires = "all")]
     pub ci: bool,
     /// Output directory (default: out/validation).
     #[arg(long)]
@@ -34,7 +34,7 @@ pub struct ValidateArgs {
     #[arg(long, value_name = "NAME")]
     pub convergence: Option<String>,
     /// Length of the convergence runs, s.
-    #[arg(long, default_value_t = 10.0, value_parser = super::error::number)]
+    #[arg(long, default_value_t = 10.0, value_parser = super::error::number, requires = "convergence")]
     pub convergence_duration_s: f64,
     /// Also write the whole suite's report here (e.g. validation/REPORT.md).
     #[arg(long)]
@@ -47,8 +47,9 @@ pub struct ValidateArgs {
     #[arg(long = "at-least", value_name = "METRIC=LIMIT")]
     pub at_least: Vec<String>,
     /// Recompute the friction regression grid and rewrite its golden values
-    /// (validation/golden/friction_grid.csv); prints what moved.
-    #[arg(long)]
+    /// (validation/golden/friction_grid.csv, run from the repository's top
+    /// directory); prints what moved. Alone: it takes no other flag.
+    #[arg(long, conflicts_with_all = ["scene", "all", "out", "set", "convergence", "report", "max", "at_least"])]
     pub update_golden: bool,
 }
 
@@ -65,6 +66,16 @@ fn in_case(c: &Case, all: bool) -> impl Fn(capsim::study::StudyError) -> CliErro
 
 pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
     if a.update_golden {
+        // The repository's file: from anywhere else it made a stray
+        // validation/golden/ in the current directory.
+        let golden = std::path::Path::new(friction::GOLDEN_PATH);
+        if !golden.parent().is_some_and(std::path::Path::is_dir) {
+            return Err(CliError::usage(format!(
+                "--update-golden rewrites {} of capsim's repository: run it from the repository's top directory (there is no {} here)",
+                friction::GOLDEN_PATH,
+                golden.parent().map_or(String::new(), |p| format!("{}/", p.display()))
+            )));
+        }
         let rows = friction::grid()?;
         let old = friction::golden().unwrap_or_default();
         let moved = friction::moved(&old, &rows);
@@ -236,7 +247,10 @@ fn limits(flag: &str, args: &[String]) -> Result<BTreeMap<String, f64>, CliError
             };
             return Err(bad(&format!("`{k}` is not a metric; {known}")));
         }
-        out.insert(k.to_string(), v);
+        // Twice, the first limit was dropped without a word.
+        if out.insert(k.to_string(), v).is_some() {
+            return Err(bad(&format!("`{k}` has a limit already: give each metric once")));
+        }
     }
     Ok(out)
 }

@@ -28,9 +28,11 @@ impl OptimizeSettings {
         let bad = |flag: &str, v: f64, rule: &str| {
             Err(StudyError::Input(format!("--{flag} {}: {rule}", crate::error::num(v))))
         };
-        let max = crate::scene::load::MAX_MAGNITUDE;
-        let rule = format!("must be a number > 0 and at most {max:e}");
-        let ok = |v: f64| v.is_finite() && v > 0.0 && v <= max;
+        let (min, max) = (crate::scene::load::MIN_MAGNITUDE, crate::scene::load::MAX_MAGNITUDE);
+        // The bounds on every number a scene takes (1e-320 printed as 320
+        // digits in the report).
+        let rule = format!("must be a number from {min:e} to {max:e}");
+        let ok = |v: f64| v.is_finite() && (min..=max).contains(&v);
         if !ok(self.torque_limit_nm) {
             return bad("torque-limit-nm", self.torque_limit_nm, &rule);
         }
@@ -38,7 +40,7 @@ impl OptimizeSettings {
             return bad("energy-limit-j", self.energy_limit_j, &rule);
         }
         if !(1..=100_000).contains(&self.iters) {
-            return bad("iters", self.iters as f64, "must be in 1..=100000");
+            return bad("iters", self.iters as f64, "must be a whole number from 1 to 100000");
         }
         Ok(())
     }
