@@ -364,10 +364,10 @@ fn flags_that_would_be_ignored_or_tiny_limits_are_refused() {
         (&["optimize", "--torque-limit-nm=1e-320"], "from 1e-300 to 1e12"),
         (&["optimize", "--energy-limit-j=1e-320", "--goal", "travel"], "from 1e-300 to 1e12"),
         (
-            &["validate", "paper-fig6-rho0.9", "--convergence-duration-s", "nan", "--out", &o],
+            &["validate", "paper-fig6-rho0.9", "--convergence-duration-s", "nan", "--out", o],
             "--convergence",
         ),
-        (&["validate", "paper-fig6-rho0.9", "--ci", "--out", &o], "--all"),
+        (&["validate", "paper-fig6-rho0.9", "--ci", "--out", o], "--all"),
         (&["validate", "--update-golden", "--all"], "cannot be used with"),
         (
             &[
@@ -378,11 +378,11 @@ fn flags_that_would_be_ignored_or_tiny_limits_are_refused() {
                 "--max",
                 "final_x_rel=2",
                 "--out",
-                &o,
+                o,
             ],
             "has a limit already",
         ),
-        (&["track", "table1-tracking", "table1-tracking", "--out", &o], "is given twice"),
+        (&["track", "table1-tracking", "table1-tracking", "--out", o], "is given twice"),
     ];
     for (args, needle) in cases {
         let (code, err) = capsim(args);
