@@ -149,7 +149,7 @@ pub enum OutputError {
         source: serde_json::Error,
     },
     /// The output path exists and is not a directory.
-    #[error("{path}: exists and is not a directory; give --out a directory (or a new path)")]
+    #[error("--out {path}: exists and is not a directory; give --out a directory (or a new path)")]
     NotADirectory {
         /// The output path.
         path: PathBuf,
@@ -167,7 +167,7 @@ pub enum OutputError {
     },
     /// Another capsim run is writing into this directory.
     #[error(
-        "{path}: another capsim run is writing here (its lock is held); wait for it or give another --out"
+        "--out {path}: another capsim run is writing here (its lock is held); wait for it or give another --out"
     )]
     Busy {
         /// The locked output directory.

@@ -529,3 +529,20 @@ fn an_interrupted_validate_all_leaves_the_earlier_results_unchanged() {
     assert_unchanged(&snapshot(&out), &before, "SIGINT");
     let _ = std::fs::remove_dir_all(&out);
 }
+
+/// One of a run's own names as a directory (`ode/trace.csv/`) is named as
+/// a directory in the refusal, which said it "holds trace.csv, which
+/// capsim does not write (only trace.csv, …)".
+#[test]
+fn a_directory_under_one_of_the_runs_names_is_named_as_a_directory() {
+    let out = tmp("name-as-dir");
+    std::fs::create_dir_all(out.join("ode/trace.csv")).unwrap();
+    let o = capsim(&["run", "paper-fig6-rho0.9", "--out", out.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("it holds trace.csv/ (a directory), which capsim does not write"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&out);
+}

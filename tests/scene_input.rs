@@ -189,6 +189,8 @@ fn integers_beyond_64_bits_are_called_too_large() {
     assert!(e.contains("-1e21 is beyond"), "{e}");
     // Only numbers TOML refuses for their size: a leading zero is a string
     // still (a scene name `007`), refused where a number goes.
+    let e = err_of(OK, &["params.rho=1e400"]);
+    assert!(e.contains("inf must be a finite number") && !e.contains("string"), "{e}");
     let e = err_of(OK, &["params.rho=01"]);
     assert!(e.contains("must be a number, not string \"01\""), "{e}");
     let p = write_scene("zero.toml", OK);
@@ -270,4 +272,13 @@ fn a_sweep_range_that_is_not_finite_is_refused_with_its_line() {
             "{e}"
         );
     }
+}
+
+/// A NaN is said to be no finite number, not as if it were too small
+/// ("NaN must be >= 0").
+#[test]
+fn a_nan_is_called_not_finite() {
+    let sets = ["control.kp_per_s2=nan".to_string()];
+    let e = load("table1-tracking", &sets).unwrap_err().to_string();
+    assert!(e.contains("NaN is not a finite number: it must be >= 0"), "{e}");
 }

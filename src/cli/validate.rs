@@ -113,11 +113,12 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
     }
     if a.convergence.is_some() {
         let d = a.convergence_duration_s;
+        use capsim::scene::load::{MAX_MAGNITUDE, MIN_MAGNITUDE};
         super::error::require(
-            d.is_finite() && d > 0.0 && d <= capsim::scene::load::MAX_MAGNITUDE,
+            d.is_finite() && (MIN_MAGNITUDE..=MAX_MAGNITUDE).contains(&d),
             "--convergence-duration-s",
             super::error::num(d),
-            "a duration in seconds > 0 (at most 1e12)",
+            "a duration in seconds from 1e-300 to 1e12",
         )?;
     }
     // Every case's overrides, and the convergence study's scene, checked

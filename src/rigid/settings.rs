@@ -234,12 +234,18 @@ impl EngineSettings {
             ));
         }
         if self.substeps == 0 || self.substeps > MAX_ITERATIONS {
-            return Err(("substeps", format!("{} must be in 1..={MAX_ITERATIONS}", self.substeps)));
+            return Err((
+                "substeps",
+                format!("{} must be a whole number from 1 to {MAX_ITERATIONS}", self.substeps),
+            ));
         }
         if self.solver_iterations == 0 || self.solver_iterations > MAX_ITERATIONS {
             return Err((
                 "solver_iterations",
-                format!("{} must be in 1..={MAX_ITERATIONS}", self.solver_iterations),
+                format!(
+                    "{} must be a whole number from 1 to {MAX_ITERATIONS}",
+                    self.solver_iterations
+                ),
             ));
         }
         if !(self.shell_mass_fraction > 0.0 && self.shell_mass_fraction < 1.0) {
@@ -254,7 +260,10 @@ impl EngineSettings {
         if self.stabilization_iterations > MAX_ITERATIONS {
             return Err((
                 "stabilization_iterations",
-                format!("{} must be in 0..={MAX_ITERATIONS}", self.stabilization_iterations),
+                format!(
+                    "{} must be a whole number from 0 to {MAX_ITERATIONS}",
+                    self.stabilization_iterations
+                ),
             ));
         }
         Ok(())

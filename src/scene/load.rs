@@ -327,7 +327,12 @@ fn tracking(
 }
 
 fn check(key: &str, v: f64, ok: bool, rule: &str) -> Result<f64, Invalid> {
-    if v.is_finite() && ok { Ok(v) } else { Err((key.to_string(), format!("{v} {rule}"))) }
+    match (v.is_finite(), ok) {
+        (true, true) => Ok(v),
+        // "NaN must be >= 0" read as if NaN were merely too small.
+        (false, _) => Err((key.to_string(), format!("{v} is not a finite number: it {rule}"))),
+        (true, false) => Err((key.to_string(), format!("{v} {rule}"))),
+    }
 }
 
 /// The largest size of any number a scene gives: beyond it products of

@@ -35,15 +35,15 @@ impl Override {
         if path.iter().any(String::is_empty) || path.len() > 2 {
             return Err(err("expected section.key=value (e.g. params.rho=1.5)"));
         }
-        // A TOML value if it parses as one (1.5, true, "x"); a whole number
-        // beyond TOML's 64-bit integers as the number it is (then refused by
-        // the bounds on every number, or as not whole, not called a
-        // string); else a bare string (paper).
+        // A TOML value if it parses as one (1.5, true, "x"); a number too
+        // large for TOML as the number it is (then refused by the bounds on
+        // every number, or as not whole, not called a string); else a bare
+        // string (paper).
         let raw = raw.trim();
         let value = toml::from_str::<toml::Table>(&format!("v = {raw}"))
             .ok()
             .and_then(|mut t| t.remove("v"))
-            .or_else(|| big_integer(raw).map(toml::Value::Float))
+            .or_else(|| too_large_number(raw).map(toml::Value::Float))
             .unwrap_or_else(|| toml::Value::String(raw.to_string()));
         Ok(Override { arg: arg.to_string(), path, value })
     }
@@ -96,16 +96,32 @@ impl Override {
     }
 }
 
-/// `raw` as a number if it is a whole number in TOML's syntax (a sign,
-/// digits without a leading zero, `_` between them) beyond TOML's 64-bit
-/// integers: only what TOML refuses for its size (`007` stays the string
-/// it was, a valid scene name).
-fn big_integer(raw: &str) -> Option<f64> {
-    let digits = raw.strip_prefix(['+', '-']).unwrap_or(raw);
-    let whole = digits.starts_with(|c: char| c.is_ascii_digit() && c != '0')
-        && digits.ends_with(|c: char| c.is_ascii_digit())
-        && digits.chars().all(|c| c.is_ascii_digit() || c == '_')
-        && !digits.contains("__");
-    let v: f64 = raw.replace('_', "").parse().ok().filter(|_| whole)?;
-    (v.abs() > i64::MAX as f64).then_some(v)
+/// `raw` as a number if it is one in TOML's syntax (a sign, digits without
+/// a leading zero, `_` between them, a fraction, an exponent) that TOML
+/// refuses for its size: a whole number beyond its 64-bit integers, or a
+/// float beyond f64's range (1e400, read as infinite). Only these: `007`
+/// stays the string it was, a valid scene name.
+fn too_large_number(raw: &str) -> Option<f64> {
+    let body = raw.strip_prefix(['+', '-']).unwrap_or(raw);
+    let (mantissa, exponent) = match body.split_once(['e', 'E']) {
+        Some((m, e)) => (m, Some(e.strip_prefix(['+', '-']).unwrap_or(e))),
+        None => (body, None),
+    };
+    let (whole, fraction) = match mantissa.split_once('.') {
+        Some((w, f)) => (w, Some(f)),
+        None => (mantissa, None),
+    };
+    let digits = |d: &str| {
+        d.starts_with(|c: char| c.is_ascii_digit())
+            && d.ends_with(|c: char| c.is_ascii_digit())
+            && d.chars().all(|c| c.is_ascii_digit() || c == '_')
+            && !d.contains("__")
+    };
+    let syntax = digits(whole)
+        && (whole == "0" || !whole.starts_with('0'))
+        && fraction.is_none_or(digits)
+        && exponent.is_none_or(digits);
+    let v: f64 = raw.replace('_', "").parse().ok().filter(|_| syntax)?;
+    let integer = fraction.is_none() && exponent.is_none();
+    (v.is_infinite() || (integer && v.abs() > i64::MAX as f64)).then_some(v)
 }

@@ -264,8 +264,16 @@ pub fn foreign_entries(dir: &Path, ours: impl Fn(&str) -> bool) -> std::io::Resu
     for e in fs::read_dir(dir)? {
         let e = e?;
         let name = e.file_name().to_string_lossy().into_owned();
-        if !e.file_type().is_ok_and(|t| t.is_file()) || !ours(&name) {
-            names.push(name);
+        let kind = e.file_type().ok();
+        if kind.is_some_and(|t| t.is_file()) {
+            if !ours(&name) {
+                names.push(name);
+            }
+        } else if kind.is_some_and(|t| t.is_dir()) {
+            // One of our names as a directory is not ours either: said so.
+            names.push(format!("{name}/ (a directory)"));
+        } else {
+            names.push(format!("{name} (not a regular file)"));
         }
     }
     names.sort();
