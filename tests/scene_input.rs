@@ -282,3 +282,15 @@ fn a_nan_is_called_not_finite() {
     let e = load("table1-tracking", &sets).unwrap_err().to_string();
     assert!(e.contains("NaN is not a finite number: it must be >= 0"), "{e}");
 }
+
+/// An error is named where its value was set: `--set params.omega=0` (it
+/// was blamed on the file's line of run.duration_periods) and an element
+/// of a `--set` array (blamed on the file).
+#[test]
+fn errors_caused_by_a_set_name_that_set() {
+    let e = load("paper-fig6-rho0.9", &["params.omega=-0".to_string()]).unwrap_err().to_string();
+    assert!(e.starts_with("--set params.omega=-0: 0 gives the input no period"), "{e}");
+    let set = "control.t_s=[1e-320,1,2,3,4,5,6]".to_string();
+    let e = load("table1-tracking", &[set]).unwrap_err().to_string();
+    assert!(e.starts_with("--set control.t_s=[1e-320"), "{e}");
+}

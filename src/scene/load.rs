@@ -185,7 +185,9 @@ fn compile_file(
     overrides: &[Override],
 ) -> Result<Model, SceneError> {
     compile(file).map_err(|(key, message)| {
-        let at = match overrides.iter().rev().find(|o| o.dotted() == key) {
+        // `control.t_s[0]` was set by the override of `control.t_s`.
+        let base = key.split('[').next().unwrap_or(&key);
+        let at = match overrides.iter().rev().find(|o| o.dotted() == base) {
             Some(o) => format!("--set {}", o.arg),
             None => match locate(&src.text, &key) {
                 Some((l, c)) => format!("{}:{l}:{c}", src.origin),
@@ -494,9 +496,13 @@ pub fn compile(f: &SceneFile) -> Result<Model, Invalid> {
             let n = periods.unwrap_or(DEFAULT_PERIODS);
             check("run.duration_periods", n, n > 0.0, "must be > 0")?;
             let period = input.period(&params).ok_or_else(|| {
+                // Named by the frequency that made it so (where it was set:
+                // a `--set params.omega=0` was blamed on the file's line of
+                // run.duration_periods).
+                let key = if f.params.Omega_rad_s.is_some() { "params.Omega_rad_s" } else { "params.omega" };
                 (
-                    "run.duration_periods".to_string(),
-                    "the input has no period (omega = 0): give run.duration_s".to_string(),
+                    key.to_string(),
+                    "0 gives the input no period, and the run's length counts periods (run.duration_periods, 100 by default): give run.duration_s".to_string(),
                 )
             })?;
             n * period
