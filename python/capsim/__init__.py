@@ -72,7 +72,16 @@ _MODE_ARRAY = np.array(MODES)
 SetArg = Union[None, Mapping[str, Any], Sequence[str]]
 
 
-def _fmt_value(v: Any) -> str:
+def _fmt_value(v: Any, key: str = "") -> str:
+    """A ``set=`` value as ``--set`` text: numbers and booleans as TOML
+    writes them, a list as a TOML array, a str as it is (read as the CLI
+    reads ``--set`` text)."""
+    if v is None:
+        raise TypeError(f"set[{key!r}] = None: give a value (a number, a bool, a str or a list)")
+    if isinstance(v, (list, tuple, np.ndarray)):
+        return "[" + ", ".join(_fmt_value(x, key) for x in v) + "]"
+    if isinstance(v, Mapping):
+        raise TypeError(f"set[{key!r}]: a table is not a value; give each key its own entry")
     if isinstance(v, bool):
         return "true" if v else "false"
     if isinstance(v, (int, float, np.integer, np.floating)):
@@ -96,7 +105,7 @@ def _sets(set: SetArg) -> List[str]:
     if isinstance(set, str):
         return [set]
     if isinstance(set, Mapping):
-        return [f"{k}={_fmt_value(v)}" for k, v in set.items()]
+        return [f"{k}={_fmt_value(v, k)}" for k, v in set.items()]
     if isinstance(set, (list, tuple)) and all(isinstance(s, str) for s in set):
         return list(set)
     shown = repr(set)
@@ -148,6 +157,19 @@ class Scene:
         return f"<capsim.Scene {self.source}{sets}>"
 
 
+def _source(name_or_path: Any, what: str = "name_or_path") -> str:
+    """A scene's name or path as text; anything else is a TypeError (None
+    and 5 were looked up as scenes `None` and `5`)."""
+    if isinstance(name_or_path, str):
+        return name_or_path
+    if isinstance(name_or_path, os.PathLike):
+        return os.fspath(name_or_path)
+    raise TypeError(
+        f"{what} = {name_or_path!r}: must be a scene's name or a path (str or os.PathLike), "
+        "or a capsim.Scene"
+    )
+
+
 def load(name_or_path: Union[str, "os.PathLike[str]"], set: SetArg = None) -> Scene:
     """Load a built-in scene or a scene file (a str or a path) with ``set=`` overrides.
 
@@ -155,7 +177,7 @@ def load(name_or_path: Union[str, "os.PathLike[str]"], set: SetArg = None) -> Sc
     ``line``, ``column``, ``key``, ``arg`` where known).
     """
     sets = _sets(set)
-    source = str(name_or_path)
+    source = _source(name_or_path)
     return Scene(source, sets, json.loads(_capsim.load_scene(source, sets)))
 
 
@@ -242,7 +264,7 @@ class Run:
 def _source_and_sets(scene_or_name: Union[str, Scene], set: SetArg) -> Tuple[str, List[str]]:
     if isinstance(scene_or_name, Scene):
         return scene_or_name.source, scene_or_name.sets + _sets(set)
-    return str(scene_or_name), _sets(set)
+    return _source(scene_or_name, "scene"), _sets(set)
 
 
 def run(
@@ -318,7 +340,7 @@ def sweep(
     range: Optional[Tuple[float, float]] = None,
     steps: Optional[int] = None,
     engine: str = "ode",
-    transient: int = 100,
+    transient: Union[int, str] = 100,
     record: int = 50,
     period_tol: Optional[float] = None,
     threads: int = 0,
@@ -328,7 +350,9 @@ def sweep(
     """Poincaré sections over a parameter, as ``capsim sweep``.
 
     ``param``, ``range=(FROM, TO)`` (inclusive) and ``steps`` default to the
-    scene's ``[sweep]`` table; ``transient``/``record`` are forcing periods;
+    scene's ``[sweep]`` table; ``transient``/``record`` are forcing periods
+    (``transient="auto"`` or ``"auto:CAP"`` stops each point's transient
+    once its section point repeats, as ``--transient auto``);
     ``period_tol`` defaults to 1e-6 (ODE) or 1e-4 (rapier); ``threads=0`` uses
     every core; ``shard=(i, n)`` runs slice i of n. The result has the content
     of ``sweep.csv`` and ``poincare.csv``, bit-identical for any thread count.
@@ -364,7 +388,7 @@ def _csv_columns(text: str) -> Dict[str, List[Any]]:
 
 
 def continue_(
-    scene: str,
+    scene: Union[str, Scene],
     param: str,
     from_: float,
     to: float,
@@ -382,13 +406,14 @@ def continue_(
     before ``to`` (what the CLI prints as ``continuation stopped early: ...``)
     or None when it reached ``to``.
     """
+    source, sets = _source_and_sets(scene, set)
     branch, events, stopped = _capsim.continue_branch(
-        scene, _sets(set), param, from_, to, period, transient
+        source, sets, param, from_, to, period, transient
     )
     return {"branch": _csv_columns(branch), "events": _csv_columns(events), "stopped": stopped}
 
 
-def validate(case_or_scene: str, set: SetArg = None) -> Dict[str, Any]:
+def validate(case_or_scene: Union[str, Scene], set: SetArg = None) -> Dict[str, Any]:
     """Cross-check rapier against the ODE, as ``capsim validate NAME``.
 
     A suite case (``validation/cases.toml``) is checked against its
@@ -397,4 +422,5 @@ def validate(case_or_scene: str, set: SetArg = None) -> Dict[str, Any]:
     ``vs_paper`` metrics, the three summaries and ``failures`` (empty when it
     passed). Ctrl-C stops it at the running engine's next step.
     """
-    return json.loads(_capsim.validate_case(case_or_scene, _sets(set)))
+    source, sets = _source_and_sets(case_or_scene, set)
+    return json.loads(_capsim.validate_case(source, sets))

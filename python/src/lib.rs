@@ -583,7 +583,30 @@ fn run_sweep<'py>(
     let engine = parse_engine(py, engine, "")?;
     let range = range.map(|r| pair(py, "range", &r)).transpose()?;
     let steps = steps.map(|n| whole(py, "steps", &n, 1, MAX_STEPS)).transpose()?;
-    let transient = whole(py, "transient", &transient, 0, MAX_TRANSIENT)?;
+    // A count, or "auto" / "auto:CAP" as `--transient` takes them.
+    let (transient, auto) = match transient.extract::<String>() {
+        Ok(text) => {
+            let t = text.trim();
+            let cap = capsim::analysis::poincare::AUTO_TRANSIENT_CAP;
+            let counted = t.strip_prefix("auto:").and_then(|c| c.trim().parse::<usize>().ok());
+            match (t, counted) {
+                ("auto", _) => (cap, true),
+                (_, Some(c)) if (1..=MAX_TRANSIENT).contains(&c) => (c, true),
+                _ => {
+                    return Err(input_error(
+                        py,
+                        format!(
+                            "transient = {text:?}: must be a whole number from 0 to {MAX_TRANSIENT}, \"auto\" or \"auto:CAP\" (CAP from 1 to {MAX_TRANSIENT})"
+                        ),
+                    ));
+                }
+            }
+        }
+        Err(_) => (whole(py, "transient", &transient, 0, MAX_TRANSIENT)?, false),
+    };
+    if auto && engine != Engine::Ode {
+        return Err(input_error(py, "transient = \"auto\": only with engine=\"ode\"".into()));
+    }
     let record = whole(py, "record", &record, 1, MAX_RECORD)?;
     let period_tol = match period_tol {
         None => None,
@@ -654,6 +677,7 @@ fn run_sweep<'py>(
         transient_periods: transient,
         record_periods: record,
         period_tol: period_tol.unwrap_or(if engine == Engine::Ode { 1e-6 } else { 1e-4 }),
+        auto_transient: auto,
         ..SectionSettings::default()
     };
     let spec = py

@@ -229,3 +229,48 @@ def test_a_scene_path_may_be_a_pathlib_path_and_file_is_only_ever_a_file(tmp_pat
     with pytest.raises(capsim.SceneError) as e:
         sw = capsim.sweep(SCENE, param="params.rho", range=(-2, -1), steps=2, transient=1, record=1)
     assert sw is None and e.value.file is None and "a point of the sweep" in str(e.value)
+
+
+@pytest.mark.parametrize("bad", [None, 5, 1.5, ["paper-fig3"]])
+def test_a_scene_that_is_not_a_name_or_path_is_a_type_error(bad):
+    # None and 5 were looked up as scenes `None` and `5`.
+    for call in (capsim.load, capsim.run, capsim.validate):
+        with pytest.raises(TypeError, match="must be a scene's name or a path"):
+            call(bad)
+    with pytest.raises(TypeError, match="must be a scene's name or a path"):
+        capsim.continue_(bad, "params.rho", 0.5, 0.6)
+
+
+def test_set_values_are_formatted_by_type():
+    with pytest.raises(TypeError, match=r"set\['params.rho'\] = None"):
+        capsim.load("paper-fig3", set={"params.rho": None})
+    t = [0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5]
+    for given in (t, tuple(t), __import__("numpy").array(t)):
+        s = capsim.load("table1-tracking", set={"control.t_s": given})
+        assert s.sets == ["control.t_s=[0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5]"]
+
+
+def test_continue_and_validate_take_a_scene_as_run_and_sweep_do():
+    scene = capsim.load("paper-fig3", set={"params.mu": 0.3})
+    branch = capsim.continue_(scene, "params.rho", 0.9, 0.95, transient=50)
+    same = capsim.continue_("paper-fig3", "params.rho", 0.9, 0.95, transient=50,
+                            set={"params.mu": 0.3})
+    assert branch == same and branch["branch"]["value"][0] == 0.9
+    assert capsim.validate(capsim.load("paper-fig6-rho0.9"))["failures"] == []
+
+
+def test_sweep_takes_transient_auto_as_the_cli_does(cli, tmp_path):
+    args = dict(param="params.rho", range=(0.8, 1.0), steps=3, record=5)
+    sw = capsim.sweep("paper-fig3", transient="auto:400", **args)
+    out = tmp_path / "auto"
+    cli("sweep", "paper-fig3", "--param", "params.rho", "--range", "0.8:1.0", "--steps", "3",
+        "--record", "5", "--transient", "auto:400", "--out", str(out))
+    import csv
+    rows = list(csv.DictReader(open(out / "sweep.csv")))
+    assert [int(r["transient_periods"]) for r in rows] == list(sw.table["transient_periods"])
+    assert max(sw.table["transient_periods"]) < 400
+    for bad in ("auto:0", "sometimes", "auto:x"):
+        with pytest.raises(capsim.InputError, match="auto:CAP"):
+            capsim.sweep("paper-fig3", transient=bad, **args)
+    with pytest.raises(capsim.InputError, match="only with engine"):
+        capsim.sweep("paper-fig3", transient="auto", engine="rapier", **args)
