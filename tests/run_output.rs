@@ -546,3 +546,22 @@ fn a_directory_under_one_of_the_runs_names_is_named_as_a_directory() {
     );
     let _ = std::fs::remove_dir_all(&out);
 }
+
+/// An --out that is a symbolic link to nothing is refused as not a
+/// directory (making it failed with "File exists").
+#[cfg(unix)]
+#[test]
+fn a_dangling_link_as_out_is_not_a_directory() {
+    let d = tmp("dangling-out");
+    std::fs::create_dir_all(&d).unwrap();
+    let link = d.join("out");
+    std::os::unix::fs::symlink(d.join("missing"), &link).unwrap();
+    for cmd in ["run", "plot"] {
+        let o = capsim(&[cmd, "paper-fig6-rho0.9", "--out", link.to_str().unwrap()]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{cmd}: {err}");
+        assert!(err.contains("exists and is not a directory"), "{cmd}: {err}");
+    }
+    assert!(!d.join("missing").exists());
+    let _ = std::fs::remove_dir_all(&d);
+}

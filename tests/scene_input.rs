@@ -294,3 +294,20 @@ fn errors_caused_by_a_set_name_that_set() {
     let e = load("table1-tracking", &[set]).unwrap_err().to_string();
     assert!(e.starts_with("--set control.t_s=[1e-320"), "{e}");
 }
+
+/// A symbolic link to nothing is said to be one (it was an "unknown
+/// scene"); a name outside ASCII is told what it may use.
+#[cfg(unix)]
+#[test]
+fn a_dangling_link_and_a_non_ascii_name_are_said_as_such() {
+    let dir = std::env::temp_dir().join(format!("capsim-links-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let link = dir.join("loop.toml");
+    std::os::unix::fs::symlink(&link, &link).unwrap();
+    let e = load(link.to_str().unwrap(), &[]).unwrap_err().to_string();
+    assert!(e.contains("is a symbolic link that leads to no file"), "{e}");
+    std::fs::remove_dir_all(&dir).unwrap();
+    let e = err_of("name = \"капсула\"\n", &[]);
+    assert!(e.contains("must start with an ASCII letter or digit"), "{e}");
+}

@@ -400,3 +400,24 @@ fn flags_that_would_be_ignored_or_tiny_limits_are_refused() {
     assert!(!d.join("validation").exists());
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// A basins map in which no cell reached an attractor says so (exit 0: the
+/// cells are data); `continue --param` with a key the scene lacks names it
+/// once.
+#[test]
+fn a_basins_map_with_no_attractor_warns_and_an_unknown_key_is_named_once() {
+    let d = tmp("basins-none");
+    let out = d.join("b");
+    let grid = ["--grid", "theta_rad=-1:1:2", "--grid", "theta_dot_rad_s=-1:1:2"];
+    let mut args = vec!["basins", "liftoff-demo", "--transient", "1", "--record", "2"];
+    args.extend(grid);
+    args.extend(["--out", s(&out)]);
+    let (code, err) = capsim(&args);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(err.contains("warning: no cell reached an attractor"), "{err}");
+    let (code, err) = cont("paper-fig3", "params.nosuch", "0.5", "0.6", &d.join("c"));
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.starts_with("error: --param params.nosuch: unknown field `nosuch`"), "{err}");
+    assert_eq!(err.matches("nosuch").count(), 2, "{err}");
+    let _ = std::fs::remove_dir_all(&d);
+}

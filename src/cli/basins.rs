@@ -137,5 +137,12 @@ pub fn basins_cmd(a: BasinsArgs) -> Result<ExitCode, CliError> {
         b.attractors.len(),
         a.out.display()
     );
+    if b.attractors.is_empty() && !b.cells.is_empty() {
+        // Data, as for a sweep (lift-off everywhere is a result), but the
+        // map has nothing to draw.
+        errln!(
+            "warning: no cell reached an attractor (lift-off, or no period found within --record); basins.csv says which"
+        );
+    }
     Ok(ExitCode::SUCCESS)
 }

@@ -118,7 +118,7 @@ fn probe(flag: &str, shown: &Path, dir: &Path) -> Result<(), CliError> {
 /// Make `dir` (the value of `flag`) if missing and check that a file can be
 /// made in it, before any work: a bad output path costs nothing.
 pub fn check_dir(flag: &str, dir: &Path) -> Result<(), CliError> {
-    if dir.exists() && !dir.is_dir() {
+    if (dir.exists() || std::fs::symlink_metadata(dir).is_ok()) && !dir.is_dir() {
         return Err(CliError::usage(format!(
             "{flag} {}: exists and is not a directory; give {flag} a directory (or a new path)",
             dir.display()

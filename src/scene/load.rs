@@ -93,6 +93,12 @@ pub fn resolve(name_or_path: &str) -> Result<Source, SceneError> {
             "is not a regular file; give a scene file (.toml) or a built-in scene name".into(),
         ));
     }
+    if std::fs::symlink_metadata(path).is_ok() {
+        // (Reported as "unknown scene" or "no such file" before.)
+        return Err(io(
+            "is a symbolic link that leads to no file (its target is missing, or it loops)".into(),
+        ));
+    }
     if name_or_path.ends_with(".toml") || name_or_path.contains('/') {
         return Err(SceneError::Io {
             path: path.to_path_buf(),
@@ -372,11 +378,11 @@ fn check_name(name: &str) -> Result<(), Invalid> {
         return bad(&format!("must have 1 to {MAX_NAME_LEN} characters"));
     }
     if !name.chars().next().is_some_and(|c| c.is_ascii_alphanumeric()) {
-        return bad("must start with a letter or digit");
+        return bad("must start with an ASCII letter or digit (a-z, A-Z, 0-9)");
     }
     if let Some(c) = name.chars().find(|c| !(c.is_ascii_alphanumeric() || "._-".contains(*c))) {
         return bad(&format!(
-            "contains {c:?}; a scene name may use only letters, digits, '.', '_' and '-' (it names the output folder)"
+            "contains {c:?}; a scene name may use only ASCII letters, digits, '.', '_' and '-' (it names the output folder)"
         ));
     }
     Ok(())

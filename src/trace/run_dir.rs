@@ -84,7 +84,10 @@ impl RunDir {
     /// Check `dir` (a directory or nothing yet), take its lock and make the
     /// private temporary directory inside it.
     pub fn begin(dir: &Path) -> Result<RunDir, OutputError> {
-        if dir.exists() && !dir.is_dir() {
+        // (A symbolic link to nothing "exists" too: making it failed with
+        // "File exists".)
+        let dangling = !dir.exists() && fs::symlink_metadata(dir).is_ok();
+        if (dir.exists() && !dir.is_dir()) || dangling {
             return Err(OutputError::NotADirectory { path: dir.to_path_buf() });
         }
         let created = missing_dirs(dir);
