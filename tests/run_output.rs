@@ -513,9 +513,9 @@ fn an_interrupted_validate_all_leaves_the_earlier_results_unchanged() {
         all
     };
     assert!(results() == before, "the first run left only its results");
-    // ~8 s here: signalled once a result changes (what the old code did as
-    // each case finished) or after 2 s.
-    let child = validate("40").spawn().unwrap();
+    // ~80 s here: signalled once a result changes (what the old code did as
+    // each case finished) or after 2 s, long before it could end.
+    let child = validate("400").spawn().unwrap();
     let t0 = Instant::now();
     while t0.elapsed() < Duration::from_secs(2) && results() == before {
         std::thread::sleep(Duration::from_millis(20));

@@ -158,12 +158,22 @@ fn a_sweeps_estimate_sums_each_points_cost() {
 /// ω down to 1e-3 was estimated ~40 times too low.
 #[test]
 fn a_large_maps_estimate_samples_both_axes() {
+    let exact = |m: &SweepSpec, ix: &[usize]| -> f64 {
+        ix.iter().map(|&i| m.estimate_seconds(&[i], 1).unwrap()).sum()
+    };
     let map = small("params.rho", 0.5, 1.5, 400)
         .with_second("params.omega", linspace(1.7, 1e-3, 10))
         .unwrap();
     let all: Vec<usize> = (0..map.len()).collect();
     assert!(all.len() > capsim::analysis::sweep::ESTIMATE_POINTS);
-    let sampled = map.estimate_seconds(&all, 1).unwrap();
-    let exact: f64 = all.iter().map(|&i| map.estimate_seconds(&[i], 1).unwrap()).sum();
-    assert!((0.5..2.0).contains(&(sampled / exact)), "{sampled} against {exact}");
+    let (sampled, whole) = (map.estimate_seconds(&all, 1).unwrap(), exact(&map, &all));
+    assert!((0.5..2.0).contains(&(sampled / whole)), "{sampled} against {whole}");
+    // A shard (a run of rows) is costed as its own rows, not as the map's.
+    let map = small("params.omega", 1.7, 1e-3, 400)
+        .with_second("params.rho", linspace(0.5, 1.5, 10))
+        .unwrap();
+    for shard in [&all[..2500], &all[2500..]] {
+        let (sampled, want) = (map.estimate_seconds(shard, 1).unwrap(), exact(&map, shard));
+        assert!((0.5..2.0).contains(&(sampled / want)), "{sampled} against {want}");
+    }
 }

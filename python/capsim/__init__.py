@@ -78,10 +78,15 @@ def _fmt_value(v: Any, key: str = "") -> str:
     reads ``--set`` text)."""
     if v is None:
         raise TypeError(f"set[{key!r}] = None: give a value (a number, a bool, a str or a list)")
+    if isinstance(v, np.ndarray) and v.ndim == 0:
+        v = v.item()
     if isinstance(v, (list, tuple, np.ndarray)):
-        return "[" + ", ".join(_fmt_value(x, key) for x in v) + "]"
+        # Inside an array a str is a TOML string.
+        return "[" + ", ".join(json.dumps(x) if isinstance(x, str) else _fmt_value(x, key) for x in v) + "]"
     if isinstance(v, Mapping):
         raise TypeError(f"set[{key!r}]: a table is not a value; give each key its own entry")
+    if isinstance(v, np.bool_):
+        v = bool(v)
     if isinstance(v, bool):
         return "true" if v else "false"
     if isinstance(v, (int, float, np.integer, np.floating)):
@@ -170,14 +175,14 @@ def _source(name_or_path: Any, what: str = "name_or_path") -> str:
     )
 
 
-def load(name_or_path: Union[str, "os.PathLike[str]"], set: SetArg = None) -> Scene:
-    """Load a built-in scene or a scene file (a str or a path) with ``set=`` overrides.
+def load(name_or_path: Union[str, "os.PathLike[str]", "Scene"], set: SetArg = None) -> Scene:
+    """Load a built-in scene or a scene file (a str or a path) with ``set=`` overrides
+    (a :class:`Scene` again, with ``set=`` after its own).
 
     Raises :class:`SceneError` with the CLI's message (and ``file``,
     ``line``, ``column``, ``key``, ``arg`` where known).
     """
-    sets = _sets(set)
-    source = _source(name_or_path)
+    source, sets = _source_and_sets(name_or_path, set)
     return Scene(source, sets, json.loads(_capsim.load_scene(source, sets)))
 
 

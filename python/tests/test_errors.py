@@ -244,10 +244,17 @@ def test_a_scene_that_is_not_a_name_or_path_is_a_type_error(bad):
 def test_set_values_are_formatted_by_type():
     with pytest.raises(TypeError, match=r"set\['params.rho'\] = None"):
         capsim.load("paper-fig3", set={"params.rho": None})
+    import numpy as np
     t = [0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5]
-    for given in (t, tuple(t), __import__("numpy").array(t)):
+    for given in (t, tuple(t), np.array(t)):
         s = capsim.load("table1-tracking", set={"control.t_s": given})
         assert s.sets == ["control.t_s=[0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5]"]
+    s = capsim.load("paper-fig3", set={"params.rho": np.asarray(1.5)})
+    assert s.sets == ["params.rho=1.5"]
+    s = capsim.load(s, set={"params.mu": 0.2})
+    assert s.sets == ["params.rho=1.5", "params.mu=0.2"]
+    assert capsim._fmt_value(np.bool_(True)) == "true"
+    assert capsim._fmt_value(["a", 1]) == '["a", 1]'
 
 
 def test_continue_and_validate_take_a_scene_as_run_and_sweep_do():

@@ -142,10 +142,16 @@ impl SweepSpec {
         };
         let sample: Vec<usize> = match &self.second {
             Some(axis) if n > ESTIMATE_POINTS => {
-                let (n1, n2) = (self.values.len(), axis.values.len());
-                let k1 = n1.min(ESTIMATE_POINTS.isqrt());
+                // The rows `indices` spans (a shard is a run of rows; a
+                // resume's subset is costed as its span).
+                let n2 = axis.values.len().max(1);
+                let lo = indices.iter().min().map_or(0, |i| i / n2);
+                let rows = indices.iter().max().map_or(0, |i| i / n2) - lo + 1;
+                let k1 = rows.min(ESTIMATE_POINTS.isqrt());
                 let k2 = n2.min(ESTIMATE_POINTS / k1.max(1));
-                spread(k1, n1).flat_map(|i| spread(k2, n2).map(move |j| i * n2 + j)).collect()
+                spread(k1, rows)
+                    .flat_map(|i| spread(k2, n2).map(move |j| (lo + i) * n2 + j))
+                    .collect()
             }
             _ => spread(n.min(ESTIMATE_POINTS), n).map(|j| indices[j]).collect(),
         };

@@ -131,7 +131,11 @@ pub fn usage_error(e: clap::Error) -> ExitCode {
     if is_help(&e) {
         // Help and the version on standard output (clap's `exit` drops a
         // failed write), the usage with exit 2 when no subcommand was given.
-        if let Err(err) = e.print() {
+        // (The usage without a subcommand goes to standard error, whose
+        // failure is not standard output's.)
+        if let Err(err) = e.print()
+            && !e.use_stderr()
+        {
             super::console::failed(err);
         }
         return ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(EXIT_BAD_INPUT));

@@ -31,10 +31,27 @@ static SIGNALLED: AtomicBool = AtomicBool::new(false);
 /// (under [`hold`]): a signal after that says they are complete.
 static WRITTEN: AtomicBool = AtomicBool::new(false);
 
+/// Set by a command without a run directory that writes all its files in
+/// one phase at the end (`validate`): until then an interrupt has written
+/// nothing.
+static AT_ONCE: AtomicBool = AtomicBool::new(false);
+
 /// The results are written: a signal from now on does not say "nothing
 /// written".
 pub fn mark_written() {
     WRITTEN.store(true, Ordering::SeqCst);
+}
+
+/// This command writes its files in one phase at the end (see [`AT_ONCE`]).
+pub fn writes_at_once() {
+    AT_ONCE.store(true, Ordering::SeqCst);
+}
+
+/// Forget registered paths (their owner removed them, or they are kept):
+/// a later signal must not remove what is by then another's (a lock file
+/// another process holds).
+pub fn forget(done: impl Fn(&Cleanup) -> bool) {
+    hold().retain(|c| !done(c));
 }
 
 /// If a signal arrived, wait for the handler to end the process (so that its
@@ -58,7 +75,13 @@ pub fn install() {
             if let Some(sig) = signals.forever().next() {
                 SIGNALLED.store(true, Ordering::SeqCst);
                 let paths = CLEANUP.lock().unwrap_or_else(|e| e.into_inner());
-                for c in paths.iter() {
+                // Trees and files first, then the directories, deepest first
+                // as registered: a directory still holding the lock file
+                // (registered after it) was not removed.
+                let rank = |c: &Cleanup| usize::from(matches!(c, Cleanup::EmptyDir(_)));
+                let mut order: Vec<&Cleanup> = paths.iter().collect();
+                order.sort_by_key(|c| rank(c));
+                for c in order {
                     match c {
                         // The main thread may still add a file while the
                         // tree is removed (it cannot make the directory
@@ -79,16 +102,20 @@ pub fn install() {
                         }
                     }
                 }
+                // A run directory (a private tree) or a command that writes
+                // all its files at once (`validate`) has written nothing yet;
+                // the others (plot, track, …) write each file whole as they
+                // go.
+                let unit = AT_ONCE.load(Ordering::SeqCst)
+                    || paths.iter().any(|c| matches!(c, Cleanup::Tree(_)));
                 if WRITTEN.load(Ordering::SeqCst) {
                     errln!("interrupted after the results were written: they are complete");
-                } else if paths.is_empty() {
-                    // A command without a run directory (plot, validate, …):
-                    // its files are written whole, each, under `hold`.
+                } else if unit {
+                    errln!("interrupted: nothing written; earlier results are unchanged");
+                } else {
                     errln!(
                         "interrupted: stopped before the end; any file it had written is complete"
                     );
-                } else {
-                    errln!("interrupted: nothing written; earlier results are unchanged");
                 }
                 std::process::exit(128 + sig);
             }

@@ -75,8 +75,26 @@ impl Made {
     }
 }
 
+impl Drop for Made {
+    /// Unregistered first: once `MadeDirs` has removed them (or they are
+    /// kept), a signal must not remove what another made there since.
+    fn drop(&mut self) {
+        let mine = self._dirs.paths();
+        interrupt::forget(|c| matches!(c, Cleanup::EmptyDir(p) if mine.contains(p)));
+    }
+}
+
 /// [`check_dir`] then [`lock`]: `out` (the value of `flag`) ready to take
 /// files, held until the [`Output`] is dropped.
+impl Drop for Output {
+    /// The lock file unregistered before the lock removes it (fields drop
+    /// after this): a later signal must not remove another's lock file.
+    fn drop(&mut self) {
+        let lock = self._lock.path().to_path_buf();
+        interrupt::forget(|c| matches!(c, Cleanup::File(p) if *p == lock));
+    }
+}
+
 pub fn prepare(flag: &str, out: &Path) -> Result<Output, CliError> {
     let made = Made::before_making(out);
     check_dir(flag, out)?;

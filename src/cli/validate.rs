@@ -132,6 +132,7 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
     let _made =
         a.report.as_deref().map(|p| super::output::check_file("--report", p)).transpose()?;
     let _out = super::output::prepare("--out", &out)?;
+    super::interrupt::writes_at_once();
 
     // Everything is computed before anything is written: an interrupt or a
     // failed case meanwhile leaves the earlier results as they were (each

@@ -40,7 +40,11 @@ impl OptimizeSettings {
             return bad("energy-limit-j", self.energy_limit_j, &rule);
         }
         if !(1..=100_000).contains(&self.iters) {
-            return bad("iters", self.iters as f64, "must be a whole number from 1 to 100000");
+            // The count as given (as an f64, 2^64 - 1 read 1.8446744073709552e19).
+            return Err(StudyError::Input(format!(
+                "--iters {}: must be a whole number from 1 to 100000",
+                self.iters
+            )));
         }
         Ok(())
     }

@@ -68,12 +68,18 @@ pub fn write_files(dir: &Path, files: &crate::report::files::Files) -> Result<()
 /// private directory: if an interrupt removed it, this fails rather than
 /// making it again).
 pub fn write_atomic_in(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
-    // A device or a pipe (`--out /dev/null`, `/dev/stdout`, a FIFO) is
-    // written into: the rename would put a regular file where its node was
-    // (run as root, in place of /dev/null itself).
+    // One of this process's own streams (`--out /dev/stdout`, through
+    // /proc/self/fd/1 to the file a shell redirected it to): written as the
+    // stream, which keeps the shell's `>>`; resolved and renamed over, that
+    // file lost what it held.
+    if let Some(fd) = own_stream(path) {
+        return write_stream(path, fd, bytes);
+    }
+    // A device or a pipe (`--out /dev/null`, a FIFO) is written into: the
+    // rename would put a regular file where its node was (run as root, in
+    // place of /dev/null itself).
     if fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir()) {
-        let written = fs::OpenOptions::new().write(true).open(path);
-        return written.and_then(|mut f| f.write_all(bytes)).map_err(io(path));
+        return write_into(path, bytes).map_err(io(path));
     }
     // A symbolic link to a file: the file it points to is replaced, as a
     // redirection writes it, not the link (the errors name what was given).
@@ -93,6 +99,77 @@ pub fn write_atomic_in(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
         let _ = fs::remove_file(&tmp);
     }
     result.map_err(io(path))
+}
+
+/// The descriptor `path` names if it is one of this process's open files:
+/// `/dev/stdout`, `/dev/stderr`, `/dev/fd/N`, `/proc/self/fd/N`, or a link
+/// that leads to one of those.
+fn own_stream(path: &Path) -> Option<i32> {
+    let mut p = path.to_path_buf();
+    for _ in 0..40 {
+        let fd = match p.to_str()? {
+            "/dev/stdin" => Some("0"),
+            "/dev/stdout" => Some("1"),
+            "/dev/stderr" => Some("2"),
+            s => s.strip_prefix("/dev/fd/").or_else(|| s.strip_prefix("/proc/self/fd/")),
+        };
+        if let Some(n) = fd {
+            return n.parse().ok();
+        }
+        let next = fs::read_link(&p).ok()?;
+        p = if next.is_absolute() { next } else { p.parent()?.join(next) };
+    }
+    None
+}
+
+/// `bytes` to this process's descriptor `fd` (see [`own_stream`]).
+fn write_stream(path: &Path, fd: i32, bytes: &[u8]) -> Result<(), OutputError> {
+    let written = match fd {
+        1 => std::io::stdout().lock().write_all(bytes).and_then(|()| std::io::stdout().flush()),
+        2 => std::io::stderr().lock().write_all(bytes),
+        // Another descriptor: opened again at its end.
+        _ => fs::OpenOptions::new().append(true).open(path).and_then(|mut f| f.write_all(bytes)),
+    };
+    written.map_err(io(path))
+}
+
+/// `bytes` into a device or a pipe. A pipe is opened without waiting: one
+/// no process reads is an error at once, not a wait for ever (a command
+/// holding off signals meanwhile could not be interrupted).
+fn write_into(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::{FileTypeExt, OpenOptionsExt};
+        if fs::metadata(path)?.file_type().is_fifo() {
+            let f = fs::OpenOptions::new()
+                .write(true)
+                .custom_flags(libc::O_NONBLOCK)
+                .open(path)
+                .map_err(|e| match e.raw_os_error() {
+                    Some(libc::ENXIO) => std::io::Error::other(
+                        "a named pipe that no process reads from (start its reader first)",
+                    ),
+                    _ => e,
+                })?;
+            set_blocking(&f)?;
+            return (&f).write_all(bytes);
+        }
+    }
+    fs::OpenOptions::new().write(true).open(path)?.write_all(bytes)
+}
+
+/// The pipe's writes wait for its reader again (opened without waiting).
+#[cfg(unix)]
+fn set_blocking(f: &fs::File) -> std::io::Result<()> {
+    use std::os::fd::AsRawFd;
+    // SAFETY: fcntl on a descriptor `f` keeps open for the calls.
+    let flags = unsafe { libc::fcntl(f.as_raw_fd(), libc::F_GETFL) };
+    if flags < 0
+        || unsafe { libc::fcntl(f.as_raw_fd(), libc::F_SETFL, flags & !libc::O_NONBLOCK) } < 0
+    {
+        return Err(std::io::Error::last_os_error());
+    }
+    Ok(())
 }
 
 /// Rows of strings as CSV bytes (the first row is the header).
@@ -244,7 +321,14 @@ mod tests {
             let fifo = fifo.clone();
             std::thread::spawn(move || std::fs::read(fifo).unwrap())
         };
-        super::write_atomic(&fifo, b"value\n1\n").unwrap();
+        // Until the reader has the pipe open, the write is refused (no
+        // process reads it), not left waiting.
+        let t0 = std::time::Instant::now();
+        while let Err(e) = super::write_atomic(&fifo, b"value\n1\n") {
+            assert!(e.to_string().contains("no process reads"), "{e}");
+            assert!(t0.elapsed() < std::time::Duration::from_secs(20), "never read");
+            std::thread::sleep(std::time::Duration::from_millis(5));
+        }
         // Before the reader is joined: replaced, the pipe would never get
         // its writer and the reader would wait for ever.
         assert!(std::fs::symlink_metadata(&fifo).unwrap().file_type().is_fifo());
