@@ -565,3 +565,47 @@ fn a_dangling_link_as_out_is_not_a_directory() {
     assert!(!d.join("missing").exists());
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// `--report /dev/stdout` with standard output appended to a file (`>>`)
+/// writes into that stream: the file keeps what it held and stays the same
+/// file (it was resolved through /proc/self/fd and renamed over). An
+/// interrupted `validate` into a new `--out a/b` removes both directories
+/// (they were left: the lock file was still in `b` when it was tried).
+#[cfg(target_os = "linux")]
+#[test]
+fn a_report_to_dev_stdout_appends_and_an_interrupt_removes_made_directories() {
+    use std::os::unix::fs::MetadataExt;
+    let d = tmp("stdout-report");
+    std::fs::create_dir_all(&d).unwrap();
+    let log = d.join("log.txt");
+    std::fs::write(&log, "earlier\n").unwrap();
+    let inode = std::fs::metadata(&log).unwrap().ino();
+    let appended = std::fs::OpenOptions::new().append(true).open(&log).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_capsim"))
+        .args(["validate", "paper-fig6-rho0.9", "--report", "/dev/stdout", "--out"])
+        .arg(d.join("v"))
+        .args(["--set", "run.duration_periods=2"])
+        .stdout(appended)
+        .output()
+        .unwrap();
+    assert!(o.status.code().is_some_and(|c| c <= 1), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&log).unwrap();
+    assert!(text.starts_with("earlier\n") && text.contains("# capsim validation report"), "{text}");
+    assert_eq!(std::fs::metadata(&log).unwrap().ino(), inode, "the same file");
+
+    let nest = d.join("nest");
+    let child = Command::new(env!("CARGO_BIN_EXE_capsim"))
+        .args(["validate", "paper-fig6-rho0.9", "--set", "run.duration_periods=400", "--out"])
+        .arg(nest.join("b"))
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    wait_until("the lock file", || nest.join("b").join(".capsim.lock").exists());
+    let kill = Command::new("kill").args(["-INT", &child.id().to_string()]).status();
+    assert!(kill.unwrap().success());
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(130), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(!nest.exists(), "left {}", nest.display());
+    let _ = std::fs::remove_dir_all(&d);
+}
