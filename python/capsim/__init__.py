@@ -24,10 +24,11 @@ before work starts, also a ``ValueError``; exit 2) and
 an error: ``run.summary["status"] == "liftoff"`` (exit 3 in the CLI).
 
 Long calls release the GIL. Ctrl-C interrupts a :func:`sweep` as it does the
-CLI: the points in progress finish, the ``KeyboardInterrupt`` is re-raised and
-carries the finished points as ``.sweep`` (a :class:`Sweep`). It interrupts a
-:func:`run` and a :func:`validate` at the engine's next step, and a
-:func:`continue_` at its next branch point.
+CLI: the points in progress stop (and are left out), the
+``KeyboardInterrupt`` is re-raised and carries the finished points as
+``.sweep`` (a :class:`Sweep`). It interrupts a :func:`run` and a
+:func:`validate` at the engine's next step, and a :func:`continue_` at its
+next branch point (in its transient, at the next step).
 """
 
 from __future__ import annotations
@@ -362,7 +363,7 @@ def sweep(
     every core; ``shard=(i, n)`` runs slice i of n. The result has the content
     of ``sweep.csv`` and ``poincare.csv``, bit-identical for any thread count.
 
-    Ctrl-C: the points in progress finish, then ``KeyboardInterrupt`` is
+    Ctrl-C: the points in progress stop and are left out, then ``KeyboardInterrupt`` is
     raised with the finished points as its ``.sweep`` attribute.
     """
     source, sets = _source_and_sets(scene_or_name, set)

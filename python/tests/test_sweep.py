@@ -62,7 +62,8 @@ def test_sweep_defaults_come_from_the_scene():
 
 def test_ctrl_c_interrupts_a_sweep():
     """SIGINT to a Python process inside a long sweep: KeyboardInterrupt is
-    raised once the points in progress are done, and carries them."""
+    raised at once (the points in progress are left out), and carries the
+    finished ones."""
     script = textwrap.dedent(
         """
         import os, signal, sys, threading, capsim
@@ -129,3 +130,11 @@ def test_ctrl_c_interrupts_a_continuation():
     call = ('capsim.continue_("paper-fig3", "params.v", 0.37, 0.41, period=2, '
             'set={"params.rho": 0.5081632653061224})')
     assert seconds_to_interrupt(call, 0.3) < 2.0
+
+
+def test_ctrl_c_interrupts_a_continuations_transient():
+    """SIGINT inside a continuation's long transient (100000 periods, ~8 s
+    here): it stops at the integrator's next step, not at the first branch
+    point after the transient."""
+    call = 'capsim.continue_("paper-fig3", "params.rho", 0.9, 0.95, transient=100000)'
+    assert seconds_to_interrupt(call, 0.5) < 2.0

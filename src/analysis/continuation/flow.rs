@@ -42,6 +42,9 @@ pub enum FlowError {
         /// Where.
         tau: f64,
     },
+    /// Stopped by its cancel flag (Python's Ctrl-C) before the end.
+    #[error("interrupted")]
+    Cancelled,
 }
 
 /// One located switch inside the map.
@@ -222,6 +225,19 @@ impl<'a> Flow<'a> {
 
     /// z after `periods` forcing periods from z0 at τ = 0, with the Jacobian when `var`.
     pub fn map(&self, z0: [f64; 3], periods: usize, var: bool) -> Result<MapImage, FlowError> {
+        self.map_until(z0, periods, var, &std::sync::atomic::AtomicBool::new(false))
+    }
+
+    /// [`Flow::map`], ended with [`FlowError::Cancelled`] at the first step
+    /// after `cancel` is set (a long transient answers Ctrl-C at once; the
+    /// steps are the same, so is the result when it is not set).
+    pub fn map_until(
+        &self,
+        z0: [f64; 3],
+        periods: usize,
+        var: bool,
+        cancel: &std::sync::atomic::AtomicBool,
+    ) -> Result<MapImage, FlowError> {
         let tau_end = self.period * periods as f64;
         let mut y = [0.0; NV];
         y[..3].copy_from_slice(&z0);
@@ -252,6 +268,9 @@ impl<'a> Flow<'a> {
             }
             let mut first = true;
             while st.t < tau_end {
+                if cancel.load(std::sync::atomic::Ordering::Relaxed) {
+                    return Err(FlowError::Cancelled);
+                }
                 let t0 = st.t;
                 st.step(&mut rhs, tau_end).map_err(SimError::from)?;
                 let dense = st.dense(&mut rhs);

@@ -198,6 +198,16 @@ impl Problem {
     /// The section state after `periods` forcing periods from the scene's
     /// initial state at p (the attractor when `periods` is long enough).
     pub fn attractor(&self, p: f64, periods: usize) -> Result<[f64; 3], ContError> {
+        self.attractor_until(p, periods, &std::sync::atomic::AtomicBool::new(false))
+    }
+
+    /// [`Problem::attractor`], stopped once `cancel` is set.
+    pub fn attractor_until(
+        &self,
+        p: f64,
+        periods: usize,
+        cancel: &std::sync::atomic::AtomicBool,
+    ) -> Result<[f64; 3], ContError> {
         let m = self.model_at(p)?;
         let ini = m.initial();
         let z0 = [ini.theta, ini.theta_d, ini.x_d];
@@ -206,7 +216,8 @@ impl Problem {
         }
         check_length(&m, p, periods)?;
         let flow = flow::Flow::new(&m, self.rtol, self.atol).ok_or(ContError::NoPeriod)?;
-        Ok(flow.map(z0, periods, false).map_err(|source| ContError::Flow { value: p, source })?.z)
+        let image = flow.map_until(z0, periods, false, cancel);
+        Ok(image.map_err(|source| ContError::Flow { value: p, source })?.z)
     }
 }
 
@@ -444,7 +455,18 @@ impl Problem {
     /// The first point: Newton at p = `from` from the attractor reached after
     /// the transient, its tangent pointing towards `to`.
     pub fn start(&self, from: f64, to: f64, s: &Settings) -> Result<Point, ContError> {
-        let z0 = self.attractor(from, s.transient)?;
+        self.start_until(from, to, s, &std::sync::atomic::AtomicBool::new(false))
+    }
+
+    /// [`Problem::start`], its transient stopped once `cancel` is set.
+    fn start_until(
+        &self,
+        from: f64,
+        to: f64,
+        s: &Settings,
+        cancel: &std::sync::atomic::AtomicBool,
+    ) -> Result<Point, ContError> {
+        let z0 = self.attractor_until(from, s.transient, cancel)?;
         let (z, _) = self.newton(z0, from)?;
         let dir = if to >= from { 1.0 } else { -1.0 };
         self.correct([z[0], z[1], z[2], from], &[0.0, 0.0, 0.0, dir])
@@ -466,7 +488,7 @@ impl Problem {
         cancel: &std::sync::atomic::AtomicBool,
     ) -> Result<Branch, ContError> {
         let (lo, hi) = (from.min(to), from.max(to));
-        let mut cur = self.start(from, to, s)?;
+        let mut cur = self.start_until(from, to, s, cancel)?;
         let mut points = vec![self.branch_point(&cur, None)?];
         let mut events = vec![];
         let mut ds = s.ds_max / 4.0;
