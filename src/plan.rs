@@ -271,11 +271,10 @@ pub fn plan(model: &Model, engines: &[Engine], out: &Path) -> Result<RunPlan, St
         ))));
     }
     let what = match engines {
-        [Engine::Rapier] => {
-            let s = model.engine();
-            let steps = model.duration_s() / s.dt_s * (s.substeps * s.solver_iterations) as f64;
-            format!("{steps:.3e} rigid-body step-iterations at ~{RIGID_STEPS_PER_S:e}/s")
-        }
+        [Engine::Rapier] => format!(
+            "{:.3e} rigid-body step-iterations at ~{RIGID_STEPS_PER_S:e}/s",
+            seconds * RIGID_STEPS_PER_S
+        ),
         _ => format!(
             "{:.3e} τ of ODE integration at ~{ODE_TAU_PER_S:e} τ/s{}",
             model.duration_tau(),

@@ -278,7 +278,8 @@ fn a_refused_value_of_the_study_is_named_as_such() {
     );
     let (code, err) = cont("paper-fig6-rho0.9", "params.rho", "-1", "0.9", &out);
     assert_eq!(code, Some(2), "{err}");
-    assert!(err.contains("params.rho = -1 (on the branch)") && !err.contains("--set"), "{err}");
+    let said = "--param params.rho with --from -1: -1 must be >= 0";
+    assert!(err.contains(said) && !err.contains("--set"), "{err}");
 }
 
 /// A directory (holding the user's file) where a study's output file goes
@@ -417,7 +418,8 @@ fn a_basins_map_with_no_attractor_warns_and_an_unknown_key_is_named_once() {
     assert!(err.contains("warning: no cell reached an attractor"), "{err}");
     let (code, err) = cont("paper-fig3", "params.nosuch", "0.5", "0.6", &d.join("c"));
     assert_eq!(code, Some(2), "{err}");
-    assert!(err.starts_with("error: --param params.nosuch: unknown field `nosuch`"), "{err}");
+    let head = "error: --param params.nosuch with --from 0.5: unknown field `nosuch`";
+    assert!(err.starts_with(head), "{err}");
     assert_eq!(err.matches("nosuch").count(), 2, "{err}");
     let _ = std::fs::remove_dir_all(&d);
 }

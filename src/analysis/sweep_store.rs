@@ -72,7 +72,7 @@ impl Staging {
     /// Check `--out`, take its lock and make the staging directory; nothing
     /// is computed before this succeeds.
     pub fn begin(out: &Path) -> Result<Staging, StudyError> {
-        if out.exists() && !out.is_dir() {
+        if crate::trace::run_dir::not_a_directory(out) {
             return Err(StudyError::Input(format!(
                 "--out {}: is a file; give a directory (it is created if missing)",
                 out.display()

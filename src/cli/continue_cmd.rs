@@ -63,15 +63,17 @@ pub fn continue_cmd(a: ContinueArgs) -> Result<ExitCode, CliError> {
     let pr = Problem::new(&a.scene, &a.set, &a.param, a.period)?;
     // Both ends must be valid values of the key (exit 2 naming it otherwise).
     for (flag, v) in [("--from", a.from), ("--to", a.to)] {
-        let m = pr.model_at(v).map_err(|e| match &e {
-            // A key the scene does not have, said once (it was named three
-            // times, with the value).
-            capsim::error::SceneError::Invalid { key, message, .. }
-                if *key == a.param && message.starts_with("unknown field") =>
-            {
-                CliError::usage(format!("--param {}: {message}", a.param))
-            }
-            _ => CliError::usage(format!("--param {} with {flag} {}: {e}", a.param, num(v))),
+        let m = pr.model_at(v).map_err(|e| {
+            let said = match &e {
+                // About the key itself (unknown, the value out of its range):
+                // the message alone, the key and value said once (they were
+                // named three times).
+                capsim::error::SceneError::Invalid { key, message, .. } if *key == a.param => {
+                    message.clone()
+                }
+                _ => e.to_string(),
+            };
+            CliError::usage(format!("--param {} with {flag} {}: {said}", a.param, num(v)))
         })?;
         if m.period_tau().is_none() {
             return Err(super::error::no_period(&a.scene, "a periodic orbit", ""));

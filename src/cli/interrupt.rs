@@ -78,9 +78,8 @@ pub fn install() {
                 // Trees and files first, then the directories, deepest first
                 // as registered: a directory still holding the lock file
                 // (registered after it) was not removed.
-                let rank = |c: &Cleanup| usize::from(matches!(c, Cleanup::EmptyDir(_)));
                 let mut order: Vec<&Cleanup> = paths.iter().collect();
-                order.sort_by_key(|c| rank(c));
+                order.sort_by_key(|c| matches!(c, Cleanup::EmptyDir(_)));
                 for c in order {
                     match c {
                         // The main thread may still add a file while the

@@ -9,7 +9,7 @@ use super::interrupt::{self, Cleanup};
 use capsim::error::OutputError;
 use capsim::trace::csv::write_atomic;
 use capsim::trace::run_dir::{
-    DirLock, LOCK_NAME, MadeDirs, Part, RunDir, check_replaceable, missing_dirs,
+    DirLock, LOCK_NAME, MadeDirs, Part, RunDir, check_replaceable, not_a_directory,
 };
 
 /// Take `out` for a result written as one unit, before any work: checked
@@ -23,7 +23,6 @@ pub fn begin(out: &Path, parts: &[(&str, Part)]) -> Result<RunDir, CliError> {
         check_replaceable(out, name, part)?;
     }
     interrupt::install();
-    let made = missing_dirs(out);
     // A signal that comes while the private directory is being made waits
     // until it is registered for removal.
     let mut held = interrupt::hold();
@@ -31,7 +30,7 @@ pub fn begin(out: &Path, parts: &[(&str, Part)]) -> Result<RunDir, CliError> {
     held.push(Cleanup::Tree(unit.tmp_path().to_path_buf()));
     held.push(Cleanup::File(out.join(LOCK_NAME)));
     // Deepest first: each goes only if empty, as `remove_made` does.
-    held.extend(made.into_iter().map(Cleanup::EmptyDir));
+    held.extend(unit.made().iter().cloned().map(Cleanup::EmptyDir));
     Ok(unit)
 }
 
@@ -84,8 +83,6 @@ impl Drop for Made {
     }
 }
 
-/// [`check_dir`] then [`lock`]: `out` (the value of `flag`) ready to take
-/// files, held until the [`Output`] is dropped.
 impl Drop for Output {
     /// The lock file unregistered before the lock removes it (fields drop
     /// after this): a later signal must not remove another's lock file.
@@ -95,6 +92,8 @@ impl Drop for Output {
     }
 }
 
+/// [`check_dir`] then [`lock`]: `out` (the value of `flag`) ready to take
+/// files, held until the [`Output`] is dropped.
 pub fn prepare(flag: &str, out: &Path) -> Result<Output, CliError> {
     let made = Made::before_making(out);
     check_dir(flag, out)?;
@@ -136,7 +135,7 @@ fn probe(flag: &str, shown: &Path, dir: &Path) -> Result<(), CliError> {
 /// Make `dir` (the value of `flag`) if missing and check that a file can be
 /// made in it, before any work: a bad output path costs nothing.
 pub fn check_dir(flag: &str, dir: &Path) -> Result<(), CliError> {
-    if (dir.exists() || std::fs::symlink_metadata(dir).is_ok()) && !dir.is_dir() {
+    if not_a_directory(dir) {
         return Err(CliError::usage(format!(
             "{flag} {}: exists and is not a directory; give {flag} a directory (or a new path)",
             dir.display()

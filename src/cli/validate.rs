@@ -118,7 +118,7 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
             d.is_finite() && (MIN_MAGNITUDE..=MAX_MAGNITUDE).contains(&d),
             "--convergence-duration-s",
             super::error::num(d),
-            "a duration in seconds from 1e-300 to 1e12",
+            &format!("a duration in seconds from {MIN_MAGNITUDE:e} to {MAX_MAGNITUDE:e}"),
         )?;
     }
     // Every case's overrides, and the convergence study's scene, checked

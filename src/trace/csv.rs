@@ -108,7 +108,6 @@ fn own_stream(path: &Path) -> Option<i32> {
     let mut p = path.to_path_buf();
     for _ in 0..40 {
         let fd = match p.to_str()? {
-            "/dev/stdin" => Some("0"),
             "/dev/stdout" => Some("1"),
             "/dev/stderr" => Some("2"),
             s => s.strip_prefix("/dev/fd/").or_else(|| s.strip_prefix("/proc/self/fd/")),
@@ -125,7 +124,10 @@ fn own_stream(path: &Path) -> Option<i32> {
 /// `bytes` to this process's descriptor `fd` (see [`own_stream`]).
 fn write_stream(path: &Path, fd: i32, bytes: &[u8]) -> Result<(), OutputError> {
     let written = match fd {
-        1 => std::io::stdout().lock().write_all(bytes).and_then(|()| std::io::stdout().flush()),
+        1 => {
+            let mut out = std::io::stdout().lock();
+            out.write_all(bytes).and_then(|()| out.flush())
+        }
         2 => std::io::stderr().lock().write_all(bytes),
         // Another descriptor: opened again at its end.
         _ => fs::OpenOptions::new().append(true).open(path).and_then(|mut f| f.write_all(bytes)),

@@ -18,9 +18,9 @@ pub struct RunDir {
     dir: PathBuf,
     tmp: PathBuf,
     lock: Option<DirLock>,
-    /// The directories `begin` made (see [`missing_dirs`]).
-    created: Vec<PathBuf>,
-    done: bool,
+    /// The directories `begin` made: dropped after the lock (fields drop
+    /// after `Drop::drop`), each goes if nothing was committed into it.
+    _made: MadeDirs,
 }
 
 /// The advisory lock of an output directory (its [`LOCK_NAME`] file),
@@ -84,28 +84,18 @@ impl RunDir {
     /// Check `dir` (a directory or nothing yet), take its lock and make the
     /// private temporary directory inside it.
     pub fn begin(dir: &Path) -> Result<RunDir, OutputError> {
-        // (A symbolic link to nothing "exists" too: making it failed with
-        // "File exists".)
-        let dangling = !dir.exists() && fs::symlink_metadata(dir).is_ok();
-        if (dir.exists() && !dir.is_dir()) || dangling {
+        if not_a_directory(dir) {
             return Err(OutputError::NotADirectory { path: dir.to_path_buf() });
         }
-        let created = missing_dirs(dir);
+        // Dropped on any early return (made part of the way, the lock not
+        // had), the directories this call made go again.
+        let made = MadeDirs::before_making(dir);
         let refused = OutputError::out_dir;
-        // Made part of the way (a name too long at the end): undone.
-        fs::create_dir_all(dir).map_err(|e| {
-            remove_made(&created);
-            refused(dir)(e)
-        })?;
-        // The directories this call made go again if the lock cannot be had.
-        let undo = |e: OutputError| {
-            remove_made(&created);
-            e
-        };
-        let lock = DirLock::take(dir).map_err(undo)?;
+        fs::create_dir_all(dir).map_err(refused(dir))?;
+        let lock = DirLock::take(dir)?;
         let tmp = crate::trace::csv::private_sibling(&dir.join("run"), "tmp");
         // From here on `Drop` removes the lock file and what this run made.
-        let unit = RunDir { dir: dir.to_path_buf(), tmp, lock: Some(lock), created, done: false };
+        let unit = RunDir { dir: dir.to_path_buf(), tmp, lock: Some(lock), _made: made };
         // Runs killed earlier (SIGKILL, a node that went down) left their
         // private directories behind, perhaps under this very name (process
         // ids repeat in containers and batch jobs): every run takes the lock
@@ -122,6 +112,12 @@ impl RunDir {
         &self.tmp
     }
 
+    /// The directories `begin` made, deepest first (for a signal handler
+    /// to remove if they are empty).
+    pub fn made(&self) -> &[PathBuf] {
+        self._made.paths()
+    }
+
     /// Where one part (e.g. `ode`) is written until the commit.
     pub fn part(&self, name: &str) -> Result<PathBuf, OutputError> {
         // `create_dir`, not `create_dir_all`: a private directory removed by
@@ -136,7 +132,7 @@ impl RunDir {
     /// moves if one would replace what is not an earlier output of its
     /// kind ([`check_replaceable`], again under the lock: the user may have
     /// put a file there during the run).
-    pub fn commit(mut self, parts: &[(&str, Part)]) -> Result<(), OutputError> {
+    pub fn commit(self, parts: &[(&str, Part)]) -> Result<(), OutputError> {
         for &(p, part) in parts {
             check_replaceable(&self.dir, p, part)?;
         }
@@ -167,11 +163,16 @@ impl RunDir {
                     let _ = fs::rename(&keep, &dst);
                 }
             }
-        } else {
-            self.done = true;
         }
         result
     }
+}
+
+/// `path` is there (a symbolic link to nothing included: making it fails
+/// with "File exists") and is not a directory: refused as an output
+/// directory.
+pub fn not_a_directory(path: &Path) -> bool {
+    fs::symlink_metadata(path).is_ok() && !path.is_dir()
 }
 
 /// The directories that making `dir` with `create_dir_all` would make,
@@ -336,10 +337,7 @@ impl Drop for RunDir {
     fn drop(&mut self) {
         let _ = fs::remove_dir_all(&self.tmp);
         drop(self.lock.take());
-        if !self.done {
-            // Nothing was committed into the directories this run made.
-            remove_made(&self.created);
-        }
+        // Then `_made`: what holds committed results is not empty, stays.
     }
 }
 
