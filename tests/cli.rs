@@ -177,6 +177,42 @@ fn run_timings_name_every_stage_and_add_up() {
     let _ = std::fs::remove_dir_all(&out);
 }
 
+/// `--no-fsync` (before or after the subcommand) syncs no file and writes
+/// the same bytes; without it, trace.csv and summary.json are synced.
+#[test]
+fn no_fsync_skips_the_syncs_and_writes_the_same_files() {
+    let synced = |o: &std::process::Output| {
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let err = String::from_utf8_lossy(&o.stderr).to_string();
+        let line = err.lines().find(|l| l.contains("files synced before the commit"));
+        let n = line.and_then(|l| l.split_whitespace().next()?.parse::<u64>().ok());
+        n.unwrap_or_else(|| panic!("no sync count in:\n{err}"))
+    };
+    let (a, b, c) = (tmp("fsync"), tmp("no-fsync-after"), tmp("no-fsync-before"));
+    let sets = ["-q", "--timings", "--set", "run.duration_s=0.5"];
+    assert_eq!(synced(&run_paper(&a, &sets)), 2);
+    let mut after = sets.to_vec();
+    after.push("--no-fsync");
+    assert_eq!(synced(&run_paper(&b, &after)), 0);
+    let mut before = vec!["--no-fsync", "run", "paper-fig6-rho0.9", "--out", c.to_str().unwrap()];
+    before.extend_from_slice(&sets);
+    assert_eq!(synced(&capsim(&before)), 0);
+    let read = |d: &Path, f: &str| std::fs::read(d.join("ode").join(f)).unwrap();
+    assert!(read(&a, "trace.csv") == read(&b, "trace.csv"), "trace.csv differs");
+    assert!(read(&a, "trace.csv") == read(&c, "trace.csv"), "trace.csv differs");
+    // summary.json records its command line; the rest is the same.
+    let summary = |d: &Path| {
+        let mut v: serde_json::Value = serde_json::from_slice(&read(d, "summary.json")).unwrap();
+        v["provenance"]["command_line"] = serde_json::Value::Null;
+        v
+    };
+    assert_eq!(summary(&a), summary(&b));
+    assert_eq!(summary(&a), summary(&c));
+    for d in [a, b, c] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
+
 /// `validate --all --set`: the overrides reach every case. An `[engine]`
 /// override keeps each case's tolerances (a far too coarse step fails them
 /// all); any other makes every case unchecked unless limits are given.

@@ -54,15 +54,15 @@ impl CsvFile {
         self.w.write_record(rec).map_err(|e| csv_err(&self.path, e))
     }
 
-    /// Flush and sync: the file is whole on disk before the directory is
-    /// committed.
+    /// Flush and sync (unless `--no-fsync`): the file is whole on disk
+    /// before the directory is committed.
     fn finish(self) -> Result<(), StudyError> {
         let io = |path: &Path| {
             let path = path.to_path_buf();
             move |source| StudyError::Output(OutputError::Io { path, source })
         };
         let file = self.w.into_inner().map_err(|e| io(&self.path)(e.into_error()))?;
-        file.sync_data().map_err(io(&self.path))
+        crate::trace::sync::data(&file).map_err(io(&self.path))
     }
 }
 

@@ -31,9 +31,13 @@ fn timed(exe: &Path, mut cmd: Command, what: &str) -> Result<f64, CliError> {
     Ok(dt)
 }
 
-/// One `capsim run` of the benchmark problem into `out`, timed (s).
-fn one_process(exe: &Path, out: &Path) -> Result<f64, CliError> {
+/// One `capsim run` of the benchmark problem into `out`, timed (s); with
+/// `fsync` false, `--no-fsync`.
+fn one_process(exe: &Path, out: &Path, fsync: bool) -> Result<f64, CliError> {
     let mut cmd = Command::new(exe);
+    if !fsync {
+        cmd.arg("--no-fsync");
+    }
     cmd.args(["run", SCENE, "-q", "--out"]).arg(out);
     for s in SETS {
         cmd.args(["--set", s]);
@@ -49,9 +53,10 @@ fn start_only(exe: &Path) -> Result<f64, CliError> {
     timed(exe, cmd, "--version")
 }
 
-/// `repeats` rounds, each a whole process, the binary's start alone, then
-/// the solve with the trace sampled, then the solve alone; medians and
-/// their ratios.
+/// `repeats` rounds, each a whole process into a new directory, one
+/// replacing the previous results, one into a new directory with
+/// `--no-fsync`, the binary's start alone, then the solve with the trace
+/// sampled, then the solve alone; medians and their ratios.
 pub fn process_vs_solve(repeats: usize) -> Result<String, CliError> {
     let exe = std::env::current_exe()
         .map_err(|source| OutputError::Io { path: "capsim".into(), source })?;
@@ -72,13 +77,15 @@ pub fn process_vs_solve(repeats: usize) -> Result<String, CliError> {
     let sampled = || capsim::ode::run(&model);
     let sim = |e| CliError::Sim { context: format!("ode engine on scene `{SCENE}`"), source: e };
     // Warm-up: the binary in the page cache, the output directory made.
-    one_process(&exe, &out)?;
+    one_process(&exe, &out, true)?;
     let (mut p, mut r, mut s, mut a, mut v) = (vec![], vec![], vec![], vec![], vec![]);
+    let mut n = vec![];
     let cpu0 = capsim::cpu_time::children_cpu_seconds();
     let mut start_cpu = 0.0;
     let result = (0..repeats.max(1)).try_for_each(|i| {
-        p.push(one_process(&exe, &scratch.join(format!("fresh-{i}")))?);
-        r.push(one_process(&exe, &out)?);
+        p.push(one_process(&exe, &scratch.join(format!("fresh-{i}")), true)?);
+        r.push(one_process(&exe, &out, true)?);
+        n.push(one_process(&exe, &scratch.join(format!("lazy-{i}")), false)?);
         // Its CPU time is kept out of the per-process mean below.
         let c0 = capsim::cpu_time::children_cpu_seconds();
         v.push(start_only(&exe)?);
@@ -93,7 +100,7 @@ pub fn process_vs_solve(repeats: usize) -> Result<String, CliError> {
         a.push(t.elapsed().as_secs_f64());
         Ok::<(), CliError>(())
     });
-    let runs = (p.len() + r.len()).max(1) as f64;
+    let runs = (p.len() + r.len() + n.len()).max(1) as f64;
     let cpu = capsim::cpu_time::children_cpu_seconds()
         .zip(cpu0)
         .map(|(b, a0)| (b - a0 - start_cpu) / runs);
@@ -101,7 +108,7 @@ pub fn process_vs_solve(repeats: usize) -> Result<String, CliError> {
     let _ = std::fs::remove_dir_all(&scratch);
     result?;
     let (p, r, s, a) = (median(&mut p), median(&mut r), median(&mut s), median(&mut a));
-    let v = median(&mut v);
+    let (v, n) = (median(&mut v), median(&mut n));
     let mut text = format!(
         "capsim run {SCENE} (100 periods, rtol 1e-10; trace.csv written and synced), medians of {} alternating rounds,\n  into {} ({}; TMPDIR chooses another place):\n",
         repeats.max(1),
@@ -115,14 +122,20 @@ pub fn process_vs_solve(repeats: usize) -> Result<String, CliError> {
         "  whole process, replacing the previous results: {:.3} ms (+ removing the old 2.2 MB trace: the file system's cost)",
         r * 1e3
     );
+    let _ = writeln!(
+        text,
+        "  whole process, into a new directory, `--no-fsync` (nothing forced to disk): {:.3} ms",
+        n * 1e3
+    );
     if let Some(cpu) = cpu {
         let _ = writeln!(text, "    (CPU per process, mean: {:.1} ms)", cpu * 1e3);
     }
     let _ = writeln!(
         text,
-        "  the solve with the trace sampled (no I/O): {:.3} ms; process / solve = {:.2}",
+        "  the solve with the trace sampled (no I/O): {:.3} ms; process / solve = {:.2} ({:.2} with `--no-fsync`)",
         s * 1e3,
-        p / s
+        p / s,
+        n / s
     );
     let _ = writeln!(
         text,

@@ -47,6 +47,12 @@ pub use error::{CliError, EXIT_LIFTOFF};
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Do not force outputs to disk before committing them: ~1 ms less a
+    /// run on a disk (`capsim bench run`). A failed, killed or concurrent run
+    /// still leaves earlier results intact; a power loss or an operating
+    /// system crash in the seconds after may leave the new results short
+    #[arg(long, global = true)]
+    no_fsync: bool,
 }
 
 /// Each subcommand's arguments are built only when it is the one run
@@ -200,6 +206,7 @@ pub fn main() -> ExitCode {
 
 /// The parsed command run, its exit code.
 fn run_command(cli: Cli) -> ExitCode {
+    capsim::trace::sync::set(!cli.no_fsync);
     // The commands that write as they go or at the end, without a run
     // directory of their own (run, continue and basins install the handler
     // with it; sweep has its own): an interrupt exits 130/143 with a message.

@@ -183,16 +183,17 @@ fn run_engine(
     stages.mark(&format!("{}: summary.json written and synced", engine.name()));
     let split = closing.split();
     // trace.csv's error first: a full disk fails its writer before this file.
-    let writer_cpu_s = closing.wait()?;
+    let writer = closing.wait()?;
     written?;
     stages.mark(&format!("{}: trace.csv's last rows formatted, written, synced", engine.name()));
-    stages.cpu(&format!("{}: trace.csv's writer thread", engine.name()), writer_cpu_s);
+    stages.cpu(&format!("{}: trace.csv's writer thread", engine.name()), writer.cpu_s);
     stages.note(|| {
         format!(
-            "{}: {} of trace.csv's {} batches formatted on the engine's thread (the writer thread behind, or the last)",
+            "{}: {} of trace.csv's {} batches formatted on the engine's thread (the writer thread behind, or the last); the writer thread stepped off the engine's processor {} times",
             engine.name(),
             split.by_engine,
-            split.batches
+            split.batches,
+            writer.moves
         )
     });
     Ok(summary)
@@ -237,6 +238,10 @@ pub fn run(a: RunArgs) -> Result<ExitCode, CliError> {
     super::output::commit(unit, &parts)?;
     stages.mark("results committed (moved into place together)");
     stages.cpu("the main thread (from the start of the process)", capsim::cpu_time::thread_cpu_s());
+    stages.note(|| {
+        let off = if capsim::trace::sync::on() { "" } else { " (--no-fsync)" };
+        format!("{} files synced before the commit{off}", capsim::trace::sync::count())
+    });
     stages.print();
     let mut code = ExitCode::SUCCESS;
     if a_html && !quiet {

@@ -92,7 +92,7 @@ pub fn write_atomic_in(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
     let result = (|| {
         let mut f = fs::File::create(&tmp)?;
         f.write_all(bytes)?;
-        f.sync_data()?;
+        super::sync::data(&f)?;
         fs::rename(&tmp, real)
     })();
     if result.is_err() {

@@ -2,11 +2,13 @@
 //! interval, the located mode switches, and how the run ended. Reports, plots
 //! and tests read only this.
 
+pub mod apart;
 pub mod csv;
 pub mod recorder;
 pub mod run_dir;
 pub mod stream;
 pub mod summary;
+pub mod sync;
 
 use serde::Serialize;
 

@@ -97,9 +97,8 @@ impl Closing {
     }
 
     /// trace.csv synced and closed: the first error of the run, if any, or
-    /// the CPU time its writer thread took (s; `None` where the system does
-    /// not say).
-    pub fn wait(self) -> Result<Option<f64>, OutputError> {
+    /// what its writer thread says of its work.
+    pub fn wait(self) -> Result<super::stream::WriterEnd, OutputError> {
         self.0.finish()
     }
 }

@@ -17,6 +17,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::mpsc::{Receiver, Sender, SyncSender};
 
 use super::Sample;
+use super::apart::{Apart, EngineCpu};
 use super::csv::{header_row, io, sample_row};
 use crate::error::OutputError;
 
@@ -57,6 +58,16 @@ pub struct BatchSplit {
     pub by_engine: usize,
 }
 
+/// What the writer thread says at its end (for `capsim run --timings`).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct WriterEnd {
+    /// Its CPU time (s; `None` where the system does not say).
+    pub cpu_s: Option<f64>,
+    /// How many times it stepped off the engine's processor
+    /// ([`super::apart`]).
+    pub moves: u32,
+}
+
 /// Buffers the writer thread is done with, for the engine's thread to fill
 /// again: neither thread allocates one per batch for the other to free.
 struct Spares {
@@ -75,12 +86,14 @@ pub struct TraceWriter {
     /// Batches sent that the writer thread has not yet taken: `BEHIND` of
     /// them means it is behind.
     waiting: Arc<AtomicUsize>,
+    /// Where this thread runs, for the writer thread to keep off.
+    engine_cpu: EngineCpu,
     writer: Option<std::thread::JoinHandle<()>>,
     /// Batches handed over, and how many of them this thread formatted.
     split: BatchSplit,
     /// What the writer thread ended with, sent once trace.csv is synced and
     /// closed (before the thread itself ends).
-    done: Receiver<std::io::Result<Option<f64>>>,
+    done: Receiver<std::io::Result<WriterEnd>>,
 }
 
 impl TraceWriter {
@@ -92,11 +105,22 @@ impl TraceWriter {
         let (rows_back, rows) = std::sync::mpsc::channel();
         let waiting = Arc::new(AtomicUsize::new(0));
         let writer_waiting = Arc::clone(&waiting);
+        let engine_cpu = EngineCpu::default();
+        engine_cpu.publish();
+        let apart = engine_cpu.clone();
         let (done_tx, done) = std::sync::mpsc::channel();
         let writer = std::thread::Builder::new()
             .name("trace.csv".into())
             .spawn(move || {
-                let _ = done_tx.send(write_batches(f, rx, writer_waiting, samples_back, rows_back));
+                let apart = Apart::new(apart);
+                let _ = done_tx.send(write_batches(
+                    f,
+                    rx,
+                    writer_waiting,
+                    apart,
+                    samples_back,
+                    rows_back,
+                ));
             })
             .map_err(io(path))?;
         Ok(TraceWriter {
@@ -105,6 +129,7 @@ impl TraceWriter {
             to_writer: Some(tx),
             spares: Spares { samples, rows },
             waiting,
+            engine_cpu,
             writer: Some(writer),
             split: BatchSplit::default(),
             done,
@@ -129,6 +154,7 @@ impl TraceWriter {
             self.batch.clear();
             return;
         };
+        self.engine_cpu.publish();
         let behind = self.waiting.load(Ordering::Acquire) >= BEHIND;
         self.split.batches += 1;
         self.split.by_engine += usize::from(behind || last);
@@ -167,9 +193,9 @@ impl TraceWriter {
         self.split
     }
 
-    /// Flush and sync; the first error of the run, if any, or the CPU time
-    /// the writer thread took (s; `None` where the system does not say).
-    pub fn finish(mut self) -> Result<Option<f64>, OutputError> {
+    /// Flush and sync; the first error of the run, if any, or what the
+    /// writer thread says of its work.
+    pub fn finish(mut self) -> Result<WriterEnd, OutputError> {
         self.hang_up();
         match self.done.recv() {
             Ok(result) => {
@@ -211,14 +237,15 @@ const WRITEBACK_EVERY: u64 = 1 << 18;
 
 /// The writer thread: the header, then each batch (formatted here if it
 /// came as samples) written in order, one `write` a batch; synced when the
-/// sender hangs up. Stops at the first error; else its CPU time (s).
+/// sender hangs up. Stops at the first error; else its CPU time and moves.
 fn write_batches(
     mut f: fs::File,
     rx: Receiver<Batch>,
     waiting: Arc<AtomicUsize>,
+    mut apart: Apart,
     samples_back: Sender<Vec<Sample>>,
     rows_back: Sender<Vec<u8>>,
-) -> std::io::Result<Option<f64>> {
+) -> std::io::Result<WriterEnd> {
     let header = header_row();
     f.write_all(header.as_bytes())?;
     let (mut written, mut synced) = (header.len() as u64, 0);
@@ -226,6 +253,7 @@ fn write_batches(
     let mut quick = true;
     while let Some(batch) = next_batch(&rx, &mut quick) {
         waiting.fetch_sub(1, Ordering::AcqRel);
+        apart.check();
         // The engine may be done already: then a spare is freed here.
         let len = match batch {
             Batch::Samples(mut samples) => {
@@ -246,13 +274,13 @@ fn write_batches(
             }
         };
         written += len as u64;
-        if written - synced >= WRITEBACK_EVERY {
+        if written - synced >= WRITEBACK_EVERY && super::sync::on() {
             start_writeback(&f, synced, written);
             synced = written;
         }
     }
-    f.sync_data()?;
-    Ok(crate::cpu_time::thread_cpu_s())
+    super::sync::data(&f)?;
+    Ok(WriterEnd { cpu_s: crate::cpu_time::thread_cpu_s(), moves: apart.moves })
 }
 
 /// How long the writer thread stays awake for the next batch before it
