@@ -10,7 +10,7 @@ use capsim::model::Model;
 use capsim::scene::load;
 use capsim::trace::recorder::Recorder;
 use capsim::trace::run_dir::Part;
-use capsim::trace::{Status, Summary, csv::write_atomic_in};
+use capsim::trace::{Status, Summary, csv::write_private};
 
 /// `--engine`: one engine, or both on the same scene.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -179,7 +179,7 @@ fn run_engine(
     summary.provenance = Some(capsim::trace::summary::provenance(model, &argv));
     let json = serde_json::to_vec_pretty(&summary)
         .map_err(capsim::error::OutputError::encode("summary.json"))?;
-    let written = write_atomic_in(&dir.join("summary.json"), &json);
+    let written = write_private(&dir.join("summary.json"), &json);
     stages.mark(&format!("{}: summary.json written and synced", engine.name()));
     let split = closing.split();
     // trace.csv's error first: a full disk fails its writer before this file.
@@ -293,6 +293,6 @@ fn write_html(
         tables: &[],
         back: None,
     };
-    write_atomic_in(path, html::run_page(&page).as_bytes())?;
+    write_private(path, html::run_page(&page).as_bytes())?;
     Ok(())
 }

@@ -64,6 +64,14 @@ pub fn write_files(dir: &Path, files: &crate::report::files::Files) -> Result<()
     Ok(())
 }
 
+/// `bytes` as the new file `path` inside a run's private directory, which
+/// nothing else writes into: created (never replacing), written, synced. No
+/// temporary name: the directory's commit is the step that puts it in place.
+pub fn write_private(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
+    let mut f = fs::OpenOptions::new().write(true).create_new(true).open(path).map_err(io(path))?;
+    f.write_all(bytes).and_then(|()| super::sync::data(&f)).map_err(io(path))
+}
+
 /// [`write_atomic`] into a directory that must exist already (a run's
 /// private directory: if an interrupt removed it, this fails rather than
 /// making it again).

@@ -137,14 +137,20 @@ impl RunDir {
             check_replaceable(&self.dir, p, part)?;
         }
         let parts: Vec<&str> = parts.iter().map(|&(p, _)| p).collect();
+        // Made only when there is something to replace: on a disk mounted
+        // with `discard` (this machine's) removing a directory costs ~60 µs.
         let old = self.tmp.join(".old");
-        fs::create_dir_all(&old).map_err(io(&old))?;
+        let mut old_made = false;
         let mut moved: Vec<&str> = vec![];
         let mut result = Ok(());
         for &p in &parts {
             let (new, dst, keep) = (self.tmp.join(p), self.dir.join(p), old.join(p));
             let step = (|| {
                 if dst.exists() {
+                    if !old_made {
+                        fs::create_dir(&old)?;
+                        old_made = true;
+                    }
                     fs::rename(&dst, &keep)?;
                 }
                 fs::rename(&new, &dst)
@@ -335,7 +341,10 @@ fn stale_private_dirs(dir: &Path) -> Vec<PathBuf> {
 
 impl Drop for RunDir {
     fn drop(&mut self) {
-        let _ = fs::remove_dir_all(&self.tmp);
+        // Empty after a commit: removed without reading it first.
+        if fs::remove_dir(&self.tmp).is_err() {
+            let _ = fs::remove_dir_all(&self.tmp);
+        }
         drop(self.lock.take());
         // Then `_made`: what holds committed results is not empty, stays.
     }
