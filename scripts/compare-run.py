@@ -15,6 +15,11 @@ rather than the solve sets the pace). `--timings` also passes `--timings`
 to each run and prints both binaries' median of every stage it reports
 (both must know the flag), side by side, with the number of trace.csv
 batches the engine's thread formatted itself (the writer thread behind).
+`--pipe` runs each as a shell pipeline does, `capsim ... 2>&1 | cat`: the
+reader starts with it and takes the other processor for a while, which is
+when the kernel used to put trace.csv's writer thread on the engine's
+processor for the whole run (with `--timings`, the runs where the engine's
+thread formatted more than half of the batches are counted).
 """
 
 from __future__ import annotations
@@ -31,13 +36,20 @@ PROBLEM = ["run", "paper-fig6-rho0.9", "-q", "--set", "ode.rtol=1e-10",
            "--set", "run.duration_periods=100"]
 
 
-def one(binary: str, out: pathlib.Path, sets: list[str], timings: bool = False):
+def one(binary: str, out: pathlib.Path, sets: list[str], timings: bool = False,
+        pipe: bool = False):
     """Wall time of one whole process into `out` (s), the directory removed
-    after, and with `timings` its stages: {stage: ms} from `--timings`."""
+    after, and with `timings` its stages: {stage: ms} from `--timings`;
+    with `pipe`, through `2>&1 | cat` (the shell's time included)."""
     extra = [arg for s in sets for arg in ("--set", s)] + (["--timings"] if timings else [])
+    cmd = [binary, *PROBLEM, *extra, "--out", str(out)]
     start = time.perf_counter()
-    r = subprocess.run([binary, *PROBLEM, *extra, "--out", str(out)], check=True,
-                       stderr=subprocess.PIPE, text=True)
+    if pipe:
+        r = subprocess.run(["bash", "-c", 'set -o pipefail; "$@" 2>&1 | cat', "bash", *cmd],
+                           check=True, stdout=subprocess.PIPE, text=True)
+        r.stderr = r.stdout
+    else:
+        r = subprocess.run(cmd, check=True, stderr=subprocess.PIPE, text=True)
     elapsed = time.perf_counter() - start
     shutil.rmtree(out)
     stages = {}
@@ -50,6 +62,7 @@ def one(binary: str, out: pathlib.Path, sets: list[str], timings: bool = False):
         words = rest.split()
         if sep and len(words) > 4 and words[1:3] == ["of", "trace.csv's"] and words[0].isdigit():
             stages[f"{engine}: batches the engine formatted"] = float(words[0])
+            stages[f"{engine}: runs with most batches on it"] = float(2 * int(words[0]) > int(words[3]))
     return elapsed, stages
 
 
@@ -61,6 +74,7 @@ def main() -> int:
     ap.add_argument("--dir", default="/dev/shm/capsim-compare")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     ap.add_argument("--timings", action="store_true")
+    ap.add_argument("--pipe", action="store_true")
     a = ap.parse_args()
     if a.pairs < 1:
         ap.error("--pairs must be at least 1")
@@ -74,7 +88,7 @@ def main() -> int:
     for i in range(a.pairs):
         order = binaries if i % 2 == 0 else binaries[::-1]
         for b in order:
-            t, st = one(b, root / f"pair{i}-{binaries.index(b)}", a.set, a.timings)
+            t, st = one(b, root / f"pair{i}-{binaries.index(b)}", a.set, a.timings, a.pipe)
             times[b].append(t)
             for what, ms in st.items():
                 stages.setdefault(what, {o: [] for o in binaries})[b].append(ms)
@@ -85,7 +99,9 @@ def main() -> int:
     if stages:
         print("median ms of each --timings stage:      old       new")
         for what, by in stages.items():
-            cells = [f"{statistics.median(by[b]):9.3f}" if by[b] else "        -" for b in binaries]
+            # A count of runs is summed, every other line is a median.
+            agg = sum if what.endswith("runs with most batches on it") else statistics.median
+            cells = [f"{agg(by[b]):9.3f}" if by[b] else "        -" for b in binaries]
             print(f"  {what[:38]:38s} {cells[0]} {cells[1]}")
     return 0
 
