@@ -188,6 +188,15 @@ pub enum OutputError {
     /// An output larger than allowed (checked before any work).
     #[error("{0}")]
     TooLarge(String),
+    /// The output path is a named pipe that no process reads from: writing
+    /// would wait for ever.
+    #[error(
+        "{path}: a named pipe that no process reads from; start its reader first, or give a file"
+    )]
+    NoReader {
+        /// The pipe.
+        path: PathBuf,
+    },
     /// Encoding a table or document in memory failed (named by what it is).
     #[error("{what}: {message}")]
     Encode {
@@ -234,6 +243,7 @@ impl OutputError {
                 | OutputError::Busy { .. }
                 | OutputError::NotOurs { .. }
                 | OutputError::TooLarge(_)
+                | OutputError::NoReader { .. }
         )
     }
 

@@ -109,6 +109,8 @@ fn bad_flag_values_are_bad_input() {
         (vec!["bench", "run", "--record", "5"], "`bench map` only"),
         (vec!["optimize", "--torque-limit-nm", "1e308"], "--torque-limit-nm 1e308: must be"),
         (vec!["basins", "paper-fig6-rho0.9", "--transient", "abc"], "must be a whole number"),
+        // Digits beyond the type's range are said to be too large.
+        (vec!["optimize", "--iters", "18446744073709551616"], "is far too large (see --help"),
         (vec!["optimize", "--energy-limit-j", "abc"], "must be a number"),
         (
             vec![
@@ -390,4 +392,22 @@ fn a_standard_output_that_cannot_be_written_is_exit_1_not_a_panic() {
     let o = Command::new(bin).args(["run", "nosuch"]).stderr(full()).output().unwrap();
     assert_eq!(o.status.code(), Some(2));
     std::fs::remove_dir_all(&out).unwrap();
+}
+
+/// A named pipe that no process reads is bad input (exit 2) at once, not a
+/// wait for ever, and stays a pipe.
+#[cfg(unix)]
+#[test]
+fn a_named_pipe_nobody_reads_is_bad_input() {
+    use std::os::unix::fs::FileTypeExt;
+    let dir = std::env::temp_dir().join(format!("capsim-exit-fifo-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let fifo = dir.join("capsim.1");
+    assert!(Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    let (code, err) = capsim(&["man", "--out", dir.to_str().unwrap()]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("capsim.1: a named pipe that no process reads from"), "{err}");
+    assert!(std::fs::symlink_metadata(&fifo).unwrap().file_type().is_fifo());
+    std::fs::remove_dir_all(&dir).unwrap();
 }

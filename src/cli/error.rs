@@ -76,7 +76,16 @@ pub fn no_period(scene: &str, needs: &str, alt: &str) -> CliError {
 /// A whole-number flag's value, with a message that says so ("abc" is not
 /// "an invalid digit"); each command checks the range it takes.
 pub fn whole_number<T: std::str::FromStr>(s: &str) -> Result<T, String> {
-    s.trim().parse::<T>().map_err(|_| "must be a whole number (digits only)".to_string())
+    let t = s.trim();
+    t.parse::<T>().map_err(|_| {
+        let digits = t.strip_prefix('+').unwrap_or(t);
+        if !digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit()) {
+            // Digits that overflow the type: "digits only" would be no help.
+            "is far too large (see --help for the range)".to_string()
+        } else {
+            "must be a whole number (digits only)".to_string()
+        }
+    })
 }
 
 /// A number flag's value (`nan` and `inf` pass here; each command says what

@@ -87,7 +87,7 @@ pub fn write_atomic_in(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
     // rename would put a regular file where its node was (run as root, in
     // place of /dev/null itself).
     if fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir()) {
-        return write_into(path, bytes).map_err(io(path));
+        return write_into(path, bytes);
     }
     // A symbolic link to a file: the file it points to is replaced, as a
     // redirection writes it, not the link (the errors name what was given).
@@ -146,26 +146,27 @@ fn write_stream(path: &Path, fd: i32, bytes: &[u8]) -> Result<(), OutputError> {
 /// `bytes` into a device or a pipe. A pipe is opened without waiting: one
 /// no process reads is an error at once, not a wait for ever (a command
 /// holding off signals meanwhile could not be interrupted).
-fn write_into(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+fn write_into(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
     #[cfg(unix)]
     {
         use std::os::unix::fs::{FileTypeExt, OpenOptionsExt};
-        if fs::metadata(path)?.file_type().is_fifo() {
+        if fs::metadata(path).map_err(io(path))?.file_type().is_fifo() {
             let f = fs::OpenOptions::new()
                 .write(true)
                 .custom_flags(libc::O_NONBLOCK)
                 .open(path)
                 .map_err(|e| match e.raw_os_error() {
-                    Some(libc::ENXIO) => std::io::Error::other(
-                        "a named pipe that no process reads from (start its reader first)",
-                    ),
-                    _ => e,
+                    // Bad input (exit 2), like a path that cannot be written.
+                    Some(libc::ENXIO) => OutputError::NoReader { path: path.to_path_buf() },
+                    _ => io(path)(e),
                 })?;
-            set_blocking(&f)?;
-            return (&f).write_all(bytes);
+            set_blocking(&f).map_err(io(path))?;
+            return (&f).write_all(bytes).map_err(io(path));
         }
     }
-    fs::OpenOptions::new().write(true).open(path)?.write_all(bytes)
+    let written =
+        fs::OpenOptions::new().write(true).open(path).and_then(|mut f| f.write_all(bytes));
+    written.map_err(io(path))
 }
 
 /// The pipe's writes wait for its reader again (opened without waiting).
@@ -335,7 +336,10 @@ mod tests {
         // process reads it), not left waiting.
         let t0 = std::time::Instant::now();
         while let Err(e) = super::write_atomic(&fifo, b"value\n1\n") {
-            assert!(e.to_string().contains("no process reads"), "{e}");
+            assert!(
+                matches!(e, crate::error::OutputError::NoReader { .. }) && e.is_bad_input(),
+                "{e}"
+            );
             assert!(t0.elapsed() < std::time::Duration::from_secs(20), "never read");
             std::thread::sleep(std::time::Duration::from_millis(5));
         }
