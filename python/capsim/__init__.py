@@ -104,16 +104,32 @@ def _fmt_value(v: Any, key: str = "") -> str:
     return str(v)
 
 
+def _utf8(text: str, what: str) -> str:
+    """`text` if it is valid UTF-8, as the CLI takes its arguments; a str
+    made from undecodable bytes (``os.fsdecode`` of a non-UTF-8 file name:
+    lone surrogates) is an InputError here, not a UnicodeEncodeError from
+    the extension."""
+    try:
+        text.encode("utf-8")
+    except UnicodeEncodeError:
+        raise InputError(
+            f"{what} = {text!r}: is not valid UTF-8 (made from bytes that are not: a file name "
+            "in another encoding?); capsim takes names, paths and values as UTF-8, as its "
+            "command line does: rename the file or give the text as UTF-8"
+        ) from None
+    return text
+
+
 def _sets(set: SetArg) -> List[str]:
     """``set=`` as the CLI's ``--set`` strings, in order."""
     if set is None:
         return []
     if isinstance(set, str):
-        return [set]
+        return [_utf8(set, "set")]
     if isinstance(set, Mapping):
-        return [f"{k}={_fmt_value(v, k)}" for k, v in set.items()]
+        return [_utf8(f"{k}={_fmt_value(v, k)}", "set") for k, v in set.items()]
     if isinstance(set, (list, tuple)) and all(isinstance(s, str) for s in set):
-        return list(set)
+        return [_utf8(s, "set") for s in set]
     shown = repr(set)
     shown = shown if len(shown) <= 40 else shown[:40] + "…"
     raise InputError(
@@ -167,9 +183,11 @@ def _source(name_or_path: Any, what: str = "name_or_path") -> str:
     """A scene's name or path as text; anything else is a TypeError (None
     and 5 were looked up as scenes `None` and `5`)."""
     if isinstance(name_or_path, str):
-        return name_or_path
+        return _utf8(name_or_path, what)
     if isinstance(name_or_path, os.PathLike):
-        return os.fspath(name_or_path)
+        path = os.fspath(name_or_path)
+        # A bytes path (a PathLike over bytes) is decoded as the file system does.
+        return _utf8(os.fsdecode(path), what)
     raise TypeError(
         f"{what} = {name_or_path!r}: must be a scene's name or a path (str or os.PathLike), "
         "or a capsim.Scene"

@@ -231,6 +231,33 @@ def test_a_scene_path_may_be_a_pathlib_path_and_file_is_only_ever_a_file(tmp_pat
     assert sw is None and e.value.file is None and "a point of the sweep" in str(e.value)
 
 
+def test_a_path_or_value_that_is_not_utf8_is_an_input_error(tmp_path):
+    # os.fsdecode of a non-UTF-8 file name: lone surrogates, which reached
+    # the extension and came back as a bare UnicodeEncodeError.
+    import os
+    import pathlib
+
+    name = os.fsdecode(b"\xff.toml")
+    for call in (capsim.load, capsim.run, capsim.validate):
+        with pytest.raises(capsim.InputError, match=r"is not valid UTF-8"):
+            call(name)
+    with pytest.raises(capsim.InputError, match=r"scene = .*is not valid UTF-8"):
+        capsim.run(pathlib.Path(name))
+    with pytest.raises(capsim.InputError, match=r"set = .*is not valid UTF-8"):
+        capsim.load(SCENE, set={"run.name": os.fsdecode(b"\xfe")})
+    with pytest.raises(capsim.InputError, match=r"set = .*is not valid UTF-8"):
+        capsim.load(SCENE, set=["run.name=" + os.fsdecode(b"\xfe")])
+    # A path given as bytes reads as the file system decodes it.
+    p = tmp_path / "s.toml"
+    p.write_text((capsim_root() / "scenes" / f"{SCENE}.toml").read_text())
+
+    class BytesPath(os.PathLike):
+        def __fspath__(self):
+            return os.fsencode(p)
+
+    assert capsim.load(BytesPath()).name == SCENE
+
+
 @pytest.mark.parametrize("bad", [None, 5, 1.5, ["paper-fig3"]])
 def test_a_scene_that_is_not_a_name_or_path_is_a_type_error(bad):
     # None and 5 were looked up as scenes `None` and `5`.
