@@ -55,13 +55,23 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
     write_atomic_in(path, bytes)
 }
 
-/// Each of `files` into `dir` (made if missing), each file atomically.
+/// Each of `files` into `dir` (made if missing, with the subdirectories
+/// the names hold): every file written and synced under a temporary name
+/// first, then all renamed into place, so that a failure while writing
+/// changes none of them and a killed process can mix old and new files only
+/// in the few microseconds of the renames.
 pub fn write_files(dir: &Path, files: &crate::report::files::Files) -> Result<(), OutputError> {
     fs::create_dir_all(dir).map_err(io(dir))?;
+    let mut staged = vec![];
     for (name, bytes) in files.iter() {
-        write_atomic(&dir.join(name), bytes)?;
+        let path = dir.join(name);
+        if let Some(sub) = path.parent() {
+            fs::create_dir_all(sub).map_err(io(sub))?;
+        }
+        // Dropped on an early return: the temporary files go.
+        staged.extend(stage(&path, bytes)?);
     }
-    Ok(())
+    staged.into_iter().try_for_each(Staged::put_in_place)
 }
 
 /// `bytes` as the new file `path` inside a run's private directory, which
@@ -76,18 +86,60 @@ pub fn write_private(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
 /// private directory: if an interrupt removed it, this fails rather than
 /// making it again).
 pub fn write_atomic_in(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
+    match stage(path, bytes)? {
+        Some(staged) => staged.put_in_place(),
+        None => Ok(()),
+    }
+}
+
+/// A file written and synced under a private temporary name beside the
+/// file it will replace; removed if dropped before [`Staged::put_in_place`].
+struct Staged {
+    /// As given (errors name it).
+    path: PathBuf,
+    /// What the rename replaces (a symbolic link's target).
+    real: PathBuf,
+    tmp: Option<PathBuf>,
+}
+
+impl Staged {
+    fn put_in_place(mut self) -> Result<(), OutputError> {
+        let Some(tmp) = self.tmp.take() else { return Ok(()) };
+        fs::rename(&tmp, &self.real).map_err(|e| {
+            let _ = fs::remove_file(&tmp);
+            io(&self.path)(e)
+        })
+    }
+}
+
+impl Drop for Staged {
+    fn drop(&mut self) {
+        if let Some(tmp) = self.tmp.take() {
+            let _ = fs::remove_file(tmp);
+        }
+    }
+}
+
+/// `bytes` for `path`: under a temporary name to be renamed into place, or
+/// (`None`) written already where no rename may go.
+fn stage(path: &Path, bytes: &[u8]) -> Result<Option<Staged>, OutputError> {
     // One of this process's own streams (`--out /dev/stdout`, through
     // /proc/self/fd/1 to the file a shell redirected it to): written as the
     // stream, which keeps the shell's `>>`; resolved and renamed over, that
     // file lost what it held.
     if let Some(fd) = own_stream(path) {
-        return write_stream(path, fd, bytes);
+        return write_stream(path, fd, bytes).map(|()| None);
     }
     // A device or a pipe (`--out /dev/null`, a FIFO) is written into: the
     // rename would put a regular file where its node was (run as root, in
     // place of /dev/null itself).
     if fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir()) {
-        return write_into(path, bytes);
+        return write_into(path, bytes).map(|()| None);
+    }
+    // A directory where the file goes fails here, before any file of a set
+    // is renamed into place, as its rename would.
+    if fs::metadata(path).is_ok_and(|m| m.is_dir()) {
+        return Err(io(path)(std::io::ErrorKind::IsADirectory.into()));
     }
     // A symbolic link to a file: the file it points to is replaced, as a
     // redirection writes it, not the link (the errors name what was given).
@@ -95,18 +147,12 @@ pub fn write_atomic_in(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
         Ok(m) if m.file_type().is_symlink() => fs::canonicalize(path).ok(),
         _ => None,
     };
-    let real = target.as_deref().unwrap_or(path);
-    let tmp: PathBuf = private_sibling(real, "partial");
-    let result = (|| {
-        let mut f = fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        super::sync::data(&f)?;
-        fs::rename(&tmp, real)
-    })();
-    if result.is_err() {
-        let _ = fs::remove_file(&tmp);
-    }
-    result.map_err(io(path))
+    let real = target.unwrap_or_else(|| path.to_path_buf());
+    let tmp: PathBuf = private_sibling(&real, "partial");
+    let staged = Staged { path: path.to_path_buf(), real, tmp: Some(tmp.clone()) };
+    let mut f = fs::File::create(&tmp).map_err(io(path))?;
+    f.write_all(bytes).and_then(|()| super::sync::data(&f)).map_err(io(path))?;
+    Ok(Some(staged))
 }
 
 /// The descriptor `path` names if it is one of this process's open files:
@@ -269,6 +315,42 @@ pub fn write_run(dir: &Path, trace: &Trace, summary: &Summary) -> Result<(), Out
 #[cfg(test)]
 mod tests {
     use super::push_f64;
+
+    /// A set of files fails as a whole while they are written: the file
+    /// before the one that cannot be written is not replaced, and no
+    /// temporary file is left; written whole, every file is replaced.
+    #[test]
+    fn a_set_of_files_is_replaced_only_once_all_are_written() {
+        let dir = std::env::temp_dir().join(format!("capsim-files-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(dir.join("sub.svg")).unwrap();
+        std::fs::write(dir.join("a.csv"), "old").unwrap();
+        std::fs::write(dir.join("f"), "a file, not a directory").unwrap();
+        let listing = || {
+            let mut v: Vec<String> = std::fs::read_dir(&dir)
+                .unwrap()
+                .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+                .collect();
+            v.sort();
+            v
+        };
+        let before = listing();
+        for second in ["f/b.csv", "sub.svg"] {
+            let mut files = crate::report::files::Files::new();
+            files.add("a.csv", "new");
+            files.add(second, "x");
+            assert!(super::write_files(&dir, &files).is_err(), "{second}");
+            assert_eq!(std::fs::read_to_string(dir.join("a.csv")).unwrap(), "old", "{second}");
+            assert_eq!(listing(), before, "{second}: temporary files left");
+        }
+        let mut files = crate::report::files::Files::new();
+        files.add("a.csv", "new");
+        files.add("d/b.csv", "b");
+        super::write_files(&dir, &files).unwrap();
+        assert_eq!(std::fs::read_to_string(dir.join("a.csv")).unwrap(), "new");
+        assert_eq!(std::fs::read_to_string(dir.join("d/b.csv")).unwrap(), "b");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 
     fn text(v: f64) -> String {
         let mut row = vec![];
