@@ -7,7 +7,6 @@ use std::process::ExitCode;
 use clap::Args;
 
 use super::CliError;
-use capsim::trace::csv::write_atomic;
 
 #[derive(Args)]
 pub struct CompletionsArgs {
@@ -100,9 +99,12 @@ pub fn man(a: ManArgs) -> Result<ExitCode, CliError> {
     super::output::check_dir("--out", &dir)?;
     let mut all = vec![("capsim.1".to_string(), render(&cmd))];
     pages(&cmd, &mut all);
+    let mut files = capsim::report::files::Files::new();
     for (file, bytes) in &all {
-        write_atomic(&dir.join(file), bytes)?;
+        files.add(file.as_str(), bytes.as_slice());
     }
+    // One set: replaced together, not page by page.
+    capsim::trace::csv::write_files(&dir, &files)?;
     outln!(
         "wrote {} man pages to {} (try: man -l {}/capsim-run.1)",
         all.len(),
