@@ -110,7 +110,7 @@ fn bad_flag_values_are_bad_input() {
         (vec!["optimize", "--torque-limit-nm", "1e308"], "--torque-limit-nm 1e308: must be"),
         (vec!["basins", "paper-fig6-rho0.9", "--transient", "abc"], "must be a whole number"),
         // Digits beyond the type's range are said to be too large.
-        (vec!["optimize", "--iters", "18446744073709551616"], "is far too large (see --help"),
+        (vec!["optimize", "--iters", "18446744073709551616"], "is far too large for this flag"),
         (vec!["optimize", "--energy-limit-j", "abc"], "must be a number"),
         (
             vec![

@@ -19,7 +19,8 @@ Numbers are written with ``repr`` (shortest round-trip form), so
 Errors are exceptions with the CLI's message (what it prints after
 ``error: ``), all :class:`CapsimError`: :class:`SceneError` (bad scene, bad
 ``set=``; exit 2 in the CLI), :class:`InputError` (any other argument refused
-before work starts, also a ``ValueError``; exit 2) and
+before work starts, and a name, path or ``set=`` text that is not valid
+UTF-8, also a ``ValueError``; exit 2) and
 :class:`SimulationError` (an engine or study failed; exit 1). Lift-off is not
 an error: ``run.summary["status"] == "liftoff"`` (exit 3 in the CLI).
 
@@ -83,7 +84,11 @@ def _fmt_value(v: Any, key: str = "") -> str:
         v = v.item()
     if isinstance(v, (list, tuple, np.ndarray)):
         # Inside an array a str is a TOML string.
-        return "[" + ", ".join(json.dumps(x) if isinstance(x, str) else _fmt_value(x, key) for x in v) + "]"
+        # (json.dumps would escape a lone surrogate as ASCII: checked first.)
+        return "[" + ", ".join(
+            json.dumps(_utf8(x, f"set[{key!r}]")) if isinstance(x, str) else _fmt_value(x, key)
+            for x in v
+        ) + "]"
     if isinstance(v, Mapping):
         raise TypeError(f"set[{key!r}]: a table is not a value; give each key its own entry")
     if isinstance(v, np.bool_):
@@ -302,6 +307,7 @@ def run(
     ``run.summary["status"] == "liftoff"``.
     """
     source, sets = _source_and_sets(scene_or_name, set)
+    engine = _utf8(engine, "engine") if isinstance(engine, str) else engine
     engines = ["ode", "rapier"] if engine == "both" else [engine]
     runs = [Run(r) for r in _capsim.run_engines(source, sets, engines)]
     if engine == "both":
@@ -385,6 +391,9 @@ def sweep(
     raised with the finished points as its ``.sweep`` attribute.
     """
     source, sets = _source_and_sets(scene_or_name, set)
+    param = None if param is None else _utf8(param, "param") if isinstance(param, str) else param
+    engine = _utf8(engine, "engine") if isinstance(engine, str) else engine
+    transient = _utf8(transient, "transient") if isinstance(transient, str) else transient
     raw, interrupt = _capsim.run_sweep(
         source, sets, param, range, steps, engine, transient, record, period_tol, threads, shard
     )
@@ -431,6 +440,7 @@ def continue_(
     or None when it reached ``to``.
     """
     source, sets = _source_and_sets(scene, set)
+    param = _utf8(param, "param") if isinstance(param, str) else param
     branch, events, stopped = _capsim.continue_branch(
         source, sets, param, from_, to, period, transient
     )

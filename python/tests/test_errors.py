@@ -247,6 +247,13 @@ def test_a_path_or_value_that_is_not_utf8_is_an_input_error(tmp_path):
         capsim.load(SCENE, set={"run.name": os.fsdecode(b"\xfe")})
     with pytest.raises(capsim.InputError, match=r"set = .*is not valid UTF-8"):
         capsim.load(SCENE, set=["run.name=" + os.fsdecode(b"\xfe")])
+    with pytest.raises(capsim.InputError, match=r"set\['control.x'\] = .*is not valid UTF-8"):
+        capsim.load(SCENE, set={"control.x": ["a", os.fsdecode(b"\xfe")]})
+    bad = os.fsdecode(b"params.\xff")
+    with pytest.raises(capsim.InputError, match=r"param = .*is not valid UTF-8"):
+        capsim.sweep(SCENE, param=bad, range=(0.5, 0.6), steps=2)
+    with pytest.raises(capsim.InputError, match=r"param = .*is not valid UTF-8"):
+        capsim.continue_(SCENE, bad, 0.5, 0.6)
     # A path given as bytes reads as the file system decodes it.
     p = tmp_path / "s.toml"
     p.write_text((capsim_root() / "scenes" / f"{SCENE}.toml").read_text())

@@ -103,8 +103,8 @@ pub fn man(a: ManArgs) -> Result<ExitCode, CliError> {
     for (file, bytes) in &all {
         files.add(file.as_str(), bytes.as_slice());
     }
-    // One set: replaced together, not page by page.
-    capsim::trace::csv::write_files(&dir, &files)?;
+    // One set: replaced together, not page by page (a signal waits).
+    super::output::write_files(&dir, &files)?;
     outln!(
         "wrote {} man pages to {} (try: man -l {}/capsim-run.1)",
         all.len(),

@@ -81,7 +81,7 @@ pub fn whole_number<T: std::str::FromStr>(s: &str) -> Result<T, String> {
         let digits = t.strip_prefix('+').unwrap_or(t);
         if !digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit()) {
             // Digits that overflow the type: "digits only" would be no help.
-            "is far too large (see --help for the range)".to_string()
+            "is far too large for this flag".to_string()
         } else {
             "must be a whole number (digits only)".to_string()
         }

@@ -47,10 +47,12 @@ pub use error::{CliError, EXIT_LIFTOFF};
 struct Cli {
     #[command(subcommand)]
     command: Command,
-    /// Do not force outputs to disk before committing them: ~1 ms less a
-    /// run on a disk (`capsim bench run`). A failed, killed or concurrent run
-    /// still leaves earlier results intact; a power loss or an operating
-    /// system crash in the seconds after may leave the new results short
+    /// Do not force outputs to disk before committing them (~1.1 ms less a
+    /// short run on this project's disk: `capsim bench run`). A failed, killed
+    /// or concurrent run still leaves earlier results intact; a power loss or
+    /// an operating-system crash in the seconds after may leave the new
+    /// results short. Give it before the subcommand (`capsim --no-fsync sweep
+    /// merge ...`) or after the subcommand's own arguments
     #[arg(long, global = true)]
     no_fsync: bool,
 }
@@ -213,6 +215,7 @@ fn run_command(cli: Cli) -> ExitCode {
     if matches!(
         cli.command,
         Command::Plot(_)
+            | Command::Man(_)
             | Command::Validate(_)
             | Command::Track(_)
             | Command::Optimize(_)

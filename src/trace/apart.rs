@@ -42,26 +42,21 @@ impl EngineCpu {
     }
 }
 
-/// The writer thread's side: its own affinity, and when it may check again.
+/// The writer thread's side: when it may check again, and whether it may
+/// step at all.
 pub struct Apart {
     engine: EngineCpu,
-    #[cfg(target_os = "linux")]
-    allowed: Option<libc::cpu_set_t>,
+    /// False once giving the affinity back failed: never step again.
+    may_step: bool,
     wait: u32,
     /// How many times it stepped off (for `capsim run --timings`).
     pub moves: u32,
 }
 
 impl Apart {
-    /// On the writer thread: its affinity as inherited from the engine's.
+    /// On the writer thread.
     pub fn new(engine: EngineCpu) -> Apart {
-        Apart {
-            engine,
-            #[cfg(target_os = "linux")]
-            allowed: allowed_cpus().filter(|set| count(set) >= 2),
-            wait: 0,
-            moves: 0,
-        }
+        Apart { engine, may_step: true, wait: 0, moves: 0 }
     }
 
     /// Called once a batch: step off the engine's processor if on it.
@@ -73,17 +68,19 @@ impl Apart {
         let (Some(engine), Some(mine)) = (self.engine.get(), current_cpu()) else {
             return;
         };
-        if engine == mine && self.step_off(mine).is_some() {
+        if self.may_step && engine == mine && self.step_off(mine).is_some() {
             self.moves += 1;
             self.wait = SETTLE;
         }
     }
 
     /// Off processor `cpu`: the one this thread ran on right after, or
-    /// `None` if it could not move.
+    /// `None` if it could not move. The affinity is read just before, so
+    /// that what it gives back is what the thread had (a `taskset` or a
+    /// cpuset changed during the run included).
     #[cfg(target_os = "linux")]
-    fn step_off(&self, cpu: i32) -> Option<i32> {
-        let allowed = self.allowed?;
+    fn step_off(&mut self, cpu: i32) -> Option<i32> {
+        let allowed = allowed_cpus().filter(|set| count(set) >= 2)?;
         let cpu = usize::try_from(cpu).ok().filter(|&c| c < libc::CPU_SETSIZE as usize)?;
         let mut without = allowed;
         // SAFETY: `cpu` is within the set's size (checked above), cleared
@@ -97,12 +94,17 @@ impl Apart {
         // thread on `cpu` until then.
         let now = current_cpu();
         // SAFETY: as above.
-        unsafe { libc::sched_setaffinity(0, size, &allowed) };
+        let back = || unsafe { libc::sched_setaffinity(0, size, &allowed) } == 0;
+        if !back() && !back() {
+            // Left without a processor it had: never step again (the
+            // kernel keeps what it could set; nothing else to do).
+            self.may_step = false;
+        }
         now.filter(|_| moved)
     }
 
     #[cfg(not(target_os = "linux"))]
-    fn step_off(&self, _: i32) -> Option<i32> {
+    fn step_off(&mut self, _: i32) -> Option<i32> {
         None
     }
 }

@@ -58,20 +58,35 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
 /// Each of `files` into `dir` (made if missing, with the subdirectories
 /// the names hold): every file written and synced under a temporary name
 /// first, then all renamed into place, so that a failure while writing
-/// changes none of them and a killed process can mix old and new files only
-/// in the few microseconds of the renames.
+/// replaces none of them and a killed process can mix old and new files
+/// only in the few microseconds of the renames. A name that is a stream, a
+/// device or a pipe (written into, never replaced) is written after the
+/// others are staged, just before the renames.
 pub fn write_files(dir: &Path, files: &crate::report::files::Files) -> Result<(), OutputError> {
     fs::create_dir_all(dir).map_err(io(dir))?;
-    let mut staged = vec![];
+    let (mut staged, mut into) = (vec![], vec![]);
     for (name, bytes) in files.iter() {
         let path = dir.join(name);
         if let Some(sub) = path.parent() {
             fs::create_dir_all(sub).map_err(io(sub))?;
         }
-        // Dropped on an early return: the temporary files go.
-        staged.extend(stage(&path, bytes)?);
+        if written_into(&path) {
+            into.push((path, bytes));
+        } else {
+            // Dropped on an early return: the temporary files go.
+            staged.extend(stage(&path, bytes)?);
+        }
+    }
+    for (path, bytes) in into {
+        stage(&path, bytes)?;
     }
     staged.into_iter().try_for_each(Staged::put_in_place)
+}
+
+/// Whether `path` is written into rather than replaced: one of this
+/// process's own streams, a device or a pipe (see [`stage`]).
+fn written_into(path: &Path) -> bool {
+    own_stream(path).is_some() || fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir())
 }
 
 /// `bytes` as the new file `path` inside a run's private directory, which
@@ -133,7 +148,7 @@ fn stage(path: &Path, bytes: &[u8]) -> Result<Option<Staged>, OutputError> {
     // A device or a pipe (`--out /dev/null`, a FIFO) is written into: the
     // rename would put a regular file where its node was (run as root, in
     // place of /dev/null itself).
-    if fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir()) {
+    if written_into(path) {
         return write_into(path, bytes).map(|()| None);
     }
     // A directory where the file goes fails here, before any file of a set

@@ -153,7 +153,13 @@ impl RunDir {
                     }
                     fs::rename(&dst, &keep)?;
                 }
-                fs::rename(&new, &dst)
+                fs::rename(&new, &dst).inspect_err(|_| {
+                    // The earlier part back at once: left in `.old`, it would
+                    // go with the private directory.
+                    if keep.exists() {
+                        let _ = fs::rename(&keep, &dst);
+                    }
+                })
             })();
             if let Err(e) = step {
                 result = Err(OutputError::Io { path: dst, source: e });
@@ -353,6 +359,32 @@ impl Drop for RunDir {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A part that cannot be moved into place (here it is missing from the
+    /// private directory) after the earlier one was moved aside: the earlier
+    /// one is put back, not removed with the private directory, and the
+    /// part moved before it is undone too.
+    #[test]
+    fn a_failed_move_puts_the_earlier_part_back() {
+        let dir = std::env::temp_dir().join(format!("capsim-putback-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        for p in ["ode", "rapier"] {
+            fs::create_dir_all(dir.join(p)).unwrap();
+            fs::write(dir.join(p).join("trace.csv"), format!("earlier {p}")).unwrap();
+        }
+        let unit = RunDir::begin(&dir).unwrap();
+        let ode = unit.part("ode").unwrap();
+        fs::write(ode.join("trace.csv"), "new ode").unwrap();
+        // No `rapier` part was written: its move fails.
+        let files = ["trace.csv"];
+        let parts = [("ode", Part::Dir(&files)), ("rapier", Part::Dir(&files))];
+        assert!(unit.commit(&parts).is_err());
+        for p in ["ode", "rapier"] {
+            let t = fs::read_to_string(dir.join(p).join("trace.csv")).unwrap();
+            assert_eq!(t, format!("earlier {p}"));
+        }
+        fs::remove_dir_all(&dir).unwrap();
+    }
 
     /// A commit that would replace a directory with a file (a user's
     /// `branch.csv/`, say) moves nothing and removes nothing.
