@@ -64,10 +64,15 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
 /// others are staged, just before the renames.
 pub fn write_files(dir: &Path, files: &crate::report::files::Files) -> Result<(), OutputError> {
     fs::create_dir_all(dir).map_err(io(dir))?;
+    // Declared first, dropped last: on a failure the subdirectories this
+    // call made go again once the temporary files in them have gone (on
+    // success they hold files and stay).
+    let mut made = vec![];
     let (mut staged, mut into) = (vec![], vec![]);
     for (name, bytes) in files.iter() {
         let path = dir.join(name);
         if let Some(sub) = path.parent() {
+            made.push(super::run_dir::MadeDirs::before_making(sub));
             fs::create_dir_all(sub).map_err(io(sub))?;
         }
         if written_into(&path) {
@@ -353,6 +358,8 @@ mod tests {
         for second in ["f/b.csv", "sub.svg"] {
             let mut files = crate::report::files::Files::new();
             files.add("a.csv", "new");
+            // A subdirectory made for the set goes again with it.
+            files.add("made/c.csv", "c");
             files.add(second, "x");
             assert!(super::write_files(&dir, &files).is_err(), "{second}");
             assert_eq!(std::fs::read_to_string(dir.join("a.csv")).unwrap(), "old", "{second}");
