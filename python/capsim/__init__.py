@@ -109,11 +109,14 @@ def _fmt_value(v: Any, key: str = "") -> str:
     return str(v)
 
 
-def _utf8(text: str, what: str) -> str:
+def _utf8(text: Any, what: str) -> Any:
     """`text` if it is valid UTF-8, as the CLI takes its arguments; a str
     made from undecodable bytes (``os.fsdecode`` of a non-UTF-8 file name:
     lone surrogates) is an InputError here, not a UnicodeEncodeError from
-    the extension."""
+    the extension. Anything but a str is passed on as it is (its own checks
+    follow)."""
+    if not isinstance(text, str):
+        return text
     try:
         text.encode("utf-8")
     except UnicodeEncodeError:
@@ -307,7 +310,7 @@ def run(
     ``run.summary["status"] == "liftoff"``.
     """
     source, sets = _source_and_sets(scene_or_name, set)
-    engine = _utf8(engine, "engine") if isinstance(engine, str) else engine
+    engine = _utf8(engine, "engine")
     engines = ["ode", "rapier"] if engine == "both" else [engine]
     runs = [Run(r) for r in _capsim.run_engines(source, sets, engines)]
     if engine == "both":
@@ -391,9 +394,8 @@ def sweep(
     raised with the finished points as its ``.sweep`` attribute.
     """
     source, sets = _source_and_sets(scene_or_name, set)
-    param = None if param is None else _utf8(param, "param") if isinstance(param, str) else param
-    engine = _utf8(engine, "engine") if isinstance(engine, str) else engine
-    transient = _utf8(transient, "transient") if isinstance(transient, str) else transient
+    param, engine = _utf8(param, "param"), _utf8(engine, "engine")
+    transient = _utf8(transient, "transient")
     raw, interrupt = _capsim.run_sweep(
         source, sets, param, range, steps, engine, transient, record, period_tol, threads, shard
     )
@@ -440,7 +442,7 @@ def continue_(
     or None when it reached ``to``.
     """
     source, sets = _source_and_sets(scene, set)
-    param = _utf8(param, "param") if isinstance(param, str) else param
+    param = _utf8(param, "param")
     branch, events, stopped = _capsim.continue_branch(
         source, sets, param, from_, to, period, transient
     )

@@ -91,7 +91,12 @@ pub fn write_files(dir: &Path, files: &crate::report::files::Files) -> Result<()
 /// Whether `path` is written into rather than replaced: one of this
 /// process's own streams, a device or a pipe (see [`stage`]).
 fn written_into(path: &Path) -> bool {
-    own_stream(path).is_some() || fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir())
+    own_stream(path).is_some() || is_device(path)
+}
+
+/// A device or a pipe: neither a file nor a directory.
+fn is_device(path: &Path) -> bool {
+    fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir())
 }
 
 /// `bytes` as the new file `path` inside a run's private directory, which
@@ -153,7 +158,7 @@ fn stage(path: &Path, bytes: &[u8]) -> Result<Option<Staged>, OutputError> {
     // A device or a pipe (`--out /dev/null`, a FIFO) is written into: the
     // rename would put a regular file where its node was (run as root, in
     // place of /dev/null itself).
-    if written_into(path) {
+    if is_device(path) {
         return write_into(path, bytes).map(|()| None);
     }
     // A directory where the file goes fails here, before any file of a set
@@ -336,13 +341,20 @@ pub fn write_run(dir: &Path, trace: &Trace, summary: &Summary) -> Result<(), Out
 mod tests {
     use super::push_f64;
 
+    /// An empty scratch directory of this test process, named for the test.
+    fn scratch(name: &str) -> std::path::PathBuf {
+        let dir = std::env::temp_dir().join(format!("capsim-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
     /// A set of files fails as a whole while they are written: the file
     /// before the one that cannot be written is not replaced, and no
     /// temporary file is left; written whole, every file is replaced.
     #[test]
     fn a_set_of_files_is_replaced_only_once_all_are_written() {
-        let dir = std::env::temp_dir().join(format!("capsim-files-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
+        let dir = scratch("files");
         std::fs::create_dir_all(dir.join("sub.svg")).unwrap();
         std::fs::write(dir.join("a.csv"), "old").unwrap();
         std::fs::write(dir.join("f"), "a file, not a directory").unwrap();
@@ -425,9 +437,7 @@ mod tests {
     #[test]
     fn a_pipe_or_device_is_written_into_not_replaced() {
         use std::os::unix::fs::FileTypeExt;
-        let dir = std::env::temp_dir().join(format!("capsim-fifo-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
+        let dir = scratch("fifo");
         let fifo = dir.join("pipe");
         let c = std::ffi::CString::new(fifo.to_str().unwrap()).unwrap();
         // SAFETY: a system call on a NUL-terminated path that outlives it.
@@ -462,8 +472,7 @@ mod tests {
     #[cfg(unix)]
     #[test]
     fn a_symbolic_link_is_written_through() {
-        let dir = std::env::temp_dir().join(format!("capsim-link-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
+        let dir = scratch("link");
         std::fs::create_dir_all(dir.join("real")).unwrap();
         std::fs::write(dir.join("real/report.md"), "old").unwrap();
         std::os::unix::fs::symlink("real/report.md", dir.join("link.md")).unwrap();
