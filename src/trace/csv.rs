@@ -56,12 +56,12 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
 }
 
 /// Each of `files` into `dir` (made if missing, with the subdirectories
-/// the names hold): every file written and synced under a temporary name
-/// first, then all renamed into place, so that a failure while writing
-/// replaces none of them and a killed process can mix old and new files
-/// only in the few microseconds of the renames. A name that is a stream, a
-/// device or a pipe (written into, never replaced) is written after the
-/// others are staged, just before the renames.
+/// the names hold): every file written under a temporary name and all of
+/// them synced together first, then all renamed into place, so that a
+/// failure while writing replaces none of them and a killed process can
+/// mix old and new files only in the few microseconds of the renames. A
+/// name that is a stream, a device or a pipe (written into, never replaced)
+/// is written after the others are staged, just before the renames.
 pub fn write_files(dir: &Path, files: &crate::report::files::Files) -> Result<(), OutputError> {
     fs::create_dir_all(dir).map_err(io(dir))?;
     // Declared first, dropped last: on a failure the subdirectories this
@@ -85,7 +85,15 @@ pub fn write_files(dir: &Path, files: &crate::report::files::Files) -> Result<()
     for (path, bytes) in into {
         stage(&path, bytes)?;
     }
+    sync_staged(&mut staged)?;
     staged.into_iter().try_for_each(Staged::put_in_place)
+}
+
+/// The staged files synced together ([`super::sync::all`]: one journal
+/// commit for the set) and closed.
+fn sync_staged(staged: &mut [Staged]) -> Result<(), OutputError> {
+    let files: Vec<_> = staged.iter_mut().filter_map(|s| s.file.take()).collect();
+    super::sync::all(&files)
 }
 
 /// Whether `path` is written into rather than replaced: one of this
@@ -112,19 +120,25 @@ pub fn write_private(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
 /// making it again).
 pub fn write_atomic_in(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
     match stage(path, bytes)? {
-        Some(staged) => staged.put_in_place(),
+        Some(mut staged) => {
+            sync_staged(std::slice::from_mut(&mut staged))?;
+            staged.put_in_place()
+        }
         None => Ok(()),
     }
 }
 
-/// A file written and synced under a private temporary name beside the
-/// file it will replace; removed if dropped before [`Staged::put_in_place`].
+/// A file written under a private temporary name beside the file it will
+/// replace, to be synced ([`sync_staged`]) and renamed into place
+/// ([`Staged::put_in_place`]); removed if dropped before.
 struct Staged {
     /// As given (errors name it).
     path: PathBuf,
     /// What the rename replaces (a symbolic link's target).
     real: PathBuf,
     tmp: Option<PathBuf>,
+    /// The written file until it is synced (named as given).
+    file: Option<super::sync::Unsynced>,
 }
 
 impl Staged {
@@ -174,9 +188,10 @@ fn stage(path: &Path, bytes: &[u8]) -> Result<Option<Staged>, OutputError> {
     };
     let real = target.unwrap_or_else(|| path.to_path_buf());
     let tmp: PathBuf = private_sibling(&real, "partial");
-    let staged = Staged { path: path.to_path_buf(), real, tmp: Some(tmp.clone()) };
+    let mut staged = Staged { path: path.to_path_buf(), real, tmp: Some(tmp.clone()), file: None };
     let mut f = fs::File::create(&tmp).map_err(io(path))?;
-    f.write_all(bytes).and_then(|()| super::sync::data(&f)).map_err(io(path))?;
+    f.write_all(bytes).map_err(io(path))?;
+    staged.file = Some(super::sync::Unsynced::new(path, f));
     Ok(Some(staged))
 }
 

@@ -20,7 +20,7 @@ pub struct RunDir {
     lock: Option<DirLock>,
     /// The directories `begin` made: dropped after the lock (fields drop
     /// after `Drop::drop`), each goes if nothing was committed into it.
-    _made: MadeDirs,
+    made: MadeDirs,
 }
 
 /// The advisory lock of an output directory (its [`LOCK_NAME`] file),
@@ -95,7 +95,7 @@ impl RunDir {
         let lock = DirLock::take(dir)?;
         let tmp = crate::trace::csv::private_sibling(&dir.join("run"), "tmp");
         // From here on `Drop` removes the lock file and what this run made.
-        let unit = RunDir { dir: dir.to_path_buf(), tmp, lock: Some(lock), _made: made };
+        let unit = RunDir { dir: dir.to_path_buf(), tmp, lock: Some(lock), made };
         // Runs killed earlier (SIGKILL, a node that went down) left their
         // private directories behind, perhaps under this very name (process
         // ids repeat in containers and batch jobs): every run takes the lock
@@ -115,7 +115,7 @@ impl RunDir {
     /// The directories `begin` made, deepest first (for a signal handler
     /// to remove if they are empty).
     pub fn made(&self) -> &[PathBuf] {
-        self._made.paths()
+        self.made.paths()
     }
 
     /// Where one part (e.g. `ode`) is written until the commit.
@@ -132,7 +132,7 @@ impl RunDir {
     /// moves if one would replace what is not an earlier output of its
     /// kind ([`check_replaceable`], again under the lock: the user may have
     /// put a file there during the run).
-    pub fn commit(self, parts: &[(&str, Part)]) -> Result<(), OutputError> {
+    pub fn commit(mut self, parts: &[(&str, Part)]) -> Result<(), OutputError> {
         for &(p, part) in parts {
             check_replaceable(&self.dir, p, part)?;
         }
@@ -175,6 +175,10 @@ impl RunDir {
                     let _ = fs::rename(&keep, &dst);
                 }
             }
+        } else {
+            // They hold the committed parts now: no `rmdir` to find them
+            // not empty.
+            self.made.0.clear();
         }
         result
     }
@@ -352,7 +356,7 @@ impl Drop for RunDir {
             let _ = fs::remove_dir_all(&self.tmp);
         }
         drop(self.lock.take());
-        // Then `_made`: what holds committed results is not empty, stays.
+        // Then `made`, which a commit emptied: its directories hold results.
     }
 }
 

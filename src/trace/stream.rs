@@ -232,7 +232,9 @@ impl Drop for TraceWriter {
     }
 }
 
-/// Bytes between two starts of write-back (see [`start_writeback`]).
+/// Bytes between two starts of write-back ([`super::sync::start_writeback`]):
+/// the final `sync_data` then waits for the tail only (on a 2.2 MB trace,
+/// ~1 ms less of the run's end).
 const WRITEBACK_EVERY: u64 = 1 << 18;
 
 /// The writer thread: the header, then each batch (formatted here if it
@@ -275,7 +277,7 @@ fn write_batches(
         };
         written += len as u64;
         if written - synced >= WRITEBACK_EVERY && super::sync::on() {
-            start_writeback(&f, synced, written);
+            super::sync::start_writeback(&f, synced, written - synced);
             synced = written;
         }
     }
@@ -312,26 +314,6 @@ fn next_batch(rx: &Receiver<Batch>, quick: &mut bool) -> Option<Batch> {
     *quick = since.elapsed() < AWAKE;
     batch
 }
-
-/// Ask the kernel to start writing bytes `from..to` of `f` to disk without
-/// waiting (Linux's `sync_file_range`): the final `sync_data` then waits for
-/// the tail only (on a 2.2 MB trace, ~1 ms less of the run's end). Advice:
-/// an error here changes nothing, `sync_data` reports what matters.
-#[cfg(target_os = "linux")]
-fn start_writeback(f: &fs::File, from: u64, to: u64) {
-    use std::os::fd::AsRawFd;
-    let (Ok(from), Ok(len)) = (i64::try_from(from), i64::try_from(to - from)) else {
-        return;
-    };
-    // SAFETY: a system call on a descriptor that `f` keeps open for the call;
-    // it reads and writes no memory of this process.
-    unsafe {
-        libc::sync_file_range(f.as_raw_fd(), from, len, libc::SYNC_FILE_RANGE_WRITE);
-    }
-}
-
-#[cfg(not(target_os = "linux"))]
-fn start_writeback(_: &fs::File, _: u64, _: u64) {}
 
 #[cfg(test)]
 mod tests {
