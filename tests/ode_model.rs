@@ -211,3 +211,42 @@ fn painleve_is_reported_not_integrated_through() {
     // A huge mu that never lets the cart slip is fine.
     assert!(capsim::ode::run(&model("paper-fig6-rho0.9", &["params.mu=50"])).is_ok());
 }
+
+/// The output grid only reads the solution: a run sampled densely (with
+/// the interpolant built on every step) takes the same steps, finds the
+/// same switches and ends in the same state, to the bit, as a run with no
+/// grid, also where stick phases are far shorter than a step and where the
+/// capsule lifts off.
+#[test]
+fn the_trajectory_does_not_depend_on_the_output_grid() {
+    use capsim::ode::{OutputGrid, simulate};
+    let cases: [(&str, &[&str]); 4] = [
+        (
+            "paper-fig6-rho0.9",
+            &["params.mu=0.0733", "ode.rtol=1e-6", "ode.atol=1e-8", "ode.max_step=1.0"],
+        ),
+        ("sticking-mu0.1", &[]),
+        ("liftoff-demo", &[]),
+        ("table1-tracking", &["run.duration_s=2"]),
+    ];
+    for (scene, sets) in cases {
+        let m = model(scene, sets);
+        let end = m.duration_tau();
+        let none = OutputGrid { start: 0.0, step: f64::INFINITY, include_final: true };
+        let dense = OutputGrid { start: 0.0, step: end / 20_000.0, include_final: true };
+        let mut n = 0usize;
+        let a = simulate(&m, end, none, &mut |_| {}).unwrap();
+        let b = simulate(&m, end, dense, &mut |_| n += 1).unwrap();
+        // (liftoff-demo stops within 3 % of its duration.)
+        assert!(n > 500, "{scene}: {n} grid points");
+        assert_eq!(a.stats.accepted, b.stats.accepted, "{scene}: steps");
+        assert_eq!(a.outcome, b.outcome, "{scene}");
+        let switches = |r: &capsim::ode::RunInfo| {
+            r.switches.iter().map(|s| (s.tau.to_bits(), s.from, s.to)).collect::<Vec<_>>()
+        };
+        assert_eq!(switches(&a), switches(&b), "{scene}: switches");
+        assert!(!a.switches.is_empty(), "{scene}: no switch to compare");
+        let bits = |r: &capsim::ode::RunInfo| r.last.y.map(f64::to_bits);
+        assert_eq!((a.last.tau.to_bits(), bits(&a)), (b.last.tau.to_bits(), bits(&b)), "{scene}");
+    }
+}
