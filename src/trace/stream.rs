@@ -237,9 +237,21 @@ impl Drop for TraceWriter {
 /// ~1 ms less of the run's end).
 const WRITEBACK_EVERY: u64 = 1 << 18;
 
+/// Bytes of one `write` of trace.csv: the text goes out in whole chunks of
+/// this size at offsets that are multiples of it, the rest kept for the
+/// next batch. The file system then caches the file in large pages: 2.2 MB
+/// written to this machine's ext4 disk in 64 kB chunks took 0.46 ms, in the
+/// batches' own ~22 kB 1.2 ms (a throwaway C program, each size in turn),
+/// and the writer thread, no longer behind, leaves the engine's thread a
+/// fifth of the batches it formatted: a whole run per-pair 0.934 over 150
+/// pairs (`python3 scripts/compare-run.py OLD NEW --pairs 150 --timings
+/// --dir /tmp/cmp`). 128 kB chunks were level with 64 kB.
+const CHUNK: usize = 1 << 16;
+
 /// The writer thread: the header, then each batch (formatted here if it
-/// came as samples) written in order, one `write` a batch; synced when the
-/// sender hangs up. Stops at the first error; else its CPU time and moves.
+/// came as samples) in order, written in [`CHUNK`]s; the rest and the sync
+/// when the sender hangs up. Stops at the first error; else its CPU time
+/// and moves.
 fn write_batches(
     mut f: fs::File,
     rx: Receiver<Batch>,
@@ -248,39 +260,40 @@ fn write_batches(
     samples_back: Sender<Vec<Sample>>,
     rows_back: Sender<Vec<u8>>,
 ) -> std::io::Result<WriterEnd> {
-    let header = header_row();
-    f.write_all(header.as_bytes())?;
-    let (mut written, mut synced) = (header.len() as u64, 0);
-    let mut text = Vec::with_capacity(BATCH_TEXT);
+    // Room for a chunk's rest and one batch.
+    let mut text = Vec::with_capacity(CHUNK + BATCH_TEXT);
+    text.extend_from_slice(header_row().as_bytes());
+    let (mut written, mut synced) = (0u64, 0u64);
     let mut quick = true;
     while let Some(batch) = next_batch(&rx, &mut quick) {
         waiting.fetch_sub(1, Ordering::AcqRel);
         apart.check();
         // The engine may be done already: then a spare is freed here.
-        let len = match batch {
+        match batch {
             Batch::Samples(mut samples) => {
-                text.clear();
                 for s in &samples {
                     sample_row(s, &mut text);
                 }
                 samples.clear();
                 let _ = samples_back.send(samples);
-                f.write_all(&text)?;
-                text.len()
             }
             Batch::Rows(rows) => {
-                f.write_all(&rows)?;
-                let len = rows.len();
+                text.extend_from_slice(&rows);
                 let _ = rows_back.send(rows);
-                len
             }
-        };
-        written += len as u64;
-        if written - synced >= WRITEBACK_EVERY && super::sync::on() {
-            super::sync::start_writeback(&f, synced, written - synced);
-            synced = written;
+        }
+        let whole = text.len() / CHUNK * CHUNK;
+        if whole > 0 {
+            f.write_all(&text[..whole])?;
+            text.drain(..whole);
+            written += whole as u64;
+            if written - synced >= WRITEBACK_EVERY && super::sync::on() {
+                super::sync::start_writeback(&f, synced, written - synced);
+                synced = written;
+            }
         }
     }
+    f.write_all(&text)?;
     super::sync::data(&f)?;
     Ok(WriterEnd { cpu_s: crate::cpu_time::thread_cpu_s(), moves: apart.moves })
 }
