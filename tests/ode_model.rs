@@ -174,30 +174,41 @@ fn trace_includes_the_final_instant() {
     assert_eq!(t.samples.len(), 14); // 0, 0.1, ..., 1.2, then 1.234
 }
 
-/// Steps with no output point skip the 7th-order interpolant when a cheap
-/// screen shows no guard near zero; that must not change a single switch.
+/// Slip steps that a cheap screen shows far from every guard skip the
+/// guard samples (and the 7th-order interpolant when no point is due in
+/// them); that must not change a single switch, nor where a lift-off is
+/// found, against every step checked in full. Sampled or not, the screened
+/// run is the same.
 #[test]
 fn the_quiet_step_screen_changes_no_switch() {
-    use capsim::ode::{OutputGrid, simulate};
+    use capsim::ode::{OutputGrid, simulate, simulate_unscreened};
+    let long_steps = ["ode.rtol=1e-6", "ode.atol=1e-8", "ode.max_step=1.0"];
     for (scene, sets) in [
         ("sticking-mu0.1", vec![]),
-        (
-            "paper-fig6-rho0.9",
-            vec!["params.mu=0.0733", "ode.rtol=1e-6", "ode.atol=1e-8", "ode.max_step=1.0"],
-        ),
+        ("paper-fig6-rho0.9", [&["params.mu=0.0733"][..], &long_steps].concat()),
         ("paper-fig7-rho0.5", vec![]),
+        ("liftoff-demo", vec![]),
+        ("liftoff-demo", long_steps.to_vec()),
     ] {
         let m = model(scene, &sets);
         let every_step = OutputGrid { start: 0.0, step: 1e-3, include_final: true };
         let none = OutputGrid { start: 0.0, step: f64::INFINITY, include_final: true };
-        let a = simulate(&m, m.duration_tau(), every_step, &mut |_| {}).unwrap();
-        let b = simulate(&m, m.duration_tau(), none, &mut |_| {}).unwrap();
-        assert_eq!(a.switches.len(), b.switches.len(), "{scene}");
-        for (x, y) in a.switches.iter().zip(&b.switches) {
-            assert_eq!((x.from, x.to), (y.from, y.to), "{scene}");
-            assert!((x.tau - y.tau).abs() < 1e-9, "{scene}: {} vs {}", x.tau, y.tau);
+        let full = simulate_unscreened(&m, m.duration_tau(), none, &mut |_| {}).unwrap();
+        for grid in [none, every_step] {
+            let b = simulate(&m, m.duration_tau(), grid, &mut |_| {}).unwrap();
+            assert_eq!(full.switches.len(), b.switches.len(), "{scene} {sets:?}");
+            for (x, y) in full.switches.iter().zip(&b.switches) {
+                assert_eq!((x.from, x.to), (y.from, y.to), "{scene}");
+                assert!((x.tau - y.tau).abs() < 1e-9, "{scene}: {} vs {}", x.tau, y.tau);
+            }
+            assert_eq!(full.outcome, b.outcome, "{scene} {sets:?}");
+            if grid.step.is_infinite() {
+                assert!(
+                    b.stats.rhs_evals < full.stats.rhs_evals,
+                    "{scene}: the screen saved nothing"
+                );
+            }
         }
-        assert!(b.stats.rhs_evals < a.stats.rhs_evals, "{scene}: the screen saved nothing");
     }
 }
 

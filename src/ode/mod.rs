@@ -7,4 +7,6 @@ pub mod run;
 pub mod stick_slip;
 
 pub use run::{run, run_on_grid};
-pub use stick_slip::{Outcome, OutputGrid, Point, RunInfo, Switch, simulate, simulate_until};
+pub use stick_slip::{
+    Outcome, OutputGrid, Point, RunInfo, Switch, simulate, simulate_unscreened, simulate_until,
+};

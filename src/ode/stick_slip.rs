@@ -177,6 +177,12 @@ pub trait Observer {
     fn stop(&self) -> bool {
         false
     }
+    /// Whether every step is checked for events in full, the slip screen
+    /// ([`quiet_slip_step`]) passed by: the reference the screen is tested
+    /// against ([`simulate_unscreened`]).
+    fn unscreened(&self) -> bool {
+        false
+    }
 }
 
 /// How a run ended, without the switch list (see [`RunInfo`] for that).
@@ -340,7 +346,9 @@ impl OdeState {
                     st.min_normal = st.min_normal.min(g[n_idx]);
                 }
             };
-            let quiet = !first && quiet_slip_step(sys, mode, &stepper, t0, g_prev, g_end);
+            let quiet = !first
+                && !obs.unscreened()
+                && quiet_slip_step(sys, mode, &stepper, t0, g_prev, g_end);
             if quiet && sched.next_due() > t1 {
                 g_prev = g_end;
                 track_normal(self, &g_prev);
@@ -348,10 +356,13 @@ impl OdeState {
             }
             let dense = stepper.dense(&mut rhs);
             let interp = |t| dense.eval(t);
-            // A quiet step holds no event: its grid points come from the
+            // A step the screen passes is trusted to hold no event whether
+            // or not a point is due in it: its points come from the
             // interpolant without the guard samples, as a run with no grid
-            // passes it by. The events, and so the trajectory, are the same
-            // whatever the output grid (and a sampled run is ~10 % sooner).
+            // passes it by. The events, and so the trajectory, are then the
+            // same whatever the output grid (the screen itself is tested
+            // against `simulate_unscreened`), and a sampled run does 5.5 %
+            // fewer instructions (callgrind, `capsim run`'s main thread).
             let hit = if quiet {
                 None
             } else {
@@ -490,6 +501,8 @@ struct Collect<'a> {
     sink: &'a mut dyn FnMut(&Point),
     switches: Vec<Switch>,
     cancel: &'a AtomicBool,
+    /// Every step checked in full ([`simulate_unscreened`]).
+    unscreened: bool,
 }
 
 impl Observer for Collect<'_> {
@@ -501,6 +514,9 @@ impl Observer for Collect<'_> {
     }
     fn stop(&self) -> bool {
         self.cancel.load(std::sync::atomic::Ordering::Relaxed)
+    }
+    fn unscreened(&self) -> bool {
+        self.unscreened
     }
 }
 
@@ -527,7 +543,28 @@ pub fn simulate_until(
     cancel: &AtomicBool,
     sink: &mut dyn FnMut(&Point),
 ) -> Result<RunInfo, SimError> {
-    let mut c = Collect { sink, switches: vec![], cancel };
+    collect(model, tau_end, grid, Collect { sink, switches: vec![], cancel, unscreened: false })
+}
+
+/// [`simulate`] with every step checked for events in full: the slip
+/// screen's reference (its tests compare the two), several times slower.
+#[doc(hidden)]
+pub fn simulate_unscreened(
+    model: &Model,
+    tau_end: f64,
+    grid: OutputGrid,
+    sink: &mut dyn FnMut(&Point),
+) -> Result<RunInfo, SimError> {
+    let c = Collect { sink, switches: vec![], cancel: &NEVER, unscreened: true };
+    collect(model, tau_end, grid, c)
+}
+
+fn collect(
+    model: &Model,
+    tau_end: f64,
+    grid: OutputGrid,
+    mut c: Collect,
+) -> Result<RunInfo, SimError> {
     let e = drive(model, tau_end, grid, &[], None, &mut c)?;
     Ok(RunInfo {
         outcome: e.outcome,
@@ -539,8 +576,9 @@ pub fn simulate_until(
     })
 }
 
-/// Screens for a slip step that cannot hold an event, so that it needs
-/// neither the 7th-order interpolant nor guard evaluations inside: the cubic
+/// Screens for a slip step that cannot hold an event, so that it needs no
+/// guard evaluations inside (and no 7th-order interpolant unless a point is
+/// due in it): the cubic
 /// Hermite of s·X' (error ~h⁴/384·|X⁽⁵⁾|, about 1e-6 here) stays above
 /// `VELOCITY_SCREEN` at every sample with no interior minimum, and the normal
 /// force is above `NORMAL_SCREEN`·(λ+1) at both ends. Anything closer goes

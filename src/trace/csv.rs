@@ -61,7 +61,8 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
 /// failure while writing replaces none of them and a killed process can
 /// mix old and new files only in the few microseconds of the renames. A
 /// name that is a stream, a device or a pipe (written into, never replaced)
-/// is written after the others are staged, just before the renames.
+/// is written after the others are staged and synced, just before the
+/// renames.
 pub fn write_files(dir: &Path, files: &crate::report::files::Files) -> Result<(), OutputError> {
     fs::create_dir_all(dir).map_err(io(dir))?;
     // Declared first, dropped last: on a failure the subdirectories this
@@ -82,10 +83,11 @@ pub fn write_files(dir: &Path, files: &crate::report::files::Files) -> Result<()
             staged.extend(stage(&path, bytes)?);
         }
     }
+    // Synced before anything goes to a stream: a failing sync sends nothing.
+    sync_staged(&mut staged)?;
     for (path, bytes) in into {
         stage(&path, bytes)?;
     }
-    sync_staged(&mut staged)?;
     staged.into_iter().try_for_each(Staged::put_in_place)
 }
 
@@ -191,7 +193,8 @@ fn stage(path: &Path, bytes: &[u8]) -> Result<Option<Staged>, OutputError> {
     let mut staged = Staged { path: path.to_path_buf(), real, tmp: Some(tmp.clone()), file: None };
     let mut f = fs::File::create(&tmp).map_err(io(path))?;
     f.write_all(bytes).map_err(io(path))?;
-    staged.file = Some(super::sync::Unsynced::new(path, f));
+    // Kept open only for a sync to come (`--no-fsync`: closed here).
+    staged.file = super::sync::on().then(|| super::sync::Unsynced::new(path, f));
     Ok(Some(staged))
 }
 

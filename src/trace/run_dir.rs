@@ -175,7 +175,7 @@ impl RunDir {
                     let _ = fs::rename(&keep, &dst);
                 }
             }
-        } else {
+        } else if !parts.is_empty() {
             // They hold the committed parts now: no `rmdir` to find them
             // not empty.
             self.made.0.clear();
@@ -356,7 +356,8 @@ impl Drop for RunDir {
             let _ = fs::remove_dir_all(&self.tmp);
         }
         drop(self.lock.take());
-        // Then `made`, which a commit emptied: its directories hold results.
+        // Then `made` (emptied by a successful commit, whose parts its
+        // directories hold): after a failure each goes if it is empty.
     }
 }
 

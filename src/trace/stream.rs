@@ -97,7 +97,8 @@ pub struct TraceWriter {
 }
 
 impl TraceWriter {
-    /// Create `path`, write the header and start the writer thread.
+    /// Create `path` and start the writer thread (the header goes out with
+    /// the first chunk of rows, or at the end).
     pub fn create(path: &Path) -> Result<TraceWriter, OutputError> {
         let f = fs::File::create(path).map_err(io(path))?;
         let (tx, rx) = std::sync::mpsc::sync_channel::<Batch>(IN_FLIGHT);
@@ -239,13 +240,14 @@ const WRITEBACK_EVERY: u64 = 1 << 18;
 
 /// Bytes of one `write` of trace.csv: the text goes out in whole chunks of
 /// this size at offsets that are multiples of it, the rest kept for the
-/// next batch. The file system then caches the file in large pages: 2.2 MB
-/// written to this machine's ext4 disk in 64 kB chunks took 0.46 ms, in the
-/// batches' own ~22 kB 1.2 ms (a throwaway C program, each size in turn),
-/// and the writer thread, no longer behind, leaves the engine's thread a
-/// fifth of the batches it formatted: a whole run per-pair 0.934 over 150
-/// pairs (`python3 scripts/compare-run.py OLD NEW --pairs 150 --timings
-/// --dir /tmp/cmp`). 128 kB chunks were level with 64 kB.
+/// next batch (likely why: the file system can cache whole aligned chunks
+/// in large pages). 2.2 MB written to this machine's ext4 disk in 64 kB
+/// chunks took 0.46 ms, in the batches' own ~22 kB 1.2 ms (a throwaway C
+/// program, each size in turn), and the writer thread, no longer behind,
+/// leaves the engine's thread a quarter of the batches it formatted (a
+/// median 5 of 102 against 21): a whole run per-pair 0.934 over 150 pairs
+/// (`python3 scripts/compare-run.py OLD NEW --pairs 150 --timings --dir
+/// /tmp/cmp`). 128 kB chunks were level with 64 kB; no gain on tmpfs.
 const CHUNK: usize = 1 << 16;
 
 /// The writer thread: the header, then each batch (formatted here if it
@@ -350,6 +352,39 @@ mod tests {
         std::fs::remove_dir_all(&dir).unwrap();
         assert!(trace.samples.len() > 8 * super::BATCH, "{} samples", trace.samples.len());
         assert!(streamed == super::super::csv::trace_csv(&trace).unwrap());
+    }
+
+    /// Traces shorter than a chunk, and the first one longer (header and
+    /// rows), come out whole: the rest is written at the end.
+    #[test]
+    fn traces_of_less_than_a_chunk_and_just_over_one_are_written_whole() {
+        let model = crate::scene::load("paper-fig6-rho0.9", &[]).unwrap();
+        let full = crate::ode::run(&model).unwrap();
+        let header = super::header_row().len();
+        // The fewest rows whose text, with the header, passes one chunk.
+        let mut len = header;
+        let over = full.samples.iter().position(|s| {
+            let mut row = vec![];
+            super::sample_row(s, &mut row);
+            len += row.len();
+            len > super::CHUNK
+        });
+        let over = over.expect("the trace is longer than a chunk") + 1;
+        let dir = std::env::temp_dir().join(format!("capsim-short-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        for n in [0, 1, 3, 2 * super::BATCH + 1, over - 1, over] {
+            let mut trace = full.clone();
+            trace.samples.truncate(n);
+            let path = dir.join(format!("trace-{n}.csv"));
+            let mut w = TraceWriter::create(&path).unwrap();
+            for s in &trace.samples {
+                w.sample(s);
+            }
+            w.finish().unwrap();
+            let written = std::fs::read(&path).unwrap();
+            assert!(written == super::super::csv::trace_csv(&trace).unwrap(), "{n} rows");
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     /// An engine slower than the writer thread's wait (batches further apart

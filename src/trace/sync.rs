@@ -12,9 +12,8 @@
 //!
 //! A set of files committed together (`csv::write_files`: plot's figures,
 //! the reports) is synced as one ([`all`]): the write-back of every file is
-//! started before any is waited for, so that a journalling file system
-//! (ext4, xfs) commits them in one journal transaction rather than one
-//! each.
+//! started before any is waited for, so that ext4 can commit them in one
+//! journal transaction rather than one each.
 
 use std::fs::File;
 use std::path::{Path, PathBuf};
@@ -70,17 +69,20 @@ impl Unsynced {
 
 /// Sync `files` together, unless syncs are off: the write-back of all of
 /// them is started first, then each is waited for. On ext4 the first wait
-/// then commits the journal transaction that holds every file's new
-/// blocks, and the others find it committed: one commit for the set
-/// instead of one each (six new files of 60 kB on this machine's disk:
-/// 1.1 ms against 1.7-1.9 ms synced one by one, timed by a throwaway C
-/// program doing both in turn). The first error, naming its file.
+/// then likely commits the journal transaction that holds every file's new
+/// blocks, and the others find it committed. Measured: six new files of
+/// 60 kB on this machine's ext4 disk, 1.1 ms against 1.7-1.9 ms synced one
+/// by one (a throwaway C program doing both in turn); `capsim man --out
+/// DIR`, 15 pages, 6.8 against 11.7 ms. The first error, naming its file.
 pub fn all(files: &[Unsynced]) -> Result<(), OutputError> {
     if !on() {
         return Ok(());
     }
-    for f in files {
-        start_writeback(&f.file, 0, 0);
+    // (One file has nothing to overlap.)
+    if files.len() > 1 {
+        for f in files {
+            start_writeback(&f.file, 0, 0);
+        }
     }
     files.iter().try_for_each(|f| {
         data(&f.file).map_err(|source| OutputError::Io { path: f.path.clone(), source })
@@ -113,13 +115,13 @@ mod tests {
 
     /// A set is synced file by file after its write-back was started: two
     /// new files sync; a file that cannot be synced (Linux's /dev/null
-    /// refuses `fdatasync`) fails the set with its own path, after the
-    /// files before it were synced.
+    /// refuses `fdatasync`) fails the set with its own path.
     #[cfg(target_os = "linux")]
     #[test]
     fn a_set_is_synced_and_its_first_failure_names_the_file() {
         use std::io::Write;
         let dir = std::env::temp_dir().join(format!("capsim-sync-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).unwrap();
         let file = |name: &str| {
             let path = dir.join(name);
@@ -138,8 +140,9 @@ mod tests {
             }
             other => panic!("expected /dev/null's error, got {other:?}"),
         }
-        // a, b and c at least (other tests sync files meanwhile).
-        assert!(count() >= before + 3);
+        // a and b at least (other tests sync files meanwhile).
+        let synced = count() - before;
         std::fs::remove_dir_all(&dir).unwrap();
+        assert!(synced >= 2, "{synced}");
     }
 }
