@@ -1,7 +1,7 @@
 """Two capsim binaries, whole `capsim run` processes in alternation.
 
     python3 scripts/compare-run.py OLD_CAPSIM NEW_CAPSIM [--pairs 100] [--dir /dev/shm/capsim-compare]
-                                   [--set KEY=VALUE ...]
+                                   [--set KEY=VALUE ...] [--command 'man']
 
 Runs `run paper-fig6-rho0.9 -q` at `bench run`'s problem (100 periods, rtol
 1e-10, trace.csv written) with each binary in turn, each into a fresh output
@@ -19,13 +19,16 @@ batches the engine's thread formatted itself (the writer thread behind).
 reader starts with it and takes the other processor for a while, which is
 when the kernel used to put trace.csv's writer thread on the engine's
 processor for the whole run (with `--timings`, the runs where the engine's
-thread formatted more than half of the batches are counted).
+thread formatted more than half of the batches are counted). `--command`
+times another subcommand that writes into `--out DIR` instead of the run,
+e.g. `--command man` (every man page into a new directory).
 """
 
 from __future__ import annotations
 
 import argparse
 import pathlib
+import shlex
 import shutil
 import statistics
 import subprocess
@@ -37,19 +40,20 @@ PROBLEM = ["run", "paper-fig6-rho0.9", "-q", "--set", "ode.rtol=1e-10",
 
 
 def one(binary: str, out: pathlib.Path, sets: list[str], timings: bool = False,
-        pipe: bool = False):
+        pipe: bool = False, problem: list[str] = PROBLEM):
     """Wall time of one whole process into `out` (s), the directory removed
     after, and with `timings` its stages: {stage: ms} from `--timings`;
     with `pipe`, through `2>&1 | cat` (the shell's time included)."""
     extra = [arg for s in sets for arg in ("--set", s)] + (["--timings"] if timings else [])
-    cmd = [binary, *PROBLEM, *extra, "--out", str(out)]
+    cmd = [binary, *problem, *extra, "--out", str(out)]
     start = time.perf_counter()
     if pipe:
         r = subprocess.run(["bash", "-c", 'set -o pipefail; "$@" 2>&1 | cat', "bash", *cmd],
                            check=True, stdout=subprocess.PIPE, text=True)
         r.stderr = r.stdout
     else:
-        r = subprocess.run(cmd, check=True, stderr=subprocess.PIPE, text=True)
+        r = subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                           text=True)
     elapsed = time.perf_counter() - start
     shutil.rmtree(out)
     stages = {}
@@ -75,20 +79,25 @@ def main() -> int:
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     ap.add_argument("--timings", action="store_true")
     ap.add_argument("--pipe", action="store_true")
+    ap.add_argument("--command", help="a subcommand and its arguments, timed instead of the run")
     a = ap.parse_args()
+    problem = shlex.split(a.command) if a.command else PROBLEM
+    if a.command and (a.set or a.timings):
+        ap.error("--set and --timings are for the run, not for --command")
     if a.pairs < 1:
         ap.error("--pairs must be at least 1")
     root = pathlib.Path(a.dir)
     root.mkdir(parents=True, exist_ok=True)
     binaries = [a.old, a.new]
     for b in binaries:  # warm-up: both binaries in the page cache
-        one(b, root / "warm", a.set)
+        one(b, root / "warm", a.set, problem=problem)
     times: dict[str, list[float]] = {b: [] for b in binaries}
     stages: dict[str, dict[str, list[float]]] = {}
     for i in range(a.pairs):
         order = binaries if i % 2 == 0 else binaries[::-1]
         for b in order:
-            t, st = one(b, root / f"pair{i}-{binaries.index(b)}", a.set, a.timings, a.pipe)
+            t, st = one(b, root / f"pair{i}-{binaries.index(b)}", a.set, a.timings, a.pipe,
+                        problem)
             times[b].append(t)
             for what, ms in st.items():
                 stages.setdefault(what, {o: [] for o in binaries})[b].append(ms)
