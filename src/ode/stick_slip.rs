@@ -578,11 +578,10 @@ fn collect(
 
 /// Screens for a slip step that cannot hold an event, so that it needs no
 /// guard evaluations inside (and no 7th-order interpolant unless a point is
-/// due in it): the cubic
-/// Hermite of s·X' (error ~h⁴/384·|X⁽⁵⁾|, about 1e-6 here) stays above
-/// `VELOCITY_SCREEN` at every sample with no interior minimum, and the normal
-/// force is above `NORMAL_SCREEN`·(λ+1) at both ends. Anything closer goes
-/// through the full check.
+/// due in it): the cubic Hermite of s·X' (error ~h⁴/384·|X⁽⁵⁾|, about 1e-6
+/// here) stays above `VELOCITY_SCREEN` at every sample with no interior
+/// minimum, and the normal force is above `NORMAL_SCREEN`·(λ+1) at both
+/// ends. Anything closer goes through the full check.
 fn quiet_slip_step(
     sys: &System,
     mode: Mode,
