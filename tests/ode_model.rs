@@ -227,7 +227,7 @@ fn painleve_is_reported_not_integrated_through() {
 /// the interpolant built on every step) takes the same steps, finds the
 /// same switches and ends in the same state, to the bit, as a run with no
 /// grid, also where stick phases are far shorter than a step and where the
-/// capsule lifts off.
+/// capsule lifts off; so does the CLI's run with its monitor points.
 #[test]
 fn the_trajectory_does_not_depend_on_the_output_grid() {
     use capsim::ode::{OutputGrid, simulate};
@@ -259,5 +259,16 @@ fn the_trajectory_does_not_depend_on_the_output_grid() {
         assert!(!a.switches.is_empty(), "{scene}: no switch to compare");
         let bits = |r: &capsim::ode::RunInfo| r.last.y.map(f64::to_bits);
         assert_eq!((a.last.tau.to_bits(), bits(&a)), (b.last.tau.to_bits(), bits(&b)), "{scene}");
+        // The CLI's run (its output grid, the normal-force monitor and the
+        // mark at 0.8 T) ends where the plain solve does, switch for switch.
+        let t = capsim::ode::run(&m).unwrap();
+        let last = t.samples.last().unwrap();
+        let end_state = [last.theta_rad, last.x_dimless].map(f64::to_bits);
+        let y = &a.last.y;
+        assert_eq!(end_state, [y[0], y[2]].map(f64::to_bits), "{scene}: the run's last sample");
+        let s = m.scale();
+        let times: Vec<u64> = a.switches.iter().map(|w| s.t_s(w.tau).to_bits()).collect();
+        let run_times: Vec<u64> = t.switches.iter().map(|w| w.t_s.to_bits()).collect();
+        assert_eq!(times, run_times, "{scene}: the run's switches");
     }
 }
