@@ -332,6 +332,8 @@ impl OdeState {
             return Err(SimError::Painleve { tau: self.tau, det: g_prev[2] });
         }
         let n_idx = if mode == Mode::Stick { 2 } else { 1 };
+        // Asked once a mode, not once a step.
+        let screen = !obs.unscreened();
         let grid_start = sched.grid.start;
         while stepper.t < tau_end {
             if obs.stop() {
@@ -346,9 +348,7 @@ impl OdeState {
                     st.min_normal = st.min_normal.min(g[n_idx]);
                 }
             };
-            let quiet = !first
-                && !obs.unscreened()
-                && quiet_slip_step(sys, mode, &stepper, t0, g_prev, g_end);
+            let quiet = !first && screen && quiet_slip_step(sys, mode, &stepper, t0, g_prev, g_end);
             if quiet && sched.next_due() > t1 {
                 g_prev = g_end;
                 track_normal(self, &g_prev);
@@ -547,7 +547,8 @@ pub fn simulate_until(
 }
 
 /// [`simulate`] with every step checked for events in full: the slip
-/// screen's reference (its tests compare the two), several times slower.
+/// screen's reference (its tests compare the two), slower by the
+/// interpolant and guard samples of every step.
 #[doc(hidden)]
 pub fn simulate_unscreened(
     model: &Model,
@@ -559,6 +560,7 @@ pub fn simulate_unscreened(
     collect(model, tau_end, grid, c)
 }
 
+/// Drive `model` into `c` and gather what it saw.
 fn collect(
     model: &Model,
     tau_end: f64,

@@ -94,7 +94,10 @@ pub fn write_files(dir: &Path, files: &crate::report::files::Files) -> Result<()
 /// The staged files synced together ([`super::sync::all`]: one journal
 /// commit for the set) and closed.
 fn sync_staged(staged: &mut [Staged]) -> Result<(), OutputError> {
-    let files: Vec<_> = staged.iter_mut().filter_map(|s| s.file.take()).collect();
+    let files: Vec<_> = staged
+        .iter_mut()
+        .filter_map(|s| s.file.take().map(|f| super::sync::Unsynced::new(&s.path, f)))
+        .collect();
     super::sync::all(&files)
 }
 
@@ -139,8 +142,8 @@ struct Staged {
     /// What the rename replaces (a symbolic link's target).
     real: PathBuf,
     tmp: Option<PathBuf>,
-    /// The written file until it is synced (named as given).
-    file: Option<super::sync::Unsynced>,
+    /// The written file until it is synced.
+    file: Option<fs::File>,
 }
 
 impl Staged {
@@ -194,7 +197,7 @@ fn stage(path: &Path, bytes: &[u8]) -> Result<Option<Staged>, OutputError> {
     let mut f = fs::File::create(&tmp).map_err(io(path))?;
     f.write_all(bytes).map_err(io(path))?;
     // Kept open only for a sync to come (`--no-fsync`: closed here).
-    staged.file = super::sync::on().then(|| super::sync::Unsynced::new(path, f));
+    staged.file = super::sync::on().then_some(f);
     Ok(Some(staged))
 }
 

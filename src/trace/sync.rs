@@ -73,7 +73,9 @@ impl Unsynced {
 /// blocks, and the others find it committed. Measured: six new files of
 /// 60 kB on this machine's ext4 disk, 1.1 ms against 1.7-1.9 ms synced one
 /// by one (a throwaway C program doing both in turn); `capsim man --out
-/// DIR`, 15 pages, 6.8 against 11.7 ms. The first error, naming its file.
+/// DIR`, 15 pages, 6.7 against 11.4 ms, per-pair 0.589 (`python3
+/// scripts/compare-run.py OLD NEW --pairs 60 --command man --dir /tmp/cmp`).
+/// The first error, naming its file.
 pub fn all(files: &[Unsynced]) -> Result<(), OutputError> {
     if !on() {
         return Ok(());
