@@ -185,6 +185,19 @@ pub enum OutputError {
         /// What is there that capsim does not write.
         found: String,
     },
+    /// Something of another kind where a command puts a file or a
+    /// directory of files (checked before the work, and again as it writes).
+    #[error(
+        "{path}: this command writes {wanted} there, but {found}; move it away or give another --out"
+    )]
+    InTheWay {
+        /// The entry in the way.
+        path: PathBuf,
+        /// What goes there ("a file", "a directory of files").
+        wanted: &'static str,
+        /// What is there.
+        found: &'static str,
+    },
     /// An output larger than allowed (checked before any work).
     #[error("{0}")]
     TooLarge(String),
@@ -242,6 +255,7 @@ impl OutputError {
                 | OutputError::OutDir { .. }
                 | OutputError::Busy { .. }
                 | OutputError::NotOurs { .. }
+                | OutputError::InTheWay { .. }
                 | OutputError::TooLarge(_)
                 | OutputError::NoReader { .. }
         )

@@ -411,3 +411,86 @@ fn a_named_pipe_nobody_reads_is_bad_input() {
     assert!(std::fs::symlink_metadata(&fifo).unwrap().file_type().is_fifo());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// An entry of another kind where an output goes (a file where `plot` puts
+/// a directory of figures, a directory where a figure or a man page goes) is
+/// bad input, named once, found before the work and left as it was: with
+/// λ = 0.01 and μ = 2 the run stops on Painlevé's paradox (exit 1), so a
+/// check after it would not be reached.
+#[test]
+fn an_entry_in_the_way_of_an_output_is_bad_input_found_before_the_work() {
+    let dir = std::env::temp_dir().join(format!("capsim-exit-way-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let (file_at_dir, dir_at_file, man) = (dir.join("a"), dir.join("b"), dir.join("c"));
+    std::fs::create_dir_all(&file_at_dir).unwrap();
+    std::fs::write(file_at_dir.join("ode"), "mine").unwrap();
+    std::fs::create_dir_all(dir_at_file.join("ode/time_history.svg")).unwrap();
+    std::fs::create_dir_all(man.join("capsim-run.1")).unwrap();
+    let plot = ["plot", "paper-fig6-rho0.9", "--set", "params.lambda=0.01", "--set", "params.mu=2"];
+    let cases = [
+        (
+            &plot[..],
+            &file_at_dir,
+            "a/ode: this command writes a directory of files there, but it is not a directory",
+        ),
+        (
+            &plot[..],
+            &dir_at_file,
+            "b/ode/time_history.svg: this command writes a file there, but it is a directory",
+        ),
+        (
+            &["man"][..],
+            &man,
+            "c/capsim-run.1: this command writes a file there, but it is a directory",
+        ),
+    ];
+    for (args, out, needle) in cases {
+        let out_s = out.to_string_lossy().to_string();
+        let mut args = args.to_vec();
+        args.extend(["--out", &out_s]);
+        let (code, err) = capsim(&args);
+        assert_eq!(code, Some(2), "`capsim {}`: {err}", args.join(" "));
+        assert_eq!(err.matches(needle).count(), 1, "`capsim {}`: {err}", args.join(" "));
+    }
+    assert_eq!(std::fs::read_to_string(file_at_dir.join("ode")).unwrap(), "mine");
+    assert!(dir_at_file.join("ode/time_history.svg").is_dir());
+    assert_eq!(std::fs::read_dir(&man).unwrap().count(), 1, "no page written");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A scene argument that is not UTF-8 is refused by every command that
+/// takes one, naming the argument (clap's own message named none).
+#[test]
+fn a_scene_path_that_is_not_utf8_is_bad_input_naming_the_argument() {
+    use std::os::unix::ffi::OsStrExt;
+    let bad = std::ffi::OsStr::from_bytes(b"n\xffx.toml");
+    for cmd in ["run", "plot", "continue", "basins", "sweep", "validate", "track", "optimize"] {
+        let o = Command::new(env!("CARGO_BIN_EXE_capsim")).arg(cmd).arg(bad).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "capsim {cmd}: {err}");
+        assert!(err.contains("SCENE") && err.contains("not UTF-8 text"), "capsim {cmd}: {err}");
+    }
+}
+
+/// A key without a default, missing from a scene file or from the table a
+/// `--set` makes, is named with where the keys are listed.
+#[test]
+fn a_missing_key_without_a_default_is_named() {
+    let dir = std::env::temp_dir().join(format!("capsim-exit-key-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let empty = dir.join("empty.toml");
+    std::fs::write(&empty, "").unwrap();
+    let (code, err) = capsim(&["run", empty.to_str().unwrap(), "--out", "/nonexistent/x"]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("empty.toml:1:1: missing key `name`, which has no default (README"),
+        "{err}"
+    );
+    let (code, err) = capsim(&["run", "paper-fig3", "--set", "control.theta0_rad=1"]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("--set control.theta0_rad=1: missing key `t_s`, which has no default"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

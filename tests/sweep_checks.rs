@@ -113,3 +113,75 @@ fn bench_counts_are_checked() {
         assert!(err.contains(word), "{args:?}: `{word}` not in {err}");
     }
 }
+
+/// A small sweep into `out` (2 points unless `extra` gives `--steps`), its
+/// output.
+fn tiny(out: &std::path::Path, extra: &[&str]) -> std::process::Output {
+    let mut args = vec!["sweep", "paper-fig3", "--param", "params.rho", "--range", "0.5:1.5"];
+    args.extend(["--transient", "5", "--record", "3", "--threads", "1"]);
+    if !extra.contains(&"--steps") {
+        args.extend(["--steps", "2"]);
+    }
+    args.extend(extra);
+    Command::new(BIN).args(&args).arg("--out").arg(out).output().unwrap()
+}
+
+/// `--out` a symbolic link to a directory: the sweep replaces the directory
+/// it points to and the link stays (as `run` writes through one); a link to
+/// a file or to nothing is refused (exit 2, naming it). Before, the link
+/// itself was replaced by a directory, and the lock missed a second sweep
+/// into the same place through the link.
+#[test]
+fn an_out_that_is_a_link_is_followed_to_its_directory() {
+    let dir = std::env::temp_dir().join(format!("capsim-sweep-link-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let (target, link) = (dir.join("target"), dir.join("link"));
+    assert!(tiny(&target, &[]).status.success());
+    std::os::unix::fs::symlink("target", &link).unwrap();
+    let o = tiny(&link, &["--steps", "3"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
+    let rows = std::fs::read_to_string(target.join("sweep.csv")).unwrap().lines().count();
+    assert_eq!(rows, 4, "the header and the second sweep's 3 points");
+    let file = dir.join("file");
+    std::fs::write(&file, "x").unwrap();
+    for (bad, needle) in [("to-file", "which is not a directory"), ("to-nothing", "leads nowhere")]
+    {
+        let l = dir.join(bad);
+        std::os::unix::fs::symlink(if bad == "to-file" { "file" } else { "nothing" }, &l).unwrap();
+        let o = tiny(&l, &[]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(err.contains(&format!("--out {}: a symbolic link", l.display())), "{err}");
+        assert!(err.contains(needle), "{err}");
+    }
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "x");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A shard whose manifest was edited to a shard number no sweep writes
+/// (5 of 2) is named by `sweep merge`, not reported as other shards missing.
+#[test]
+fn merge_names_a_shard_whose_number_cannot_be() {
+    let dir = std::env::temp_dir().join(format!("capsim-sweep-shardno-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let (a, b) = (dir.join("a"), dir.join("b"));
+    assert!(tiny(&a, &["--shard", "0/2"]).status.success());
+    assert!(tiny(&b, &["--shard", "1/2"]).status.success());
+    let path = b.join("manifest.json");
+    let mut m: serde_json::Value = serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
+    m["shard"] = serde_json::json!([5, 2]);
+    std::fs::write(&path, serde_json::to_vec_pretty(&m).unwrap()).unwrap();
+    let o = Command::new(BIN)
+        .args(["sweep", "merge"])
+        .args([&a, &b])
+        .arg("--out")
+        .arg(dir.join("m"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains(&format!("{}: its manifest.json says shard 5/2", b.display())), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

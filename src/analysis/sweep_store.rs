@@ -19,6 +19,46 @@ fn io(path: &Path) -> impl FnOnce(std::io::Error) -> StudyError + '_ {
     move |source| StudyError::Output(OutputError::Io { path: path.to_path_buf(), source })
 }
 
+/// An error reading `dir` (`--out` or its `.partial`): the user's choice of
+/// `--out` when the system says the path is at fault (exit 2), else a
+/// failure.
+fn unreadable(out: &Path, dir: &Path, e: std::io::Error) -> StudyError {
+    if crate::error::path_at_fault(e.kind()) {
+        StudyError::Input(format!(
+            "--out {}: {} cannot be read ({e}), and a sweep replaces it whole once it has \
+             looked inside; give --out a directory you can read and write",
+            out.display(),
+            dir.display()
+        ))
+    } else {
+        io(dir)(e)
+    }
+}
+
+/// `--out` as a sweep writes it: a symbolic link to a directory is followed
+/// (the sweep replaces the directory it points to, and locks that, as `run`
+/// writes through it), one to nothing or to a file is refused.
+pub fn follow_out_link(out: &Path) -> Result<PathBuf, StudyError> {
+    let is_link = fs::symlink_metadata(out).is_ok_and(|m| m.file_type().is_symlink());
+    if !is_link {
+        return Ok(out.to_path_buf());
+    }
+    match fs::canonicalize(out) {
+        Ok(target) if target.is_dir() => Ok(target),
+        Ok(target) => Err(StudyError::Input(format!(
+            "--out {}: a symbolic link to {}, which is not a directory; give --out a directory \
+             (or a link to one)",
+            out.display(),
+            target.display()
+        ))),
+        Err(e) => Err(StudyError::Input(format!(
+            "--out {}: a symbolic link that leads nowhere ({e}); give --out a directory (or a \
+             link to one)",
+            out.display()
+        ))),
+    }
+}
+
 /// A private temporary directory beside `--out`, holding an advisory lock on
 /// `--out` (released by the kernel however the process ends), that becomes
 /// `--out` (or `--out.partial`) as a whole by [`Staging::commit`].
@@ -83,12 +123,12 @@ impl Staging {
             if !dir.is_dir() {
                 continue;
             }
-            // A lock file is no one's data: a live one means another command
-            // writes there now (a dead one is taken over).
-            if dir.join(crate::trace::run_dir::LOCK_NAME).is_file() {
-                drop(crate::trace::run_dir::DirLock::take(&dir).map_err(StudyError::Output)?);
-            }
-            let foreign = foreign_to_a_sweep(&dir).map_err(io(&dir))?;
+            // Its lock taken and let go: another command writing there now is
+            // refused (a dead one's lock file is taken over), and so is a
+            // directory this process cannot write or read, which the commit
+            // would have to lock (it sets the results aside otherwise).
+            drop(crate::trace::run_dir::DirLock::take(&dir).map_err(StudyError::Output)?);
+            let foreign = foreign_to_a_sweep(&dir).map_err(|e| unreadable(out, &dir, e))?;
             if !foreign.is_empty() {
                 return Err(StudyError::Input(format!(
                     "--out {}: {}holds {}, which a sweep does not write, and a sweep replaces the \
@@ -277,8 +317,17 @@ const MAX_MANIFEST_BYTES: u64 = 16 << 20;
 pub fn read_manifest(dir: &Path) -> Result<Option<Manifest>, StudyError> {
     use std::io::Read;
     let path = dir.join("manifest.json");
-    if fs::symlink_metadata(&path).is_err() {
-        return Ok(None);
+    match fs::symlink_metadata(&path) {
+        // A directory that cannot be looked into is not one without a
+        // manifest (a path through a file, or none, is: the caller says why).
+        Err(e) if e.kind() == std::io::ErrorKind::PermissionDenied => {
+            return Err(StudyError::Input(format!(
+                "{}: cannot be read ({e}); give a directory a sweep wrote, that you can read",
+                path.display()
+            )));
+        }
+        Err(_) => return Ok(None),
+        Ok(_) => {}
     }
     let mut text = String::new();
     let read = open_regular(&path)?.take(MAX_MANIFEST_BYTES + 1).read_to_string(&mut text);
@@ -323,6 +372,14 @@ fn shard_manifests(dirs: &[PathBuf]) -> Result<Vec<(PathBuf, Manifest)>, StudyEr
         let m = read_manifest(d)?.ok_or_else(|| {
             input(format!("{}: no manifest.json (not a shard written by this capsim)", d.display()))
         })?;
+        let [i, n] = m.shard;
+        if i >= n {
+            return Err(input(format!(
+                "{}: its manifest.json says shard {i}/{n}, which no sweep writes (shard i/N has \
+                 0 <= i < N); the manifest was changed: run that shard again",
+                d.display()
+            )));
+        }
         if let Some((d0, m0)) = manifests.first()
             && let Some(why) = m0.mismatch(&m, false)
         {

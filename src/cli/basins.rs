@@ -15,6 +15,7 @@ use super::error::require;
 #[derive(Args)]
 pub struct BasinsArgs {
     /// A built-in scene or scene file.
+    #[arg(value_parser = super::error::scene_text())]
     pub scene: String,
     /// KEY=FROM:TO:N, once for theta_rad and once for theta_dot_rad_s.
     #[arg(long, value_name = "KEY=FROM:TO:N")]

@@ -20,6 +20,7 @@ use super::error::{num, require};
 #[derive(Args)]
 pub struct ContinueArgs {
     /// A built-in scene or scene file.
+    #[arg(value_parser = super::error::scene_text())]
     pub scene: String,
     /// The continued scene key, e.g. params.rho.
     #[arg(long)]

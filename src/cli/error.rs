@@ -73,6 +73,18 @@ pub fn no_period(scene: &str, needs: &str, alt: &str) -> CliError {
     ))
 }
 
+/// A scene argument (a built-in name or a scene file's path) as text: scenes
+/// are named by it in every output, so a path that is not UTF-8 is refused
+/// here, naming the argument (clap's own refusal names none).
+pub fn scene_text() -> impl clap::builder::TypedValueParser<Value = String> {
+    use clap::builder::TypedValueParser;
+    clap::builder::OsStringValueParser::new().try_map(|s| {
+        s.into_string().map_err(
+            |_| "not UTF-8 text; give the scene file a UTF-8 name (or link to it under one)",
+        )
+    })
+}
+
 /// A whole-number flag's value, with a message that says so ("abc" is not
 /// "an invalid digit"); each command checks the range it takes.
 pub fn whole_number<T: std::str::FromStr>(s: &str) -> Result<T, String> {

@@ -10,6 +10,7 @@ use capsim::study::optimize::{OptimizeSettings, optimize_study};
 pub struct OptimizeArgs {
     /// Tracking scenes (default: table1-tracking pdc-tracking, each given the
     /// profile best suited to it).
+    #[arg(value_parser = super::error::scene_text())]
     pub scenes: Vec<String>,
     #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
     pub set: Vec<String>,

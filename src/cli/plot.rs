@@ -4,6 +4,7 @@ use clap::Args;
 
 use super::CliError;
 use super::run::SceneArgs;
+use capsim::report::figures::SCENE_FIGURES as FIGURES;
 use capsim::trace::Status;
 
 #[derive(Args)]
@@ -25,8 +26,15 @@ pub fn plot_cmd(p: PlotArgs) -> Result<ExitCode, CliError> {
         capsim::study::figures::check(&model, engine, transient_arg)?;
     }
     let _out = super::output::prepare("--out", &out)?;
+    // What is in the way of a figure is refused now, not after the run.
+    let engines = a.engine.expand();
+    let places: Vec<String> = engines
+        .iter()
+        .flat_map(|e| FIGURES.iter().map(move |f| format!("{}/{f}", e.name())))
+        .collect();
+    capsim::trace::csv::check_places(&out, places.iter().map(String::as_str))?;
     let mut code = ExitCode::SUCCESS;
-    for engine in a.engine.expand() {
+    for engine in engines {
         let figs = capsim::study::figures::scene_figures(&model, engine, transient_arg)?;
         let dir = out.join(engine.name());
         let files = capsim::report::figures::scene_figures(

@@ -36,6 +36,7 @@ impl EngineChoice {
 #[derive(Args)]
 pub struct SceneArgs {
     /// A built-in scene name (see `capsim list`) or a path to a scene file.
+    #[arg(value_parser = super::error::scene_text())]
     pub scene: String,
     /// Output directory (default: out/<scene name>).
     #[arg(long)]

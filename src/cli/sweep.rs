@@ -44,6 +44,7 @@ pub struct SweepArgs {
     #[command(subcommand)]
     pub command: Option<SweepCommand>,
     /// A built-in scene or scene file (its [sweep] table gives the defaults).
+    #[arg(value_parser = super::error::scene_text())]
     pub scene: Option<String>,
     /// The swept scene key, e.g. params.rho.
     #[arg(long)]
@@ -240,6 +241,7 @@ fn plan(a: &SweepArgs, scene: &str) -> Result<Plan, CliError> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("out").join(format!("sweep-{}", base.name())));
+    let out = capsim::analysis::sweep_store::follow_out_link(&out)?;
     Ok(Plan { spec, manifest, indices, threads, out })
 }
 
@@ -313,6 +315,7 @@ fn signals() -> (Arc<AtomicBool>, Arc<AtomicUsize>) {
 }
 
 fn merge_cmd(dirs: &[PathBuf], out: &Path, allow_gaps: bool) -> Result<ExitCode, CliError> {
+    let out = &capsim::analysis::sweep_store::follow_out_link(out)?;
     let (merged, points, m) = capsim::analysis::sweep_store::merge_shards(dirs, out, allow_gaps)?;
     let (v1, v2) = manifest_grid(&merged);
     let grid = merged.param2.as_ref().map(|_| (v1.as_slice(), v2.as_slice()));

@@ -9,6 +9,7 @@ use capsim::study::tracking::{check_tracking_model, tracking};
 #[derive(Args)]
 pub struct TrackArgs {
     /// Tracking scenes (default: table1-tracking pdc-tracking).
+    #[arg(value_parser = super::error::scene_text())]
     pub scenes: Vec<String>,
     #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
     pub set: Vec<String>,

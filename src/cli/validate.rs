@@ -17,6 +17,7 @@ use capsim::validate::{self, Case, CaseResult, cases, convergence, friction};
 pub struct ValidateArgs {
     /// A suite case, a built-in scene or a scene file (report only when it is
     /// not a suite case).
+    #[arg(value_parser = super::error::scene_text())]
     pub scene: Option<String>,
     /// Every case of validation/cases.toml.
     #[arg(long)]

@@ -142,7 +142,8 @@ pub fn compile_source(src: &Source, overrides: &[Override]) -> Result<Model, Sce
     for o in overrides {
         o.apply(&mut table);
         file = SceneFile::deserialize(toml::Value::Table(table.clone())).map_err(|e| {
-            let message = super::wrong_type::explain(e.message(), &src.text, &o.dotted());
+            let message = no_default(e.message())
+                .unwrap_or_else(|| super::wrong_type::explain(e.message(), &src.text, &o.dotted()));
             SceneError::Override { arg: o.arg.clone(), message: short_numbers(&message) }
         })?;
     }
@@ -228,6 +229,15 @@ fn short_numbers(message: &str) -> String {
     out
 }
 
+/// serde's "missing field `k`" as a scene's reader needs it: the key has no
+/// default, and where every table's keys are listed.
+fn no_default(message: &str) -> Option<String> {
+    let key = message.strip_prefix("missing field `")?.strip_suffix('`')?;
+    Some(format!(
+        "missing key `{key}`, which has no default (README, Scenes, lists every table's keys)"
+    ))
+}
+
 fn syntax(origin: &str, text: &str, e: &toml::de::Error) -> SceneError {
     let (line, column) = e.span().map_or((1, 1), |s| line_col(text, s.start));
     let mut message = short_numbers(e.message().trim());
@@ -238,6 +248,9 @@ fn syntax(origin: &str, text: &str, e: &toml::de::Error) -> SceneError {
             super::wrong_type::Found::Value => super::wrong_type::explain(&message, text, &key),
         };
         message = format!("`{key}`: {why}");
+    }
+    if let Some(m) = no_default(&message) {
+        message = m;
     }
     // Name the key of a duplicate (the span covers it).
     if message == "duplicate key"

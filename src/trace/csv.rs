@@ -64,6 +64,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
 /// is written after the others are staged and synced, just before the
 /// renames.
 pub fn write_files(dir: &Path, files: &crate::report::files::Files) -> Result<(), OutputError> {
+    check_places(dir, files.names())?;
     fs::create_dir_all(dir).map_err(io(dir))?;
     // Declared first, dropped last: on a failure the subdirectories this
     // call made go again once the temporary files in them have gone (on
@@ -89,6 +90,47 @@ pub fn write_files(dir: &Path, files: &crate::report::files::Files) -> Result<()
         stage(&path, bytes)?;
     }
     staged.into_iter().try_for_each(Staged::put_in_place)
+}
+
+/// Whether each of `names` (paths relative to `dir`, as [`write_files`]
+/// takes them) can go there: every directory on its way absent or a
+/// directory, the file itself absent or not a directory. Cheap (a `stat` a
+/// path), so a command calls it before its work, and `write_files` again:
+/// what is in the way is the user's to move (exit 2), not a failure.
+pub fn check_places<'a>(
+    dir: &Path,
+    names: impl IntoIterator<Item = &'a str>,
+) -> Result<(), OutputError> {
+    let in_the_way = |path: PathBuf, wanted, found| OutputError::InTheWay { path, wanted, found };
+    let mut seen = std::collections::HashSet::new();
+    for name in names {
+        let mut at = dir.to_path_buf();
+        let parts: Vec<&str> = name.split('/').collect();
+        for (i, part) in parts.iter().enumerate() {
+            at.push(part);
+            let last = i + 1 == parts.len();
+            if !last && !seen.insert(at.clone()) {
+                continue;
+            }
+            // `metadata` follows links: a link to a directory is a directory
+            // to write into, a link to a file a file written through.
+            let Ok(meta) = fs::metadata(&at) else {
+                // (A dangling link where the file goes is replaced by it.)
+                if !last && fs::symlink_metadata(&at).is_ok() {
+                    let found = "it is a symbolic link to nothing";
+                    return Err(in_the_way(at, "a directory of files", found));
+                }
+                break;
+            };
+            if !last && !meta.is_dir() {
+                return Err(in_the_way(at, "a directory of files", "it is not a directory"));
+            }
+            if last && meta.is_dir() {
+                return Err(in_the_way(at, "a file", "it is a directory"));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// The staged files synced together ([`super::sync::all`]: one journal
