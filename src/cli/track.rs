@@ -53,6 +53,9 @@ pub fn track_cmd(a: TrackArgs) -> Result<ExitCode, CliError> {
     let _made =
         a.report.as_deref().map(|p| super::output::check_file("--report", p)).transpose()?;
     let _out = super::output::prepare("--out", &out)?;
+    let cases: Vec<_> = models.iter().map(|m| (m.name(), m.normal_force())).collect();
+    let names = capsim::report::tracking::file_names(&cases);
+    capsim::trace::csv::check_places(&out, names.iter().map(String::as_str))?;
     let study = tracking(&models)?;
     super::output::write_files(&out, &capsim::report::tracking::files(&study)?)?;
     let md = capsim::report::tracking::markdown(&study);

@@ -133,6 +133,17 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
     let _made =
         a.report.as_deref().map(|p| super::output::check_file("--report", p)).transpose()?;
     let _out = super::output::prepare("--out", &out)?;
+    // Where the results go, checked now (each case's directory, the index,
+    // the convergence study's directory); the files inside them again as
+    // they are written.
+    let mut places: Vec<String> = selected.iter().map(|c| format!("{}/", c.name)).collect();
+    if !selected.is_empty() {
+        places.extend(["index.md".into(), "index.html".into()]);
+    }
+    if a.convergence.is_some() {
+        places.push("convergence/".into());
+    }
+    capsim::trace::csv::check_places(&out, places.iter().map(String::as_str))?;
     super::interrupt::writes_at_once();
 
     // Everything is computed before anything is written: an interrupt or a

@@ -23,6 +23,28 @@ fn nf_name(nf: NormalForce) -> &'static str {
     }
 }
 
+/// The files [`files`] writes for cases of these (scene, normal force),
+/// known before the study runs (for the output's check before the work).
+pub fn file_names(cases: &[(&str, NormalForce)]) -> Vec<String> {
+    let mut names = vec![];
+    for &(scene, nf) in cases {
+        names.push(margins_name(scene, nf));
+        if nf == NormalForce::Rigid {
+            names.push(fig14_name(scene));
+        }
+    }
+    names.push("track.json".into());
+    names
+}
+
+fn margins_name(scene: &str, nf: NormalForce) -> String {
+    format!("{scene}-{}-margins.csv", nf_name(nf))
+}
+
+fn fig14_name(scene: &str) -> String {
+    format!("{scene}-fig14.svg")
+}
+
 /// The cases in the `rigid` variant (the reference for Fig. 14).
 fn rigid_cases(st: &TrackingStudy) -> Vec<&TrackingCase> {
     st.cases.iter().filter(|c| c.normal_force == NormalForce::Rigid).collect()
@@ -237,7 +259,7 @@ pub fn files(st: &TrackingStudy) -> Result<Files, OutputError> {
     let mut json = vec![];
     for c in &st.cases {
         let nf = nf_name(c.normal_force);
-        let name = format!("{}-{nf}-margins.csv", c.scene);
+        let name = margins_name(&c.scene, c.normal_force);
         let mut rows =
             vec![vec!["t_s".to_string(), "normal_force_n".into(), "cone_margin_n".into()]];
         for (t, n, m) in &c.constraints.margins {
@@ -252,7 +274,7 @@ pub fn files(st: &TrackingStudy) -> Result<Files, OutputError> {
             json.push(serde_json::json!({"scene": c.scene, "normal_force": nf, "engine": r.engine.name(), "cycles": r.cycles, "energy_residual_rel": r.energy_residual_rel}));
         }
         if c.normal_force == NormalForce::Rigid {
-            let name = format!("{}-fig14.svg", c.scene);
+            let name = fig14_name(&c.scene);
             let svg = figure14(&name, &c.scene, &c.fig14)?;
             files.add(name, svg);
         }

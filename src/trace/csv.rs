@@ -93,8 +93,9 @@ pub fn write_files(dir: &Path, files: &crate::report::files::Files) -> Result<()
 }
 
 /// Whether each of `names` (paths relative to `dir`, as [`write_files`]
-/// takes them) can go there: every directory on its way absent or a
-/// directory, the file itself absent or not a directory. Cheap (a `stat` a
+/// takes them; one ending in `/` a directory) can go there: every
+/// directory on its way absent or a directory, the file itself absent or
+/// not a directory. Cheap (a `stat` a
 /// path), so a command calls it before its work, and `write_files` again:
 /// what is in the way is the user's to move (exit 2), not a failure.
 pub fn check_places<'a>(
@@ -105,10 +106,11 @@ pub fn check_places<'a>(
     let mut seen = std::collections::HashSet::new();
     for name in names {
         let mut at = dir.to_path_buf();
-        let parts: Vec<&str> = name.split('/').collect();
+        let parts: Vec<&str> = name.split('/').filter(|p| !p.is_empty()).collect();
         for (i, part) in parts.iter().enumerate() {
             at.push(part);
-            let last = i + 1 == parts.len();
+            // (A name ending in `/` is a directory: every part is one.)
+            let last = i + 1 == parts.len() && !name.ends_with('/');
             if !last && !seen.insert(at.clone()) {
                 continue;
             }
@@ -225,7 +227,8 @@ fn stage(path: &Path, bytes: &[u8]) -> Result<Option<Staged>, OutputError> {
     // A directory where the file goes fails here, before any file of a set
     // is renamed into place, as its rename would.
     if fs::metadata(path).is_ok_and(|m| m.is_dir()) {
-        return Err(io(path)(std::io::ErrorKind::IsADirectory.into()));
+        let path = path.to_path_buf();
+        return Err(OutputError::InTheWay { path, wanted: "a file", found: "it is a directory" });
     }
     // A symbolic link to a file: the file it points to is replaced, as a
     // redirection writes it, not the link (the errors name what was given).
@@ -402,7 +405,9 @@ pub fn write_run(dir: &Path, trace: &Trace, summary: &Summary) -> Result<(), Out
 
 #[cfg(test)]
 mod tests {
-    use super::push_f64;
+    use super::{check_places, push_f64};
+    use crate::error::OutputError;
+    use std::fs;
 
     /// An empty scratch directory of this test process, named for the test.
     fn scratch(name: &str) -> std::path::PathBuf {
@@ -453,6 +458,33 @@ mod tests {
         let mut row = vec![];
         push_f64(&mut row, &mut zmij::Buffer::new(), v);
         String::from_utf8(row).unwrap()
+    }
+
+    /// A directory where a file goes, and a file where a directory goes
+    /// (`sub/` names one), are refused and named; what is of the right kind
+    /// (a directory again, a file to replace, a link to either) passes.
+    #[test]
+    fn places_of_the_wrong_kind_are_named() {
+        let dir = scratch("places");
+        fs::create_dir(dir.join("sub")).unwrap();
+        fs::write(dir.join("sub/f.svg"), "old").unwrap();
+        fs::write(dir.join("file"), "x").unwrap();
+        std::os::unix::fs::symlink("sub", dir.join("link")).unwrap();
+        fs::create_dir(dir.join("g")).unwrap();
+        assert!(check_places(&dir, ["sub/", "sub/f.svg", "link/f.svg", "new/a/b.csv"]).is_ok());
+        for (names, bad, found) in [
+            (["g"], "g", "it is a directory"),
+            (["file/"], "file", "it is not a directory"),
+            (["file/x.csv"], "file", "it is not a directory"),
+        ] {
+            match check_places(&dir, names) {
+                Err(OutputError::InTheWay { path, found: f, .. }) => {
+                    assert_eq!((path, f), (dir.join(bad), found));
+                }
+                other => panic!("{names:?}: {other:?}"),
+            }
+        }
+        fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
