@@ -426,10 +426,9 @@ fn an_entry_in_the_way_of_an_output_is_bad_input_found_before_the_work() {
     std::fs::write(file_at_dir.join("ode"), "mine").unwrap();
     std::fs::create_dir_all(dir_at_file.join("ode/time_history.svg")).unwrap();
     std::fs::create_dir_all(man.join("capsim-run.1")).unwrap();
-    // (track's and validate's studies would succeed: these show the code
-    // and the message.)
-    let (track, validate) = (dir.join("d"), dir.join("e"));
-    std::fs::create_dir_all(track.join("track.json")).unwrap();
+    // (track's study cannot be made to fail this way: its names are
+    // checked against what it writes in tests/tracking.rs.)
+    let validate = dir.join("e");
     std::fs::create_dir_all(&validate).unwrap();
     std::fs::write(validate.join("paper-fig6-rho0.9"), "mine").unwrap();
     let plot = ["plot", "paper-fig6-rho0.9", "--set", "params.lambda=0.01", "--set", "params.mu=2"];
@@ -450,12 +449,14 @@ fn an_entry_in_the_way_of_an_output_is_bad_input_found_before_the_work() {
             "c/capsim-run.1: this command writes a file there, but it is a directory",
         ),
         (
-            &["track", "table1-tracking"][..],
-            &track,
-            "d/track.json: this command writes a file there",
-        ),
-        (
-            &["validate", "paper-fig6-rho0.9"][..],
+            &[
+                "validate",
+                "paper-fig6-rho0.9",
+                "--set",
+                "params.lambda=0.01",
+                "--set",
+                "params.mu=2",
+            ][..],
             &validate,
             "e/paper-fig6-rho0.9: this command writes a directory of files there",
         ),
@@ -471,7 +472,6 @@ fn an_entry_in_the_way_of_an_output_is_bad_input_found_before_the_work() {
     assert_eq!(std::fs::read_to_string(file_at_dir.join("ode")).unwrap(), "mine");
     assert!(dir_at_file.join("ode/time_history.svg").is_dir());
     assert_eq!(std::fs::read_dir(&man).unwrap().count(), 1, "no page written");
-    assert_eq!(std::fs::read_dir(&track).unwrap().count(), 1, "nothing written");
     assert_eq!(std::fs::read_to_string(validate.join("paper-fig6-rho0.9")).unwrap(), "mine");
     std::fs::remove_dir_all(&dir).unwrap();
 }
@@ -498,7 +498,9 @@ fn a_missing_key_without_a_default_is_named() {
     std::fs::create_dir_all(&dir).unwrap();
     let empty = dir.join("empty.toml");
     std::fs::write(&empty, "").unwrap();
-    let (code, err) = capsim(&["run", empty.to_str().unwrap(), "--out", "/nonexistent/x"]);
+    // (An --out under a file: nothing is made whatever happens.)
+    let out = empty.join("x");
+    let (code, err) = capsim(&["run", empty.to_str().unwrap(), "--out", out.to_str().unwrap()]);
     assert_eq!(code, Some(2), "{err}");
     assert!(
         err.contains("empty.toml:1:1: missing key `name`, which has no default (README"),

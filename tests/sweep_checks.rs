@@ -144,6 +144,16 @@ fn an_out_that_is_a_link_is_followed_to_its_directory() {
     assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
     let rows = std::fs::read_to_string(target.join("sweep.csv")).unwrap().lines().count();
     assert_eq!(rows, 4, "the header and the second sweep's 3 points");
+    // `link/` is the same place (its staging and lock were once made inside
+    // the target, and the results set aside there after the whole sweep).
+    let o = tiny(&dir.join("link/"), &["--steps", "5"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
+    let rows = std::fs::read_to_string(target.join("sweep.csv")).unwrap().lines().count();
+    assert_eq!(rows, 6, "the header and the third sweep's 5 points");
+    let names: Vec<_> =
+        std::fs::read_dir(&target).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert!(names.iter().all(|n| !n.to_string_lossy().starts_with('.')), "{names:?}");
     let file = dir.join("file");
     std::fs::write(&file, "x").unwrap();
     for (bad, needle) in [("to-file", "which is not a directory"), ("to-nothing", "leads nowhere")]
@@ -183,5 +193,30 @@ fn merge_names_a_shard_whose_number_cannot_be() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains(&format!("{}: its manifest.json says shard 5/2", b.display())), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A lock file in `--out` that is not a regular file (a directory, a link
+/// to a file elsewhere) is named as what a sweep does not write, and
+/// nothing is opened through it.
+#[test]
+fn a_lock_file_that_is_not_a_file_is_refused_without_following_it() {
+    let dir = std::env::temp_dir().join(format!("capsim-sweep-lockkind-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let (a, b) = (dir.join("a"), dir.join("b"));
+    assert!(tiny(&a, &[]).status.success());
+    assert!(tiny(&b, &[]).status.success());
+    let lock = capsim::trace::run_dir::LOCK_NAME;
+    std::fs::create_dir(a.join(lock)).unwrap();
+    let victim = dir.join("victim");
+    std::os::unix::fs::symlink(&victim, b.join(lock)).unwrap();
+    for (out, kind) in [(&a, "(a directory)"), (&b, "(not a regular file)")] {
+        let o = tiny(out, &[]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(err.contains(&format!("holds {lock}")) && err.contains(kind), "{err}");
+    }
+    assert!(!victim.exists(), "nothing made through the link");
+    assert!(std::fs::symlink_metadata(b.join(lock)).unwrap().file_type().is_symlink());
     std::fs::remove_dir_all(&dir).unwrap();
 }

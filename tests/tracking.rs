@@ -83,3 +83,22 @@ fn the_optimiser_finds_a_feasible_profile_that_travels_further_at_bounded_energy
     );
     assert!(r.evaluations > 100);
 }
+
+/// The names `capsim track` checks before its study are the files the
+/// study's report writes (both normal forces, one scene).
+#[test]
+fn the_tracking_files_checked_before_the_work_are_those_written() {
+    let models: Vec<_> = ["rigid", "paper"]
+        .iter()
+        .map(|nf| model("table1-tracking", &[&format!("model.normal_force={nf}")]))
+        .collect();
+    let study = capsim::study::tracking::tracking(&models).unwrap();
+    let written: Vec<String> =
+        capsim::report::tracking::files(&study).unwrap().names().map(String::from).collect();
+    let cases: Vec<_> = models.iter().map(|m| (m.name(), m.normal_force())).collect();
+    let mut checked = capsim::report::tracking::file_names(&cases);
+    let mut written_sorted = written.clone();
+    checked.sort();
+    written_sorted.sort();
+    assert_eq!(checked, written_sorted);
+}

@@ -19,31 +19,58 @@ fn io(path: &Path) -> impl FnOnce(std::io::Error) -> StudyError + '_ {
     move |source| StudyError::Output(OutputError::Io { path: path.to_path_buf(), source })
 }
 
-/// An error reading `dir` (`--out` or its `.partial`): the user's choice of
-/// `--out` when the system says the path is at fault (exit 2), else a
-/// failure.
-fn unreadable(out: &Path, dir: &Path, e: std::io::Error) -> StudyError {
-    if crate::error::path_at_fault(e.kind()) {
-        StudyError::Input(format!(
-            "--out {}: {} cannot be read ({e}), and a sweep replaces it whole once it has \
-             looked inside; give --out a directory you can read and write",
-            out.display(),
-            dir.display()
-        ))
-    } else {
-        io(dir)(e)
+/// `dir` (`--out`, or its `.partial`: `shown` is `--out`) as a sweep may
+/// replace it, checked before the work: writable and readable (the commit
+/// locks and reads it; refused then, the results were set aside), not held
+/// by another command (its lock), and holding only what a sweep writes.
+fn check_replaceable_dir(shown: &Path, dir: &Path) -> Result<(), StudyError> {
+    use crate::trace::run_dir::{DirLock, LOCK_NAME};
+    let of = if dir == shown { String::new() } else { format!("{} ", dir.display()) };
+    let refused = |e: std::io::Error| {
+        if crate::error::path_at_fault(e.kind()) {
+            StudyError::Input(format!(
+                "--out {}: {of}cannot be written or read ({e}), and a sweep replaces it whole \
+                 once it has looked inside; give --out a directory you can read and write",
+                shown.display()
+            ))
+        } else {
+            io(dir)(e)
+        }
+    };
+    // A private name: no other process's file is touched.
+    let probe = crate::trace::csv::private_sibling(&dir.join("probe"), "probe");
+    fs::File::create(&probe).map_err(refused)?;
+    let _ = fs::remove_file(&probe);
+    let foreign = foreign_to_a_sweep(dir).map_err(refused)?;
+    if !foreign.is_empty() {
+        return Err(StudyError::Input(format!(
+            "--out {}: {of}holds {}, which a sweep does not write, and a sweep replaces the whole \
+             directory: move {}, or give another --out",
+            shown.display(),
+            foreign.join(", "),
+            if foreign.len() == 1 { "it" } else { "them" }
+        )));
     }
+    // A lock file (a regular one: anything else was named just above) is
+    // no one's data, but a live one means another command writes there now.
+    if fs::symlink_metadata(dir.join(LOCK_NAME)).is_ok_and(|m| m.is_file()) {
+        drop(DirLock::take(dir).map_err(StudyError::Output)?);
+    }
+    Ok(())
 }
 
 /// `--out` as a sweep writes it: a symbolic link to a directory is followed
 /// (the sweep replaces the directory it points to, and locks that, as `run`
 /// writes through it), one to nothing or to a file is refused.
 pub fn follow_out_link(out: &Path) -> Result<PathBuf, StudyError> {
-    let is_link = fs::symlink_metadata(out).is_ok_and(|m| m.file_type().is_symlink());
+    // `link/` and `dir/.` name what `link` and `dir` do; the staging and the
+    // lock go beside the last component, so it must be the directory's own.
+    let out: PathBuf = out.components().collect();
+    let is_link = fs::symlink_metadata(&out).is_ok_and(|m| m.file_type().is_symlink());
     if !is_link {
-        return Ok(out.to_path_buf());
+        return Ok(out);
     }
-    match fs::canonicalize(out) {
+    match fs::canonicalize(&out) {
         Ok(target) if target.is_dir() => Ok(target),
         Ok(target) => Err(StudyError::Input(format!(
             "--out {}: a symbolic link to {}, which is not a directory; give --out a directory \
@@ -118,28 +145,6 @@ impl Staging {
                 out.display()
             )));
         }
-        // `--out` and its `.partial` beside it are each replaced whole.
-        for dir in [out.to_path_buf(), partial_path(out)] {
-            if !dir.is_dir() {
-                continue;
-            }
-            // Its lock taken and let go: another command writing there now is
-            // refused (a dead one's lock file is taken over), and so is a
-            // directory this process cannot write or read, which the commit
-            // would have to lock (it sets the results aside otherwise).
-            drop(crate::trace::run_dir::DirLock::take(&dir).map_err(StudyError::Output)?);
-            let foreign = foreign_to_a_sweep(&dir).map_err(|e| unreadable(out, &dir, e))?;
-            if !foreign.is_empty() {
-                return Err(StudyError::Input(format!(
-                    "--out {}: {}holds {}, which a sweep does not write, and a sweep replaces the \
-                     whole directory: move {}, or give another --out",
-                    out.display(),
-                    if dir == out { String::new() } else { format!("{} ", dir.display()) },
-                    foreign.join(", "),
-                    if foreign.len() == 1 { "it" } else { "them" }
-                )));
-            }
-        }
         // The lock and the staging directory go beside `--out`: its parent
         // must take them.
         let parent = out.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
@@ -170,6 +175,16 @@ impl Staging {
             }
             Err(fs::TryLockError::Error(e)) => return Err(refused(e)),
         }
+        // From here a failure removes the lock file again (`Drop`).
+        let mut staging = Staging { tmp: PathBuf::new(), lock_path, _lock: lock, _made: made };
+        // `--out` and its `.partial` beside it are each replaced whole: under
+        // the sweep's own lock (a second sweep starting cannot then disturb
+        // the first one's commit), each is looked at now.
+        for dir in [out.to_path_buf(), partial_path(out)] {
+            if dir.is_dir() {
+                check_replaceable_dir(out, &dir)?;
+            }
+        }
         // Staging and old directories of runs that were killed (SIGKILL,
         // a node lost): the lock says none of them is live.
         remove_stale(out)?;
@@ -178,7 +193,8 @@ impl Staging {
             fs::remove_dir_all(&tmp).map_err(io(&tmp))?;
         }
         fs::create_dir(&tmp).map_err(refused)?;
-        Ok(Staging { tmp, lock_path, _lock: lock, _made: made })
+        staging.tmp = tmp;
+        Ok(staging)
     }
 
     /// The staging directory to write into.
@@ -302,8 +318,11 @@ const SWEEP_FILES: [&str; 11] = [
 
 impl Drop for Staging {
     fn drop(&mut self) {
-        // After a commit the directory is gone; on an error path it is removed.
-        let _ = fs::remove_dir_all(&self.tmp);
+        // After a commit the directory is gone; on an error path it is
+        // removed (none yet if `begin` failed).
+        if !self.tmp.as_os_str().is_empty() {
+            let _ = fs::remove_dir_all(&self.tmp);
+        }
         // The lock file goes too (the lock itself ends when the file closes,
         // right after): nothing is left beside --out.
         let _ = fs::remove_file(&self.lock_path);
@@ -315,19 +334,24 @@ const MAX_MANIFEST_BYTES: u64 = 16 << 20;
 
 /// The manifest in `dir`, or None when there is none.
 pub fn read_manifest(dir: &Path) -> Result<Option<Manifest>, StudyError> {
-    use std::io::Read;
+    use std::io::{ErrorKind, Read};
     let path = dir.join("manifest.json");
     match fs::symlink_metadata(&path) {
+        Ok(_) => {}
+        // None there, or a path through a file: no manifest (the caller
+        // says what is wrong with the path).
+        Err(e) if matches!(e.kind(), ErrorKind::NotFound | ErrorKind::NotADirectory) => {
+            return Ok(None);
+        }
         // A directory that cannot be looked into is not one without a
-        // manifest (a path through a file, or none, is: the caller says why).
-        Err(e) if e.kind() == std::io::ErrorKind::PermissionDenied => {
+        // manifest.
+        Err(e) if crate::error::path_at_fault(e.kind()) => {
             return Err(StudyError::Input(format!(
-                "{}: cannot be read ({e}); give a directory a sweep wrote, that you can read",
+                "{}: cannot be read ({e}); give a directory you can read",
                 path.display()
             )));
         }
-        Err(_) => return Ok(None),
-        Ok(_) => {}
+        Err(e) => return Err(io(&path)(e)),
     }
     let mut text = String::new();
     let read = open_regular(&path)?.take(MAX_MANIFEST_BYTES + 1).read_to_string(&mut text);
@@ -372,7 +396,14 @@ fn shard_manifests(dirs: &[PathBuf]) -> Result<Vec<(PathBuf, Manifest)>, StudyEr
         let m = read_manifest(d)?.ok_or_else(|| {
             input(format!("{}: no manifest.json (not a shard written by this capsim)", d.display()))
         })?;
-        let [i, n] = m.shard;
+        let ([i, n], [from, to]) = (m.shard, m.points);
+        if from > to {
+            return Err(input(format!(
+                "{}: its manifest.json says points {from}..{to}, which no sweep writes (the first \
+                 at most the last); the manifest was changed: run that shard again",
+                d.display()
+            )));
+        }
         if i >= n {
             return Err(input(format!(
                 "{}: its manifest.json says shard {i}/{n}, which no sweep writes (shard i/N has \

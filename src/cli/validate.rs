@@ -32,7 +32,7 @@ pub struct ValidateArgs {
     #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
     pub set: Vec<String>,
     /// Run the convergence study on this scene (rapier dt 1e-2 … 1e-5, substeps 1–8).
-    #[arg(long, value_name = "NAME")]
+    #[arg(long, value_name = "NAME", value_parser = super::error::scene_text())]
     pub convergence: Option<String>,
     /// Length of the convergence runs, s.
     #[arg(long, default_value_t = 10.0, value_parser = super::error::number, requires = "convergence")]
@@ -283,6 +283,15 @@ fn strsim_nearest(k: &str) -> Option<&'static str> {
 fn single_case(name: &str, suite: &[Case], a: &ValidateArgs) -> Result<Case, CliError> {
     let (max, at_least) = (limits("max", &a.max)?, limits("at-least", &a.at_least)?);
     let case = cases::select(name, suite, &a.set, max, at_least);
+    // An ad-hoc case is named after its file, and its results go in a
+    // directory of that name inside --out.
+    if matches!(case.name.as_str(), "" | "." | "..") {
+        return Err(CliError::usage(format!(
+            "validate {name}: the case would be named `{}` after the file, which is not a \
+             directory name its results can go in; give the scene file another name",
+            case.name
+        )));
+    }
     if !case.checked {
         errln!(
             "note: `{name}` with these overrides has no tolerances: status `unchecked` (give --max METRIC=LIMIT to check it)"

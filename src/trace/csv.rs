@@ -97,12 +97,18 @@ pub fn write_files(dir: &Path, files: &crate::report::files::Files) -> Result<()
 /// directory on its way absent or a directory, the file itself absent or
 /// not a directory. Cheap (a `stat` a
 /// path), so a command calls it before its work, and `write_files` again:
-/// what is in the way is the user's to move (exit 2), not a failure.
+/// what is in the way is the user's to move (exit 2), not a failure. Links
+/// are followed: these commands add files to a directory, through a link as
+/// a shell's redirection would, where a run's commit replaces whole entries
+/// and so refuses any link (`run_dir::check_replaceable`).
 pub fn check_places<'a>(
     dir: &Path,
     names: impl IntoIterator<Item = &'a str>,
 ) -> Result<(), OutputError> {
     let in_the_way = |path: PathBuf, wanted, found| OutputError::InTheWay { path, wanted, found };
+    if fs::metadata(dir).is_ok_and(|m| !m.is_dir()) {
+        return Err(in_the_way(dir.to_path_buf(), "a directory of files", "it is not a directory"));
+    }
     let mut seen = std::collections::HashSet::new();
     for name in names {
         let mut at = dir.to_path_buf();
@@ -225,7 +231,8 @@ fn stage(path: &Path, bytes: &[u8]) -> Result<Option<Staged>, OutputError> {
         return write_into(path, bytes).map(|()| None);
     }
     // A directory where the file goes fails here, before any file of a set
-    // is renamed into place, as its rename would.
+    // is renamed into place, as its rename would (`check_places` found any
+    // that was there before: this is one made since).
     if fs::metadata(path).is_ok_and(|m| m.is_dir()) {
         let path = path.to_path_buf();
         return Err(OutputError::InTheWay { path, wanted: "a file", found: "it is a directory" });
