@@ -171,7 +171,9 @@ fn an_out_that_is_a_link_is_followed_to_its_directory() {
 }
 
 /// A shard whose manifest was edited to a shard number no sweep writes
-/// (5 of 2) is named by `sweep merge`, not reported as other shards missing.
+/// (5 of 2), or to a range of points that ends before it starts, is named
+/// by `sweep merge` (not reported as other shards missing, nor as
+/// 18446744073709551613 points).
 #[test]
 fn merge_names_a_shard_whose_number_cannot_be() {
     let dir = std::env::temp_dir().join(format!("capsim-sweep-shardno-{}", std::process::id()));
@@ -180,19 +182,23 @@ fn merge_names_a_shard_whose_number_cannot_be() {
     assert!(tiny(&a, &["--shard", "0/2"]).status.success());
     assert!(tiny(&b, &["--shard", "1/2"]).status.success());
     let path = b.join("manifest.json");
-    let mut m: serde_json::Value = serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
-    m["shard"] = serde_json::json!([5, 2]);
-    std::fs::write(&path, serde_json::to_vec_pretty(&m).unwrap()).unwrap();
-    let o = Command::new(BIN)
-        .args(["sweep", "merge"])
-        .args([&a, &b])
-        .arg("--out")
-        .arg(dir.join("m"))
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(err.contains(&format!("{}: its manifest.json says shard 5/2", b.display())), "{err}");
+    let original = std::fs::read(&path).unwrap();
+    for (key, says) in [("shard", "says shard 5/2"), ("points", "says points 5..2")] {
+        let mut m: serde_json::Value = serde_json::from_slice(&original).unwrap();
+        m[key] = serde_json::json!([5, 2]);
+        m["complete"] = serde_json::json!(false);
+        std::fs::write(&path, serde_json::to_vec_pretty(&m).unwrap()).unwrap();
+        let o = Command::new(BIN)
+            .args(["sweep", "merge"])
+            .args([&a, &b])
+            .arg("--out")
+            .arg(dir.join("m"))
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(err.contains(&format!("{}: its manifest.json {says}", b.display())), "{err}");
+    }
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
