@@ -109,6 +109,15 @@ def _fmt_value(v: Any, key: str = "") -> str:
     return str(v)
 
 
+def _text(value: Any, what: str, valid: str) -> str:
+    """`value` as the text argument `what`: a TypeError naming it and what it
+    takes when it is not a str (the extension's own said only "'int' object
+    is not an instance of 'str'"), else :func:`_utf8`."""
+    if not isinstance(value, str):
+        raise TypeError(f"{what} = {value!r}: must be a str, {valid}")
+    return _utf8(value, what)
+
+
 def _utf8(text: Any, what: str) -> Any:
     """`text` if it is valid UTF-8, as the CLI takes its arguments; a str
     made from undecodable bytes (``os.fsdecode`` of a non-UTF-8 file name:
@@ -310,7 +319,7 @@ def run(
     ``run.summary["status"] == "liftoff"``.
     """
     source, sets = _source_and_sets(scene_or_name, set)
-    engine = _utf8(engine, "engine")
+    engine = _text(engine, "engine", '"ode", "rapier" or "both"')
     engines = ["ode", "rapier"] if engine == "both" else [engine]
     runs = [Run(r) for r in _capsim.run_engines(source, sets, engines)]
     if engine == "both":
@@ -394,7 +403,8 @@ def sweep(
     raised with the finished points as its ``.sweep`` attribute.
     """
     source, sets = _source_and_sets(scene_or_name, set)
-    param, engine = _utf8(param, "param"), _utf8(engine, "engine")
+    engine = _text(engine, "engine", '"ode" or "rapier"')
+    param = param if param is None else _text(param, "param", 'a scene key such as "params.rho"')
     transient = _utf8(transient, "transient")
     raw, interrupt = _capsim.run_sweep(
         source, sets, param, range, steps, engine, transient, record, period_tol, threads, shard
@@ -442,7 +452,7 @@ def continue_(
     or None when it reached ``to``.
     """
     source, sets = _source_and_sets(scene, set)
-    param = _utf8(param, "param")
+    param = _text(param, "param", 'a key under [params] such as "params.rho"')
     branch, events, stopped = _capsim.continue_branch(
         source, sets, param, from_, to, period, transient
     )

@@ -72,6 +72,18 @@ fn shown(v: &Bound<'_, PyAny>) -> String {
     }
 }
 
+/// A bool, Python's or NumPy's: `np.True_` is no `bool` to Python, and it
+/// converts to 1.0 through `__float__`, so it passed as a number.
+fn is_bool(v: &Bound<'_, PyAny>) -> bool {
+    if v.is_instance_of::<PyBool>() {
+        return true;
+    }
+    let t = v.get_type();
+    let attr = |a: &str| t.getattr(a).ok().and_then(|m| m.extract::<String>().ok());
+    attr("__module__").as_deref() == Some("numpy")
+        && matches!(attr("__name__").as_deref(), Some("bool_" | "bool"))
+}
+
 /// The whole-number argument `name` (an int, not a bool or a float) in
 /// `min..=max`.
 fn whole(
@@ -81,7 +93,7 @@ fn whole(
     min: usize,
     max: usize,
 ) -> PyResult<usize> {
-    let n = if v.is_instance_of::<PyBool>() { None } else { v.extract::<i128>().ok() };
+    let n = if is_bool(v) { None } else { v.extract::<i128>().ok() };
     match n {
         Some(n) if (min as i128..=max as i128).contains(&n) => Ok(n as usize),
         _ => Err(input_error(
@@ -94,7 +106,7 @@ fn whole(
 /// The number argument `name` (an int or a float, not a bool), finite and
 /// within ±1e12 (the scene's bound on every number).
 fn number(py: Python<'_>, name: &str, v: &Bound<'_, PyAny>) -> PyResult<f64> {
-    let x = if v.is_instance_of::<PyBool>() { None } else { v.extract::<f64>().ok() };
+    let x = if is_bool(v) { None } else { v.extract::<f64>().ok() };
     match x {
         Some(x) if sweep::bounded(x) => Ok(x),
         _ => Err(input_error(
@@ -611,7 +623,7 @@ fn run_sweep<'py>(
     let period_tol = match period_tol {
         None => None,
         Some(t) => match t.extract::<f64>() {
-            Ok(x) if !t.is_instance_of::<PyBool>() && sweep::valid_period_tol(x) => Some(x),
+            Ok(x) if !is_bool(&t) && sweep::valid_period_tol(x) => Some(x),
             _ => {
                 return Err(input_error(
                     py,

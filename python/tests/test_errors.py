@@ -212,6 +212,37 @@ def test_continue_arguments_are_checked_before_work(args, kwargs, needle):
     assert needle in str(e.value)
 
 
+def test_a_numpy_bool_is_not_a_number():
+    import numpy as np
+
+    # np.True_ converts to 1.0 through __float__: it ran sweeps from 1.0 and
+    # continued branches to 0.0, where Python's own True is refused.
+    with pytest.raises(capsim.InputError, match="range = "):
+        capsim.sweep("paper-fig3", param="params.rho", range=(np.True_, 1.0), steps=2,
+                     transient=2, record=2)
+    with pytest.raises(capsim.InputError, match="period_tol = "):
+        capsim.sweep("paper-fig3", param="params.rho", range=(0.5, 1.0), steps=2,
+                     transient=2, record=2, period_tol=np.True_)
+    with pytest.raises(capsim.InputError, match="to = "):
+        capsim.continue_("paper-fig3", "params.rho", 0.78, np.False_, transient=5)
+
+
+def test_a_continuation_next_to_the_identity_map_ends():
+    # At omega = 1e11 the period is 6e-11 and the map within 1e-11 of the
+    # identity, where the eigenvalue iteration never converged: the call
+    # (and Ctrl-C with it) hung.
+    # In a child process, so that a regression fails at the timeout instead
+    # of hanging the suite.
+    import subprocess
+    import sys
+
+    script = ("import capsim; r = capsim.continue_('paper-fig3', 'params.omega', 1e11, 1e12, "
+              "transient=0); print(len(r['branch']['value']))")
+    r = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert int(r.stdout) > 0
+
+
 def test_set_must_be_a_mapping_or_strings_on_one_line():
     with pytest.raises(capsim.InputError, match="set = 5"):
         capsim.run(SCENE, set=5)
@@ -315,3 +346,19 @@ def test_sweep_takes_transient_auto_as_the_cli_does(cli, tmp_path):
             capsim.sweep("paper-fig3", transient=bad, **args)
     with pytest.raises(capsim.InputError, match="only with engine"):
         capsim.sweep("paper-fig3", transient="auto", engine="rapier", **args)
+
+
+@pytest.mark.parametrize(
+    "call, needle",
+    [
+        (lambda: capsim.run(SCENE, engine=5), 'engine = 5: must be a str, "ode", "rapier" or "both"'),
+        (lambda: capsim.sweep("paper-fig3", param=5), "param = 5: must be a str"),
+        (lambda: capsim.sweep("paper-fig3", param="params.rho", engine=None), "engine = None"),
+        (lambda: capsim.continue_("paper-fig3", None, 0.78, 0.79), "param = None: must be a str"),
+    ],
+)
+def test_a_text_argument_that_is_not_text_is_a_type_error_naming_it(call, needle):
+    # The extension's own message named neither the argument nor what it takes.
+    with pytest.raises(TypeError) as e:
+        call()
+    assert needle in str(e.value)

@@ -2,6 +2,7 @@
 //! Jacobian), stability, and the test functions whose sign changes mark
 //! bifurcations along a branch.
 
+use nalgebra::linalg::Schur;
 use nalgebra::{Complex, Matrix3};
 use serde::Serialize;
 
@@ -36,14 +37,33 @@ impl std::fmt::Display for Multiplier {
     }
 }
 
+/// QR sweeps the Schur decomposition may take. A 3×3 matrix needs a few
+/// tens; nalgebra's own `complex_eigenvalues` has no limit, and on a matrix
+/// within 1e-11 of the identity (the map over a period of 6e-11, at
+/// ω = 1e11 on `paper-fig3`) it never converged: `capsim continue` hung.
+const SCHUR_SWEEPS: usize = 1000;
+
 /// The eigenvalues of `m`, largest modulus first (ties: larger real part,
-/// then positive imaginary part first). NaN if `m` is not finite.
+/// then positive imaginary part first). NaN if `m` is not finite, or if the
+/// QR iteration converges neither on `m` nor on `m` shifted by its mean
+/// eigenvalue (tr m / 3, which is how the near-identity matrices above
+/// converge; the shift is tried only then, so that every other result is
+/// the same to the bit).
 pub fn multipliers(m: &[[f64; 3]; 3]) -> [Multiplier; 3] {
+    let nan = [Multiplier { re: f64::NAN, im: f64::NAN }; 3];
     if m.iter().flatten().any(|v| !v.is_finite()) {
-        return [Multiplier { re: f64::NAN, im: f64::NAN }; 3];
+        return nan;
     }
     let a = Matrix3::from_fn(|r, c| m[r][c]);
-    let ev = a.complex_eigenvalues();
+    let schur = |a: Matrix3<f64>| Schur::try_new(a, f64::EPSILON, SCHUR_SWEEPS);
+    let shift = a.trace() / 3.0;
+    let ev = match schur(a) {
+        Some(s) => s.complex_eigenvalues(),
+        None => match schur(a - Matrix3::identity() * shift) {
+            Some(s) => s.complex_eigenvalues().map(|z| z + shift),
+            None => return nan,
+        },
+    };
     let mut out: Vec<Multiplier> = ev.iter().map(|z| Multiplier { re: z.re, im: z.im }).collect();
     out.sort_by(|x, y| {
         y.abs().total_cmp(&x.abs()).then(y.re.total_cmp(&x.re)).then(y.im.total_cmp(&x.im))
@@ -93,6 +113,33 @@ pub fn list(mu: &[Multiplier; 3]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A monodromy matrix within 1e-11 of the identity (`paper-fig3` at
+    /// ω = 1e11, where the period is 6e-11): nalgebra's unbounded QR
+    /// iteration never converged on it; shifted by its mean eigenvalue it
+    /// does, to three multipliers at 1 within 3e-11.
+    #[test]
+    fn a_matrix_next_to_the_identity_has_its_multipliers() {
+        let bits: [u64; 9] = [
+            4607182418800017408,
+            4448799236343010969,
+            0,
+            13668874249201876562,
+            4607182418799821676,
+            0,
+            4406319184126883472,
+            13652643295439631450,
+            4607182418800017408,
+        ];
+        let m: [[f64; 3]; 3] =
+            std::array::from_fn(|r| std::array::from_fn(|c| f64::from_bits(bits[3 * r + c])));
+        assert!(
+            Schur::try_new(Matrix3::from_fn(|r, c| m[r][c]), f64::EPSILON, SCHUR_SWEEPS).is_none()
+        );
+        for mu in multipliers(&m) {
+            assert!((mu.c() - 1.0).norm() < 3e-11, "{mu:?}");
+        }
+    }
 
     /// A matrix with the complex pair r e^{±iφ} and the real multiplier `q`.
     fn pair_and(r: f64, phi: f64, q: f64) -> [[f64; 3]; 3] {
