@@ -659,6 +659,14 @@ fn run_sweep<'py>(
     let param = param
         .or(defaults.map(|d| d.param.clone()))
         .ok_or_else(|| input_error(py, "give param= (the scene has no [sweep] table)".into()))?;
+    // As the CLI's --param: SECTION.KEY (`""` read as an override `=0.5`).
+    let parts: Vec<&str> = param.trim().split('.').collect();
+    if parts.len() != 2 || parts.iter().any(|p| p.is_empty()) {
+        return Err(input_error(
+            py,
+            format!("param = {param:?}: give the swept key as SECTION.KEY, e.g. \"params.rho\""),
+        ));
+    }
     // The sweep sets it at every point: an override of it would be lost (as
     // `capsim sweep` refuses it).
     if let Some(s) = capsim::scene::Override::first_setting(&sets, &param) {

@@ -171,6 +171,8 @@ def test_costly_runs_are_refused_before_work_with_the_cli_message(cli, tmp_path)
         (dict(shard=(2**62, 2**62 + 1)), "need 0 <= I < N <= 4"),
         (dict(shard=(1, 100)), "need 0 <= I < N <= 4"),
         (dict(engine="both"), 'engine `both`: must be "ode" or "rapier"'),
+        (dict(param=""), 'param = "": give the swept key as SECTION.KEY'),
+        (dict(param="params."), 'param = "params.": give the swept key as SECTION.KEY'),
         (dict(set={"params.rho": 2}), "the sweep sets params.rho at every point"),
     ],
 )
