@@ -226,3 +226,19 @@ fn a_lock_file_that_is_not_a_file_is_refused_without_following_it() {
     assert!(std::fs::symlink_metadata(b.join(lock)).unwrap().file_type().is_symlink());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// The probe a sweep makes in an existing `--out` (to know it can write
+/// there before the work), if a killed sweep left it, is not taken for a
+/// user's file: the next sweep replaces the directory with it.
+#[test]
+fn a_probe_left_by_a_killed_sweep_does_not_block_the_next() {
+    let dir = std::env::temp_dir().join(format!("capsim-sweep-probe-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = dir.join("out");
+    assert!(tiny(&out, &[]).status.success());
+    std::fs::write(out.join(".probe.99.0.probe"), "").unwrap();
+    let o = tiny(&out, &[]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(!out.join(".probe.99.0.probe").exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}

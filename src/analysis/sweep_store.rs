@@ -298,7 +298,12 @@ impl Staging {
 /// names, as `foreign_entries` gives them.
 pub fn foreign_to_a_sweep(dir: &Path) -> std::io::Result<Vec<String>> {
     let lock = crate::trace::run_dir::LOCK_NAME;
-    crate::trace::run_dir::foreign_entries(dir, |n| SWEEP_FILES.contains(&n) || n == lock)
+    // (A probe file left by a sweep killed in the microseconds it lives is
+    // no one's data either: it goes with the directory.)
+    let probe = |n: &str| n.starts_with(".probe.") && n.ends_with(".probe");
+    crate::trace::run_dir::foreign_entries(dir, |n| {
+        SWEEP_FILES.contains(&n) || n == lock || probe(n)
+    })
 }
 
 /// Every file a sweep's directory can hold (`report::sweep`, `located.csv`).
