@@ -93,14 +93,14 @@ pub fn write_files(dir: &Path, files: &crate::report::files::Files) -> Result<()
 }
 
 /// Whether each of `names` (paths relative to `dir`, as [`write_files`]
-/// takes them; one ending in `/` a directory) can go there: every
-/// directory on its way absent or a directory, the file itself absent or
-/// not a directory. Cheap (a `stat` a
-/// path), so a command calls it before its work, and `write_files` again:
-/// what is in the way is the user's to move (exit 2), not a failure. Links
-/// are followed: these commands add files to a directory, through a link as
-/// a shell's redirection would, where a run's commit replaces whole entries
-/// and so refuses any link (`run_dir::check_replaceable`).
+/// takes them; one ending in `/` a directory) can go there: `dir` and every
+/// directory on the way absent or a directory, the file itself absent or
+/// not a directory. Cheap (a `stat` a path), so a command calls it before
+/// its work, and `write_files` again: what is in the way is the user's to
+/// move (exit 2), not a failure. Links are followed: these commands add
+/// files to a directory, through a link as a shell's redirection would,
+/// where a run's commit replaces whole entries and so refuses any link
+/// (`run_dir::check_replaceable`).
 pub fn check_places<'a>(
     dir: &Path,
     names: impl IntoIterator<Item = &'a str>,
