@@ -74,7 +74,7 @@ _MODE_ARRAY = np.array(MODES)
 SetArg = Union[None, Mapping[str, Any], Sequence[str]]
 
 
-def _fmt_value(v: Any, key: str = "") -> str:
+def _fmt_value(v: Any, key: str = "", depth: int = 0) -> str:
     """A ``set=`` value as ``--set`` text: numbers and booleans as TOML
     writes them, a list as a TOML array, a str as it is (read as the CLI
     reads ``--set`` text)."""
@@ -82,11 +82,24 @@ def _fmt_value(v: Any, key: str = "") -> str:
         raise TypeError(f"set[{key!r}] = None: give a value (a number, a bool, a str or a list)")
     if isinstance(v, np.ndarray) and v.ndim == 0:
         v = v.item()
+    if isinstance(v, (np.datetime64, np.timedelta64)):
+        # (np.timedelta64 is a NumPy integer: its count went in as seconds
+        # whatever its unit; np.datetime64 went in as its text.)
+        raise TypeError(
+            f"set[{key!r}] = {v!r}: a date or a duration is not a scene value; give the number "
+            "in the key's unit (seconds for *_s keys)"
+        )
     if isinstance(v, (list, tuple, np.ndarray)):
+        # Scene arrays are flat (control.t_s); a list that holds itself
+        # recursed until Python's RecursionError.
+        if depth >= 8:
+            raise TypeError(f"set[{key!r}]: lists nested deeper than 8 (or holding themselves)")
         # Inside an array a str is a TOML string.
         # (json.dumps would escape a lone surrogate as ASCII: checked first.)
         return "[" + ", ".join(
-            json.dumps(_utf8(x, f"set[{key!r}]")) if isinstance(x, str) else _fmt_value(x, key)
+            json.dumps(_utf8(x, f"set[{key!r}]"))
+            if isinstance(x, str)
+            else _fmt_value(x, key, depth + 1)
             for x in v
         ) + "]"
     if isinstance(v, Mapping):

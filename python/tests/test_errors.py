@@ -364,3 +364,21 @@ def test_a_text_argument_that_is_not_text_is_a_type_error_naming_it(call, needle
     with pytest.raises(TypeError) as e:
         call()
     assert needle in str(e.value)
+
+
+def test_set_values_that_are_no_scene_value_are_type_errors_naming_the_key():
+    import numpy as np
+
+    # np.datetime64("2020") went in as rho = 2020, np.timedelta64(3) as 3 s
+    # whatever its unit; a list holding itself raised RecursionError.
+    loop = [1.0]
+    loop.append(loop)
+    for key, v, needle in [
+        ("params.rho", np.datetime64("2020"), "a date or a duration"),
+        ("run.duration_s", np.timedelta64(3), "a date or a duration"),
+        ("run.duration_s", np.timedelta64(3, "ms"), "a date or a duration"),
+        ("control.t_s", loop, "nested deeper than 8"),
+    ]:
+        with pytest.raises(TypeError) as e:
+            capsim.load("paper-fig6-rho0.9", set={key: v})
+        assert f"set[{key!r}]" in str(e.value) and needle in str(e.value)
