@@ -84,7 +84,7 @@ pub fn escape(s: &str) -> String {
 
 /// A number with `sig` significant digits in the shortest of fixed or
 /// exponent form, `null` for non-finite values (JSON and JS read both).
-pub(crate) fn num(v: f64, sig: usize) -> String {
+pub fn num(v: f64, sig: usize) -> String {
     if !v.is_finite() {
         return "null".into();
     }
@@ -158,6 +158,3 @@ mod tests {
         assert_eq!(cell("[case](case/report.html)"), "<a href=\"case/report.html\">case</a>");
     }
 }
-
-#[cfg(test)]
-mod tests_page;

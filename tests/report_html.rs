@@ -1,9 +1,10 @@
-//! Rendering tests on hand-made results: no simulation, only the renderer.
+//! The HTML renderers of src/report/html/ on hand-made results: no
+//! simulation, only the renderer (the summary of the hand-made trace is made
+//! here, outside src/report/, which only renders).
 
-use super::*;
-use crate::model::params::{Dimensionless, Physical};
-use crate::model::{Friction, Mode};
-use crate::trace::{ModeSwitch, Sample, Status, Summary, Trace};
+use capsim::model::{Dimensionless, Friction, Mode, ModelCard, Physical};
+use capsim::report::html::{RunPage, RunView, Table, figures_page, num, run_page};
+use capsim::trace::{ModeSwitch, Sample, Status, Summary, Trace};
 
 /// A pendulum swinging θ = 0.5 sin(2π t) for 2 s while the capsule creeps at
 /// 1 cm/s, sampled at 100 Hz, with one stick phase from 1.0 s to 1.2 s.
