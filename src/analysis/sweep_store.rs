@@ -37,10 +37,7 @@ fn check_replaceable_dir(shown: &Path, dir: &Path) -> Result<(), StudyError> {
             io(dir)(e)
         }
     };
-    // A private name: no other process's file is touched.
-    let probe = crate::trace::csv::private_sibling(&dir.join("probe"), "probe");
-    fs::File::create(&probe).map_err(refused)?;
-    let _ = fs::remove_file(&probe);
+    crate::trace::csv::probe_writable(dir).map_err(refused)?;
     let foreign = foreign_to_a_sweep(dir).map_err(refused)?;
     if !foreign.is_empty() {
         return Err(StudyError::Input(format!(
@@ -298,9 +295,8 @@ impl Staging {
 /// names, as `foreign_entries` gives them.
 pub fn foreign_to_a_sweep(dir: &Path) -> std::io::Result<Vec<String>> {
     let lock = crate::trace::run_dir::LOCK_NAME;
-    // (A probe file left by a sweep killed in the microseconds it lives is
-    // no one's data either: it goes with the directory.)
-    let probe = |n: &str| n.starts_with(".probe.") && n.ends_with(".probe");
+    // (A probe left by a killed process goes with the directory.)
+    let probe = crate::trace::csv::is_probe;
     crate::trace::run_dir::foreign_entries(dir, |n| {
         SWEEP_FILES.contains(&n) || n == lock || probe(n)
     })

@@ -126,10 +126,7 @@ fn refused(flag: &str, path: &Path, e: std::io::Error) -> CliError {
 /// `shown`, the value of `flag`.
 fn probe(flag: &str, shown: &Path, dir: &Path) -> Result<(), CliError> {
     std::fs::create_dir_all(dir).map_err(|e| refused(flag, shown, e))?;
-    let probe = capsim::trace::csv::private_sibling(&dir.join("probe"), "probe");
-    std::fs::File::create(&probe).map_err(|e| refused(flag, shown, e))?;
-    let _ = std::fs::remove_file(&probe);
-    Ok(())
+    capsim::trace::csv::probe_writable(dir).map_err(|e| refused(flag, shown, e))
 }
 
 /// Make `dir` (the value of `flag`) if missing and check that a file can be

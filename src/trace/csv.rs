@@ -44,6 +44,23 @@ pub fn private_sibling(path: &Path, tag: &str) -> PathBuf {
     path.with_file_name(format!(".{name}.{}.{n}.{tag}", std::process::id()))
 }
 
+/// Whether a file can be made in the directory `dir`: one is made under a
+/// private name ([`private_sibling`] of `dir/probe`) and removed again, so
+/// no other process's file is touched. Checked before the work, where the
+/// results will go.
+pub fn probe_writable(dir: &Path) -> std::io::Result<()> {
+    let probe = private_sibling(&dir.join("probe"), "probe");
+    fs::File::create(&probe)?;
+    let _ = fs::remove_file(&probe);
+    Ok(())
+}
+
+/// Whether `name` is a file [`probe_writable`] makes (one left by a
+/// process killed in the microseconds it exists is no one's data).
+pub fn is_probe(name: &str) -> bool {
+    name.starts_with(".probe.") && name.ends_with(".probe")
+}
+
 /// Write `bytes` to `path` through a private temporary sibling and a rename
 /// (making the parent directories first).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
@@ -465,6 +482,15 @@ mod tests {
         let mut row = vec![];
         push_f64(&mut row, &mut zmij::Buffer::new(), v);
         String::from_utf8(row).unwrap()
+    }
+
+    /// `is_probe` knows the names `probe_writable` makes (a sweep keeps
+    /// them out of what it calls a user's files), and no output's.
+    #[test]
+    fn probe_names_are_known() {
+        let made = super::private_sibling(&std::path::Path::new("d").join("probe"), "probe");
+        assert!(super::is_probe(&made.file_name().unwrap().to_string_lossy()));
+        assert!(!super::is_probe("sweep.csv") && !super::is_probe(".capsim.lock"));
     }
 
     /// A directory where a file goes, and a file where a directory goes
