@@ -180,7 +180,8 @@ class Scene:
     the Scene (:func:`run`, :func:`sweep`) reads the file again, relative to
     the working directory of that call, and sees any edit made since.
 
-    :attr:`params` is the resolved model as a dict: ``dimensionless``
+    A Scene is read-only; :attr:`params` (a fresh copy on each access) is
+    the resolved model as a dict: ``dimensionless``
     (lambda, rho, v, h, omega), ``si`` (the scene's SI keys: M_kg, m_kg, l_m,
     g_m_s2, k_nm_per_rad, c_nms_per_rad, A_nm, Omega_rad_s), ``scale``,
     ``friction`` (static_fwd/static_bwd/kinetic_fwd/kinetic_bwd: the only μ),
@@ -189,10 +190,31 @@ class Scene:
     ``ode``, ``engine`` (rigid-body settings) and ``sweep`` (defaults or None).
     """
 
+    __slots__ = ("_source", "_sets", "_params")
+
     def __init__(self, source: str, sets: List[str], params: Dict[str, Any]):
-        self.source = source
-        self.sets = list(sets)
-        self.params = params
+        # Made by load(), which has checked all three; a Scene is then read-only
+        # (set fields by hand skipped load's checks, and an edited params dict
+        # looked as if it changed the model, which is read from source again).
+        self._source = _source(source, "source")
+        self._sets = _sets(list(sets))
+        self._params = json.dumps(params)
+
+    @property
+    def source(self) -> str:
+        """The built-in name or the path this Scene was loaded from."""
+        return self._source
+
+    @property
+    def sets(self) -> List[str]:
+        """The ``set=`` overrides, as the CLI's ``--set`` strings in order (a copy)."""
+        return list(self._sets)
+
+    @property
+    def params(self) -> Dict[str, Any]:
+        """The resolved model (a fresh copy each time: editing it changes no run;
+        give ``set=`` to :func:`load` instead)."""
+        return json.loads(self._params)
 
     @property
     def name(self) -> str:

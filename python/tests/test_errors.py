@@ -324,6 +324,20 @@ def test_set_values_are_formatted_by_type():
     assert capsim._fmt_value(["a", 1]) == '["a", 1]'
 
 
+def test_a_scene_is_read_only_so_it_cannot_skip_loads_checks():
+    # s.sets = [1] and s.source = "\ud800" went past load's checks into the next call,
+    # and an edited params dict looked as if it changed the model.
+    s = capsim.load("paper-fig3", set={"params.rho": 0.9})
+    for field, value in (("sets", [1]), ("source", "\ud800"), ("params", {}), ("extra", 1)):
+        with pytest.raises(AttributeError):
+            setattr(s, field, value)
+    s.sets.append("params.rho=5")
+    s.params["dimensionless"]["rho"] = 5.0
+    assert s.sets == ["params.rho=0.9"]
+    assert s.params["dimensionless"]["rho"] == 0.9
+    assert capsim.run(s).summary == capsim.run("paper-fig3", set="params.rho=0.9").summary
+
+
 def test_continue_and_validate_take_a_scene_as_run_and_sweep_do():
     scene = capsim.load("paper-fig3", set={"params.mu": 0.3})
     branch = capsim.continue_(scene, "params.rho", 0.9, 0.95, transient=50)
