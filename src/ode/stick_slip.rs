@@ -178,7 +178,7 @@ pub trait Observer {
         false
     }
     /// Whether every step is checked for events in full, the slip screen
-    /// ([`quiet_slip_step`]) passed by: the reference the screen is tested
+    /// (`quiet_slip_step`, private) passed by: the reference the screen is tested
     /// against ([`simulate_unscreened`]).
     fn unscreened(&self) -> bool {
         false
