@@ -252,6 +252,26 @@ fn the_fold_of_the_moving_orbits_is_the_pitchfork_of_the_symmetric_orbit() {
     let moving = pr.continue_branch(0.98, 1.02, &Settings::for_range(0.98, 1.02)).unwrap();
     let fold = moving.events.iter().find(|e| e.kind.as_str() == "fold").unwrap();
     assert!((fold.value - bp[0].value).abs() < 1e-8, "{} vs {}", fold.value, bp[0].value);
+    assert!((fold.value - PITCHFORK_RIGID).abs() < 1e-10, "{}", fold.value);
+}
+
+/// The pitchfork of `paper-fig3` (rigid) from an independent solver
+/// (`scripts/bifurcation-check`: RK4 at 16 000 steps a period, the root of
+/// det(G' + I) of the symmetric orbit's half-period map, good to ~1e-11).
+const PITCHFORK_RIGID: f64 = 1.005477561097;
+
+/// Continued over the paper's whole range in large steps (0.126 in
+/// arclength there), the moving branch turns at the pitchfork onto its
+/// mirror twin: the fold is reported and located as finely as in small
+/// steps. It was missed: the three best golden-section points, 1e-4 apart
+/// next to the singular point, had p only to 1e-9 and showed no turn.
+#[test]
+fn the_pitchfork_is_located_from_large_steps_too() {
+    let pr = problem(&[]);
+    let b = pr.continue_branch(0.05, 5.1, &Settings::for_range(0.05, 5.1)).unwrap();
+    let folds: Vec<_> = b.events.iter().filter(|e| e.kind.as_str() == "fold").collect();
+    assert_eq!(folds.len(), 1, "{:?}", b.events);
+    assert!((folds[0].value - PITCHFORK_RIGID).abs() < 1e-10, "{}", folds[0].value);
 }
 
 /// With μs > μk on `sticking-mu0.1` the stable branch ends near ρ = 0.9697033,
@@ -337,6 +357,9 @@ fn period_doubling_is_located_from_both_branches() {
     let pd2 = pd2[0];
     assert_eq!(pd2.doubled_from, Some(1));
     assert!((pd2.value - pd1.value).abs() < 1e-8, "{} vs {}", pd2.value, pd1.value);
+    // The independent solver's v* (scripts/bifurcation-check: det(P' + I) = 0):
+    // the turning point of the doubled branch is fitted as finely as a fold.
+    assert!((pd2.value - 0.403180548663).abs() < 1e-10, "{}", pd2.value);
     // P² at the period-1 orbit: the squares of its multipliers.
     let sq = pd1.after.map(|m| m.re * m.re - m.im * m.im);
     for m in &pd2.after {
@@ -404,6 +427,24 @@ fn continue_writes_branch_events_and_svg() {
     assert_eq!(events.lines().next().unwrap(), "value,kind,detail");
     assert!(events.lines().skip(1).any(|l| l.contains(",grazing,")));
     assert!(std::fs::read_to_string(out.join("bifurcation.svg")).unwrap().contains("<svg"));
+    assert!(!String::from_utf8_lossy(&r.stderr).contains("turned back"));
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+/// A branch that turns at a fold and leaves the range at the `--from` end
+/// says so, naming the fold (it ended silently short of `--to`).
+#[test]
+fn a_branch_that_turns_back_says_where_it_ends() {
+    let out = std::env::temp_dir().join(format!("capsim-cont-back-{}", std::process::id()));
+    let o = out.to_str().unwrap();
+    let args = ["continue", "paper-fig3", "--param", "params.rho", "--from", "0.98"];
+    let r = capsim(&[&args[..], &["--to", "1.1", "--sweep-steps", "0", "--out", o]].concat());
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert!(r.status.success(), "{err}");
+    assert!(
+        err.contains("the branch turned back at the fold at params.rho = 1.005477561 and ends at params.rho = 0.98 on the --from side"),
+        "{err}"
+    );
     let _ = std::fs::remove_dir_all(&out);
 }
 

@@ -8,8 +8,8 @@
 # Needs a C compiler, Python 3 (standard library) and the release binary:
 #   cargo build --release && bash scripts/bifurcation-check/run_all.sh [OUT_DIR]
 # About 20 s on one core. Prints each event's two values and their difference
-# (in the session that added it: at most 8.8e-10, capsim's fold at the
-# pitchfork; the branch point there 4e-11).
+# (in the session that added it: at most 3.2e-10, a grazing point; the fold at the
+# pitchfork 2.8e-12, fitted; the branch point there 4e-11).
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"

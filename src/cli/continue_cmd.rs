@@ -7,7 +7,7 @@ use std::sync::atomic::AtomicBool;
 
 use clap::Args;
 
-use capsim::analysis::continuation::{Problem, Settings};
+use capsim::analysis::continuation::{EventKind, Problem, Settings};
 use capsim::analysis::poincare::SectionSettings;
 use capsim::analysis::sweep::{self, SweepSpec, linspace};
 use capsim::engine::Engine;
@@ -123,16 +123,24 @@ pub fn continue_cmd(a: ContinueArgs) -> Result<ExitCode, CliError> {
     super::output::write_and_commit(unit, &files)?;
     for e in &branch.events {
         outln!(
-            "{} at {} = {:.9} (bracket {:.1e}): {}",
+            "{} at {} = {:.9} ({} {:.1e}): {}",
             e.kind.as_str(),
             a.param,
             e.value,
+            // Folds (and the turning point a doubled branch grows from) are fitted.
+            if e.kind == EventKind::Fold || e.doubled_from.is_some() {
+                "fit to"
+            } else {
+                "bracket"
+            },
             e.bracket,
             e.detail()
         );
     }
     if let Some(why) = &branch.stopped {
         errln!("continuation stopped early: {why}");
+    } else if let Some(note) = turned_back(&branch, &a.param, a.to) {
+        errln!("{note}");
     }
     outln!(
         "{} branch points, {} events -> {}",
@@ -141,4 +149,39 @@ pub fn continue_cmd(a: ContinueArgs) -> Result<ExitCode, CliError> {
         a.out.display()
     );
     Ok(ExitCode::SUCCESS)
+}
+
+/// What to say when a branch that did not stop early ends short of `to`:
+/// it turned back (at a fold, or at the period doubling a doubled branch
+/// grows from) and left the range at the `--from` end.
+fn turned_back(
+    branch: &capsim::analysis::continuation::Branch,
+    param: &str,
+    to: f64,
+) -> Option<String> {
+    let end = branch.points.last()?.value;
+    if (end - to).abs() <= capsim::analysis::continuation::arclength::LOCATE_TOL * to.abs().max(1.0)
+    {
+        return None;
+    }
+    let turns: Vec<String> = branch
+        .events
+        .iter()
+        .filter_map(|e| match (e.kind, e.doubled_from) {
+            (_, Some(n)) => Some(format!(
+                "the period doubling it grows from (period {n}) at {param} = {:.9}",
+                e.value
+            )),
+            (EventKind::Fold, None) => Some(format!("the fold at {param} = {:.9}", e.value)),
+            _ => None,
+        })
+        .collect();
+    let at = match turns.is_empty() {
+        true => String::new(),
+        false => format!(" at {}", turns.join(", then ")),
+    };
+    Some(format!(
+        "note: the branch turned back{at} and ends at {param} = {end} on the --from side: \
+         --to {to} is not on it"
+    ))
 }

@@ -319,9 +319,13 @@ pub struct BranchPoint {
 /// A located event with the multipliers on both sides.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct BranchEvent {
-    /// Parameter value (middle of the bracket).
+    /// Parameter value (the middle of the final bracket; a fold's, the
+    /// extreme value of p fitted along the branch).
     pub value: f64,
-    /// Bracket width in the parameter.
+    /// How finely `value` is known from the branch's points: the final
+    /// bracket's width in the parameter; for a fold, the fit's largest
+    /// misfit (see [`arclength::Located::spread`]). Not the error from the
+    /// integration (`scripts/bifurcation-check` measures that).
     pub bracket: f64,
     /// What.
     pub kind: EventKind,
@@ -440,7 +444,7 @@ impl Problem {
         let doubled_from = self.doubled_from(l.kind, &l.after);
         BranchEvent {
             value: l.value,
-            bracket: (l.after.p() - l.before.p()).abs(),
+            bracket: l.spread,
             // The period doubling seen from the doubled branch.
             kind: if doubled_from.is_some() { EventKind::PeriodDoubling } else { l.kind },
             doubled_from,
