@@ -102,3 +102,16 @@ fn the_tracking_files_checked_before_the_work_are_those_written() {
     written_sorted.sort();
     assert_eq!(checked, written_sorted);
 }
+
+/// A stiff gain (kp = 1e10 s⁻²) makes the ODE's steps ~1e-5 in τ around
+/// τ ≈ 103 (t = 18.03 s), where a stick phase's guard minimum was searched
+/// to 1e-15 in τ, finer than the doubles there: the run never ended. It ends.
+#[test]
+fn a_stiff_tracking_gain_runs_to_its_end() {
+    let (t, s) = common::ode(
+        "table1-tracking",
+        &["control.kp_per_s2=1e10", "run.duration_s=18.1", "run.output_interval_s=0.1"],
+    );
+    assert_eq!(s.status, capsim::trace::Status::Ok);
+    assert!((t.samples.last().unwrap().t_s - 18.1).abs() < 1e-9);
+}

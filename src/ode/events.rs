@@ -74,13 +74,21 @@ pub fn locate_crossing(
     if pos(fb) { c } else { b }
 }
 
-/// Golden-section search for a minimum of g on [a, b].
+/// Golden-section search for a minimum of g on [a, b], to `xtol` or to a
+/// few units in the last place of a and b, whichever is wider (a finer
+/// `xtol` never ended: a stiff run's steps of 1e-5 at τ ≈ 100 asked for
+/// 1e-15, below the 1.4e-14 between doubles there).
 pub fn minimize(mut g: impl FnMut(f64) -> f64, mut a: f64, mut b: f64, xtol: f64) -> (f64, f64) {
     const R: f64 = 0.618_033_988_749_894_8;
+    let xtol = xtol.max(4.0 * f64::EPSILON * a.abs().max(b.abs()));
     let mut x1 = b - R * (b - a);
     let mut x2 = a + R * (b - a);
     let (mut g1, mut g2) = (g(x1), g(x2));
-    while (b - a).abs() > xtol {
+    // A cap besides, so that no input (a NaN from g) loops for ever.
+    for _ in 0..200 {
+        if (b - a).abs() <= xtol {
+            break;
+        }
         if g1 <= 0.0 {
             return (x1, g1);
         }
@@ -107,6 +115,21 @@ pub fn minimize(mut g: impl FnMut(f64) -> f64, mut a: f64, mut b: f64, xtol: f64
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_minimum_asked_finer_than_the_doubles_there_ends() {
+        // Asked for 1e-15 at 103.4 (doubles 1.4e-14 apart): it looped for ever.
+        let mut calls = 0;
+        let g = |t: f64| {
+            calls += 1;
+            assert!(calls < 10_000, "no end");
+            (t - 103.447_839_2).powi(2) + 1.0
+        };
+        let (t, _) = minimize(g, 103.447_83, 103.447_85, 1e-15);
+        assert!((t - 103.447_839_2).abs() < 1e-7, "{t}");
+        let (t, _) = minimize(|_| f64::NAN, 0.0, 1.0, 1e-12);
+        assert!((0.0..=1.0).contains(&t));
+    }
 
     #[test]
     fn crossing_of_cosine() {
