@@ -134,6 +134,22 @@ fn overrides_are_validated_like_the_file() {
     assert!(e.contains("expected section.key=value"), "{e}");
 }
 
+/// A --set sets one key: `params={rho=1}` replaced the whole table (the
+/// scene's other params silently back to their defaults), `initial={}` set
+/// every initial value to 0.
+#[test]
+fn a_set_of_a_whole_table_is_refused() {
+    for arg in ["params={rho=1}", "initial={}", "run=5", "rho=1"] {
+        let e = err_of(OK, &[arg]);
+        assert!(e.starts_with(&format!("--set {arg}: `")), "{e}");
+        assert!(e.contains("a --set sets one key, as section.key=value"), "{e}");
+    }
+    let e = err_of(OK, &["params.rho={a=1}"]);
+    assert!(e.contains("`params.rho` = a table: no key of a scene takes one"), "{e}");
+    let m = load(write_scene("nm.toml", OK).to_str().unwrap(), &["name=other".into()]).unwrap();
+    assert_eq!(m.name(), "other");
+}
+
 #[test]
 fn duration_on_the_command_line_replaces_the_other_kind() {
     let p = write_scene("dur.toml", "name = \"t\"\n[run]\nduration_periods = 3\n");

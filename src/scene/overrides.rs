@@ -13,6 +13,9 @@ pub struct Override {
     pub value: toml::Value,
 }
 
+/// The scene's keys outside any table (`SceneFile`'s `name`, `description`).
+const TOP_LEVEL_KEYS: [&str; 2] = ["name", "description"];
+
 /// Keys of which a scene holds one: setting one removes the other.
 const EXCLUSIVE: [(&str, &str); 1] = [("run.duration_s", "run.duration_periods")];
 
@@ -35,6 +38,18 @@ impl Override {
         if path.iter().any(String::is_empty) || path.len() > 2 {
             return Err(err("expected section.key=value (e.g. params.rho=1.5)"));
         }
+        // One part names a top-level key; any other is a whole table, which
+        // `--set params={rho=1}` replaced, dropping the scene's other keys
+        // silently.
+        if let [key] = path.as_slice()
+            && !TOP_LEVEL_KEYS.contains(&key.as_str())
+        {
+            return Err(err(&format!(
+                "`{key}` is not a key but a table of the scene, or no key at all: a --set sets \
+                 one key, as section.key=value (e.g. params.rho=1.5; top-level keys: {})",
+                TOP_LEVEL_KEYS.join(", ")
+            )));
+        }
         // A TOML value if it parses as one (1.5, true, "x"); a number too
         // large for TOML as the number it is (then refused by the bounds on
         // every number, or as not whole, not called a string); else a bare
@@ -45,6 +60,13 @@ impl Override {
             .and_then(|mut t| t.remove("v"))
             .or_else(|| too_large_number(raw).map(toml::Value::Float))
             .unwrap_or_else(|| toml::Value::String(raw.to_string()));
+        if value.is_table() {
+            return Err(err(&format!(
+                "`{}` = a table: no key of a scene takes one; give each key its own --set \
+                 (e.g. --set params.rho=1.5)",
+                path.join(".")
+            )));
+        }
         Ok(Override { arg: arg.to_string(), path, value })
     }
 
