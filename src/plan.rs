@@ -61,7 +61,7 @@ fn q(v: f64) -> String {
 }
 
 /// A duration estimate in hours as a message shows it (`59.8 h`, `3.7e297 h`).
-fn hours(seconds: f64) -> String {
+pub fn hours(seconds: f64) -> String {
     let h = seconds / 3600.0;
     if h < 1e6 { format!("{h:.1} h") } else { format!("{h:.1e} h") }
 }

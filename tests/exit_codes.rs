@@ -122,6 +122,28 @@ fn bad_flag_values_are_bad_input() {
             ],
             "--convergence-duration-s NaN: must be",
         ),
+        // A study of a million hours, or shorter than its longest step, is
+        // refused before it starts (both ran: the first until killed).
+        (
+            vec![
+                "validate",
+                "--convergence",
+                "paper-fig6-rho0.9",
+                "--convergence-duration-s",
+                "1e7",
+            ],
+            "the limit is 2e9: give at most 568.569 s",
+        ),
+        (
+            vec![
+                "validate",
+                "--convergence",
+                "paper-fig6-rho0.9",
+                "--convergence-duration-s",
+                "1e-3",
+            ],
+            "give at least 0.1 s, so that every step size takes 10 steps or more",
+        ),
         (
             vec!["validate", "paper-fig6-rho0.9", "--max", "final_x_rel=abc"],
             "--max final_x_rel=abc",

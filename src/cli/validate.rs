@@ -128,7 +128,11 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
         validate::load_case(c).map_err(in_case(c, a.all))?;
     }
     if let Some(name) = &a.convergence {
-        capsim::scene::load(name, &[format!("run.duration_s={}", a.convergence_duration_s)])?;
+        let seconds = convergence::check(name, &[], a.convergence_duration_s)?;
+        let what = format!("the convergence study on {name}");
+        if let Some(note) = capsim::plan::study_note(seconds, &what) {
+            errln!("{note}");
+        }
     }
     let _made =
         a.report.as_deref().map(|p| super::output::check_file("--report", p)).transpose()?;

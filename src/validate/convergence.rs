@@ -99,17 +99,16 @@ fn slope(points: &[(f64, f64)]) -> f64 {
     sxy / sxx
 }
 
-/// Run the study on `scene` (with `sets`), over `duration_s`.
-pub fn study(scene: &str, sets: &[String], duration_s: f64) -> Result<Study, StudyError> {
-    let mut all = sets.to_vec();
-    all.push(format!("run.duration_s={duration_s}"));
-    let base = load(scene, &all)?;
-    let sim = |source| StudyError::sim(format!("convergence study on `{scene}`"), source);
+/// One rapier configuration of the study: (dt, substeps, torque, solver
+/// iterations, joint, spring).
+type Config = (f64, usize, TorqueEval, usize, JointKind, SpringModel);
+
+/// The study's rapier configurations around `base`'s settings.
+fn configs(base: &crate::model::Model) -> Vec<Config> {
     let default_torque = base.engine().torque;
-    let mut rows = Vec::new();
     let pgs = base.engine().solver_iterations;
     let (joint0, spring0) = (base.engine().joint, base.engine().spring);
-    let mut configs: Vec<(f64, usize, TorqueEval, usize, JointKind, SpringModel)> = Vec::new();
+    let mut configs: Vec<Config> = Vec::new();
     for &dt in &DTS {
         for &ss in &SUBSTEPS {
             configs.push((dt, ss, default_torque, pgs, joint0, spring0));
@@ -132,6 +131,66 @@ pub fn study(scene: &str, sets: &[String], duration_s: f64) -> Result<Study, Stu
             }
         }
     }
+    configs
+}
+
+/// Shortest study: every step size takes at least this many steps.
+const MIN_STEPS: f64 = 10.0;
+
+/// Check the study on `scene` over `duration_s` before any work, as a run
+/// is checked (`plan::check_cost`): each step size takes at least
+/// `MIN_STEPS` steps (an order from runs shorter than a step meant
+/// nothing), the rapier work summed over the configurations and the ODE
+/// references stay within the limits of one run. The estimated seconds.
+pub fn check(scene: &str, sets: &[String], duration_s: f64) -> Result<f64, StudyError> {
+    use crate::plan::{MAX_RIGID_STEPS, RIGID_STEPS_PER_S};
+    let mut all = sets.to_vec();
+    all.push(format!("run.duration_s={duration_s}"));
+    let base = load(scene, &all)?;
+    let longest = DTS.iter().copied().fold(0.0, f64::max);
+    use crate::error::num;
+    let bad = |m: String| {
+        StudyError::Input(format!("--convergence-duration-s = {}: {m}", num(duration_s)))
+    };
+    if duration_s < MIN_STEPS * longest {
+        return Err(bad(format!(
+            "the study's longest step is {} s; give at least {} s, so that every step size \
+             takes {MIN_STEPS} steps or more (the default is 10 s)",
+            num(longest),
+            num(MIN_STEPS * longest)
+        )));
+    }
+    let work: f64 = configs(&base)
+        .iter()
+        .map(|&(dt, ss, _, it, ..)| (duration_s / dt).round() * (ss * it) as f64)
+        .sum();
+    let seconds = work / RIGID_STEPS_PER_S;
+    if work > MAX_RIGID_STEPS {
+        let most = duration_s * MAX_RIGID_STEPS / work;
+        return Err(bad(format!(
+            "the study's {} rapier runs take {work:.3e} step-iterations together (about {}); \
+             the limit is {MAX_RIGID_STEPS:e}: give at most {most:.3} s (the default is 10 s)",
+            configs(&base).len(),
+            crate::plan::hours(seconds)
+        )));
+    }
+    // The ODE references: one a configuration, and five of the ODE's own rows.
+    let ode = crate::engine::Engine::Ode;
+    crate::plan::check_cost(&base, ode)?;
+    Ok(seconds + crate::plan::study_seconds(&base, ode, configs(&base).len() + 5, 1))
+}
+
+/// Run the study on `scene` (with `sets`), over `duration_s`.
+pub fn study(scene: &str, sets: &[String], duration_s: f64) -> Result<Study, StudyError> {
+    let mut all = sets.to_vec();
+    all.push(format!("run.duration_s={duration_s}"));
+    let base = load(scene, &all)?;
+    let sim = |source| StudyError::sim(format!("convergence study on `{scene}`"), source);
+    let default_torque = base.engine().torque;
+    let mut rows = Vec::new();
+    let pgs = base.engine().solver_iterations;
+    let (joint0, spring0) = (base.engine().joint, base.engine().spring);
+    let configs = configs(&base);
     for (dt, ss, torque, it, joint, spring) in configs {
         let m = base.with_engine(EngineSettings {
             dt_s: dt,
