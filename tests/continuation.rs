@@ -381,6 +381,29 @@ fn continue_rejects_bad_flags_with_exit_2() {
         (vec!["--from", "1", "--to", "2", "--period", "0"], "--period"),
         (vec!["--from", "nan", "--to", "2"], "--from"),
         (vec!["--from", "1", "--to", "2", "--param", "params.rhoo"], "--param"),
+        // An override of the continued key would be lost; a key that changes
+        // nothing gave a flat branch; an end whose one orbit is 1e12 periods
+        // of τ long was found only when the branch got there.
+        (vec!["--from", "1", "--to", "2", "--set", "params.rho=2"], "--set params.rho=2: --param"),
+        (
+            vec![
+                "--param",
+                "params.mu",
+                "--from",
+                "0.01",
+                "--to",
+                "0.02",
+                "--set",
+                "params.mu_forward=0.01",
+                "--set",
+                "params.mu_backward=0.02",
+            ],
+            "params.mu changes nothing in this scene",
+        ),
+        (
+            vec!["--param", "params.omega", "--from", "1.7", "--to", "1e-12", "--transient", "5"],
+            "at the parameter value 1e-12",
+        ),
     ] {
         let mut a = vec!["continue", "paper-fig3", "--out", o];
         if !args.contains(&"--param") {

@@ -756,9 +756,19 @@ fn continue_branch<'py>(
     let period = whole(py, "period", &period, 1, cont::MAX_PERIOD)?;
     let transient = whole(py, "transient", &transient, 0, cont::MAX_TRANSIENT)?;
     cont::check_param(param).map_err(|m| input_error(py, format!("param = {m}")))?;
+    // The continuation sets it at every point: an override would be lost (as
+    // `capsim continue` refuses it).
+    if let Some(s) = capsim::scene::Override::first_setting(&sets, param) {
+        return Err(input_error(
+            py,
+            format!("set {s}: the continuation sets {param} at every point; drop it from set="),
+        ));
+    }
     let pr = Problem::new(scene, &sets, param, period).map_err(|e| scene_error(py, &e))?;
     cont::check_ends(&pr, [("from_", from), ("to", to)]).map_err(|e| study_error(py, &e))?;
+    cont::check_moves(&pr, from, to).map_err(|e| study_error(py, &e))?;
     pr.check_start(from, transient).map_err(|e| study_error(py, &StudyError::from(e)))?;
+    pr.check_end(to).map_err(|e| study_error(py, &StudyError::from(e)))?;
     let settings = Settings { transient, ..Settings::for_range(from, to) };
     let cancel = AtomicBool::new(false);
     let (branch, interrupt) =

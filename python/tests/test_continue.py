@@ -39,3 +39,17 @@ def test_continue_takes_params_keys_only():
     # The periodic orbit does not move with a run. key: refused, as the CLI does.
     with pytest.raises(ValueError, match="a key under \\[params\\]"):
         capsim.continue_("paper-fig3", "run.duration_periods", 10, 20)
+
+
+def test_continue_refuses_what_the_cli_refuses_before_the_work():
+    import pytest
+
+    # An override of the continued key would be lost; a key that changes
+    # nothing gave a flat branch; an end whose orbit is 1e12 periods long.
+    with pytest.raises(capsim.InputError, match="the continuation sets params.rho"):
+        capsim.continue_("paper-fig3", "params.rho", 1.0, 2.0, set={"params.rho": 2})
+    flat = {"params.mu_forward": 0.01, "params.mu_backward": 0.02}
+    with pytest.raises(ValueError, match="params.mu changes nothing in this scene"):
+        capsim.continue_("paper-fig3", "params.mu", 0.01, 0.02, set=flat)
+    with pytest.raises(ValueError, match="at the parameter value 1e-12"):
+        capsim.continue_("paper-fig3", "params.omega", 1.7, 1e-12, transient=5)

@@ -61,6 +61,13 @@ pub fn continue_cmd(a: ContinueArgs) -> Result<ExitCode, CliError> {
     validate(&a)?;
     capsim::analysis::continuation::check_param(&a.param)
         .map_err(|m| CliError::usage(format!("--param {m}")))?;
+    // The continuation sets it at every point: an override would be lost.
+    if let Some(s) = capsim::scene::Override::first_setting(&a.set, &a.param) {
+        return Err(CliError::usage(format!(
+            "--set {s}: --param {} sets it at every point of the branch; drop this --set",
+            a.param
+        )));
+    }
     let pr = Problem::new(&a.scene, &a.set, &a.param, a.period)?;
     // Both ends must be valid values of the key (exit 2 naming it otherwise).
     for (flag, v) in [("--from", a.from), ("--to", a.to)] {
@@ -83,7 +90,9 @@ pub fn continue_cmd(a: ContinueArgs) -> Result<ExitCode, CliError> {
             return Err(CliError::usage("continue needs a harmonic input (T = h cos(omega tau))"));
         }
     }
+    capsim::analysis::continuation::check_moves(&pr, a.from, a.to)?;
     pr.check_start(a.from, a.transient).map_err(StudyError::from)?;
+    pr.check_end(a.to).map_err(StudyError::from)?;
     // The brute-force sweep drawn under the branch (a point too long to
     // integrate is an error row there, as it was).
     let spec = SweepSpec::new(

@@ -99,6 +99,24 @@ pub fn check_ends(pr: &Problem, ends: [(&str, f64); 2]) -> Result<(), StudyError
     Ok(())
 }
 
+/// The key must change the model between the two ends: `params.mu` beside
+/// the four directional coefficients (or `mu_static`/`mu_kinetic`) that
+/// take its place gave a flat branch, exit 0.
+pub fn check_moves(pr: &Problem, from: f64, to: f64) -> Result<(), StudyError> {
+    let (a, b) = (pr.model_at(from)?, pr.model_at(to)?);
+    if a == b {
+        return Err(StudyError::Input(format!(
+            "{} changes nothing in this scene between {} and {}: other keys take its place \
+             (e.g. params.mu where the directional or static/kinetic coefficients are all \
+             set); continue a key the model uses",
+            pr.param,
+            crate::error::num(from),
+            crate::error::num(to)
+        )));
+    }
+    Ok(())
+}
+
 /// Whether `param` can be continued: a physical parameter, a key under
 /// `[params]` (the periodic orbit does not move with run., initial., ode.
 /// or model. keys); the message says what would be valid.
@@ -256,6 +274,13 @@ impl Problem {
     pub fn check_start(&self, p: f64, transient: usize) -> Result<(), ContError> {
         let m = self.model_at(p)?;
         check_length(&m, p, transient.max(self.period))
+    }
+
+    /// Before any work: one orbit at the end value `p` is an integration
+    /// that ends in a bounded time (`--to 1e-12` in ω, 1e12 periods of τ,
+    /// was found only when the branch got there, after hours).
+    pub fn check_end(&self, p: f64) -> Result<(), ContError> {
+        check_length(&self.model_at(p)?, p, self.period)
     }
 }
 
