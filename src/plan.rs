@@ -217,9 +217,8 @@ pub fn trace_rows(model: &Model, engine: Engine) -> f64 {
     match engine {
         Engine::Ode => (dur / interval).floor() + 2.0,
         Engine::Rapier => {
-            let dt = model.engine().dt_s;
-            let every = (interval / dt).round().max(1.0);
-            ((dur / dt).round() / every).floor() + 2.0
+            let (_, every, n_steps) = crate::rigid::sampling(model);
+            (n_steps / every) as f64 + 2.0
         }
     }
 }

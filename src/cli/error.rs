@@ -14,6 +14,12 @@ pub const EXIT_BAD_INPUT: u8 = 2;
 /// Exit status when the computation failed.
 pub const EXIT_FAILED: u8 = 1;
 
+/// Exit status of a command ended by signal `sig`: the shell's 128 + n
+/// (130 SIGINT, 143 SIGTERM, 129 SIGHUP).
+pub fn exit_interrupted(sig: i32) -> u8 {
+    u8::try_from(128 + sig).unwrap_or(EXIT_FAILED)
+}
+
 /// Everything a subcommand can fail with.
 #[derive(Debug, thiserror::Error)]
 pub enum CliError {

@@ -116,7 +116,7 @@ pub fn install() {
                         "interrupted: stopped before the end; any file it had written is complete"
                     );
                 }
-                std::process::exit(128 + sig);
+                std::process::exit(super::error::exit_interrupted(sig).into());
             }
         });
     });

@@ -304,7 +304,8 @@ fn signals() -> (Arc<AtomicBool>, Arc<AtomicUsize>) {
     use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
     let cancel = Arc::new(AtomicBool::new(false));
     let code = Arc::new(AtomicUsize::new(0));
-    for (sig, c) in [(SIGINT, 130), (SIGTERM, 143), (SIGHUP, 129)] {
+    for sig in [SIGINT, SIGTERM, SIGHUP] {
+        let c = usize::from(super::error::exit_interrupted(sig));
         let ok = signal_hook::flag::register_usize(sig, code.clone(), c)
             .and_then(|_| signal_hook::flag::register(sig, cancel.clone()));
         if let Err(e) = ok {
@@ -450,7 +451,9 @@ pub fn sweep_cmd(a: SweepArgs) -> Result<ExitCode, CliError> {
     p.manifest.complete = written.points == n_wanted;
     // Read again at each step below: a signal may come at any of them.
     let signalled = || match code.load(Ordering::Relaxed) {
-        0 if cancel.load(Ordering::Relaxed) => Some(130u8),
+        0 if cancel.load(Ordering::Relaxed) => {
+            Some(super::error::exit_interrupted(signal_hook::consts::SIGINT))
+        }
         0 => None,
         // One of the codes `signals` registers: 130, 143 or 129.
         c => Some(c as u8),

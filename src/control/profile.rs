@@ -69,7 +69,7 @@ impl Profile {
         let p3 = (2.0 * theta0 + 0.5 * p2 * d(3)) / (0.5 * d(4) + d(5) + 0.5 * d(6));
         // θ'' in units of ω_n²: beyond the scene's bound on any number the
         // phases are too short for the swing (and the run's state overflows).
-        let most = crate::scene::load::MAX_MAGNITUDE;
+        let most = crate::model::MAX_MAGNITUDE;
         if !(p1.abs() <= most && p3.abs() <= most) {
             return Err(format!(
                 "the phases are too short for theta0 = {theta0}: the profile's accelerations would be P1 = {p1:.3e}, P3 = {p3:.3e} (theta'' in units of omega_n^2, at most {most:e}); lengthen the phases"

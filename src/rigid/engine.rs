@@ -41,7 +41,8 @@ fn collect(
     push_n: f64,
     cancel: &AtomicBool,
 ) -> Result<Trace, SimError> {
-    let rows = crate::plan::trace_rows(model, crate::engine::Engine::Rapier);
+    let (_, every, n_steps) = sampling(model);
+    let rows = (n_steps / every) as f64 + 2.0;
     let mut t = Until { inner: Trace::collect_with_room(model.name(), "rapier", rows), cancel };
     let meta = stream_variant(model, variant, push_n, &mut t)?;
     Ok(t.inner.finish(meta))

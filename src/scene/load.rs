@@ -356,12 +356,9 @@ fn check(key: &str, v: f64, ok: bool, rule: &str) -> Result<f64, Invalid> {
     }
 }
 
-/// The largest size of any number a scene gives: beyond it products of
-/// parameters overflow or lose all precision (and no robot needs it).
-pub const MAX_MAGNITUDE: f64 = 1e12;
-/// The smallest size of a nonzero number a scene gives (subnormal numbers
-/// below it carry a few bits and make quotients infinite).
-pub const MIN_MAGNITUDE: f64 = 1e-300;
+/// The bounds on every number a scene gives, defined with the model that
+/// relies on them (the control layer checks its derived numbers too).
+pub use crate::model::{MAX_MAGNITUDE, MIN_MAGNITUDE};
 
 /// Every number of the scene within ±[`MAX_MAGNITUDE`] and, unless 0, at
 /// least [`MIN_MAGNITUDE`] in size (NaN and the infinities are left to each
