@@ -169,10 +169,14 @@ pub fn study_note(seconds: f64, what: &str) -> Option<String> {
 /// [`study_note`] for an estimate good to within `factor`.
 pub fn study_note_within(seconds: f64, what: &str, factor: u32) -> Option<String> {
     (seconds > WARN_SECONDS).then(|| {
-        let t =
-            if seconds < 3600.0 { format!("{:.0} min", seconds / 60.0) } else { hours(seconds) };
+        let t = duration_text(seconds);
         format!("note: about {t} of solving ({what}; estimated, within a factor of {factor})")
     })
+}
+
+/// An estimate as a note shows it: `3 min` below an hour, else hours.
+pub fn duration_text(seconds: f64) -> String {
+    if seconds < 3600.0 { format!("{:.0} min", seconds / 60.0) } else { hours(seconds) }
 }
 
 /// Check, before any work, that the traces of `model` on `engines` fit in

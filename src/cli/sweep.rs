@@ -83,6 +83,7 @@ pub struct SweepArgs {
     pub threads: String,
     #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
     pub set: Vec<String>,
+    /// Output directory (default: out/sweep-NAME, NAME the scene's name).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Run only slice I of N (0-based), e.g. 3/10, for job arrays.
@@ -413,9 +414,22 @@ pub fn sweep_cmd(a: SweepArgs) -> Result<ExitCode, CliError> {
     let todo: Vec<usize> = p.indices.clone().filter(|&i| !earlier.contains(i)).collect();
     let cores = if p.threads == 0 { rayon::current_num_threads() } else { p.threads };
     let what = format!("{} points on {cores} threads", todo.len());
-    if let Some(note) =
-        p.spec.estimate_seconds(&todo, cores).and_then(|s| capsim::plan::study_note(s, &what))
-    {
+    let seconds = p.spec.estimate_seconds(&todo, cores);
+    let note = if p.spec.settings.auto_transient {
+        // Counted at its cap: an upper bound (a 100 × 100 map of paper-fig3
+        // was estimated at 3 min and took 15 s).
+        seconds.filter(|&s| s > capsim::plan::WARN_SECONDS).map(|s| {
+            format!(
+                "note: at most about {} of solving ({what}; every point's transient counted at \
+                 the auto cap of {} periods: most stop far sooner)",
+                capsim::plan::duration_text(s),
+                p.spec.settings.transient_periods
+            )
+        })
+    } else {
+        seconds.and_then(|s| capsim::plan::study_note(s, &what))
+    };
+    if let Some(note) = note {
         errln!("{note}");
     }
 
