@@ -100,3 +100,28 @@ fn basins_cli_validates_and_writes() {
     assert!(std::fs::read_to_string(out.join("basins.svg")).unwrap().contains("<svg"));
     let _ = std::fs::remove_dir_all(&out);
 }
+
+/// `continue` into a directory holding `basins`' results (and the reverse)
+/// is refused before the work: it replaced their shared index.html and left
+/// the other's files beside its own.
+#[test]
+fn a_directory_of_the_other_commands_results_is_refused() {
+    let out = std::env::temp_dir().join(format!("capsim-basins-mix-{}", std::process::id()));
+    let o = out.to_str().unwrap();
+    let grid =
+        ["--grid", "theta_rad=-1:1:3", "--grid", "theta_dot_rad_s=-1:1:3", "--transient", "5"];
+    let basins = [&["basins", "paper-fig3"][..], &grid, &["--out", o]].concat();
+    assert!(capsim(&basins).status.success());
+    let page = std::fs::read(out.join("index.html")).unwrap();
+    let cont =
+        ["continue", "paper-fig3", "--param", "params.rho", "--from", "0.78", "--to", "0.79"];
+    let r = capsim(&[&cont[..], &["--sweep-steps", "0", "--out", o]].concat());
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert_eq!(r.status.code(), Some(2), "{err}");
+    assert!(err.contains("it belongs to the results of capsim basins there (basins.csv"), "{err}");
+    assert_eq!(std::fs::read(out.join("index.html")).unwrap(), page, "the page is kept");
+    assert!(!out.join("branch.csv").exists());
+    // Its own results again are replaced as before.
+    assert!(capsim(&basins).status.success());
+    let _ = std::fs::remove_dir_all(&out);
+}

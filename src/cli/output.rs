@@ -22,6 +22,7 @@ pub fn begin(out: &Path, parts: &[(&str, Part)]) -> Result<RunDir, CliError> {
     for &(name, part) in parts {
         check_replaceable(out, name, part)?;
     }
+    check_no_other_set(out, parts)?;
     interrupt::install();
     // A signal that comes while the private directory is being made waits
     // until it is registered for removal.
@@ -32,6 +33,37 @@ pub fn begin(out: &Path, parts: &[(&str, Part)]) -> Result<RunDir, CliError> {
     // Deepest first: each goes only if empty, as `remove_made` does.
     held.extend(unit.made().iter().cloned().map(Cleanup::EmptyDir));
     Ok(unit)
+}
+
+/// The commands that write their files flat into `--out`, and those files.
+const FLAT_SETS: [(&str, &[&str]); 2] = [
+    ("capsim continue", &capsim::report::continuation::FILES),
+    ("capsim basins", &capsim::report::basins::FILES),
+];
+
+/// Refuse to replace a file of another command's set in `out` (its
+/// `index.html`) while the rest of that set stays there: `basins` after
+/// `continue` into one `--out` left branch.csv beside an index.html about
+/// basins, the continuation's page lost.
+fn check_no_other_set(out: &Path, parts: &[(&str, Part)]) -> Result<(), CliError> {
+    let ours: Vec<&str> = parts.iter().map(|p| p.0).collect();
+    for (command, set) in FLAT_SETS {
+        let shared: Vec<&str> = set.iter().copied().filter(|n| ours.contains(n)).collect();
+        let theirs: Vec<&str> =
+            set.iter().copied().filter(|n| !ours.contains(n) && out.join(n).is_file()).collect();
+        if !shared.is_empty() && !theirs.is_empty() {
+            return Err(OutputError::NotOurs {
+                path: out.join(shared[0]),
+                found: format!(
+                    "it belongs to the results of {command} there ({}), which would be left \
+                     beside this command's",
+                    theirs.join(", ")
+                ),
+            }
+            .into());
+        }
+    }
+    Ok(())
 }
 
 /// Hold `out`'s lock (`out` made already, by [`check_dir`]) for a command
