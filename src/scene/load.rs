@@ -246,6 +246,9 @@ fn syntax(origin: &str, text: &str, e: &toml::de::Error) -> SceneError {
         let why = match found {
             super::wrong_type::Found::TableArray => super::wrong_type::table_array(&key),
             super::wrong_type::Found::Value => super::wrong_type::explain(&message, text, &key),
+            // serde calls a date-time a table: said as what it is.
+            super::wrong_type::Found::Datetime => super::wrong_type::explain(&message, text, &key)
+                .replace("not a table", "not a date-time"),
         };
         message = format!("`{key}`: {why}");
     }

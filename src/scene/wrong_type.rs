@@ -16,27 +16,36 @@ pub enum Found {
     /// An array of tables (`[[sweep]]`, `params = [{…}]`): no key of a
     /// scene takes one, each is a table.
     TableArray,
+    /// A date-time (`1979-05-27`), which serde reads as a table.
+    Datetime,
 }
 
 /// The dotted key (`params.mu`) whose value covers byte `offset` of `text`.
 pub fn key_at(text: &str, offset: usize) -> Option<(String, Found)> {
     let doc = DeTable::parse(text).ok()?;
-    find(doc.get_ref(), offset)
+    find(doc.get_ref(), offset, true)
 }
 
 /// The key under `table` whose value covers `offset`: leaves by their
 /// spans, tables searched whole (a `[table]`'s own span is its header's),
 /// an array by its own span or its elements'.
-fn find(table: &DeTable, offset: usize) -> Option<(String, Found)> {
+fn find(table: &DeTable, offset: usize, top: bool) -> Option<(String, Found)> {
     table.iter().find_map(|(k, v)| {
         let key = k.get_ref().as_ref();
         match v.get_ref() {
-            DeValue::Table(t) => find(t, offset).map(|(rest, f)| (format!("{key}.{rest}"), f)),
+            // Inside a section, a table is where a value belongs (`rho = {a =
+            // 1}`, `rho.x = 1`): serde's offset is the table's own, not one of
+            // its keys'. (A section's own span is its header's.)
+            DeValue::Table(t) => {
+                find(t, offset, false).map(|(rest, f)| (format!("{key}.{rest}"), f)).or_else(|| {
+                    (!top && v.span().contains(&offset)).then(|| (key.to_string(), Found::Value))
+                })
+            }
             DeValue::Array(a) => {
                 let inside = v.span().contains(&offset)
                     || a.iter().any(|e| {
                         e.span().contains(&offset)
-                            || as_table(e).is_some_and(|t| find(t, offset).is_some())
+                            || as_table(e).is_some_and(|t| find(t, offset, false).is_some())
                     });
                 let found = if a.iter().any(|e| as_table(e).is_some()) {
                     Found::TableArray
@@ -44,6 +53,9 @@ fn find(table: &DeTable, offset: usize) -> Option<(String, Found)> {
                     Found::Value
                 };
                 inside.then(|| (key.to_string(), found))
+            }
+            DeValue::Datetime(_) => {
+                v.span().contains(&offset).then(|| (key.to_string(), Found::Datetime))
             }
             _ => v.span().contains(&offset).then(|| (key.to_string(), Found::Value)),
         }
@@ -143,6 +155,15 @@ mod tests {
         assert_eq!(at("1\n").as_deref(), Some("model.normal_force"));
         assert_eq!(at("\"t\"").as_deref(), Some("name"));
         assert_eq!(at("[params]"), None);
+        // A table or a date-time where a value belongs.
+        for (text, needle, found) in [
+            ("[params]\nrho = {a = 1}\n", "{a", super::Found::Value),
+            ("[params]\nrho.x = 1\n", "rho", super::Found::Value),
+            ("[params]\nrho = 1979-05-27\n", "1979", super::Found::Datetime),
+        ] {
+            let got = key_at(text, text.find(needle).unwrap());
+            assert_eq!(got, Some(("params.rho".to_string(), found)), "{text}");
+        }
         let text = "[[sweep]]\nparam = \"params.rho\"\n";
         let found = key_at(text, text.find("\"params").unwrap());
         assert_eq!(found, Some(("sweep".to_string(), super::Found::TableArray)));
