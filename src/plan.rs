@@ -120,7 +120,9 @@ pub fn check_cost(model: &Model, engine: Engine) -> Result<(), StudyError> {
     let tau = model.duration_tau();
     if tau > MAX_ODE_TAU {
         let period = match model.input() {
-            crate::control::Input::Harmonic => "raise params.omega",
+            crate::control::Input::Harmonic => {
+                "raise params.omega (params.Omega_rad_s in an SI scene)"
+            }
             crate::control::Input::Tracking(_) => "shorten control.t_s (t7 is the period)",
         };
         return Err(input(format!(

@@ -309,6 +309,12 @@ fn errors_caused_by_a_set_name_that_set() {
     let set = "control.t_s=[1e-320,1,2,3,4,5,6]".to_string();
     let e = load("table1-tracking", &[set]).unwrap_err().to_string();
     assert!(e.starts_with("--set control.t_s=[1e-320"), "{e}");
+    // A derived value out of range, from a key other than the one it is
+    // blamed on: the override that set it (was the file's line of m_kg).
+    let e = load("table1-si", &["params.M_kg=1e12".to_string()]).unwrap_err().to_string();
+    assert!(e.starts_with("--set params.M_kg=1e12: gives lambda = M_kg/m_kg"), "{e}");
+    let e = load("table1-si", &["params.l_m=1e-300".to_string()]).unwrap_err().to_string();
+    assert!(e.starts_with("--set params.l_m=1e-300: "), "{e}");
 }
 
 /// A symbolic link to nothing is said to be one (it was an "unknown

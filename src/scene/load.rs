@@ -193,7 +193,15 @@ fn compile_file(
 ) -> Result<Model, SceneError> {
     compile(file).map_err(|(key, message)| {
         // `control.t_s[0]` was set by the override of `control.t_s`.
-        let base = key.split('[').next().unwrap_or(&key);
+        let base = key.split('[').next().unwrap_or(&key).to_string();
+        // A derived value's other keys, when the one it is blamed on was
+        // not overridden but one of those was.
+        let others = DERIVED_FROM.iter().find(|(k, _)| *k == base).map_or(&[][..], |d| d.1);
+        let set = |k: &str| overrides.iter().rev().find(|o| o.dotted() == k);
+        let (key, base) = match (set(&base), others.iter().find(|k| set(k).is_some())) {
+            (None, Some(k)) => (k.to_string(), k.to_string()),
+            _ => (key, base),
+        };
         let at = match overrides.iter().rev().find(|o| o.dotted() == base) {
             Some(o) => format!("--set {}", o.arg),
             None => match locate(&src.text, &key) {
@@ -401,18 +409,30 @@ fn check_name(name: &str) -> Result<(), Invalid> {
     Ok(())
 }
 
+/// The SI key each derived value is blamed on, and every key it comes
+/// from: an override of any of them is named as its cause (`--set
+/// params.M_kg=1e12` was blamed on the file's line of `m_kg`).
+const DERIVED_FROM: [(&str, &[&str]); 6] = [
+    ("params.m_kg", &["params.M_kg"]),
+    ("params.k_nm_per_rad", &["params.m_kg", "params.g_m_s2", "params.l_m"]),
+    ("params.c_nms_per_rad", &["params.m_kg", "params.g_m_s2", "params.l_m"]),
+    ("params.A_nm", &["params.m_kg", "params.g_m_s2", "params.l_m"]),
+    ("params.Omega_rad_s", &["params.g_m_s2", "params.l_m"]),
+    ("params.l_m", &["params.g_m_s2"]),
+];
+
 /// The dimensionless values an SI parameter set gives must be finite and
 /// within ±[`MAX_MAGNITUDE`] (e.g. m_kg = 1e-13 makes λ = M/m = 5e12): name
 /// the SI key responsible.
 fn check_derived(d: &Dimensionless, s: &Scale) -> Result<(), Invalid> {
     let wn = s.omega_n();
     let checks = [
-        ("lambda = M_kg/m_kg", d.lambda, "params.m_kg"),
-        ("rho = k/(m g l)", d.rho, "params.k_nm_per_rad"),
-        ("v = c ω_n/(m g l)", d.v, "params.c_nms_per_rad"),
-        ("h = A/(m g l)", d.h, "params.A_nm"),
-        ("omega = Ω/ω_n", d.omega, "params.Omega_rad_s"),
-        ("ω_n = sqrt(g/l)", wn, "params.l_m"),
+        ("lambda = M_kg/m_kg", d.lambda, DERIVED_FROM[0].0),
+        ("rho = k/(m g l)", d.rho, DERIVED_FROM[1].0),
+        ("v = c ω_n/(m g l)", d.v, DERIVED_FROM[2].0),
+        ("h = A/(m g l)", d.h, DERIVED_FROM[3].0),
+        ("omega = Ω/ω_n", d.omega, DERIVED_FROM[4].0),
+        ("ω_n = sqrt(g/l)", wn, DERIVED_FROM[5].0),
     ];
     for (what, v, key) in checks {
         if !v.is_finite() || v.abs() > MAX_MAGNITUDE {

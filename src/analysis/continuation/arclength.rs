@@ -268,9 +268,9 @@ const FOLD_FIT_STEP: f64 = 4e-3;
 
 /// The extreme value of the least-squares quartic through (w, p) points (w
 /// in steps from the point, at 0, where p is `p0`) and its largest misfit,
-/// if it has a turn at
-/// |w| ≤ 1 (a maximum of dir·p), above every point, and fits every point to
-/// 1e-3 of the least drop from its extreme value to a point.
+/// if it has a turn at |w| ≤ 1 (a maximum of dir·p), above every point, and
+/// fits every point to 1e-3 of the least drop from its extreme value to a
+/// point.
 fn quartic_turn(p0: f64, pts: &[(f64, f64)], dir: f64) -> Option<(f64, f64)> {
     let a = nalgebra::DMatrix::from_fn(pts.len(), 5, |r, c| pts[r].0.powi(c as i32));
     let y = nalgebra::DVector::from_iterator(pts.len(), pts.iter().map(|&(_, p)| dir * (p - p0)));
