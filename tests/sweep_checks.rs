@@ -8,6 +8,8 @@ const BIN: &str = env!("CARGO_BIN_EXE_capsim");
 
 /// (extra flags, words the message must contain).
 const BAD: &[(&[&str], &[&str])] = &[
+    // Equal ends computed one point eight times.
+    (&["--range", "1:1"], &["--range 1:1 with --steps 8: the ends are equal", "--steps 1"]),
     (&["--threads", "5000"], &["--threads 5000", "1024"]),
     (&["--threads", "100000"], &["--threads 100000", "1024"]),
     (&["--threads", "-1"], &["--threads -1", "0 (all cores) to 1024"]),

@@ -684,6 +684,16 @@ fn run_sweep<'py>(
     let steps = steps
         .or(defaults.map(|d| d.steps))
         .ok_or_else(|| input_error(py, "give steps= (the scene has no [sweep] table)".into()))?;
+    // Equal ends would compute one point `steps` times (as the CLI refuses).
+    if from == to && steps > 1 {
+        return Err(input_error(
+            py,
+            format!(
+                "range = ({from}, {to}) with steps = {steps}: the ends are equal, so every point \
+                 is the same; give two different ends, or steps=1"
+            ),
+        ));
+    }
     let indices = match shard {
         Some((i, n)) => sweep::shard_range(i, n, steps).ok_or_else(|| {
             input_error(

@@ -138,3 +138,11 @@ def test_ctrl_c_interrupts_a_continuations_transient():
     point after the transient."""
     call = 'capsim.continue_("paper-fig3", "params.rho", 0.9, 0.95, transient=100000)'
     assert seconds_to_interrupt(call, 0.5) < 2.0
+
+
+def test_a_range_with_equal_ends_and_many_steps_is_refused():
+    import pytest
+
+    # It computed one point three times (the CLI refuses it too).
+    with pytest.raises(capsim.InputError, match="the ends are equal"):
+        capsim.sweep("paper-fig3", param="params.rho", range=(1.0, 1.0), steps=3)

@@ -126,6 +126,18 @@ fn axis(
             check::count(flag.1, &n.to_string(), 1, check::MAX_STEPS)?
         }
     };
+    // Equal ends would compute one point n times.
+    if r.0 == r.1 && n > 1 {
+        return Err(CliError::usage(format!(
+            "{} {}:{} with {} {n}: the ends are equal, so every point is the same; give two \
+             different ends, or {} 1",
+            flag.0,
+            capsim::error::num(r.0),
+            capsim::error::num(r.1),
+            flag.1,
+            flag.1
+        )));
+    }
     Ok((r, n))
 }
 
