@@ -152,6 +152,15 @@ fn bad_flag_values_are_bad_input() {
             vec!["validate", "paper-fig6-rho0.9", "--max", "final_x_rell=1"],
             "did you mean `final_x_rel`?",
         ),
+        // Limits no run meets were found only after the run.
+        (
+            vec!["validate", "paper-fig6-rho0.9", "--max", "final_x_rel=-1"],
+            "`final_x_rel` is never negative, so no run meets it",
+        ),
+        (
+            vec!["validate", "paper-fig6-rho0.9", "--at-least", "mode_agreement=2"],
+            "`mode_agreement` is a fraction, at most 1",
+        ),
         (
             vec!["run", "paper-fig6-rho0.9", "--set", "engine.dt_s=100", "--engine", "rapier"],
             "engine.dt_s = 100 s",

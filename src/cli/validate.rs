@@ -265,6 +265,20 @@ fn limits(flag: &str, args: &[String]) -> Result<BTreeMap<String, f64>, CliError
             };
             return Err(bad(&format!("`{k}` is not a metric; {known}")));
         }
+        // A limit no value of the metric meets: found only after the run.
+        let signed = k.starts_with("final_x_ref")
+            || k == "final_x_m"
+            || k.ends_with("_ref_m_s")
+            || k.ends_with("_ref_j")
+            || k.starts_with("min_normal");
+        if flag == "max" && v < 0.0 && !signed {
+            return Err(bad(&format!(
+                "`{k}` is never negative, so no run meets it; give a limit >= 0"
+            )));
+        }
+        if flag == "at-least" && k == "mode_agreement" && v > 1.0 {
+            return Err(bad("`mode_agreement` is a fraction, at most 1, so no run meets it"));
+        }
         // Twice, the first limit was dropped without a word.
         if out.insert(k.to_string(), v).is_some() {
             return Err(bad(&format!("`{k}` has a limit already: give each metric once")));
