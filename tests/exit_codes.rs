@@ -545,3 +545,16 @@ fn a_missing_key_without_a_default_is_named() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A run whose state overflows at once (v = 4e5) names the scene's largest
+/// dimensionless number as the likely cause (it named no key); exit 1.
+#[test]
+fn an_overflowing_run_names_its_largest_number() {
+    let out = std::env::temp_dir().join(format!("capsim-exit-overflow-{}", std::process::id()));
+    let o = out.to_str().unwrap();
+    let (code, err) = capsim(&["run", "paper-fig3", "-q", "--set", "params.v=4e5", "--out", o]);
+    assert_eq!(code, Some(1), "{err}");
+    assert!(err.contains("(its largest dimensionless number, v = 400000, from params.v"), "{err}");
+    assert!(!out.join("ode").exists(), "nothing committed");
+    let _ = std::fs::remove_dir_all(&out);
+}
