@@ -89,10 +89,13 @@ pub enum SimError {
         tau: f64,
     },
     /// The state became NaN or infinite.
-    #[error("the state became NaN or infinite at tau = {tau}")]
+    #[error("the state became NaN or infinite at tau = {tau}{cause}")]
     NonFinite {
         /// Dimensionless time of the failure.
         tau: f64,
+        /// The likely cause, from the model (`Model::overflow_cause`), or
+        /// empty: said after the time.
+        cause: String,
     },
     #[error("contact mode chatters at tau = {tau} (more than 50 zero-length modes in a row)")]
     /// The contact mode switched too often without advancing in time.

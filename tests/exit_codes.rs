@@ -554,7 +554,12 @@ fn an_overflowing_run_names_its_largest_number() {
     let o = out.to_str().unwrap();
     let (code, err) = capsim(&["run", "paper-fig3", "-q", "--set", "params.v=4e5", "--out", o]);
     assert_eq!(code, Some(1), "{err}");
-    assert!(err.contains("(its largest dimensionless number, v = 400000, from params.v"), "{err}");
+    assert!(
+        err.contains(
+            "at tau = 0 (the scene's largest dimensionless number, v = 400000, from params.v"
+        ),
+        "{err}"
+    );
     assert!(!out.join("ode").exists(), "nothing committed");
     let _ = std::fs::remove_dir_all(&out);
 }

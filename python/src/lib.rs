@@ -197,7 +197,7 @@ fn scene_error(py: Python<'_>, e: &LibSceneError) -> PyErr {
 fn sim_tau(e: &SimError) -> Option<f64> {
     match e {
         SimError::StepTooSmall { tau }
-        | SimError::NonFinite { tau }
+        | SimError::NonFinite { tau, .. }
         | SimError::Chattering { tau }
         | SimError::Painleve { tau, .. }
         | SimError::Interrupted { tau } => Some(*tau),

@@ -159,12 +159,7 @@ fn run_engine(
     let every = (capsim::plan::trace_rows(model, engine) / HTML_MAX_SAMPLES).ceil().max(1.0);
     let mut tee = Tee { rec: &mut rec, keep: keep.map(|t| (t, every as u64)), n: 0, last: None };
     let meta = engine.run_streaming(model, &mut tee).map_err(|source| CliError::Sim {
-        context: format!(
-            "{} engine on scene `{}`{}",
-            engine.name(),
-            model.name(),
-            overflow_hint(model, &source)
-        ),
+        context: format!("{} engine on scene `{}`", engine.name(), model.name()),
         source,
     })?;
     if let (Some((t, _)), last) = (tee.keep, tee.last) {
@@ -301,26 +296,4 @@ fn write_html(
     };
     write_private(path, html::run_page(&page).as_bytes())?;
     Ok(())
-}
-
-/// For a run whose state overflowed, the scene's largest dimensionless
-/// number when it is large enough to be the likely cause (`--set
-/// params.v=4e5` ended at τ = 0 with no key named), else nothing.
-fn overflow_hint(model: &Model, e: &capsim::error::SimError) -> String {
-    if !matches!(e, capsim::error::SimError::NonFinite { .. }) {
-        return String::new();
-    }
-    let d = model.params();
-    let all = [("lambda", d.lambda), ("rho", d.rho), ("v", d.v), ("h", d.h), ("omega", d.omega)];
-    let Some((key, value)) = all.into_iter().max_by(|a, b| a.1.abs().total_cmp(&b.1.abs())) else {
-        return String::new();
-    };
-    if value.abs() < 1e3 {
-        return String::new();
-    }
-    format!(
-        " (its largest dimensionless number, {key} = {}, from params.{key} or the SI keys it \
-         comes from, is the likely cause: lower it)",
-        capsim::error::num(value)
-    )
 }

@@ -170,6 +170,23 @@ impl Model {
     pub fn params(&self) -> &Dimensionless {
         &self.params
     }
+    /// For a run whose state overflowed: the largest dimensionless number
+    /// when it is large enough to be the likely cause (`params.v = 4e5`
+    /// ended at τ = 0 with no key named), as words to follow the error;
+    /// else empty.
+    pub fn overflow_cause(&self) -> String {
+        let d = &self.params;
+        let all =
+            [("lambda", d.lambda), ("rho", d.rho), ("v", d.v), ("h", d.h), ("omega", d.omega)];
+        match all.into_iter().max_by(|a, b| a.1.abs().total_cmp(&b.1.abs())) {
+            Some((key, value)) if value.abs() >= 1e3 => format!(
+                " (the scene's largest dimensionless number, {key} = {}, from params.{key} or \
+                 the SI keys it comes from, is the likely cause: lower it)",
+                crate::error::num(value)
+            ),
+            _ => String::new(),
+        }
+    }
     /// The units of the dimensionless model.
     pub fn scale(&self) -> &Scale {
         &self.scale

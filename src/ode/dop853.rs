@@ -277,7 +277,7 @@ impl From<StepFailure> for crate::error::SimError {
     fn from(e: StepFailure) -> Self {
         match e {
             StepFailure::StepTooSmall { t } => Self::StepTooSmall { tau: t },
-            StepFailure::NonFinite { t } => Self::NonFinite { tau: t },
+            StepFailure::NonFinite { t } => Self::NonFinite { tau: t, cause: String::new() },
         }
     }
 }

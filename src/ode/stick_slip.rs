@@ -474,7 +474,14 @@ pub fn drive(
         min_normal,
     };
     loop {
-        match st.integrate_mode(&sys, tol, &mut sched, obs)? {
+        // A step that overflowed says what in the model is the likely cause.
+        let ended = st.integrate_mode(&sys, tol, &mut sched, obs).map_err(|e| match e {
+            SimError::NonFinite { tau, .. } => {
+                SimError::NonFinite { tau, cause: model.overflow_cause() }
+            }
+            other => other,
+        });
+        match ended? {
             ModeEnd::Finished { tau, y } => {
                 let last = sys.point(st.mode, tau, y);
                 if grid.include_final && sched.last_emitted() < tau_end {

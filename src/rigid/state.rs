@@ -413,7 +413,8 @@ impl RigidState {
         let dx = x_body - self.x_body_prev;
         self.x_body_prev = x_body;
         if !(d_theta.is_finite() && dx.is_finite()) {
-            return Err(SimError::NonFinite { tau: model.scale().tau(self.t_s()) });
+            let (tau, cause) = (model.scale().tau(self.t_s()), model.overflow_cause());
+            return Err(SimError::NonFinite { tau, cause });
         }
         self.theta += d_theta;
         self.x += dx;

@@ -125,19 +125,16 @@ impl Problem {
         Ok(Point { u, image: e.image, tangent, mult })
     }
 
-    /// The point at arclength `s` from `base` along its tangent (polished:
-    /// see [`Problem::correct_to`]).
-    fn at_polished(&self, base: &Point, s: f64) -> Result<Point, ContError> {
-        let t = base.tangent;
-        let pred = [0, 1, 2, 3].map(|i| base.u[i] + s * t[i]);
-        self.correct_to(pred, &t, true)
-    }
-
     /// The point at arclength `s` from `base` along its tangent.
     fn at(&self, base: &Point, s: f64) -> Result<Point, ContError> {
+        self.at_to(base, s, false)
+    }
+
+    /// [`Problem::at`], corrected with `polish` (see [`Problem::correct_to`]).
+    fn at_to(&self, base: &Point, s: f64, polish: bool) -> Result<Point, ContError> {
         let t = base.tangent;
         let pred = [0, 1, 2, 3].map(|i| base.u[i] + s * t[i]);
-        self.correct(pred, &t)
+        self.correct_to(pred, &t, polish)
     }
 
     /// Bisect in arclength between `a` (s = 0) and the point at `s_b` until
@@ -251,7 +248,7 @@ impl Problem {
     fn fitted_turn(&self, best: &Point, dir: f64) -> Option<(f64, f64)> {
         let mut pts = vec![];
         for k in [-4, -3, -2, -1, 1, 2, 3, 4] {
-            let q = self.at_polished(best, f64::from(k) * FOLD_FIT_STEP).ok()?;
+            let q = self.at_to(best, f64::from(k) * FOLD_FIT_STEP, true).ok()?;
             pts.push((f64::from(k), q.p()));
         }
         quartic_turn(best.p(), &pts, dir)
