@@ -429,7 +429,7 @@ pub fn sweep_cmd(a: SweepArgs) -> Result<ExitCode, CliError> {
     let seconds = p.spec.estimate_seconds(&todo, cores);
     let note = if p.spec.settings.auto_transient {
         // Counted at its cap: an upper bound (a 100 × 100 map of paper-fig3
-        // was estimated at 3 min and took 15 s).
+        // was estimated at 3 min and took 7 s).
         seconds.filter(|&s| s > capsim::plan::WARN_SECONDS).map(|s| {
             format!(
                 "note: at most about {} of solving ({what}; every point's transient counted at \
