@@ -134,6 +134,17 @@ fn configs(base: &crate::model::Model) -> Vec<Config> {
     configs
 }
 
+/// The study's scene with `sets`, over `duration_s`.
+fn base_model(
+    scene: &str,
+    sets: &[String],
+    duration_s: f64,
+) -> Result<crate::model::Model, StudyError> {
+    let mut all = sets.to_vec();
+    all.push(format!("run.duration_s={duration_s}"));
+    Ok(load(scene, &all)?)
+}
+
 /// Shortest study: every step size takes at least this many steps.
 const MIN_STEPS: f64 = 10.0;
 
@@ -144,9 +155,7 @@ const MIN_STEPS: f64 = 10.0;
 /// references stay within the limits of one run. The estimated seconds.
 pub fn check(scene: &str, sets: &[String], duration_s: f64) -> Result<f64, StudyError> {
     use crate::plan::{MAX_RIGID_STEPS, RIGID_STEPS_PER_S};
-    let mut all = sets.to_vec();
-    all.push(format!("run.duration_s={duration_s}"));
-    let base = load(scene, &all)?;
+    let base = base_model(scene, sets, duration_s)?;
     let longest = DTS.iter().copied().fold(0.0, f64::max);
     use crate::error::num;
     let bad = |m: String| {
@@ -182,9 +191,7 @@ pub fn check(scene: &str, sets: &[String], duration_s: f64) -> Result<f64, Study
 
 /// Run the study on `scene` (with `sets`), over `duration_s`.
 pub fn study(scene: &str, sets: &[String], duration_s: f64) -> Result<Study, StudyError> {
-    let mut all = sets.to_vec();
-    all.push(format!("run.duration_s={duration_s}"));
-    let base = load(scene, &all)?;
+    let base = base_model(scene, sets, duration_s)?;
     let sim = |source| StudyError::sim(format!("convergence study on `{scene}`"), source);
     let default_torque = base.engine().torque;
     let mut rows = Vec::new();
