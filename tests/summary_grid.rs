@@ -71,3 +71,18 @@ fn the_rigid_body_summary_does_not_depend_on_the_output_interval() {
         same(&base, &summary(Engine::Rapier, dt, &["run.duration_periods=5"]), dt);
     }
 }
+
+#[test]
+fn a_run_shorter_than_the_snap_still_samples_its_start_and_balances() {
+    // 1e-20 s: τ_end ~6e-20, once within the old absolute snap (1e-9) of
+    // the start, which then went unsampled: one row, and a residual of 1.
+    let m = capsim::scene::load("paper-fig3", &["run.duration_s=1e-20".into()]).unwrap();
+    let t = Engine::Ode.run(&m).unwrap();
+    assert_eq!(t.samples.len(), 2, "the start and the end");
+    assert_eq!(t.samples[0].t_s, 0.0);
+    assert!(t.samples[1].t_s > 0.0);
+    let s = Summary::of(&t);
+    // The balance cannot be resolved below the stored energies' rounding
+    // (~1e-16 J); the run's work is 1e-39 J.
+    assert!(s.energy_residual_rel < 1e-6, "{}", s.energy_residual_rel);
+}

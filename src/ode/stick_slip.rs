@@ -444,7 +444,8 @@ pub fn drive(
     };
     let ini = model.initial();
     let y0 = [ini.theta, ini.theta_d, ini.x, ini.x_d, 0.0, 0.0, 0.0, 0.0];
-    let snap = 1e-9 * tau_end.abs().max(1.0);
+    // Relative: a run shorter than 1e-9 still samples its start (τ = 0).
+    let snap = 1e-9 * tau_end.abs();
     let mut sched =
         Schedule { grid, next_k: 0, marks, next_mark: 0, monitor, next_m: 0, tau_end, snap };
     while sched.grid_at(sched.next_k) < 0.0 {

@@ -51,7 +51,8 @@ pub struct Summary {
     pub damper_loss_j: f64,
     /// ∫ −F ẋ dt.
     pub friction_loss_j: f64,
-    /// |W − ΔE − D − F| / max(∫|Tθ̇|, D + F, |ΔE|).
+    /// |W − ΔE − D − F| / max(∫|Tθ̇|, D + F, |ΔE|, the rounding of the
+    /// stored energies: 8ε·(|K| + |V| + |S|)).
     pub energy_residual_rel: f64,
     /// Engine-specific counters.
     pub engine_stats: serde_json::Value,
@@ -232,7 +233,19 @@ impl SummaryBuilder {
         let d_energy = last.mechanical_energy_j() - first.mechanical_energy_j();
         let losses = last.damper_loss_j + last.friction_loss_j;
         let imbalance = last.motor_work_j - d_energy - losses;
-        let denom = last.abs_motor_work_j.max(losses).max(d_energy.abs()).max(f64::MIN_POSITIVE);
+        // ΔE is a difference of stored energies: it cannot be resolved below
+        // their rounding, which floors the scale (a run of 1e-20 s does not
+        // report a residual of 1).
+        let stored = |s: &Sample| {
+            s.kinetic_energy_j.abs() + s.potential_energy_j.abs() + s.spring_energy_j.abs()
+        };
+        let rounding = 8.0 * f64::EPSILON * stored(&first).max(stored(&last));
+        let denom = last
+            .abs_motor_work_j
+            .max(losses)
+            .max(d_energy.abs())
+            .max(rounding)
+            .max(f64::MIN_POSITIVE);
         Summary {
             scene: scene.to_string(),
             engine: engine.to_string(),
