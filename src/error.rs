@@ -18,7 +18,8 @@ pub struct ParamError {
 #[derive(Debug, thiserror::Error)]
 pub enum SceneError {
     #[error(
-        "unknown scene `{name}` (not a file, not a built-in scene){}; `capsim list` shows the built-in scenes",
+        "unknown scene `{}` (not a file, not a built-in scene){}; `capsim list` shows the built-in scenes",
+        echo(name),
         if nearest.is_empty() { String::new() } else { format!("; did you mean {}?", nearest.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(" or ")) }
     )]
     /// No file and no built-in scene has this name.
@@ -60,13 +61,28 @@ pub enum SceneError {
         message: String,
     },
     /// A `--set` argument that cannot be applied.
-    #[error("--set {arg}: {message}")]
+    #[error("--set {}: {message}", echo(arg))]
     Override {
         /// The `--set` argument as given.
         arg: String,
         /// Why it cannot be applied.
         message: String,
     },
+}
+
+/// A user's argument as a message quotes it: in full up to 100 characters,
+/// else its first 80 and its length (a 60 000-entry array given to `--set`
+/// is not printed back whole).
+pub fn echo(arg: &str) -> std::borrow::Cow<'_, str> {
+    const FULL: usize = 100;
+    const HEAD: usize = 80;
+    match arg.char_indices().nth(FULL) {
+        None => arg.into(),
+        Some(_) => {
+            let cut = arg.char_indices().nth(HEAD).map_or(arg.len(), |(i, _)| i);
+            format!("{}… ({} characters)", &arg[..cut], arg.chars().count()).into()
+        }
+    }
 }
 
 /// `at: `key`: message`, without the key when `at` is the `--set` of that

@@ -248,6 +248,26 @@ fn huge_numbers_in_messages_are_written_short() {
     assert!(e.contains("1e308") && e.len() < 200, "{e}");
 }
 
+/// A long `--set` (a 60 000-entry array) is quoted by its start and its
+/// length, not printed back whole; so is a long scene name.
+#[test]
+fn a_long_argument_is_quoted_short() {
+    let array = format!("[{}]", vec!["1"; 60_000].join(","));
+    let long = |set: String| load("paper-fig3", &[set]).unwrap_err().to_string();
+    let e = long(format!("params.rho={array}"));
+    assert!(e.starts_with("--set params.rho=[1,1,"), "{e}");
+    assert!(e.contains("… (120012 characters)") && e.contains("not an array"), "{e}");
+    assert!(e.len() < 200, "{} bytes", e.len());
+    // A valid array with one bad entry, as [control] takes them.
+    let mut t: Vec<String> = (1..=60_000).map(|i| i.to_string()).collect();
+    t[7] = "-1".into();
+    let e = load("table1-tracking", &[format!("control.t_s=[{}]", t.join(","))]).unwrap_err();
+    let e = e.to_string();
+    assert!(e.starts_with("--set control.t_s=[1,2,3,") && e.len() < 400, "{e}");
+    let e = load(&"a".repeat(5000), &[]).unwrap_err().to_string();
+    assert!(e.contains("… (5000 characters)") && e.len() < 300, "{e}");
+}
+
 /// Each [control] key's error names that key and its line, not t_s's.
 #[test]
 fn control_errors_name_their_own_key() {

@@ -475,23 +475,30 @@ def continue_(
     period: int = 1,
     transient: int = 300,
     set: SetArg = None,
-) -> Dict[str, Dict[str, List[Any]]]:
+) -> Dict[str, Any]:
     """Continue a periodic orbit in ``param`` from ``from_`` to ``to``, as
     ``capsim continue``: shooting on the stroboscopic section, pseudo-arclength
     continuation, Floquet multipliers, located events.
 
-    Returns ``{"branch": ..., "events": ..., "stopped": ...}``: the columns
-    of ``branch.csv`` and ``events.csv`` (numbers as float, text columns as
-    str), the same content as the CLI's files, and why the branch ended
-    before ``to`` (what the CLI prints as ``continuation stopped early: ...``)
-    or None when it reached ``to``.
+    Returns ``{"branch": ..., "events": ..., "stopped": ..., "note": ...}``:
+    the columns of ``branch.csv`` and ``events.csv`` (numbers as float, text
+    columns as str), the same content as the CLI's files; why the branch
+    ended before ``to`` (what the CLI prints as ``continuation stopped early:
+    ...``) or None; and, when it did not stop but turned back at a fold and
+    ends on the ``from_`` side short of ``to``, a sentence saying so (the
+    CLI's ``note: the branch turned back ...``), else None.
     """
     source, sets = _source_and_sets(scene, set)
     param = _text(param, "param", 'a key under [params] such as "params.rho"')
-    branch, events, stopped = _capsim.continue_branch(
+    branch, events, stopped, note = _capsim.continue_branch(
         source, sets, param, from_, to, period, transient
     )
-    return {"branch": _csv_columns(branch), "events": _csv_columns(events), "stopped": stopped}
+    return {
+        "branch": _csv_columns(branch),
+        "events": _csv_columns(events),
+        "stopped": stopped,
+        "note": note,
+    }
 
 
 def validate(case_or_scene: Union[str, Scene], set: SetArg = None) -> Dict[str, Any]:

@@ -672,7 +672,10 @@ fn run_sweep<'py>(
     if let Some(s) = capsim::scene::Override::first_setting(&sets, &param) {
         return Err(input_error(
             py,
-            format!("set {s}: the sweep sets {param} at every point; drop it from set="),
+            format!(
+                "set {}: the sweep sets {param} at every point; drop it from set=",
+                capsim::error::echo(s)
+            ),
         ));
     }
     let (from, to) = match range {
@@ -757,7 +760,7 @@ fn continue_branch<'py>(
     to: Bound<'py, PyAny>,
     period: Bound<'py, PyAny>,
     transient: Bound<'py, PyAny>,
-) -> PyResult<(String, String, Option<String>)> {
+) -> PyResult<(String, String, Option<String>, Option<String>)> {
     use capsim::analysis::continuation::{self as cont, Problem, Settings};
     let (from, to) = (number(py, "from_", &from)?, number(py, "to", &to)?);
     if from == to {
@@ -771,7 +774,10 @@ fn continue_branch<'py>(
     if let Some(s) = capsim::scene::Override::first_setting(&sets, param) {
         return Err(input_error(
             py,
-            format!("set {s}: the continuation sets {param} at every point; drop it from set="),
+            format!(
+                "set {}: the continuation sets {param} at every point; drop it from set=",
+                capsim::error::echo(s)
+            ),
         ));
     }
     let pr = Problem::new(scene, &sets, param, period).map_err(|e| scene_error(py, &e))?;
@@ -799,10 +805,15 @@ fn continue_branch<'py>(
         .map_err(|e| PyOSError::new_err(e.to_string()))?;
     let events_csv = capsim::report::continuation::events_csv(&branch)
         .map_err(|e| PyOSError::new_err(e.to_string()))?;
+    let note = match branch.stopped {
+        Some(_) => None,
+        None => capsim::report::continuation::turned_back(&branch, param, to, ["from_", "to ="]),
+    };
     Ok((
         String::from_utf8_lossy(&branch_csv).into_owned(),
         String::from_utf8_lossy(&events_csv).into_owned(),
         branch.stopped.clone(),
+        note,
     ))
 }
 

@@ -24,6 +24,18 @@ def test_continue_equals_cli_files(cli, tmp_path):
     assert all(v == "true" for v in res["branch"]["stable"])
     # It reached --to, so the CLI printed no "continuation stopped early".
     assert res["stopped"] is None
+    assert res["note"] is None
+
+
+def test_a_branch_that_turns_back_says_where_it_ends():
+    # Past the pitchfork's fold the branch turns back to from_ (as the CLI
+    # notes it).
+    res = capsim.continue_("paper-fig3", "params.rho", 0.98, 1.1)
+    assert res["stopped"] is None
+    assert res["note"].startswith(
+        "note: the branch turned back at the fold at params.rho = 1.005477561"
+    ), res["note"]
+    assert "on the from_ side: to = 1.1 is not on it" in res["note"], res["note"]
 
 
 def test_continue_bad_range_is_a_value_error():

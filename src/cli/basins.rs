@@ -88,7 +88,8 @@ pub fn basins_cmd(a: BasinsArgs) -> Result<ExitCode, CliError> {
     for k in KEYS {
         if let Some(s) = capsim::scene::Override::first_setting(&a.set, &format!("initial.{k}")) {
             return Err(CliError::usage(format!(
-                "--set {s}: the grid sets initial.{k} at every cell (--grid {k}=FROM:TO:N); drop this --set"
+                "--set {}: the grid sets initial.{k} at every cell (--grid {k}=FROM:TO:N); drop this --set",
+                capsim::error::echo(s)
             )));
         }
     }

@@ -64,7 +64,8 @@ pub fn continue_cmd(a: ContinueArgs) -> Result<ExitCode, CliError> {
     // The continuation sets it at every point: an override would be lost.
     if let Some(s) = capsim::scene::Override::first_setting(&a.set, &a.param) {
         return Err(CliError::usage(format!(
-            "--set {s}: --param {} sets it at every point of the branch; drop this --set",
+            "--set {}: --param {} sets it at every point of the branch; drop this --set",
+            capsim::error::echo(s),
             a.param
         )));
     }
@@ -148,7 +149,7 @@ pub fn continue_cmd(a: ContinueArgs) -> Result<ExitCode, CliError> {
     }
     if let Some(why) = &branch.stopped {
         errln!("continuation stopped early: {why}");
-    } else if let Some(note) = turned_back(&branch, &a.param, a.to) {
+    } else if let Some(note) = rep::turned_back(&branch, &a.param, a.to, ["--from", "--to"]) {
         errln!("{note}");
     }
     outln!(
@@ -158,39 +159,4 @@ pub fn continue_cmd(a: ContinueArgs) -> Result<ExitCode, CliError> {
         a.out.display()
     );
     Ok(ExitCode::SUCCESS)
-}
-
-/// What to say when a branch that did not stop early ends short of `to`:
-/// it turned back (at a fold, or at the period doubling a doubled branch
-/// grows from) and left the range at the `--from` end.
-fn turned_back(
-    branch: &capsim::analysis::continuation::Branch,
-    param: &str,
-    to: f64,
-) -> Option<String> {
-    let end = branch.points.last()?.value;
-    if (end - to).abs() <= capsim::analysis::continuation::arclength::LOCATE_TOL * to.abs().max(1.0)
-    {
-        return None;
-    }
-    let turns: Vec<String> = branch
-        .events
-        .iter()
-        .filter_map(|e| match (e.kind, e.doubled_from) {
-            (_, Some(n)) => Some(format!(
-                "the period doubling it grows from (period {n}) at {param} = {:.9}",
-                e.value
-            )),
-            (EventKind::Fold, None) => Some(format!("the fold at {param} = {:.9}", e.value)),
-            _ => None,
-        })
-        .collect();
-    let at = match turns.is_empty() {
-        true => String::new(),
-        false => format!(" at {}", turns.join(", then ")),
-    };
-    Some(format!(
-        "note: the branch turned back{at} and ends at {param} = {end} on the --from side: \
-         --to {to} is not on it"
-    ))
 }

@@ -163,7 +163,8 @@ fn plan(a: &SweepArgs, scene: &str) -> Result<Plan, CliError> {
         // The sweep sets it at every point: an override would be lost.
         if let Some(s) = capsim::scene::Override::first_setting(&a.set, key) {
             return Err(CliError::usage(format!(
-                "--set {s}: {flag} {key} sets it at every point; drop this --set"
+                "--set {}: {flag} {key} sets it at every point; drop this --set",
+                capsim::error::echo(s)
             )));
         }
     }

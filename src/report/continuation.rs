@@ -204,3 +204,36 @@ fn variant_sentence(v: &ClaimVariant) -> String {
         jump.unwrap_or_default()
     )
 }
+
+/// What to say when a branch that did not stop early ends short of `to`
+/// (the CLI prints it, Python returns it as `note`; `names` are the two
+/// ends' argument names, `--from`/`--to` or `from_`/`to`): it turned back (at a fold, or at the period doubling a doubled branch
+/// grows from) and left the range at the `--from` end.
+pub fn turned_back(branch: &Branch, param: &str, to: f64, names: [&str; 2]) -> Option<String> {
+    let [from_name, to_name] = names;
+    let end = branch.points.last()?.value;
+    if (end - to).abs() <= crate::analysis::continuation::arclength::LOCATE_TOL * to.abs().max(1.0)
+    {
+        return None;
+    }
+    let turns: Vec<String> = branch
+        .events
+        .iter()
+        .filter_map(|e| match (e.kind, e.doubled_from) {
+            (_, Some(n)) => Some(format!(
+                "the period doubling it grows from (period {n}) at {param} = {:.9}",
+                e.value
+            )),
+            (EventKind::Fold, None) => Some(format!("the fold at {param} = {:.9}", e.value)),
+            _ => None,
+        })
+        .collect();
+    let at = match turns.is_empty() {
+        true => String::new(),
+        false => format!(" at {}", turns.join(", then ")),
+    };
+    Some(format!(
+        "note: the branch turned back{at} and ends at {param} = {end} on the {from_name} side: \
+         {to_name} {to} is not on it"
+    ))
+}

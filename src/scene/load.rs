@@ -203,7 +203,7 @@ fn compile_file(
             _ => (key, base),
         };
         let at = match overrides.iter().rev().find(|o| o.dotted() == base) {
-            Some(o) => format!("--set {}", o.arg),
+            Some(o) => format!("--set {}", crate::error::echo(&o.arg)),
             None => match locate(&src.text, &key) {
                 Some((l, c)) => format!("{}:{l}:{c}", src.origin),
                 None => src.origin.clone(),
