@@ -121,6 +121,13 @@ fn a_directory_of_the_other_commands_results_is_refused() {
     assert!(err.contains("it belongs to the results of capsim basins there (basins.csv"), "{err}");
     assert_eq!(std::fs::read(out.join("index.html")).unwrap(), page, "the page is kept");
     assert!(!out.join("branch.csv").exists());
+    // Refused under the lock: the lock and the private directory went again.
+    let left: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with('.') || n.ends_with(".tmp"))
+        .collect();
+    assert!(left.is_empty(), "{left:?}");
     // Its own results again are replaced as before.
     assert!(capsim(&basins).status.success());
     let _ = std::fs::remove_dir_all(&out);

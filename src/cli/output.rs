@@ -22,12 +22,14 @@ pub fn begin(out: &Path, parts: &[(&str, Part)]) -> Result<RunDir, CliError> {
     for &(name, part) in parts {
         check_replaceable(out, name, part)?;
     }
-    check_no_other_set(out, parts)?;
     interrupt::install();
     // A signal that comes while the private directory is being made waits
     // until it is registered for removal.
     let mut held = interrupt::hold();
     let unit = RunDir::begin(out)?;
+    // Under the lock: another command's set cannot arrive between this check
+    // and the commit. Refused, `unit` goes with its lock and what it made.
+    check_no_other_set(out, parts)?;
     held.push(Cleanup::Tree(unit.tmp_path().to_path_buf()));
     held.push(Cleanup::File(out.join(LOCK_NAME)));
     // Deepest first: each goes only if empty, as `remove_made` does.
