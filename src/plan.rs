@@ -139,7 +139,46 @@ pub fn check_cost(model: &Model, engine: Engine) -> Result<(), StudyError> {
             q(max_step)
         )));
     }
+    let rate = crate::ode::fastest_rate(model);
+    let stable = tau * rate / crate::ode::STABLE_STEP_RATE;
+    if stable > MAX_ODE_STEPS {
+        return Err(input(format!(
+            "the dynamics' fastest rate at the start is {rate:.3e} per τ (a stiff scene), so a stable step is at most {:.3e} τ and {tau:.3e} τ need at least {stable:.3e} steps (about {}); the limit is {MAX_ODE_STEPS:e}: shorten the run, or lower the damping or gain that makes the scene stiff{}",
+            crate::ode::STABLE_STEP_RATE / rate,
+            hours(stable / ODE_STEPS_PER_S),
+            model.overflow_cause()
+        )));
+    }
     Ok(())
+}
+
+/// Estimated seconds of one ODE integration of `model` over `tau`: at the
+/// slowest of three paces, the dynamics' ([`ODE_TAU_PER_S`]), the steps a
+/// small `ode.max_step` forces, and those a stiff scene's stability needs
+/// (`ode::fastest_rate`: `params.v = 1e6` runs 10 periods in 8 s, not 0.4 ms).
+pub fn ode_seconds(model: &Model, tau: f64) -> f64 {
+    ode_pace(model, tau).0
+}
+
+/// [`ode_seconds`], and what sets that pace as a note says it.
+fn ode_pace(model: &Model, tau: f64) -> (f64, String) {
+    let forced = tau / model.ode().max_step;
+    let rate = crate::ode::fastest_rate(model);
+    let stable = tau * rate / crate::ode::STABLE_STEP_RATE;
+    let (by_tau, by_steps) = (tau / ODE_TAU_PER_S, forced.max(stable) / ODE_STEPS_PER_S);
+    let text = if by_tau >= by_steps {
+        format!("{tau:.3e} τ of ODE integration at ~{ODE_TAU_PER_S:e} τ/s")
+    } else if stable >= forced {
+        format!(
+            "{stable:.3e} steps of ODE integration at ~{ODE_STEPS_PER_S:e}/s (a stiff scene: its fastest rate is {rate:.3e} per τ)"
+        )
+    } else {
+        format!(
+            "{forced:.3e} steps of ODE integration at ~{ODE_STEPS_PER_S:e}/s (ode.max_step = {})",
+            q(model.ode().max_step)
+        )
+    };
+    (by_tau.max(by_steps), text)
 }
 
 /// Estimated seconds of solving for `points` runs like `model` (its
@@ -147,12 +186,7 @@ pub fn check_cost(model: &Model, engine: Engine) -> Result<(), StudyError> {
 /// long study prints before it starts.
 pub fn study_seconds(model: &Model, engine: Engine, points: usize, threads: usize) -> f64 {
     let one = match engine {
-        // The larger of the two paces: the dynamics', or the steps a small
-        // `ode.max_step` forces.
-        Engine::Ode => {
-            let tau = model.duration_tau();
-            (tau / ODE_TAU_PER_S).max(tau / model.ode().max_step / ODE_STEPS_PER_S)
-        }
+        Engine::Ode => ode_seconds(model, model.duration_tau()),
         Engine::Rapier => {
             let s = model.engine();
             (model.duration_s() / s.dt_s) * (s.substeps * s.solver_iterations) as f64
@@ -281,8 +315,8 @@ pub fn plan(model: &Model, engines: &[Engine], out: &Path) -> Result<RunPlan, St
             seconds * RIGID_STEPS_PER_S
         ),
         _ => format!(
-            "{:.3e} τ of ODE integration at ~{ODE_TAU_PER_S:e} τ/s{}",
-            model.duration_tau(),
+            "{}{}",
+            ode_pace(model, model.duration_tau()).1,
             if engines.contains(&Engine::Rapier) { ", and the rigid-body steps" } else { "" }
         ),
     };

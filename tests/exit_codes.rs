@@ -546,20 +546,23 @@ fn a_missing_key_without_a_default_is_named() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
-/// A run whose state overflows at once (v = 4e5) names the scene's largest
-/// dimensionless number as the likely cause (it named no key); exit 1.
+/// A stiff scene (a large damping v) runs at its stable step, or, when
+/// that would take hours, is refused before the work, naming the likely
+/// key (it overflowed at τ = 0 and named none).
 #[test]
-fn an_overflowing_run_names_its_largest_number() {
-    let out = std::env::temp_dir().join(format!("capsim-exit-overflow-{}", std::process::id()));
+fn a_stiff_run_steps_through_or_is_refused_before_the_work() {
+    let out = std::env::temp_dir().join(format!("capsim-exit-stiff-{}", std::process::id()));
     let o = out.to_str().unwrap();
-    let (code, err) = capsim(&["run", "paper-fig3", "-q", "--set", "params.v=4e5", "--out", o]);
-    assert_eq!(code, Some(1), "{err}");
-    assert!(
-        err.contains(
-            "at tau = 0 (the scene's largest dimensionless number, v = 400000, from params.v"
-        ),
-        "{err}"
-    );
-    assert!(!out.join("ode").exists(), "nothing committed");
+    // Its first trial steps overflowed, which ended the run at τ = 0: now
+    // they are rejected as any failed step, and it runs at its stable step.
+    let args = ["run", "paper-fig3", "-q", "--set", "run.duration_periods=1", "--out", o];
+    let (code, err) = capsim(&[&args[..], &["--set", "params.v=4e5"]].concat());
+    assert_eq!(code, Some(0), "{err}");
+    // 2e3 times stiffer: ~20 h of 6e-9 τ steps, refused before the work and
+    // the likely cause named.
+    let (code, err) = capsim(&["run", "paper-fig3", "--set", "params.v=1e9", "--out", o]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("the dynamics' fastest rate at the start is 1.059e9 per τ"), "{err}");
+    assert!(err.contains("v = 1000000000, from params.v"), "{err}");
     let _ = std::fs::remove_dir_all(&out);
 }

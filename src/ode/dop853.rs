@@ -496,6 +496,9 @@ impl<const N: usize> Dop853<N> {
         F: FnMut(f64, &[f64; N]) -> [f64; N],
     {
         let mut rejected = false;
+        // Whether the last trial overflowed: a step that cannot be shortened
+        // any further after one is a blow-up, not a tolerance not met.
+        let mut overflowed = false;
         loop {
             let min_step = 10.0 * f64::EPSILON * self.t.abs().max(1.0);
             let mut h = self.h.min(self.tol.max_step);
@@ -505,7 +508,10 @@ impl<const N: usize> Dop853<N> {
                 last = true;
             }
             if h < min_step && !last {
-                return Err(StepFailure::StepTooSmall { t: self.t });
+                return Err(match overflowed {
+                    true => StepFailure::NonFinite { t: self.t },
+                    false => StepFailure::StepTooSmall { t: self.t },
+                });
             }
             // Stages 1..12, then f at the new point as stage 12.
             self.k[0] = self.f;
@@ -518,9 +524,17 @@ impl<const N: usize> Dop853<N> {
             let f_new = rhs(t_new, &y_new);
             self.k[N_STAGES] = f_new;
             self.stats.rhs_evals += N_STAGES as u64;
+            // A trial too long for the dynamics (a stiff decay, params.v =
+            // 4e5, overshoots to infinity on the first step) is rejected like
+            // any other, as scipy's solve_ivp does, not the end of the run.
             if y_new.iter().chain(f_new.iter()).any(|v| !v.is_finite()) {
-                return Err(StepFailure::NonFinite { t: self.t });
+                self.h = h * MIN_FACTOR;
+                rejected = true;
+                overflowed = true;
+                self.stats.rejected += 1;
+                continue;
             }
+            overflowed = false;
             let err = self.error_norm(h, &y_new);
             if err < 1.0 {
                 let factor = if err == 0.0 {
@@ -702,5 +716,28 @@ mod tests {
             }
         }
         assert!(failed, "blow-up at t = 1 must fail, reached t = {}", s.t);
+        let e = loop {
+            if let Err(e) = s.step(&mut rhs, 2.0) {
+                break e;
+            }
+        };
+        // At the singularity, by overflow or by the step's floor.
+        let t = match e {
+            StepFailure::NonFinite { t } | StepFailure::StepTooSmall { t } => t,
+        };
+        assert!((t - 1.0).abs() < 1e-6, "{e:?}");
+    }
+
+    /// A stiff decay whose start hides its rate (v' = −1e6 v − x from v = 0:
+    /// the starting step is long): the first trials overflow and are
+    /// rejected, as any failed step is, and the run goes on (it ended there,
+    /// as `params.v = 4e5` ended at τ = 0).
+    #[test]
+    fn an_overflowing_trial_step_is_rejected_not_fatal() {
+        let mut rhs = |_t: f64, y: &[f64; 2]| [y[1], -1e6 * y[1] - y[0]];
+        let s = integrate(&mut rhs, [1.0, 0.0], 1e-3, TOL);
+        assert!(s.stats.rejected >= 1, "{:?}", s.stats);
+        // The slow mode: x' ≈ −x/1e6.
+        assert!((s.y[0] - (-1e-9f64).exp()).abs() < 1e-9, "{}", s.y[0]);
     }
 }
