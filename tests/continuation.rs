@@ -486,4 +486,24 @@ fn a_continuations_estimate_follows_the_period_over_the_range() {
     assert!(slow > 50.0 * near && slow > 20.0, "{slow} against {near}");
     let doubled = Problem::new("paper-fig3", &[], "params.omega", 2).unwrap();
     assert!(doubled.estimate_seconds(1.7, 1e-4, 0) > 1.9 * slow);
+    // And with the stiffness: a branch to v = 1e6 keeps its period but
+    // steps at 1e-5 τ out there (it was priced as at v = 1.4, ~1 s).
+    let v = Problem::new("paper-fig3", &[], "params.v", 1).unwrap();
+    let stiff = v.estimate_seconds(1.4, 1e6, 300);
+    assert!(stiff > 600.0 && stiff > 1000.0 * v.estimate_seconds(1.4, 1.5, 300), "{stiff}");
+}
+
+/// One stiff run is priced at its stable step: 10 periods of `paper-fig3`
+/// at v = 1e6 take 8.3 s here (5.78e6 steps: `capsim run paper-fig3 --set
+/// params.v=1e6 --set run.duration_periods=10`), at v = 0.8 a millisecond.
+#[test]
+fn a_stiff_runs_estimate_counts_its_stable_steps() {
+    let m = |v: &str| {
+        let sets = [format!("params.v={v}"), "run.duration_periods=10".to_string()];
+        capsim::scene::load("paper-fig3", &sets).unwrap()
+    };
+    let ode = capsim::engine::Engine::Ode;
+    let stiff = capsim::plan::study_seconds(&m("1e6"), ode, 1, 1);
+    assert!((8.3 / 2.0..8.3 * 2.0).contains(&stiff), "{stiff}");
+    assert!(capsim::plan::study_seconds(&m("0.8"), ode, 1, 1) < 0.01);
 }

@@ -786,9 +786,9 @@ fn continue_branch<'py>(
     pr.check_start(from, transient).map_err(|e| study_error(py, &StudyError::from(e)))?;
     pr.check_end(to).map_err(|e| study_error(py, &StudyError::from(e)))?;
     let settings = Settings { transient, ..Settings::for_range(from, to) };
-    let cancel = AtomicBool::new(false);
+    // The problem's own flag: every integration in it (Newton's too) stops.
     let (branch, interrupt) =
-        interruptible(py, &cancel, || pr.continue_branch_until(from, to, &settings, &cancel))?;
+        interruptible(py, pr.cancel_flag(), || pr.continue_branch(from, to, &settings))?;
     if let Some(e) = interrupt {
         return Err(e);
     }

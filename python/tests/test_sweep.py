@@ -146,3 +146,13 @@ def test_a_range_with_equal_ends_and_many_steps_is_refused():
     # It computed one point three times (the CLI refuses it too).
     with pytest.raises(capsim.InputError, match="the ends are equal"):
         capsim.sweep("paper-fig3", param="params.rho", range=(1.0, 1.0), steps=3)
+
+
+def test_ctrl_c_interrupts_a_continuations_first_newton_solve():
+    """SIGINT inside the first Newton solve at ode.max_step = 1e-6 (minutes
+    for one orbit with its variational equations): it stops at the
+    integrator's next step (it went on for minutes: only the transient and
+    the branch points looked at the flag)."""
+    call = ('capsim.continue_("paper-fig3", "params.rho", 0.77, 0.80, transient=0, '
+            'set={"ode.max_step": 1e-6})')
+    assert seconds_to_interrupt(call, 1.0) < 3.0

@@ -179,6 +179,11 @@ pub struct Problem {
     pub atol: f64,
     /// Relative step of the central difference ∂Pⁿ/∂p.
     pub dp_step: f64,
+    /// Set (Python's Ctrl-C) to stop every integration of this problem at
+    /// its next step: Newton's solves and the events' as well as the
+    /// transient (a first solve at a small `ode.max_step` ignored it for
+    /// minutes). Clones share it.
+    cancel: std::sync::Arc<std::sync::atomic::AtomicBool>,
 }
 
 impl Problem {
@@ -198,6 +203,7 @@ impl Problem {
             rtol: 1e-12,
             atol: 1e-14,
             dp_step: 1e-6,
+            cancel: Default::default(),
         };
         compile_source(&pr.source, &pr.sets)?;
         Ok(pr)
@@ -215,17 +221,8 @@ impl Problem {
 
     /// The section state after `periods` forcing periods from the scene's
     /// initial state at p (the attractor when `periods` is long enough).
+    /// Stopped by [`Problem::cancel_flag`].
     pub fn attractor(&self, p: f64, periods: usize) -> Result<[f64; 3], ContError> {
-        self.attractor_until(p, periods, &std::sync::atomic::AtomicBool::new(false))
-    }
-
-    /// [`Problem::attractor`], stopped once `cancel` is set.
-    pub fn attractor_until(
-        &self,
-        p: f64,
-        periods: usize,
-        cancel: &std::sync::atomic::AtomicBool,
-    ) -> Result<[f64; 3], ContError> {
         let m = self.model_at(p)?;
         let ini = m.initial();
         let z0 = [ini.theta, ini.theta_d, ini.x_d];
@@ -234,13 +231,20 @@ impl Problem {
         }
         check_length(&m, p, periods)?;
         let flow = flow::Flow::new(&m, self.rtol, self.atol).ok_or(ContError::NoPeriod)?;
-        let image = flow.map_until(z0, periods, false, cancel);
+        let image = flow.map_until(z0, periods, false, &self.cancel);
         Ok(image.map_err(|source| ContError::Flow { value: p, source })?.z)
+    }
+
+    /// The flag that stops this problem's work (Python sets it on Ctrl-C):
+    /// every integration ends at its next step with `FlowError::Cancelled`,
+    /// and [`Problem::continue_branch`] returns the branch so far.
+    pub fn cancel_flag(&self) -> &std::sync::atomic::AtomicBool {
+        &self.cancel
     }
 }
 
 /// Branch points a continuation over a range typically makes, and forcing
-/// periods of integration each costs (at `plan::ODE_TAU_PER_S`): shooting's
+/// periods of integration each costs (at `plan::ode_seconds`' pace): shooting's
 /// corrector solves with the variational equations, the multipliers and
 /// the located events. Measured on `paper-fig3`: 143 points at ~86
 /// periods each (params.rho 0.5 → 1.0, 0.46 s), 69 at ~38 (params.omega
@@ -256,17 +260,22 @@ impl Problem {
     /// Estimated seconds of solving a branch from `from` to `to` after
     /// `transient` periods at `from`: the typical branch's points spread
     /// evenly over the range, each at its own period (which grows as 1/ω:
-    /// a branch down to ω = 1e-6 takes hours). Within [`ESTIMATE_FACTOR`].
+    /// a branch down to ω = 1e-6 takes hours), at its own pace
+    /// (`plan::ode_seconds`: a stiff point, `params.v = 1e6`, steps at its
+    /// stability limit). Within [`ESTIMATE_FACTOR`] where the period sets
+    /// the pace.
     pub fn estimate_seconds(&self, from: f64, to: f64, transient: usize) -> f64 {
-        let period_tau = |p: f64| self.model_at(p).ok().and_then(|m| m.period_tau()).unwrap_or(0.0);
+        let seconds = |p: f64, periods: f64| match self.model_at(p) {
+            Ok(m) => m.period_tau().map_or(0.0, |t| crate::plan::ode_seconds(&m, periods * t)),
+            Err(_) => 0.0,
+        };
         let n = 101;
-        let branch: f64 =
-            (0..n).map(|j| period_tau(from + (to - from) * j as f64 / (n - 1) as f64)).sum::<f64>()
-                * TYPICAL_POINTS
-                / n as f64
-                * PERIODS_PER_POINT
-                * self.period as f64;
-        (transient as f64 * period_tau(from) + branch) / crate::plan::ODE_TAU_PER_S
+        let per_point = TYPICAL_POINTS * PERIODS_PER_POINT * self.period as f64;
+        let branch: f64 = (0..n)
+            .map(|j| seconds(from + (to - from) * j as f64 / (n - 1) as f64, per_point))
+            .sum::<f64>()
+            / n as f64;
+        seconds(from, transient as f64) + branch
     }
 
     /// Before any work: the transient and one orbit at the start value `p`
@@ -484,40 +493,21 @@ impl Problem {
     /// The first point: Newton at p = `from` from the attractor reached after
     /// the transient, its tangent pointing towards `to`.
     pub fn start(&self, from: f64, to: f64, s: &Settings) -> Result<Point, ContError> {
-        self.start_until(from, to, s, &std::sync::atomic::AtomicBool::new(false))
-    }
-
-    /// [`Problem::start`], its transient stopped once `cancel` is set.
-    fn start_until(
-        &self,
-        from: f64,
-        to: f64,
-        s: &Settings,
-        cancel: &std::sync::atomic::AtomicBool,
-    ) -> Result<Point, ContError> {
-        let z0 = self.attractor_until(from, s.transient, cancel)?;
+        let z0 = self.attractor(from, s.transient)?;
         let (z, _) = self.newton(z0, from)?;
         let dir = if to >= from { 1.0 } else { -1.0 };
         self.correct([z[0], z[1], z[2], from], &[0.0, 0.0, 0.0, dir])
     }
 
     /// Continue from `from` to `to` (the branch may turn at folds; it ends
-    /// where it leaves the range, or at `to` exactly).
+    /// where it leaves the range, or at `to` exactly). Once
+    /// [`Problem::cancel_flag`] is set (Python's Ctrl-C) it ends at the next
+    /// branch point with the branch so far, `stopped` saying so, or with the
+    /// integration's `Cancelled` if that comes first.
     pub fn continue_branch(&self, from: f64, to: f64, s: &Settings) -> Result<Branch, ContError> {
-        self.continue_branch_until(from, to, s, &std::sync::atomic::AtomicBool::new(false))
-    }
-
-    /// [`Problem::continue_branch`], ending at the next branch point once
-    /// `cancel` is set (Python's Ctrl-C): the branch so far, `stopped` says so.
-    pub fn continue_branch_until(
-        &self,
-        from: f64,
-        to: f64,
-        s: &Settings,
-        cancel: &std::sync::atomic::AtomicBool,
-    ) -> Result<Branch, ContError> {
+        let cancel = self.cancel_flag();
         let (lo, hi) = (from.min(to), from.max(to));
-        let mut cur = self.start_until(from, to, s, cancel)?;
+        let mut cur = self.start(from, to, s)?;
         let mut points = vec![self.branch_point(&cur, None)?];
         let mut events = vec![];
         let mut ds = s.ds_max / 4.0;

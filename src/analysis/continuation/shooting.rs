@@ -24,7 +24,8 @@ impl Problem {
         let model = self.model_at(p)?;
         super::check_length(&model, p, self.period)?;
         let flow = Flow::new(&model, self.rtol, self.atol).ok_or(ContError::NoPeriod)?;
-        flow.map(z, self.period, var).map_err(|source| ContError::Flow { value: p, source })
+        let image = flow.map_until(z, self.period, var, self.cancel_flag());
+        image.map_err(|source| ContError::Flow { value: p, source })
     }
 
     /// The map, residual and parameter derivative at (z, p).
