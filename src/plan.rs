@@ -143,7 +143,7 @@ pub fn check_cost(model: &Model, engine: Engine) -> Result<(), StudyError> {
     let stable = tau * rate / crate::ode::STABLE_STEP_RATE;
     if stable > MAX_ODE_STEPS {
         return Err(input(format!(
-            "the dynamics' fastest rate at the start is {rate:.3e} per τ (a stiff scene), so a stable step is at most {:.3e} τ and {tau:.3e} τ need at least {stable:.3e} steps (about {}); the limit is {MAX_ODE_STEPS:e}: shorten the run, or lower the damping or gain that makes the scene stiff{}",
+            "the dynamics' fastest rate at the start is {rate:.3e} per τ (a stiff scene), so a stable step is at most {:.3e} τ and {tau:.3e} τ need at least {stable:.3e} steps (about {}); the limit is {MAX_ODE_STEPS:e}: shorten the run, or lower what makes the scene stiff (a large damping, gain or starting speed){}",
             crate::ode::STABLE_STEP_RATE / rate,
             hours(stable / ODE_STEPS_PER_S),
             model.overflow_cause()

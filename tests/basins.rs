@@ -61,6 +61,8 @@ fn basins_cli_validates_and_writes() {
         ["--grid", "theta=0:1:4", "--grid", "theta_dot_rad_s=0:1:3"],
         ["--grid", "theta_rad=0:1:0", "--grid", "theta_dot_rad_s=0:1:3"],
         ["--grid", "theta_rad=0:1:2", "--grid", "theta_rad=0:1:3"],
+        // Two doubles apart: five cells held two values.
+        ["--grid", "theta_rad=1:1.0000000000000002:5", "--grid", "theta_dot_rad_s=0:1:3"],
     ] {
         let mut a = vec!["basins", "paper-fig3", "--out", o];
         a.extend(bad);

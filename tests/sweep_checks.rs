@@ -10,6 +10,17 @@ const BIN: &str = env!("CARGO_BIN_EXE_capsim");
 const BAD: &[(&[&str], &[&str])] = &[
     // Equal ends computed one point eight times.
     (&["--range", "1:1"], &["--range 1:1 with --steps 8: the ends are equal", "--steps 1"]),
+    // Ends a few doubles apart: 8 points held 2 values, each computed 4 times.
+    (
+        &["--range", "1:1.0000000000000002"],
+        &["--range 1:1.0000000000000002 with --steps 8: only 2 different numbers", "--steps 2"],
+    ),
+    // A sweep sets each point's run: run.* and [sweep] keys changed nothing.
+    (&["--param", "run.duration_periods"], &["--param run.duration_periods:", "[run] keys"]),
+    (
+        &["--param2", "sweep.steps", "--range2", "1:2", "--steps2", "2"],
+        &["--param2 sweep.steps:", "[sweep] keys change nothing"],
+    ),
     (&["--threads", "5000"], &["--threads 5000", "1024"]),
     (&["--threads", "100000"], &["--threads 100000", "1024"]),
     (&["--threads", "-1"], &["--threads -1", "0 (all cores) to 1024"]),

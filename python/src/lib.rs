@@ -118,15 +118,24 @@ fn number(py: Python<'_>, name: &str, v: &Bound<'_, PyAny>) -> PyResult<f64> {
 
 /// A pair `(a, b)` of numbers given as `name` (a tuple or list of two).
 fn pair(py: Python<'_>, name: &str, v: &Bound<'_, PyAny>) -> PyResult<(f64, f64)> {
-    let items: Option<Vec<Bound<'_, PyAny>>> =
-        if v.is_instance_of::<pyo3::types::PyString>() { None } else { v.extract().ok() };
-    match items.as_deref() {
+    match items(v).as_deref() {
         Some([a, b]) => Ok((number(py, name, a)?, number(py, name, b)?)),
         _ => Err(input_error(
             py,
             format!("{name} = {}: must be a pair (FROM, TO) of numbers", shown(v)),
         )),
     }
+}
+
+/// The items of a sequence given for a pair: not of text or bytes, which
+/// are sequences too (`range=b"01"` swept ρ over 48 and 49, its bytes).
+fn items<'py>(v: &Bound<'py, PyAny>) -> Option<Vec<Bound<'py, PyAny>>> {
+    use pyo3::types::{PyByteArray, PyBytes, PyMemoryView, PyString};
+    let text_or_bytes = v.is_instance_of::<PyString>()
+        || v.is_instance_of::<PyBytes>()
+        || v.is_instance_of::<PyByteArray>()
+        || v.is_instance_of::<PyMemoryView>();
+    if text_or_bytes { None } else { v.extract().ok() }
 }
 
 /// How often a sweep looks for Ctrl-C (Python's signal handlers), seconds.
@@ -638,21 +647,18 @@ fn run_sweep<'py>(
     let threads = whole(py, "threads", &threads, 0, MAX_THREADS)?;
     let shard = match shard {
         None => None,
-        Some(t) => {
-            let items: Option<Vec<Bound<'py, PyAny>>> = t.extract().ok();
-            match items.as_deref() {
-                Some([i, n]) => Some((
-                    whole(py, "shard's I", i, 0, usize::MAX >> 1)?,
-                    whole(py, "shard's N", n, 1, usize::MAX >> 1)?,
-                )),
-                _ => {
-                    return Err(input_error(
-                        py,
-                        format!("shard = {}: must be a pair (I, N) of whole numbers", shown(&t)),
-                    ));
-                }
+        Some(t) => match items(&t).as_deref() {
+            Some([i, n]) => Some((
+                whole(py, "shard's I", i, 0, usize::MAX >> 1)?,
+                whole(py, "shard's N", n, 1, usize::MAX >> 1)?,
+            )),
+            _ => {
+                return Err(input_error(
+                    py,
+                    format!("shard = {}: must be a pair (I, N) of whole numbers", shown(&t)),
+                ));
             }
-        }
+        },
     };
     let base = load_model(py, scene, &sets)?;
     let defaults = base.sweep();
@@ -667,6 +673,7 @@ fn run_sweep<'py>(
             format!("param = {param:?}: give the swept key as SECTION.KEY, e.g. \"params.rho\""),
         ));
     }
+    sweep::check_param(&param).map_err(|m| input_error(py, format!("param = {m}")))?;
     // The sweep sets it at every point: an override of it would be lost (as
     // `capsim sweep` refuses it).
     if let Some(s) = capsim::scene::Override::first_setting(&sets, &param) {
@@ -687,15 +694,19 @@ fn run_sweep<'py>(
     let steps = steps
         .or(defaults.map(|d| d.steps))
         .ok_or_else(|| input_error(py, "give steps= (the scene has no [sweep] table)".into()))?;
-    // Equal ends would compute one point `steps` times (as the CLI refuses).
-    if from == to && steps > 1 {
-        return Err(input_error(
-            py,
-            format!(
-                "range = ({from}, {to}) with steps = {steps}: the ends are equal, so every point \
-                 is the same; give two different ends, or steps=1"
+    // Equal ends, or ends closer than `steps` doubles, would compute points
+    // again (as the CLI refuses).
+    if let Some(distinct) = sweep::repeated_values(from, to, steps) {
+        let why = match from == to {
+            true => "the ends are equal, so every point is the same; give two different ends, \
+                     or steps=1"
+                .to_string(),
+            false => format!(
+                "only {distinct} different numbers lie on that range, so points repeat; give a \
+                 wider range, or steps={distinct}"
             ),
-        ));
+        };
+        return Err(input_error(py, format!("range = ({from}, {to}) with steps = {steps}: {why}")));
     }
     let indices = match shard {
         Some((i, n)) => sweep::shard_range(i, n, steps).ok_or_else(|| {

@@ -146,6 +146,24 @@ def test_a_range_with_equal_ends_and_many_steps_is_refused():
     # It computed one point three times (the CLI refuses it too).
     with pytest.raises(capsim.InputError, match="the ends are equal"):
         capsim.sweep("paper-fig3", param="params.rho", range=(1.0, 1.0), steps=3)
+    # Or a few doubles apart: 1000 points held 2 values.
+    with pytest.raises(capsim.InputError, match="only 2 different numbers lie on that range"):
+        capsim.sweep("paper-fig3", param="params.rho", range=(1.0, 1.0 + 2**-52), steps=1000)
+
+
+def test_bytes_are_not_a_pair_and_run_keys_are_not_swept():
+    import pytest
+
+    # b"01" was swept as rho = 48, 49 (its bytes); shard=b"\x01\x02" as (1, 2).
+    for rng in [b"01", bytearray(b"\x00\x05"), memoryview(b"01"), "01"]:
+        with pytest.raises(capsim.InputError, match="must be a pair \\(FROM, TO\\)"):
+            capsim.sweep("paper-fig3", param="params.rho", range=rng, steps=2)
+    with pytest.raises(capsim.InputError, match="must be a pair \\(I, N\\)"):
+        capsim.sweep("paper-fig3", param="params.rho", range=(0.5, 1), steps=2, shard=b"\x01\x02")
+    # A sweep sets each point's run: a sweep over run.duration_periods gave
+    # the same row at every value.
+    with pytest.raises(capsim.InputError, match="\\[run\\] keys change nothing"):
+        capsim.sweep("paper-fig3", param="run.duration_periods", range=(5, 10), steps=2)
 
 
 def test_ctrl_c_interrupts_a_continuations_first_newton_solve():

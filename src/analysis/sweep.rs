@@ -255,6 +255,37 @@ pub fn linspace(a: f64, b: f64, n: usize) -> Vec<f64> {
     }
 }
 
+/// A swept key's section must change what a point computes: a sweep sets
+/// each point's run itself (its transient and recorded periods), so `run.*`
+/// keys, and the `[sweep]` defaults, change nothing (a sweep over
+/// run.duration_periods gave the same row at every value). `key` is
+/// SECTION.KEY, checked as such by the caller.
+pub fn check_param(key: &str) -> Result<(), String> {
+    match key.trim().split('.').next().map(str::trim) {
+        Some(section @ ("run" | "sweep")) => Err(format!(
+            "{}: a sweep sets each point's run itself (its transient and recorded periods), so \
+             [{section}] keys change nothing; sweep a key of [params], [initial], [ode], \
+             [engine] or [control]",
+            key.trim()
+        )),
+        _ => Ok(()),
+    }
+}
+
+/// When [`linspace`]`(a, b, n)` repeats a value (the ends equal, or fewer
+/// doubles between them than points: `1:1.0000000000000002` in 1000
+/// steps), the number of distinct values it holds; None when all differ.
+/// A sweep refuses such a range: it would compute points again.
+pub fn repeated_values(a: f64, b: f64, n: usize) -> Option<usize> {
+    let v = linspace(a, b, n);
+    if v.windows(2).all(|w| w[0] != w[1]) {
+        return None;
+    }
+    let mut distinct = v;
+    distinct.dedup();
+    Some(distinct.len())
+}
+
 /// One computed point of a sweep or map.
 #[derive(Debug, Clone, Serialize)]
 pub struct SweepPoint {

@@ -68,6 +68,12 @@ fn parse_grid(s: &str) -> Result<(usize, Axis), CliError> {
     if n > 1 && b <= a {
         return Err(usage("TO must be greater than FROM"));
     }
+    // The cells are spaced as a sweep's points (`Axis::at`, `linspace`).
+    if let Some(distinct) = capsim::analysis::sweep::repeated_values(a, b, n) {
+        return Err(usage(&format!(
+            "only {distinct} different numbers lie between FROM and TO, so cells repeat; give a wider range, or N = {distinct}"
+        )));
+    }
     Ok((k, Axis { from: a, to: b, n }))
 }
 

@@ -126,17 +126,20 @@ fn axis(
             check::count(flag.1, &n.to_string(), 1, check::MAX_STEPS)?
         }
     };
-    // Equal ends would compute one point n times.
-    if r.0 == r.1 && n > 1 {
-        return Err(CliError::usage(format!(
-            "{} {}:{} with {} {n}: the ends are equal, so every point is the same; give two \
-             different ends, or {} 1",
-            flag.0,
-            capsim::error::num(r.0),
-            capsim::error::num(r.1),
-            flag.1,
-            flag.1
-        )));
+    // Equal ends, or ends closer than n doubles, would compute points again.
+    if let Some(distinct) = capsim::analysis::sweep::repeated_values(r.0, r.1, n) {
+        let (from, to) = (capsim::error::num(r.0), capsim::error::num(r.1));
+        let why = match r.0 == r.1 {
+            true => format!(
+                "the ends are equal, so every point is the same; give two different ends, or {} 1",
+                flag.1
+            ),
+            false => format!(
+                "only {distinct} different numbers lie on that range, so points repeat; give a wider range, or {} {distinct}",
+                flag.1
+            ),
+        };
+        return Err(CliError::usage(format!("{} {from}:{to} with {} {n}: {why}", flag.0, flag.1)));
     }
     Ok((r, n))
 }
@@ -160,6 +163,8 @@ fn plan(a: &SweepArgs, scene: &str) -> Result<Plan, CliError> {
                 "{flag} {key:?}: give the swept key as SECTION.KEY, e.g. params.rho"
             )));
         }
+        capsim::analysis::sweep::check_param(key)
+            .map_err(|m| CliError::usage(format!("{flag} {m}")))?;
         // The sweep sets it at every point: an override would be lost.
         if let Some(s) = capsim::scene::Override::first_setting(&a.set, key) {
             return Err(CliError::usage(format!(
