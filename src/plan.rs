@@ -139,6 +139,22 @@ pub fn check_cost(model: &Model, engine: Engine) -> Result<(), StudyError> {
             q(max_step)
         )));
     }
+    let periods = model.period_tau().map_or(0.0, |t| tau / t);
+    let resolved = periods * crate::ode::MIN_STEPS_PER_PERIOD;
+    if resolved > MAX_ODE_STEPS {
+        let shorter = match model.input() {
+            crate::control::Input::Harmonic => {
+                "lower params.omega (params.Omega_rad_s in an SI scene)"
+            }
+            crate::control::Input::Tracking(_) => "lengthen control.t_s (t7 is the period)",
+        };
+        return Err(input(format!(
+            "{:.6e} s of robot time holds {periods:.3e} forcing periods, each at least {} steps of the integrator: {resolved:.3e} steps (about {}); the limit is {MAX_ODE_STEPS:e}: shorten the run, or {shorter}",
+            model.duration_s(),
+            crate::ode::MIN_STEPS_PER_PERIOD,
+            hours(resolved / ODE_STEPS_PER_S)
+        )));
+    }
     let rate = crate::ode::fastest_rate(model);
     let stable = tau * rate / crate::ode::STABLE_STEP_RATE;
     if stable > MAX_ODE_STEPS {
@@ -153,9 +169,10 @@ pub fn check_cost(model: &Model, engine: Engine) -> Result<(), StudyError> {
 }
 
 /// Estimated seconds of one ODE integration of `model` over `tau`: at the
-/// slowest of three paces, the dynamics' ([`ODE_TAU_PER_S`]), the steps a
-/// small `ode.max_step` forces, and those a stiff scene's stability needs
-/// (`ode::fastest_rate`: `params.v = 1e6` runs 10 periods in 8 s, not 0.4 ms).
+/// slowest of four paces, the dynamics' ([`ODE_TAU_PER_S`]), the steps a
+/// small `ode.max_step` forces, those a stiff scene's stability needs
+/// (`ode::fastest_rate`: `params.v = 1e6` runs 10 periods in 8 s, not 0.4 ms)
+/// and those a fast forcing needs (`ode::MIN_STEPS_PER_PERIOD` a period).
 pub fn ode_seconds(model: &Model, tau: f64) -> f64 {
     ode_pace(model, tau).0
 }
@@ -165,9 +182,16 @@ fn ode_pace(model: &Model, tau: f64) -> (f64, String) {
     let forced = tau / model.ode().max_step;
     let rate = crate::ode::fastest_rate(model);
     let stable = tau * rate / crate::ode::STABLE_STEP_RATE;
-    let (by_tau, by_steps) = (tau / ODE_TAU_PER_S, forced.max(stable) / ODE_STEPS_PER_S);
+    let periods = model.period_tau().map_or(0.0, |t| tau / t);
+    let resolved = periods * crate::ode::MIN_STEPS_PER_PERIOD;
+    let steps = forced.max(stable).max(resolved);
+    let (by_tau, by_steps) = (tau / ODE_TAU_PER_S, steps / ODE_STEPS_PER_S);
     let text = if by_tau >= by_steps {
         format!("{tau:.3e} τ of ODE integration at ~{ODE_TAU_PER_S:e} τ/s")
+    } else if resolved >= steps {
+        format!(
+            "{resolved:.3e} steps of ODE integration at ~{ODE_STEPS_PER_S:e}/s ({periods:.3e} forcing periods)"
+        )
     } else if stable >= forced {
         format!(
             "{stable:.3e} steps of ODE integration at ~{ODE_STEPS_PER_S:e}/s (a stiff scene: its fastest rate is {rate:.3e} per τ)"

@@ -566,3 +566,15 @@ fn a_stiff_run_steps_through_or_is_refused_before_the_work() {
     assert!(err.contains("v = 1000000000, from params.v"), "{err}");
     let _ = std::fs::remove_dir_all(&out);
 }
+
+/// A forcing too fast for the run's length is refused before the work: the
+/// integrator takes at least 7 steps a period (half a second at ω = 1e12 ran
+/// until stopped: its 3 τ were within every limit).
+#[test]
+fn a_run_of_too_many_forcing_periods_is_refused() {
+    let args = ["run", "paper-fig6-rho0.9", "--set", "params.omega=1e12"];
+    let (code, err) = capsim(&[&args[..], &["--set", "run.duration_s=0.5"]].concat());
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("holds 4.551e11 forcing periods, each at least 7 steps"), "{err}");
+    assert!(err.contains("lower params.omega"), "{err}");
+}

@@ -8,6 +8,6 @@ pub mod stick_slip;
 
 pub use run::{run, run_on_grid};
 pub use stick_slip::{
-    Outcome, OutputGrid, Point, RunInfo, STABLE_STEP_RATE, Switch, fastest_rate, simulate,
-    simulate_unscreened, simulate_until,
+    MIN_STEPS_PER_PERIOD, Outcome, OutputGrid, Point, RunInfo, STABLE_STEP_RATE, Switch,
+    fastest_rate, simulate, simulate_unscreened, simulate_until,
 };

@@ -510,6 +510,12 @@ pub fn drive(
 /// 5.78e6 steps over 36.96 τ at |λ| = 1.06e6, h·|λ| = 6.8).
 pub const STABLE_STEP_RATE: f64 = 6.8;
 
+/// Fewest steps DOP853 takes a forcing period where the forcing is fast
+/// (`capsim run paper-fig3 --set params.omega=1e4 --set
+/// run.duration_periods=1000`: 7.46 a period; 9.2 at 1e3, 12.9 at 1e2):
+/// `params.omega = 1e12` over half a second is 3e12 steps, not 3 τ.
+pub const MIN_STEPS_PER_PERIOD: f64 = 7.0;
+
 /// The fastest rate of the dynamics at the initial state (1/τ): the largest
 /// |eigenvalue| of the Jacobian of (θ, θ', X, X')' over the three modes, by
 /// central differences. An explicit integrator cannot step longer than about
