@@ -609,3 +609,20 @@ fn a_report_to_dev_stdout_appends_and_an_interrupt_removes_made_directories() {
     assert!(!nest.exists(), "left {}", nest.display());
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// A directory named like a built-in scene (a run's `--out paper-fig3`)
+/// does not hide that scene: it is never a scene file (it was refused as
+/// "is a directory").
+#[test]
+fn a_directory_named_like_a_built_in_scene_does_not_hide_it() {
+    let dir = tmp("shadow");
+    std::fs::create_dir_all(dir.join("paper-fig3")).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_capsim"))
+        .args(["run", "paper-fig3", "-q", "--set", "run.duration_periods=2", "--out", "o"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(dir.join("o/ode/trace.csv").is_file());
+    let _ = std::fs::remove_dir_all(&dir);
+}

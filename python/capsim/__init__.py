@@ -192,13 +192,15 @@ class Scene:
 
     __slots__ = ("_source", "_sets", "_params")
 
-    def __init__(self, source: str, sets: List[str], params: Dict[str, Any]):
-        # Made by load(), which has checked all three; a Scene is then read-only
-        # (set fields by hand skipped load's checks, and an edited params dict
-        # looked as if it changed the model, which is read from source again).
-        self._source = _source(source, "source")
-        self._sets = _sets(list(sets))
-        self._params = json.dumps(params)
+    def __init__(self, name_or_path: Union[str, "os.PathLike[str]", "Scene"], set: SetArg = None):
+        """Load and check a scene, as :func:`load` does (raises
+        :class:`SceneError`). What it holds comes from that load alone: a
+        constructor that took its fields skipped load's checks
+        (``Scene("nope", [], {})`` was accepted)."""
+        source, sets = _source_and_sets(name_or_path, set)
+        self._source = source
+        self._sets = sets
+        self._params = _capsim.load_scene(source, sets)
 
     @property
     def source(self) -> str:
@@ -253,8 +255,7 @@ def load(name_or_path: Union[str, "os.PathLike[str]", "Scene"], set: SetArg = No
     Raises :class:`SceneError` with the CLI's message (and ``file``,
     ``line``, ``column``, ``key``, ``arg`` where known).
     """
-    source, sets = _source_and_sets(name_or_path, set)
-    return Scene(source, sets, json.loads(_capsim.load_scene(source, sets)))
+    return Scene(name_or_path, set)
 
 
 class Run:

@@ -338,6 +338,18 @@ def test_a_scene_is_read_only_so_it_cannot_skip_loads_checks():
     assert capsim.run(s).summary == capsim.run("paper-fig3", set="params.rho=0.9").summary
 
 
+def test_a_scene_is_made_by_loading_it_only():
+    # The constructor took its fields: Scene("paper-fig3", ["params.rho=5"],
+    # {"dimensionless": {"rho": 0.1}}) said rho = 0.1, Scene("nope", [], {}) was accepted.
+    with pytest.raises(TypeError):
+        capsim.Scene("paper-fig3", ["params.rho=5"], {"dimensionless": {"rho": 0.1}})
+    with pytest.raises(capsim.SceneError, match="unknown scene `nope`"):
+        capsim.Scene("nope")
+    s = capsim.Scene("paper-fig3", set={"params.rho": 5})
+    assert s.params["dimensionless"]["rho"] == 5
+    assert s.params == capsim.load("paper-fig3", set={"params.rho": 5}).params
+
+
 def test_continue_and_validate_take_a_scene_as_run_and_sweep_do():
     scene = capsim.load("paper-fig3", set={"params.mu": 0.3})
     branch = capsim.continue_(scene, "params.rho", 0.9, 0.95, transient=50)

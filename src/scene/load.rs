@@ -40,6 +40,13 @@ pub const MAX_SCENE_BYTES: u64 = 1 << 20;
 /// A file path if it exists, else a built-in scene name.
 pub fn resolve(name_or_path: &str) -> Result<Source, SceneError> {
     let path = Path::new(name_or_path);
+    // A directory is never a scene file, so it does not hide the built-in
+    // scene of its name (`--out paper-fig3`, then `capsim run paper-fig3`).
+    if path.is_dir()
+        && let Some(text) = catalog::find(name_or_path)
+    {
+        return Ok(Source { origin: format!("scenes/{name_or_path}.toml"), text: text.to_string() });
+    }
     if path.is_dir() {
         return Err(SceneError::Io {
             path: path.to_path_buf(),
