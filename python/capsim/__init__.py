@@ -34,7 +34,9 @@ next branch point (in its transient, at the next step).
 
 from __future__ import annotations
 
+import decimal
 import json
+import numbers
 import os
 from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
@@ -72,6 +74,12 @@ MODES: Tuple[str, str, str] = ("slip-", "stick", "slip+")
 _MODE_ARRAY = np.array(MODES)
 
 SetArg = Union[None, Mapping[str, Any], Sequence[str]]
+
+
+def _shown(v: Any) -> str:
+    """`v` as a message quotes it: its repr, cut at 40 characters."""
+    shown = repr(v)
+    return shown if len(shown) <= 40 else shown[:40] + "…"
 
 
 def _fmt_value(v: Any, key: str = "", depth: int = 0) -> str:
@@ -119,7 +127,15 @@ def _fmt_value(v: Any, key: str = "", depth: int = 0) -> str:
             return repr(float(v))
         except OverflowError:
             return "inf" if v > 0 else "-inf"
-    return str(v)
+    if isinstance(v, str):
+        return v
+    if isinstance(v, (numbers.Real, decimal.Decimal)):
+        # Decimal, Fraction: their value, not their text (Fraction is "3/2").
+        return repr(float(v))
+    # bytes, complex, other objects went in as their str(): "b'1.5'", "(1+2j)".
+    raise TypeError(
+        f"set[{key!r}] = {_shown(v)}: give a number, a bool, a str or a list of them"
+    )
 
 
 def _text(value: Any, what: str, valid: str) -> str:
@@ -157,13 +173,16 @@ def _sets(set: SetArg) -> List[str]:
     if isinstance(set, str):
         return [_utf8(set, "set")]
     if isinstance(set, Mapping):
+        for k in set:
+            # A key 1 or ("params", "rho") went in as its text (`1` "is not a
+            # key but a table").
+            if not isinstance(k, str):
+                raise TypeError(f"set key {_shown(k)}: must be a str \"section.key\"")
         return [_utf8(f"{k}={_fmt_value(v, k)}", "set") for k, v in set.items()]
     if isinstance(set, (list, tuple)) and all(isinstance(s, str) for s in set):
         return [_utf8(s, "set") for s in set]
-    shown = repr(set)
-    shown = shown if len(shown) <= 40 else shown[:40] + "…"
     raise InputError(
-        f"set = {shown}: must be a dict {{\"section.key\": value}}, a \"section.key=value\" "
+        f"set = {_shown(set)}: must be a dict {{\"section.key\": value}}, a \"section.key=value\" "
         "string or a list of them"
     )
 

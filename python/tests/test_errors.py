@@ -408,3 +408,20 @@ def test_set_values_that_are_no_scene_value_are_type_errors_naming_the_key():
         with pytest.raises(TypeError) as e:
             capsim.load("paper-fig6-rho0.9", set={key: v})
         assert f"set[{key!r}]" in str(e.value) and needle in str(e.value)
+
+
+def test_set_keys_are_text_and_values_numbers_bools_text_or_lists():
+    # A key 1 was looked up as the table `1`; bytes went in as "b'1.5'",
+    # complex as "(1+2j)".
+    for bad in [{1: 2}, {None: 1}, {("params", "rho"): 1}]:
+        with pytest.raises(TypeError, match='must be a str "section.key"'):
+            capsim.load("paper-fig3", set=bad)
+    for value in [b"1.5", 1 + 2j, object()]:
+        with pytest.raises(TypeError, match="give a number, a bool, a str or a list"):
+            capsim.load("paper-fig3", set={"params.rho": value})
+    from decimal import Decimal
+    from fractions import Fraction
+
+    for value in [Decimal("1.5"), Fraction(3, 2)]:
+        s = capsim.load("paper-fig3", set={"params.rho": value})
+        assert s.params["dimensionless"]["rho"] == 1.5
