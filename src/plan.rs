@@ -333,6 +333,18 @@ pub fn plan(model: &Model, engines: &[Engine], out: &Path) -> Result<RunPlan, St
             size_text(free as f64)
         ))));
     }
+    let warnings = run_note(model, engines).into_iter().collect();
+    Ok(RunPlan { rows, bytes, seconds, warnings })
+}
+
+/// The note a run of `model` on `engines` prints before it starts (the CLI
+/// on stderr, Python as a `CostWarning`), if it is estimated to take longer
+/// than [`WARN_SECONDS`]: the estimate and what sets its pace.
+pub fn run_note(model: &Model, engines: &[Engine]) -> Option<String> {
+    let seconds: f64 = engines.iter().map(|&e| study_seconds(model, e, 1, 1)).sum();
+    if seconds <= WARN_SECONDS {
+        return None;
+    }
     let what = match engines {
         [Engine::Rapier] => format!(
             "{:.3e} rigid-body step-iterations at ~{RIGID_STEPS_PER_S:e}/s",
@@ -344,8 +356,7 @@ pub fn plan(model: &Model, engines: &[Engine], out: &Path) -> Result<RunPlan, St
             if engines.contains(&Engine::Rapier) { ", and the rigid-body steps" } else { "" }
         ),
     };
-    let warnings = study_note(seconds, &what).into_iter().collect();
-    Ok(RunPlan { rows, bytes, seconds, warnings })
+    study_note(seconds, &what)
 }
 
 #[cfg(test)]

@@ -90,6 +90,10 @@ fn tracking_commands_refuse_a_scene_without_a_profile() {
         assert_eq!(code, Some(2), "{cmd:?}: {err}");
         assert!(err.contains("not a tracking scene"), "{err}");
     }
+    // It runs both normal-force variants: an override of it was lost.
+    let (code, err) = capsim(&["track", "--set", "model.normal_force=paper"]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("--set model.normal_force=paper: track runs each scene with"), "{err}");
 }
 
 #[test]
@@ -577,4 +581,13 @@ fn a_run_of_too_many_forcing_periods_is_refused() {
     assert_eq!(code, Some(2), "{err}");
     assert!(err.contains("holds 4.551e11 forcing periods, each at least 7 steps"), "{err}");
     assert!(err.contains("lower params.omega"), "{err}");
+}
+
+/// `validate` of a name that is no scene says so, with no note first (it
+/// noted "with these overrides has no tolerances", then "unknown scene").
+#[test]
+fn validate_of_an_unknown_name_says_only_that() {
+    let (code, err) = capsim(&["validate", "nosuch"]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.starts_with("error: unknown scene `nosuch`"), "{err}");
 }

@@ -24,12 +24,17 @@ UTF-8, also a ``ValueError``; exit 2) and
 :class:`SimulationError` (an engine or study failed; exit 1). Lift-off is not
 an error: ``run.summary["status"] == "liftoff"`` (exit 3 in the CLI).
 
+A call estimated to take more than a minute warns first with a
+:class:`CostWarning` (a ``UserWarning``) carrying the estimate the CLI
+prints as ``note: about ... of solving``: :func:`run`, :func:`sweep`,
+:func:`continue_`.
+
 Long calls release the GIL. Ctrl-C interrupts a :func:`sweep` as it does the
 CLI: the points in progress stop (and are left out), the
 ``KeyboardInterrupt`` is re-raised and carries the finished points as
 ``.sweep`` (a :class:`Sweep`). It interrupts a :func:`run` and a
 :func:`validate` at the engine's next step, and a :func:`continue_` at its
-next branch point (in its transient, at the next step).
+next branch point (in its transient or a solve, at the next step).
 """
 
 from __future__ import annotations
@@ -43,12 +48,13 @@ from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 import numpy as np
 
 from . import _capsim
-from ._capsim import CapsimError, InputError, SceneError, SimulationError
+from ._capsim import CapsimError, CostWarning, InputError, SceneError, SimulationError
 
 __all__ = [
     "COLUMNS",
     "MODES",
     "CapsimError",
+    "CostWarning",
     "InputError",
     "Run",
     "Scene",

@@ -27,6 +27,9 @@ class SimulationError(CapsimError):
     scene: Optional[str]
     tau: Optional[float]
 
+class CostWarning(UserWarning):
+    """A long computation is starting: its estimate, as the CLI prints it."""
+
 def scenes() -> List[str]: ...
 def load_scene(scene: str, sets: List[str]) -> str: ...
 def run_engines(scene: str, sets: List[str], engines: List[str]) -> List[Dict[str, Any]]:

@@ -50,6 +50,23 @@ create_exception!(
     "An engine or study failed (the CLI's exit 1). Attributes: engine, scene, tau."
 );
 
+create_exception!(
+    capsim,
+    CostWarning,
+    pyo3::exceptions::PyUserWarning,
+    "A long computation is starting: its estimate, as the CLI prints it before the work \
+     (`note: about 24 min of solving ...`)."
+);
+
+/// Warn, as the CLI notes on stderr, that a long computation starts
+/// (attributed to the caller of capsim's function: stacklevel 2).
+fn cost_warning(py: Python<'_>, note: Option<String>) -> PyResult<()> {
+    let Some(note) = note else { return Ok(()) };
+    let text = note.strip_prefix("note: ").unwrap_or(&note).replace('\0', " ");
+    let text = std::ffi::CString::new(text).unwrap_or_default();
+    PyErr::warn(py, py.get_type::<CostWarning>().as_any(), &text, 2)
+}
+
 /// `capsim.InputError`: an argument refused before any work (the CLI's exit
 /// 2 for a bad flag). A `CapsimError` and a `ValueError` both, so either
 /// `except` catches it; made at import (two bases: not `create_exception!`).
@@ -458,6 +475,7 @@ fn run_engines<'py>(
     let model = load_model_cached(py, scene, &sets)?;
     // The traces are kept in memory: their size and cost checked first.
     capsim::plan::check_in_memory(&model, &engines).map_err(|e| study_error(py, &e))?;
+    cost_warning(py, capsim::plan::run_note(&model, &engines))?;
     // The calling script's arguments stand for the command line.
     let argv: Vec<String> = py
         .import("sys")
@@ -730,6 +748,12 @@ fn run_sweep<'py>(
         })
         .map_err(|e| scene_error(py, &e))?;
     spec.check_cost().map_err(|e| study_error(py, &e))?;
+    let todo: Vec<usize> = indices.clone().collect();
+    let cores = match threads {
+        0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+        n => n,
+    };
+    cost_warning(py, spec.estimate_note(&todo, cores))?;
     let cancel = AtomicBool::new(false);
     let (points, interrupt) =
         interruptible(py, &cancel, || sweep::run(&spec, indices, threads, &cancel, &|| {}))?;
@@ -797,6 +821,9 @@ fn continue_branch<'py>(
     pr.check_start(from, transient).map_err(|e| study_error(py, &StudyError::from(e)))?;
     pr.check_end(to).map_err(|e| study_error(py, &StudyError::from(e)))?;
     let settings = Settings { transient, ..Settings::for_range(from, to) };
+    let seconds = pr.estimate_seconds(from, to, transient);
+    let factor = cont::ESTIMATE_FACTOR;
+    cost_warning(py, capsim::plan::study_note_within(seconds, "the branch", factor))?;
     // The problem's own flag: every integration in it (Newton's too) stops.
     let (branch, interrupt) =
         interruptible(py, pr.cancel_flag(), || pr.continue_branch(from, to, &settings))?;
@@ -861,6 +888,7 @@ fn _capsim(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("CapsimError", py.get_type::<CapsimError>())?;
     m.add("SceneError", py.get_type::<SceneError>())?;
     m.add("SimulationError", py.get_type::<SimulationError>())?;
+    m.add("CostWarning", py.get_type::<CostWarning>())?;
     let bases = PyTuple::new(
         py,
         [py.get_type::<CapsimError>().into_any(), py.get_type::<PyValueError>().into_any()],

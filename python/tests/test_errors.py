@@ -96,8 +96,10 @@ def test_step_size_underflow_is_a_simulation_error(cli, tmp_path):
     # that the step count is within the limit checked before work.
     sets = ["ode.max_step=1e-16", "run.duration_s=1e-8"]
     msg = cli_error(cli, ["run", SCENE, "--out", tmp_path, *sum((["--set", s] for s in sets), [])], 1)
-    with pytest.raises(capsim.SimulationError) as e:
-        capsim.run(SCENE, set=sets)
+    # Its 5.7e8 forced steps are noted first, as the CLI notes them.
+    with pytest.warns(capsim.CostWarning, match="ode.max_step = 1e-16"):
+        with pytest.raises(capsim.SimulationError) as e:
+            capsim.run(SCENE, set=sets)
     assert str(e.value) == msg
     assert (e.value.engine, e.value.scene, e.value.tau) == ("ode", SCENE, 0.0)
 
@@ -106,8 +108,10 @@ def test_painleve_is_a_simulation_error(cli, tmp_path):
     sets = ["params.lambda=0.01", "params.mu=2"]
     msg = cli_error(cli, ["run", SCENE, "--out", tmp_path, *sum((["--set", s] for s in sets), [])], 1)
     assert "Painlev" in msg
-    with pytest.raises(capsim.SimulationError) as e:
-        capsim.run(SCENE, set=sets)
+    # Its 5.7e8 forced steps are noted first, as the CLI notes them.
+    with pytest.warns(capsim.CostWarning, match="ode.max_step = 1e-16"):
+        with pytest.raises(capsim.SimulationError) as e:
+            capsim.run(SCENE, set=sets)
     assert str(e.value) == msg and e.value.tau == 0.0  # the light cart cannot start slipping
 
 
@@ -425,3 +429,20 @@ def test_set_keys_are_text_and_values_numbers_bools_text_or_lists():
     for value in [Decimal("1.5"), Fraction(3, 2)]:
         s = capsim.load("paper-fig3", set={"params.rho": value})
         assert s.params["dimensionless"]["rho"] == 1.5
+
+
+def test_a_long_computation_warns_with_its_estimate_first():
+    import warnings
+
+    # The CLI prints these as notes before the work; Python said nothing.
+    # As errors, the warnings stop each call before its work.
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", capsim.CostWarning)
+        with pytest.raises(capsim.CostWarning, match="about .* of solving .100000 points"):
+            capsim.sweep("paper-fig3", param="params.rho", range=(0.5, 1), steps=100000)
+        with pytest.raises(capsim.CostWarning, match="a stiff scene"):
+            capsim.run("paper-fig3", set={"params.v": 1e6})
+        with pytest.raises(capsim.CostWarning, match="of solving .the branch"):
+            capsim.continue_("paper-fig3", "params.v", 1.4, 1e6)
+        # A short one does not warn.
+        capsim.sweep("paper-fig3", param="params.rho", range=(0.5, 1), steps=2, transient=5)

@@ -125,6 +125,27 @@ impl SweepSpec {
         }
     }
 
+    /// The note a sweep of `indices` on `threads` prints before it starts
+    /// (the CLI on stderr, Python as a `CostWarning`), if it is estimated
+    /// to take longer than `plan::WARN_SECONDS`. With `--transient auto`
+    /// every point is counted at the cap, so it says "at most" (a 100 × 100
+    /// map of paper-fig3 was estimated at 3 min and took 7 s).
+    pub fn estimate_note(&self, indices: &[usize], threads: usize) -> Option<String> {
+        let seconds = self.estimate_seconds(indices, threads)?;
+        let what = format!("{} points on {threads} threads", indices.len());
+        if !self.settings.auto_transient {
+            return crate::plan::study_note(seconds, &what);
+        }
+        (seconds > crate::plan::WARN_SECONDS).then(|| {
+            format!(
+                "note: at most about {} of solving ({what}; every point's transient counted at \
+                 the auto cap of {} periods: most stop far sooner)",
+                crate::plan::duration_text(seconds),
+                self.settings.transient_periods
+            )
+        })
+    }
+
     /// Estimated seconds of solving the points `indices` of this sweep on
     /// `threads` cores (`--transient auto` counted at its cap, so at most
     /// that). Each point's own cost, summed, since it changes over a range

@@ -29,8 +29,12 @@ pub struct BasinsArgs {
     /// Worker threads (0 = all cores); the result does not depend on it.
     #[arg(long, default_value_t = 0, allow_negative_numbers = true, value_parser = super::error::whole_number::<usize>)]
     pub threads: usize,
+    /// Override a scene key, e.g. --set params.rho=1.5 (repeatable; not
+    /// initial.theta_rad or initial.theta_dot_rad_s, which the grid sets).
     #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
     pub set: Vec<String>,
+    /// Output directory: basins.csv, attractors.csv, basins.svg, index.html
+    /// (required).
     #[arg(long)]
     pub out: PathBuf,
 }

@@ -40,8 +40,12 @@ pub struct ContinueArgs {
     /// Brute-force sweep points drawn under the branch (0: none).
     #[arg(long, default_value_t = 101, allow_negative_numbers = true, value_parser = super::error::whole_number::<usize>)]
     pub sweep_steps: usize,
+    /// Override a scene key, e.g. --set model.normal_force=paper (repeatable;
+    /// not --param, which each point of the branch sets).
     #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
     pub set: Vec<String>,
+    /// Output directory: branch.csv, events.csv, bifurcation.svg, index.html
+    /// (required).
     #[arg(long)]
     pub out: PathBuf,
 }

@@ -12,6 +12,7 @@ pub struct OptimizeArgs {
     /// profile best suited to it).
     #[arg(value_parser = super::error::scene_text())]
     pub scenes: Vec<String>,
+    /// Override a key of every scene, e.g. --set params.mu=0.02 (repeatable).
     #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
     pub set: Vec<String>,
     /// Bound on |T|, N m (default: the paper's PDC maximum, 0.5037).
@@ -19,8 +20,9 @@ pub struct OptimizeArgs {
     pub torque_limit_nm: f64,
     #[arg(long, value_enum, default_value = "travel-per-energy")]
     pub goal: capsim::analysis::optimize::Goal,
-    /// With --goal travel: the bound on ∫|Tθ̇| dt per cycle, J (default: the
-    /// paper's 0.5525 J over five cycles).
+    /// With --goal travel: the bound on ∫|Tθ̇| dt per cycle, J, a number from
+    /// 1e-300 to 1e12 (default 0.1105 J per cycle: the paper's 0.5525 J over
+    /// its five cycles).
     #[arg(long, allow_negative_numbers = true, value_parser = super::error::number)]
     pub energy_limit_j: Option<f64>,
     /// Nelder–Mead iterations.

@@ -71,7 +71,8 @@ pub struct SweepArgs {
     /// `auto:CAP`.
     #[arg(long, default_value = "100", allow_hyphen_values = true)]
     pub transient: String,
-    /// Forcing periods recorded on the section (1 to 100000).
+    /// Forcing periods recorded after the transient (1 to 100000): K periods
+    /// give K+1 section points.
     #[arg(long, default_value = "50", allow_hyphen_values = true)]
     pub record: String,
     /// Section points closer than this (dimensionless) are the same point
@@ -81,6 +82,8 @@ pub struct SweepArgs {
     /// Worker threads (0 = all cores, at most 1024).
     #[arg(long, default_value = "0", allow_hyphen_values = true)]
     pub threads: String,
+    /// Override a scene key, e.g. --set params.h=1.5 (repeatable; not the
+    /// swept keys, which each point sets).
     #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
     pub set: Vec<String>,
     /// Output directory (default: out/sweep-NAME, NAME the scene's name).
@@ -431,26 +434,9 @@ pub fn sweep_cmd(a: SweepArgs) -> Result<ExitCode, CliError> {
     let earlier = if a.resume { earlier_points(&p)? } else { CheckedPoints::default() };
     let todo: Vec<usize> = p.indices.clone().filter(|&i| !earlier.contains(i)).collect();
     let cores = if p.threads == 0 { rayon::current_num_threads() } else { p.threads };
-    let what = format!("{} points on {cores} threads", todo.len());
-    let seconds = p.spec.estimate_seconds(&todo, cores);
-    let note = if p.spec.settings.auto_transient {
-        // Counted at its cap: an upper bound (a 100 × 100 map of paper-fig3
-        // was estimated at 3 min and took 7 s).
-        seconds.filter(|&s| s > capsim::plan::WARN_SECONDS).map(|s| {
-            format!(
-                "note: at most about {} of solving ({what}; every point's transient counted at \
-                 the auto cap of {} periods: most stop far sooner)",
-                capsim::plan::duration_text(s),
-                p.spec.settings.transient_periods
-            )
-        })
-    } else {
-        seconds.and_then(|s| capsim::plan::study_note(s, &what))
-    };
-    if let Some(note) = note {
+    if let Some(note) = p.spec.estimate_note(&todo, cores) {
         errln!("{note}");
     }
-
     let (cancel, code) = signals();
     let bar = indicatif::ProgressBar::new(todo.len() as u64);
     bar.set_style(

@@ -11,6 +11,8 @@ pub struct TrackArgs {
     /// Tracking scenes (default: table1-tracking pdc-tracking).
     #[arg(value_parser = super::error::scene_text())]
     pub scenes: Vec<String>,
+    /// Override a key of every scene, e.g. --set params.mu=0.02 (repeatable;
+    /// not model.normal_force: each scene runs with rigid and with paper).
     #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
     pub set: Vec<String>,
     /// Plots and track.json (default: out/tracking).
@@ -39,6 +41,15 @@ pub fn default_tracking_scenes(scenes: &[String]) -> Result<Vec<String>, CliErro
 }
 
 pub fn track_cmd(a: TrackArgs) -> Result<ExitCode, CliError> {
+    // Each scene runs with both normal-force variants: an override of it
+    // was lost (the later setting below won).
+    if let Some(s) = capsim::scene::Override::first_setting(&a.set, "model.normal_force") {
+        return Err(CliError::usage(format!(
+            "--set {}: track runs each scene with model.normal_force = rigid and = paper; drop \
+             this --set",
+            capsim::error::echo(s)
+        )));
+    }
     let mut models = vec![];
     for scene in default_tracking_scenes(&a.scenes)? {
         for nf in ["rigid", "paper"] {

@@ -22,7 +22,8 @@ pub struct ValidateArgs {
     /// Every case of validation/cases.toml.
     #[arg(long)]
     pub all: bool,
-    /// With --all: only the cases marked for CI.
+    /// With --all: leave out the cases marked `ci = false` in
+    /// validation/cases.toml (none is today).
     #[arg(long, requires = "all")]
     pub ci: bool,
     /// Output directory (default: out/validation).
@@ -311,9 +312,13 @@ fn single_case(name: &str, suite: &[Case], a: &ValidateArgs) -> Result<Case, Cli
         )));
     }
     if !case.checked {
-        errln!(
-            "note: `{name}` with these overrides has no tolerances: status `unchecked` (give --max METRIC=LIMIT to check it)"
-        );
+        // A name that is no scene is said as such, before any note.
+        capsim::scene::load(name, &a.set)?;
+        let why = match suite.iter().any(|c| c.name == name) {
+            true => "with these overrides has no tolerances",
+            false => "is not a case of validation/cases.toml, so it has no tolerances",
+        };
+        errln!("note: `{name}` {why}: status `unchecked` (give --max METRIC=LIMIT to check it)");
     }
     Ok(case)
 }

@@ -45,7 +45,10 @@ pub fn resolve(name_or_path: &str) -> Result<Source, SceneError> {
     if path.is_dir()
         && let Some(text) = catalog::find(name_or_path)
     {
-        return Ok(Source { origin: format!("scenes/{name_or_path}.toml"), text: text.to_string() });
+        return Ok(Source {
+            origin: format!("scenes/{name_or_path}.toml"),
+            text: text.to_string(),
+        });
     }
     if path.is_dir() {
         return Err(SceneError::Io {
