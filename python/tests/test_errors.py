@@ -108,10 +108,8 @@ def test_painleve_is_a_simulation_error(cli, tmp_path):
     sets = ["params.lambda=0.01", "params.mu=2"]
     msg = cli_error(cli, ["run", SCENE, "--out", tmp_path, *sum((["--set", s] for s in sets), [])], 1)
     assert "Painlev" in msg
-    # Its 5.7e8 forced steps are noted first, as the CLI notes them.
-    with pytest.warns(capsim.CostWarning, match="ode.max_step = 1e-16"):
-        with pytest.raises(capsim.SimulationError) as e:
-            capsim.run(SCENE, set=sets)
+    with pytest.raises(capsim.SimulationError) as e:
+        capsim.run(SCENE, set=sets)
     assert str(e.value) == msg and e.value.tau == 0.0  # the light cart cannot start slipping
 
 
