@@ -40,7 +40,7 @@ fn every_builtin_scene_loads_and_is_in_scenes_dir() {
 fn unknown_key_names_file_line_column_and_key() {
     let e = err_of("name = \"t\"\n[params]\nrho = 0.9\nrhoo = 1.0\n", &[]);
     assert!(e.starts_with("FILE:4:1:"), "{e}");
-    assert!(e.contains("unknown field `rhoo`"), "{e}");
+    assert!(e.contains("unknown key `params.rhoo`, expected one of"), "{e}");
 }
 
 #[test]
@@ -335,6 +335,11 @@ fn errors_caused_by_a_set_name_that_set() {
     assert!(e.starts_with("--set params.M_kg=1e12: gives lambda = M_kg/m_kg"), "{e}");
     let e = load("table1-si", &["params.l_m=1e-300".to_string()]).unwrap_err().to_string();
     assert!(e.starts_with("--set params.l_m=1e-300: "), "{e}");
+    // An SI key set on a dimensionless scene: blamed on that --set (it was
+    // blamed on the built-in file's [params] line).
+    let set = "params.k_nm_per_rad=1".to_string();
+    let e = load("paper-fig6-rho0.9", &[set]).unwrap_err().to_string();
+    assert!(e.starts_with("--set params.k_nm_per_rad=1: mixes SI keys (k_nm_per_rad)"), "{e}");
 }
 
 /// A symbolic link to nothing is said to be one (it was an "unknown

@@ -273,6 +273,14 @@ fn syntax(origin: &str, text: &str, e: &toml::de::Error) -> SceneError {
     if let Some(m) = no_default(&message) {
         message = m;
     }
+    // An unknown key named with its table (`foo` said no table).
+    if let Some(rest) = message.strip_prefix("unknown field `")
+        && let Some((name, rest)) = rest.split_once('`')
+        && let Some(key) = e.span().and_then(|s| super::wrong_type::key_named_at(text, s.start))
+        && key.rsplit('.').next() == Some(name)
+    {
+        message = format!("unknown key `{key}`{rest}");
+    }
     // Name the key of a duplicate (the span covers it).
     if message == "duplicate key"
         && let Some(key) = e.span().and_then(|s| text.get(s)).map(str::trim)
@@ -464,8 +472,11 @@ pub fn compile(f: &SceneFile) -> Result<Model, Invalid> {
     let p = &f.params;
     let (si, dl) = (p.si_keys(), p.dimensionless_keys());
     if !si.is_empty() && !dl.is_empty() {
+        // Blamed on the fewer kind's first key: the odd one out, often a
+        // --set's (it was blamed on the table's line in the file).
+        let odd = if si.len() <= dl.len() { si[0] } else { dl[0] };
         return Err((
-            "params".into(),
+            format!("params.{odd}"),
             format!(
                 "mixes SI keys ({}) with dimensionless keys ({}); give one set",
                 si.join(", "),

@@ -26,6 +26,24 @@ pub fn key_at(text: &str, offset: usize) -> Option<(String, Found)> {
     find(doc.get_ref(), offset, true)
 }
 
+/// The dotted key (`params.foo`) whose name covers byte `offset` of `text`
+/// (serde's span of an unknown field is its name's).
+pub fn key_named_at(text: &str, offset: usize) -> Option<String> {
+    fn named(table: &DeTable, offset: usize) -> Option<String> {
+        table.iter().find_map(|(k, v)| {
+            let key = k.get_ref().as_ref();
+            if k.span().contains(&offset) {
+                return Some(key.to_string());
+            }
+            match v.get_ref() {
+                DeValue::Table(t) => named(t, offset).map(|rest| format!("{key}.{rest}")),
+                _ => None,
+            }
+        })
+    }
+    named(DeTable::parse(text).ok()?.get_ref(), offset)
+}
+
 /// The key under `table` whose value covers `offset`: leaves by their
 /// spans, tables searched whole (a `[table]`'s own span is its header's),
 /// an array by its own span or its elements'.
