@@ -30,7 +30,7 @@ pub enum SceneError {
         nearest: Vec<String>,
     },
     /// The scene file could not be read.
-    #[error("{path}: {source}")]
+    #[error("{}: {source}", echo(&path.display().to_string()))]
     Io {
         /// The file that failed.
         path: PathBuf,
@@ -70,12 +70,20 @@ pub enum SceneError {
     },
 }
 
-/// A user's argument as a message quotes it: in full up to 100 characters,
-/// else its first 80 and its length (a 60 000-entry array given to `--set`
-/// is not printed back whole).
+/// A user's argument as a message quotes it: control characters escaped
+/// (`\u{1b}`: a name holding ESC sent terminal codes to whoever printed the
+/// message), in full up to 100 characters, else its first 80 and its length
+/// (a 60 000-entry array given to `--set` is not printed back whole).
 pub fn echo(arg: &str) -> std::borrow::Cow<'_, str> {
     const FULL: usize = 100;
     const HEAD: usize = 80;
+    if arg.chars().any(char::is_control) {
+        let escaped: String = arg
+            .chars()
+            .map(|c| if c.is_control() { c.escape_default().to_string() } else { c.to_string() })
+            .collect();
+        return echo(&escaped).into_owned().into();
+    }
     match arg.char_indices().nth(FULL) {
         None => arg.into(),
         Some(_) => {

@@ -277,6 +277,7 @@ fn parse_engine(py: Python<'_>, name: &str, also: &str) -> PyResult<Engine> {
         "ode" => Ok(Engine::Ode),
         "rapier" => Ok(Engine::Rapier),
         other => {
+            let other = capsim::error::echo(other);
             Err(input_error(py, format!("engine `{other}`: must be \"ode\"{also} or \"rapier\"")))
         }
     }

@@ -444,3 +444,22 @@ def test_a_long_computation_warns_with_its_estimate_first():
             capsim.continue_("paper-fig3", "params.v", 1.4, 1e6)
         # A short one does not warn.
         capsim.sweep("paper-fig3", param="params.rho", range=(0.5, 1), steps=2, transient=5)
+
+
+def test_control_characters_in_names_are_escaped_in_messages():
+    # Printing the message sent the raw ESC to the terminal; the continued
+    # key was named as the --set the continuation makes of it.
+    cases = [
+        (lambda: capsim.run("paper-fig3", engine="ode\x00\x1b[31m"), "engine `ode\\u{0}\\u{1b}[31m`"),
+        (lambda: capsim.load("paper-fig3\x1bx"), "unknown scene `paper-fig3\\u{1b}x`"),
+        (lambda: capsim.continue_("paper-fig3", "params.rho\x1b", 0.77, 0.78),
+         "param = params.rho\\u{1b}: a key is one line of text"),
+        (lambda: capsim.sweep("paper-fig3", param="params.rho\x1b", range=(0.5, 1), steps=2),
+         "param = params.rho\\u{1b}: a key is one line of text"),
+        (lambda: capsim.continue_("paper-fig3", "", 0.77, 0.78), 'param = "": continue'),
+    ]
+    for call, start in cases:
+        with pytest.raises(capsim.CapsimError) as e:
+            call()
+        assert str(e.value).startswith(start), str(e.value)
+        assert "\x1b" not in str(e.value) and "\x00" not in str(e.value)

@@ -282,6 +282,13 @@ pub fn linspace(a: f64, b: f64, n: usize) -> Vec<f64> {
 /// run.duration_periods gave the same row at every value). `key` is
 /// SECTION.KEY, checked as such by the caller.
 pub fn check_param(key: &str) -> Result<(), String> {
+    if key.chars().any(char::is_control) {
+        // (It was named as the --set the sweep makes of it.)
+        return Err(format!(
+            "{}: a key is one line of text, without control characters, e.g. params.rho",
+            crate::error::echo(key)
+        ));
+    }
     match key.trim().split('.').next().map(str::trim) {
         Some(section @ ("run" | "sweep")) => Err(format!(
             "{}: a sweep sets each point's run itself (its transient and recorded periods), so \

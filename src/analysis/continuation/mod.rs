@@ -121,11 +121,21 @@ pub fn check_moves(pr: &Problem, from: f64, to: f64) -> Result<(), StudyError> {
 /// `[params]` (the periodic orbit does not move with run., initial., ode.
 /// or model. keys); the message says what would be valid.
 pub fn check_param(param: &str) -> Result<(), String> {
+    let shown = match param.is_empty() {
+        true => "\"\"".into(),
+        false => crate::error::echo(param),
+    };
+    if param.chars().any(char::is_control) {
+        // (It was named as the --set the continuation makes of it.)
+        return Err(format!(
+            "{shown}: a key is one line of text, without control characters, e.g. params.rho"
+        ));
+    }
     if param.trim().starts_with("params.") {
         Ok(())
     } else {
         Err(format!(
-            "{param}: continue a physical parameter, a key under [params] (e.g. params.rho, \
+            "{shown}: continue a physical parameter, a key under [params] (e.g. params.rho, \
              params.v, params.mu); run., initial., ode. and model. keys do not move the \
              periodic orbit continuously"
         ))
