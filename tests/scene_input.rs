@@ -63,7 +63,10 @@ fn a_sweep_table_is_checked_with_the_file() {
     assert!(e.ends_with("`sweep.steps`: 0 must be a whole number from 1 to 1000000"), "{e}");
     assert!(e.starts_with("FILE:"), "the file's line, not a --steps never given: {e}");
     let e = err_of(&sweep("-1"), &[]);
-    assert!(e.ends_with("`sweep.steps`: must be a whole number, not integer `-1`"), "{e}");
+    assert!(
+        e.ends_with("`sweep.steps`: must be a whole number, 0 or more, not integer `-1`"),
+        "{e}"
+    );
     // An array of tables where a table belongs.
     let e = err_of(&format!("{OK}[[sweep]]\nparam = \"params.rho\"\n"), &[]);
     assert!(e.ends_with("`sweep`: must be one table ([sweep]), not an array of tables"), "{e}");
@@ -246,6 +249,23 @@ fn a_scene_path_that_is_not_a_small_regular_file_is_refused_unread() {
 fn huge_numbers_in_messages_are_written_short() {
     let e = err_of(OK, &["engine.substeps=1e308"]);
     assert!(e.contains("1e308") && e.len() < 200, "{e}");
+}
+
+/// A scene's `[sweep]` defaults are checked when it loads, as `--param`,
+/// `--range` and `--steps` are (they were refused only by a sweep, as a
+/// `range = (1, 1)` the user never gave).
+#[test]
+fn a_sweep_table_is_checked_at_load() {
+    let scene = |body: &str| format!("name = \"t\"\n[params]\nrho = 0.9\n[sweep]\n{body}\n");
+    for (body, words) in [
+        ("param = \"bogus\"\nfrom = 0\nto = 1\nsteps = 3", "`sweep.param`: \"bogus\": give"),
+        ("param = \"run.duration_s\"\nfrom = 1\nto = 2\nsteps = 3", "[run] keys change nothing"),
+        ("param = \"params.rho\"\nfrom = 1\nto = 1\nsteps = 3", "`sweep.to`: equals sweep.from"),
+    ] {
+        let e = err_of(&scene(body), &[]);
+        assert!(e.starts_with("FILE:") && e.contains(words), "{e}");
+    }
+    assert!(capsim::scene::load("paper-fig3", &[]).unwrap().sweep().is_some());
 }
 
 /// A long `--set` (a 60 000-entry array) is quoted by its start and its

@@ -683,7 +683,9 @@ fn run_sweep<'py>(
     let defaults = base.sweep();
     let param = param
         .or(defaults.map(|d| d.param.clone()))
-        .ok_or_else(|| input_error(py, "give param= (the scene has no [sweep] table)".into()))?;
+        .ok_or_else(|| input_error(py, "give param= (the scene has no [sweep] table)".into()))?
+        .trim()
+        .to_string();
     // As the CLI's --param: SECTION.KEY (`""` read as an override `=0.5`).
     let parts: Vec<&str> = param.trim().split('.').collect();
     if parts.len() != 2 || parts.iter().any(|p| p.is_empty()) {

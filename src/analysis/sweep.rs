@@ -57,7 +57,8 @@ impl SweepSpec {
         let spec = SweepSpec {
             source,
             sets,
-            param: param.to_string(),
+            // As --set reads a key: `" params.rho "` is params.rho.
+            param: param.trim().to_string(),
             values,
             engine,
             settings,
@@ -72,7 +73,7 @@ impl SweepSpec {
 
     /// The same sweep over a (param, param2) grid: a regime map.
     pub fn with_second(mut self, param: &str, values: Vec<f64>) -> Result<SweepSpec, SceneError> {
-        self.second = Some(Axis { param: param.to_string(), values });
+        self.second = Some(Axis { param: param.trim().to_string(), values });
         self.check_first()?;
         Ok(self)
     }
@@ -276,28 +277,11 @@ pub fn linspace(a: f64, b: f64, n: usize) -> Vec<f64> {
     }
 }
 
-/// A swept key's section must change what a point computes: a sweep sets
-/// each point's run itself (its transient and recorded periods), so `run.*`
-/// keys, and the `[sweep]` defaults, change nothing (a sweep over
-/// run.duration_periods gave the same row at every value). `key` is
-/// SECTION.KEY, checked as such by the caller.
+/// A swept key's section must change what a point computes
+/// ([`crate::scene::check_swept_key`], which a scene's `[sweep] param`
+/// passes at load too).
 pub fn check_param(key: &str) -> Result<(), String> {
-    if key.chars().any(char::is_control) {
-        // (It was named as the --set the sweep makes of it.)
-        return Err(format!(
-            "{}: a key is one line of text, without control characters, e.g. params.rho",
-            crate::error::echo(key)
-        ));
-    }
-    match key.trim().split('.').next().map(str::trim) {
-        Some(section @ ("run" | "sweep")) => Err(format!(
-            "{}: a sweep sets each point's run itself (its transient and recorded periods), so \
-             [{section}] keys change nothing; sweep a key of [params], [initial], [ode], \
-             [engine] or [control]",
-            key.trim()
-        )),
-        _ => Ok(()),
-    }
+    crate::scene::check_swept_key(key)
 }
 
 /// When [`linspace`]`(a, b, n)` repeats a value (the ends equal, or fewer
@@ -478,8 +462,11 @@ pub fn run_ordered(
     if let Some(&i) = indices.iter().find(|&&i| i >= spec.len()) {
         return Err(StudyError::Input(format!("point {i} is outside the sweep's {}", spec.len())));
     }
+    // No more workers than points (1024 threads for 3 points took 2 s to
+    // start); the results do not depend on the count.
+    let wanted = if threads == 0 { rayon::current_num_threads() } else { threads };
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
+        .num_threads(wanted.min(indices.len().max(1)))
         .build()
         .map_err(|e| StudyError::Numerics(format!("cannot start {threads} worker threads: {e}")))?;
     let workers = pool.current_num_threads();

@@ -155,6 +155,8 @@ fn plan(a: &SweepArgs, scene: &str) -> Result<Plan, CliError> {
         .clone()
         .or(defaults.as_ref().map(|d| d.param.clone()))
         .ok_or_else(|| CliError::usage("give --param (the scene has no [sweep] table)"))?;
+    // Read as --set reads a key (" params.rho " is params.rho), and so written.
+    let param = param.trim().to_string();
     let d = defaults.as_ref().map(|d| ((d.from, d.to), d.steps));
     let ((from, to), steps) = axis(("--range", "--steps"), a.range.as_ref(), a.steps.as_ref(), d)?;
     let first = if a.param.is_some() { "--param" } else { "the scene's [sweep] param" };
@@ -193,7 +195,7 @@ fn plan(a: &SweepArgs, scene: &str) -> Result<Plan, CliError> {
     }
     let second = match &a.param2 {
         Some(q) => Some((
-            q.clone(),
+            q.trim().to_string(),
             axis(("--range2", "--steps2"), a.range2.as_ref(), a.steps2.as_ref(), None)?,
         )),
         None => None,

@@ -465,6 +465,30 @@ fn check_derived(d: &Dimensionless, s: &Scale) -> Result<(), Invalid> {
     Ok(())
 }
 
+/// A swept key's section must change what a point computes: a sweep sets
+/// each point's run itself (its transient and recorded periods), so `run.*`
+/// keys, and the `[sweep]` defaults, change nothing (a sweep over
+/// run.duration_periods gave the same row at every value). `key` is
+/// SECTION.KEY, checked as such by the caller.
+pub fn check_swept_key(key: &str) -> Result<(), String> {
+    if key.chars().any(char::is_control) {
+        // (It was named as the --set the sweep makes of it.)
+        return Err(format!(
+            "{}: a key is one line of text, without control characters, e.g. params.rho",
+            crate::error::echo(key)
+        ));
+    }
+    match key.trim().split('.').next().map(str::trim) {
+        Some(section @ ("run" | "sweep")) => Err(format!(
+            "{}: a sweep sets each point's run itself (its transient and recorded periods), so \
+             [{section}] keys change nothing; sweep a key of [params], [initial], [ode], \
+             [engine] or [control]",
+            key.trim()
+        )),
+        _ => Ok(()),
+    }
+}
+
 /// Semantic checks and unit conversion: the raw file becomes a `Model`.
 pub fn compile(f: &SceneFile) -> Result<Model, Invalid> {
     check_name(&f.name)?;
@@ -583,8 +607,26 @@ pub fn compile(f: &SceneFile) -> Result<Model, Invalid> {
             ));
         }
         Some(w) => {
+            let parts: Vec<&str> = w.param.trim().split('.').collect();
+            if parts.len() != 2 || parts.iter().any(|p| p.trim().is_empty()) {
+                let m = format!(
+                    "{:?}: give the swept key as SECTION.KEY, e.g. \"params.rho\"",
+                    w.param
+                );
+                return Err(("sweep.param".into(), m));
+            }
+            check_swept_key(&w.param).map_err(|m| ("sweep.param".to_string(), m))?;
             check("sweep.from", w.from, true, "must be a finite number")?;
             check("sweep.to", w.to, true, "must be a finite number")?;
+            if w.from == w.to && w.steps > 1 {
+                return Err((
+                    "sweep.to".into(),
+                    format!(
+                        "equals sweep.from, so its {} steps are the same point; give two different ends, or steps = 1",
+                        w.steps
+                    ),
+                ));
+            }
             Some(SweepDefaults { param: w.param.clone(), from: w.from, to: w.to, steps: w.steps })
         }
         None => None,

@@ -7,5 +7,5 @@ pub mod overrides;
 pub mod schema;
 mod wrong_type;
 
-pub use load::{Source, compile_source, load, resolve, resolve_with};
+pub use load::{Source, check_swept_key, compile_source, load, resolve, resolve_with};
 pub use overrides::Override;

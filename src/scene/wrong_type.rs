@@ -131,6 +131,9 @@ pub fn explain(message: &str, text: &str, key: &str) -> String {
     else {
         return message.to_string();
     };
+    // A negative count: said as such ("a whole number, not integer `-1`"
+    // did not say what was wrong with it).
+    let unsigned = matches!(want, "usize" | "u64" | "u32" | "u16" | "u8");
     // serde's and Rust's words for TOML's (a key's own range, where it has
     // one, is checked after this and said then).
     let want = match want {
@@ -155,6 +158,7 @@ pub fn explain(message: &str, text: &str, key: &str) -> String {
         // against.
         ("a number", true) => format!("a number within ±{:e}", super::load::MAX_MAGNITUDE),
         (_, true) if whole => format!("a whole number TOML can hold (at most {})", i64::MAX),
+        _ if unsigned && got.starts_with("integer `-") => "a whole number, 0 or more".into(),
         _ => want.to_string(),
     };
     format!("must be {want}, not {got}")
@@ -205,7 +209,7 @@ mod tests {
         );
         assert_eq!(
             m("invalid value: integer `-1`, expected usize", "sweep.steps"),
-            "must be a whole number, not integer `-1`"
+            "must be a whole number, 0 or more, not integer `-1`"
         );
         assert_eq!(
             m("invalid value: integer `18446744073709551616` as i128, expected usize", "x"),
