@@ -72,11 +72,13 @@ pub enum SceneError {
 
 /// A user's argument as a message quotes it: control characters escaped
 /// (`\u{1b}`: a name holding ESC sent terminal codes to whoever printed the
-/// message), in full up to 100 characters, else its first 80 and its length
-/// (a 60 000-entry array given to `--set` is not printed back whole).
+/// message), in full up to 100 characters, else its first 56, its last 24
+/// (a path's file name) and its length (a 60 000-entry array given to
+/// `--set` is not printed back whole).
 pub fn echo(arg: &str) -> std::borrow::Cow<'_, str> {
     const FULL: usize = 100;
-    const HEAD: usize = 80;
+    const HEAD: usize = 56;
+    const TAIL: usize = 24;
     if arg.chars().any(char::is_control) {
         let escaped: String = arg
             .chars()
@@ -84,13 +86,12 @@ pub fn echo(arg: &str) -> std::borrow::Cow<'_, str> {
             .collect();
         return echo(&escaped).into_owned().into();
     }
-    match arg.char_indices().nth(FULL) {
-        None => arg.into(),
-        Some(_) => {
-            let cut = arg.char_indices().nth(HEAD).map_or(arg.len(), |(i, _)| i);
-            format!("{}… ({} characters)", &arg[..cut], arg.chars().count()).into()
-        }
+    let n = arg.chars().count();
+    if n <= FULL {
+        return arg.into();
     }
+    let at = |k: usize| arg.char_indices().nth(k).map_or(arg.len(), |(i, _)| i);
+    format!("{}…{} ({n} characters)", &arg[..at(HEAD)], &arg[at(n - TAIL)..]).into()
 }
 
 /// `at: `key`: message`, without the key when `at` is the `--set` of that

@@ -28,11 +28,12 @@ pub const MAX_ODE_TAU: f64 = 1e9;
 /// τ the ODE engine solves per second on one core here, for estimates:
 /// 1.8e5 for `bench ode`'s run, 1e5 for a `paper-fig3` sweep point.
 pub const ODE_TAU_PER_S: f64 = 1e5;
-/// Most steps `ode.max_step` may force on one run (about half an hour at
-/// [`ODE_STEPS_PER_S`]).
+/// Most steps one ODE run may need, forced by `ode.max_step`, a fast
+/// forcing or a stiff scene (about half an hour at [`ODE_STEPS_PER_S`]).
 pub const MAX_ODE_STEPS: f64 = 2e9;
 /// Steps the ODE engine takes per second on one core, for estimates of a
-/// run whose `ode.max_step` sets the pace.
+/// run whose steps rather than its length set the pace (`ode.max_step`,
+/// a fast forcing, a stiff scene).
 pub const ODE_STEPS_PER_S: f64 = 1.2e6;
 /// Most samples of a trace kept in memory (Python's `run`, the validation
 /// cross-check): about 3 GB at ~300 bytes a sample with its arrays.
@@ -111,8 +112,9 @@ pub fn check_rigid_step(model: &Model) -> Result<f64, StudyError> {
 }
 
 /// Check, before any work, that one run of `model` on `engine` over its
-/// duration ends in a bounded time: the ODE's length in τ and the steps
-/// `ode.max_step` forces, or the rigid-body steps.
+/// duration ends in a bounded time: the ODE's length in τ and the steps it
+/// must take (those `ode.max_step` forces, those a fast forcing needs, those
+/// a stiff scene's stability needs: [`OdeSteps`]), or the rigid-body steps.
 pub fn check_cost(model: &Model, engine: Engine) -> Result<(), StudyError> {
     if engine == Engine::Rapier {
         return check_rigid_step(model).map(|_| ());
@@ -131,17 +133,15 @@ pub fn check_cost(model: &Model, engine: Engine) -> Result<(), StudyError> {
             hours(tau / ODE_TAU_PER_S)
         )));
     }
-    let max_step = model.ode().max_step;
-    let steps = tau / max_step;
-    if steps > MAX_ODE_STEPS {
+    let n = OdeSteps::of(model, tau);
+    if n.forced > MAX_ODE_STEPS {
         return Err(input(format!(
-            "ode.max_step = {} over {tau:.3e} τ forces at least {steps:.3e} steps; the limit is {MAX_ODE_STEPS:e}: raise ode.max_step (the default is 0.25) or shorten the run",
-            q(max_step)
+            "ode.max_step = {} over {tau:.3e} τ forces at least {:.3e} steps; the limit is {MAX_ODE_STEPS:e}: raise ode.max_step (the default is 0.25) or shorten the run",
+            q(model.ode().max_step),
+            n.forced
         )));
     }
-    let periods = model.period_tau().map_or(0.0, |t| tau / t);
-    let resolved = periods * crate::ode::MIN_STEPS_PER_PERIOD;
-    if resolved > MAX_ODE_STEPS {
+    if n.resolved > MAX_ODE_STEPS {
         let shorter = match model.input() {
             crate::control::Input::Harmonic => {
                 "lower params.omega (params.Omega_rad_s in an SI scene)"
@@ -149,23 +149,54 @@ pub fn check_cost(model: &Model, engine: Engine) -> Result<(), StudyError> {
             crate::control::Input::Tracking(_) => "lengthen control.t_s (t7 is the period)",
         };
         return Err(input(format!(
-            "{:.6e} s of robot time holds {periods:.3e} forcing periods, each at least {} steps of the integrator: {resolved:.3e} steps (about {}); the limit is {MAX_ODE_STEPS:e}: shorten the run, or {shorter}",
+            "{:.6e} s of robot time holds {:.3e} forcing periods, each at least {} steps of the integrator: {:.3e} steps (about {}); the limit is {MAX_ODE_STEPS:e}: shorten the run, or {shorter}",
             model.duration_s(),
+            n.periods,
             crate::ode::MIN_STEPS_PER_PERIOD,
-            hours(resolved / ODE_STEPS_PER_S)
+            n.resolved,
+            hours(n.resolved / ODE_STEPS_PER_S)
         )));
     }
-    let rate = crate::ode::fastest_rate(model);
-    let stable = tau * rate / crate::ode::STABLE_STEP_RATE;
-    if stable > MAX_ODE_STEPS {
+    if n.stable > MAX_ODE_STEPS {
         return Err(input(format!(
-            "the dynamics' fastest rate at the start is {rate:.3e} per τ (a stiff scene), so a stable step is at most {:.3e} τ and {tau:.3e} τ need at least {stable:.3e} steps (about {}); the limit is {MAX_ODE_STEPS:e}: shorten the run, or lower what makes the scene stiff (a large damping, gain or starting speed){}",
-            crate::ode::STABLE_STEP_RATE / rate,
-            hours(stable / ODE_STEPS_PER_S),
+            "the dynamics' fastest rate at the start is {:.3e} per τ (a stiff scene), so a stable step is at most {:.3e} τ and {tau:.3e} τ need at least {:.3e} steps (about {}); the limit is {MAX_ODE_STEPS:e}: shorten the run, or lower what makes the scene stiff (a large damping, gain or starting speed){}",
+            n.rate,
+            crate::ode::STABLE_STEP_RATE / n.rate,
+            n.stable,
+            hours(n.stable / ODE_STEPS_PER_S),
             model.overflow_cause()
         )));
     }
     Ok(())
+}
+
+/// The fewest steps an ODE integration of a model over `tau` takes, by
+/// what forces them (for the cost check and the estimates alike).
+struct OdeSteps {
+    /// Those `ode.max_step` forces.
+    forced: f64,
+    /// The dynamics' fastest rate at the start (1/τ, `ode::fastest_rate`).
+    rate: f64,
+    /// Those its stability needs: `ode::STABLE_STEP_RATE` / rate each.
+    stable: f64,
+    /// Forcing periods over `tau`.
+    periods: f64,
+    /// Those the forcing needs: `ode::MIN_STEPS_PER_PERIOD` a period.
+    resolved: f64,
+}
+
+impl OdeSteps {
+    fn of(model: &Model, tau: f64) -> OdeSteps {
+        let rate = crate::ode::fastest_rate(model);
+        let periods = model.period_tau().map_or(0.0, |t| tau / t);
+        OdeSteps {
+            forced: tau / model.ode().max_step,
+            rate,
+            stable: tau * rate / crate::ode::STABLE_STEP_RATE,
+            periods,
+            resolved: periods * crate::ode::MIN_STEPS_PER_PERIOD,
+        }
+    }
 }
 
 /// Estimated seconds of one ODE integration of `model` over `tau`: at the
@@ -179,28 +210,18 @@ pub fn ode_seconds(model: &Model, tau: f64) -> f64 {
 
 /// [`ode_seconds`], and what sets that pace as a note says it.
 fn ode_pace(model: &Model, tau: f64) -> (f64, String) {
-    let forced = tau / model.ode().max_step;
-    let rate = crate::ode::fastest_rate(model);
-    let stable = tau * rate / crate::ode::STABLE_STEP_RATE;
-    let periods = model.period_tau().map_or(0.0, |t| tau / t);
-    let resolved = periods * crate::ode::MIN_STEPS_PER_PERIOD;
-    let steps = forced.max(stable).max(resolved);
+    let n = OdeSteps::of(model, tau);
+    let steps = n.forced.max(n.stable).max(n.resolved);
     let (by_tau, by_steps) = (tau / ODE_TAU_PER_S, steps / ODE_STEPS_PER_S);
+    let at = format!("steps of ODE integration at ~{ODE_STEPS_PER_S:e}/s");
     let text = if by_tau >= by_steps {
         format!("{tau:.3e} τ of ODE integration at ~{ODE_TAU_PER_S:e} τ/s")
-    } else if resolved >= steps {
-        format!(
-            "{resolved:.3e} steps of ODE integration at ~{ODE_STEPS_PER_S:e}/s ({periods:.3e} forcing periods)"
-        )
-    } else if stable >= forced {
-        format!(
-            "{stable:.3e} steps of ODE integration at ~{ODE_STEPS_PER_S:e}/s (a stiff scene: its fastest rate is {rate:.3e} per τ)"
-        )
+    } else if n.resolved >= steps {
+        format!("{:.3e} {at} ({:.3e} forcing periods)", n.resolved, n.periods)
+    } else if n.stable >= n.forced {
+        format!("{:.3e} {at} (a stiff scene: its fastest rate is {:.3e} per τ)", n.stable, n.rate)
     } else {
-        format!(
-            "{forced:.3e} steps of ODE integration at ~{ODE_STEPS_PER_S:e}/s (ode.max_step = {})",
-            q(model.ode().max_step)
-        )
+        format!("{:.3e} {at} (ode.max_step = {})", n.forced, q(model.ode().max_step))
     };
     (by_tau.max(by_steps), text)
 }

@@ -94,6 +94,16 @@ fn tracking_commands_refuse_a_scene_without_a_profile() {
     let (code, err) = capsim(&["track", "--set", "model.normal_force=paper"]);
     assert_eq!(code, Some(2), "{err}");
     assert!(err.contains("--set model.normal_force=paper: track runs each scene with"), "{err}");
+    // optimize checks its runs before the work as track does (it ran for
+    // hours at ode.max_step = 1e-9, and wrote NaN at engine.dt_s = 1).
+    for (set, words) in [
+        ("ode.max_step=1e-9", "the limit is 2e9"),
+        ("engine.dt_s=1", "does not resolve the forcing"),
+    ] {
+        let (code, err) = capsim(&["optimize", "table1-tracking", "--iters", "1", "--set", set]);
+        assert_eq!(code, Some(2), "{set}: {err}");
+        assert!(err.contains(words), "{set}: {err}");
+    }
 }
 
 #[test]
@@ -590,4 +600,32 @@ fn validate_of_an_unknown_name_says_only_that() {
     let (code, err) = capsim(&["validate", "nosuch"]);
     assert_eq!(code, Some(2), "{err}");
     assert!(err.starts_with("error: unknown scene `nosuch`"), "{err}");
+}
+
+/// A report path is checked before the work as --out is: a name too long
+/// for the file system (found after claims' 15 s of work, exit 1), and, for
+/// track, one of --out's own files (its report overwrote track.json).
+#[test]
+fn a_report_path_is_checked_before_the_work() {
+    let dir = std::env::temp_dir().join(format!("capsim-exit-report-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let long = dir.join(format!("{}.md", "b".repeat(300)));
+    let long = long.to_str().unwrap();
+    for args in [
+        vec!["claims", "--out", long],
+        vec!["optimize", "--iters", "1", "--report", long],
+        vec!["track", "--report", long],
+    ] {
+        let (code, err) = capsim(&args);
+        assert_eq!(code, Some(2), "{args:?}: {err}");
+        assert!(err.contains("cannot write there (File name too long"), "{args:?}: {err}");
+    }
+    let out = dir.join("t");
+    let o = out.to_str().unwrap();
+    let json = out.join("track.json");
+    std::fs::create_dir_all(&out).unwrap();
+    let (code, err) = capsim(&["track", "--out", o, "--report", json.to_str().unwrap()]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("is track.json, one of the files track writes into --out"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
 }

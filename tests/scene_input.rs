@@ -64,7 +64,7 @@ fn a_sweep_table_is_checked_with_the_file() {
     assert!(e.starts_with("FILE:"), "the file's line, not a --steps never given: {e}");
     let e = err_of(&sweep("-1"), &[]);
     assert!(
-        e.ends_with("`sweep.steps`: must be a whole number, 0 or more, not integer `-1`"),
+        e.ends_with("`sweep.steps`: must be a whole number (not negative), not integer `-1`"),
         "{e}"
     );
     // An array of tables where a table belongs.
@@ -130,7 +130,7 @@ fn overrides_are_validated_like_the_file() {
     let e = err_of(OK, &["params.rho=-3"]);
     assert_eq!(e, "--set params.rho=-3: -3 must be >= 0");
     let e = err_of(OK, &["params.rhoo=1"]);
-    assert!(e.starts_with("--set params.rhoo=1: unknown field `rhoo`"), "{e}");
+    assert!(e.starts_with("--set params.rhoo=1: unknown key `params.rhoo`, expected"), "{e}");
     let e = err_of(OK, &["model.normal_force=wrong"]);
     assert_eq!(e, "--set model.normal_force=wrong: must be `rigid` or `paper`, not `wrong`");
     let e = err_of(OK, &["rho"]);
@@ -276,7 +276,7 @@ fn a_long_argument_is_quoted_short() {
     let long = |set: String| load("paper-fig3", &[set]).unwrap_err().to_string();
     let e = long(format!("params.rho={array}"));
     assert!(e.starts_with("--set params.rho=[1,1,"), "{e}");
-    assert!(e.contains("… (120012 characters)") && e.contains("not an array"), "{e}");
+    assert!(e.contains(",1,1] (120012 characters)") && e.contains("not an array"), "{e}");
     assert!(e.len() < 200, "{} bytes", e.len());
     // A valid array with one bad entry, as [control] takes them.
     let mut t: Vec<String> = (1..=60_000).map(|i| i.to_string()).collect();
@@ -285,7 +285,11 @@ fn a_long_argument_is_quoted_short() {
     let e = e.to_string();
     assert!(e.starts_with("--set control.t_s=[1,2,3,") && e.len() < 400, "{e}");
     let e = load(&"a".repeat(5000), &[]).unwrap_err().to_string();
-    assert!(e.contains("… (5000 characters)") && e.len() < 300, "{e}");
+    assert!(e.contains("a…a") && e.contains("a (5000 characters)`") && e.len() < 300, "{e}");
+    // A long path keeps its file name.
+    let path = format!("/nowhere/{}/misssing.toml", "d".repeat(150));
+    let e = load(&path, &[]).unwrap_err().to_string();
+    assert!(e.contains("/misssing.toml (173 characters): no such file"), "{e}");
 }
 
 /// Each [control] key's error names that key and its line, not t_s's.

@@ -418,7 +418,7 @@ fn a_basins_map_with_no_attractor_warns_and_an_unknown_key_is_named_once() {
     assert!(err.contains("warning: no cell reached an attractor"), "{err}");
     let (code, err) = cont("paper-fig3", "params.nosuch", "0.5", "0.6", &d.join("c"));
     assert_eq!(code, Some(2), "{err}");
-    let head = "error: --param params.nosuch with --from 0.5: unknown field `nosuch`";
+    let head = "error: --param params.nosuch with --from 0.5: unknown key `params.nosuch`";
     assert!(err.starts_with(head), "{err}");
     assert_eq!(err.matches("nosuch").count(), 2, "{err}");
     let _ = std::fs::remove_dir_all(&d);

@@ -273,6 +273,16 @@ fn a_tampered_shard_or_one_whose_files_are_not_files_does_not_merge() {
     let fifo = Command::new("mkfifo").arg(b.join("sweep.csv")).status().unwrap();
     assert!(fifo.success());
     refused(&merge(), "not a regular file");
+    // A manifest's count no sweep has: refused before its grid is made (it
+    // panicked, or aborted allocating 80 GB).
+    let manifest = std::fs::read_to_string(a.join("manifest.json")).unwrap();
+    let mut m: serde_json::Value = serde_json::from_str(&manifest).unwrap();
+    for steps in [u64::MAX, 10_000_000_000] {
+        m["steps"] = steps.into();
+        std::fs::write(a.join("manifest.json"), m.to_string()).unwrap();
+        let merge = capsim(&["sweep", "merge", &s(&a), "--out", &merged, "--allow-gaps"]);
+        refused(&merge, "which no sweep has (1 to 1000000)");
+    }
     let _ = std::fs::remove_dir_all(&d);
 }
 

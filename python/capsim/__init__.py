@@ -136,7 +136,10 @@ def _fmt_value(v: Any, key: str = "", depth: int = 0) -> str:
     if isinstance(v, str):
         return v
     if isinstance(v, (numbers.Real, decimal.Decimal)):
-        # Decimal, Fraction: their value, not their text (Fraction is "3/2").
+        # Decimal, Fraction: their value, not their text (Fraction is "3/2");
+        # a whole one as a whole number, which count keys take.
+        if v == v and abs(v) != float("inf") and v == int(v) and abs(int(v)) < 2**63:
+            return str(int(v))
         return repr(float(v))
     # bytes, complex, other objects went in as their str(): "b'1.5'", "(1+2j)".
     raise TypeError(

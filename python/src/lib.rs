@@ -717,16 +717,7 @@ fn run_sweep<'py>(
         .ok_or_else(|| input_error(py, "give steps= (the scene has no [sweep] table)".into()))?;
     // Equal ends, or ends closer than `steps` doubles, would compute points
     // again (as the CLI refuses).
-    if let Some(distinct) = sweep::repeated_values(from, to, steps) {
-        let why = match from == to {
-            true => "the ends are equal, so every point is the same; give two different ends, \
-                     or steps=1"
-                .to_string(),
-            false => format!(
-                "only {distinct} different numbers lie on that range, so points repeat; give a \
-                 wider range, or steps={distinct}"
-            ),
-        };
+    if let Some(why) = sweep::repeated_values(from, to, steps, "steps =") {
         return Err(input_error(py, format!("range = ({from}, {to}) with steps = {steps}: {why}")));
     }
     let indices = match shard {
@@ -752,11 +743,7 @@ fn run_sweep<'py>(
         .map_err(|e| scene_error(py, &e))?;
     spec.check_cost().map_err(|e| study_error(py, &e))?;
     let todo: Vec<usize> = indices.clone().collect();
-    let cores = match threads {
-        0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
-        n => n,
-    };
-    cost_warning(py, spec.estimate_note(&todo, cores))?;
+    cost_warning(py, spec.estimate_note(&todo, threads))?;
     let cancel = AtomicBool::new(false);
     let (points, interrupt) =
         interruptible(py, &cancel, || sweep::run(&spec, indices, threads, &cancel, &|| {}))?;

@@ -427,6 +427,10 @@ def test_set_keys_are_text_and_values_numbers_bools_text_or_lists():
     for value in [Decimal("1.5"), Fraction(3, 2)]:
         s = capsim.load("paper-fig3", set={"params.rho": value})
         assert s.params["dimensionless"]["rho"] == 1.5
+    # A whole one is a whole number, as count keys take (2.0 was refused).
+    for value in [Decimal(2), Fraction(4, 2)]:
+        s = capsim.load("paper-fig3", set={"engine.substeps": value})
+        assert s.params["engine"]["substeps"] == 2
 
 
 def test_a_long_computation_warns_with_its_estimate_first():

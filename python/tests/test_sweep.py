@@ -166,7 +166,7 @@ def test_bytes_are_not_a_pair_and_run_keys_are_not_swept():
         capsim.sweep("paper-fig3", param="run.duration_periods", range=(5, 10), steps=2)
     # A key is read as --set reads it, and so written back (it kept its spaces).
     sw = capsim.sweep("paper-fig3", param=" params.rho ", range=(0.5, 1), steps=2, transient=5,
-                      record=3, threads=1024)
+                      record=3)
     assert sw.param == "params.rho" and set(sw.table["param"]) == {"params.rho"}
 
 

@@ -126,12 +126,17 @@ impl SweepSpec {
         }
     }
 
-    /// The note a sweep of `indices` on `threads` prints before it starts
-    /// (the CLI on stderr, Python as a `CostWarning`), if it is estimated
-    /// to take longer than `plan::WARN_SECONDS`. With `--transient auto`
-    /// every point is counted at the cap, so it says "at most" (a 100 × 100
-    /// map of paper-fig3 was estimated at 3 min and took 7 s).
+    /// The note a sweep of `indices` on `threads` (0: all cores) prints
+    /// before it starts (the CLI on stderr, Python as a `CostWarning`), if it
+    /// is estimated to take longer than `plan::WARN_SECONDS`: shared by as
+    /// many workers as run at once (no more than the cores, nor the points).
+    /// With `--transient auto` every point is counted at the cap, so it says
+    /// "at most" (a 100 × 100 map of paper-fig3 was estimated at 3 min and
+    /// took 7 s).
     pub fn estimate_note(&self, indices: &[usize], threads: usize) -> Option<String> {
+        let cores = rayon::current_num_threads();
+        let threads = if threads == 0 { cores } else { threads.min(cores) };
+        let threads = threads.min(indices.len()).max(1);
         let seconds = self.estimate_seconds(indices, threads)?;
         let what = format!("{} points on {threads} threads", indices.len());
         if !self.settings.auto_transient {
@@ -284,18 +289,27 @@ pub fn check_param(key: &str) -> Result<(), String> {
     crate::scene::check_swept_key(key)
 }
 
-/// When [`linspace`]`(a, b, n)` repeats a value (the ends equal, or fewer
-/// doubles between them than points: `1:1.0000000000000002` in 1000
-/// steps), the number of distinct values it holds; None when all differ.
-/// A sweep refuses such a range: it would compute points again.
-pub fn repeated_values(a: f64, b: f64, n: usize) -> Option<usize> {
+/// Why [`linspace`]`(a, b, n)` will not do, when it repeats a value: the
+/// ends equal, or fewer doubles between them than points (`1:1.0000000000000002`
+/// in 1000 steps held 2 values); None when all differ. A sweep or a basins
+/// grid refuses such a range: it would compute points again. `count` is how
+/// the front end names the number of points (`--steps`, `steps=`, `N =`).
+pub fn repeated_values(a: f64, b: f64, n: usize, count: &str) -> Option<String> {
     let v = linspace(a, b, n);
     if v.windows(2).all(|w| w[0] != w[1]) {
         return None;
     }
+    if a == b {
+        return Some(format!(
+            "the ends are equal, so every point is the same; give two different ends, or {count} 1"
+        ));
+    }
     let mut distinct = v;
     distinct.dedup();
-    Some(distinct.len())
+    let k = distinct.len();
+    Some(format!(
+        "only {k} different numbers lie on that range, so points repeat; give a wider range, or {count} {k}"
+    ))
 }
 
 /// One computed point of a sweep or map.

@@ -373,9 +373,29 @@ pub fn read_manifest(dir: &Path) -> Result<Option<Manifest>, StudyError> {
             MAX_MANIFEST_BYTES >> 20
         )));
     }
-    serde_json::from_str(&text)
-        .map(Some)
-        .map_err(|e| StudyError::Input(format!("{}: not a capsim manifest: {e}", path.display())))
+    let m: Manifest = serde_json::from_str(&text).map_err(|e| {
+        StudyError::Input(format!("{}: not a capsim manifest: {e}", path.display()))
+    })?;
+    // Its grid is made from these before any point is read: a count no sweep
+    // can have (edited by hand) panicked or aborted allocating it.
+    use crate::analysis::sweep::{MAX_MAP_POINTS, MAX_STEPS};
+    let counts = [("steps", Some(m.steps)), ("steps2", m.steps2)];
+    for (key, n) in counts.iter().filter_map(|(k, n)| n.map(|n| (k, n))) {
+        if !(1..=MAX_STEPS).contains(&n) {
+            return Err(StudyError::Input(format!(
+                "{}: `{key}` = {n}, which no sweep has (1 to {MAX_STEPS}): the file was changed by hand; run the sweep again",
+                path.display()
+            )));
+        }
+    }
+    let points = m.steps.saturating_mul(m.steps2.unwrap_or(1));
+    if points > MAX_MAP_POINTS {
+        return Err(StudyError::Input(format!(
+            "{}: {points} points, more than a map has ({MAX_MAP_POINTS}): the file was changed by hand; run the sweep again",
+            path.display()
+        )));
+    }
+    Ok(Some(m))
 }
 
 /// What `merge_shards` joined.

@@ -73,10 +73,8 @@ fn parse_grid(s: &str) -> Result<(usize, Axis), CliError> {
         return Err(usage("TO must be greater than FROM"));
     }
     // The cells are spaced as a sweep's points (`Axis::at`, `linspace`).
-    if let Some(distinct) = capsim::analysis::sweep::repeated_values(a, b, n) {
-        return Err(usage(&format!(
-            "only {distinct} different numbers lie between FROM and TO, so cells repeat; give a wider range, or N = {distinct}"
-        )));
+    if let Some(why) = capsim::analysis::sweep::repeated_values(a, b, n, "N =") {
+        return Err(usage(&why));
     }
     Ok((k, Axis { from: a, to: b, n }))
 }

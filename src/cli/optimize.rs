@@ -52,6 +52,11 @@ pub fn optimize_cmd(a: OptimizeArgs) -> Result<ExitCode, CliError> {
     for scene in super::track::default_tracking_scenes(&a.scenes)? {
         let m = capsim::scene::load(&scene, &a.set)?;
         capsim::study::tracking::check_tracking_model(&m)?;
+        // The ODE in the loop, rapier on the optimum: both checked as `track`
+        // checks them (ode.max_step = 1e-9 ran for hours; engine.dt_s = 1
+        // gave a NaN cross-check).
+        let both = [capsim::engine::Engine::Ode, capsim::engine::Engine::Rapier];
+        capsim::plan::check_in_memory(&m, &both)?;
         models.push(m);
     }
     let study = optimize_study(&models, settings)?;

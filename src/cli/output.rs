@@ -190,6 +190,13 @@ pub fn check_file(flag: &str, path: &Path) -> Result<Made, CliError> {
     let parent = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
     let made = Made::before_making(parent);
     probe(flag, path, parent)?;
+    // The name itself, made and removed again if it is not there yet (a
+    // name too long for the file system failed after the work).
+    match std::fs::OpenOptions::new().write(true).create_new(true).open(path) {
+        Ok(_) => std::fs::remove_file(path).map_err(|e| refused(flag, path, e))?,
+        Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {}
+        Err(e) => return Err(refused(flag, path, e)),
+    }
     Ok(made)
 }
 

@@ -130,18 +130,8 @@ fn axis(
         }
     };
     // Equal ends, or ends closer than n doubles, would compute points again.
-    if let Some(distinct) = capsim::analysis::sweep::repeated_values(r.0, r.1, n) {
+    if let Some(why) = capsim::analysis::sweep::repeated_values(r.0, r.1, n, flag.1) {
         let (from, to) = (capsim::error::num(r.0), capsim::error::num(r.1));
-        let why = match r.0 == r.1 {
-            true => format!(
-                "the ends are equal, so every point is the same; give two different ends, or {} 1",
-                flag.1
-            ),
-            false => format!(
-                "only {distinct} different numbers lie on that range, so points repeat; give a wider range, or {} {distinct}",
-                flag.1
-            ),
-        };
         return Err(CliError::usage(format!("{} {from}:{to} with {} {n}: {why}", flag.0, flag.1)));
     }
     Ok((r, n))
@@ -435,8 +425,7 @@ pub fn sweep_cmd(a: SweepArgs) -> Result<ExitCode, CliError> {
     let staging = Staging::begin(&p.out)?;
     let earlier = if a.resume { earlier_points(&p)? } else { CheckedPoints::default() };
     let todo: Vec<usize> = p.indices.clone().filter(|&i| !earlier.contains(i)).collect();
-    let cores = if p.threads == 0 { rayon::current_num_threads() } else { p.threads };
-    if let Some(note) = p.spec.estimate_note(&todo, cores) {
+    if let Some(note) = p.spec.estimate_note(&todo, p.threads) {
         errln!("{note}");
     }
     let (cancel, code) = signals();

@@ -313,7 +313,7 @@ fn single_case(name: &str, suite: &[Case], a: &ValidateArgs) -> Result<Case, Cli
     }
     if !case.checked {
         // A name that is no scene is said as such, before any note.
-        capsim::scene::load(name, &a.set)?;
+        capsim::scene::load(&case.scene, &case.set)?;
         let why = match suite.iter().any(|c| c.name == name) {
             true => "with these overrides has no tolerances",
             false => "is not a case of validation/cases.toml, so it has no tolerances",

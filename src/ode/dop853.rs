@@ -729,12 +729,16 @@ mod tests {
     }
 
     /// A stiff decay whose start hides its rate (v' = −1e6 v − x from v = 0:
-    /// the starting step is long): the first trials overflow and are
-    /// rejected, as any failed step is, and the run goes on (it ended there,
-    /// as `params.v = 4e5` ended at τ = 0).
+    /// the starting step is long), with a right-hand side that is NaN away
+    /// from the solution (as the model's overflows): the first trials are not
+    /// finite and are rejected, as any failed step is, and the run goes on
+    /// (it ended there, as `params.v = 4e5` ended at τ = 0).
     #[test]
     fn an_overflowing_trial_step_is_rejected_not_fatal() {
-        let mut rhs = |_t: f64, y: &[f64; 2]| [y[1], -1e6 * y[1] - y[0]];
+        let mut rhs = |_t: f64, y: &[f64; 2]| match y[0].abs() < 10.0 && y[1].abs() < 10.0 {
+            true => [y[1], -1e6 * y[1] - y[0]],
+            false => [f64::NAN; 2],
+        };
         let s = integrate(&mut rhs, [1.0, 0.0], 1e-3, TOL);
         assert!(s.stats.rejected >= 1, "{:?}", s.stats);
         // The slow mode: x' ≈ −x/1e6.

@@ -517,35 +517,33 @@ pub const STABLE_STEP_RATE: f64 = 6.8;
 pub const MIN_STEPS_PER_PERIOD: f64 = 7.0;
 
 /// The fastest rate of the dynamics at the initial state (1/τ): the largest
-/// |eigenvalue| of the Jacobian of (θ, θ', X, X')' over the three modes, by
-/// central differences. An explicit integrator cannot step longer than about
+/// |eigenvalue| of the Jacobian of (θ, θ', X, X')' in the mode the run
+/// starts in, by central differences (0 on lift-off at the start). An explicit integrator cannot step longer than about
 /// [`STABLE_STEP_RATE`] / this, so it prices a stiff scene (a large damping
 /// or tracking gain) that the length of the run in τ does not.
 pub fn fastest_rate(model: &Model) -> f64 {
     let sys = System { eq: model.equations(), input: model.input() };
     let ini = model.initial();
     let y0 = [ini.theta, ini.theta_d, ini.x, ini.x_d, 0.0, 0.0, 0.0, 0.0];
-    let mut fastest: f64 = 0.0;
-    for mode in [Mode::Stick, Mode::SlipPos, Mode::SlipNeg] {
-        let mut j = nalgebra::Matrix4::<f64>::zeros();
-        for c in 0..4 {
-            let d = 1e-7 * y0[c].abs().max(1.0);
-            let (mut up, mut down) = (y0, y0);
-            up[c] += d;
-            down[c] -= d;
-            let (fu, fd) = (sys.rhs(mode, 0.0, &up), sys.rhs(mode, 0.0, &down));
-            for r in 0..4 {
-                j[(r, c)] = (fu[r] - fd[r]) / (2.0 * d);
-            }
-        }
-        // A mode whose equations do not hold here (Painlevé, lift-off)
-        // says nothing about the pace.
-        if j.iter().all(|v| v.is_finite()) {
-            let rate = j.complex_eigenvalues().iter().map(|l| l.norm()).fold(0.0, f64::max);
-            fastest = fastest.max(rate);
+    // The mode the run starts in: another's equations may not hold there
+    // (a slip mode near Painlevé's det = 0 is finite but huge, while the
+    // run sticks throughout: `params.mu = 10.0458946` was called stiff).
+    let Some(mode) = OdeState::start(&sys, y0).map(|s| s.mode) else { return 0.0 };
+    let mut j = nalgebra::Matrix4::<f64>::zeros();
+    for c in 0..4 {
+        let d = 1e-7 * y0[c].abs().max(1.0);
+        let (mut up, mut down) = (y0, y0);
+        up[c] += d;
+        down[c] -= d;
+        let (fu, fd) = (sys.rhs(mode, 0.0, &up), sys.rhs(mode, 0.0, &down));
+        for r in 0..4 {
+            j[(r, c)] = (fu[r] - fd[r]) / (2.0 * d);
         }
     }
-    fastest
+    if !j.iter().all(|v| v.is_finite()) {
+        return 0.0;
+    }
+    j.complex_eigenvalues().iter().map(|l| l.norm()).fold(0.0, f64::max)
 }
 
 /// Collects switches for [`simulate`]; stops once `cancel` is set.

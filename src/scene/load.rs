@@ -154,6 +154,14 @@ pub fn compile_source(src: &Source, overrides: &[Override]) -> Result<Model, Sce
         file = SceneFile::deserialize(toml::Value::Table(table.clone())).map_err(|e| {
             let message = no_default(e.message())
                 .unwrap_or_else(|| super::wrong_type::explain(e.message(), &src.text, &o.dotted()));
+            // An unknown key named with its table, as in a file.
+            let message =
+                match message.strip_prefix("unknown field `").and_then(|r| r.split_once('`')) {
+                    Some((name, rest)) if o.path.last().is_some_and(|l| l == name) => {
+                        format!("unknown key `{}`{rest}", o.dotted())
+                    }
+                    _ => message,
+                };
             SceneError::Override { arg: o.arg.clone(), message: short_numbers(&message) }
         })?;
     }

@@ -158,7 +158,7 @@ pub fn explain(message: &str, text: &str, key: &str) -> String {
         // against.
         ("a number", true) => format!("a number within ±{:e}", super::load::MAX_MAGNITUDE),
         (_, true) if whole => format!("a whole number TOML can hold (at most {})", i64::MAX),
-        _ if unsigned && got.starts_with("integer `-") => "a whole number, 0 or more".into(),
+        _ if unsigned && got.starts_with("integer `-") => "a whole number (not negative)".into(),
         _ => want.to_string(),
     };
     format!("must be {want}, not {got}")
@@ -209,7 +209,7 @@ mod tests {
         );
         assert_eq!(
             m("invalid value: integer `-1`, expected usize", "sweep.steps"),
-            "must be a whole number, 0 or more, not integer `-1`"
+            "must be a whole number (not negative), not integer `-1`"
         );
         assert_eq!(
             m("invalid value: integer `18446744073709551616` as i128, expected usize", "x"),
