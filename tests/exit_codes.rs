@@ -600,6 +600,14 @@ fn validate_of_an_unknown_name_says_only_that() {
     let (code, err) = capsim(&["validate", "nosuch"]);
     assert_eq!(code, Some(2), "{err}");
     assert!(err.starts_with("error: unknown scene `nosuch`"), "{err}");
+    // A suite case whose name is no scene, with an override: its own scene
+    // is loaded (the check loaded the case's name and refused it).
+    let out = std::env::temp_dir().join(format!("capsim-exit-case-{}", std::process::id()));
+    let o = out.to_str().unwrap();
+    let (code, err) = capsim(&["validate", "no-motion", "--set", "params.mu=40", "--out", o]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(err.contains("note: `no-motion` with these overrides has no tolerances"), "{err}");
+    let _ = std::fs::remove_dir_all(&out);
 }
 
 /// A report path is checked before the work as --out is: a name too long
