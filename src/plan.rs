@@ -114,7 +114,7 @@ pub fn check_rigid_step(model: &Model) -> Result<f64, StudyError> {
 /// Check, before any work, that one run of `model` on `engine` over its
 /// duration ends in a bounded time: the ODE's length in τ and the steps it
 /// must take (those `ode.max_step` forces, those a fast forcing needs, those
-/// a stiff scene's stability needs: [`OdeSteps`]), or the rigid-body steps.
+/// a stiff scene's stability needs: `OdeSteps`), or the rigid-body steps.
 pub fn check_cost(model: &Model, engine: Engine) -> Result<(), StudyError> {
     if engine == Engine::Rapier {
         return check_rigid_step(model).map(|_| ());
