@@ -121,12 +121,7 @@ pub fn check_cost(model: &Model, engine: Engine) -> Result<(), StudyError> {
     }
     let tau = model.duration_tau();
     if tau > MAX_ODE_TAU {
-        let period = match model.input() {
-            crate::control::Input::Harmonic => {
-                "raise params.omega (params.Omega_rad_s in an SI scene)"
-            }
-            crate::control::Input::Tracking(_) => "shorten control.t_s (t7 is the period)",
-        };
+        let period = period_advice(model, true);
         return Err(input(format!(
             "{:.6e} s of robot time is {tau:.3e} τ (ω_n t) of integration (about {}); the limit is {MAX_ODE_TAU:e} τ: shorten the run (run.duration_s, run.duration_periods or a study's periods), or {period} if the forcing period is what makes it long",
             model.duration_s(),
@@ -142,12 +137,7 @@ pub fn check_cost(model: &Model, engine: Engine) -> Result<(), StudyError> {
         )));
     }
     if n.resolved > MAX_ODE_STEPS {
-        let shorter = match model.input() {
-            crate::control::Input::Harmonic => {
-                "lower params.omega (params.Omega_rad_s in an SI scene)"
-            }
-            crate::control::Input::Tracking(_) => "lengthen control.t_s (t7 is the period)",
-        };
+        let shorter = period_advice(model, false);
         return Err(input(format!(
             "{:.6e} s of robot time holds {:.3e} forcing periods, each at least {} steps of the integrator: {:.3e} steps (about {}); the limit is {MAX_ODE_STEPS:e}: shorten the run, or {shorter}",
             model.duration_s(),
@@ -168,6 +158,21 @@ pub fn check_cost(model: &Model, engine: Engine) -> Result<(), StudyError> {
         )));
     }
     Ok(())
+}
+
+/// How to make `model`'s forcing period shorter (`shorter`) or longer, as
+/// a message advises it: by ω, or by the tracking profile's t7.
+fn period_advice(model: &Model, shorter: bool) -> &'static str {
+    match (model.input(), shorter) {
+        (crate::control::Input::Harmonic, true) => {
+            "raise params.omega (params.Omega_rad_s in an SI scene)"
+        }
+        (crate::control::Input::Harmonic, false) => {
+            "lower params.omega (params.Omega_rad_s in an SI scene)"
+        }
+        (crate::control::Input::Tracking(_), true) => "shorten control.t_s (t7 is the period)",
+        (crate::control::Input::Tracking(_), false) => "lengthen control.t_s (t7 is the period)",
+    }
 }
 
 /// The fewest steps an ODE integration of a model over `tau` takes, by

@@ -833,10 +833,7 @@ fn continue_branch<'py>(
         .map_err(|e| PyOSError::new_err(e.to_string()))?;
     let events_csv = capsim::report::continuation::events_csv(&branch)
         .map_err(|e| PyOSError::new_err(e.to_string()))?;
-    let note = match branch.stopped {
-        Some(_) => None,
-        None => capsim::report::continuation::turned_back(&branch, param, to, ["from_", "to ="]),
-    };
+    let note = capsim::report::continuation::turned_back(&branch, param, to, ["from_", "to ="]);
     Ok((
         String::from_utf8_lossy(&branch_csv).into_owned(),
         String::from_utf8_lossy(&events_csv).into_owned(),

@@ -205,17 +205,14 @@ fn variant_sentence(v: &ClaimVariant) -> String {
     )
 }
 
-/// What to say when a branch that did not stop early ends short of `to`
-/// (the CLI prints it, Python returns it as `note`; `names` are the two
-/// ends' argument names, `--from`/`--to` or `from_`/`to`): it turned back (at a fold, or at the period doubling a doubled branch
-/// grows from) and left the range at the `--from` end.
+/// What to say when a branch ends short of `to` (`Branch::ends_short_of`;
+/// the CLI prints it, Python returns it as `note`; `names` are the two ends'
+/// argument names, `--from`/`--to` or `from_`/`to`): it turned back (at a
+/// fold, or at the period doubling a doubled branch grows from) and left
+/// the range at the `--from` end.
 pub fn turned_back(branch: &Branch, param: &str, to: f64, names: [&str; 2]) -> Option<String> {
     let [from_name, to_name] = names;
-    let end = branch.points.last()?.value;
-    if (end - to).abs() <= crate::analysis::continuation::arclength::LOCATE_TOL * to.abs().max(1.0)
-    {
-        return None;
-    }
+    let end = branch.ends_short_of(to)?;
     let turns: Vec<String> = branch
         .events
         .iter()

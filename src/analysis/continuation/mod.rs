@@ -437,6 +437,17 @@ pub struct Branch {
     pub stopped: Option<String>,
 }
 
+impl Branch {
+    /// Where a branch that did not stop early ends, when that is short of
+    /// `to` (it turned back at a fold and left the range at the `from`
+    /// end); None when it reached `to` (to the location tolerance).
+    pub fn ends_short_of(&self, to: f64) -> Option<f64> {
+        let end = self.points.last()?.value;
+        let reached = (end - to).abs() <= arclength::LOCATE_TOL * to.abs().max(1.0);
+        (self.stopped.is_none() && !reached).then_some(end)
+    }
+}
+
 impl Problem {
     /// The SI branch point of a corrected point.
     pub fn branch_point(
