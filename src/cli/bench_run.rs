@@ -128,7 +128,16 @@ pub fn process_vs_solve(repeats: usize) -> Result<String, CliError> {
         n * 1e3
     );
     if let Some(cpu) = cpu {
-        let _ = writeln!(text, "    (CPU per process, mean: {:.1} ms)", cpu * 1e3);
+        // However well the threads overlap, the processors bound the wall.
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        let _ = writeln!(
+            text,
+            "    (CPU per process, mean: {:.1} ms; on {cores} processor{}, no less than {:.2} ms of wall time, {:.2}× the sampled solve below)",
+            cpu * 1e3,
+            if cores == 1 { "" } else { "s" },
+            cpu / cores as f64 * 1e3,
+            cpu / cores as f64 / s
+        );
     }
     let _ = writeln!(
         text,
@@ -148,6 +157,16 @@ pub fn process_vs_solve(repeats: usize) -> Result<String, CliError> {
         "  starting and ending the binary alone (`capsim --version`): {:.3} ms; the rest of the process / the sampled solve = {:.2}",
         v * 1e3,
         (p - v) / s
+    );
+    // What no faster code inside the process can go below: the binary's
+    // start, the solve itself and the wait for the disk (the `--no-fsync`
+    // difference) follow one another.
+    let least = v + s + (p - n).max(0.0);
+    let _ = writeln!(
+        text,
+        "  start + sampled solve + the syncs' wait (whole - `--no-fsync`): {:.3} ms, {:.2}× the sampled solve: the least a synced run takes here",
+        least * 1e3,
+        least / s
     );
     Ok(text)
 }
