@@ -296,6 +296,30 @@ fn a_solver_failure_is_exit_1_and_liftoff_is_exit_3() {
         let (code, err) = capsim(&[cmd, "liftoff-demo", "--out", &out]);
         assert_eq!(code, Some(3), "{cmd}: {err}");
     }
+    // track too (it exited 0 with an empty table): its files written, the
+    // runs that lifted off named.
+    let track_out = format!("{out}-track");
+    let report = format!("{out}-track.md");
+    let (code, err) = capsim(&[
+        "track",
+        "table1-tracking",
+        "--set",
+        "control.theta0_rad=3",
+        "--out",
+        &track_out,
+        "--report",
+        &report,
+    ]);
+    assert_eq!(code, Some(3), "{err}");
+    assert!(err.contains("lift-off: `table1-tracking` (rigid, ode engine): the normal force reached zero at t = 0.11"), "{err}");
+    assert_eq!(err.matches("lift-off:").count(), 4, "{err}");
+    let md = std::fs::read_to_string(&report).unwrap();
+    assert!(md.contains("**Lift-off**"), "{md}");
+    let json = std::fs::read_to_string(format!("{track_out}/track.json")).unwrap();
+    assert!(json.contains("\"liftoff_t_s\": 0.11"), "{json}");
+    let _ = std::fs::remove_dir_all(&track_out);
+    let _ = std::fs::remove_file(&report);
+    let _ = std::fs::remove_dir_all(&out);
 }
 
 /// Output read by a reader that is gone (`capsim list | head -1`): the

@@ -299,6 +299,7 @@ fn tracking_case(
         engine,
         cycles: vec![cycle(0, travel, abs_j, pos_j), cycle(1, travel / 5.0, abs_j / 5.0, pos_j)],
         energy_residual_rel: 2e-7,
+        liftoff_t_s: None,
     };
     TrackingCase {
         scene: scene.into(),
@@ -358,8 +359,30 @@ fn tracking_reading_follows_the_numbers() {
     assert!(md.contains("**Travel is not the same for both systems**"), "{md}");
     assert!(md.contains("the visco-elastic joint costs 16.7 % more of ∫abs(Tθ̇)"), "{md}");
     assert!(md.contains(", and our restoring stage breaks the friction cone (below)."), "{md}");
-    assert!(md.contains("**violated** at [(0.7, 0.8)] s"), "{md}");
+    assert!(md.contains("**violated**: cone at [(0.7, 0.8)] s"), "{md}");
     assert!(md.contains("- **rapier** does not reproduce the ODE's travel"), "{md}");
+    assert!(!md.contains("Lift-off"), "{md}");
+}
+
+/// A run that lifted off is named under the table (its row is missing
+/// when it had no whole cycle), and the figures linked are the ones the
+/// study made.
+#[test]
+fn a_tracked_run_that_lifts_off_is_named() {
+    let mut st = tracking_study(0.2, 0.01, 0.5, false);
+    st.cases.retain(|c| c.scene == "table1-tracking");
+    let run = &mut st.cases[0].runs[1];
+    run.liftoff_t_s = Some(0.1179);
+    run.cycles.clear();
+    assert_eq!(st.liftoffs().len(), 1);
+    let md = tracking::markdown(&st);
+    assert!(
+        md.contains("**Lift-off**: the normal force reached zero, where the model stops holding and the run stops: `table1-tracking` rigid, rapier engine, at t = 0.117900 s."),
+        "{md}"
+    );
+    assert_eq!(md.matches("| table1-tracking | rigid | rapier |").count(), 0, "{md}");
+    assert!(md.contains("![Fig. 14: table1-tracking](report/tracking/table1-tracking-fig14.svg)"));
+    assert!(!md.contains("pdc-tracking-fig14.svg"), "{md}");
 }
 
 fn candidate(travel_m: f64, energy_j: f64, feasible: bool) -> Candidate {

@@ -84,5 +84,15 @@ pub fn track_cmd(a: TrackArgs) -> Result<ExitCode, CliError> {
     super::output::write_files(&out, &capsim::report::tracking::files(&study)?)?;
     let md = capsim::report::tracking::markdown(&study);
     super::output::print_or_write(a.report.as_deref(), &md)?;
-    Ok(ExitCode::SUCCESS)
+    // As `run` does: the results are written, and the exit status says
+    // that some of them stop short.
+    let lifted = study.liftoffs();
+    for (scene, nf, engine, t) in &lifted {
+        errln!(
+            "lift-off: `{scene}` ({}, {} engine): the normal force reached zero at t = {t:.9} s; the model does not hold beyond it, the run stops there",
+            nf.name(),
+            engine.name()
+        );
+    }
+    Ok(if lifted.is_empty() { ExitCode::SUCCESS } else { ExitCode::from(super::EXIT_LIFTOFF) })
 }

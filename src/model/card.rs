@@ -4,7 +4,7 @@
 
 use serde::Serialize;
 
-use super::{Dimensionless, Friction, Model, NormalForce, Physical};
+use super::{Dimensionless, Friction, Model, Physical};
 
 /// The robot as the report needs it: SI and dimensionless parameters, the
 /// friction law and the normal-force variant (resolved from the scene).
@@ -35,10 +35,7 @@ impl Model {
             physical: self.physical(),
             params: *self.params(),
             friction: *self.friction(),
-            normal_force: match self.normal_force() {
-                NormalForce::Rigid => "rigid".into(),
-                NormalForce::Paper => "paper".into(),
-            },
+            normal_force: self.normal_force().name().into(),
             period_s: self.period_tau().map(|p| self.scale().t_s(p)),
         }
     }

@@ -26,6 +26,16 @@ pub enum NormalForce {
     Paper,
 }
 
+impl NormalForce {
+    /// As a scene's `model.normal_force` names it.
+    pub fn name(self) -> &'static str {
+        match self {
+            NormalForce::Rigid => "rigid",
+            NormalForce::Paper => "paper",
+        }
+    }
+}
+
 /// Accelerations and contact forces at one instant (dimensionless).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Dynamics {

@@ -17,10 +17,7 @@ const PAPER: [(&str, [f64; 4]); 2] =
     [("proposed", [20.7588, 0.4582, 1.2059, 0.5525]), ("PDC", [17.4865, 0.5037, 1.2775, 0.6435])];
 
 fn nf_name(nf: NormalForce) -> &'static str {
-    match nf {
-        NormalForce::Rigid => "rigid",
-        NormalForce::Paper => "paper",
-    }
+    nf.name()
 }
 
 /// The files [`files`] writes for cases of these (scene, normal force),
@@ -63,13 +60,14 @@ pub fn markdown(st: &TrackingStudy) -> String {
         "Profile: capsim's seven-phase rate profile (`src/control/profile.rs`: cosine blends, θ ∈ C², the paper's boundary conditions). Controller: computed torque from the model's inverse dynamics for the current contact mode plus PD (kp, kd in the scene). Metrics over the five cycles; energy both as ∫|Tθ̇| dt and as the positive work ∫max(Tθ̇, 0) dt.\n"
     );
     md.push_str(&runs_table(st));
+    md.push_str(&liftoff_note(st));
     md.push_str(&paper_table(st));
     md.push_str(&constraints_table(st));
     md.push_str(&reading(st));
-    let _ = writeln!(
-        md,
-        "\n![Fig. 14](report/tracking/table1-tracking-fig14.svg)\n\n![Fig. 14 PDC](report/tracking/pdc-tracking-fig14.svg)"
-    );
+    // The figures `files` writes: one per scene, of its `rigid` case.
+    for c in rigid_cases(st) {
+        let _ = write!(md, "\n![Fig. 14: {}](report/tracking/{})\n", c.scene, fig14_name(&c.scene));
+    }
     md
 }
 
@@ -108,6 +106,25 @@ fn runs_table(st: &TrackingStudy) -> String {
             "energy residual",
         ],
         &rows,
+    )
+}
+
+/// The runs that lifted off, said under the table: their rows hold the
+/// whole cycles before it, or are missing when there was none.
+fn liftoff_note(st: &TrackingStudy) -> String {
+    let lifted = st.liftoffs();
+    if lifted.is_empty() {
+        return String::new();
+    }
+    let runs: Vec<String> = lifted
+        .iter()
+        .map(|(scene, nf, engine, t)| {
+            format!("`{scene}` {}, {} engine, at t = {t:.6} s", nf_name(*nf), engine.name())
+        })
+        .collect();
+    format!(
+        "\n**Lift-off**: the normal force reached zero, where the model stops holding and the run stops: {}. Their rows cover the whole cycles before it; a run with none has no row.\n",
+        runs.join("; ")
     )
 }
 
@@ -163,13 +180,17 @@ fn constraints_table(st: &TrackingStudy) -> String {
             let verdict = if c.ok {
                 "ok".to_string()
             } else {
-                let spans: Vec<(f64, f64)> = c
-                    .cone_violations
-                    .iter()
-                    .chain(&c.normal_violations)
-                    .map(|v| (round3(v.0), round3(v.1)))
-                    .collect();
-                format!("**violated** at {spans:?} s")
+                let spans = |v: &[(f64, f64)]| -> Vec<(f64, f64)> {
+                    v.iter().map(|v| (round3(v.0), round3(v.1))).collect()
+                };
+                let mut broken = vec![];
+                if !c.normal_violations.is_empty() {
+                    broken.push(format!("N ≤ 0 at {:?} s", spans(&c.normal_violations)));
+                }
+                if !c.cone_violations.is_empty() {
+                    broken.push(format!("cone at {:?} s", spans(&c.cone_violations)));
+                }
+                format!("**violated**: {}", broken.join("; "))
             };
             vec![
                 case.scene.clone(),
@@ -271,7 +292,7 @@ pub fn files(st: &TrackingStudy) -> Result<Files, OutputError> {
             serde_json::json!({"scene": c.scene, "normal_force": nf, "constraints": c.constraints}),
         );
         for r in &c.runs {
-            json.push(serde_json::json!({"scene": c.scene, "normal_force": nf, "engine": r.engine.name(), "cycles": r.cycles, "energy_residual_rel": r.energy_residual_rel}));
+            json.push(serde_json::json!({"scene": c.scene, "normal_force": nf, "engine": r.engine.name(), "cycles": r.cycles, "energy_residual_rel": r.energy_residual_rel, "liftoff_t_s": r.liftoff_t_s}));
         }
         if c.normal_force == NormalForce::Rigid {
             let name = fig14_name(&c.scene);

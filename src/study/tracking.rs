@@ -23,6 +23,9 @@ pub struct TrackingRun {
     pub cycles: Vec<CycleMetrics>,
     /// The run's energy-balance residual.
     pub energy_residual_rel: f64,
+    /// When the normal force reached zero (s), where the run stopped: the
+    /// cycles are the whole ones before it. `None`: no lift-off.
+    pub liftoff_t_s: Option<f64>,
 }
 
 impl TrackingRun {
@@ -88,6 +91,21 @@ pub struct TrackingStudy {
     pub cases: Vec<TrackingCase>,
 }
 
+impl TrackingStudy {
+    /// The runs that lifted off: (scene, normal force, engine, time s).
+    pub fn liftoffs(&self) -> Vec<(&str, NormalForce, Engine, f64)> {
+        let mut out = vec![];
+        for c in &self.cases {
+            for r in &c.runs {
+                if let Some(t) = r.liftoff_t_s {
+                    out.push((c.scene.as_str(), c.normal_force, r.engine, t));
+                }
+            }
+        }
+        out
+    }
+}
+
 /// A model fit for the study: a tracking scene (a `[control]` table).
 pub fn check_tracking_model(model: &Model) -> Result<(), StudyError> {
     match profile_of(model) {
@@ -130,10 +148,14 @@ pub fn tracking(models: &[Model]) -> Result<TrackingStudy, StudyError> {
                 StudyError::sim(format!("{} engine on `{}`", engine.name(), model.name()), e)
             })
         };
-        let summarise = |engine: Engine, trace: &crate::trace::Trace| TrackingRun {
-            engine,
-            cycles: cycle_metrics(model, trace),
-            energy_residual_rel: Summary::of(trace).energy_residual_rel,
+        let summarise = |engine: Engine, trace: &crate::trace::Trace| {
+            let summary = Summary::of(trace);
+            TrackingRun {
+                engine,
+                cycles: cycle_metrics(model, trace),
+                energy_residual_rel: summary.energy_residual_rel,
+                liftoff_t_s: summary.liftoff_t_s,
+            }
         };
         let ode = run(Engine::Ode)?;
         let rapier = run(Engine::Rapier)?;
