@@ -441,6 +441,21 @@ fn optimize_sentences_follow_the_numbers() {
     assert!(down.contains(
         "lowers travel per unit energy by a factor 0.75; **the optimum is not feasible**"
     ));
+    // No factor between travels of other directions, or with one nil (at
+    // μ = 0 it printed "a factor -89.84", a ratio of rounding noise).
+    let back = optimize::markdown(&optimize_study(Goal::Travel, -0.02, true, false));
+    assert!(
+        back.contains(
+            "the optimum takes travel per unit energy from 4.000e-1 m/J to -2.000e-1 m/J."
+        ),
+        "{back}"
+    );
+    let nil = optimize::markdown(&optimize_study(Goal::Travel, 3e-10, true, false));
+    assert!(
+        nil.contains("from 4.000e-1 m/J to 3.000e-9 m/J (no travel: under 1 µm a cycle)."),
+        "{nil}"
+    );
+    assert!(!nil.contains("factor"), "{nil}");
 }
 
 mod claims {

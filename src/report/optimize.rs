@@ -5,6 +5,12 @@ use std::fmt::Write as _;
 use crate::analysis::optimize::Candidate;
 use crate::study::optimize::OptimizeStudy;
 
+/// Travel per cycle below which the report says there is none (m): a
+/// micrometre, far above a frictionless run's travel, which is integration
+/// error (6e-12 and -3e-10 m at `--set params.mu=0`), and far below any
+/// travel a profile is chosen for (centimetres).
+const NO_TRAVEL_M: f64 = 1e-6;
+
 fn row(s: &mut String, name: &str, c: &Candidate, rapier_cm: f64) {
     let _ = writeln!(
         s,
@@ -62,15 +68,32 @@ pub fn markdown(st: &OptimizeStudy) -> String {
     let best: Vec<(&String, &crate::analysis::optimize::OptimizeResult)> =
         st.results.iter().map(|o| (&o.scene, &o.result)).collect();
     for (scene, r) in &best {
+        let (a, b) = (r.start.travel_per_energy_m_j, r.best.travel_per_energy_m_j);
+        let moves = |c: &crate::analysis::tracking::CycleMetrics| {
+            c.displacement_m.abs() >= NO_TRAVEL_M && c.displacement_m.is_finite()
+        };
+        // A factor between travels of one direction only: with one of them
+        // nil (no friction: μ = 0 gives rounding noise) or of the other
+        // sign, it is meaningless (0/0 printed "a factor -89.84").
+        let change = if moves(&r.start.cycle) && moves(&r.best.cycle) && (a > 0.0) == (b > 0.0) {
+            format!(
+                "{} travel per unit energy by a factor {:.2}",
+                if b.abs() >= a.abs() { "raises" } else { "lowers" },
+                b / a
+            )
+        } else {
+            let nil = |c| if moves(c) { "" } else { " (no travel: under 1 µm a cycle)" };
+            format!(
+                "takes travel per unit energy from {} m/J{} to {} m/J{}",
+                crate::report::markdown::e(a),
+                nil(&r.start.cycle),
+                crate::report::markdown::e(b),
+                nil(&r.best.cycle)
+            )
+        };
         let _ = writeln!(
             s,
-            "\n`{scene}`: against Table 1's timings the optimum {} travel per unit energy by a factor {:.2}{}.",
-            if r.best.travel_per_energy_m_j >= r.start.travel_per_energy_m_j {
-                "raises"
-            } else {
-                "lowers"
-            },
-            r.best.travel_per_energy_m_j / r.start.travel_per_energy_m_j,
+            "\n`{scene}`: against Table 1's timings the optimum {change}{}.",
             if r.best.feasible {
                 ""
             } else {
