@@ -296,6 +296,15 @@ fn a_solver_failure_is_exit_1_and_liftoff_is_exit_3() {
         let (code, err) = capsim(&[cmd, "liftoff-demo", "--out", &out]);
         assert_eq!(code, Some(3), "{cmd}: {err}");
     }
+    // plot said "avg velocity 0 after 5 periods" of a run that stopped
+    // before them.
+    let said = std::process::Command::new(env!("CARGO_BIN_EXE_capsim"))
+        .args(["plot", "liftoff-demo", "--out", &out])
+        .output()
+        .unwrap();
+    let said = String::from_utf8_lossy(&said.stdout);
+    assert!(said.contains("no section point after 5 periods (the run stopped before)"), "{said}");
+    assert!(!said.contains("avg velocity"), "{said}");
     // track too (it exited 0 with an empty table): its files written, the
     // runs that lifted off named.
     let track_out = format!("{out}-track");

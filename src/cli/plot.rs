@@ -44,7 +44,19 @@ pub fn plot_cmd(p: PlotArgs) -> Result<ExitCode, CliError> {
             figs.transient,
         )?;
         super::output::write_files(&dir, &files)?;
-        if let Some(s) = &figs.section {
+        if let Some(s) = &figs.section
+            && s.points.is_empty()
+        {
+            // Nothing recorded (lift-off before the transient's end): no
+            // period, and no velocity to average.
+            outln!(
+                "{} [{}]: no section point after {} periods (the run stopped before); plots in {}",
+                model.name(),
+                engine.name(),
+                figs.transient,
+                dir.display()
+            );
+        } else if let Some(s) = &figs.section {
             outln!(
                 "{} [{}]: period {} on the section, avg velocity {:.6e} m/s after {} periods; plots in {}",
                 model.name(),
