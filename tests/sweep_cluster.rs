@@ -435,3 +435,113 @@ fn a_sweep_and_a_merge_with_no_point_run_to_its_end_warn() {
     warned(&capsim(&["sweep", "merge", &shards[0], &shards[1], "--out", &merged]));
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+/// A merge stopped by a signal (it died by it, leaving its lock and its
+/// staging directory beside --out): exit 130, a message, --out as it was
+/// and nothing beside it. The signal comes part-way, sooner each try until
+/// one lands before the merge's end.
+#[test]
+fn a_signal_stops_a_merge_and_leaves_nothing_beside_its_out() {
+    let d = tmp("merge-signal");
+    let map = |i: &str, name: &str| {
+        let out = d.join(name);
+        let args = [
+            "sweep",
+            "paper-fig3",
+            "--param",
+            "params.rho",
+            "--range",
+            "0.5:2",
+            "--steps",
+            "150",
+            "--param2",
+            "params.v",
+            "--range2",
+            "0.5:2",
+            "--steps2",
+            "120",
+            "--transient",
+            "1",
+            "--record",
+            "1",
+            "--shard",
+            i,
+            "--out",
+            &s(&out),
+        ];
+        ok(&capsim(&args));
+        out
+    };
+    let (a, b) = (map("0/2", "a"), map("1/2", "b"));
+    let merged = d.join("merged");
+    let mut stopped = false;
+    for delay_ms in [150, 80, 40, 20, 10, 5] {
+        let child = Command::new(BIN)
+            .args(["sweep", "merge", &s(&a), &s(&b), "--out", &s(&merged)])
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(std::time::Duration::from_millis(delay_ms));
+        let killed = Command::new("kill").args(["-INT", &child.id().to_string()]).status();
+        assert!(killed.unwrap().success());
+        let o = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        let beside: Vec<String> = std::fs::read_dir(&d)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|n| n.starts_with(".merged"))
+            .collect();
+        assert!(beside.is_empty(), "left beside --out: {beside:?} ({err})");
+        match o.status.code() {
+            Some(0) => {
+                // Done before the signal: try again, sooner.
+                std::fs::remove_dir_all(&merged).unwrap();
+                continue;
+            }
+            Some(130) if err.contains("interrupted after the merge") => {
+                std::fs::remove_dir_all(&merged).unwrap();
+                continue;
+            }
+            Some(130) => {
+                assert!(err.contains("nothing merged; ") && err.contains("is unchanged"), "{err}");
+                assert!(!merged.exists(), "{err}");
+                stopped = true;
+                break;
+            }
+            // Before its handlers were installed: dead, nothing made yet.
+            None => assert!(!merged.exists()),
+            other => panic!("exit {other:?}: {err}"),
+        }
+    }
+    assert!(stopped, "no signal came before the merge's end");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// Started with SIGHUP ignored (`nohup`, so that a sweep outlives its
+/// terminal), a sweep leaves it ignored (it caught it and stopped, exit
+/// 129); SIGTERM still stops it.
+#[cfg(unix)]
+#[test]
+fn a_sweep_started_under_nohup_outlives_its_terminal() {
+    let d = tmp("nohup");
+    let out = d.join("out");
+    let mut child = Command::new("nohup")
+        .arg(BIN)
+        .args(SLOW)
+        .args(["--threads", "1", "--out", &s(&out)])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(700));
+    let hup = Command::new("kill").args(["-HUP", &child.id().to_string()]).status().unwrap();
+    assert!(hup.success());
+    std::thread::sleep(std::time::Duration::from_millis(500));
+    assert!(child.try_wait().unwrap().is_none(), "SIGHUP stopped a sweep started under nohup");
+    assert_eq!(signal(&mut child, "-TERM"), Some(143));
+    let mut err = String::new();
+    std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut err).unwrap();
+    assert!(err.contains("interrupted: "), "{err}");
+    let _ = std::fs::remove_dir_all(&d);
+}

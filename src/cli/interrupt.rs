@@ -65,10 +65,32 @@ pub fn defer_to_handler() {
     }
 }
 
+/// SIGINT, SIGTERM and SIGHUP, but those this process was started with
+/// ignored: `nohup` ignores SIGHUP so that a run outlives its terminal, and
+/// a shell starts a background job (`cmd &` in a script) with SIGINT
+/// ignored. Caught, they would stop what the user asked to survive them.
+pub fn caught() -> Vec<i32> {
+    [SIGINT, SIGTERM, SIGHUP].into_iter().filter(|&s| !ignored(s)).collect()
+}
+
+/// Whether `sig`'s disposition is to be ignored.
+#[cfg(target_os = "linux")]
+fn ignored(sig: i32) -> bool {
+    // SAFETY: a query (no new action); `old` is written by the call.
+    let mut old: libc::sigaction = unsafe { std::mem::zeroed() };
+    let queried = unsafe { libc::sigaction(sig, std::ptr::null(), &mut old) } == 0;
+    queried && old.sa_sigaction == libc::SIG_IGN
+}
+
+#[cfg(not(target_os = "linux"))]
+fn ignored(_: i32) -> bool {
+    false
+}
+
 /// Start the handler thread (once per process).
 pub fn install() {
     INSTALL.call_once(|| {
-        let Ok(mut signals) = signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP]) else {
+        let Ok(mut signals) = signal_hook::iterator::Signals::new(caught()) else {
             return;
         };
         std::thread::spawn(move || {

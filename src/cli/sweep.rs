@@ -315,10 +315,10 @@ fn refuse_unfinished(p: &Plan) -> Result<(), CliError> {
 /// sweep as SIGTERM does): `cancel` is set by any, `code` says which (130,
 /// 143 or 129).
 fn signals() -> (Arc<AtomicBool>, Arc<AtomicUsize>) {
-    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
     let cancel = Arc::new(AtomicBool::new(false));
     let code = Arc::new(AtomicUsize::new(0));
-    for sig in [SIGINT, SIGTERM, SIGHUP] {
+    // Not those it was started with ignored (`nohup`: see `caught`).
+    for sig in super::interrupt::caught() {
         let c = usize::from(super::error::exit_interrupted(sig));
         let ok = signal_hook::flag::register_usize(sig, code.clone(), c)
             .and_then(|_| signal_hook::flag::register(sig, cancel.clone()));
@@ -329,9 +329,34 @@ fn signals() -> (Arc<AtomicBool>, Arc<AtomicUsize>) {
     (cancel, code)
 }
 
+/// The exit code of the signal that came, if one did (read again at each
+/// step: a signal may come at any of them).
+fn signalled(cancel: &AtomicBool, code: &AtomicUsize) -> Option<u8> {
+    match code.load(Ordering::Relaxed) {
+        0 if cancel.load(Ordering::Relaxed) => {
+            Some(super::error::exit_interrupted(signal_hook::consts::SIGINT))
+        }
+        0 => None,
+        // One of the codes `signals` registers: 130, 143 or 129.
+        c => Some(c as u8),
+    }
+}
+
 fn merge_cmd(dirs: &[PathBuf], out: &Path, allow_gaps: bool) -> Result<ExitCode, CliError> {
     let out = &capsim::analysis::sweep_store::follow_out_link(out)?;
+    // A signal before the commit leaves --out as it was, and nothing
+    // beside it (the staging directory and the lock go with `staging`).
+    let (cancel, code) = signals();
+    let stopped = |what: &str| {
+        signalled(&cancel, &code).map(|c| {
+            errln!("interrupted {what}: nothing merged; {} is unchanged", out.display());
+            ExitCode::from(c)
+        })
+    };
     let (merged, points, m) = capsim::analysis::sweep_store::merge_shards(dirs, out, allow_gaps)?;
+    if let Some(c) = stopped("while the shards were read") {
+        return Ok(c);
+    }
     let (v1, v2) = manifest_grid(&merged);
     let grid = merged.param2.as_ref().map(|_| (v1.as_slice(), v2.as_slice()));
     let staging = Staging::begin(out)?;
@@ -340,8 +365,14 @@ fn merge_cmd(dirs: &[PathBuf], out: &Path, allow_gaps: bool) -> Result<ExitCode,
     let mut points = points.stream();
     while let Some(q) = points.next_before(None)? {
         kept.add(writer.push(q)?);
+        if cancel.load(Ordering::Relaxed) {
+            break;
+        }
     }
     drop(points);
+    if let Some(c) = stopped("while the points were written") {
+        return Ok(c);
+    }
     let written = writer.finish()?;
     close(
         &staging,
@@ -349,7 +380,14 @@ fn merge_cmd(dirs: &[PathBuf], out: &Path, allow_gaps: bool) -> Result<ExitCode,
         &written,
         &kept,
     )?;
+    if let Some(c) = stopped("before the commit") {
+        return Ok(c);
+    }
     staging.commit(out)?;
+    if let Some(c) = signalled(&cancel, &code) {
+        errln!("interrupted after the merge: {} is complete", out.display());
+        return Ok(ExitCode::from(c));
+    }
     let gaps =
         if m.missing > 0 { format!(", {} points missing", m.missing) } else { String::new() };
     let shards = if m.shards == 1 { "shard" } else { "shards" };
@@ -458,15 +496,7 @@ pub fn sweep_cmd(a: SweepArgs) -> Result<ExitCode, CliError> {
     let n_wanted = p.indices.len();
     p.manifest.done = written.points;
     p.manifest.complete = written.points == n_wanted;
-    // Read again at each step below: a signal may come at any of them.
-    let signalled = || match code.load(Ordering::Relaxed) {
-        0 if cancel.load(Ordering::Relaxed) => {
-            Some(super::error::exit_interrupted(signal_hook::consts::SIGINT))
-        }
-        0 => None,
-        // One of the codes `signals` registers: 130, 143 or 129.
-        c => Some(c as u8),
-    };
+    let signalled = || signalled(&cancel, &code);
 
     // --locate computes more points: not after a signal, and what a signal
     // cut short is dropped.
