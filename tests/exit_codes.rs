@@ -490,6 +490,19 @@ fn a_named_pipe_nobody_reads_is_bad_input() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// `man --out a/b/NAME` with a name too long for the file system: refused,
+/// and the `a/b/` it made on the way goes again.
+#[test]
+fn a_man_out_that_cannot_be_made_leaves_no_directories() {
+    let base = std::env::temp_dir().join(format!("capsim-exit-manlong-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&base);
+    let out = base.join("b").join("x".repeat(300));
+    let (code, err) = capsim(&["man", "--out", out.to_str().unwrap()]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("File name too long"), "{err}");
+    assert!(!base.exists(), "left {}", base.display());
+}
+
 /// An entry of another kind where an output goes (a file where `plot` puts
 /// a directory of figures, a directory where a figure or a man page goes) is
 /// bad input, named once, found before the work and left as it was: with

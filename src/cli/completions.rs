@@ -96,7 +96,9 @@ pub fn man(a: ManArgs) -> Result<ExitCode, CliError> {
         super::console::out_bytes(&render(&cmd));
         return Ok(ExitCode::SUCCESS);
     };
-    super::output::check_dir("--out", &dir)?;
+    // Checked and locked before the pages are made; what it made goes
+    // again if nothing is written (a name too long left `a/b/` behind).
+    let _out = super::output::prepare("--out", &dir)?;
     let mut all = vec![("capsim.1".to_string(), render(&cmd))];
     pages(&cmd, &mut all);
     let mut files = capsim::report::files::Files::new();
