@@ -286,6 +286,60 @@ fn a_tampered_shard_or_one_whose_files_are_not_files_does_not_merge() {
     let _ = std::fs::remove_dir_all(&d);
 }
 
+/// Fields edited by hand that no sweep writes were merged into a result
+/// that says complete (`complete: true` with points missing, `record: 0`,
+/// `engine: "warp"`, `param2` equal to `param`, a shard's points moved, a
+/// stick fraction of 2): each is refused, naming the field.
+#[test]
+fn a_manifest_or_row_no_sweep_writes_does_not_merge() {
+    let d = tmp("merge-edited");
+    let a = shard(&d, "paper-fig3", "a", "0/2", &[]);
+    let b = shard(&d, "paper-fig3", "b", "1/2", &[]);
+    let merged = s(&d.join("merged"));
+    let merge = || capsim(&["sweep", "merge", &s(&a), &s(&b), "--out", &merged]);
+    ok(&merge());
+    let text = std::fs::read_to_string(a.join("manifest.json")).unwrap();
+    let original: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let edits: [(&str, serde_json::Value, &str); 8] = [
+        ("record", 0.into(), "`record` = 0, which no sweep writes (1 to 100000)"),
+        ("engine", "warp".into(), "`engine` = \"warp\", which no sweep writes (ode or rapier)"),
+        ("transient", "auto:0".into(), "`transient` = \"auto:0\""),
+        ("param2", "params.rho".into(), "`param2`, `range2` and `steps2` are not all given"),
+        ("param", "run.duration_s".into(), "`param` = \"run.duration_s\""),
+        ("period_tol", 0.0.into(), "`period_tol` = 0"),
+        ("done", 1.into(), "`done` = 1 and `complete` = true of a shard of 3 points"),
+        (
+            "points",
+            serde_json::json!([0, 2]),
+            "holds points 0..2, but that shard holds points 0..3",
+        ),
+    ];
+    for (key, value, words) in edits {
+        let mut m = original.clone();
+        m[key] = value;
+        if key == "points" {
+            // Consistent with itself: only its place is wrong.
+            m["done"] = 2.into();
+        }
+        std::fs::write(a.join("manifest.json"), m.to_string()).unwrap();
+        refused(&merge(), words);
+    }
+    std::fs::write(a.join("manifest.json"), &text).unwrap();
+    ok(&merge());
+    // A row no run gives.
+    let csv = std::fs::read_to_string(b.join("sweep.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = header.iter().position(|h| *h == "stick_fraction").unwrap();
+    let mut lines: Vec<String> = csv.lines().map(String::from).collect();
+    let mut f: Vec<String> = lines[1].split(',').map(String::from).collect();
+    assert_eq!(f[3], "ok", "{}", lines[1]);
+    f[col] = "2".into();
+    lines[1] = f.join(",");
+    std::fs::write(b.join("sweep.csv"), lines.join("\n") + "\n").unwrap();
+    refused(&merge(), "stick_fraction 2, outside 0..1");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
 /// A long sweep says how long before it starts (stopped at once here).
 #[cfg(unix)]
 #[test]

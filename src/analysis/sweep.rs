@@ -821,6 +821,66 @@ pub struct Manifest {
 }
 
 impl Manifest {
+    /// The first field that holds what no sweep writes (the file was
+    /// edited by hand), with what a sweep writes there; `None` if every
+    /// field could be a sweep's. The counts (`steps`, `steps2`) and the
+    /// shard's place are checked where the manifest is read and merged.
+    pub fn invalid(&self) -> Option<String> {
+        let bad = |key: &str, value: String, valid: &str| {
+            Some(format!("`{key}` = {value}, which no sweep writes ({valid})"))
+        };
+        if self.engine != "ode" && self.engine != "rapier" {
+            return bad("engine", format!("{:?}", self.engine), "ode or rapier");
+        }
+        let transient = match self.transient.strip_prefix("auto:") {
+            Some(cap) => cap.parse::<usize>().ok().filter(|c| (1..=MAX_TRANSIENT).contains(c)),
+            None => self.transient.parse::<usize>().ok().filter(|t| *t <= MAX_TRANSIENT),
+        };
+        if transient.is_none() || (self.transient.starts_with("auto:") && self.engine != "ode") {
+            let valid = format!("0 to {MAX_TRANSIENT}, or auto:CAP with the ode engine");
+            return bad("transient", format!("{:?}", self.transient), &valid);
+        }
+        if !(1..=MAX_RECORD).contains(&self.record) {
+            return bad("record", self.record.to_string(), &format!("1 to {MAX_RECORD}"));
+        }
+        if !valid_period_tol(self.period_tol) {
+            return bad("period_tol", self.period_tol.to_string(), "1e-300 to 1");
+        }
+        for (key, range) in [("range", Some(self.range)), ("range2", self.range2)] {
+            if let Some(r) = range.filter(|r| !(bounded(r[0]) && bounded(r[1]))) {
+                return bad(key, format!("{r:?}"), BOUNDED);
+            }
+        }
+        for (key, p) in [("param", Some(&self.param)), ("param2", self.param2.as_ref())] {
+            if let Some(p) = p
+                && let Err(why) = crate::scene::load::check_swept_key(p)
+            {
+                return bad(key, format!("{p:?}"), &why);
+            }
+        }
+        let map = [self.param2.is_some(), self.range2.is_some(), self.steps2.is_some()];
+        if map.iter().any(|&m| m != map[0]) {
+            return Some(
+                "`param2`, `range2` and `steps2` are not all given or all absent, as a sweep writes them"
+                    .into(),
+            );
+        }
+        if self.param2.as_ref() == Some(&self.param) {
+            return bad("param2", format!("{:?}", self.param), "another key than `param`");
+        }
+        // (A shard or points no sweep writes is named where shards are
+        // merged, with what it should be.)
+        let placed = self.shard[0] < self.shard[1] && self.points[0] <= self.points[1];
+        let size = self.points[1].saturating_sub(self.points[0]);
+        if placed && (self.done > size || self.complete != (self.done == size)) {
+            return Some(format!(
+                "`done` = {} and `complete` = {} of a shard of {size} points (complete is done = {size})",
+                self.done, self.complete
+            ));
+        }
+        None
+    }
+
     /// The first field in which two manifests describe different sweeps
     /// (shard index, points and progress aside), as `field: a vs b`.
     pub fn mismatch(&self, other: &Manifest, same_shard: bool) -> Option<String> {

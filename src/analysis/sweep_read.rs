@@ -374,6 +374,20 @@ impl PointCheck {
         {
             return Err(wrong("an `ok` row with a number that is not finite"));
         }
+        // What no run gives: a fraction of time outside [0, 1], a negative
+        // count, a period of 0.
+        if !(0.0..=1.0).contains(&s.stick_fraction) && s.stick_fraction.is_finite() {
+            return Err(wrong(&format!("stick_fraction {}, outside 0..1", s.stick_fraction)));
+        }
+        if s.stick_phases_per_period < 0.0 {
+            return Err(wrong(&format!(
+                "stick_phases_per_period {}, below 0",
+                s.stick_phases_per_period
+            )));
+        }
+        if s.period == Some(0) {
+            return Err(wrong("period 0 (a period is 1 forcing period or more)"));
+        }
         Ok(())
     }
 }

@@ -395,6 +395,12 @@ pub fn read_manifest(dir: &Path) -> Result<Option<Manifest>, StudyError> {
             path.display()
         )));
     }
+    if let Some(why) = m.invalid() {
+        return Err(StudyError::Input(format!(
+            "{}: {why}: the file was changed by hand; run the sweep again",
+            path.display()
+        )));
+    }
     Ok(Some(m))
 }
 
@@ -429,6 +435,20 @@ fn shard_manifests(dirs: &[PathBuf]) -> Result<Vec<(PathBuf, Manifest)>, StudyEr
             return Err(input(format!(
                 "{}: its manifest.json says shard {i}/{n}, which no sweep writes (shard i/N has \
                  0 <= i < N); the manifest was changed: run that shard again",
+                d.display()
+            )));
+        }
+        // The shard's points are the ones `--shard i/N` gives.
+        let total = m.steps * m.steps2.unwrap_or(1);
+        let holds = match crate::analysis::sweep::shard_range(i, n, total) {
+            Some(r) if (r.start, r.end) == (from, to) => None,
+            Some(r) => Some(format!("that shard holds points {}..{}", r.start, r.end)),
+            None => Some(format!("a sweep of {total} points has no {n} shards")),
+        };
+        if let Some(holds) = holds {
+            return Err(input(format!(
+                "{}: its manifest.json says shard {i}/{n} of {total} points holds points \
+                 {from}..{to}, but {holds}; the manifest was changed: run that shard again",
                 d.display()
             )));
         }
