@@ -683,3 +683,22 @@ fn a_report_path_is_checked_before_the_work() {
     assert!(err.contains("is track.json, one of the files track writes into --out"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A path with an escape sequence in it is shown escaped in the lines that
+/// name it on success too (errors already were): printed raw, it drove the
+/// terminal.
+#[test]
+fn a_control_character_in_a_path_is_shown_escaped_on_success() {
+    let out =
+        std::env::temp_dir().join(format!("capsim-exit-esc-{}-\u{1b}[31mred", std::process::id()));
+    let o = Command::new(env!("CARGO_BIN_EXE_capsim"))
+        .args(["run", "paper-fig6-rho0.9", "--set", "run.duration_periods=1", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let said = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{said}");
+    assert!(!said.contains('\u{1b}'), "{said:?}");
+    assert!(said.contains("-\\u{1b}[31mred/ode"), "{said}");
+    std::fs::remove_dir_all(&out).unwrap();
+}

@@ -15,9 +15,26 @@ static STDOUT_FAILED: OnceLock<std::io::Error> = OnceLock::new();
 /// One line on standard output; a failure is kept for [`stdout_failure`].
 pub fn out(args: std::fmt::Arguments) {
     let mut o = std::io::stdout().lock();
-    if let Err(e) = o.write_fmt(args).and_then(|()| o.write_all(b"\n")) {
+    if let Err(e) = o.write_all(shown(args).as_bytes()).and_then(|()| o.write_all(b"\n")) {
         failed(e);
     }
+}
+
+/// `args` as text, a control character in it (one that came with a path or
+/// a scene name: an escape sequence would drive the terminal) shown escaped;
+/// the lines and tabs of the message itself kept.
+fn shown(args: std::fmt::Arguments) -> String {
+    let text = args.to_string();
+    if !text.chars().any(|c| c.is_control() && c != '\n' && c != '\t') {
+        return text;
+    }
+    text.chars()
+        .map(|c| match c {
+            '\n' | '\t' => c.to_string(),
+            c if c.is_control() => c.escape_default().to_string(),
+            c => c.to_string(),
+        })
+        .collect()
 }
 
 /// Bytes on standard output as they are (a report, a script).
@@ -34,7 +51,7 @@ pub fn failed(e: std::io::Error) {
 
 /// One line on standard error, if it can be written.
 pub fn err(args: std::fmt::Arguments) {
-    let _ = writeln!(std::io::stderr().lock(), "{args}");
+    let _ = writeln!(std::io::stderr().lock(), "{}", shown(args));
 }
 
 /// Standard output flushed; the first write to it that failed, if any.
