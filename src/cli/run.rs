@@ -86,6 +86,13 @@ const FIGURES: &[&str] = &capsim::report::figures::SCENE_FIGURES;
 /// of robot time from it).
 pub const HTML_MAX_SAMPLES: f64 = 20_000.0;
 
+/// Most mode switches kept for the HTML page. A run with more has its
+/// mode bands drawn from its kept samples instead (a switch wherever two
+/// kept samples differ in mode), which the page cannot tell apart at its
+/// resolution: memory flat in the run's length (1e7 periods switch 4e7
+/// times).
+pub const HTML_MAX_SWITCHES: usize = 40_000;
+
 /// Sends samples to the recorder and keeps an evenly thinned copy (with the
 /// last sample) for the HTML page.
 struct Tee<'a, 'b> {
@@ -93,6 +100,20 @@ struct Tee<'a, 'b> {
     keep: Option<(&'a mut capsim::trace::Trace, u64)>,
     n: u64,
     last: Option<capsim::trace::Sample>,
+    /// Past [`HTML_MAX_SWITCHES`]: the kept switches are the kept samples'.
+    sampled_switches: bool,
+}
+
+/// Keep `s` in `t`, with the switch from the last kept sample's mode when
+/// the switches are the samples'.
+fn keep_sample(t: &mut capsim::trace::Trace, s: &capsim::trace::Sample, sampled_switches: bool) {
+    if sampled_switches
+        && let Some(prev) = t.samples.last()
+        && prev.mode != s.mode
+    {
+        t.switches.push(capsim::trace::ModeSwitch { t_s: s.t_s, from: prev.mode, to: s.mode });
+    }
+    t.samples.push(*s);
 }
 
 impl capsim::trace::TraceObserver for Tee<'_, '_> {
@@ -100,7 +121,7 @@ impl capsim::trace::TraceObserver for Tee<'_, '_> {
         self.rec.sample(s);
         if let Some((t, every)) = &mut self.keep {
             if self.n.is_multiple_of(*every) {
-                t.samples.push(*s);
+                keep_sample(t, s, self.sampled_switches);
                 self.last = None;
             } else {
                 self.last = Some(*s);
@@ -110,8 +131,21 @@ impl capsim::trace::TraceObserver for Tee<'_, '_> {
     }
     fn switch(&mut self, s: &capsim::trace::ModeSwitch) {
         self.rec.switch(s);
-        if let Some((t, _)) = &mut self.keep {
+        let Some((t, _)) = &mut self.keep else { return };
+        if self.sampled_switches {
+            return;
+        }
+        if t.switches.len() < HTML_MAX_SWITCHES {
             t.switches.push(*s);
+            return;
+        }
+        // Too many: from here on, and for the samples kept so far, the
+        // switches are the kept samples'.
+        self.sampled_switches = true;
+        let kept = std::mem::take(&mut t.samples);
+        t.switches.clear();
+        for k in &kept {
+            keep_sample(t, k, true);
         }
     }
 }
@@ -157,13 +191,21 @@ fn run_engine(
     let mut rec = Recorder::create(model, dir, &tick)?;
     stages.mark(&format!("{}: trace.csv created, its writer thread started", engine.name()));
     let every = (capsim::plan::trace_rows(model, engine) / HTML_MAX_SAMPLES).ceil().max(1.0);
-    let mut tee = Tee { rec: &mut rec, keep: keep.map(|t| (t, every as u64)), n: 0, last: None };
+    let mut tee = Tee {
+        rec: &mut rec,
+        keep: keep.map(|t| (t, every as u64)),
+        n: 0,
+        last: None,
+        sampled_switches: false,
+    };
     let meta = engine.run_streaming(model, &mut tee).map_err(|source| CliError::Sim {
         context: format!("{} engine on scene `{}`", engine.name(), model.name()),
         source,
     })?;
     if let (Some((t, _)), last) = (tee.keep, tee.last) {
-        t.samples.extend(last);
+        if let Some(last) = last {
+            keep_sample(t, &last, tee.sampled_switches);
+        }
         let kept = std::mem::replace(t, capsim::trace::Trace::collect(model.name(), engine.name()));
         *t = kept.finish(meta.clone());
     }

@@ -4,8 +4,10 @@
 //! Why a fixed rate: the page must stay small for long runs. At 30 frames per
 //! second of robot time a 100-period run of `paper-fig6-rho0.9` (110 s) is
 //! 3300 frames per engine; the player interpolates between frames, so slow
-//! motion stays smooth. Mode switches are not decimated: the exact switch list
-//! travels with the frames and draws the mode strip.
+//! motion stays smooth; a run longer than [`MAX_FRAMES`] frames at that rate
+//! is drawn at fewer a second. The switch list travels with the frames and
+//! draws the mode strip (exact up to the CLI's `HTML_MAX_SWITCHES`, then the
+//! kept samples' modes).
 
 use std::fmt::Write;
 
@@ -17,6 +19,18 @@ use crate::trace::{Sample, Trace};
 /// Frames per second of robot time (not of wall time): the animation's and
 /// the plots' sampling rate.
 pub const FRAME_RATE_HZ: f64 = 30.0;
+
+/// Most frames of a run: 11 minutes of robot time at [`FRAME_RATE_HZ`].
+/// A longer run is drawn at fewer frames a second, so that the page and
+/// the memory that makes it stay flat in the run's length (1e7 periods at
+/// 30 a second were 3e8 frames, ~25 GB).
+pub const MAX_FRAMES: f64 = 20_000.0;
+
+/// The frame rate (per second of robot time) for runs spanning `span_s`:
+/// [`FRAME_RATE_HZ`], or fewer when that would pass [`MAX_FRAMES`].
+pub fn frame_rate(span_s: f64) -> f64 {
+    if span_s * FRAME_RATE_HZ <= MAX_FRAMES { FRAME_RATE_HZ } else { MAX_FRAMES / span_s }
+}
 
 /// One frame: a trace linearly interpolated at `t_s`, the mode of the sample
 /// at or before it.
@@ -120,13 +134,13 @@ fn run_json(label: &str, trace: &Trace, fr: &[Frame]) -> String {
 
 /// The player's data: frame rate, geometry and every run's frames. Safe to
 /// embed in a `<script type="application/json">` (no `<` in it).
-pub fn data_json(robot: &ModelCard, runs: &[RunView], frames: &[Vec<Frame>]) -> String {
+pub fn data_json(robot: &ModelCard, runs: &[RunView], frames: &[Vec<Frame>], fps: f64) -> String {
     let p = &robot.physical;
     let mut s = String::from("{");
     let _ = write!(
         s,
         "\"fps\":{},\"l\":{},\"M\":{},\"m\":{},\"g\":{},\"k\":{},\"runs\":[",
-        num(FRAME_RATE_HZ, 6),
+        num(fps, 10),
         num(p.l_m, 10),
         num(p.big_m_kg, 10),
         num(p.m_kg, 10),

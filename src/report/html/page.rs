@@ -3,7 +3,7 @@
 
 use std::fmt::Write;
 
-use super::anim::{self, FRAME_RATE_HZ, Frame};
+use super::anim::{self, Frame};
 use super::svg::{self, COLORS, Line};
 use super::{RunPage, RunView, Table, escape, num, table_html};
 use crate::model::ModelCard;
@@ -138,7 +138,7 @@ fn plots(runs: &[RunView]) -> String {
     .concat()
 }
 
-fn player(robot: &ModelCard, runs: &[RunView], t: (f64, f64)) -> String {
+fn player(robot: &ModelCard, runs: &[RunView], t: (f64, f64), fps: f64) -> String {
     let mut legend = String::new();
     for (i, r) in runs.iter().enumerate() {
         let how = if i == 0 { "solid" } else { "ghost" };
@@ -155,7 +155,7 @@ fn player(robot: &ModelCard, runs: &[RunView], t: (f64, f64)) -> String {
         num(t.1, 10),
         num(t.0, 10),
         num(t.0, 4),
-        FRAME_RATE_HZ,
+        num(fps, 4),
         num(robot.physical.l_m, 6)
     )
 }
@@ -236,22 +236,22 @@ fn parameter_tables(robot: &ModelCard) -> [Table; 2] {
 /// energy with a cursor that follows the animation, the summary and the
 /// parameters, then `page.tables` and `page.figures`.
 pub fn run_page(page: &RunPage) -> String {
-    let frames: Vec<Vec<Frame>> =
-        page.runs.iter().map(|r| anim::frames(r.trace, FRAME_RATE_HZ)).collect();
     let t = time_range(page.runs);
+    let fps = anim::frame_rate(t.1 - t.0);
+    let frames: Vec<Vec<Frame>> = page.runs.iter().map(|r| anim::frames(r.trace, fps)).collect();
     let mut s = head(page.title);
     if let Some((text, href)) = page.back {
         let _ = write!(s, "<p><a href=\"{}\">{}</a></p>", escape(href), escape(text));
     }
     let _ = writeln!(s, "<p>{}</p>", escape(&page.robot.description));
-    s.push_str(&player(page.robot, page.runs, t));
+    s.push_str(&player(page.robot, page.runs, t, fps));
     let _ = writeln!(s, "<section id=\"plots\">{}</section>", plots(page.runs));
     s.push_str(&table_html(&summary_table(page.runs)));
     for tb in parameter_tables(page.robot).iter().chain(page.tables) {
         s.push_str(&table_html(tb));
     }
     s.push_str(&figures_html(page.figures));
-    let data = anim::data_json(page.robot, page.runs, &frames);
+    let data = anim::data_json(page.robot, page.runs, &frames, fps);
     let _ = write!(
         s,
         "<script type=\"application/json\" id=\"capsim-data\">{data}</script>\n<script>{PLAYER_JS}</script>\n</body></html>\n"
