@@ -303,7 +303,10 @@ fn a_solver_failure_is_exit_1_and_liftoff_is_exit_3() {
         .output()
         .unwrap();
     let said = String::from_utf8_lossy(&said.stdout);
-    assert!(said.contains("no section point after 5 periods (the run stopped before)"), "{said}");
+    assert!(
+        said.contains("no section points after 5 periods (the run lifted off at t = 0.3158"),
+        "{said}"
+    );
     assert!(!said.contains("avg velocity"), "{said}");
     // track too (it exited 0 with an empty table): its files written, the
     // runs that lifted off named.

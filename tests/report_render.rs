@@ -383,6 +383,18 @@ fn a_tracked_run_that_lifts_off_is_named() {
     assert_eq!(md.matches("| table1-tracking | rigid | rapier |").count(), 0, "{md}");
     assert!(md.contains("![Fig. 14: table1-tracking](report/tracking/table1-tracking-fig14.svg)"));
     assert!(!md.contains("pdc-tracking-fig14.svg"), "{md}");
+    // Both systems, the first one's ODE run lifted off in its first cycle:
+    // the second system's row stays under its own name, and the readings
+    // that compare whole runs are not made.
+    let mut st = tracking_study(0.2, 0.01, 0.5, false);
+    let ode = &mut st.cases[0].runs[0];
+    ode.liftoff_t_s = Some(0.1);
+    ode.cycles.clear();
+    let md = tracking::markdown(&st);
+    assert!(!md.contains("| proposed | capsim"), "{md}");
+    assert!(md.contains("| PDC | capsim `pdc-tracking` |"), "{md}");
+    assert!(!md.contains("**Travel is"), "{md}");
+    assert!(!md.contains("- **rapier**"), "{md}");
 }
 
 fn candidate(travel_m: f64, energy_j: f64, feasible: bool) -> Candidate {

@@ -553,7 +553,8 @@ fn a_signal_stops_a_merge_and_leaves_nothing_beside_its_out() {
                 std::fs::remove_dir_all(&merged).unwrap();
                 continue;
             }
-            Some(130) if err.contains("interrupted after the merge") => {
+            Some(130) if err.contains("interrupted after the merge: ") => {
+                assert!(err.contains("holds all 18000 points it merged"), "{err}");
                 std::fs::remove_dir_all(&merged).unwrap();
                 continue;
             }

@@ -376,7 +376,9 @@ impl PointCheck {
         }
         // What no run gives: a fraction of time outside [0, 1], a negative
         // count, a period of 0.
-        if !(0.0..=1.0).contains(&s.stick_fraction) && s.stick_fraction.is_finite() {
+        // (A rounding above 1 is a run's: a window all but a vanishing slip
+        // phase in stick sums its phases to 1 + 2e-16.)
+        if !(0.0..=1.0 + 1e-9).contains(&s.stick_fraction) && s.stick_fraction.is_finite() {
             return Err(wrong(&format!("stick_fraction {}, outside 0..1", s.stick_fraction)));
         }
         if s.stick_phases_per_period < 0.0 {

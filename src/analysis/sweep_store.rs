@@ -383,22 +383,25 @@ pub fn read_manifest(dir: &Path) -> Result<Option<Manifest>, StudyError> {
     for (key, n) in counts.iter().filter_map(|(k, n)| n.map(|n| (k, n))) {
         if !(1..=MAX_STEPS).contains(&n) {
             return Err(StudyError::Input(format!(
-                "{}: `{key}` = {n}, which no sweep has (1 to {MAX_STEPS}): the file was changed by hand; run the sweep again",
-                path.display()
+                "{}: `{key}` = {n}, which no sweep has (1 to {MAX_STEPS}): the file was changed by hand; remove {} and run the sweep again",
+                path.display(),
+                dir.display()
             )));
         }
     }
     let points = m.steps.saturating_mul(m.steps2.unwrap_or(1));
     if points > MAX_MAP_POINTS {
         return Err(StudyError::Input(format!(
-            "{}: {points} points, more than a map has ({MAX_MAP_POINTS}): the file was changed by hand; run the sweep again",
-            path.display()
+            "{}: {points} points, more than a map has ({MAX_MAP_POINTS}): the file was changed by hand; remove {} and run the sweep again",
+            path.display(),
+            dir.display()
         )));
     }
     if let Some(why) = m.invalid() {
         return Err(StudyError::Input(format!(
-            "{}: {why}: the file was changed by hand; run the sweep again",
-            path.display()
+            "{}: {why}: the file was changed by hand; remove {} and run the sweep again",
+            path.display(),
+            dir.display()
         )));
     }
     Ok(Some(m))

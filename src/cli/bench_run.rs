@@ -164,9 +164,14 @@ pub fn process_vs_solve(repeats: usize) -> Result<String, CliError> {
     let least = v + s + (p - n).max(0.0);
     let _ = writeln!(
         text,
-        "  start + sampled solve + the syncs' wait (whole - `--no-fsync`): {:.3} ms, {:.2}× the sampled solve: the least a synced run takes here",
+        "  start + sampled solve + the syncs' wait (whole - `--no-fsync`): {:.3} ms, {:.2}× the sampled solve: {}",
         least * 1e3,
-        least / s
+        least / s,
+        if least <= p {
+            "the least a synced run takes here"
+        } else {
+            "more than the whole process measured, so no bound from this run (the machine's load moved between the measures)"
+        }
     );
     Ok(text)
 }

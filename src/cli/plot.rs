@@ -1,5 +1,6 @@
 use std::process::ExitCode;
 
+use capsim::analysis::poincare::SectionOutcome;
 use clap::Args;
 
 use super::CliError;
@@ -45,14 +46,21 @@ pub fn plot_cmd(p: PlotArgs) -> Result<ExitCode, CliError> {
         )?;
         super::output::write_files(&dir, &files)?;
         if let Some(s) = &figs.section
-            && s.points.is_empty()
+            && s.points.len() < 2
         {
-            // Nothing recorded (lift-off before the transient's end): no
-            // period, and no velocity to average.
+            // Fewer than two points recorded: no period, and no velocity to
+            // average (a lone point gave "avg velocity 0").
+            let why = match &s.outcome {
+                SectionOutcome::Liftoff(t) => format!("the run lifted off at t = {t:.6} s"),
+                SectionOutcome::Error(e) => format!("the run failed: {e}"),
+                SectionOutcome::Ok => "the run is too short".into(),
+            };
             outln!(
-                "{} [{}]: no section point after {} periods (the run stopped before); plots in {}",
+                "{} [{}]: {} section point{} after {} periods ({why}): no period or average velocity; plots in {}",
                 model.name(),
                 engine.name(),
+                if s.points.is_empty() { "no".to_string() } else { s.points.len().to_string() },
+                if s.points.len() == 1 { "" } else { "s" },
                 figs.transient,
                 dir.display()
             );

@@ -383,11 +383,20 @@ fn merge_cmd(dirs: &[PathBuf], out: &Path, allow_gaps: bool) -> Result<ExitCode,
     if let Some(c) = stopped("before the commit") {
         return Ok(c);
     }
-    staging.commit(out)?;
+    let committed = staging.commit(out);
     if let Some(c) = signalled(&cancel, &code) {
-        errln!("interrupted after the merge: {} is complete", out.display());
+        match committed {
+            Ok(()) => errln!(
+                "interrupted after the merge: {} holds all {} points it merged",
+                out.display(),
+                m.points
+            ),
+            // The signal's code still ends it (the error says what is where).
+            Err(e) => errln!("error: {e}"),
+        }
         return Ok(ExitCode::from(c));
     }
+    committed?;
     let gaps =
         if m.missing > 0 { format!(", {} points missing", m.missing) } else { String::new() };
     let shards = if m.shards == 1 { "shard" } else { "shards" };

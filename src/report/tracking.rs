@@ -131,10 +131,10 @@ fn liftoff_note(st: &TrackingStudy) -> String {
 fn paper_table(st: &TrackingStudy) -> String {
     let mut s =
         String::from("\n## The paper's Fig. 14 against capsim (5 cycles, ODE, `rigid`)\n\n");
-    let ode: Vec<_> = rigid_cases(st)
-        .into_iter()
-        .filter_map(|c| c.ode().and_then(|r| r.total()).map(|t| (c, t)))
-        .collect();
+    // By place, as PAPER lists the systems: a case without a total (a run
+    // that lifted off in its first cycle) leaves its system's row out
+    // rather than shifting the next system's under it.
+    let cases = rigid_cases(st);
     let mut rows = vec![];
     for (i, (name, p)) in PAPER.iter().enumerate() {
         rows.push(vec![
@@ -145,10 +145,16 @@ fn paper_table(st: &TrackingStudy) -> String {
             p[2].to_string(),
             p[3].to_string(),
         ]);
-        if let Some((c, t)) = ode.get(i) {
+        let Some(c) = cases.get(i) else { continue };
+        if let Some((r, t)) = c.ode().and_then(|r| r.total().map(|t| (r, t))) {
+            // A run that lifted off covers fewer cycles: said in its row.
+            let short = match r.liftoff_t_s {
+                Some(_) => format!(" (lift-off: {} whole cycles)", r.cycles.len() - 1),
+                None => String::new(),
+            };
             rows.push(vec![
                 name.to_string(),
-                format!("capsim `{}`", c.scene),
+                format!("capsim `{}`{short}", c.scene),
                 format!("{:.4}", t.displacement_m * 100.0),
                 format!("{:.4}", t.max_abs_torque_nm),
                 format!("{:.4}", t.max_abs_theta_rad),
@@ -222,16 +228,24 @@ fn rapier_travel_gap(st: &TrackingStudy) -> Option<(f64, String)> {
     rigid_cases(st)
         .into_iter()
         .filter_map(|c| {
-            let a = c.ode()?.total()?.displacement_m;
-            let b = c.rapier()?.total()?.displacement_m;
+            // Over the same cycles only: not when either run lifted off.
+            let (ode, rapier) = (c.ode()?, c.rapier()?);
+            if ode.liftoff_t_s.is_some() || rapier.liftoff_t_s.is_some() {
+                return None;
+            }
+            let a = ode.total()?.displacement_m;
+            let b = rapier.total()?.displacement_m;
             Some(((b - a).abs() / a.abs().max(1e-12), c.scene.clone()))
         })
         .max_by(|x, y| x.0.total_cmp(&y.0))
 }
 
 fn reading(st: &TrackingStudy) -> String {
-    let ode: Vec<_> =
-        rigid_cases(st).into_iter().filter_map(|c| c.ode().and_then(|r| r.total())).collect();
+    // Both systems over their five cycles: no reading of a run cut short.
+    let ode: Vec<_> = rigid_cases(st)
+        .into_iter()
+        .filter_map(|c| c.ode().filter(|r| r.liftoff_t_s.is_none()).and_then(|r| r.total()))
+        .collect();
     let [a0, b0] = ode.as_slice() else { return String::new() };
     let mut md = String::from("\n## Reading\n\n");
     let (ta, tb) = (a0.displacement_m * 100.0, b0.displacement_m * 100.0);
