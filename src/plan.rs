@@ -182,7 +182,8 @@ struct OdeSteps {
     forced: f64,
     /// The dynamics' fastest rate at the start (1/τ, `ode::fastest_rate`).
     rate: f64,
-    /// Those its stability needs: `ode::STABLE_STEP_RATE` / rate each.
+    /// Those its stability needs: `ode::STABLE_STEP_RATE` / rate each (a
+    /// tracked run: `ode::TRACKED_STEPS_PER_RATE` per τ and unit of rate).
     stable: f64,
     /// Forcing periods over `tau`.
     periods: f64,
@@ -194,10 +195,15 @@ impl OdeSteps {
     fn of(model: &Model, tau: f64) -> OdeSteps {
         let rate = crate::ode::fastest_rate(model);
         let periods = model.period_tau().map_or(0.0, |t| tau / t);
+        // A tracked run's fast mode is excited throughout (see the constant).
+        let per_rate = match model.input() {
+            crate::control::Input::Tracking(_) => crate::ode::TRACKED_STEPS_PER_RATE,
+            _ => 1.0 / crate::ode::STABLE_STEP_RATE,
+        };
         OdeSteps {
             forced: tau / model.ode().max_step,
             rate,
-            stable: tau * rate / crate::ode::STABLE_STEP_RATE,
+            stable: tau * rate * per_rate,
             periods,
             resolved: periods * crate::ode::MIN_STEPS_PER_PERIOD,
         }
@@ -383,6 +389,17 @@ pub fn run_note(model: &Model, engines: &[Engine]) -> Option<String> {
         ),
     };
     study_note(seconds, &what)
+}
+
+/// [`run_note`] for a study of several models, each run on `engines`
+/// (`capsim track`): their estimates summed, the costliest one's pace said.
+pub fn runs_note(models: &[Model], engines: &[Engine]) -> Option<String> {
+    let cost = |m: &Model| engines.iter().map(|&e| study_seconds(m, e, 1, 1)).sum::<f64>();
+    let seconds: f64 = models.iter().map(cost).sum();
+    let costliest = models.iter().max_by(|a, b| cost(a).total_cmp(&cost(b)))?;
+    let runs = models.len() * engines.len();
+    let pace = ode_pace(costliest, costliest.duration_tau()).1;
+    study_note(seconds, &format!("{runs} runs, the longest `{}`: {pace}", costliest.name()))
 }
 
 #[cfg(test)]

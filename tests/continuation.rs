@@ -506,4 +506,24 @@ fn a_stiff_runs_estimate_counts_its_stable_steps() {
     let stiff = capsim::plan::study_seconds(&m("1e6"), ode, 1, 1);
     assert!((8.3 / 2.0..8.3 * 2.0).contains(&stiff), "{stiff}");
     assert!(capsim::plan::study_seconds(&m("0.8"), ode, 1, 1) < 0.01);
+    // A tracked run's fast mode (a large gain) is excited throughout: its
+    // steps follow the oscillation. At kp = 1e11 the run takes 54 s (35.5e6
+    // steps); counted at the stability reach it was estimated at 1.3 s.
+    let tracked = |kp: &str| {
+        let sets = [format!("control.kp_per_s2={kp}")];
+        let m = capsim::scene::load("table1-tracking", &sets).unwrap();
+        capsim::plan::study_seconds(&m, ode, 1, 1)
+    };
+    let fast = tracked("1e11");
+    assert!((54.0 / 2.0..54.0 * 2.0).contains(&fast), "{fast}");
+    assert!(tracked("400") < 0.05, "{}", tracked("400"));
+    // `capsim track` says so before its runs (it ran minutes without a word).
+    let load =
+        |s: &str, kp: &str| capsim::scene::load(s, &[format!("control.kp_per_s2={kp}")]).unwrap();
+    let engines = [ode, capsim::engine::Engine::Rapier];
+    let models = [load("table1-tracking", "1e11"), load("pdc-tracking", "1e11")];
+    let note = capsim::plan::runs_note(&models, &engines).expect("a note");
+    assert!(note.starts_with("note: about 1 min of solving (4 runs, the longest"), "{note}");
+    let calm = [load("table1-tracking", "400"), load("pdc-tracking", "400")];
+    assert_eq!(capsim::plan::runs_note(&calm, &engines), None);
 }

@@ -80,6 +80,12 @@ pub fn track_cmd(a: TrackArgs) -> Result<ExitCode, CliError> {
             )));
         }
     }
+    if let Some(note) = capsim::plan::runs_note(
+        &models,
+        &[capsim::engine::Engine::Ode, capsim::engine::Engine::Rapier],
+    ) {
+        errln!("{note}");
+    }
     let study = tracking(&models)?;
     super::output::write_files(&out, &capsim::report::tracking::files(&study)?)?;
     let md = capsim::report::tracking::markdown(&study);

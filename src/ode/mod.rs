@@ -9,5 +9,5 @@ pub mod stick_slip;
 pub use run::{run, run_on_grid};
 pub use stick_slip::{
     MIN_STEPS_PER_PERIOD, Outcome, OutputGrid, Point, RunInfo, STABLE_STEP_RATE, Switch,
-    fastest_rate, simulate, simulate_unscreened, simulate_until,
+    TRACKED_STEPS_PER_RATE, fastest_rate, simulate, simulate_unscreened, simulate_until,
 };

@@ -510,6 +510,17 @@ pub fn drive(
 /// 5.78e6 steps over 36.96 τ at |λ| = 1.06e6, h·|λ| = 6.8).
 pub const STABLE_STEP_RATE: f64 = 6.8;
 
+/// Steps per τ and per unit of the fastest rate of a tracked run (a
+/// `[control]` scene), whose fast mode, the closed loop of a large gain,
+/// every phase of the profile excites again: its steps follow the
+/// oscillation (h·|λ| ≈ 0.3), not the stability reach. Measured on
+/// `capsim run table1-tracking --set control.kp_per_s2=KP` (188.7 τ; the
+/// summary's accepted and rejected steps over τ·|λ|): 0.75, 1.26, 1.95 and
+/// 3.4 at KP = 1e9, 1e10, 3e10 and 1e11 (|λ| = 5.5e3 to 5.5e4). The largest,
+/// so that the cost check refuses no run it could finish; the estimate at
+/// 1e10 is 1.5 times the run's 6.1 s, at 1e11 0.55 times its 54 s.
+pub const TRACKED_STEPS_PER_RATE: f64 = 3.4;
+
 /// Fewest steps DOP853 takes a forcing period where the forcing is fast
 /// (`capsim run paper-fig3 --set params.omega=1e4 --set
 /// run.duration_periods=1000`: 7.46 a period; 9.2 at 1e3, 12.9 at 1e2):
