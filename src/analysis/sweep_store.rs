@@ -483,12 +483,14 @@ fn shard_manifests(dirs: &[PathBuf]) -> Result<Vec<(PathBuf, Manifest)>, StudyEr
 /// `allow_gaps`. Returns the merged manifest and its points, checked in a
 /// first pass that keeps only their indices, to be read again in index
 /// order with [`CheckedPoints::stream`] (the caller renders them into
-/// `out`; nothing is written here).
+/// `out`; nothing is written here). `None` when `cancel` is set before the
+/// next shard is read (a signal: reading thousands of shards takes a while).
 pub fn merge_shards(
     dirs: &[PathBuf],
     out: &Path,
     allow_gaps: bool,
-) -> Result<(Manifest, CheckedPoints, Merged), StudyError> {
+    cancel: &std::sync::atomic::AtomicBool,
+) -> Result<Option<(Manifest, CheckedPoints, Merged)>, StudyError> {
     let input = |m: String| StudyError::Input(format!("sweep merge: {m}"));
     if dirs.is_empty() {
         return Err(input("give the shard directories".into()));
@@ -534,6 +536,9 @@ pub fn merge_shards(
     }
     let mut shards: Vec<CheckedPoints> = vec![];
     for (d, m) in &manifests {
+        if cancel.load(std::sync::atomic::Ordering::Relaxed) {
+            return Ok(None);
+        }
         let mut s = scan(d, m)?;
         if s.indices.len() != m.done {
             return Err(input(format!(
@@ -580,5 +585,5 @@ pub fn merge_shards(
     };
     let summary =
         Merged { shards: manifests.len(), points: points.len(), missing: total - points.len() };
-    Ok((merged, points, summary))
+    Ok(Some((merged, points, summary)))
 }

@@ -353,10 +353,14 @@ fn merge_cmd(dirs: &[PathBuf], out: &Path, allow_gaps: bool) -> Result<ExitCode,
             ExitCode::from(c)
         })
     };
-    let (merged, points, m) = capsim::analysis::sweep_store::merge_shards(dirs, out, allow_gaps)?;
+    let read = capsim::analysis::sweep_store::merge_shards(dirs, out, allow_gaps, &cancel)?;
     if let Some(c) = stopped("while the shards were read") {
         return Ok(c);
     }
+    // (Stopped only by the flag, which `stopped` has just seen.)
+    let Some((merged, points, m)) = read else {
+        return Ok(ExitCode::from(super::error::exit_interrupted(signal_hook::consts::SIGINT)));
+    };
     let (v1, v2) = manifest_grid(&merged);
     let grid = merged.param2.as_ref().map(|_| (v1.as_slice(), v2.as_slice()));
     let staging = Staging::begin(out)?;
