@@ -74,7 +74,7 @@ pub fn caught() -> Vec<i32> {
 }
 
 /// Whether `sig`'s disposition is to be ignored.
-#[cfg(target_os = "linux")]
+#[cfg(unix)]
 fn ignored(sig: i32) -> bool {
     // SAFETY: a query (no new action); `old` is written by the call.
     let mut old: libc::sigaction = unsafe { std::mem::zeroed() };
@@ -82,7 +82,7 @@ fn ignored(sig: i32) -> bool {
     queried && old.sa_sigaction == libc::SIG_IGN
 }
 
-#[cfg(not(target_os = "linux"))]
+#[cfg(not(unix))]
 fn ignored(_: i32) -> bool {
     false
 }
