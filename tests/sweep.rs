@@ -177,3 +177,25 @@ fn a_large_maps_estimate_samples_both_axes() {
         assert!((0.5..2.0).contains(&(sampled / want)), "{sampled} against {want}");
     }
 }
+
+/// located.csv and the lines the sweep prints name a feature as `--locate`
+/// does (`stick-onset`; they wrote Rust's `StickOnset`).
+#[test]
+fn located_features_are_named_as_the_flag_names_them() {
+    let out = std::env::temp_dir().join(format!("capsim-located-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let o = Command::new(env!("CARGO_BIN_EXE_capsim"))
+        .args(["sweep", "paper-fig3", "--range", "0.7:0.9", "--steps", "5", "--transient", "50"])
+        .args(["--record", "5", "--locate", "stick-onset", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let said = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{said}");
+    assert!(said.contains("stick-onset: params.rho = 0.78384 (no-stick -> sticks)"), "{said}");
+    let csv = std::fs::read_to_string(out.join("located.csv")).unwrap();
+    let rows: Vec<&str> = csv.lines().skip(1).collect();
+    assert_eq!(rows.len(), 2, "{csv}");
+    assert!(rows.iter().all(|r| r.starts_with("stick-onset,")), "{csv}");
+    std::fs::remove_dir_all(&out).unwrap();
+}

@@ -16,6 +16,17 @@ pub enum Feature {
     PeriodChange,
 }
 
+impl Feature {
+    /// As `--locate` and its JSON spell it: `stick-onset`, `period-change`
+    /// (located.csv wrote Rust's names, `StickOnset`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Feature::StickOnset => "stick-onset",
+            Feature::PeriodChange => "period-change",
+        }
+    }
+}
+
 /// The state a feature looks at, as a label.
 fn state(f: Feature, s: &Section) -> Option<String> {
     if s.outcome != SectionOutcome::Ok {
@@ -99,4 +110,20 @@ pub fn locate_until(
         });
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Feature;
+    use clap::ValueEnum;
+
+    /// One spelling: the flag's, the JSON's and the name located.csv writes.
+    #[test]
+    fn a_feature_has_one_name() {
+        for f in Feature::value_variants() {
+            let flag = f.to_possible_value().unwrap();
+            assert_eq!(flag.get_name(), f.name());
+            assert_eq!(serde_json::to_value(f).unwrap(), f.name());
+        }
+    }
 }

@@ -587,8 +587,8 @@ fn located_csv(
     for f in features {
         for l in locate_until(spec, points, *f, 1e-4, cancel) {
             outln!(
-                "{:?}: {param} = {:.5} ({} -> {}), bracket [{:.6}, {:.6}]",
-                l.feature,
+                "{}: {param} = {:.5} ({} -> {}), bracket [{:.6}, {:.6}]",
+                l.feature.name(),
                 l.value,
                 l.from,
                 l.to,
@@ -596,7 +596,7 @@ fn located_csv(
                 l.hi
             );
             w.write_record([
-                format!("{:?}", l.feature),
+                l.feature.name().to_string(),
                 l.value.to_string(),
                 l.lo.to_string(),
                 l.hi.to_string(),
