@@ -134,3 +134,35 @@ fn a_directory_of_the_other_commands_results_is_refused() {
     assert!(capsim(&basins).status.success());
     let _ = std::fs::remove_dir_all(&out);
 }
+
+/// `continue` or `basins` into a sweep's directory (or a validation's) is
+/// refused, naming the right owner: continue replaced the sweep's page and
+/// bifurcation.svg, after which `sweep --resume` refused the directory; and
+/// basins blamed `capsim continue` for the sweep's bifurcation.svg.
+#[test]
+fn a_sweeps_or_validations_directory_is_refused_naming_its_owner() {
+    let out = std::env::temp_dir().join(format!("capsim-basins-sweepmix-{}", std::process::id()));
+    let o = out.to_str().unwrap();
+    let sweep = ["sweep", "paper-fig3", "--range", "0.7:0.9", "--steps", "3", "--transient", "10"];
+    assert!(capsim(&[&sweep[..], &["--record", "3", "--out", o]].concat()).status.success());
+    let page = std::fs::read(out.join("index.html")).unwrap();
+    let cont =
+        ["continue", "paper-fig3", "--param", "params.rho", "--from", "0.78", "--to", "0.79"];
+    let grid = ["--grid", "theta_rad=-1:1:3", "--grid", "theta_dot_rad_s=-1:1:3"];
+    for cmd in [&cont[..], &[&["basins", "paper-fig3"][..], &grid].concat()] {
+        let r = capsim(&[cmd, &["--out", o]].concat());
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert_eq!(r.status.code(), Some(2), "{err}");
+        let owner = "it belongs to the results of capsim sweep there (manifest.json, sweep.csv)";
+        assert!(err.contains(owner), "{err}");
+    }
+    assert_eq!(std::fs::read(out.join("index.html")).unwrap(), page, "the page is kept");
+    let _ = std::fs::remove_dir_all(&out);
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(out.join("index.md"), "a suite's index\n").unwrap();
+    let r = capsim(&[&cont[..], &["--out", o]].concat());
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert_eq!(r.status.code(), Some(2), "{err}");
+    assert!(err.contains("the results of capsim validate there (index.md)"), "{err}");
+    let _ = std::fs::remove_dir_all(&out);
+}

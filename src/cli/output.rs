@@ -37,25 +37,35 @@ pub fn begin(out: &Path, parts: &[(&str, Part)]) -> Result<RunDir, CliError> {
     Ok(unit)
 }
 
-/// The commands that write their files flat into `--out`, and those files.
-const FLAT_SETS: [(&str, &[&str]); 2] = [
-    ("capsim continue", &capsim::report::continuation::FILES),
-    ("capsim basins", &capsim::report::basins::FILES),
+/// The commands whose results are a directory of plain files, each set
+/// told by its markers (files no other command writes) and listed by the
+/// files of it another command could replace: a directory holding a
+/// marker is that command's results.
+const SETS: [(&str, &[&str], &[&str]); 4] = [
+    ("capsim continue", &["branch.csv", "events.csv"], &capsim::report::continuation::FILES),
+    ("capsim basins", &["basins.csv", "attractors.csv"], &capsim::report::basins::FILES),
+    // Its plots and page are named as a continuation's are.
+    ("capsim sweep", &["manifest.json", "sweep.csv"], &["index.html", "bifurcation.svg"]),
+    ("capsim validate", &["index.md"], &["index.html", "index.md"]),
 ];
 
-/// Refuse to replace a file of another command's set in `out` (its
-/// `index.html`) while the rest of that set stays there: `basins` after
-/// `continue` into one `--out` left branch.csv beside an index.html about
-/// basins, the continuation's page lost.
+/// Refuse to replace a file of another command's results in `out` (its
+/// `index.html`, its `bifurcation.svg`) while the rest of them stays there:
+/// `basins` after `continue` into one `--out` left branch.csv beside an
+/// index.html about basins; `continue` into a sweep's directory replaced
+/// its page and plot, and the sweep could not be resumed.
 fn check_no_other_set(out: &Path, parts: &[(&str, Part)]) -> Result<(), CliError> {
     let ours: Vec<&str> = parts.iter().map(|p| p.0).collect();
-    for (command, set) in FLAT_SETS {
-        let shared: Vec<&str> = set.iter().copied().filter(|n| ours.contains(n)).collect();
-        let theirs: Vec<&str> =
-            set.iter().copied().filter(|n| !ours.contains(n) && out.join(n).is_file()).collect();
-        if !shared.is_empty() && !theirs.is_empty() {
+    for (command, markers, files) in SETS {
+        let Some(shared) = files.iter().copied().find(|n| ours.contains(n)) else { continue };
+        let theirs: Vec<&str> = markers
+            .iter()
+            .copied()
+            .filter(|n| !ours.contains(n) && out.join(n).is_file())
+            .collect();
+        if !theirs.is_empty() {
             return Err(OutputError::NotOurs {
-                path: out.join(shared[0]),
+                path: out.join(shared),
                 found: format!(
                     "it belongs to the results of {command} there ({}), which would be left \
                      beside this command's",
