@@ -705,3 +705,46 @@ fn a_control_character_in_a_path_is_shown_escaped_on_success() {
     assert!(said.contains("-\\u{1b}[31mred/ode"), "{said}");
     std::fs::remove_dir_all(&out).unwrap();
 }
+
+/// validate's flag checks that came after the work, or not at all: a scene
+/// with --all (the scene was ignored and the whole suite ran), limits no
+/// value meets (a FAIL, exit 1, after the run); and a file in the current
+/// directory named like a suite case does not pass under the case's
+/// tolerances (the file ran, and passed).
+#[test]
+fn validate_checks_its_request_and_runs_a_suite_case_on_its_own_scene() {
+    let (code, err) = capsim(&["validate", "--all", "zzz-not-a-scene"]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("'--all' cannot be used with '[SCENE]'"), "{err}");
+    let (code, err) = capsim(&[
+        "validate",
+        "paper-fig6-rho0.9",
+        "--max",
+        "final_x_rel=1",
+        "--at-least",
+        "final_x_rel=2",
+    ]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("--max final_x_rel=1 and --at-least final_x_rel=2: no value is"), "{err}");
+    let dir = std::env::temp_dir().join(format!("capsim-exit-shadow-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let scene = "name = \"shadow\"\n[params]\nrho = 5.0\n";
+    std::fs::write(dir.join("paper-fig6-rho0.9"), scene).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_capsim"))
+        .current_dir(&dir)
+        .args(["validate", "paper-fig6-rho0.9", "--out", "o"])
+        .output()
+        .unwrap();
+    let (out, err) = (String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
+    assert!(o.status.success(), "{out}{err}");
+    assert!(
+        err.contains("note: `paper-fig6-rho0.9` is a suite case: its built-in scene runs"),
+        "{err}"
+    );
+    let metrics = std::fs::read_to_string(dir.join("o/paper-fig6-rho0.9/metrics.json")).unwrap();
+    let metrics: serde_json::Value = serde_json::from_str(&metrics).unwrap();
+    let x = metrics["vs_rigid"]["final_x_ref_m"].as_f64().unwrap();
+    assert!((x - 0.4998).abs() < 1e-3, "the built-in scene's final x, not the file's: {x}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -119,6 +119,7 @@ fn suite_case(name: &str, ci: bool) -> Case {
         at_least: Default::default(),
         ci,
         checked: true,
+        builtin: true,
     }
 }
 

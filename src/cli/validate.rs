@@ -19,8 +19,8 @@ pub struct ValidateArgs {
     /// not a suite case).
     #[arg(value_parser = super::error::scene_text())]
     pub scene: Option<String>,
-    /// Every case of validation/cases.toml.
-    #[arg(long)]
+    /// Every case of validation/cases.toml (not with a scene).
+    #[arg(long, conflicts_with = "scene")]
     pub all: bool,
     /// With --all: leave out the cases marked `ci = false` in
     /// validation/cases.toml (none is today).
@@ -99,7 +99,7 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
         // --set applies to every case, as to a single one: overrides of
         // [engine] keys keep each case's tolerances (is this engine
         // configuration still valid on the suite?), others make it unchecked.
-        let (max, at_least) = (limits("max", &a.max)?, limits("at-least", &a.at_least)?);
+        let (max, at_least) = both_limits(&a)?;
         suite
             .iter()
             .filter(|c| !a.ci || c.ci)
@@ -245,7 +245,28 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
 }
 
 /// `METRIC=LIMIT` pairs of --max / --at-least.
-fn limits(flag: &str, args: &[String]) -> Result<BTreeMap<String, f64>, CliError> {
+type Limits = BTreeMap<String, f64>;
+
+/// `--max` and `--at-least`, each checked, and together: a metric held
+/// below a bound under the one it must reach is refused before the run
+/// (found only after it, as a FAIL with exit 1).
+fn both_limits(a: &ValidateArgs) -> Result<(Limits, Limits), CliError> {
+    let (max, at_least) = (limits("max", &a.max)?, limits("at-least", &a.at_least)?);
+    for (k, hi) in &max {
+        if let Some(lo) = at_least.get(k).filter(|lo| *lo > hi) {
+            return Err(CliError::usage(format!(
+                "--max {k}={} and --at-least {k}={}: no value is at most {} and at least {}; give a --max of at least the --at-least",
+                super::error::num(*hi),
+                super::error::num(*lo),
+                super::error::num(*hi),
+                super::error::num(*lo)
+            )));
+        }
+    }
+    Ok((max, at_least))
+}
+
+fn limits(flag: &str, args: &[String]) -> Result<Limits, CliError> {
     let mut out = BTreeMap::new();
     for a in args {
         let bad = |m: &str| CliError::usage(format!("--{flag} {a}: {m}"));
@@ -300,7 +321,7 @@ fn strsim_nearest(k: &str) -> Option<&'static str> {
 
 /// The case for `validate NAME` (see [`cases::select`]).
 fn single_case(name: &str, suite: &[Case], a: &ValidateArgs) -> Result<Case, CliError> {
-    let (max, at_least) = (limits("max", &a.max)?, limits("at-least", &a.at_least)?);
+    let (max, at_least) = both_limits(a)?;
     let case = cases::select(name, suite, &a.set, max, at_least);
     // An ad-hoc case is named after its file, and its results go in a
     // directory of that name inside --out.
@@ -311,9 +332,14 @@ fn single_case(name: &str, suite: &[Case], a: &ValidateArgs) -> Result<Case, Cli
             case.name
         )));
     }
+    if case.builtin && std::path::Path::new(&case.scene).is_file() {
+        errln!(
+            "note: `{name}` is a suite case: its built-in scene runs, not the file {name} here (give ./{name} to validate the file)"
+        );
+    }
     if !case.checked {
         // A name that is no scene is said as such, before any note.
-        capsim::scene::load(&case.scene, &case.set)?;
+        validate::load_case(&case)?;
         let why = match suite.iter().any(|c| c.name == name) {
             true => "with these overrides has no tolerances",
             false => "is not a case of validation/cases.toml, so it has no tolerances",

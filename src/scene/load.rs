@@ -127,6 +127,18 @@ pub fn load(name_or_path: &str, overrides: &[String]) -> Result<Model, SceneErro
     compile_source(&src, &ov)
 }
 
+/// [`load`] of the built-in scene `name`, whatever file of that name the
+/// current directory holds (a validation suite case's scene).
+pub fn load_builtin(name: &str, overrides: &[String]) -> Result<Model, SceneError> {
+    let text = catalog::find(name).ok_or_else(|| SceneError::Unknown {
+        name: name.to_string(),
+        nearest: catalog::nearest(name),
+    })?;
+    let src = Source { origin: format!("scenes/{name}.toml"), text: text.to_string() };
+    let ov = overrides.iter().map(|s| Override::parse(s)).collect::<Result<Vec<_>, _>>()?;
+    compile_source(&src, &ov)
+}
+
 /// The scene's text and its parsed `overrides`, not yet compiled: what a
 /// study that compiles the scene once per parameter value keeps.
 pub fn resolve_with(

@@ -34,6 +34,11 @@ pub struct Case {
     /// `unchecked`, never `pass`).
     #[serde(skip, default = "yes")]
     pub checked: bool,
+    /// Whether `scene` is the built-in scene of that name whatever the
+    /// current directory holds: a suite case's tolerances were measured on
+    /// it (a file of the name there passed under them).
+    #[serde(skip)]
+    pub builtin: bool,
 }
 
 fn yes() -> bool {
@@ -53,7 +58,11 @@ pub const SUITE_PATH: &str = "validation/cases.toml";
 
 /// The built-in suite of cases.
 pub fn suite() -> Result<Vec<Case>, SceneError> {
-    parse(SUITE_PATH, SUITE_TOML)
+    let mut cases = parse(SUITE_PATH, SUITE_TOML)?;
+    for c in &mut cases {
+        c.builtin = crate::scene::catalog::find(&c.scene).is_some();
+    }
+    Ok(cases)
 }
 
 /// Parse a cases file; `origin` names it in syntax errors.
@@ -95,6 +104,7 @@ pub fn select(
             at_least: Default::default(),
             ci: false,
             checked: false,
+            builtin: false,
         },
     };
     if !case.checked {

@@ -122,7 +122,11 @@ impl CaseResult {
 /// cross-check keeps its three traces in memory): what a caller checks of
 /// every case before any work or lock.
 pub fn load_case(case: &Case) -> Result<Model, StudyError> {
-    let model = load(&case.scene, &case.set)?;
+    let model = if case.builtin {
+        crate::scene::load::load_builtin(&case.scene, &case.set)?
+    } else {
+        load(&case.scene, &case.set)?
+    };
     crate::plan::check_in_memory(&model, &[Engine::Ode, Engine::Rapier])?;
     Ok(model)
 }
