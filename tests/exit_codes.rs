@@ -748,3 +748,30 @@ fn validate_checks_its_request_and_runs_a_suite_case_on_its_own_scene() {
     assert!((x - 0.4998).abs() < 1e-3, "the built-in scene's final x, not the file's: {x}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A continuation into forcing far faster than the dynamics stops where
+/// the map becomes the identity (it wrote 129 branch points and 15 folds
+/// at one value, multipliers exactly 1, and "within inf of zero").
+#[test]
+fn a_continuation_stops_where_its_map_is_the_identity() {
+    let out = std::env::temp_dir().join(format!("capsim-exit-inert-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let o = Command::new(env!("CARGO_BIN_EXE_capsim"))
+        .args(["continue", "paper-fig3", "--param", "params.omega", "--from", "1e6"])
+        .args(["--to", "1e12", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(
+        err.contains(
+            "continuation stopped early: the stroboscopic map is the identity to within 1e-9"
+        ),
+        "{err}"
+    );
+    assert!(!err.contains("inf"), "{err}");
+    let events = std::fs::read_to_string(out.join("events.csv")).unwrap();
+    assert_eq!(events.lines().count(), 1, "{events}");
+    std::fs::remove_dir_all(&out).unwrap();
+}

@@ -57,6 +57,29 @@ pub enum ContError {
         /// Parameter value.
         value: f64,
     },
+    /// The map is the identity to rounding: over one forcing period the
+    /// state does not move (a forcing far faster than every rate of the
+    /// dynamics), so no orbit, multiplier or bifurcation there means anything.
+    #[error(
+        "at the parameter value {}: {INERT}; continue where the forcing period is not so short",
+        crate::error::num(*value)
+    )]
+    Inert {
+        /// Parameter value.
+        value: f64,
+    },
+}
+
+/// What [`ContError::Inert`] and a branch that reaches such a map say.
+const INERT: &str = "the stroboscopic map is the identity to within 1e-9 (all three multipliers \
+                     are 1: over one forcing period the state does not move)";
+
+/// How far from 1 every multiplier of an [`inert`] map is at most.
+const INERT_TOL: f64 = 1e-9;
+
+/// Whether `p`'s map is the identity to rounding ([`ContError::Inert`]).
+fn inert(p: &arclength::Point) -> bool {
+    p.mult.iter().all(|m| (m.re - 1.0).abs() <= INERT_TOL && m.im.abs() <= INERT_TOL)
 }
 
 impl From<ContError> for StudyError {
@@ -529,6 +552,9 @@ impl Problem {
         let cancel = self.cancel_flag();
         let (lo, hi) = (from.min(to), from.max(to));
         let mut cur = self.start(from, to, s)?;
+        if inert(&cur) {
+            return Err(ContError::Inert { value: cur.p() });
+        }
         let mut points = vec![self.branch_point(&cur, None)?];
         let mut events = vec![];
         let mut ds = s.ds_max / 4.0;
@@ -549,6 +575,12 @@ impl Problem {
                     continue;
                 }
             };
+            // Beyond, every point would be a fold or a branch point of
+            // nothing (`--param params.omega --to 1e12` wrote 129 of them).
+            if inert(&next) {
+                stopped = Some(format!("{INERT} from {} = {} on", self.param, next.p()));
+                break;
+            }
             for kind in arclength::detect(&cur, &next) {
                 let sig = cur.image.structure();
                 let side: Box<dyn Fn(&Point) -> bool> = match kind {
@@ -599,7 +631,7 @@ impl Problem {
                 cur.p()
             );
         }
-        let closest = match cur.image.closest {
+        let closest = match cur.image.closest.filter(|(_, v)| v.is_finite()) {
             Some((g, v)) => format!(
                 "; the guard closest to zero inside a mode: {}, within {:.1e} of zero",
                 g.describe(),
