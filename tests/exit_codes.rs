@@ -775,3 +775,35 @@ fn a_continuation_stops_where_its_map_is_the_identity() {
     assert_eq!(events.lines().count(), 1, "{events}");
     std::fs::remove_dir_all(&out).unwrap();
 }
+
+/// `validate --update-golden` compares with the file it replaces, not the
+/// binary's copy (over a file of garbage it said "nothing moved"), and a
+/// directory where the file goes is refused before the grid's work.
+#[test]
+fn update_golden_compares_with_the_file_it_replaces() {
+    let dir = std::env::temp_dir().join(format!("capsim-exit-golden-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let golden = dir.join("validation/golden/friction_grid.csv");
+    std::fs::create_dir_all(&golden).unwrap();
+    let update = || {
+        Command::new(env!("CARGO_BIN_EXE_capsim"))
+            .current_dir(&dir)
+            .args(["validate", "--update-golden"])
+            .output()
+            .unwrap()
+    };
+    let o = update();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("friction_grid.csv is a directory; move it away"), "{err}");
+    std::fs::remove_dir(&golden).unwrap();
+    std::fs::write(&golden, b"\x00\x01 not a grid").unwrap();
+    let o = update();
+    let (out, err) = (String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("note: the file replaced is not a golden grid"), "{err}");
+    assert!(!out.contains("nothing moved"), "{out}");
+    let written = std::fs::read_to_string(&golden).unwrap();
+    assert!(written.starts_with("scene,h,mu,engine,"), "{written}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -78,10 +78,45 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
                 golden.parent().map_or(String::new(), |p| format!("{}/", p.display()))
             )));
         }
+        // Against the file it replaces (the binary's copy may be older or
+        // newer), read before the grid's minutes of work: one that cannot
+        // be written or read is said first.
+        if golden.is_dir() {
+            return Err(CliError::usage(format!(
+                "--update-golden: {} is a directory; move it away (it is where the golden file goes)",
+                golden.display()
+            )));
+        }
+        let on_disk = match std::fs::read_to_string(golden) {
+            Ok(text) => Some(friction::parse_golden(friction::GOLDEN_PATH, &text)),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => None,
+            Err(e) => Some(Err(capsim::study::StudyError::Input(format!(
+                "{}: {e}",
+                friction::GOLDEN_PATH
+            )))),
+        };
         let rows = friction::grid()?;
-        let old = friction::golden().unwrap_or_default();
+        let old = match on_disk {
+            Some(Ok(old)) if !old.is_empty() => old,
+            Some(Ok(_)) => {
+                errln!(
+                    "note: the file replaced is not a golden grid (it holds no row): nothing to compare"
+                );
+                vec![]
+            }
+            Some(Err(e)) => {
+                errln!("note: the file replaced is not a golden grid ({e}): nothing to compare");
+                vec![]
+            }
+            None => {
+                errln!("note: there was no {}: nothing to compare", friction::GOLDEN_PATH);
+                vec![]
+            }
+        };
         let moved = friction::moved(&old, &rows);
-        if moved.is_empty() {
+        if old.is_empty() {
+            outln!("friction grid: {} rows", rows.len());
+        } else if moved.is_empty() {
             outln!("friction grid: nothing moved ({} rows)", rows.len());
         } else {
             outln!("| point | metric | golden | now | change |\n| --- | --- | --- | --- | --- |");

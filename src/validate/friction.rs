@@ -107,10 +107,15 @@ pub fn to_csv(rows: &[GridRow]) -> Vec<u8> {
 
 /// The golden rows parsed from [`GOLDEN`].
 pub fn golden() -> Result<Vec<GridRow>, GridError> {
-    let mut r = csv::Reader::from_reader(GOLDEN.as_bytes());
+    parse_golden(GOLDEN_PATH, GOLDEN)
+}
+
+/// A golden grid's text (`origin` names it in the error).
+pub fn parse_golden(origin: &str, text: &str) -> Result<Vec<GridRow>, GridError> {
+    let mut r = csv::Reader::from_reader(text.as_bytes());
     r.deserialize()
         .collect::<Result<_, _>>()
-        .map_err(|e| StudyError::Input(format!("{GOLDEN_PATH}: {e}")))
+        .map_err(|e| StudyError::Input(format!("{origin}: {e}")))
 }
 
 /// Rows and metrics that moved against the golden values: floats beyond
