@@ -807,3 +807,36 @@ fn update_golden_compares_with_the_file_it_replaces() {
     assert!(written.starts_with("scene,h,mu,engine,"), "{written}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// An output path through a file names the file (it said "File exists
+/// (os error 17)"), and a continued key is one name under [params] (a
+/// dotted one was blamed on a --set the user never gave).
+#[test]
+fn a_path_through_a_file_and_a_dotted_key_are_named() {
+    let dir = std::env::temp_dir().join(format!("capsim-exit-through-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("ff");
+    std::fs::write(&file, "x").unwrap();
+    let through = file.join("x");
+    let (code, err) = capsim(&["claims", "--out", through.to_str().unwrap()]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains(&format!("{} is a file, not a directory", file.display())), "{err}");
+    let cx = dir.join("cx");
+    let (code, err) = capsim(&[
+        "continue",
+        "paper-fig3",
+        "--param",
+        "params.rho.x",
+        "--from",
+        "0.5",
+        "--to",
+        "0.6",
+        "--out",
+        cx.to_str().unwrap(),
+    ]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("--param params.rho.x: a key is params.NAME"), "{err}");
+    assert!(!err.contains("--set"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

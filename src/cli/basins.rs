@@ -118,9 +118,10 @@ pub fn basins_cmd(a: BasinsArgs) -> Result<ExitCode, CliError> {
     if let Some(m) = capsim::analysis::poincare::section_run(&model, &settings) {
         capsim::plan::check_cost(&m, capsim::engine::Engine::Ode)?;
         let s = capsim::plan::study_seconds(&m, capsim::engine::Engine::Ode, cells, cores);
-        if let Some(note) =
-            capsim::plan::study_note(s, &format!("{cells} cells on {cores} threads"))
-        {
+        if let Some(note) = capsim::plan::study_note(
+            s,
+            &format!("{cells} cells on {cores} thread{}", if cores == 1 { "" } else { "s" }),
+        ) {
             errln!("{note}");
         }
     }

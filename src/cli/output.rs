@@ -156,6 +156,15 @@ pub fn commit(unit: RunDir, parts: &[(&str, Part)]) -> Result<(), CliError> {
 /// The error for `flag PATH` that cannot be written: bad input when the
 /// path is at fault, else an I/O failure.
 fn refused(flag: &str, path: &Path, e: std::io::Error) -> CliError {
+    // A file on the way: the system says "File exists" (making ff/x with a
+    // file ff) or "Not a directory".
+    if let Some(file) = path.ancestors().skip(1).find(|a| a.is_file()) {
+        return CliError::usage(format!(
+            "{flag} {}: {} is a file, not a directory; give {flag} a path through directories",
+            path.display(),
+            file.display()
+        ));
+    }
     if capsim::error::path_at_fault(e.kind()) {
         CliError::usage(format!(
             "{flag} {}: cannot write there ({e}); give {flag} a path you can write to",

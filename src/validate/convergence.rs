@@ -158,9 +158,8 @@ pub fn check(scene: &str, sets: &[String], duration_s: f64) -> Result<f64, Study
     let base = base_model(scene, sets, duration_s)?;
     let longest = DTS.iter().copied().fold(0.0, f64::max);
     use crate::error::num;
-    let bad = |m: String| {
-        StudyError::Input(format!("--convergence-duration-s = {}: {m}", num(duration_s)))
-    };
+    let bad =
+        |m: String| StudyError::Input(format!("--convergence-duration-s {}: {m}", num(duration_s)));
     if duration_s < MIN_STEPS * longest {
         return Err(bad(format!(
             "the study's longest step is {} s; give at least {} s, so that every step size \

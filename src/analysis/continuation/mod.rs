@@ -154,7 +154,15 @@ pub fn check_param(param: &str) -> Result<(), String> {
             "{shown}: a key is one line of text, without control characters, e.g. params.rho"
         ));
     }
-    if param.trim().starts_with("params.") {
+    let key = param.trim();
+    if let Some(name) = key.strip_prefix("params.") {
+        // One name after the table (params.rho.x was blamed on a --set of
+        // it that the user never gave).
+        if name.is_empty() || name.contains('.') || name.contains('=') {
+            return Err(format!(
+                "{shown}: a key is params.NAME, one name under [params] (e.g. params.rho, params.v)"
+            ));
+        }
         Ok(())
     } else {
         Err(format!(
