@@ -715,7 +715,7 @@ fn a_control_character_in_a_path_is_shown_escaped_on_success() {
 fn validate_checks_its_request_and_runs_a_suite_case_on_its_own_scene() {
     let (code, err) = capsim(&["validate", "--all", "zzz-not-a-scene"]);
     assert_eq!(code, Some(2), "{err}");
-    assert!(err.contains("'--all' cannot be used with '[SCENE]'"), "{err}");
+    assert!(err.contains("--all runs every case of validation/cases.toml: give it or a scene (zzz-not-a-scene), not both"), "{err}");
     let (code, err) = capsim(&[
         "validate",
         "paper-fig6-rho0.9",
@@ -839,4 +839,30 @@ fn a_path_through_a_file_and_a_dotted_key_are_named() {
     assert!(err.contains("--param params.rho.x: a key is params.NAME"), "{err}");
     assert!(!err.contains("--set"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A continuation from omega = 0 says there is no periodic orbit (it
+/// advised run.duration_s, a run's length that a continuation does not take).
+#[test]
+fn a_continuation_from_no_forcing_says_there_is_no_orbit() {
+    let out = std::env::temp_dir().join(format!("capsim-exit-omega0-{}", std::process::id()));
+    let (code, err) = capsim(&[
+        "continue",
+        "paper-fig3",
+        "--param",
+        "params.omega",
+        "--from",
+        "0",
+        "--to",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("the input has no period (omega = 0): there is no periodic orbit"),
+        "{err}"
+    );
+    assert!(!err.contains("run.duration_s"), "{err}");
+    assert!(!out.exists());
 }

@@ -20,7 +20,7 @@ pub struct ValidateArgs {
     #[arg(value_parser = super::error::scene_text())]
     pub scene: Option<String>,
     /// Every case of validation/cases.toml (not with a scene).
-    #[arg(long, conflicts_with = "scene")]
+    #[arg(long)]
     pub all: bool,
     /// With --all: leave out the cases marked `ci = false` in
     /// validation/cases.toml (none is today).
@@ -127,6 +127,14 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
         write_atomic(std::path::Path::new(friction::GOLDEN_PATH), &friction::to_csv(&rows))?;
         outln!("wrote {} (read `git diff` before committing it)", friction::GOLDEN_PATH);
         return Ok(ExitCode::SUCCESS);
+    }
+    // Checked here, not by clap: a conflict there would lift --ci's
+    // requirement of --all.
+    if let (true, Some(scene)) = (a.all, &a.scene) {
+        return Err(CliError::usage(format!(
+            "--all runs every case of validation/cases.toml: give it or a scene ({}), not both",
+            capsim::error::echo(scene)
+        )));
     }
     let out = a.out.clone().unwrap_or_else(|| PathBuf::from("out/validation"));
     let suite = cases::suite()?;

@@ -104,14 +104,22 @@ pub const MAX_TRANSIENT: usize = 100_000;
 /// valid values of the key, the input is harmonic with a period. `ends`
 /// pairs each value with how the caller names it (`from_`, `to`).
 pub fn check_ends(pr: &Problem, ends: [(&str, f64); 2]) -> Result<(), StudyError> {
+    let no_period = |name: &str, v: f64| {
+        StudyError::Input(format!(
+            "{name} {v}: the input has no period (omega = 0): there is no periodic orbit to continue"
+        ))
+    };
     for (name, v) in ends {
+        // Said before the scene's own refusal, which advises a run's
+        // length (run.duration_s) that a continuation does not take.
+        if pr.param.trim() == "params.omega" && v == 0.0 {
+            return Err(no_period(name, v));
+        }
         let m = pr
             .model_at(v)
             .map_err(|e| StudyError::Input(format!("{} with {name} {v}: {e}", pr.param)))?;
         if m.period_tau().is_none() {
-            return Err(StudyError::Input(format!(
-                "{name} {v}: the input has no period (omega = 0): there is no periodic orbit to continue"
-            )));
+            return Err(no_period(name, v));
         }
         if !matches!(m.input(), crate::control::Input::Harmonic) {
             return Err(StudyError::Input(
