@@ -21,20 +21,14 @@ pub fn out(args: std::fmt::Arguments) {
 }
 
 /// `args` as text, a control character in it (one that came with a path or
-/// a scene name: an escape sequence would drive the terminal) shown escaped;
-/// the lines and tabs of the message itself kept.
+/// a scene name: an escape sequence would drive the terminal) shown escaped
+/// as an error's are ([`super::error::one_line`]), line by line.
 fn shown(args: std::fmt::Arguments) -> String {
     let text = args.to_string();
-    if !text.chars().any(|c| c.is_control() && c != '\n' && c != '\t') {
+    if !text.chars().any(|c| c.is_control() && c != '\n') {
         return text;
     }
-    text.chars()
-        .map(|c| match c {
-            '\n' | '\t' => c.to_string(),
-            c if c.is_control() => c.escape_default().to_string(),
-            c => c.to_string(),
-        })
-        .collect()
+    text.split('\n').map(super::error::one_line).collect::<Vec<_>>().join("\n")
 }
 
 /// Bytes on standard output as they are (a report, a script).

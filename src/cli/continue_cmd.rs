@@ -76,13 +76,9 @@ pub fn continue_cmd(a: ContinueArgs) -> Result<ExitCode, CliError> {
     let pr = Problem::new(&a.scene, &a.set, &a.param, a.period)?;
     // Both ends must be valid values of the key (exit 2 naming it otherwise).
     for (flag, v) in [("--from", a.from), ("--to", a.to)] {
-        // Before the scene's refusal, which advises a run's length
-        // (run.duration_s) that a continuation does not take.
-        if a.param.trim() == "params.omega" && v == 0.0 {
-            return Err(CliError::usage(format!(
-                "--param {} with {flag} 0: the input has no period (omega = 0): there is no periodic orbit to continue",
-                a.param
-            )));
+        if capsim::analysis::continuation::unforced(&a.param, v) {
+            let why = capsim::analysis::continuation::NO_ORBIT;
+            return Err(CliError::usage(format!("--param {} with {flag} 0: {why}", a.param)));
         }
         let m = pr.model_at(v).map_err(|e| {
             let said = match &e {

@@ -517,8 +517,9 @@ pub const STABLE_STEP_RATE: f64 = 6.8;
 /// `capsim run table1-tracking --set control.kp_per_s2=KP` (188.7 τ; the
 /// summary's accepted and rejected steps over τ·|λ|): 0.75, 1.26, 1.95 and
 /// 3.4 at KP = 1e9, 1e10, 3e10 and 1e11 (|λ| = 5.5e3 to 5.5e4). The largest,
-/// so that the cost check refuses no run it could finish; the estimate at
-/// 1e10 is 1.5 times the run's 6.1 s, at 1e11 0.55 times its 54 s.
+/// so that the cost check refuses no run it could finish
+/// (`tests/continuation.rs` holds the estimate at 1e11 within 2× of the
+/// run's 54 s).
 pub const TRACKED_STEPS_PER_RATE: f64 = 3.4;
 
 /// Fewest steps DOP853 takes a forcing period where the forcing is fast

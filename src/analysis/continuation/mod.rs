@@ -100,19 +100,24 @@ pub const MAX_PERIOD: usize = 16;
 /// Most transient periods before the first Newton solve (`--transient`).
 pub const MAX_TRANSIENT: usize = 100_000;
 
+/// What a continuation without forcing is told.
+pub const NO_ORBIT: &str =
+    "the input has no period (omega = 0): there is no periodic orbit to continue";
+
+/// Whether `param` = `v` takes the forcing away: said before the scene's
+/// own refusal, which advises a run's length (run.duration_s) that a
+/// continuation does not take.
+pub fn unforced(param: &str, v: f64) -> bool {
+    param.trim() == "params.omega" && v == 0.0
+}
+
 /// The checks of a continuation request that need the scene: both ends are
 /// valid values of the key, the input is harmonic with a period. `ends`
 /// pairs each value with how the caller names it (`from_`, `to`).
 pub fn check_ends(pr: &Problem, ends: [(&str, f64); 2]) -> Result<(), StudyError> {
-    let no_period = |name: &str, v: f64| {
-        StudyError::Input(format!(
-            "{name} {v}: the input has no period (omega = 0): there is no periodic orbit to continue"
-        ))
-    };
+    let no_period = |name: &str, v: f64| StudyError::Input(format!("{name} {v}: {NO_ORBIT}"));
     for (name, v) in ends {
-        // Said before the scene's own refusal, which advises a run's
-        // length (run.duration_s) that a continuation does not take.
-        if pr.param.trim() == "params.omega" && v == 0.0 {
+        if unforced(&pr.param, v) {
             return Err(no_period(name, v));
         }
         let m = pr
