@@ -454,6 +454,23 @@ fn continue_writes_branch_events_and_svg() {
     let _ = std::fs::remove_dir_all(&out);
 }
 
+/// A parameter of tiny size is written as the trace writes numbers,
+/// `1e-300`, as every CSV capsim writes has it (it was 301 digits of
+/// `0.000…1`).
+#[test]
+fn a_tiny_parameter_is_written_with_its_exponent() {
+    let out = std::env::temp_dir().join(format!("capsim-cont-tiny-{}", std::process::id()));
+    let o = out.to_str().unwrap();
+    let args = ["continue", "paper-fig3", "--param", "params.rho", "--from", "1e-300"];
+    let r = capsim(&[&args[..], &["--to", "2e-300", "--out", o]].concat());
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let branch = std::fs::read_to_string(out.join("branch.csv")).unwrap();
+    let row = branch.lines().nth(1).unwrap();
+    assert!(row.starts_with("1e-300,1,true,"), "{row}");
+    assert!(row.len() < 300, "{row}");
+    let _ = std::fs::remove_dir_all(&out);
+}
+
 /// A branch that turns at a fold and leaves the range at the `--from` end
 /// says so, naming the fold (it ended silently short of `--to`).
 #[test]

@@ -593,6 +593,21 @@ fn a_report_to_dev_stdout_appends_and_an_interrupt_removes_made_directories() {
     assert!(text.starts_with("earlier\n") && text.contains("# capsim validation report"), "{text}");
     assert_eq!(std::fs::metadata(&log).unwrap().ino(), inode, "the same file");
 
+    // A report device that refuses the bytes fails the computation (1),
+    // names --report once and says the cases' results were kept.
+    if Path::new("/dev/full").exists() {
+        let o = Command::new(env!("CARGO_BIN_EXE_capsim"))
+            .args(["validate", "paper-fig6-rho0.9", "--report", "/dev/full", "--out"])
+            .arg(d.join("full"))
+            .args(["--set", "run.duration_periods=2"])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{err}");
+        assert_eq!(err.matches("--report /dev/full").count(), 1, "{err}");
+        assert!(err.contains("written to") && d.join("full").join("index.md").exists(), "{err}");
+    }
+
     let nest = d.join("nest");
     let child = Command::new(env!("CARGO_BIN_EXE_capsim"))
         .args(["validate", "paper-fig6-rho0.9", "--set", "run.duration_periods=400", "--out"])

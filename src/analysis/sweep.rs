@@ -659,10 +659,10 @@ fn period_text(p: Option<usize>) -> String {
 fn steady_cells(s: &Section) -> [String; 5] {
     [
         period_text(s.period),
-        s.avg_velocity_m_s.to_string(),
-        s.stick_fraction.to_string(),
-        s.stick_phases_per_period.to_string(),
-        s.min_normal_force_n.to_string(),
+        crate::trace::csv::number(s.avg_velocity_m_s),
+        crate::trace::csv::number(s.stick_fraction),
+        crate::trace::csv::number(s.stick_phases_per_period),
+        crate::trace::csv::number(s.min_normal_force_n),
     ]
 }
 
@@ -682,7 +682,7 @@ pub fn sweep_row(p: &SweepPoint, param: &str, param2: Option<&str>) -> Vec<Strin
     let mut rec = vec![
         p.index.to_string(),
         param.to_string(),
-        p.value.to_string(),
+        crate::trace::csv::number(p.value),
         s.outcome.label().to_string(),
     ];
     rec.extend(steady_cells(s));
@@ -693,7 +693,7 @@ pub fn sweep_row(p: &SweepPoint, param: &str, param2: Option<&str>) -> Vec<Strin
     ]);
     if let Some(q) = param2 {
         rec.push(q.to_string());
-        rec.push(p.value2.map_or(String::new(), |v| v.to_string()));
+        rec.push(p.value2.map_or(String::new(), crate::trace::csv::number));
     }
     rec
 }
@@ -701,7 +701,10 @@ pub fn sweep_row(p: &SweepPoint, param: &str, param2: Option<&str>) -> Vec<Strin
 /// One point's `map.csv` row, columns [`MAP_COLUMNS`].
 pub fn map_row(p: &SweepPoint) -> Vec<String> {
     let s = &p.section;
-    let mut rec = vec![p.value.to_string(), p.value2.map_or(String::new(), |v| v.to_string())];
+    let mut rec = vec![
+        crate::trace::csv::number(p.value),
+        p.value2.map_or(String::new(), crate::trace::csv::number),
+    ];
     rec.extend(steady_cells(s));
     rec.push(s.outcome.label().to_string());
     rec
@@ -722,16 +725,16 @@ pub fn poincare_rows(p: &SweepPoint, map: bool) -> impl Iterator<Item = Vec<Stri
     p.section.points.iter().map(move |q| {
         let mut rec = vec![
             p.index.to_string(),
-            p.value.to_string(),
+            crate::trace::csv::number(p.value),
             q.k.to_string(),
-            q.t_s.to_string(),
-            q.theta_rad.to_string(),
-            q.theta_dot_rad_s.to_string(),
-            q.x_m.to_string(),
-            q.x_dot_m_s.to_string(),
+            crate::trace::csv::number(q.t_s),
+            crate::trace::csv::number(q.theta_rad),
+            crate::trace::csv::number(q.theta_dot_rad_s),
+            crate::trace::csv::number(q.x_m),
+            crate::trace::csv::number(q.x_dot_m_s),
         ];
         if map {
-            rec.push(p.value2.map_or(String::new(), |v| v.to_string()));
+            rec.push(p.value2.map_or(String::new(), crate::trace::csv::number));
         }
         rec
     })

@@ -597,9 +597,9 @@ fn located_csv(
             );
             w.write_record([
                 l.feature.name().to_string(),
-                l.value.to_string(),
-                l.lo.to_string(),
-                l.hi.to_string(),
+                capsim::trace::csv::number(l.value),
+                capsim::trace::csv::number(l.lo),
+                capsim::trace::csv::number(l.hi),
                 l.from,
                 l.to,
                 l.evaluations.to_string(),

@@ -249,7 +249,13 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
         }
         if let Some((path, text, friction_files)) = &report {
             write_files(&out, friction_files)?;
-            write_atomic(path, text.as_bytes())?;
+            // A device that refuses the bytes (a full disk, /dev/full) is
+            // found only now: named as --report, with what was kept.
+            write_atomic(path, text.as_bytes()).map_err(|e| {
+                let why =
+                    format!("--report {e}; the cases' results were written to {}", out.display());
+                if e.is_bad_input() { CliError::Usage(why) } else { CliError::Failed(why) }
+            })?;
         }
         super::interrupt::mark_written();
     }

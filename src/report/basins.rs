@@ -7,6 +7,7 @@ use crate::analysis::basins::Basins;
 use crate::error::OutputError;
 use crate::report::files::Files;
 use crate::report::plot::PALETTE;
+use crate::trace::csv::number;
 
 /// The files of `capsim basins`'s directory, which [`files`] makes.
 pub const FILES: [&str; 4] = ["basins.csv", "attractors.csv", "basins.svg", "index.html"];
@@ -36,8 +37,8 @@ pub fn basins_csv(b: &Basins) -> Result<Vec<u8>, csv::Error> {
         w.write_record([
             c.i.to_string(),
             c.j.to_string(),
-            c.theta_rad.to_string(),
-            c.theta_dot_rad_s.to_string(),
+            number(c.theta_rad),
+            number(c.theta_dot_rad_s),
             c.attractor.map_or(String::new(), |a| a.to_string()),
             c.outcome.clone(),
         ])?;
@@ -65,13 +66,13 @@ pub fn attractors_csv(b: &Basins) -> Result<Vec<u8>, csv::Error> {
         w.write_record([
             a.id.to_string(),
             a.period.to_string(),
-            a.avg_velocity_m_s.to_string(),
+            number(a.avg_velocity_m_s),
             a.direction.clone(),
-            p[0].to_string(),
-            p[1].to_string(),
-            p[2].to_string(),
+            number(p[0]),
+            number(p[1]),
+            number(p[2]),
             a.cells.to_string(),
-            (a.cells as f64 / n).to_string(),
+            number(a.cells as f64 / n),
         ])?;
     }
     w.into_inner().map_err(|e| e.into_error().into())

@@ -7,6 +7,7 @@ use crate::analysis::continuation::{Branch, ClaimStudy, ClaimVariant, EventKind}
 use crate::error::OutputError;
 use crate::report::files::Files;
 use crate::report::plot;
+use crate::trace::csv::number;
 
 /// The files of `capsim continue`'s directory, which [`files`] makes.
 pub const FILES: [&str; 4] = ["branch.csv", "events.csv", "bifurcation.svg", "index.html"];
@@ -62,16 +63,16 @@ pub fn branch_csv(b: &Branch) -> Result<Vec<u8>, csv::Error> {
     ])?;
     for p in &b.points {
         let m = &p.multipliers;
-        let mut row = vec![p.value.to_string(), p.period.to_string(), p.stable.to_string()];
-        row.push(p.max_abs_multiplier.to_string());
+        let mut row = vec![number(p.value), p.period.to_string(), p.stable.to_string()];
+        row.push(number(p.max_abs_multiplier));
         for mu in m {
-            row.push(mu.re.to_string());
-            row.push(mu.im.to_string());
+            row.push(number(mu.re));
+            row.push(number(mu.im));
         }
         for v in [p.theta_rad, p.theta_dot_rad_s, p.x_dot_m_s, p.avg_velocity_m_s] {
-            row.push(v.to_string());
+            row.push(number(v));
         }
-        row.push(p.stick_phases_per_period.to_string());
+        row.push(number(p.stick_phases_per_period));
         row.push(p.event.map_or(String::new(), |e| e.as_str().to_string()));
         w.write_record(&row)?;
     }
@@ -83,7 +84,7 @@ pub fn events_csv(b: &Branch) -> Result<Vec<u8>, csv::Error> {
     let mut w = csv::Writer::from_writer(vec![]);
     w.write_record(["value", "kind", "detail"])?;
     for e in &b.events {
-        w.write_record([e.value.to_string(), e.kind.as_str().to_string(), e.detail()])?;
+        w.write_record([number(e.value), e.kind.as_str().to_string(), e.detail()])?;
     }
     w.into_inner().map_err(|e| e.into_error().into())
 }

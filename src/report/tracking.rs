@@ -10,7 +10,7 @@ use crate::model::NormalForce;
 use crate::report::files::Files;
 use crate::report::plot::{self, Panel, Series};
 use crate::study::tracking::{Fig14, TrackingCase, TrackingStudy};
-use crate::trace::csv::csv_bytes;
+use crate::trace::csv::{csv_bytes, number};
 
 /// The paper's Fig. 14 numbers over five cycles: (travel cm, max |T| N m, max θ rad, energy J).
 const PAPER: [(&str, [f64; 4]); 2] =
@@ -298,7 +298,7 @@ pub fn files(st: &TrackingStudy) -> Result<Files, OutputError> {
         let mut rows =
             vec![vec!["t_s".to_string(), "normal_force_n".into(), "cone_margin_n".into()]];
         for (t, n, m) in &c.constraints.margins {
-            rows.push(vec![t.to_string(), n.to_string(), m.to_string()]);
+            rows.push(vec![number(*t), number(*n), number(*m)]);
         }
         let csv = csv_bytes(&rows).map_err(OutputError::encode(&name))?;
         files.add(name, csv);

@@ -377,6 +377,16 @@ pub fn sample_row(s: &Sample, row: &mut Vec<u8>) {
     row.push(b'\n');
 }
 
+/// `v` as every CSV capsim writes has it: trace.csv's form ([`push_f64`]),
+/// shortest round-trip, with an exponent for the very large and very small
+/// (`1e-300`, where `Display` writes 301 digits).
+pub fn number(v: f64) -> String {
+    let mut t = vec![];
+    push_f64(&mut t, &mut zmij::Buffer::new(), v);
+    // ASCII digits, signs, `.`, `e`, `NaN`, `inf`.
+    String::from_utf8(t).unwrap_or_default()
+}
+
 /// `v` as trace.csv writes it: whole numbers without `.0` (`1`, not `1.0`),
 /// positive exponents without `+` (`1e22`): the text the files have always
 /// had, so old files compare byte for byte.
@@ -544,7 +554,9 @@ mod tests {
         ];
         for (v, want) in cases {
             assert_eq!(text(v), want, "{v:e}");
+            assert_eq!(super::number(v), want, "{v:e}");
         }
+        assert_eq!(super::number(1e-300), "1e-300");
     }
 
     proptest::proptest! {
