@@ -477,7 +477,7 @@ mod claims {
         Branch, BranchEvent, BranchPoint, ClaimStudy, ClaimVariant, EventKind,
     };
     use capsim::analysis::locate::{Feature, Located};
-    use capsim::analysis::poincare::{Section, SectionOutcome};
+    use capsim::analysis::poincare::{Section, SectionOutcome, SectionSettings};
     use capsim::analysis::sweep::SweepPoint;
     use capsim::report::claims;
     use capsim::study::claims::{ClaimRun, ClaimSweep, ClaimsStudy, Recheck};
@@ -616,7 +616,15 @@ mod claims {
             fig3_h1,
             fig8,
             runs,
-            long_transient: vec![Recheck { variant: 0, value: 1.5, period: Some(1) }],
+            // One ρ re-checked in both variants: two points, not two values.
+            long_transient: vec![
+                Recheck { variant: 0, value: 1.5, period: Some(1) },
+                Recheck { variant: 1, value: 1.5, period: Some(1) },
+            ],
+            section: SectionSettings {
+                transient_periods: if fold { 200 } else { 100 },
+                ..SectionSettings::default()
+            },
             continuation: ClaimStudy {
                 scene: "paper-fig3".into(),
                 h: 1.5,
@@ -637,10 +645,16 @@ mod claims {
         let calm = claims::markdown(&study(false, false));
         assert!(calm.contains("Continuation of the periodic orbit (below) settles it"), "{calm}");
         assert!(calm.contains("we find no period doubling at 0.7915"), "{calm}");
-        assert!(calm.contains("1 of them are then period 1 (a slow transient, not chaos)."));
+        assert!(
+            calm.contains("The 2 sweep points with ρ ∈ [1.50, 1.50] that are not period 1 after 100 transient periods (1 in `rigid`, 1 in `paper`)"),
+            "{calm}"
+        );
+        assert!(calm.contains("2 of them are then period 1 (a slow transient, not chaos)."));
         let fold = claims::markdown(&study(true, true));
         assert!(fold.contains("Continuation (below) also finds a smooth bifurcation"), "{fold}");
         assert!(fold.contains("we find a change of period within 0.05 of it at 0.7915"), "{fold}");
+        // The transient is the study's, in the header, the table and the reading.
+        assert_eq!(fold.matches("200 transient").count(), 3, "{fold}");
         // The best ρ of Fig. 3b: 0.9 in `rigid` (agrees), 0.8 in `paper` (differs).
         assert!(calm.contains("**agrees**: max avg velocity 1.0000e-3 m/s at ρ = 0.90"), "{calm}");
         assert!(calm.contains("**differs**: max avg velocity 1.0000e-3 m/s at ρ = 0.80"), "{calm}");

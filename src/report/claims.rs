@@ -53,9 +53,11 @@ fn period_one_from(s: &Sweep, from: f64) -> bool {
 pub fn markdown(st: &ClaimsStudy) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "# The paper's claims (Sec. 3) against capsim\n");
+    let sec = &st.section;
     let _ = writeln!(
         s,
-        "Regenerate with `cargo run --release -- claims --out validation/PAPER_CLAIMS.md`. ODE engine, 100 transient + 50 recorded forcing periods per value, period tolerance 1e-6 on the section (θ, θ', X'). `rigid` is capsim's default normal force, `paper` the paper's eq. (6).\n"
+        "Regenerate with `cargo run --release -- claims --out validation/PAPER_CLAIMS.md`. ODE engine, {} transient + {} recorded forcing periods per value, period tolerance {:e} on the section (θ, θ', X'). `rigid` is capsim's default normal force, `paper` the paper's eq. (6).\n",
+        sec.transient_periods, sec.record_periods, sec.period_tol
     );
     let mut rows = sweep_rows(st);
     rows.extend(run_rows(st));
@@ -96,7 +98,10 @@ fn sweep_rows(st: &ClaimsStudy) -> Vec<Vec<String>> {
             }),
         ),
         row(
-            "(period changes on the section, 100 transient periods)",
+            &format!(
+                "(period changes on the section, {} transient periods)",
+                st.section.transient_periods
+            ),
             both(&|i| located(&fig3[i], Feature::PeriodChange)),
         ),
         row(
@@ -232,9 +237,13 @@ fn travel_reading(st: &ClaimsStudy) -> String {
         let (lo, hi) = recheck
             .iter()
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p.value), b.max(p.value)));
+        // Counted per variant: one ρ may be re-checked in both.
+        let rigid = recheck.iter().filter(|p| p.variant == 0).count();
         s.push_str(&format!(
-            " The {} values of ρ ∈ [{lo:.2}, {hi:.2}] that are not period 1 after 100 transient periods were run again with {} transient periods: {settled} of them are then period 1{}.",
+            " The {} sweep points with ρ ∈ [{lo:.2}, {hi:.2}] that are not period 1 after {} transient periods ({rigid} in `rigid`, {} in `paper`) were run again with {} transient periods: {settled} of them are then period 1{}.",
             recheck.len(),
+            st.section.transient_periods,
+            recheck.len() - rigid,
             crate::study::claims::LONG_TRANSIENT,
             if settled == recheck.len() { " (a slow transient, not chaos)" } else { "" }
         ));

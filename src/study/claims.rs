@@ -112,6 +112,8 @@ pub struct ClaimsStudy {
     /// The Fig. 3 points (either variant) that are not period 1 after the
     /// default transient, run again with [`LONG_TRANSIENT`] periods.
     pub long_transient: Vec<Recheck>,
+    /// The section settings of every sweep (before the re-check).
+    pub section: SectionSettings,
     /// The periodic orbit continued through ρ ∈ [0.77, 0.80] (both
     /// variants): what happens at the paper's "bifurcation".
     pub continuation: crate::analysis::continuation::ClaimStudy,
@@ -180,6 +182,7 @@ pub fn claims(inp: &ClaimsInputs) -> Result<ClaimsStudy, StudyError> {
         fig8: pair(&inp.fig8),
         runs,
         long_transient,
+        section: inp.fig3[0].settings,
         continuation: crate::analysis::continuation::claim_study(
             CONTINUATION_RANGE.0,
             CONTINUATION_RANGE.1,
