@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 
 /// A parameter outside its physical range.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("`{key}` = {value} {rule}")]
+#[error("`{key}` = {} {rule}", num(*value))]
 pub struct ParamError {
     /// Scene key of the parameter, e.g. `mu`.
     pub key: &'static str,
@@ -205,7 +205,7 @@ pub enum OutputError {
     /// not an earlier output of capsim's (a user's own `ode/`, say): it is
     /// refused before any work, so nothing of the user's is removed.
     #[error(
-        "{path}: would be replaced by this run's output, but {found}; move it away or give another --out"
+        "{path}: would be replaced by this command's output, but {found}; move it away or give another --out"
     )]
     NotOurs {
         /// The entry that would be replaced.

@@ -124,8 +124,26 @@ fn bad_flag_values_are_bad_input() {
         (vec!["optimize", "--torque-limit-nm", "1e308"], "--torque-limit-nm 1e308: must be"),
         (vec!["basins", "paper-fig6-rho0.9", "--transient", "abc"], "must be a whole number"),
         // Digits beyond the type's range are said to be too large.
-        (vec!["optimize", "--iters", "18446744073709551616"], "is far too large for this flag"),
+        (
+            vec!["optimize", "--iters", "18446744073709551616"],
+            "is far too large: give a whole number from 1 to 100000",
+        ),
         (vec!["optimize", "--energy-limit-j", "abc"], "must be a number"),
+        // A whole-number flag says what it takes; a negative value reaches
+        // the flag (clap took `-1` for a flag and advised `-- -1`).
+        (vec!["continue", "paper-fig3", "--period", "-1"], "(digits only) from 1 to 16"),
+        (vec!["bench", "ode", "--repeats", "-1"], "--repeats -1"),
+        (vec!["bench", "map", "--size", "-2"], "--size -2"),
+        (
+            vec![
+                "validate",
+                "--convergence",
+                "paper-fig6-rho0.9",
+                "--convergence-duration-s",
+                "-1",
+            ],
+            "--convergence-duration-s -1: must be",
+        ),
         (
             vec![
                 "validate",
@@ -683,7 +701,15 @@ fn a_report_path_is_checked_before_the_work() {
     std::fs::create_dir_all(&out).unwrap();
     let (code, err) = capsim(&["track", "--out", o, "--report", json.to_str().unwrap()]);
     assert_eq!(code, Some(2), "{err}");
-    assert!(err.contains("is track.json, one of the files track writes into --out"), "{err}");
+    assert!(err.contains("is track.json in --out"), "{err}");
+    assert!(err.contains("one of the places this command writes"), "{err}");
+    // --out itself as the report (made by the command): refused before the
+    // study (it failed after).
+    let fresh = dir.join("t2");
+    let o = fresh.to_str().unwrap();
+    let (code, err) = capsim(&["track", "--out", o, "--report", o]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("is the --out directory"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -865,4 +891,75 @@ fn a_continuation_from_no_forcing_says_there_is_no_orbit() {
     );
     assert!(!err.contains("run.duration_s"), "{err}");
     assert!(!out.exists());
+}
+
+/// `validate` adds files into `--out`: refused before the work where they
+/// would replace a sweep's page or mix with a run's engine directory (it
+/// replaced the sweep's index.html, which then could not be resumed), and
+/// a `--report` that is `--out` or one of its files is refused up front too
+/// (it failed after the cases ran, or silently replaced index.md).
+#[test]
+fn validate_leaves_other_commands_results_and_its_own_files_alone() {
+    let dir = std::env::temp_dir().join(format!("capsim-exit-validate-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let at = |n: &str| dir.join(n).to_str().unwrap().to_string();
+    let short = ["--set", "run.duration_periods=2"];
+    let sweep = at("s");
+    let (code, err) = capsim(&[
+        "sweep",
+        "paper-fig3",
+        "--param",
+        "params.rho",
+        "--range",
+        "0.5:1",
+        "--steps",
+        "2",
+        "--transient",
+        "1",
+        "--record",
+        "1",
+        "--out",
+        &sweep,
+    ]);
+    assert_eq!(code, Some(0), "{err}");
+    let page = std::fs::read(dir.join("s/index.html")).unwrap();
+    let (code, err) =
+        capsim(&[&["validate", "paper-fig6-rho0.9", "--out", &sweep], &short[..]].concat());
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("belongs to the results of capsim sweep there"), "{err}");
+    assert_eq!(std::fs::read(dir.join("s/index.html")).unwrap(), page);
+    assert!(!dir.join("s/index.md").exists());
+
+    let run = at("r");
+    let (code, err) =
+        capsim(&["run", "paper-fig6-rho0.9", "--set", "run.duration_periods=1", "--out", &run]);
+    assert_eq!(code, Some(0), "{err}");
+    let scene = std::fs::read_to_string("scenes/paper-fig6-rho0.9.toml").unwrap();
+    let named_ode = scene.replacen("name = \"paper-fig6-rho0.9\"", "name = \"ode\"", 1);
+    assert_ne!(named_ode, scene);
+    std::fs::write(dir.join("ode.toml"), named_ode).unwrap();
+    let (code, err) = capsim(&[&["validate", &at("ode.toml"), "--out", &run], &short[..]].concat());
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("belongs to the results of capsim run there (ode/trace.csv)"), "{err}");
+    assert!(!dir.join("r/ode/metrics.json").exists());
+
+    let v = at("v");
+    for (report, says) in [
+        (v.clone(), "is the --out directory".to_string()),
+        (format!("{v}/index.md"), "is index.md in --out".into()),
+        (
+            format!("{v}/paper-fig6-rho0.9/report.md"),
+            "is paper-fig6-rho0.9/report.md in --out".into(),
+        ),
+    ] {
+        let args =
+            [&["validate", "paper-fig6-rho0.9", "--out", &v, "--report", &report], &short[..]];
+        let (code, err) = capsim(&args.concat());
+        assert_eq!(code, Some(2), "{report}: {err}");
+        assert_eq!(err.matches(&format!("--report {report}:")).count(), 1, "{err}");
+        assert!(err.contains(&says), "{report}: {err}");
+        assert!(!dir.join("v").join("paper-fig6-rho0.9").exists(), "{report}: the case ran");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -382,3 +382,25 @@ fn a_dangling_link_and_a_non_ascii_name_are_said_as_such() {
     let e = err_of("name = \"капсула\"\n", &[]);
     assert!(e.contains("must start with an ASCII letter or digit"), "{e}");
 }
+
+/// A tiny number the user gave is echoed in exponent form in every rule it
+/// breaks (`-1e-300 must be >= 0` was printed with 300 zeros), and a profile
+/// too steep for an overridden swing names that override, not the file's
+/// phase times.
+#[test]
+fn rejected_numbers_are_shown_short_and_blamed_where_set() {
+    for (scene, set, says) in [
+        ("paper-fig6-rho0.9", "params.rho=-1e-300", "-1e-300 must be >= 0"),
+        ("paper-fig6-rho0.9", "params.mu=-1e-300", "-1e-300 must be >= 0"),
+        ("paper-fig6-rho0.9", "params.mu_static=1e-300", "mu_static = 1e-300 is below"),
+        ("paper-fig6-rho0.9", "run.duration_periods=-1e-300", "-1e-300 must be > 0"),
+        ("table1-tracking", "control.p2_over_p1=-1e-300", "-1e-300 must be in [0, 1]"),
+    ] {
+        let e = load(scene, &[set.to_string()]).unwrap_err().to_string();
+        assert!(e.starts_with(&format!("--set {set}: ")) && e.contains(says), "{set}: {e}");
+        assert!(e.len() < 200, "{set}: {e}");
+    }
+    let e = load("table1-tracking", &["control.theta0_rad=1e12".to_string()]).unwrap_err();
+    let e = e.to_string();
+    assert!(e.starts_with("--set control.theta0_rad=1e12: ") && e.contains("too short"), "{e}");
+}

@@ -199,3 +199,33 @@ fn located_features_are_named_as_the_flag_names_them() {
     assert!(rows.iter().all(|r| r.starts_with("stick-onset,")), "{csv}");
     std::fs::remove_dir_all(&out).unwrap();
 }
+
+/// A whole-number key can be swept (its points were refused as "not
+/// floating point `1.0`"), its values set as TOML integers; a value that is
+/// not whole is an error row saying so, named with the point.
+#[test]
+fn a_whole_number_key_is_swept_with_whole_values() {
+    use capsim::analysis::poincare::SectionSettings;
+    use capsim::analysis::sweep::{SweepSpec, linspace};
+    let settings =
+        SectionSettings { transient_periods: 1, record_periods: 1, ..SectionSettings::default() };
+    let spec = |a, b, n| {
+        SweepSpec::new(
+            "paper-fig3",
+            &["engine.dt_s=1e-3".to_string()],
+            "engine.substeps",
+            linspace(a, b, n),
+            capsim::engine::Engine::Rapier,
+            settings,
+        )
+    };
+    let sp = spec(1.0, 3.0, 3).unwrap();
+    for v in [1.0, 2.0, 3.0] {
+        let m = sp.model_at(v).unwrap_or_else(|e| panic!("{v}: {e}"));
+        assert_eq!(m.engine().substeps as f64, v);
+    }
+    let sp = spec(1.0, 2.0, 3).unwrap();
+    let e = sp.model_at(1.5).unwrap_err().to_string();
+    assert!(e.contains("engine.substeps = 1.5 (a point of the sweep)"), "{e}");
+    assert!(e.contains("whole number"), "{e}");
+}

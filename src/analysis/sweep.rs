@@ -644,7 +644,9 @@ pub const MAP_COLUMNS: [&str; 8] = [
 pub fn outcome_message(o: &SectionOutcome) -> String {
     match o {
         SectionOutcome::Ok => String::new(),
-        SectionOutcome::Liftoff(t) => format!("lift-off at t = {t} s"),
+        SectionOutcome::Liftoff(t) => {
+            format!("lift-off at t = {} s", crate::trace::csv::number(*t))
+        }
         SectionOutcome::Error(m) => m.clone(),
     }
 }

@@ -21,13 +21,13 @@ pub struct BasinsArgs {
     #[arg(long, value_name = "KEY=FROM:TO:N")]
     pub grid: Vec<String>,
     /// Forcing periods dropped before recording.
-    #[arg(long, default_value_t = 100, allow_negative_numbers = true, value_parser = super::error::whole_number::<usize>)]
+    #[arg(long, default_value_t = 100, allow_negative_numbers = true, value_parser = super::error::whole::<usize>("from 1 to 100000"))]
     pub transient: usize,
     /// Forcing periods recorded on the section.
-    #[arg(long, default_value_t = 32, allow_negative_numbers = true, value_parser = super::error::whole_number::<usize>)]
+    #[arg(long, default_value_t = 32, allow_negative_numbers = true, value_parser = super::error::whole::<usize>("from 2 to 10000"))]
     pub record: usize,
     /// Worker threads (0 = all cores); the result does not depend on it.
-    #[arg(long, default_value_t = 0, allow_negative_numbers = true, value_parser = super::error::whole_number::<usize>)]
+    #[arg(long, default_value_t = 0, allow_negative_numbers = true, value_parser = super::error::whole::<usize>("from 0 (all cores) to 1024"))]
     pub threads: usize,
     /// Override a scene key, e.g. --set params.rho=1.5 (repeatable; not
     /// initial.theta_rad or initial.theta_dot_rad_s, which the grid sets).

@@ -26,13 +26,13 @@ pub struct BenchArgs {
     /// Repeats per measurement, the median reported: 1 to 1000 (default 11);
     /// bench rapier and map take 1 to 5 (default 5), sweep 1 to 3 (default
     /// 3), run 5 to 1000; `all` uses the nearest of those for each.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub repeats: Option<String>,
     /// Grid size of `bench map` (N x N points, 2 to 1000; default 100).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub size: Option<String>,
     /// Recorded periods per point of `bench map` (1 to 1000; default 20).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub record: Option<String>,
     /// Scene overrides for the measured scene of `bench ode` and `bench
     /// rapier` (e.g. engine.dt_s=1e-3); sweep, map and run measure fixed problems.

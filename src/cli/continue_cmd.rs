@@ -32,13 +32,13 @@ pub struct ContinueArgs {
     #[arg(long, allow_negative_numbers = true, value_parser = super::error::number)]
     pub to: f64,
     /// Forcing periods per orbit (2 continues a period-doubled orbit).
-    #[arg(long, default_value_t = 1, allow_negative_numbers = true, value_parser = super::error::whole_number::<usize>)]
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true, value_parser = super::error::whole::<usize>("from 1 to 16"))]
     pub period: usize,
     /// Forcing periods run from the scene's initial state before Newton (0: start Newton there).
-    #[arg(long, default_value_t = 300, allow_negative_numbers = true, value_parser = super::error::whole_number::<usize>)]
+    #[arg(long, default_value_t = 300, allow_negative_numbers = true, value_parser = super::error::whole::<usize>("from 0 to 100000"))]
     pub transient: usize,
     /// Brute-force sweep points drawn under the branch (0: none).
-    #[arg(long, default_value_t = 101, allow_negative_numbers = true, value_parser = super::error::whole_number::<usize>)]
+    #[arg(long, default_value_t = 101, allow_negative_numbers = true, value_parser = super::error::whole::<usize>("from 0 to 10000"))]
     pub sweep_steps: usize,
     /// Override a scene key, e.g. --set model.normal_force=paper (repeatable;
     /// not --param, which each point of the branch sets).

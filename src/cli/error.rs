@@ -91,19 +91,25 @@ pub fn scene_text() -> impl clap::builder::TypedValueParser<Value = String> {
     })
 }
 
-/// A whole-number flag's value, with a message that says so ("abc" is not
-/// "an invalid digit"); each command checks the range it takes.
-pub fn whole_number<T: std::str::FromStr>(s: &str) -> Result<T, String> {
-    let t = s.trim();
-    t.parse::<T>().map_err(|_| {
-        let digits = t.strip_prefix('+').unwrap_or(t);
-        if !digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit()) {
-            // Digits that overflow the type: "digits only" would be no help.
-            "is far too large for this flag".to_string()
-        } else {
-            "must be a whole number (digits only)".to_string()
-        }
-    })
+/// A whole-number flag's parser, with a message that says so and what the
+/// flag takes, `valid` (e.g. "from 1 to 16"; "abc" is not "an invalid
+/// digit"); each command checks the range again, with the value.
+pub fn whole<T: std::str::FromStr>(
+    valid: &'static str,
+) -> impl Fn(&str) -> Result<T, String> + Clone + Send + Sync + 'static {
+    move |s: &str| {
+        let t = s.trim();
+        t.parse::<T>().map_err(|_| {
+            let digits = t.strip_prefix('+').unwrap_or(t);
+            let what = if !digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit()) {
+                // Digits that overflow the type: "digits only" would be no help.
+                "is far too large: give a whole number"
+            } else {
+                "must be a whole number (digits only)"
+            };
+            format!("{what} {valid}")
+        })
+    }
 }
 
 /// A number flag's value (`nan` and `inf` pass here; each command says what

@@ -26,7 +26,7 @@ pub struct OptimizeArgs {
     #[arg(long, allow_negative_numbers = true, value_parser = super::error::number)]
     pub energy_limit_j: Option<f64>,
     /// Nelder–Mead iterations.
-    #[arg(long, default_value_t = 300, allow_negative_numbers = true, value_parser = super::error::whole_number::<u64>)]
+    #[arg(long, default_value_t = 300, allow_negative_numbers = true, value_parser = super::error::whole::<u64>("from 1 to 100000"))]
     pub iters: u64,
     /// Write the Markdown report here (e.g. validation/OPTIMIZE.md).
     #[arg(long)]

@@ -78,6 +78,64 @@ fn check_no_other_set(out: &Path, parts: &[(&str, Part)]) -> Result<(), CliError
     Ok(())
 }
 
+/// A run's results in an engine's directory, told by the files only a run
+/// writes there.
+const RUN_MARKERS: [&str; 2] = ["trace.csv", "summary.json"];
+
+/// For a command that adds files into `out` without a run directory
+/// (`validate`), under its lock and before the work: refuse where its
+/// `files` would replace another command's (a sweep's `index.html`) or its
+/// directories `dirs` would mix with a run's (a case named `ode` in a run's
+/// directory, after which every run there was refused).
+pub fn check_no_other_results(out: &Path, files: &[&str], dirs: &[&str]) -> Result<(), CliError> {
+    check_no_other_set(out, &file_parts(files))?;
+    for d in dirs {
+        if let Some(m) = RUN_MARKERS.iter().find(|m| out.join(d).join(m).is_file()) {
+            return Err(OutputError::NotOurs {
+                path: out.join(d),
+                found: format!(
+                    "it belongs to the results of capsim run there ({d}/{m}), which would be \
+                     mixed with this command's"
+                ),
+            }
+            .into());
+        }
+    }
+    Ok(())
+}
+
+/// Refuse, before the work, a `--report` file that is `out` itself or one
+/// of the `places` the command writes into `out` (a name ending in `/` is a
+/// directory: anything inside it): found after the work, it failed then, or
+/// silently replaced the suite's index.md. Call with `out` made.
+pub fn check_report_outside(report: &Path, out: &Path, places: &[&str]) -> Result<(), CliError> {
+    let Ok(o) = out.canonicalize() else { return Ok(()) };
+    let refuse = |what: String| {
+        Err(CliError::usage(format!(
+            "--report {}: {what}; give --report a path outside them",
+            report.display()
+        )))
+    };
+    if report.canonicalize().is_ok_and(|r| r == o) {
+        return refuse("is the --out directory, where this command writes its files".to_string());
+    }
+    let dir = report.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let (Ok(d), Some(name)) = (dir.canonicalize(), report.file_name()) else { return Ok(()) };
+    let full = d.join(name);
+    let Ok(rel) = full.strip_prefix(&o) else { return Ok(()) };
+    for p in places {
+        let place = Path::new(p.trim_end_matches('/'));
+        if rel == place || (p.ends_with('/') && rel.starts_with(place)) {
+            return refuse(format!(
+                "is {} in --out {}, one of the places this command writes",
+                rel.display(),
+                out.display()
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Hold `out`'s lock (`out` made already, by [`check_dir`]) for a command
 /// that adds files there without a run directory (`plot`, `track`,
 /// `validate`): a run's commit cannot move a directory it writes into, nor

@@ -1,4 +1,4 @@
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::Args;
@@ -67,18 +67,11 @@ pub fn track_cmd(a: TrackArgs) -> Result<ExitCode, CliError> {
     let cases: Vec<_> = models.iter().map(|m| (m.name(), m.normal_force())).collect();
     let names = capsim::report::tracking::file_names(&cases);
     capsim::trace::csv::check_places(&out, names.iter().map(String::as_str))?;
-    // The report is not one of --out's files (it overwrote track.json).
+    // The report is not one of --out's files (it overwrote track.json), nor
+    // --out itself (found after the whole study).
     if let Some(report) = a.report.as_deref() {
-        let dir = report.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-        let same_dir = matches!((dir.canonicalize(), out.canonicalize()), (Ok(d), Ok(o)) if d == o);
-        let name = report.file_name().and_then(|n| n.to_str());
-        if same_dir && let Some(n) = name.filter(|n| names.iter().any(|f| f == n)) {
-            return Err(CliError::usage(format!(
-                "--report {}: is {n}, one of the files track writes into --out {}; give the report another name",
-                report.display(),
-                out.display()
-            )));
-        }
+        let places: Vec<&str> = names.iter().map(String::as_str).collect();
+        super::output::check_report_outside(report, &out, &places)?;
     }
     if let Some(note) = capsim::plan::runs_note(
         &models,

@@ -36,7 +36,7 @@ pub struct ValidateArgs {
     #[arg(long, value_name = "NAME", value_parser = super::error::scene_text())]
     pub convergence: Option<String>,
     /// Length of the convergence runs, s.
-    #[arg(long, default_value_t = 10.0, value_parser = super::error::number, requires = "convergence")]
+    #[arg(long, default_value_t = 10.0, allow_negative_numbers = true, value_parser = super::error::number, requires = "convergence")]
     pub convergence_duration_s: f64,
     /// Also write the whole suite's report here (e.g. validation/REPORT.md).
     #[arg(long)]
@@ -191,7 +191,17 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
     if a.convergence.is_some() {
         places.push("convergence/".into());
     }
+    if a.report.is_some() {
+        places.push("friction/".into());
+    }
     capsim::trace::csv::check_places(&out, places.iter().map(String::as_str))?;
+    let places: Vec<&str> = places.iter().map(String::as_str).collect();
+    let dirs: Vec<&str> = places.iter().filter_map(|p| p.strip_suffix('/')).collect();
+    let files: Vec<&str> = places.iter().copied().filter(|p| !p.ends_with('/')).collect();
+    super::output::check_no_other_results(&out, &files, &dirs)?;
+    if let Some(report) = a.report.as_deref() {
+        super::output::check_report_outside(report, &out, &places)?;
+    }
     super::interrupt::writes_at_once();
 
     // Everything is computed before anything is written: an interrupt or a

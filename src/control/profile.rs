@@ -58,7 +58,7 @@ impl Profile {
             return Err(format!("theta0 = {theta0} must be > 0"));
         }
         if !(p2_over_p1.is_finite() && (0.0..=1.0).contains(&p2_over_p1)) {
-            return Err(format!("P2/P1 = {p2_over_p1} must be in [0, 1]"));
+            return Err(format!("P2/P1 = {} must be in [0, 1]", crate::error::num(p2_over_p1)));
         }
         let d = |i: usize| if i == 0 { t[0] } else { t[i] - t[i - 1] };
         // ∫ over I–III with P1 = 1: ½d1 + d2 + ½(1 + r)d3.
@@ -72,7 +72,8 @@ impl Profile {
         let most = crate::model::MAX_MAGNITUDE;
         if !(p1.abs() <= most && p3.abs() <= most) {
             return Err(format!(
-                "the phases are too short for theta0 = {theta0}: the profile's accelerations would be P1 = {p1:.3e}, P3 = {p3:.3e} (theta'' in units of omega_n^2, at most {most:e}); lengthen the phases"
+                "the phases are too short for theta0 = {}: the profile's accelerations would be P1 = {p1:.3e}, P3 = {p3:.3e} (theta'' in units of omega_n^2, at most {most:e}); lengthen the phases",
+                crate::error::num(theta0)
             ));
         }
         Ok(Profile { t, theta0, p1, p2, p3 })

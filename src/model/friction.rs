@@ -5,6 +5,7 @@
 use serde::Serialize;
 
 use super::mode::Mode;
+use crate::error::num;
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 /// Coulomb friction coefficients (dimensionless), static and kinetic, per sliding direction.
@@ -60,10 +61,10 @@ impl Friction {
         ] {
             if let Some(v) = v {
                 if !v.is_finite() {
-                    return Err((k, format!("{v} must be a finite number")));
+                    return Err((k, format!("{} must be a finite number", num(v))));
                 }
                 if v < 0.0 {
-                    return Err((k, format!("{v} must be >= 0")));
+                    return Err((k, format!("{} must be >= 0", num(v))));
                 }
             }
         }
@@ -84,7 +85,9 @@ impl Friction {
             return Err((
                 if mu_static.is_some() { "mu_static" } else { "mu_kinetic" },
                 format!(
-                    "mu_static = {s} is below mu_kinetic = {k}; static friction must be >= kinetic"
+                    "mu_static = {} is below mu_kinetic = {}; static friction must be >= kinetic",
+                    num(s),
+                    num(k)
                 ),
             ));
         }

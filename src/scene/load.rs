@@ -191,7 +191,8 @@ pub fn compile_with_values(
     what: &str,
 ) -> Result<Model, SceneError> {
     let mut sets = overrides.to_vec();
-    let args: Vec<String> = values.iter().map(|(k, v)| format!("{k}={v:e}")).collect();
+    let args: Vec<String> =
+        values.iter().map(|(k, v)| format!("{k}={}", toml_number(*v))).collect();
     for arg in &args {
         sets.push(Override::parse(arg)?);
     }
@@ -199,7 +200,7 @@ pub fn compile_with_values(
     let shown = |arg: &str| {
         let i = args.iter().position(|a| a == arg)?;
         let (k, v) = values[i];
-        Some((k, format!("{k} = {v} ({what})")))
+        Some((k, format!("{k} = {} ({what})", crate::error::num(v))))
     };
     compile_source(src, &sets).map_err(|e| match e {
         SceneError::Invalid { at, key, message } => {
@@ -212,6 +213,20 @@ pub fn compile_with_values(
         },
         other => other,
     })
+}
+
+/// `v` as a TOML number: a whole number as an integer, so that a study can
+/// set a whole-number key (a sweep of `engine.substeps` was refused as
+/// "not floating point `1.0`"); a real key reads the integer as the same
+/// f64. Beyond 2^53 an f64 is whole anyway: written in exponent form.
+fn toml_number(v: f64) -> String {
+    const EXACT: f64 = 9_007_199_254_740_992.0;
+    // (-0 stays -0e0: as an integer it would read back as +0.)
+    if v.fract() == 0.0 && v.abs() < EXACT && !(v == 0.0 && v.is_sign_negative()) {
+        format!("{}", v as i64)
+    } else {
+        format!("{v:e}")
+    }
 }
 
 /// Compile a parsed scene; a rejected key is named where it was set (the
@@ -401,7 +416,7 @@ fn check(key: &str, v: f64, ok: bool, rule: &str) -> Result<f64, Invalid> {
         (true, true) => Ok(v),
         // "NaN must be >= 0" read as if NaN were merely too small.
         (false, _) => Err((key.to_string(), format!("{v} is not a finite number: it {rule}"))),
-        (true, false) => Err((key.to_string(), format!("{v} {rule}"))),
+        (true, false) => Err((key.to_string(), format!("{} {rule}", crate::error::num(v)))),
     }
 }
 
@@ -450,13 +465,15 @@ fn check_name(name: &str) -> Result<(), Invalid> {
 /// The SI key each derived value is blamed on, and every key it comes
 /// from: an override of any of them is named as its cause (`--set
 /// params.M_kg=1e12` was blamed on the file's line of `m_kg`).
-const DERIVED_FROM: [(&str, &[&str]); 6] = [
+const DERIVED_FROM: [(&str, &[&str]); 7] = [
     ("params.m_kg", &["params.M_kg"]),
     ("params.k_nm_per_rad", &["params.m_kg", "params.g_m_s2", "params.l_m"]),
     ("params.c_nms_per_rad", &["params.m_kg", "params.g_m_s2", "params.l_m"]),
     ("params.A_nm", &["params.m_kg", "params.g_m_s2", "params.l_m"]),
     ("params.Omega_rad_s", &["params.g_m_s2", "params.l_m"]),
     ("params.l_m", &["params.g_m_s2"]),
+    // The profile's accelerations: phases too short for the swing.
+    ("control.t_s", &["control.theta0_rad", "control.p2_over_p1"]),
 ];
 
 /// The dimensionless values an SI parameter set gives must be finite and
@@ -529,7 +546,7 @@ pub fn compile(f: &SceneFile) -> Result<Model, Invalid> {
         ));
     }
     let param_err = |e: crate::error::ParamError| {
-        (format!("params.{}", e.key), format!("{} {}", e.value, e.rule))
+        (format!("params.{}", e.key), format!("{} {}", crate::error::num(e.value), e.rule))
     };
     let (params, scale) = if !si.is_empty() {
         let d = Physical::default();

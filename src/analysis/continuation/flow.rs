@@ -37,7 +37,7 @@ pub enum FlowError {
     #[error(transparent)]
     Sim(#[from] SimError),
     /// The normal force reached zero (constraint 9): no contact orbit.
-    #[error("lift-off at tau = {tau}")]
+    #[error("lift-off at tau = {}", crate::error::num(*tau))]
     Liftoff {
         /// Where.
         tau: f64,

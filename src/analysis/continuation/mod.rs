@@ -11,7 +11,7 @@ pub mod shooting;
 
 use serde::Serialize;
 
-use crate::error::SceneError;
+use crate::error::{SceneError, num};
 use crate::model::Model;
 use crate::scene::{Override, Source, compile_source, resolve_with};
 use crate::study::StudyError;
@@ -115,14 +115,15 @@ pub fn unforced(param: &str, v: f64) -> bool {
 /// valid values of the key, the input is harmonic with a period. `ends`
 /// pairs each value with how the caller names it (`from_`, `to`).
 pub fn check_ends(pr: &Problem, ends: [(&str, f64); 2]) -> Result<(), StudyError> {
-    let no_period = |name: &str, v: f64| StudyError::Input(format!("{name} {v}: {NO_ORBIT}"));
+    let no_period =
+        |name: &str, v: f64| StudyError::Input(format!("{name} {}: {NO_ORBIT}", num(v)));
     for (name, v) in ends {
         if unforced(&pr.param, v) {
             return Err(no_period(name, v));
         }
         let m = pr
             .model_at(v)
-            .map_err(|e| StudyError::Input(format!("{} with {name} {v}: {e}", pr.param)))?;
+            .map_err(|e| StudyError::Input(format!("{} with {name} {}: {e}", pr.param, num(v))))?;
         if m.period_tau().is_none() {
             return Err(no_period(name, v));
         }
