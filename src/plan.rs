@@ -61,6 +61,13 @@ fn q(v: f64) -> String {
     if b.len() < a.len() { b } else { a }
 }
 
+/// A duration as a message shows it: to the microsecond in the range a run
+/// has, else in exponent form (`0.000000 s` for 1e-9 s, 300 digits for
+/// the run of a forcing at 1e-300 rad/s).
+fn secs(v: f64) -> String {
+    if (1e-3..1e9).contains(&v.abs()) { format!("{v:.6}") } else { format!("{v:.6e}") }
+}
+
 /// A duration estimate in hours as a message shows it (`59.8 h`, `3.7e297 h`).
 pub fn hours(seconds: f64) -> String {
     let h = seconds / 3600.0;
@@ -77,38 +84,49 @@ pub fn check_rigid_step(model: &Model) -> Result<f64, StudyError> {
     let dur = model.duration_s();
     if dt > dur {
         return Err(input(format!(
-            "engine.dt_s = {} s is longer than the run ({dur:.6} s): give a step below the run length (the default is 1e-4 s)",
-            q(dt)
+            "engine.dt_s = {} s is longer than the run ({} s): give a step below the run length (the default is 1e-4 s)",
+            q(dt),
+            secs(dur)
         )));
     }
     if let Some(p) = model.period_tau().map(|t| model.scale().t_s(t)) {
         let limit = p / STEPS_PER_PERIOD_MIN;
         if dt > limit {
             return Err(input(format!(
-                "engine.dt_s = {} s does not resolve the forcing period ({p:.6} s): use at most {limit:.3e} s (1/{STEPS_PER_PERIOD_MIN} of the period; the default is 1e-4 s)",
-                q(dt)
+                "engine.dt_s = {} s does not resolve the forcing period ({} s): use at most {limit:.3e} s (1/{STEPS_PER_PERIOD_MIN} of the period; the default is 1e-4 s)",
+                q(dt),
+                secs(p)
             )));
         }
     }
     let steps = (dur / dt).round();
     if steps > MAX_RIGID_STEPS {
         return Err(input(format!(
-            "engine.dt_s = {} s over {dur:.6} s is {steps:.3e} rigid-body steps (about {}); the limit is {MAX_RIGID_STEPS:e} steps: raise engine.dt_s or shorten the run",
+            "engine.dt_s = {} s over {} s is {steps:.3e} rigid-body steps (about {}); the limit is {MAX_RIGID_STEPS:e} steps: raise engine.dt_s or shorten the run",
             q(dt),
+            secs(dur),
             hours(steps / RIGID_STEPS_PER_S)
         )));
     }
-    // Each substep is a whole step, and each solver iteration a pass over
-    // the constraints: the work grows with their product.
-    let (sub, iters) = (model.engine().substeps, model.engine().solver_iterations);
-    let work = steps * (sub * iters) as f64;
+    let work = steps * passes_per_step(model);
     if work > MAX_RIGID_STEPS {
+        let e = model.engine();
+        let (sub, iters, stab) = (e.substeps, e.solver_iterations, e.stabilization_iterations);
         return Err(input(format!(
-            "engine.substeps = {sub} × engine.solver_iterations = {iters} over {steps:.3e} steps is {work:.3e} step-iterations (about {}); the limit is {MAX_RIGID_STEPS:e}: lower them (the defaults are 1 and 1), raise engine.dt_s or shorten the run",
+            "engine.substeps = {sub} × (engine.solver_iterations = {iters} + engine.stabilization_iterations = {stab}) over {steps:.3e} steps is {work:.3e} step-iterations (about {}); the limit is {MAX_RIGID_STEPS:e}: lower them (the defaults are 1, 1 and 0), raise engine.dt_s or shorten the run",
             hours(work / RIGID_STEPS_PER_S)
         )));
     }
     Ok(steps)
+}
+
+/// Passes over the constraints per rigid-body step: each substep is a whole
+/// step, and each solver or stabilization iteration a pass (a run with
+/// 1000 stabilization iterations took 30× the default's time and was
+/// costed as the default).
+fn passes_per_step(model: &Model) -> f64 {
+    let e = model.engine();
+    (e.substeps * (e.solver_iterations + e.stabilization_iterations)) as f64
 }
 
 /// Check, before any work, that one run of `model` on `engine` over its
@@ -244,9 +262,7 @@ pub fn study_seconds(model: &Model, engine: Engine, points: usize, threads: usiz
     let one = match engine {
         Engine::Ode => ode_seconds(model, model.duration_tau()),
         Engine::Rapier => {
-            let s = model.engine();
-            (model.duration_s() / s.dt_s) * (s.substeps * s.solver_iterations) as f64
-                / RIGID_STEPS_PER_S
+            (model.duration_s() / model.engine().dt_s) * passes_per_step(model) / RIGID_STEPS_PER_S
         }
     };
     one * points as f64 / threads.max(1) as f64
@@ -297,9 +313,9 @@ fn bounded_rows(
     if r > limit {
         let interval = model.scale().t_s(model.output_interval_tau());
         return Err(input(format!(
-            "run.output_interval_s = {} s over {:.6} s gives {r:.3e} {what} (about {}); the limit is {limit:e}: raise run.output_interval_s or shorten the run{hint}",
+            "run.output_interval_s = {} s over {} s gives {r:.3e} {what} (about {}); the limit is {limit:e}: raise run.output_interval_s or shorten the run{hint}",
             q(interval),
-            model.duration_s(),
+            secs(model.duration_s()),
             size_text(r * bytes)
         )));
     }

@@ -226,7 +226,22 @@ fn bad_flag_values_are_bad_input() {
                 "--set",
                 "engine.solver_iterations=1000",
             ],
-            "engine.substeps = 1000 × engine.solver_iterations = 1000",
+            "engine.substeps = 1000 × (engine.solver_iterations = 1000 + engine.stabilization_iterations = 0)",
+        ),
+        // Stabilization iterations are passes too (1000 of them ran for
+        // hours with no estimate or limit).
+        (
+            vec![
+                "run",
+                "paper-fig3",
+                "--engine",
+                "rapier",
+                "--set",
+                "run.duration_periods=1000",
+                "--set",
+                "engine.stabilization_iterations=1000",
+            ],
+            "engine.stabilization_iterations = 1000) over",
         ),
         (
             vec!["validate", "paper-fig6-rho0.9", "--set", "run.duration_periods=1e7"],

@@ -400,6 +400,12 @@ fn rejected_numbers_are_shown_short_and_blamed_where_set() {
         assert!(e.starts_with(&format!("--set {set}: ")) && e.contains(says), "{set}: {e}");
         assert!(e.len() < 200, "{set}: {e}");
     }
+    // A literal so small it reads as 0 is refused, not run as 0; 0 itself is a value.
+    let e = load("paper-fig6-rho0.9", &["params.rho=1e-400".to_string()]).unwrap_err();
+    assert!(e.to_string().contains("1e-400 is too small to compute with (it reads as 0)"), "{e}");
+    for zero in ["params.rho=0.0", "params.rho=0e-5", "params.rho=-0.0"] {
+        load("paper-fig6-rho0.9", &[zero.to_string()]).unwrap_or_else(|e| panic!("{zero}: {e}"));
+    }
     let e = load("table1-tracking", &["control.theta0_rad=1e12".to_string()]).unwrap_err();
     let e = e.to_string();
     assert!(e.starts_with("--set control.theta0_rad=1e12: ") && e.contains("too short"), "{e}");

@@ -127,24 +127,48 @@ def _fmt_value(v: Any, key: str = "", depth: int = 0) -> str:
             return repr(float(v))
         if abs(int(v)) < 2**63:
             return str(int(v))
-        # Beyond TOML's 64-bit integers: as a float (inf past 1.8e308),
-        # which the scene's checks then refuse by its size.
-        try:
-            return repr(float(v))
-        except OverflowError:
-            return "inf" if v > 0 else "-inf"
+        # Beyond TOML's 64-bit integers: as a float, which the scene's
+        # checks then refuse by its size (past 1.8e308, refused here: it
+        # was echoed as `inf`).
+        return _as_float(v, key)
     if isinstance(v, str):
         return v
     if isinstance(v, (numbers.Real, decimal.Decimal)):
         # Decimal, Fraction: their value, not their text (Fraction is "3/2");
         # a whole one as a whole number, which count keys take.
-        if v == v and abs(v) != float("inf") and v == int(v) and abs(int(v)) < 2**63:
-            return str(int(v))
-        return repr(float(v))
+        try:
+            if v == v and abs(v) != float("inf") and v == int(v) and abs(int(v)) < 2**63:
+                return str(int(v))
+        except (ArithmeticError, ValueError) as e:
+            # Decimal's signalling NaN raised decimal.InvalidOperation.
+            raise InputError(
+                f"set[{key!r}] = {_shown(v)}: not a number a scene can take ({type(e).__name__}); "
+                "give a finite number"
+            ) from None
+        return _as_float(v, key)
     # bytes, complex, other objects went in as their str(): "b'1.5'", "(1+2j)".
     raise TypeError(
         f"set[{key!r}] = {_shown(v)}: give a number, a bool, a str or a list of them"
     )
+
+
+def _as_float(v: Any, key: str) -> str:
+    """A number `set[key]` as the float text TOML reads: refused when it is
+    beyond a float (10**400 was echoed as `inf`; a Fraction beyond it raised
+    OverflowError) or so small it becomes 0 (Decimal("1e-400") ran as 0)."""
+    try:
+        f = float(v)
+    except (ArithmeticError, ValueError):
+        raise InputError(
+            f"set[{key!r}] = {_shown(v)}: beyond the range of a float; a scene number must be "
+            "within ±1e12"
+        ) from None
+    if f == 0.0 and v != 0:
+        raise InputError(
+            f"set[{key!r}] = {_shown(v)}: too small to compute with (it reads as 0): a number "
+            "must be, unless 0, at least 1e-300 in size"
+        )
+    return repr(f)
 
 
 def _text(value: Any, what: str, valid: str) -> str:
@@ -266,12 +290,15 @@ def _source(name_or_path: Any, what: str = "name_or_path") -> str:
     and 5 were looked up as scenes `None` and `5`)."""
     if isinstance(name_or_path, str):
         return _utf8(name_or_path, what)
+    if isinstance(name_or_path, bytes):
+        # A bytes path, as a PathLike over bytes is: decoded as the file system does.
+        return _utf8(os.fsdecode(name_or_path), what)
     if isinstance(name_or_path, os.PathLike):
         path = os.fspath(name_or_path)
         # A bytes path (a PathLike over bytes) is decoded as the file system does.
         return _utf8(os.fsdecode(path), what)
     raise TypeError(
-        f"{what} = {name_or_path!r}: must be a scene's name or a path (str or os.PathLike), "
+        f"{what} = {name_or_path!r}: must be a scene's name or a path (str, bytes or os.PathLike), "
         "or a capsim.Scene"
     )
 
@@ -307,6 +334,19 @@ class Run:
         self.mode_code: np.ndarray = raw["mode_code"]
         self._numeric: Dict[str, np.ndarray] = raw["columns"]
         self._trace: Optional[Dict[str, np.ndarray]] = None
+        self._freeze()
+
+    def _freeze(self) -> None:
+        # The mode and switch arrays are what trace["mode"] and switches are
+        # made from later: writable, an edit corrupted them (or raised
+        # IndexError there). Read-only as the float columns are.
+        for a in (self.mode_code, *self._switch_arrays, *self._numeric.values()):
+            a.flags.writeable = False
+
+    def __setstate__(self, state: Dict[str, Any]) -> None:
+        # (An unpickled array is writable again.)
+        self.__dict__.update(state)
+        self._freeze()
 
     @property
     def trace(self) -> Dict[str, np.ndarray]:
@@ -319,6 +359,8 @@ class Run:
                 name: (_MODE_ARRAY.take(self.mode_code + 1) if name == "mode" else numeric[name])
                 for name in COLUMNS
             }
+            # Kept for later reads: read-only as the rest.
+            self._trace["mode"].flags.writeable = False
         return self._trace
 
     @property
@@ -428,7 +470,10 @@ class Sweep:
 
     def to_pandas(self):
         """(sweep table, Poincaré points) as two pandas DataFrames (needs pandas)."""
-        import pandas as pd
+        try:
+            import pandas as pd
+        except ImportError as e:  # pragma: no cover - depends on the environment
+            raise ImportError("Sweep.to_pandas() needs pandas: pip install pandas") from e
 
         return pd.DataFrame(self.table), pd.DataFrame(self.poincare)
 

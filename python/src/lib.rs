@@ -97,8 +97,19 @@ fn is_bool(v: &Bound<'_, PyAny>) -> bool {
     }
     let t = v.get_type();
     let attr = |a: &str| t.getattr(a).ok().and_then(|m| m.extract::<String>().ok());
-    attr("__module__").as_deref() == Some("numpy")
-        && matches!(attr("__name__").as_deref(), Some("bool_" | "bool"))
+    if attr("__module__").as_deref() != Some("numpy") {
+        return false;
+    }
+    match attr("__name__").as_deref() {
+        Some("bool_" | "bool") => true,
+        // A 0-d array of bools converts through `__float__` too (to 1.0).
+        Some("ndarray") => v
+            .getattr("dtype")
+            .and_then(|d| d.getattr("kind"))
+            .and_then(|k| k.extract::<String>())
+            .is_ok_and(|k| k == "b"),
+        _ => false,
+    }
 }
 
 /// The whole-number argument `name` (an int, not a bool or a float) in
@@ -252,18 +263,20 @@ fn study_error(py: Python<'_>, e: &StudyError) -> PyErr {
         StudyError::Input(m) => input_error(py, m.clone()),
         StudyError::Output(o) => PyOSError::new_err(o.to_string()),
         StudyError::Sim { source, .. } => {
-            let err = SimulationError::new_err(e.to_string());
-            let attrs = [
-                ("engine", None),
-                ("scene", None),
-                ("tau", sim_tau(source).and_then(|t| obj(py, t))),
-            ];
-            match set_attrs(py, &err, &attrs) {
-                Ok(()) => err,
-                Err(e) => e,
-            }
+            study_sim_error(py, e.to_string(), sim_tau(source).and_then(|t| obj(py, t)))
         }
-        StudyError::Numerics(m) | StudyError::Liftoff(m) => SimulationError::new_err(m.clone()),
+        StudyError::Numerics(m) | StudyError::Liftoff(m) => study_sim_error(py, m.clone(), None),
+    }
+}
+
+/// A study's failed computation as `capsim.SimulationError`, with the
+/// attributes every one has (`engine`, `scene`: a study's are many; `tau`
+/// where known), None where unknown (a continuation's had none at all).
+fn study_sim_error(py: Python<'_>, msg: String, tau: Option<Py<PyAny>>) -> PyErr {
+    let err = SimulationError::new_err(msg);
+    match set_attrs(py, &err, &[("engine", None), ("scene", None), ("tau", tau)]) {
+        Ok(()) => err,
+        Err(e) => e,
     }
 }
 
@@ -729,6 +742,22 @@ fn run_sweep<'py>(
         })?,
         None => 0..steps,
     };
+    // Every point's section points are kept for the result (the CLI streams
+    // them to poincare.csv): bounded as run's samples in memory are, before
+    // any work (a million points of 1000 periods only warned, then would
+    // have filled the memory hours later).
+    let kept = indices.len() as f64 * record as f64;
+    if kept > capsim::plan::MAX_MEMORY_ROWS {
+        return Err(input_error(
+            py,
+            format!(
+                "steps = {steps} with record = {record} keeps {kept:.3e} section points in memory; \
+                 the limit is {:e}: give fewer steps or a smaller record, split it with shard=, \
+                 or run `capsim sweep`, which streams them to poincare.csv",
+                capsim::plan::MAX_MEMORY_ROWS
+            ),
+        ));
+    }
     let settings = SectionSettings {
         transient_periods: transient,
         record_periods: record,
@@ -806,7 +835,8 @@ fn continue_branch<'py>(
         ));
     }
     let pr = Problem::new(scene, &sets, param, period).map_err(|e| scene_error(py, &e))?;
-    cont::check_ends(&pr, [("from_", from), ("to", to)]).map_err(|e| study_error(py, &e))?;
+    cont::check_ends(&pr, &pr.param, [("from_", from), ("to", to)])
+        .map_err(|e| study_error(py, &e))?;
     cont::check_moves(&pr, from, to).map_err(|e| study_error(py, &e))?;
     pr.check_start(from, transient).map_err(|e| study_error(py, &StudyError::from(e)))?;
     pr.check_end(to).map_err(|e| study_error(py, &StudyError::from(e)))?;
@@ -824,7 +854,7 @@ fn continue_branch<'py>(
         match StudyError::from(e) {
             // A value the range makes invalid stays bad input (the CLI's exit 2).
             StudyError::Numerics(m) => {
-                SimulationError::new_err(format!("continuation failed: {m}"))
+                study_sim_error(py, format!("continuation failed: {m}"), None)
             }
             other => study_error(py, &other),
         }

@@ -2,6 +2,7 @@
 with the CLI's message (its stderr line minus `error: `) and, where the
 library knows them, the file, line, column, key and --set argument."""
 
+import os
 import re
 
 import pytest
@@ -467,3 +468,59 @@ def test_control_characters_in_names_are_escaped_in_messages():
             call()
         assert str(e.value).startswith(start), str(e.value)
         assert "\x1b" not in str(e.value) and "\x00" not in str(e.value)
+
+
+def test_audit_inputs_are_refused_as_input_errors_with_one_mention():
+    import decimal
+    import fractions
+
+    import numpy as np
+
+    # A bad end names the key once (it was named three times), as the CLI does.
+    with pytest.raises(capsim.InputError) as e:
+        capsim.continue_("paper-fig3", "params.rho", -1.0, 0.5)
+    assert str(e.value) == "params.rho with from_ -1: -1 must be >= 0"
+    # A 0-d array of bools is a bool, not the number 1.0.
+    with pytest.raises(capsim.InputError, match="from_ = "):
+        capsim.continue_("paper-fig3", "params.rho", np.array(True), 1.001, transient=5)
+    with pytest.raises(capsim.InputError, match="period_tol = "):
+        capsim.sweep("paper-fig3", param="params.rho", range=(0.5, 0.6), steps=2,
+                     transient=0, record=1, period_tol=np.array(True))
+    # Numbers a float cannot hold, or that read as 0, are refused naming the key.
+    for v, says in [
+        (decimal.Decimal("sNaN"), "not a number a scene can take"),
+        (fractions.Fraction(10**400, 3), "beyond the range of a float"),
+        (10**400, "beyond the range of a float"),
+        (decimal.Decimal("1e-400"), "too small to compute with"),
+        (fractions.Fraction(1, 10**400), "too small to compute with"),
+    ]:
+        with pytest.raises(capsim.InputError) as e:
+            capsim.load("paper-fig3", set={"params.rho": v})
+        assert str(e.value).startswith("set['params.rho'] = ") and says in str(e.value), v
+    with pytest.raises(capsim.SceneError, match="too small to compute with"):
+        capsim.load("paper-fig3", set={"params.rho": "1e-400"})
+    # A sweep whose section points would not fit in memory is refused up front.
+    with pytest.raises(capsim.InputError, match="section points in memory"):
+        capsim.sweep("paper-fig3", param="params.rho", range=(0.5, 1.0), steps=10**6,
+                     transient=0, record=1000)
+    # A bytes path is a path, as a PathLike over bytes is.
+    assert capsim.load(os.fsencode("paper-fig3")).name == "paper-fig3"
+
+
+def test_a_failed_continuation_has_the_simulation_error_attributes():
+    with pytest.raises(capsim.SimulationError) as e:
+        capsim.continue_("paper-fig3", "params.rho", 0.1, 5.0, transient=0)
+    assert (e.value.engine, e.value.scene) == (None, None)
+    assert e.value.tau is None or isinstance(e.value.tau, float)
+
+
+def test_a_runs_mode_and_switch_arrays_are_read_only():
+    import copy
+    import pickle
+
+    r = capsim.run("paper-fig6-rho0.9", set={"run.duration_periods": 1})
+    for back in (r, pickle.loads(pickle.dumps(r)), copy.deepcopy(r)):
+        for a in (back.mode_code, *back.switch_arrays, back.trace["mode"], back.trace["x_m"]):
+            with pytest.raises(ValueError):
+                a[0] = a[0]
+    assert len(r.switches) == len(r.switch_arrays[0])

@@ -75,30 +75,8 @@ pub fn continue_cmd(a: ContinueArgs) -> Result<ExitCode, CliError> {
     }
     let pr = Problem::new(&a.scene, &a.set, &a.param, a.period)?;
     // Both ends must be valid values of the key (exit 2 naming it otherwise).
-    for (flag, v) in [("--from", a.from), ("--to", a.to)] {
-        if capsim::analysis::continuation::unforced(&a.param, v) {
-            let why = capsim::analysis::continuation::NO_ORBIT;
-            return Err(CliError::usage(format!("--param {} with {flag} 0: {why}", a.param)));
-        }
-        let m = pr.model_at(v).map_err(|e| {
-            let said = match &e {
-                // About the key itself (unknown, the value out of its range):
-                // the message alone, the key and value said once (they were
-                // named three times).
-                capsim::error::SceneError::Invalid { key, message, .. } if *key == a.param => {
-                    message.clone()
-                }
-                _ => e.to_string(),
-            };
-            CliError::usage(format!("--param {} with {flag} {}: {said}", a.param, num(v)))
-        })?;
-        if m.period_tau().is_none() {
-            return Err(super::error::no_period(&a.scene, "a periodic orbit", ""));
-        }
-        if !matches!(m.input(), capsim::control::Input::Harmonic) {
-            return Err(CliError::usage("continue needs a harmonic input (T = h cos(omega tau))"));
-        }
-    }
+    let label = format!("--param {}", a.param);
+    capsim::analysis::continuation::check_ends(&pr, &label, [("--from", a.from), ("--to", a.to)])?;
     capsim::analysis::continuation::check_moves(&pr, a.from, a.to)?;
     pr.check_start(a.from, a.transient).map_err(StudyError::from)?;
     pr.check_end(a.to).map_err(StudyError::from)?;

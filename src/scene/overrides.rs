@@ -60,6 +60,15 @@ impl Override {
             .and_then(|mut t| t.remove("v"))
             .or_else(|| too_large_number(raw).map(toml::Value::Float))
             .unwrap_or_else(|| toml::Value::String(raw.to_string()));
+        // A number so small it reads as 0 (1e-400) is not the 0 it becomes:
+        // refused as any number under the bounds' smallest size is.
+        if value.as_float() == Some(0.0) && underflows(raw) {
+            return Err(err(&format!(
+                "{raw} is too small to compute with (it reads as 0): a number must be, unless \
+                 0, at least {:e} in size",
+                crate::model::MIN_MAGNITUDE
+            )));
+        }
         if value.is_table() {
             return Err(err(&format!(
                 "`{}` = a table: no key of a scene takes one; give each key its own --set \
@@ -146,4 +155,11 @@ fn too_large_number(raw: &str) -> Option<f64> {
     let v: f64 = raw.replace('_', "").parse().ok().filter(|_| syntax)?;
     let integer = fraction.is_none() && exponent.is_none();
     (v.is_infinite() || (integer && v.abs() > i64::MAX as f64)).then_some(v)
+}
+
+/// Whether the number `raw` (TOML float syntax) has a nonzero digit before
+/// its exponent, so that reading it as 0 lost it.
+fn underflows(raw: &str) -> bool {
+    let mantissa = raw.split(['e', 'E']).next().unwrap_or(raw);
+    mantissa.bytes().any(|b| (b'1'..=b'9').contains(&b))
 }

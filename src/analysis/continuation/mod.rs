@@ -113,19 +113,26 @@ pub fn unforced(param: &str, v: f64) -> bool {
 
 /// The checks of a continuation request that need the scene: both ends are
 /// valid values of the key, the input is harmonic with a period. `ends`
-/// pairs each value with how the caller names it (`from_`, `to`).
-pub fn check_ends(pr: &Problem, ends: [(&str, f64); 2]) -> Result<(), StudyError> {
-    let no_period =
-        |name: &str, v: f64| StudyError::Input(format!("{name} {}: {NO_ORBIT}", num(v)));
+/// pairs each value with how the caller names it (`--from`, `from_`), and
+/// `label` names the key (`--param params.rho`, `params.rho`): one check
+/// and one message for the CLI and Python (each had its own).
+pub fn check_ends(pr: &Problem, label: &str, ends: [(&str, f64); 2]) -> Result<(), StudyError> {
+    let at = |name: &str, v: f64, said: &str| {
+        StudyError::Input(format!("{label} with {name} {}: {said}", num(v)))
+    };
     for (name, v) in ends {
         if unforced(&pr.param, v) {
-            return Err(no_period(name, v));
+            return Err(at(name, v, NO_ORBIT));
         }
-        let m = pr
-            .model_at(v)
-            .map_err(|e| StudyError::Input(format!("{} with {name} {}: {e}", pr.param, num(v))))?;
+        let m = pr.model_at(v).map_err(|e| match &e {
+            // About the key itself (unknown, the value out of its range):
+            // the message alone, the key and value said once (they were
+            // named three times).
+            SceneError::Invalid { key, message, .. } if *key == pr.param => at(name, v, message),
+            _ => at(name, v, &e.to_string()),
+        })?;
         if m.period_tau().is_none() {
-            return Err(no_period(name, v));
+            return Err(at(name, v, NO_ORBIT));
         }
         if !matches!(m.input(), crate::control::Input::Harmonic) {
             return Err(StudyError::Input(
