@@ -978,3 +978,45 @@ fn validate_leaves_other_commands_results_and_its_own_files_alone() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A sweep's `--out` whose name leaves no room for the names a sweep makes
+/// beside it, or with a file on the way, is refused naming --out and what
+/// would do (an internal `.partial` path and "File exists" were named).
+#[test]
+fn a_sweep_out_path_is_checked_for_the_names_beside_it() {
+    let dir = std::env::temp_dir().join(format!("capsim-exit-sweep-out-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let sweep = |out: &std::path::Path| {
+        let o = out.to_str().unwrap();
+        capsim(&[
+            "sweep",
+            "paper-fig3",
+            "--param",
+            "params.rho",
+            "--range",
+            "0.5:1",
+            "--steps",
+            "2",
+            "--transient",
+            "1",
+            "--record",
+            "1",
+            "--out",
+            o,
+        ])
+    };
+    for n in [243, 249] {
+        let (code, err) = sweep(&dir.join("e".repeat(n)));
+        assert_eq!(code, Some(2), "{n}: {err}");
+        assert!(err.contains(&format!("its name is {n} bytes")), "{err}");
+        assert!(err.contains("give --out a name of at most 242 bytes"), "{err}");
+        assert!(!err.contains(".partial/"), "{err}");
+    }
+    let (code, err) = sweep(&dir.join("e".repeat(242)));
+    assert_eq!(code, Some(0), "{err}");
+    std::fs::write(dir.join("afile"), "").unwrap();
+    let (code, err) = sweep(&dir.join("afile").join("sub"));
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("afile is a file, not a directory"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -400,6 +400,12 @@ fn rejected_numbers_are_shown_short_and_blamed_where_set() {
         assert!(e.starts_with(&format!("--set {set}: ")) && e.contains(says), "{set}: {e}");
         assert!(e.len() < 200, "{set}: {e}");
     }
+    // A derived value below the smallest size (rho = 3.4e-304) is refused too.
+    let sets: Vec<String> = ["params.k_nm_per_rad=1e-300", "params.m_kg=1e3", "params.M_kg=1e3"]
+        .map(String::from)
+        .to_vec();
+    let e = load("table1-si", &sets).unwrap_err().to_string();
+    assert!(e.contains("gives rho = k/(m g l) = 3.39") && e.contains("at least 1e-300"), "{e}");
     // A literal so small it reads as 0 is refused, not run as 0; 0 itself is a value.
     let e = load("paper-fig6-rho0.9", &["params.rho=1e-400".to_string()]).unwrap_err();
     assert!(e.to_string().contains("1e-400 is too small to compute with (it reads as 0)"), "{e}");

@@ -102,6 +102,40 @@ pub fn partial_path(out: &Path) -> PathBuf {
     PathBuf::from(s)
 }
 
+/// `--out` as a path a sweep can use, before anything reads or writes
+/// there: no file on the way, and a name short enough for the names a sweep
+/// makes beside it.
+pub fn check_out_path(out: &Path) -> Result<(), StudyError> {
+    // A file on the way (the system said "File exists").
+    if let Some(file) = out.ancestors().skip(1).find(|a| a.is_file()) {
+        return Err(StudyError::Input(format!(
+            "--out {}: {} is a file, not a directory; give --out a path through directories",
+            out.display(),
+            file.display()
+        )));
+    }
+    // Beside `--out` go names longer than its own (`.NAME.tmp-PID`):
+    // one the file system takes may leave no room for them (the message
+    // named an internal path, File name too long).
+    let len = out.file_name().map_or(0, |n| n.len());
+    if len > NAME_MAX - BESIDE_EXTRA {
+        return Err(StudyError::Input(format!(
+            "--out {}: its name is {len} bytes, and a sweep keeps its lock and stages its \
+             results beside it under names up to {BESIDE_EXTRA} bytes longer \
+             (.NAME.tmp-PID, NAME.partial); give --out a name of at most {} bytes",
+            out.display(),
+            NAME_MAX - BESIDE_EXTRA
+        )));
+    }
+    Ok(())
+}
+
+/// The longest file name most file systems take (Linux's NAME_MAX).
+const NAME_MAX: usize = 255;
+/// How much longer than `--out`'s the longest name beside it is:
+/// `.NAME.tmp-PID` with a PID of up to 7 digits (Linux's pid_max 4194304).
+const BESIDE_EXTRA: usize = ".".len() + ".tmp-".len() + 7;
+
 fn sibling(out: &Path, tag: &str) -> Result<PathBuf, StudyError> {
     let name = out.file_name().ok_or_else(|| {
         StudyError::Input(format!("--out {}: give a directory name", out.display()))
@@ -142,6 +176,7 @@ impl Staging {
                 out.display()
             )));
         }
+        check_out_path(out)?;
         // The lock and the staging directory go beside `--out`: its parent
         // must take them.
         let parent = out.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));

@@ -344,6 +344,7 @@ fn signalled(cancel: &AtomicBool, code: &AtomicUsize) -> Option<u8> {
 
 fn merge_cmd(dirs: &[PathBuf], out: &Path, allow_gaps: bool) -> Result<ExitCode, CliError> {
     let out = &capsim::analysis::sweep_store::follow_out_link(out)?;
+    capsim::analysis::sweep_store::check_out_path(out)?;
     // A signal before the commit leaves --out as it was, and nothing
     // beside it (the staging directory and the lock go with `staging`).
     let (cancel, code) = signals();
@@ -470,6 +471,8 @@ pub fn sweep_cmd(a: SweepArgs) -> Result<ExitCode, CliError> {
             "--locate works on 1-D sweeps only (drop --param2 or --locate)",
         ));
     }
+    // Before refuse_unfinished reads `--out.partial`.
+    capsim::analysis::sweep_store::check_out_path(&p.out)?;
     if !a.resume {
         refuse_unfinished(&p)?;
     }

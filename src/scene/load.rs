@@ -490,11 +490,13 @@ fn check_derived(d: &Dimensionless, s: &Scale) -> Result<(), Invalid> {
         ("ω_n = sqrt(g/l)", wn, DERIVED_FROM[5].0),
     ];
     for (what, v, key) in checks {
-        if !v.is_finite() || v.abs() > MAX_MAGNITUDE {
+        // (Below the smallest size too: rho = 3e-304 from k = 1e-300 N m
+        // with m = 1e3 kg ran, with quotients near overflow.)
+        if !v.is_finite() || v.abs() > MAX_MAGNITUDE || (v != 0.0 && v.abs() < MIN_MAGNITUDE) {
             return Err((
                 key.to_string(),
                 format!(
-                    "gives {what} = {v:e}: the SI values are out of any usable range (the derived value must be a finite number within ±{MAX_MAGNITUDE:e})"
+                    "gives {what} = {v:e}: the SI values are out of any usable range (the derived value must be a finite number within ±{MAX_MAGNITUDE:e} and, unless 0, at least {MIN_MAGNITUDE:e} in size)"
                 ),
             ));
         }
