@@ -420,6 +420,8 @@ fn optimize_study(goal: Goal, best_travel_m: f64, feasible: bool, two: bool) -> 
         },
         rapier_start_cm: start * 100.0 * 1.01,
         rapier_best_cm: best_travel_m * 100.0 * 1.01,
+        // 1e-5 of a 0.3 m pendulum.
+        no_travel_m: 3e-6,
     };
     let mut results = vec![scene("table1-tracking", 0.04)];
     if two {
@@ -465,10 +467,17 @@ fn optimize_sentences_follow_the_numbers() {
     );
     let nil = optimize::markdown(&optimize_study(Goal::Travel, 3e-10, true, false));
     assert!(
-        nil.contains("from 4.000e-1 m/J to 3.000e-9 m/J (no travel: under 1 µm a cycle)."),
+        nil.contains("from 4.000e-1 m/J to 3.000e-9 m/J (no travel: under 3 µm a cycle)."),
         "{nil}"
     );
     assert!(!nil.contains("factor"), "{nil}");
+    // The threshold is the robot's: 1 µm a cycle is travel for one a
+    // thousand times smaller (the report said "no travel" for any robot).
+    let mut small = optimize_study(Goal::Travel, 1e-6, true, false);
+    assert!(optimize::markdown(&small).contains("(no travel: under 3 µm a cycle)"));
+    small.results[0].no_travel_m = 3e-9;
+    let small = optimize::markdown(&small);
+    assert!(small.contains("lowers travel per unit energy by a factor"), "{small}");
 }
 
 mod claims {

@@ -5,12 +5,6 @@ use std::fmt::Write as _;
 use crate::analysis::optimize::Candidate;
 use crate::study::optimize::OptimizeStudy;
 
-/// Travel per cycle below which the report says there is none (m): a
-/// micrometre, far above a frictionless run's travel, which is integration
-/// error (6e-12 and -3e-10 m at `--set params.mu=0`), and far below any
-/// travel a profile is chosen for (centimetres).
-const NO_TRAVEL_M: f64 = 1e-6;
-
 fn row(s: &mut String, name: &str, c: &Candidate, rapier_cm: f64) {
     let _ = writeln!(
         s,
@@ -67,10 +61,11 @@ pub fn markdown(st: &OptimizeStudy) -> String {
     }
     let best: Vec<(&String, &crate::analysis::optimize::OptimizeResult)> =
         st.results.iter().map(|o| (&o.scene, &o.result)).collect();
-    for (scene, r) in &best {
+    for o in &st.results {
+        let (scene, r) = (&o.scene, &o.result);
         let (a, b) = (r.start.travel_per_energy_m_j, r.best.travel_per_energy_m_j);
         let moves = |c: &crate::analysis::tracking::CycleMetrics| {
-            c.displacement_m.abs() >= NO_TRAVEL_M && c.displacement_m.is_finite()
+            c.displacement_m.abs() >= o.no_travel_m && c.displacement_m.is_finite()
         };
         // A factor between travels of one direction only: with one of them
         // nil (no friction: μ = 0 gives rounding noise) or of the other
@@ -82,7 +77,8 @@ pub fn markdown(st: &OptimizeStudy) -> String {
                 b / a
             )
         } else {
-            let nil = |c| if moves(c) { "" } else { " (no travel: under 1 µm a cycle)" };
+            let under = format!(" (no travel: under {} a cycle)", micrometres(o.no_travel_m));
+            let nil = |c| if moves(c) { String::new() } else { under.clone() };
             format!(
                 "takes travel per unit energy from {} m/J{} to {} m/J{}",
                 crate::report::markdown::e(a),
@@ -115,4 +111,9 @@ pub fn markdown(st: &OptimizeStudy) -> String {
         );
     }
     s
+}
+
+/// A small length as the report says it: `3 µm`, `0.3 µm`.
+fn micrometres(m: f64) -> String {
+    format!("{} µm", crate::error::num(m * 1e6))
 }

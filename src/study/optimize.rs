@@ -61,7 +61,17 @@ pub struct OptimizedScene {
     pub rapier_start_cm: f64,
     /// … and with the optimum, cm.
     pub rapier_best_cm: f64,
+    /// Travel per cycle below which the report says there is none, m:
+    /// [`NO_TRAVEL_PER_LENGTH`] of the pendulum's length.
+    pub no_travel_m: f64,
 }
+
+/// Travel per cycle that counts as none, per metre of the pendulum's
+/// length: 3 µm for l = 0.3 m, far above a frictionless run's travel, which
+/// is integration error (6e-12 and -3e-10 m at `--set params.mu=0`), and
+/// far below any travel a profile is chosen for (centimetres). Relative,
+/// so that a robot ten times smaller is judged alike.
+pub const NO_TRAVEL_PER_LENGTH: f64 = 1e-5;
 
 /// The study: one entry per model.
 #[derive(Debug, Clone, Serialize)]
@@ -101,6 +111,7 @@ pub fn optimize_study(
             scene: base.name().to_string(),
             rapier_start_cm: rapier_cycle_cm(base, &result.start)?,
             rapier_best_cm: rapier_cycle_cm(base, &result.best)?,
+            no_travel_m: NO_TRAVEL_PER_LENGTH * base.scale().l_m,
             result,
         });
     }
