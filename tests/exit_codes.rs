@@ -745,6 +745,19 @@ fn a_control_character_in_a_path_is_shown_escaped_on_success() {
     assert!(!said.contains('\u{1b}'), "{said:?}");
     assert!(said.contains("-\\u{1b}[31mred/ode"), "{said}");
     std::fs::remove_dir_all(&out).unwrap();
+    // A newline in a path stays in its line (it started a line of its own,
+    // which a script reading "wrote PATH" took for another).
+    let out = std::env::temp_dir().join(format!("capsim-exit-nl-{}\nwrote x", std::process::id()));
+    let o = Command::new(env!("CARGO_BIN_EXE_capsim"))
+        .args(["run", "paper-fig6-rho0.9", "--set", "run.duration_periods=1", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let said = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{said}");
+    assert!(!said.lines().any(|l| l.starts_with("wrote x")), "{said:?}");
+    assert!(said.contains("\\nwrote x/ode"), "{said}");
+    std::fs::remove_dir_all(&out).unwrap();
 }
 
 /// validate's flag checks that came after the work, or not at all: a scene

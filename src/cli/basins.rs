@@ -146,7 +146,7 @@ pub fn basins_cmd(a: BasinsArgs) -> Result<ExitCode, CliError> {
         "{} cells, {} attractors, {unresolved} unresolved -> {}",
         b.cells.len(),
         b.attractors.len(),
-        a.out.display()
+        super::console::path(&a.out)
     );
     if b.attractors.is_empty() && !b.cells.is_empty() {
         // Data, as for a sweep (lift-off everywhere is a result), but the

@@ -110,8 +110,8 @@ pub fn man(a: ManArgs) -> Result<ExitCode, CliError> {
     outln!(
         "wrote {} man pages to {} (try: man -l {}/capsim-run.1)",
         all.len(),
-        dir.display(),
-        dir.display()
+        super::console::path(&dir),
+        super::console::path(&dir)
     );
     Ok(ExitCode::SUCCESS)
 }

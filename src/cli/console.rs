@@ -20,6 +20,19 @@ pub fn out(args: std::fmt::Arguments) {
     }
 }
 
+/// A path as a line of standard output shows it: every control character
+/// escaped, a newline too (one in a path started a new line, which a script
+/// reading "wrote PATH" lines would take for another).
+pub fn path(p: &std::path::Path) -> String {
+    let text = p.display().to_string();
+    if !text.chars().any(char::is_control) {
+        return text;
+    }
+    text.chars()
+        .map(|c| if c.is_control() { c.escape_default().to_string() } else { c.to_string() })
+        .collect()
+}
+
 /// `args` as text, a control character in it (one that came with a path or
 /// a scene name: an escape sequence would drive the terminal) shown escaped
 /// as an error's are ([`super::error::one_line`]), line by line.

@@ -142,7 +142,7 @@ pub fn continue_cmd(a: ContinueArgs) -> Result<ExitCode, CliError> {
         "{} branch points, {} events -> {}",
         branch.points.len(),
         branch.events.len(),
-        a.out.display()
+        super::console::path(&a.out)
     );
     Ok(ExitCode::SUCCESS)
 }

@@ -62,7 +62,7 @@ pub fn plot_cmd(p: PlotArgs) -> Result<ExitCode, CliError> {
                 if s.points.is_empty() { "no".to_string() } else { s.points.len().to_string() },
                 if s.points.len() == 1 { "" } else { "s" },
                 figs.transient,
-                dir.display()
+                super::console::path(&dir)
             );
         } else if let Some(s) = &figs.section {
             outln!(
@@ -72,7 +72,7 @@ pub fn plot_cmd(p: PlotArgs) -> Result<ExitCode, CliError> {
                 s.period.map_or("none".into(), |p| p.to_string()),
                 s.avg_velocity_m_s,
                 figs.transient,
-                dir.display()
+                super::console::path(&dir)
             );
         }
         if figs.trace.status == Status::Liftoff {

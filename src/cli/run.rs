@@ -288,11 +288,15 @@ pub fn run(a: RunArgs) -> Result<ExitCode, CliError> {
     stages.print();
     let mut code = ExitCode::SUCCESS;
     if a_html && !quiet {
-        outln!("wrote {}", out.join("report.html").display());
+        outln!("wrote {}", super::console::path(&out.join("report.html")));
     }
     for (engine, summary) in &summaries {
         if !quiet {
-            outln!("{}\n  wrote {}", summary.human(), out.join(engine.name()).display());
+            outln!(
+                "{}\n  wrote {}",
+                summary.human(),
+                super::console::path(&out.join(engine.name()))
+            );
         }
         if summary.status == Status::Liftoff {
             warn_liftoff(summary.liftoff_t_s);

@@ -405,7 +405,12 @@ fn merge_cmd(dirs: &[PathBuf], out: &Path, allow_gaps: bool) -> Result<ExitCode,
     let gaps =
         if m.missing > 0 { format!(", {} points missing", m.missing) } else { String::new() };
     let shards = if m.shards == 1 { "shard" } else { "shards" };
-    outln!("merged {} {shards} ({} points{gaps}) -> {}", m.shards, m.points, out.display());
+    outln!(
+        "merged {} {shards} ({} points{gaps}) -> {}",
+        m.shards,
+        m.points,
+        super::console::path(&out)
+    );
     warn_if_none_ran(&written);
     Ok(ExitCode::SUCCESS)
 }
@@ -572,7 +577,7 @@ pub fn sweep_cmd(a: SweepArgs) -> Result<ExitCode, CliError> {
         }
         return Ok(ExitCode::from(c));
     }
-    outln!("{} points ({} ok) -> {}", written.points, written.ok, p.out.display());
+    outln!("{} points ({} ok) -> {}", written.points, written.ok, super::console::path(&p.out));
     warn_if_none_ran(&written);
     Ok(ExitCode::SUCCESS)
 }

@@ -287,18 +287,18 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
         }
     }
     for p in &wrote {
-        outln!("wrote {}", p.display());
+        outln!("wrote {}", super::console::path(&p));
     }
     if let Some((st, _)) = &study {
         outln!(
             "convergence: order theta {:.2}, x {:.2}; wrote {}",
             st.order_theta,
             st.order_x,
-            out.join("convergence").display()
+            super::console::path(&out.join("convergence"))
         );
     }
     if let Some((path, _, _)) = &report {
-        outln!("wrote {}", path.display());
+        outln!("wrote {}", super::console::path(&path));
     }
     Ok(if failed > 0 { ExitCode::from(1) } else { ExitCode::SUCCESS })
 }
