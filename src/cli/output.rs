@@ -321,7 +321,7 @@ pub fn print_or_write(path: Option<&Path>, text: &str) -> Result<(), CliError> {
     match path {
         Some(p) => {
             write_atomic(p, text.as_bytes())?;
-            outln!("wrote {}", super::console::path(&p));
+            outln!("wrote {}", super::console::path(p));
         }
         None => super::console::out_bytes(text.as_bytes()),
     }

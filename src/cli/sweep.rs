@@ -409,7 +409,7 @@ fn merge_cmd(dirs: &[PathBuf], out: &Path, allow_gaps: bool) -> Result<ExitCode,
         "merged {} {shards} ({} points{gaps}) -> {}",
         m.shards,
         m.points,
-        super::console::path(&out)
+        super::console::path(out)
     );
     warn_if_none_ran(&written);
     Ok(ExitCode::SUCCESS)

@@ -287,7 +287,7 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
         }
     }
     for p in &wrote {
-        outln!("wrote {}", super::console::path(&p));
+        outln!("wrote {}", super::console::path(p));
     }
     if let Some((st, _)) = &study {
         outln!(
@@ -298,7 +298,7 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
         );
     }
     if let Some((path, _, _)) = &report {
-        outln!("wrote {}", super::console::path(&path));
+        outln!("wrote {}", super::console::path(path));
     }
     Ok(if failed > 0 { ExitCode::from(1) } else { ExitCode::SUCCESS })
 }
