@@ -64,7 +64,7 @@ fn a_sweep_table_is_checked_with_the_file() {
     assert!(e.starts_with("FILE:"), "the file's line, not a --steps never given: {e}");
     let e = err_of(&sweep("-1"), &[]);
     assert!(
-        e.ends_with("`sweep.steps`: must be a whole number (not negative), not integer `-1`"),
+        e.ends_with("`sweep.steps`: must be a whole number from 1 to 1000000, not integer `-1`"),
         "{e}"
     );
     // An array of tables where a table belongs.
@@ -220,9 +220,7 @@ fn integers_beyond_64_bits_are_called_too_large() {
     let sweep = "name = \"t\"\n[sweep]\nparam = \"params.rho\"\nfrom = 0.5\nto = 1.0\nsteps = ";
     let e = err_of(&format!("{sweep}99999999999999999999999\n"), &[]);
     assert!(
-        e.contains(
-            "`sweep.steps`: must be a whole number TOML can hold (at most 9223372036854775807)"
-        ),
+        e.contains("`sweep.steps`: must be a whole number from 1 to 1000000, not integer"),
         "{e}"
     );
 }

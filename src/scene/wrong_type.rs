@@ -153,15 +153,30 @@ pub fn explain(message: &str, text: &str, key: &str) -> String {
         g => g,
     };
     let whole = want == "a whole number";
+    // The key's own range, where it has one (`steps = 2^64` was told "at
+    // most 9223372036854775807" of a key that takes 1 to 1000000).
+    let range = whole_range(key);
     let want = match (want, beyond_64_bits) {
         // Every such number is beyond the bounds every number is checked
         // against.
         ("a number", true) => format!("a number within ±{:e}", super::load::MAX_MAGNITUDE),
+        _ if whole && let Some(r) = &range => format!("a whole number {r}"),
         (_, true) if whole => format!("a whole number TOML can hold (at most {})", i64::MAX),
         _ if unsigned && got.starts_with("integer `-") => "a whole number (not negative)".into(),
         _ => want.to_string(),
     };
     format!("must be {want}, not {got}")
+}
+
+/// The range of a whole-number key of a scene, as its own check says it.
+fn whole_range(key: &str) -> Option<String> {
+    let most = crate::rigid::settings::MAX_ITERATIONS;
+    match key {
+        "sweep.steps" => Some(format!("from 1 to {}", super::load::MAX_SWEEP_STEPS)),
+        "engine.substeps" | "engine.solver_iterations" => Some(format!("from 1 to {most}")),
+        "engine.stabilization_iterations" => Some(format!("from 0 to {most}")),
+        _ => None,
+    }
 }
 
 #[cfg(test)]
@@ -208,8 +223,13 @@ mod tests {
             "must be `rigid` or `paper`, not `x`"
         );
         assert_eq!(
-            m("invalid value: integer `-1`, expected usize", "sweep.steps"),
+            m("invalid value: integer `-1`, expected usize", "x"),
             "must be a whole number (not negative), not integer `-1`"
+        );
+        // A key with a range of its own says it.
+        assert_eq!(
+            m("invalid value: integer `-1`, expected usize", "engine.substeps"),
+            "must be a whole number from 1 to 1000, not integer `-1`"
         );
         assert_eq!(
             m("invalid value: integer `18446744073709551616` as i128, expected usize", "x"),
