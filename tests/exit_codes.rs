@@ -919,6 +919,29 @@ fn a_continuation_from_no_forcing_says_there_is_no_orbit() {
     );
     assert!(!err.contains("run.duration_s"), "{err}");
     assert!(!out.exists());
+    // The scene without forcing, another key continued: the scene is named,
+    // not the end (`--from 0.5: the input has no period` blamed it).
+    let o = out.to_str().unwrap();
+    let (code, err) = capsim(&[
+        "continue",
+        "paper-fig3",
+        "--param",
+        "params.rho",
+        "--from",
+        "0.5",
+        "--to",
+        "0.6",
+        "--set",
+        "params.omega=0",
+        "--set",
+        "run.duration_s=1",
+        "--out",
+        o,
+    ]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("paper-fig3: the input has no period (params.omega = 0)"), "{err}");
+    assert!(err.contains("set params.omega to a value > 0") && !err.contains("--from"), "{err}");
+    assert!(!out.exists());
 }
 
 /// `validate` adds files into `--out`: refused before the work where they
@@ -1018,14 +1041,14 @@ fn a_sweep_out_path_is_checked_for_the_names_beside_it() {
             o,
         ])
     };
-    for n in [243, 249] {
+    for n in [230, 249] {
         let (code, err) = sweep(&dir.join("e".repeat(n)));
         assert_eq!(code, Some(2), "{n}: {err}");
         assert!(err.contains(&format!("its name is {n} bytes")), "{err}");
-        assert!(err.contains("give --out a name of at most 242 bytes"), "{err}");
+        assert!(err.contains("give --out a name of at most 229 bytes"), "{err}");
         assert!(!err.contains(".partial/"), "{err}");
     }
-    let (code, err) = sweep(&dir.join("e".repeat(242)));
+    let (code, err) = sweep(&dir.join("e".repeat(229)));
     assert_eq!(code, Some(0), "{err}");
     std::fs::write(dir.join("afile"), "").unwrap();
     let (code, err) = sweep(&dir.join("afile").join("sub"));

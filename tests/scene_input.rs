@@ -413,4 +413,21 @@ fn rejected_numbers_are_shown_short_and_blamed_where_set() {
     let e = load("table1-tracking", &["control.theta0_rad=1e12".to_string()]).unwrap_err();
     let e = e.to_string();
     assert!(e.starts_with("--set control.theta0_rad=1e12: ") && e.contains("too short"), "{e}");
+    // Only that error: a wrong count of t_s is the file's t_s whatever is set.
+    let text = std::fs::read_to_string("scenes/table1-tracking.toml").unwrap();
+    let six = text
+        .replace("0.133, 0.195, 0.275, 0.9, 1.7, 5.8, 6.6", "0.133, 0.195, 0.275, 0.9, 1.7, 5.8");
+    assert_ne!(six, text);
+    let e = err_of(&six, &["control.theta0_rad=0.5"]);
+    assert!(e.starts_with("FILE:16:") && e.contains("`control.t_s`") && e.contains("got 6"), "{e}");
+    // Phases too short for the file's own swing: the file's t_s.
+    let steep = text.replace(
+        "0.133, 0.195, 0.275, 0.9, 1.7, 5.8, 6.6",
+        "1e-14, 2e-14, 3e-14, 4e-14, 5e-14, 6e-14, 7e-14",
+    );
+    let e = err_of(&steep, &[]);
+    assert!(
+        e.starts_with("FILE:16:") && e.contains("`control.t_s`") && e.contains("too short"),
+        "{e}"
+    );
 }

@@ -316,3 +316,39 @@ fn resume_and_merge_of_rows_out_of_order_or_broken() {
     assert!(files(&merged2) == files(&full), "a shard out of order merged differently");
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// A hand-edited sweep.csv is refused saying what is wrong: a value that
+/// is not a number says so, a renamed column is the header's line (it was
+/// blamed on line 2 as an empty value), an unknown outcome lists the
+/// valid ones.
+#[test]
+fn a_hand_edited_sweep_csv_says_what_is_wrong_and_where() {
+    let spec = fig3_rho(0.5, 1.0, 2, 2, 2);
+    let never = AtomicBool::new(false);
+    let points = run(&spec, 0..2, 1, &never, &|| {});
+    let base = tmp("edited");
+    let err = |edit_rows: &dyn Fn(&mut Vec<String>)| {
+        let d = base.join(format!("d{}", std::time::UNIX_EPOCH.elapsed().unwrap().as_nanos()));
+        write_dir(&d, &spec, &points);
+        edit(&d, "sweep.csv", |l| edit_rows(l));
+        read_points(&d).unwrap_err().to_string()
+    };
+    let col = |l: &[String], name: &str| l[0].split(',').position(|c| c == name).unwrap();
+    let e = err(&|l| {
+        let i = col(l, "avg_velocity_m_s");
+        let mut cells: Vec<String> = l[1].split(',').map(String::from).collect();
+        cells[i] = "abc".into();
+        l[1] = cells.join(",");
+    });
+    assert!(e.contains("sweep.csv:2: column avg_velocity_m_s: `abc` is not a number"), "{e}");
+    let e = err(&|l| l[0] = l[0].replacen("index", "idx", 1));
+    assert!(e.contains("sweep.csv:1: the header has no column `index`"), "{e}");
+    let e = err(&|l| {
+        let i = col(l, "outcome");
+        let mut cells: Vec<String> = l[1].split(',').map(String::from).collect();
+        cells[i] = "weird".into();
+        l[1] = cells.join(",");
+    });
+    assert!(e.contains("outcome `weird`: must be ok, liftoff"), "{e}");
+    let _ = std::fs::remove_dir_all(&base);
+}

@@ -41,6 +41,7 @@ from __future__ import annotations
 
 import decimal
 import json
+import math
 import numbers
 import os
 from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
@@ -123,7 +124,10 @@ def _fmt_value(v: Any, key: str = "", depth: int = 0) -> str:
     if isinstance(v, bool):
         return "true" if v else "false"
     if isinstance(v, (int, float, np.integer, np.floating)):
-        if isinstance(v, (float, np.floating)):
+        if isinstance(v, np.floating):
+            # (np.longdouble holds 1e400 and 1e-400, which float() makes inf and 0.)
+            return _as_float(v, key)
+        if isinstance(v, float):
             return repr(float(v))
         if abs(int(v)) < 2**63:
             return str(int(v))
@@ -156,13 +160,18 @@ def _as_float(v: Any, key: str) -> str:
     """A number `set[key]` as the float text TOML reads: refused when it is
     beyond a float (10**400 was echoed as `inf`; a Fraction beyond it raised
     OverflowError) or so small it becomes 0 (Decimal("1e-400") ran as 0)."""
+    beyond = InputError(
+        f"set[{key!r}] = {_shown(v)}: beyond the range of a float; a scene number must be "
+        "within ±1e12"
+    )
     try:
-        f = float(v)
+        with np.errstate(over="ignore", under="ignore"):
+            f = float(v)
     except (ArithmeticError, ValueError):
-        raise InputError(
-            f"set[{key!r}] = {_shown(v)}: beyond the range of a float; a scene number must be "
-            "within ±1e12"
-        ) from None
+        raise beyond from None
+    # float(Decimal("1E+400")) is inf without an error.
+    if math.isinf(f) and not (v == f):
+        raise beyond
     if f == 0.0 and v != 0:
         raise InputError(
             f"set[{key!r}] = {_shown(v)}: too small to compute with (it reads as 0): a number "
@@ -340,7 +349,8 @@ class Run:
         # The mode and switch arrays are what trace["mode"] and switches are
         # made from later: writable, an edit corrupted them (or raised
         # IndexError there). Read-only as the float columns are.
-        for a in (self.mode_code, *self._switch_arrays, *self._numeric.values()):
+        cached = self._trace.values() if self._trace is not None else ()
+        for a in (self.mode_code, *self._switch_arrays, *self._numeric.values(), *cached):
             a.flags.writeable = False
 
     def __setstate__(self, state: Dict[str, Any]) -> None:

@@ -746,7 +746,8 @@ fn run_sweep<'py>(
     // them to poincare.csv): bounded as run's samples in memory are, before
     // any work (a million points of 1000 periods only warned, then would
     // have filled the memory hours later).
-    let kept = indices.len() as f64 * record as f64;
+    // (record + 1 points each: the first and every recorded period's end.)
+    let kept = indices.len() as f64 * (record as f64 + 1.0);
     if kept > capsim::plan::MAX_MEMORY_ROWS {
         return Err(input_error(
             py,

@@ -491,6 +491,8 @@ def test_audit_inputs_are_refused_as_input_errors_with_one_mention():
         (decimal.Decimal("sNaN"), "not a number a scene can take"),
         (fractions.Fraction(10**400, 3), "beyond the range of a float"),
         (10**400, "beyond the range of a float"),
+        (decimal.Decimal("1E+400"), "beyond the range of a float"),
+        (np.longdouble("1e-400"), "too small to compute with"),
         (decimal.Decimal("1e-400"), "too small to compute with"),
         (fractions.Fraction(1, 10**400), "too small to compute with"),
     ]:
@@ -519,7 +521,9 @@ def test_a_runs_mode_and_switch_arrays_are_read_only():
     import pickle
 
     r = capsim.run("paper-fig6-rho0.9", set={"run.duration_periods": 1})
-    for back in (r, pickle.loads(pickle.dumps(r)), copy.deepcopy(r)):
+    fresh = pickle.loads(pickle.dumps(r))
+    repr(r)  # (reads the trace: its mode strings are cached, and pickled with it)
+    for back in (r, fresh, pickle.loads(pickle.dumps(r)), copy.deepcopy(r)):
         for a in (back.mode_code, *back.switch_arrays, back.trace["mode"], back.trace["x_m"]):
             with pytest.raises(ValueError):
                 a[0] = a[0]

@@ -76,9 +76,23 @@ impl Rows {
     }
 
     fn field<T: std::str::FromStr>(&self, name: &str) -> Result<T, StudyError> {
-        let text = self.cols.get(name).and_then(|&i| self.rec.get(i));
+        // A renamed or missing column is the header's fault (line 1), not
+        // the row's (it was blamed on line 2 as an empty value).
+        let Some(&i) = self.cols.get(name) else {
+            return Err(bad(
+                &self.path,
+                1,
+                &format!("the header has no column `{name}`; restore the header capsim wrote"),
+            ));
+        };
+        let text = self.rec.get(i);
         text.and_then(|t| t.parse().ok()).ok_or_else(|| {
-            bad(&self.path, self.line, &format!("column {name}: `{}`", text.unwrap_or("")))
+            let kind = match std::any::type_name::<T>() {
+                "f64" => "a number",
+                _ => "a whole number",
+            };
+            let got = text.unwrap_or("");
+            bad(&self.path, self.line, &format!("column {name}: `{got}` is not {kind}"))
         })
     }
 
@@ -123,8 +137,12 @@ fn parse_outcome(label: &str, message: &str) -> Option<SectionOutcome> {
 /// section points `poincare.csv` holds for it.
 fn sweep_row(r: &Rows, index: usize, points: Vec<SectionPoint>) -> Result<SweepPoint, StudyError> {
     let f = |name: &str| r.field::<f64>(name);
-    let outcome = parse_outcome(r.text("outcome"), r.text("message"))
-        .ok_or_else(|| r.bad(&format!("outcome `{}`", r.text("outcome"))))?;
+    let outcome = parse_outcome(r.text("outcome"), r.text("message")).ok_or_else(|| {
+        r.bad(&format!(
+            "outcome `{}`: must be ok, liftoff (with the message `lift-off at t = T s`) or error",
+            r.text("outcome")
+        ))
+    })?;
     let period = match r.text("period") {
         "none" => None,
         _ => Some(r.field("period")?),

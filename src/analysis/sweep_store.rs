@@ -114,7 +114,7 @@ pub fn check_out_path(out: &Path) -> Result<(), StudyError> {
             file.display()
         )));
     }
-    // Beside `--out` go names longer than its own (`.NAME.tmp-PID`):
+    // Beside `--out` go names longer than its own (`NAME.partial`):
     // one the file system takes may leave no room for them (the message
     // named an internal path, File name too long).
     let len = out.file_name().map_or(0, |n| n.len());
@@ -122,7 +122,7 @@ pub fn check_out_path(out: &Path) -> Result<(), StudyError> {
         return Err(StudyError::Input(format!(
             "--out {}: its name is {len} bytes, and a sweep keeps its lock and stages its \
              results beside it under names up to {BESIDE_EXTRA} bytes longer \
-             (.NAME.tmp-PID, NAME.partial); give --out a name of at most {} bytes",
+             (NAME.partial, NAME.partial.sweep-PID.N); give --out a name of at most {} bytes",
             out.display(),
             NAME_MAX - BESIDE_EXTRA
         )));
@@ -132,9 +132,11 @@ pub fn check_out_path(out: &Path) -> Result<(), StudyError> {
 
 /// The longest file name most file systems take (Linux's NAME_MAX).
 const NAME_MAX: usize = 255;
-/// How much longer than `--out`'s the longest name beside it is:
-/// `.NAME.tmp-PID` with a PID of up to 7 digits (Linux's pid_max 4194304).
-const BESIDE_EXTRA: usize = ".".len() + ".tmp-".len() + 7;
+/// How much longer than `--out`'s the longest name beside it is: results
+/// set aside from `NAME.partial` go to `NAME.partial.sweep-PID.N` (N < 1000,
+/// a PID of up to 7 digits: Linux's pid_max 4194304), longer than
+/// `.NAME.partial.old-PID` and `.NAME.tmp-PID`.
+const BESIDE_EXTRA: usize = ".partial".len() + ".sweep-".len() + 7 + ".999".len();
 
 fn sibling(out: &Path, tag: &str) -> Result<PathBuf, StudyError> {
     let name = out.file_name().ok_or_else(|| {

@@ -200,7 +200,17 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
     let files: Vec<&str> = places.iter().copied().filter(|p| !p.ends_with('/')).collect();
     super::output::check_no_other_results(&out, &files, &dirs)?;
     if let Some(report) = a.report.as_deref() {
-        super::output::check_report_outside(report, &out, &places)?;
+        // A case's own files, not its whole directory (a report beside
+        // them, notes.md, collides with nothing).
+        let mut taken: Vec<String> = selected
+            .iter()
+            .flat_map(|c| capsim::report::validation::CASE_FILES.map(|f| format!("{}/{f}", c.name)))
+            .collect();
+        // The index, and the directories only capsim writes into.
+        let whole = ["index.md", "index.html", "convergence/", "friction/"];
+        taken.extend(whole.iter().filter(|p| places.contains(p)).map(|p| p.to_string()));
+        let taken: Vec<&str> = taken.iter().map(String::as_str).collect();
+        super::output::check_report_outside(report, &out, &taken)?;
     }
     super::interrupt::writes_at_once();
 
@@ -262,8 +272,12 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
             // A device that refuses the bytes (a full disk, /dev/full) is
             // found only now: named as --report, with what was kept.
             write_atomic(path, text.as_bytes()).map_err(|e| {
-                let why =
-                    format!("--report {e}; the cases' results were written to {}", out.display());
+                let kept = if results.is_empty() && study.is_none() {
+                    String::new()
+                } else {
+                    format!("; the other results were written to {}", out.display())
+                };
+                let why = format!("--report {e}{kept}");
                 if e.is_bad_input() { CliError::Usage(why) } else { CliError::Failed(why) }
             })?;
         }

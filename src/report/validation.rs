@@ -37,10 +37,21 @@ const CASE_FIGURES: [(&str, &str); 3] = [
     ("modes.svg", "contact modes"),
 ];
 
+/// The files [`case_files`] makes, in its order: what `validate` checks,
+/// before the work, a `--report` is not.
+pub const CASE_FILES: [&str; 6] = [
+    "metrics.json",
+    "report.md",
+    CASE_FIGURES[0].0,
+    CASE_FIGURES[1].0,
+    CASE_FIGURES[2].0,
+    super::html::validation::CASE_PAGE,
+];
+
 /// A case's `metrics.json`, `report.md`, its overlay, error and mode plots,
 /// and its `report.html` with them inlined.
 pub fn case_files(r: &CaseResult, cc: &CrossCheck) -> Result<Files, OutputError> {
-    let mut files = json_md(("metrics.json", "report.md"), r, markdown::case_report(r))?;
+    let mut files = json_md((CASE_FILES[0], CASE_FILES[1]), r, markdown::case_report(r))?;
 
     let engines = [
         ("ODE rigid", &cc.rigid, plot::BLUE_),
@@ -89,6 +100,7 @@ pub fn case_files(r: &CaseResult, cc: &CrossCheck) -> Result<Files, OutputError>
         .collect::<Result<Vec<_>, OutputError>>()?;
     let page = super::html::validation::case_page(r, cc, &figures);
     files.add(super::html::validation::CASE_PAGE, page);
+    debug_assert!(files.names().eq(CASE_FILES), "CASE_FILES lists what is made");
     Ok(files)
 }
 

@@ -245,6 +245,7 @@ fn compile_file(
         let set = |k: &str| overrides.iter().rev().find(|o| o.dotted() == k);
         let (key, base) = match (set(&base), others.iter().find(|k| set(k).is_some())) {
             (None, Some(k)) => (k.to_string(), k.to_string()),
+            _ if base == PROFILE => ("control.t_s".to_string(), "control.t_s".to_string()),
             _ => (key, base),
         };
         let at = match overrides.iter().rev().find(|o| o.dotted() == base) {
@@ -390,8 +391,8 @@ fn tracking(
     let t_tau = t.map(|x| x * wn);
     // What is left for the profile to refuse is its accelerations: phases
     // too short for the swing.
-    let profile = crate::control::Profile::new(t_tau, theta0, r)
-        .map_err(|m| ("control.t_s".to_string(), m))?;
+    let profile =
+        crate::control::Profile::new(t_tau, theta0, r).map_err(|m| (PROFILE.to_string(), m))?;
     let kp = c.kp_per_s2.unwrap_or(400.0);
     let kd = c.kd_per_s.unwrap_or(40.0);
     check("control.kp_per_s2", kp, kp >= 0.0, "must be >= 0")?;
@@ -472,9 +473,18 @@ const DERIVED_FROM: [(&str, &[&str]); 7] = [
     ("params.A_nm", &["params.m_kg", "params.g_m_s2", "params.l_m"]),
     ("params.Omega_rad_s", &["params.g_m_s2", "params.l_m"]),
     ("params.l_m", &["params.g_m_s2"]),
-    // The profile's accelerations: phases too short for the swing.
-    ("control.t_s", &["control.theta0_rad", "control.p2_over_p1"]),
+    // The profile's accelerations (phases too short for the swing): its
+    // own pseudo-key, so that only this error of `control.t_s` is blamed on
+    // the others (the count and order of t_s were blamed on theta0).
+    (
+        PROFILE,
+        &["control.t_s", "control.theta0_rad", "control.p2_over_p1", "params.l_m", "params.g_m_s2"],
+    ),
 ];
+
+/// The key of the profile's own error, named as `control.t_s` where none
+/// of the keys it comes from was overridden.
+const PROFILE: &str = "control.profile";
 
 /// The dimensionless values an SI parameter set gives must be finite and
 /// within ±[`MAX_MAGNITUDE`] (e.g. m_kg = 1e-13 makes λ = M/m = 5e12): name

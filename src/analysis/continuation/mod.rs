@@ -132,7 +132,12 @@ pub fn check_ends(pr: &Problem, label: &str, ends: [(&str, f64); 2]) -> Result<(
             _ => at(name, v, &e.to_string()),
         })?;
         if m.period_tau().is_none() {
-            return Err(at(name, v, NO_ORBIT));
+            // The scene's forcing, not this end (the message blamed it).
+            return Err(StudyError::Input(format!(
+                "{}: the input has no period (params.omega = 0), and a periodic orbit needs \
+                 one: set params.omega to a value > 0",
+                m.name()
+            )));
         }
         if !matches!(m.input(), crate::control::Input::Harmonic) {
             return Err(StudyError::Input(
