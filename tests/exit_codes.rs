@@ -957,22 +957,7 @@ fn validate_leaves_other_commands_results_and_its_own_files_alone() {
     let at = |n: &str| dir.join(n).to_str().unwrap().to_string();
     let short = ["--set", "run.duration_periods=2"];
     let sweep = at("s");
-    let (code, err) = capsim(&[
-        "sweep",
-        "paper-fig3",
-        "--param",
-        "params.rho",
-        "--range",
-        "0.5:1",
-        "--steps",
-        "2",
-        "--transient",
-        "1",
-        "--record",
-        "1",
-        "--out",
-        &sweep,
-    ]);
+    let (code, err) = tiny_sweep(&sweep);
     assert_eq!(code, Some(0), "{err}");
     let page = std::fs::read(dir.join("s/index.html")).unwrap();
     let (code, err) =
@@ -1022,25 +1007,7 @@ fn validate_leaves_other_commands_results_and_its_own_files_alone() {
 fn a_sweep_out_path_is_checked_for_the_names_beside_it() {
     let dir = std::env::temp_dir().join(format!("capsim-exit-sweep-out-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let sweep = |out: &std::path::Path| {
-        let o = out.to_str().unwrap();
-        capsim(&[
-            "sweep",
-            "paper-fig3",
-            "--param",
-            "params.rho",
-            "--range",
-            "0.5:1",
-            "--steps",
-            "2",
-            "--transient",
-            "1",
-            "--record",
-            "1",
-            "--out",
-            o,
-        ])
-    };
+    let sweep = |out: &std::path::Path| tiny_sweep(out.to_str().unwrap());
     for n in [230, 249] {
         let (code, err) = sweep(&dir.join("e".repeat(n)));
         assert_eq!(code, Some(2), "{n}: {err}");
@@ -1055,4 +1022,24 @@ fn a_sweep_out_path_is_checked_for_the_names_beside_it() {
     assert_eq!(code, Some(2), "{err}");
     assert!(err.contains("afile is a file, not a directory"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A two-point sweep of paper-fig3 (a few ms) into `out`.
+fn tiny_sweep(out: &str) -> (Option<i32>, String) {
+    capsim(&[
+        "sweep",
+        "paper-fig3",
+        "--param",
+        "params.rho",
+        "--range",
+        "0.5:1",
+        "--steps",
+        "2",
+        "--transient",
+        "1",
+        "--record",
+        "1",
+        "--out",
+        out,
+    ])
 }

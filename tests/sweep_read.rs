@@ -333,22 +333,20 @@ fn a_hand_edited_sweep_csv_says_what_is_wrong_and_where() {
         edit(&d, "sweep.csv", |l| edit_rows(l));
         read_points(&d).unwrap_err().to_string()
     };
-    let col = |l: &[String], name: &str| l[0].split(',').position(|c| c == name).unwrap();
-    let e = err(&|l| {
-        let i = col(l, "avg_velocity_m_s");
-        let mut cells: Vec<String> = l[1].split(',').map(String::from).collect();
-        cells[i] = "abc".into();
-        l[1] = cells.join(",");
-    });
+    // The first row's cell of column `name` set to `to`.
+    let set = |name: &'static str, to: &'static str| {
+        move |l: &mut Vec<String>| {
+            let i = l[0].split(',').position(|c| c == name).unwrap();
+            let mut cells: Vec<String> = l[1].split(',').map(String::from).collect();
+            cells[i] = to.into();
+            l[1] = cells.join(",");
+        }
+    };
+    let e = err(&set("avg_velocity_m_s", "abc"));
     assert!(e.contains("sweep.csv:2: column avg_velocity_m_s: `abc` is not a number"), "{e}");
     let e = err(&|l| l[0] = l[0].replacen("index", "idx", 1));
     assert!(e.contains("sweep.csv:1: the header has no column `index`"), "{e}");
-    let e = err(&|l| {
-        let i = col(l, "outcome");
-        let mut cells: Vec<String> = l[1].split(',').map(String::from).collect();
-        cells[i] = "weird".into();
-        l[1] = cells.join(",");
-    });
+    let e = err(&set("outcome", "weird"));
     assert!(e.contains("outcome `weird`: must be ok, liftoff"), "{e}");
     let _ = std::fs::remove_dir_all(&base);
 }
