@@ -407,6 +407,13 @@ fn rejected_numbers_are_shown_short_and_blamed_where_set() {
     // A literal so small it reads as 0 is refused, not run as 0; 0 itself is a value.
     let e = load("paper-fig6-rho0.9", &["params.rho=1e-400".to_string()]).unwrap_err();
     assert!(e.to_string().contains("1e-400 is too small to compute with (it reads as 0)"), "{e}");
+    // In a file too, where it is written (an array's number too).
+    let e = err_of("name = \"t\"\n[params]\nrho = 1e-400\n", &[]);
+    assert!(e.starts_with("FILE:3:7: `params.rho`: 1e-400 is too small"), "{e}");
+    let e = err_of(&format!("{OK}[control]\nt_s = [1, 2e-999]\n"), &[]);
+    assert!(e.contains("`control.t_s`: 2e-999 is too small"), "{e}");
+    let p = write_scene("zeros.toml", "name = \"t\"\n[params]\nrho = 0.0e5\nh = -0e-400\n");
+    load(p.to_str().unwrap(), &[]).unwrap();
     for zero in ["params.rho=0.0", "params.rho=0e-5", "params.rho=-0.0"] {
         load("paper-fig6-rho0.9", &[zero.to_string()]).unwrap_or_else(|e| panic!("{zero}: {e}"));
     }

@@ -89,7 +89,9 @@ pub fn resolve(name_or_path: &str) -> Result<Source, SceneError> {
                 message: "not UTF-8 text (a scene file is TOML in UTF-8)".into(),
             }
         })?;
-        return Ok(Source { origin: name_or_path.to_string(), text });
+        let src = Source { origin: name_or_path.to_string(), text };
+        check_underflow(&src)?;
+        return Ok(src);
     }
     if let Some(text) = catalog::find(name_or_path) {
         return Ok(Source {
@@ -333,6 +335,56 @@ pub fn line_col(text: &str, offset: usize) -> (usize, usize) {
     let line = before.matches('\n').count() + 1;
     let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
     (line, col)
+}
+
+/// A scene file's number so small it reads as 0 (`rho = 1e-400`), refused
+/// where it is written as any number under the smallest size is (it ran as
+/// 0). Once per file read, not per compile (a sweep compiles per point);
+/// a file that does not parse is left to the compile, which says where.
+fn check_underflow(src: &Source) -> Result<(), SceneError> {
+    use toml::de::{DeTable, DeValue};
+    fn walk(t: &DeTable<'_>, at: &str, found: &mut Option<(String, usize, String)>) {
+        for (k, v) in t.iter() {
+            let key = if at.is_empty() {
+                k.get_ref().to_string()
+            } else {
+                format!("{at}.{}", k.get_ref())
+            };
+            let mut values = vec![v];
+            while let Some(v) = values.pop() {
+                match v.get_ref() {
+                    DeValue::Float(f) if found.is_none() => {
+                        let raw = f.as_str();
+                        if raw.parse::<f64>().is_ok_and(|x| x == 0.0)
+                            && super::overrides::underflows(raw)
+                        {
+                            *found = Some((key.clone(), v.span().start, raw.to_string()));
+                        }
+                    }
+                    DeValue::Array(a) => values.extend(a.iter()),
+                    DeValue::Table(inner) => walk(inner, &key, found),
+                    _ => {}
+                }
+            }
+        }
+    }
+    let Ok(doc) = DeTable::parse(&src.text) else { return Ok(()) };
+    let mut found = None;
+    walk(doc.get_ref(), "", &mut found);
+    match found {
+        None => Ok(()),
+        Some((key, offset, raw)) => {
+            let (l, c) = line_col(&src.text, offset);
+            Err(SceneError::Invalid {
+                at: format!("{}:{l}:{c}", src.origin),
+                key,
+                message: format!(
+                    "{raw} is too small to compute with (it reads as 0): a number must be, \
+                     unless 0, at least {MIN_MAGNITUDE:e} in size"
+                ),
+            })
+        }
+    }
 }
 
 /// Position of a dotted key (`params.rho`) in the source, if it is there.

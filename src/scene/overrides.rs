@@ -159,7 +159,7 @@ fn too_large_number(raw: &str) -> Option<f64> {
 
 /// Whether the number `raw` (TOML float syntax) has a nonzero digit before
 /// its exponent, so that reading it as 0 lost it.
-fn underflows(raw: &str) -> bool {
+pub(super) fn underflows(raw: &str) -> bool {
     let mantissa = raw.split(['e', 'E']).next().unwrap_or(raw);
     mantissa.bytes().any(|b| (b'1'..=b'9').contains(&b))
 }

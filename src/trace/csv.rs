@@ -377,7 +377,7 @@ pub fn sample_row(s: &Sample, row: &mut Vec<u8>) {
     row.push(b'\n');
 }
 
-/// `v` as every CSV capsim writes has it: trace.csv's form ([`push_f64`]),
+/// `v` as every CSV capsim writes has it: trace.csv's form (`push_f64`),
 /// shortest round-trip, with an exponent for the very large and very small
 /// (`1e-300`, where `Display` writes 301 digits).
 pub fn number(v: f64) -> String {
