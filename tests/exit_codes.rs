@@ -180,6 +180,15 @@ fn bad_flag_values_are_bad_input() {
             vec!["validate", "paper-fig6-rho0.9", "--max", "final_x_rel=abc"],
             "--max final_x_rel=abc",
         ),
+        // A limit beyond the bounds on every number a user gives.
+        (
+            vec!["validate", "paper-fig6-rho0.9", "--max", "final_x_rel=1e-301"],
+            "--max final_x_rel=1e-301: the limit must be a finite number within ±1e12",
+        ),
+        (
+            vec!["validate", "paper-fig6-rho0.9", "--at-least", "mode_agreement=1e13"],
+            "--at-least mode_agreement=1e13: the limit must be",
+        ),
         (
             vec!["validate", "paper-fig6-rho0.9", "--max", "final_x_rell=1"],
             "did you mean `final_x_rel`?",

@@ -346,8 +346,13 @@ fn limits(flag: &str, args: &[String]) -> Result<Limits, CliError> {
         let (k, v) =
             a.split_once('=').ok_or_else(|| bad("expected METRIC=LIMIT, e.g. final_x_rel=2e-3"))?;
         let v: f64 = v.trim().parse().map_err(|_| bad("the limit is not a number"))?;
-        if !v.is_finite() {
-            return Err(bad("the limit must be finite"));
+        use capsim::scene::load::{MAX_MAGNITUDE, MIN_MAGNITUDE};
+        // The bounds on every number a user gives (1e-301 and 1e13 passed).
+        if !v.is_finite() || v.abs() > MAX_MAGNITUDE || (v != 0.0 && v.abs() < MIN_MAGNITUDE) {
+            return Err(bad(&format!(
+                "the limit must be a finite number within ±{MAX_MAGNITUDE:e} and, unless 0, at \
+                 least {MIN_MAGNITUDE:e} in size"
+            )));
         }
         let k = k.trim();
         if !capsim::validate::metrics::Metrics::NAMES.contains(&k) {
