@@ -641,3 +641,39 @@ fn a_directory_named_like_a_built_in_scene_does_not_hide_it() {
     assert!(dir.join("o/ode/trace.csv").is_file());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `bench run` interrupted removes its scratch runs (100–200 MB stayed in
+/// TMPDIR, and no later run removed them), and a later one removes those
+/// of a bench that was killed outright (its process is gone).
+#[test]
+fn an_interrupted_bench_run_leaves_nothing_in_tmpdir() {
+    let d = tmp("bench-scratch");
+    std::fs::create_dir_all(&d).unwrap();
+    // A killed bench's scratch: a PID above Linux's pid_max is no process.
+    let stale = d.join(".bench.99999999.0.run");
+    std::fs::create_dir_all(stale.join("fresh-0")).unwrap();
+    let child = Command::new(env!("CARGO_BIN_EXE_capsim"))
+        .args(["bench", "run", "--repeats", "1000"])
+        .env("TMPDIR", &d)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mine = format!(".bench.{}.", child.id());
+    let scratch = || {
+        std::fs::read_dir(&d)
+            .unwrap()
+            .flatten()
+            .any(|e| e.file_name().to_string_lossy().starts_with(&mine))
+    };
+    wait_until("the bench's scratch directory", scratch);
+    assert!(!stale.exists(), "the killed bench's scratch stayed");
+    let kill = Command::new("kill").args(["-TERM", &child.id().to_string()]).status();
+    assert!(kill.unwrap().success());
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(143), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("interrupted"));
+    // (A run it had started may still end, and its empty directories go.)
+    wait_until("the scratch directory removed", || !scratch());
+    let _ = std::fs::remove_dir_all(&d);
+}

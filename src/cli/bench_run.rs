@@ -22,9 +22,15 @@ fn median(v: &mut [f64]) -> f64 {
 
 /// `cmd` (of the binary `exe`, doing `what`) run to its end, timed (s).
 fn timed(exe: &Path, mut cmd: Command, what: &str) -> Result<f64, CliError> {
+    let io = |source| OutputError::Io { path: exe.into(), source };
     let t = Instant::now();
-    let status = cmd.status().map_err(|source| OutputError::Io { path: exe.into(), source })?;
+    // (`status()` is this spawn and wait; the child is noted for a signal.)
+    let mut child = cmd.spawn().map_err(io)?;
+    super::interrupt::child(Some(child.id()));
+    let status = child.wait();
     let dt = t.elapsed().as_secs_f64();
+    super::interrupt::child(None);
+    let status = status.map_err(io)?;
     if !status.success() {
         return Err(CliError::Failed(format!("`{} {what}` failed: {status}", exe.display())));
     }
@@ -53,6 +59,23 @@ fn start_only(exe: &Path) -> Result<f64, CliError> {
     timed(exe, cmd, "--version")
 }
 
+/// The scratch directories (`.bench.PID.N.run`) of `bench run`s that were
+/// killed (SIGKILL: no handler ran), removed: their process is gone.
+fn remove_stale_scratch(tmp: &Path) {
+    let Ok(entries) = std::fs::read_dir(tmp) else { return };
+    for e in entries.flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        let pid = name.strip_prefix(".bench.").and_then(|r| r.strip_suffix(".run"));
+        let Some(pid) = pid.and_then(|r| r.split('.').next()) else { continue };
+        let gone = pid.bytes().all(|b| b.is_ascii_digit())
+            && Path::new("/proc/self").exists()
+            && !Path::new("/proc").join(pid).exists();
+        if gone && e.file_type().is_ok_and(|t| t.is_dir()) {
+            let _ = std::fs::remove_dir_all(e.path());
+        }
+    }
+}
+
 /// `repeats` rounds, each a whole process into a new directory, one
 /// replacing the previous results, one into a new directory with
 /// `--no-fsync`, the binary's start alone, then the solve with the trace
@@ -63,6 +86,7 @@ pub fn process_vs_solve(repeats: usize) -> Result<String, CliError> {
     let sets: Vec<String> = SETS.iter().map(|s| s.to_string()).collect();
     let model = capsim::scene::load(SCENE, &sets)?;
     let tmp = std::env::temp_dir();
+    remove_stale_scratch(&tmp);
     let scratch = capsim::trace::csv::private_sibling(&tmp.join("bench"), "run");
     // `create_dir`, not `_all`: a TMPDIR that is missing is refused, not made.
     std::fs::create_dir(&scratch).map_err(|e| {
@@ -71,41 +95,51 @@ pub fn process_vs_solve(repeats: usize) -> Result<String, CliError> {
             tmp.display()
         ))
     })?;
+    // Its 100–200 MB of runs go with a signal too (they stayed in TMPDIR).
+    super::interrupt::install();
+    super::interrupt::hold().push(super::interrupt::Cleanup::Tree(scratch.clone()));
     let out = scratch.join("out");
     let none = capsim::ode::OutputGrid { start: 0.0, step: f64::INFINITY, include_final: true };
     let solve = || capsim::ode::simulate(&model, model.duration_tau(), none, &mut |_| {});
     let sampled = || capsim::ode::run(&model);
     let sim = |e| CliError::Sim { context: format!("ode engine on scene `{SCENE}`"), source: e };
     // Warm-up: the binary in the page cache, the output directory made.
-    one_process(&exe, &out, true)?;
+    // (An error here too goes past the scratch directory's removal below.)
+    let warm = one_process(&exe, &out, true);
     let (mut p, mut r, mut s, mut a, mut v) = (vec![], vec![], vec![], vec![], vec![]);
     let mut n = vec![];
     let cpu0 = capsim::cpu_time::children_cpu_seconds();
     let mut start_cpu = 0.0;
-    let result = (0..repeats.max(1)).try_for_each(|i| {
-        p.push(one_process(&exe, &scratch.join(format!("fresh-{i}")), true)?);
-        r.push(one_process(&exe, &out, true)?);
-        n.push(one_process(&exe, &scratch.join(format!("lazy-{i}")), false)?);
-        // Its CPU time is kept out of the per-process mean below.
-        let c0 = capsim::cpu_time::children_cpu_seconds();
-        v.push(start_only(&exe)?);
-        if let (Some(c0), Some(c1)) = (c0, capsim::cpu_time::children_cpu_seconds()) {
-            start_cpu += c1 - c0;
-        }
-        let t = Instant::now();
-        sampled().map_err(sim)?;
-        s.push(t.elapsed().as_secs_f64());
-        let t = Instant::now();
-        solve().map_err(sim)?;
-        a.push(t.elapsed().as_secs_f64());
-        Ok::<(), CliError>(())
+    let result = warm.and_then(|_| {
+        (0..repeats.max(1)).try_for_each(|i| {
+            p.push(one_process(&exe, &scratch.join(format!("fresh-{i}")), true)?);
+            r.push(one_process(&exe, &out, true)?);
+            n.push(one_process(&exe, &scratch.join(format!("lazy-{i}")), false)?);
+            // Its CPU time is kept out of the per-process mean below.
+            let c0 = capsim::cpu_time::children_cpu_seconds();
+            v.push(start_only(&exe)?);
+            if let (Some(c0), Some(c1)) = (c0, capsim::cpu_time::children_cpu_seconds()) {
+                start_cpu += c1 - c0;
+            }
+            let t = Instant::now();
+            sampled().map_err(sim)?;
+            s.push(t.elapsed().as_secs_f64());
+            let t = Instant::now();
+            solve().map_err(sim)?;
+            a.push(t.elapsed().as_secs_f64());
+            Ok::<(), CliError>(())
+        })
     });
     let runs = (p.len() + r.len() + n.len()).max(1) as f64;
     let cpu = capsim::cpu_time::children_cpu_seconds()
         .zip(cpu0)
         .map(|(b, a0)| (b - a0 - start_cpu) / runs);
     let fs_kind = file_system(&scratch);
-    let _ = std::fs::remove_dir_all(&scratch);
+    {
+        let mut held = super::interrupt::hold();
+        let _ = std::fs::remove_dir_all(&scratch);
+        held.retain(|c| !matches!(c, super::interrupt::Cleanup::Tree(p) if *p == scratch));
+    }
     result?;
     let (p, r, s, a) = (median(&mut p), median(&mut r), median(&mut s), median(&mut a));
     let (v, n) = (median(&mut v), median(&mut n));

@@ -22,6 +22,39 @@ pub enum Cleanup {
     EmptyDir(PathBuf),
 }
 
+/// The child process running now (`bench run`'s timed runs), 0 when none:
+/// stopped and reaped by the handler before it removes anything (its
+/// `capsim run` made its `--out` again inside the scratch tree just removed).
+static CHILD: std::sync::atomic::AtomicU32 = std::sync::atomic::AtomicU32::new(0);
+
+/// Note the child process now running (`Some(pid)`), or that none is.
+pub fn child(pid: Option<u32>) {
+    CHILD.store(pid.unwrap_or(0), Ordering::SeqCst);
+}
+
+/// Stop the child process noted by [`child`], if any, and wait (at most a
+/// second) until it has ended: its own handler removes what it made.
+fn stop_child() {
+    let pid = CHILD.load(Ordering::SeqCst);
+    #[cfg(unix)]
+    if let Ok(pid) = i32::try_from(pid)
+        && pid > 0
+    {
+        // SAFETY: plain system calls on a child of this process; waitpid
+        // with WNOHANG does not block, and a child the main thread reaped
+        // first gives -1 (ECHILD), which ends the wait.
+        unsafe { libc::kill(pid, libc::SIGTERM) };
+        for _ in 0..1000 {
+            if unsafe { libc::waitpid(pid, std::ptr::null_mut(), libc::WNOHANG) } != 0 {
+                break;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(1));
+        }
+    }
+    #[cfg(not(unix))]
+    let _ = pid;
+}
+
 /// Temporary paths to remove on a signal, in order.
 static CLEANUP: Mutex<Vec<Cleanup>> = Mutex::new(Vec::new());
 static INSTALL: Once = Once::new();
@@ -96,6 +129,7 @@ pub fn install() {
         std::thread::spawn(move || {
             if let Some(sig) = signals.forever().next() {
                 SIGNALLED.store(true, Ordering::SeqCst);
+                stop_child();
                 let paths = CLEANUP.lock().unwrap_or_else(|e| e.into_inner());
                 // Trees and files first, then the directories, deepest first
                 // as registered: a directory still holding the lock file
