@@ -55,7 +55,7 @@ fn values_too_large_for_a_range_are_refused_before_any_work() {
         "--grid",
         "theta_rad=-1e308:1e308:2",
         "--grid",
-        "theta_dot_rad_s=-1:1:1",
+        "theta_dot_rad_s=-1:1:2",
         "--out",
         s(&out),
     ];

@@ -10,6 +10,11 @@ const BIN: &str = env!("CARGO_BIN_EXE_capsim");
 const BAD: &[(&[&str], &[&str])] = &[
     // Equal ends computed one point eight times.
     (&["--range", "1:1"], &["--range 1:1 with --steps 8: the ends are equal", "--steps 1"]),
+    // One point of two different ends computed the first alone.
+    (
+        &["--range", "0.5:0.6", "--steps", "1"],
+        &["--range 0.5:0.6 with --steps 1: one point is the first end alone", "--steps 2 or more"],
+    ),
     // Ends a few doubles apart: 8 points held 2 values, each computed 4 times.
     (
         &["--range", "1:1.0000000000000002"],
@@ -21,6 +26,8 @@ const BAD: &[(&[&str], &[&str])] = &[
         &["--param2", "sweep.steps", "--range2", "1:2", "--steps2", "2"],
         &["--param2 sweep.steps:", "[sweep] keys change nothing"],
     ),
+    // A shard's --locate missed a change between shards.
+    (&["--locate", "period-change", "--shard", "0/2"], &["--locate needs the whole sweep"]),
     (&["--threads", "5000"], &["--threads 5000", "1024"]),
     (&["--threads", "100000"], &["--threads 100000", "1024"]),
     (&["--threads", "-1"], &["--threads -1", "0 (all cores) to 1024"]),

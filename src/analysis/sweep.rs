@@ -291,10 +291,19 @@ pub fn check_param(key: &str) -> Result<(), String> {
 
 /// Why [`linspace`]`(a, b, n)` will not do, when it repeats a value: the
 /// ends equal, or fewer doubles between them than points (`1:1.0000000000000002`
-/// in 1000 steps held 2 values); None when all differ. A sweep or a basins
+/// in 1000 steps held 2 values), or drops one (one point of two different
+/// ends); None when all differ. A sweep or a basins
 /// grid refuses such a range: it would compute points again. `count` is how
 /// the front end names the number of points (`--steps`, `steps=`, `N =`).
 pub fn repeated_values(a: f64, b: f64, n: usize, count: &str) -> Option<String> {
+    // One point is the first end alone: a second end was ignored, while the
+    // manifest kept the range.
+    if n == 1 && a != b {
+        return Some(format!(
+            "one point is the first end alone, and the second would be ignored; give equal ends \
+             for one point, or {count} 2 or more"
+        ));
+    }
     let v = linspace(a, b, n);
     if v.windows(2).all(|w| w[0] != w[1]) {
         return None;

@@ -13,7 +13,7 @@ pub struct PlotArgs {
     #[command(flatten)]
     pub scene: SceneArgs,
     /// Forcing periods before the Poincaré points are marked (default: half the run).
-    #[arg(long, allow_negative_numbers = true, value_parser = super::error::whole::<usize>("from 0 to the run's forcing periods"))]
+    #[arg(long, allow_negative_numbers = true, value_parser = super::error::whole::<usize>("from 0 to one less than the run's forcing periods"))]
     pub transient: Option<usize>,
 }
 

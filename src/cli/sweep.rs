@@ -471,6 +471,14 @@ pub fn sweep_cmd(a: SweepArgs) -> Result<ExitCode, CliError> {
     let scene =
         a.scene.clone().ok_or_else(|| CliError::usage("give a scene (or `sweep merge`)"))?;
     let mut p = plan(&a, &scene)?;
+    // A shard sees its own points only: a change between two shards was
+    // never located, and merge has no located.csv to join.
+    if a.shard.is_some() && !a.locate.is_empty() {
+        return Err(CliError::usage(
+            "--locate needs the whole sweep, and a shard holds a slice of it: run the sweep \
+             without --shard to locate (or drop --locate)",
+        ));
+    }
     if p.spec.second.is_some() && !a.locate.is_empty() {
         return Err(CliError::usage(
             "--locate works on 1-D sweeps only (drop --param2 or --locate)",

@@ -32,7 +32,7 @@ pub fn markdown(st: &OptimizeStudy) -> String {
         }
         crate::analysis::optimize::Goal::Travel => (
             "travel",
-            format!("travel per cycle with ∫abs(Tθ̇) dt ≤ {:.4} J per cycle", energy_limit_j),
+            format!("travel per cycle with ∫abs(Tθ̇) dt ≤ {} J per cycle", fixed4(energy_limit_j)),
         ),
     };
     let mut s = String::new();
@@ -43,7 +43,7 @@ pub fn markdown(st: &OptimizeStudy) -> String {
         st.scenes.join(" "),
         goal_text.0,
         goal_text.1,
-        st.settings.torque_limit_nm
+        crate::error::num(st.settings.torque_limit_nm)
     );
     let _ = writeln!(
         s,
@@ -116,4 +116,10 @@ pub fn markdown(st: &OptimizeStudy) -> String {
 /// A small length as the report says it: `3 µm`, `0.3 µm`.
 fn micrometres(m: f64) -> String {
     format!("{} µm", crate::error::num(m * 1e6))
+}
+
+/// A limit to four decimals where that shows it (`0.1200`), else in
+/// exponent form (1e-300 printed `0.0000`).
+fn fixed4(v: f64) -> String {
+    if (1e-3..1e6).contains(&v.abs()) { format!("{v:.4}") } else { crate::error::num(v) }
 }

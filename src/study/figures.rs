@@ -33,7 +33,9 @@ pub fn check(model: &Model, engine: Engine, transient: Option<usize>) -> Result<
         && periods > 0
     {
         return Err(StudyError::Input(format!(
-            "--transient {t}: the run has {periods} forcing periods; give fewer (the default is half: {})",
+            "--transient {t}: the run has {periods} whole forcing period{}; give {} (the default is half: {})",
+            if periods == 1 { "" } else { "s" },
+            if periods == 1 { "0".to_string() } else { format!("0 to {}", periods - 1) },
             periods / 2
         )));
     }
