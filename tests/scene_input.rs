@@ -404,6 +404,11 @@ fn rejected_numbers_are_shown_short_and_blamed_where_set() {
         .to_vec();
     let e = load("table1-si", &sets).unwrap_err().to_string();
     assert!(e.contains("gives rho = k/(m g l) = 3.39") && e.contains("at least 1e-300"), "{e}");
+    // A [sweep] param that is no key of a scene is refused where it is
+    // written (it loaded, and sweep failed on it without the line).
+    let body = format!("{OK}[sweep]\nparam = \"params.nope\"\nfrom = 0.5\nto = 1.0\nsteps = 2\n");
+    let e = err_of(&body, &[]);
+    assert!(e.starts_with("FILE:5:1: `sweep.param`: `params.nope` is not a key"), "{e}");
     // A literal so small it reads as 0 is refused, not run as 0; 0 itself is a value.
     let e = load("paper-fig6-rho0.9", &["params.rho=1e-400".to_string()]).unwrap_err();
     assert!(e.to_string().contains("1e-400 is too small to compute with (it reads as 0)"), "{e}");

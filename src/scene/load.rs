@@ -91,6 +91,7 @@ pub fn resolve(name_or_path: &str) -> Result<Source, SceneError> {
         })?;
         let src = Source { origin: name_or_path.to_string(), text };
         check_underflow(&src)?;
+        check_sweep_param(&src)?;
         return Ok(src);
     }
     if let Some(text) = catalog::find(name_or_path) {
@@ -384,6 +385,37 @@ fn check_underflow(src: &Source) -> Result<(), SceneError> {
                 ),
             })
         }
+    }
+}
+
+/// A scene file's `[sweep] param` must be a key of a scene: an unknown one
+/// loaded, and `sweep` failed on it at the first point without the file's
+/// line. Once per file read (one more parse); the key's form and section
+/// are the compile's checks.
+fn check_sweep_param(src: &Source) -> Result<(), SceneError> {
+    let Ok(table) = toml::from_str::<toml::Table>(&src.text) else { return Ok(()) };
+    let param = table.get("sweep").and_then(|t| t.get("param")).and_then(|p| p.as_str());
+    let Some(o) = param.and_then(|p| Override::parse(&format!("{p}=0")).ok()) else {
+        return Ok(());
+    };
+    let mut with = table.clone();
+    o.apply(&mut with);
+    match SceneFile::deserialize(toml::Value::Table(with)) {
+        Err(e) if e.message().starts_with("unknown field") => {
+            let at = match locate(&src.text, "sweep.param") {
+                Some((l, c)) => format!("{}:{l}:{c}", src.origin),
+                None => src.origin.clone(),
+            };
+            Err(SceneError::Invalid {
+                at,
+                key: "sweep.param".into(),
+                message: format!(
+                    "`{}` is not a key of a scene; give a SECTION.KEY it has, e.g. params.rho",
+                    o.dotted()
+                ),
+            })
+        }
+        _ => Ok(()),
     }
 }
 
