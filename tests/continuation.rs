@@ -274,6 +274,20 @@ fn the_pitchfork_is_located_from_large_steps_too() {
     assert!((folds[0].value - PITCHFORK_RIGID).abs() < 1e-10, "{}", folds[0].value);
 }
 
+/// A range far wider than the branch (`--to 1e12`) still follows it: the
+/// smallest step is 1e-7 of the start's size, not of the range (1e5: the
+/// branch stopped at its first point).
+#[test]
+fn a_range_far_wider_than_the_branch_still_follows_it() {
+    let pr = problem(&[]);
+    let b = pr.continue_branch(0.77, 1e12, &Settings::for_range(0.77, 1e12)).unwrap();
+    let folds: Vec<_> = b.events.iter().filter(|e| e.kind.as_str() == "fold").collect();
+    assert_eq!(folds.len(), 1, "{:?}", b.events);
+    assert!((folds[0].value - PITCHFORK_RIGID).abs() < 1e-10, "{}", folds[0].value);
+    // A range within the start's size keeps its own smallest step.
+    assert_eq!(Settings::for_range(0.77, 0.8).ds_min, (0.8f64 - 0.77).abs() * 1e-7);
+}
+
 /// With μs > μk on `sticking-mu0.1` the stable branch ends near ρ = 0.9697033,
 /// where the holding friction inside its stick phase reaches the static
 /// limit (backwards): past it the stick phase breaks and no period-1 orbit

@@ -291,7 +291,7 @@ fn bad_flag_values_are_bad_input() {
         ),
         (
             vec!["plot", "paper-fig6-rho0.9", "--transient", "1000000", "--out", &plot_out],
-            "--transient 1000000: the run has 100 forcing periods",
+            "--transient 1000000: the run has 100 whole forcing periods; give 0 to 99",
         ),
         (
             vec![

@@ -383,10 +383,14 @@ pub struct Settings {
 }
 
 impl Settings {
-    /// Defaults for a range [a, b]: steps up to |b − a|/40.
+    /// Defaults for a range [a, b]: steps up to |b − a|/40, down to 1e-7 of
+    /// it or of the start's own size (at least 1), whichever is less: a wide
+    /// range (`--to 1e12`) could not step below 1e5 and stopped at its first
+    /// point where `--to 3` follows the branch.
     pub fn for_range(a: f64, b: f64) -> Settings {
         let w = (b - a).abs().max(1e-9);
-        Settings { transient: 300, ds_max: w / 40.0, ds_min: w * 1e-7, max_points: 2000 }
+        let ds_min = (w * 1e-7).min(1e-7 * a.abs().max(1.0));
+        Settings { transient: 300, ds_max: w / 40.0, ds_min, max_points: 2000 }
     }
 }
 
