@@ -269,6 +269,11 @@ const PITCHFORK_RIGID: f64 = 1.005477561097;
 fn the_pitchfork_is_located_from_large_steps_too() {
     let pr = problem(&[]);
     let b = pr.continue_branch(0.05, 5.1, &Settings::for_range(0.05, 5.1)).unwrap();
+    assert_one_fold_at_the_pitchfork(&b);
+}
+
+/// The branch's one fold, at the pitchfork to 1e-10.
+fn assert_one_fold_at_the_pitchfork(b: &capsim::analysis::continuation::Branch) {
     let folds: Vec<_> = b.events.iter().filter(|e| e.kind.as_str() == "fold").collect();
     assert_eq!(folds.len(), 1, "{:?}", b.events);
     assert!((folds[0].value - PITCHFORK_RIGID).abs() < 1e-10, "{}", folds[0].value);
@@ -281,9 +286,7 @@ fn the_pitchfork_is_located_from_large_steps_too() {
 fn a_range_far_wider_than_the_branch_still_follows_it() {
     let pr = problem(&[]);
     let b = pr.continue_branch(0.77, 1e12, &Settings::for_range(0.77, 1e12)).unwrap();
-    let folds: Vec<_> = b.events.iter().filter(|e| e.kind.as_str() == "fold").collect();
-    assert_eq!(folds.len(), 1, "{:?}", b.events);
-    assert!((folds[0].value - PITCHFORK_RIGID).abs() < 1e-10, "{}", folds[0].value);
+    assert_one_fold_at_the_pitchfork(&b);
     // A range within the start's size keeps its own smallest step.
     assert_eq!(Settings::for_range(0.77, 0.8).ds_min, (0.8f64 - 0.77).abs() * 1e-7);
 }
