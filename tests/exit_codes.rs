@@ -809,6 +809,15 @@ fn validate_checks_its_request_and_runs_a_suite_case_on_its_own_scene() {
     let metrics: serde_json::Value = serde_json::from_str(&metrics).unwrap();
     let x = metrics["vs_rigid"]["final_x_ref_m"].as_f64().unwrap();
     assert!((x - 0.4998).abs() < 1e-3, "the built-in scene's final x, not the file's: {x}");
+    // What a case writes is what validate checks a --report against.
+    let mut wrote: Vec<String> = std::fs::read_dir(dir.join("o/paper-fig6-rho0.9"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    wrote.sort();
+    let mut listed = capsim::report::validation::CASE_FILES.map(String::from).to_vec();
+    listed.sort();
+    assert_eq!(wrote, listed);
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -107,7 +107,7 @@ pub fn partial_path(out: &Path) -> PathBuf {
 /// makes beside it.
 pub fn check_out_path(out: &Path) -> Result<(), StudyError> {
     // A file on the way (the system said "File exists").
-    if let Some(file) = out.ancestors().skip(1).find(|a| a.is_file()) {
+    if let Some(file) = crate::trace::run_dir::file_on_the_way(out) {
         return Err(StudyError::Input(format!(
             "--out {}: {} is a file, not a directory; give --out a path through directories",
             out.display(),

@@ -24,13 +24,7 @@ pub fn out(args: std::fmt::Arguments) {
 /// escaped, a newline too (one in a path started a new line, which a script
 /// reading "wrote PATH" lines would take for another).
 pub fn path(p: &std::path::Path) -> String {
-    let text = p.display().to_string();
-    if !text.chars().any(char::is_control) {
-        return text;
-    }
-    text.chars()
-        .map(|c| if c.is_control() { c.escape_default().to_string() } else { c.to_string() })
-        .collect()
+    super::error::one_line(&p.display().to_string())
 }
 
 /// `args` as text, a control character in it (one that came with a path or

@@ -84,12 +84,14 @@ const RUN_MARKERS: [&str; 2] = ["trace.csv", "summary.json"];
 
 /// For a command that adds files into `out` without a run directory
 /// (`validate`), under its lock and before the work: refuse where its
-/// `files` would replace another command's (a sweep's `index.html`) or its
-/// directories `dirs` would mix with a run's (a case named `ode` in a run's
-/// directory, after which every run there was refused).
-pub fn check_no_other_results(out: &Path, files: &[&str], dirs: &[&str]) -> Result<(), CliError> {
-    check_no_other_set(out, &file_parts(files))?;
-    for d in dirs {
+/// `places` (a name ending in `/` is a directory) would replace another
+/// command's files (a sweep's `index.html`) or mix with a run's directory
+/// (a case named `ode` in a run's directory, after which every run there
+/// was refused).
+pub fn check_no_other_results(out: &Path, places: &[&str]) -> Result<(), CliError> {
+    let files: Vec<&str> = places.iter().copied().filter(|p| !p.ends_with('/')).collect();
+    check_no_other_set(out, &file_parts(&files))?;
+    for d in places.iter().filter_map(|p| p.strip_suffix('/')) {
         if let Some(m) = RUN_MARKERS.iter().find(|m| out.join(d).join(m).is_file()) {
             return Err(OutputError::NotOurs {
                 path: out.join(d),
@@ -216,7 +218,7 @@ pub fn commit(unit: RunDir, parts: &[(&str, Part)]) -> Result<(), CliError> {
 fn refused(flag: &str, path: &Path, e: std::io::Error) -> CliError {
     // A file on the way: the system says "File exists" (making ff/x with a
     // file ff) or "Not a directory".
-    if let Some(file) = path.ancestors().skip(1).find(|a| a.is_file()) {
+    if let Some(file) = capsim::trace::run_dir::file_on_the_way(path) {
         return CliError::usage(format!(
             "{flag} {}: {} is a file, not a directory; give {flag} a path through directories",
             path.display(),

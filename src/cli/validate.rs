@@ -196,9 +196,7 @@ pub fn validate(a: ValidateArgs) -> Result<ExitCode, CliError> {
     }
     capsim::trace::csv::check_places(&out, places.iter().map(String::as_str))?;
     let places: Vec<&str> = places.iter().map(String::as_str).collect();
-    let dirs: Vec<&str> = places.iter().filter_map(|p| p.strip_suffix('/')).collect();
-    let files: Vec<&str> = places.iter().copied().filter(|p| !p.ends_with('/')).collect();
-    super::output::check_no_other_results(&out, &files, &dirs)?;
+    super::output::check_no_other_results(&out, &places)?;
     if let Some(report) = a.report.as_deref() {
         // A case's own files, not its whole directory (a report beside
         // them, notes.md, collides with nothing).

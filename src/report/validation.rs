@@ -38,7 +38,8 @@ const CASE_FIGURES: [(&str, &str); 3] = [
 ];
 
 /// The files [`case_files`] makes, in its order: what `validate` checks,
-/// before the work, a `--report` is not.
+/// before the work, a `--report` is not (tests/exit_codes.rs compares them
+/// with what a case writes).
 pub const CASE_FILES: [&str; 6] = [
     "metrics.json",
     "report.md",
@@ -100,7 +101,6 @@ pub fn case_files(r: &CaseResult, cc: &CrossCheck) -> Result<Files, OutputError>
         .collect::<Result<Vec<_>, OutputError>>()?;
     let page = super::html::validation::case_page(r, cc, &figures);
     files.add(super::html::validation::CASE_PAGE, page);
-    debug_assert!(files.names().eq(CASE_FILES), "CASE_FILES lists what is made");
     Ok(files)
 }
 

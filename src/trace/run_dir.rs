@@ -191,6 +191,12 @@ pub fn not_a_directory(path: &Path) -> bool {
     fs::symlink_metadata(path).is_ok() && !path.is_dir()
 }
 
+/// The first parent of `path` that is a file, where making `path` fails
+/// with "File exists" or "Not a directory": the message names it instead.
+pub fn file_on_the_way(path: &Path) -> Option<&Path> {
+    path.ancestors().skip(1).find(|a| a.is_file())
+}
+
 /// The directories that making `dir` with `create_dir_all` would make,
 /// `dir` first, then each missing parent: what a command that fails
 /// before it writes anything removes again, so that `--out a/b/c` leaves no
